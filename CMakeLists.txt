@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(sotbench VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  message(STATUS "No build type given; using Release (pass -DCMAKE_BUILD_TYPE=... to change)")
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SOTBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SOTBENCH_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(simdjson REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Boost 1.74 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(GTest REQUIRED)
+if(SOTBENCH_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Warnings as errors on our own targets only.
+add_library(sotbench_warnings INTERFACE)
+target_compile_options(sotbench_warnings INTERFACE -Wall -Wextra -Werror)
+if(SOTBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Includes are written from the project root: "src/core/box.hpp", "datasets/nuscenes/reader.hpp".
+set(SOTBENCH_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+enable_testing()
+add_subdirectory(src)
+add_subdirectory(datasets)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval/CMakeLists.txt)
+  add_subdirectory(eval)
+endif()
+add_subdirectory(src/app)
+add_subdirectory(tests)

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs every Debian package that building, testing and running sotbench needs.
+# Idempotent; run as root on a fresh Debian 12 machine (CI does exactly this).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev          # geometry core (transforms, quaternions)
+  nlohmann-json3-dev     # small JSON (configs, reports, masks)
+  libsimdjson-dev        # multi-GB nuScenes tables at GB/s
+  libopencv-dev          # JPEG images, mask rendering, plots
+  libboost-dev           # Boost.Geometry (BEV polygon overlap)
+  libcli11-dev           # the sotbench command line
+  libtbb-dev             # deterministic parallel loops
+  libnanoflann-dev       # k-d tree for nearest-neighbour depth
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "setup: installed ${missing[*]}"
