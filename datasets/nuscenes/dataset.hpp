@@ -1,0 +1,56 @@
+#pragma once
+// One opened nuScenes version: its tables with resolved links, plus the lookups every frame needs
+// (channel of a sample_data, its sensor->ego and ego->global transforms, the keyframe of a
+// sample for a channel: the devkit's sample.data[channel]).
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "datasets/nuscenes/records.hpp"
+#include "datasets/nuscenes/tables_io.hpp"
+#include "src/core/point_cloud.hpp"
+#include "src/core/transform.hpp"
+
+namespace sot::nuscenes {
+
+inline constexpr std::string_view kLidarChannel = "LIDAR_TOP";
+/// Camera ids 0-5 of the MVP / MVCTrack releases.
+inline constexpr std::array<std::string_view, 6> kCameraChannels = {
+    "CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_BACK_RIGHT", "CAM_BACK", "CAM_BACK_LEFT", "CAM_FRONT_LEFT"};
+
+class Dataset {
+ public:
+  /// Loads `<dataroot>/<version>/` (see load_tables for the errors).
+  static Dataset open(const std::string& dataroot, const std::string& version, const LoadOptions& options = {});
+  /// Wraps tables whose links are resolved (resolve_links).
+  Dataset(std::string dataroot, std::string version, Tables tables);
+
+  const Tables& tables() const { return tables_; }
+  const std::string& dataroot() const { return dataroot_; }
+  const std::string& version() const { return version_; }
+
+  /// Channel name of a sample_data (through calibrated_sensor -> sensor).
+  const std::string& channel(Index sample_data) const;
+  Transform sensor2ego(Index sample_data) const;
+  Transform ego2global(Index sample_data) const;
+  /// Absolute path of a sample_data's file.
+  std::string path(Index sample_data) const;
+  /// The keyframe sample_data of `sample` for `channel`, or kNone (devkit sample.data[channel]).
+  Index keyframe(Index sample, std::string_view channel) const;
+  /// Index of a scene by name, or kNone.
+  Index scene_by_name(std::string_view name) const;
+
+  /// A LiDAR keyframe's points moved sensor -> ego -> global (xyz; intensity and ring kept).
+  /// Throws InputError naming the file and the sample_data token for a missing or corrupt file.
+  PointCloud load_lidar_global(Index sample_data) const;
+
+ private:
+  std::string dataroot_, version_;
+  Tables tables_;
+  std::vector<std::string> channels_;          ///< distinct channel names
+  std::vector<std::int16_t> sd_channel_;       ///< per sample_data: index into channels_
+  std::vector<Index> keyframes_;               ///< per sample x channel: keyframe sample_data
+};
+
+}  // namespace sot::nuscenes

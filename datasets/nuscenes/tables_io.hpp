@@ -1,0 +1,28 @@
+#pragma once
+// Reading and writing the devkit-format tables of one version folder (`<dataroot>/<version>/*.json`).
+#include <string>
+
+#include "datasets/nuscenes/records.hpp"
+
+namespace sot::nuscenes {
+
+struct LoadOptions {
+  int threads = 0;  ///< tables parsed in parallel; 0 = all hardware threads
+};
+
+/// Loads every table of `<dataroot>/<version>/` and resolves every link to an index.
+/// Throws InputError naming the table file, the record token and the field for a missing table
+/// (attribute and visibility are optional), a malformed file, a missing field, a wrong type, a
+/// malformed token or a dangling link.
+Tables load_tables(const std::string& dataroot, const std::string& version, const LoadOptions& options = {});
+
+/// Resolves every token link of `tables` into the `*_index` fields (used by load_tables; also for
+/// tables built in memory). Throws InputError on a dangling or duplicate token.
+void resolve_links(Tables& tables, const std::string& table_dir = "");
+
+/// Writes every table to `<dataroot>/<version>/<table>.json` in the devkit layout, each file
+/// atomically. Only tokens are written (indices are derived). A round trip write -> load gives
+/// back equal records.
+void write_tables(const Tables& tables, const std::string& dataroot, const std::string& version);
+
+}  // namespace sot::nuscenes

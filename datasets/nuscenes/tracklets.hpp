@@ -1,0 +1,75 @@
+#pragma once
+// Tracklets of the reference SOT protocol (Open3DSOT / P2P; PROTOCOL section 2): one tracklet per
+// instance of a tracking category whose FIRST annotation lies in a selected scene and has
+// num_lidar_pts >= 1; frames follow first_annotation_token then `next` to the end (keyframes
+// only), later frames with 0 points included.
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "datasets/nuscenes/dataset.hpp"
+#include "src/core/box.hpp"
+
+namespace sot::nuscenes {
+
+struct TrackletFrame {
+  Index sample = kNone;             ///< sample (keyframe) of this frame
+  Token sample_token;
+  Index annotation = kNone;         ///< sample_annotation of the target in this frame
+  Token annotation_token;
+  Index lidar = kNone;              ///< the sample's LIDAR_TOP keyframe sample_data
+  std::array<Index, 6> cameras{kNone, kNone, kNone, kNone, kNone, kNone};  ///< kCameraChannels order
+  std::int64_t timestamp = 0;       ///< sample timestamp [us]
+  Box gt_box;                       ///< ground-truth box, global frame
+  int num_lidar_pts = 0;            ///< the annotation's own count
+  double ego_distance = 0.0;        ///< |box centre - ego position at the lidar timestamp| [m]
+};
+
+struct Tracklet {
+  Token instance_token;
+  Index instance = kNone;
+  std::string category;       ///< tracking category: Car, Pedestrian, ...
+  std::string category_name;  ///< nuScenes name, e.g. vehicle.car
+  std::string scene_name;     ///< scene of the first annotation
+  std::vector<TrackletFrame> frames;
+};
+
+/// Which scenes are evaluated: a named split from the official lists, all scenes, or a user list.
+struct SceneSelection {
+  std::string split = "val";             ///< a key of splits.json, "all", or "custom"
+  std::vector<std::string> scene_names;  ///< used when split == "custom"
+};
+
+struct TrackletRule {
+  int min_first_frame_points = 1;  ///< first annotation must have num_lidar_pts >= this
+  std::string description() const;
+};
+
+struct CategoryCount {
+  int tracklets = 0;
+  long frames = 0;
+};
+
+/// The protocol fingerprint printed with every result.
+struct ProtocolFingerprint {
+  std::string version, split, rule;
+  std::map<std::string, CategoryCount> per_category;  ///< only categories that were asked for
+  std::vector<std::string> category_order;            ///< print order
+  int total_tracklets() const;
+  long total_frames() const;
+  std::string to_text() const;
+};
+
+struct TrackletSet {
+  std::vector<Tracklet> tracklets;  ///< ordered by category (taxonomy order), then scene, then instance token
+  ProtocolFingerprint fingerprint;
+};
+
+/// Builds the tracklets of the given categories (tracking-category names, e.g. {"Car"}; empty =
+/// all seven). Throws InputError for an unknown split or category or a scene name not in the data
+/// (for a custom list).
+TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& selection,
+                            const std::vector<std::string>& categories = {}, const TrackletRule& rule = {});
+
+}  // namespace sot::nuscenes
