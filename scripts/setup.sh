@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev          # geometry core (transforms, quaternions)
   nlohmann-json3-dev     # small JSON (configs, reports, masks)
   libsimdjson-dev        # multi-GB nuScenes tables at GB/s
