@@ -1,0 +1,34 @@
+#pragma once
+// The protocol's fixed data, embedded in the binary at build time from configs/:
+// the official scene splits (nuscenes_splits.json) and the taxonomy (nuscenes_taxonomy.json).
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace sot::nuscenes {
+
+/// Raw JSON text of configs/nuscenes_splits.json and configs/nuscenes_taxonomy.json.
+std::string_view embedded_splits_json();
+std::string_view embedded_taxonomy_json();
+
+struct Taxonomy {
+  std::vector<std::string> tracking_categories;             ///< Car, Pedestrian, Truck, Trailer, Bus, Bicycle, Motorcycle
+  std::map<std::string, std::string> category_of_name;      ///< nuScenes name -> tracking category
+  std::map<std::string, Eigen::Vector3d> mean_size_wlh;     ///< tracking category -> mean [w, l, h] [m]
+  std::vector<std::string> nuscenes_categories;             ///< the 23 category names
+  std::vector<std::string> attributes;                      ///< the 8 attribute names
+  std::vector<std::string> segmentor_classes;               ///< the 10 nuImages classes
+
+  /// Tracking category of a nuScenes category name, or "" when the name is ignored.
+  std::string tracking_category(const std::string& nuscenes_name) const;
+};
+
+/// The embedded taxonomy (parsed once).
+const Taxonomy& taxonomy();
+/// Official scene splits by name: train, train_detect, train_track, val, test, mini_train, mini_val.
+const std::map<std::string, std::vector<std::string>>& official_splits();
+
+}  // namespace sot::nuscenes
