@@ -19,6 +19,9 @@ struct Rle {
 
 /// Encodes a binary mask (non-zero = set) as runs.
 Rle encode(const cv::Mat1b& mask);
+/// Encodes a height x width mask that is zero outside `roi`, whose top-left pixel is (x0, y0): the
+/// fast path for one instance's box. Throws std::invalid_argument when the roi leaves the image.
+Rle encode_roi(const cv::Mat1b& roi, int x0, int y0, int height, int width);
 /// Decodes runs to a 0/1 mask of the RLE's size. Throws std::invalid_argument when the runs do not
 /// add up to height * width.
 cv::Mat1b decode(const Rle& rle);
@@ -27,6 +30,9 @@ std::string to_coco_string(const Rle& rle);
 Rle from_coco_string(const std::string& counts, int height, int width);
 /// Number of set pixels.
 std::int64_t area(const Rle& rle);
+/// Tight box [x0, y0, x1, y1] of the set pixels in pixel-edge coordinates (x1 = last column + 1),
+/// all zeros for an empty mask.
+std::array<float, 4> box_of(const Rle& rle);
 
 struct MaskInstance {
   std::string label;                  ///< nuImages segmentor class (car, truck, ..., barrier)

@@ -1,0 +1,145 @@
+// Mask file round trip and every kind of bad input, with the exact error messages.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "src/core/error.hpp"
+#include "src/masks/mask_file.hpp"
+
+namespace sot::masks {
+namespace {
+
+std::string temp_dir() {
+  const auto dir = std::filesystem::temp_directory_path() / ("sotbench_masks_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+MaskFile sample() {
+  MaskFile mf;
+  mf.sample_data_token = "0123456789abcdef0123456789abcdef";
+  mf.width = 6;
+  mf.height = 4;
+  cv::Mat1b a(4, 6, std::uint8_t{0}), b(4, 6, std::uint8_t{0});
+  a(cv::Rect(1, 1, 2, 2)) = 1;
+  b(cv::Rect(3, 0, 3, 4)) = 1;
+  mf.instances.push_back({"car", 0.9f, {1, 1, 3, 3}, encode(a)});
+  mf.instances.push_back({"pedestrian", 0.25f, {3, 0, 6, 4}, encode(b)});
+  return mf;
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    read_mask_file(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(MaskFile, PathForImage) {
+  EXPECT_EQ(mask_path_for("samples/CAM_FRONT/n015__CAM_FRONT__1532402927612460.jpg"),
+            "masks/CAM_FRONT/n015__CAM_FRONT__1532402927612460.json");
+  EXPECT_EQ(mask_path_for("sweeps/CAM_BACK/a.b.jpg"), "masks/CAM_BACK/a.b.json");
+}
+
+TEST(MaskFile, RoundTrip) {
+  const std::string path = temp_dir() + "/round.json";
+  const MaskFile mf = sample();
+  write_mask_file(path, mf);
+  const MaskFile back = read_mask_file(path);
+  EXPECT_EQ(back.sample_data_token, mf.sample_data_token);
+  EXPECT_EQ(back.width, 6);
+  EXPECT_EQ(back.height, 4);
+  ASSERT_EQ(back.instances.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.instances[i].label, mf.instances[i].label);
+    EXPECT_FLOAT_EQ(back.instances[i].score, mf.instances[i].score);
+    EXPECT_EQ(back.instances[i].box_xyxy, mf.instances[i].box_xyxy);
+    EXPECT_EQ(back.instances[i].rle.counts, mf.instances[i].rle.counts);
+  }
+}
+
+TEST(MaskFile, ExactLayout) {
+  // The car mask: columns 1 and 2, rows 1..2 of a 4x6 image -> runs 5,2,2,2,13 -> "5220;"
+  // (the fifth count is coded as 13 - 2 = 11 = ';').
+  MaskFile mf = sample();
+  mf.instances.resize(1);
+  const std::string path = temp_dir() + "/layout.json";
+  write_mask_file(path, mf);
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text,
+            "{\"format\":\"sotbench-masks-1\",\"height\":4,\"instances\":[{\"box_xyxy\":[1.0,1.0,3.0,3.0],\"label\":\"car\","
+            "\"rle\":{\"counts\":\"5220;\",\"size\":[4,6]},\"score\":0.9}],\"sample_data_token\":"
+            "\"0123456789abcdef0123456789abcdef\",\"width\":6}\n");
+}
+
+TEST(MaskFile, ReadSortsByDecreasingScore) {
+  const std::string path = temp_dir() + "/order.json";
+  MaskFile mf = sample();
+  std::swap(mf.instances[0], mf.instances[1]);
+  write_mask_file(path, mf);
+  const MaskFile back = read_mask_file(path);
+  EXPECT_EQ(back.instances[0].label, "car");
+  EXPECT_EQ(back.instances[1].label, "pedestrian");
+}
+
+struct BadCase {
+  const char* name;
+  const char* body;
+  const char* message;  // the part after "<file>: "
+};
+
+class MaskFileBad : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(MaskFileBad, NamesFileInstanceAndProblem) {
+  const BadCase& c = GetParam();
+  const std::string path = temp_dir() + "/" + c.name + ".json";
+  write_text(path, c.body);
+  if (c.message == nullptr) {  // the parser's own wording follows the prefix
+    EXPECT_EQ(error_of(path).rfind(path + ": malformed JSON: ", 0), 0u) << error_of(path);
+  } else {
+    EXPECT_EQ(error_of(path), path + ": " + c.message);
+  }
+}
+
+#define HEAD "{\"format\":\"sotbench-masks-1\",\"sample_data_token\":\"t\",\"width\":6,\"height\":4,\"instances\":["
+const BadCase kBad[] = {
+    {"malformed", HEAD "{\"label\":", nullptr},
+    {"missing_counts", HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6]}}]}",
+     "instances[0].rle: missing field \"counts\""},
+    {"missing_label", HEAD "{\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"O\"}}]}",
+     "instances[0]: missing field \"label\""},
+    {"missing_width", "{\"format\":\"sotbench-masks-1\",\"sample_data_token\":\"t\",\"height\":4,\"instances\":[]}",
+     "missing field \"width\""},
+    {"size_mismatch",
+     HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}},"
+          "{\"label\":\"car\",\"score\":0.4,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[2,3],\"counts\":\"6\"}}]}",
+     "instances[1]: rle size 2x3 (height x width) differs from the image size 4x6"},
+    {"counts_short",
+     HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"52\"}}]}",
+     "instances[0]: rle counts do not decode: runs add up to 7 pixels, not 4x6 = 24"},
+    {"counts_bad_char",
+     HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"5 2\"}}]}",
+     "instances[0]: rle counts do not decode: character 1 (' ') is outside the code range '0'..'o'"},
+    {"counts_unterminated",
+     HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"5X\"}}]}",
+     "instances[0]: rle counts do not decode: string ends inside a count (character 2)"},
+    {"score_range", HEAD "{\"label\":\"car\",\"score\":1.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
+     "instances[0]: score 1.500000 is outside 0..1"},
+    {"box_short", HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
+     "instances[0]: field \"box_xyxy\" is not an array of 4 numbers"},
+    {"format", "{\"format\":\"other\",\"sample_data_token\":\"t\",\"width\":6,\"height\":4,\"instances\":[]}",
+     "format: unknown format \"other\" (expected \"sotbench-masks-1\")"},
+};
+#undef HEAD
+
+INSTANTIATE_TEST_SUITE_P(All, MaskFileBad, ::testing::ValuesIn(kBad),
+                         [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace sot::masks
