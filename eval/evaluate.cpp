@@ -1,0 +1,419 @@
+#include "eval/evaluate.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "src/core/error.hpp"
+
+namespace sot::eval {
+
+OpeCounts ResultRow::mean() const {
+  OpeCounts sum;
+  for (const auto& c : cells) sum += c;
+  return sum;
+}
+
+bool ResultRow::mean_covered() const {
+  return std::all_of(covered.begin(), covered.end(), [](bool b) { return b; });
+}
+
+namespace {
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+}  // namespace
+
+std::vector<std::string> range_bucket_labels(const std::vector<double>& edges) {
+  std::vector<std::string> out;
+  if (edges.empty()) return {"all"};
+  out.push_back("< " + num(edges.front()) + " m");
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) out.push_back(num(edges[i]) + "-" + num(edges[i + 1]) + " m");
+  out.push_back(">= " + num(edges.back()) + " m");
+  return out;
+}
+
+int range_bucket(double range, const std::vector<double>& edges) {
+  int b = 0;
+  for (double e : edges) b += range >= e;
+  return b;
+}
+
+std::vector<std::string> density_bucket_labels(const std::vector<int>& edges) {
+  if (edges.empty()) return {"all"};
+  std::vector<std::string> out{"< " + std::to_string(edges[0]) + " pts"};
+  if (edges.size() >= 2) {
+    out.push_back(std::to_string(edges[0]) + "-" + std::to_string(edges[1]) + " pts");
+    for (std::size_t i = 1; i + 1 < edges.size(); ++i)
+      out.push_back(std::to_string(edges[i] + 1) + "-" + std::to_string(edges[i + 1]) + " pts");
+    out.push_back("> " + std::to_string(edges.back()) + " pts");
+  } else {
+    out.push_back(">= " + std::to_string(edges[0]) + " pts");
+  }
+  return out;
+}
+
+int density_bucket(int points, const std::vector<int>& edges) {
+  if (edges.empty()) return 0;
+  if (points < edges[0]) return 0;
+  int b = 1;
+  for (std::size_t i = 1; i < edges.size(); ++i) b += points > edges[i];
+  return b;
+}
+
+namespace {
+
+// One run after matching: the record of every GT frame (nullptr = none).
+struct MatchedRun {
+  RunSummary summary;
+  std::vector<const PredictionRecord*> slot;
+  std::vector<const PredictionSet*> slot_set;
+};
+
+// Numbers sort as numbers, other values as text.
+bool value_less(const std::string& a, const std::string& b) {
+  double x, y;
+  const auto ra = std::from_chars(a.data(), a.data() + a.size(), x);
+  const auto rb = std::from_chars(b.data(), b.data() + b.size(), y);
+  const bool na = ra.ec == std::errc() && ra.ptr == a.data() + a.size();
+  const bool nb = rb.ec == std::errc() && rb.ptr == b.data() + b.size();
+  if (na && nb && x != y) return x < y;
+  if (na != nb) return na;
+  return a < b;
+}
+
+std::vector<MatchedRun> match(const GroundTruthIndex& gt, const std::vector<PredictionSet>& predictions,
+                              const EvalConfig& config) {
+  const std::size_t nf = gt.num_frames();
+  const std::size_t nc = gt.gt().categories.size();
+  std::vector<MatchedRun> runs;
+  std::map<RunKey, int> run_of_key;
+  for (const PredictionSet& set : predictions) {
+    std::vector<int> global(set.runs.size());
+    for (std::size_t r = 0; r < set.runs.size(); ++r) {
+      const auto [it, inserted] = run_of_key.try_emplace(set.runs[r], static_cast<int>(runs.size()));
+      if (inserted) {
+        MatchedRun m;
+        m.summary.key = set.runs[r];
+        m.summary.covered.assign(nc, false);
+        m.slot.assign(nf, nullptr);
+        m.slot_set.assign(nf, nullptr);
+        runs.push_back(std::move(m));
+      }
+      global[r] = it->second;
+      auto& files = runs[it->second].summary.files;
+      if (std::find(files.begin(), files.end(), set.file) == files.end()) files.push_back(set.file);
+    }
+    for (const PredictionRecord& rec : set.records) {
+      const std::string where = "line " + std::to_string(rec.line);
+      const long f = gt.find_frame(rec.tracklet, rec.sample);
+      if (f < 0) {
+        if (gt.find_tracklet(rec.tracklet) < 0)
+          throw InputError(set.file, where, "unknown tracklet token " + rec.tracklet.str() +
+                                                " (not a tracklet of the evaluated split and categories)");
+        throw InputError(set.file, where, "sample " + rec.sample.str() + " is not a frame of tracklet " + rec.tracklet.str());
+      }
+      check_box(rec.box, set.file, where + " (" + gt.describe_frame(static_cast<std::size_t>(f)) + ")", "predicted");
+      MatchedRun& run = runs[global[rec.run]];
+      if (run.slot[f] != nullptr) {
+        const std::string other = run.slot_set[f] == &set ? "line " + std::to_string(run.slot[f]->line)
+                                                          : run.slot_set[f]->file + " line " + std::to_string(run.slot[f]->line);
+        throw InputError(set.file, where, "duplicate frame for " + run.summary.key.label() + ": " +
+                                              gt.describe_frame(static_cast<std::size_t>(f)) + " is also on " + other);
+      }
+      run.slot[f] = &rec;
+      run.slot_set[f] = &set;
+      run.summary.covered[gt.category_of(static_cast<std::size_t>(f))] = true;
+      ++run.summary.records;
+      run.summary.first_frame_records += gt.frame_in_tracklet(static_cast<std::size_t>(f)) == 0;
+      run.summary.cue_point_frames += rec.num_points_with_cues >= 0;
+    }
+  }
+  // Missing frames: every later frame of every tracklet of a covered category needs a record.
+  for (MatchedRun& run : runs) {
+    long missing = 0;
+    long first_missing = -1;
+    for (std::size_t f = 0; f < nf; ++f) {
+      if (run.slot[f] || gt.frame_in_tracklet(f) == 0 || !run.summary.covered[gt.category_of(f)]) continue;
+      if (first_missing < 0) first_missing = static_cast<long>(f);
+      ++missing;
+    }
+    if (missing > 0 && !config.allow_missing) {
+      std::string files;
+      for (const auto& file : run.summary.files) files += (files.empty() ? "" : ", ") + file;
+      throw InputError(files, run.summary.key.label(),
+                       std::to_string(missing) + " frame(s) missing, the first: " +
+                           gt.describe_frame(static_cast<std::size_t>(first_missing)) +
+                           " (use --allow-missing to count them as overlap 0 / error infinity)");
+    }
+    run.summary.missing_frames = missing;
+    // The run's variables, when constant.
+    int vars = -1;
+    const PredictionSet* vars_set = nullptr;
+    bool constant = true;
+    for (std::size_t f = 0; f < nf && constant; ++f) {
+      if (!run.slot[f]) continue;
+      const VarSet& v = run.slot_set[f]->var_sets[run.slot[f]->vars];
+      if (vars < 0) {
+        vars = run.slot[f]->vars;
+        vars_set = run.slot_set[f];
+      } else if (v != vars_set->var_sets[vars]) {
+        constant = false;
+      }
+    }
+    if (constant && vars_set) run.summary.vars = vars_set->var_sets[vars];
+  }
+  return runs;
+}
+
+// Levels (thresholds passed) of every frame of one run: the per-frame quantities.
+struct FrameLevels {
+  std::vector<std::uint8_t> overlap, error;
+  std::vector<std::uint8_t> scored;  ///< 1 when the frame counts for this run
+};
+
+FrameLevels score_run(const GroundTruthIndex& gt, const std::vector<PreparedBox>& gt_boxes, const MatchedRun& run,
+                      const EvalConfig& config) {
+  const std::size_t nf = gt.num_frames();
+  FrameLevels lv;
+  lv.overlap.assign(nf, 0);
+  lv.error.assign(nf, 0);
+  lv.scored.assign(nf, 0);
+  auto body = [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f) {
+      if (!run.summary.covered[gt.category_of(f)]) continue;
+      lv.scored[f] = 1;
+      if (gt.frame_in_tracklet(f) == 0) {  // the given first frame: overlap 1, error 0
+        lv.overlap[f] = static_cast<std::uint8_t>(overlap_level(1.0));
+        lv.error[f] = static_cast<std::uint8_t>(error_level(0.0));
+      } else if (!run.slot[f]) {  // allowed missing frame: overlap 0, error infinity
+        lv.overlap[f] = static_cast<std::uint8_t>(overlap_level(0.0));
+        lv.error[f] = static_cast<std::uint8_t>(error_level(std::numeric_limits<double>::infinity()));
+      } else {
+        const PreparedBox pred = PreparedBox::from(run.slot[f]->box);
+        lv.overlap[f] = static_cast<std::uint8_t>(overlap_level(overlap(gt_boxes[f], pred, config.overlap_mode)));
+        lv.error[f] = static_cast<std::uint8_t>(error_level(center_error(gt_boxes[f], pred, config.error_mode)));
+      }
+    }
+  };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 4096), body);
+  return lv;
+}
+
+// Accumulate: every scored frame of every run adds to the cell (row_of(run, frame), category).
+template <typename RowOf>
+void accumulate(ResultTable& table, const GroundTruthIndex& gt, const std::vector<FrameLevels>& levels, RowOf row_of) {
+  for (std::size_t r = 0; r < levels.size(); ++r) {
+    for (std::size_t f = 0; f < gt.num_frames(); ++f) {
+      if (!levels[r].scored[f]) continue;
+      const int row = row_of(static_cast<int>(r), f);
+      if (row < 0) continue;
+      table.rows[row].cells[gt.category_of(f)].add_levels(levels[r].overlap[f], levels[r].error[f]);
+    }
+  }
+}
+
+ResultRow empty_row(std::string label, int run, std::string bucket, std::size_t nc, const std::vector<bool>& covered) {
+  ResultRow row;
+  row.label = std::move(label);
+  row.run = run;
+  row.bucket = std::move(bucket);
+  row.cells.assign(nc, OpeCounts{});
+  row.covered = covered;
+  return row;
+}
+
+}  // namespace
+
+EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<PredictionSet>& predictions, const EvalConfig& config) {
+  if (!std::is_sorted(config.range_edges.begin(), config.range_edges.end()) ||
+      std::adjacent_find(config.range_edges.begin(), config.range_edges.end()) != config.range_edges.end())
+    throw InputError("", "range edges", "must be strictly increasing");
+  if (!std::is_sorted(config.density_edges.begin(), config.density_edges.end()) ||
+      std::adjacent_find(config.density_edges.begin(), config.density_edges.end()) != config.density_edges.end())
+    throw InputError("", "density edges", "must be strictly increasing");
+
+  const GroundTruth& g = gt.gt();
+  const std::size_t nc = g.categories.size();
+  EvalResult res;
+  res.config = config;
+  res.categories = g.categories;
+  res.protocol_lines = g.protocol_lines;
+  res.gt_frames.assign(nc, 0);
+  res.gt_tracklets.assign(nc, 0);
+  for (std::size_t t = 0; t < g.tracklets.size(); ++t) {
+    res.gt_frames[gt.tracklet_category(static_cast<int>(t))] += static_cast<long>(g.tracklets[t].frames.size());
+    ++res.gt_tracklets[gt.tracklet_category(static_cast<int>(t))];
+  }
+
+  std::vector<MatchedRun> runs = match(gt, predictions, config);
+
+  // Per-frame quantities, in parallel (each frame writes its own slot: thread count cannot matter).
+  std::vector<PreparedBox> gt_boxes(gt.num_frames());
+  std::vector<FrameLevels> levels(runs.size());
+  tbb::task_arena arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, gt.num_frames(), 4096), [&](const auto& r) {
+      for (std::size_t f = r.begin(); f != r.end(); ++f) gt_boxes[f] = PreparedBox::from(gt.frame(f).box);
+    });
+    for (std::size_t r = 0; r < runs.size(); ++r) levels[r] = score_run(gt, gt_boxes, runs[r], config);
+  });
+  for (const auto& run : runs) res.runs.push_back(run.summary);
+  const int nr = static_cast<int>(runs.size());
+
+  // Main table (paper Table I): rows = runs, columns = categories.
+  {
+    ResultTable t{"main", "Success / Precision by category", "", {}};
+    for (int r = 0; r < nr; ++r) t.rows.push_back(empty_row(runs[r].summary.key.label(), r, "", nc, runs[r].summary.covered));
+    accumulate(t, gt, levels, [](int r, std::size_t) { return r; });
+    res.tables.push_back(std::move(t));
+  }
+  // Initial range (paper Table IV): the range of the tracklet's first box.
+  if (!config.range_edges.empty()) {
+    const auto labels = range_bucket_labels(config.range_edges);
+    const int nb = static_cast<int>(labels.size());
+    ResultTable t{"range", "By initial range of the tracklet (first box from the ego vehicle)", "Initial range", {}};
+    for (int r = 0; r < nr; ++r)
+      for (int b = 0; b < nb; ++b) t.rows.push_back(empty_row(runs[r].summary.key.label(), r, labels[b], nc, runs[r].summary.covered));
+    std::vector<int> bucket(g.tracklets.size());
+    for (std::size_t i = 0; i < g.tracklets.size(); ++i) bucket[i] = range_bucket(g.tracklets[i].initial_range, config.range_edges);
+    accumulate(t, gt, levels, [&](int r, std::size_t f) { return r * nb + bucket[gt.tracklet_of(f)]; });
+    res.tables.push_back(std::move(t));
+  }
+  // Point density of the frame's GT box (raw LiDAR points), and with virtual cues when given.
+  if (!config.density_edges.empty()) {
+    const auto labels = density_bucket_labels(config.density_edges);
+    const int nb = static_cast<int>(labels.size());
+    ResultTable t{"density", "By LiDAR points in the frame's ground-truth box", "GT box points", {}};
+    for (int r = 0; r < nr; ++r)
+      for (int b = 0; b < nb; ++b) t.rows.push_back(empty_row(runs[r].summary.key.label(), r, labels[b], nc, runs[r].summary.covered));
+    accumulate(t, gt, levels, [&](int r, std::size_t f) { return r * nb + density_bucket(gt.frame(f).num_points, config.density_edges); });
+    res.tables.push_back(std::move(t));
+
+    bool any_cues = false;
+    for (const auto& run : runs) any_cues |= run.summary.cue_point_frames > 0;
+    if (any_cues) {
+      ResultTable c{"density_cues", "By points in the frame's ground-truth box, raw plus virtual cues (frames whose record gives num_points_with_cues)",
+                    "GT box points with cues", {}};
+      std::vector<int> run_row(nr, -1);
+      for (int r = 0; r < nr; ++r) {
+        if (runs[r].summary.cue_point_frames == 0) continue;
+        run_row[r] = static_cast<int>(c.rows.size());
+        for (int b = 0; b < nb; ++b) c.rows.push_back(empty_row(runs[r].summary.key.label(), r, labels[b], nc, runs[r].summary.covered));
+      }
+      accumulate(c, gt, levels, [&](int r, std::size_t f) {
+        const PredictionRecord* rec = runs[r].slot[f];
+        if (run_row[r] < 0 || !rec || rec->num_points_with_cues < 0) return -1;
+        return run_row[r] + density_bucket(rec->num_points_with_cues, config.density_edges);
+      });
+      res.tables.push_back(std::move(c));
+    }
+  }
+  // Experiment variables: one row per value, pooled over every run (and frame) carrying it. A frame
+  // without a record (a first frame) takes the variables of its tracklet's first record.
+  {
+    std::vector<std::vector<const VarSet*>> tracklet_vars(nr, std::vector<const VarSet*>(g.tracklets.size(), nullptr));
+    std::set<std::string> names;
+    for (int r = 0; r < nr; ++r) {
+      for (std::size_t f = 0; f < gt.num_frames(); ++f) {
+        const PredictionRecord* rec = runs[r].slot[f];
+        if (!rec) continue;
+        const VarSet& v = runs[r].slot_set[f]->var_sets[rec->vars];
+        for (const auto& [n, _] : v) names.insert(n);
+        auto& first = tracklet_vars[r][gt.tracklet_of(f)];
+        if (!first) first = &v;
+      }
+    }
+    std::vector<std::string> wanted = config.var_breakdowns.empty() ? std::vector<std::string>(names.begin(), names.end())
+                                                                    : config.var_breakdowns;
+    for (const std::string& name : wanted) {
+      if (!names.count(name))
+        throw InputError("", "--by-var " + name, "no prediction record has the variable '" + name + "'");
+      auto value_of = [&](int r, std::size_t f) -> const std::string* {
+        const PredictionRecord* rec = runs[r].slot[f];
+        const VarSet* v = rec ? &runs[r].slot_set[f]->var_sets[rec->vars] : tracklet_vars[r][gt.tracklet_of(f)];
+        if (!v) return nullptr;
+        for (const auto& [n, val] : *v)
+          if (n == name) return &val;
+        return nullptr;
+      };
+      std::vector<std::string> values;
+      std::vector<std::set<int>> runs_of_value;
+      std::map<std::string, int> index;
+      {
+        std::set<std::string> seen;
+        for (int r = 0; r < nr; ++r)
+          for (std::size_t f = 0; f < gt.num_frames(); ++f)
+            if (const std::string* v = value_of(r, f)) seen.insert(*v);
+        values.assign(seen.begin(), seen.end());
+        std::sort(values.begin(), values.end(), value_less);
+        for (std::size_t i = 0; i < values.size(); ++i) index[values[i]] = static_cast<int>(i);
+      }
+      runs_of_value.assign(values.size(), {});
+      std::vector<std::vector<int>> row_of_frame_value(nr);  // cache: value index per frame
+      for (int r = 0; r < nr; ++r) {
+        row_of_frame_value[r].assign(gt.num_frames(), -1);
+        for (std::size_t f = 0; f < gt.num_frames(); ++f)
+          if (const std::string* v = value_of(r, f)) {
+            row_of_frame_value[r][f] = index[*v];
+            runs_of_value[index[*v]].insert(r);
+          }
+      }
+      ResultTable t{"var:" + name, "By experiment variable '" + name + "' (pooled over the runs that have each value)", name, {}};
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        std::vector<bool> covered(nc, true);
+        std::string note;
+        for (int r : runs_of_value[i]) {
+          for (std::size_t c = 0; c < nc; ++c) covered[c] = covered[c] && runs[r].summary.covered[c];
+          note += (note.empty() ? "" : ", ") + runs[r].summary.key.label();
+        }
+        ResultRow row = empty_row(name + " = " + values[i], -1, values[i], nc, covered);
+        row.note = note;
+        t.rows.push_back(std::move(row));
+      }
+      accumulate(t, gt, levels, [&](int r, std::size_t f) { return row_of_frame_value[r][f]; });
+      res.tables.push_back(std::move(t));
+    }
+  }
+  // Per tracklet: one row per run and tracklet of a covered category.
+  {
+    ResultTable t{"tracklet", "Per tracklet", "Tracklet", {}};
+    std::vector<std::vector<int>> row_of(nr, std::vector<int>(g.tracklets.size(), -1));
+    for (int r = 0; r < nr; ++r) {
+      for (std::size_t i = 0; i < g.tracklets.size(); ++i) {
+        const int c = gt.tracklet_category(static_cast<int>(i));
+        if (!runs[r].summary.covered[c]) continue;
+        std::vector<bool> covered(nc, false);
+        covered[c] = true;
+        row_of[r][i] = static_cast<int>(t.rows.size());
+        t.rows.push_back(empty_row(runs[r].summary.key.label(), r, g.tracklets[i].token.str(), nc, covered));
+        res.tracklet_scene.push_back(g.tracklets[i].scene);
+        res.tracklet_range.push_back(g.tracklets[i].initial_range);
+      }
+    }
+    accumulate(t, gt, levels, [&](int r, std::size_t f) { return row_of[r][gt.tracklet_of(f)]; });
+    res.tracklets = std::move(t);
+  }
+
+  for (const auto& run : res.runs) {
+    std::string uncovered;
+    for (std::size_t c = 0; c < nc; ++c)
+      if (!run.covered[c]) uncovered += (uncovered.empty() ? "" : ", ") + g.categories[c];
+    if (!uncovered.empty())
+      res.notes.push_back(run.key.label() + ": no predictions for " + uncovered + " (shown as -; its Mean is -)");
+    if (run.missing_frames > 0)
+      res.notes.push_back(run.key.label() + ": " + std::to_string(run.missing_frames) +
+                          " missing frame(s) counted as overlap 0 / error infinity (--allow-missing)");
+  }
+  return res;
+}
+
+}  // namespace sot::eval

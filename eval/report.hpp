@@ -1,0 +1,47 @@
+#pragma once
+// Reports of an evaluation: Markdown and LaTeX (booktabs) tables in the layout of the paper's
+// Table I, CSV and JSON with every number, PNG plots of the curves. Each starts with the protocol
+// fingerprint (dataset, split, tracklet rule, tracklets and frames per category, overlap mode,
+// thresholds).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "eval/evaluate.hpp"
+
+namespace sot::eval {
+
+struct ReportOptions {
+  bool paper_reference = false;                   ///< show the paper's numbers and the difference
+  std::map<std::string, std::string> paper_names; ///< tracker -> paper row name (else matched by name)
+  std::vector<std::string> inputs;                ///< predictions files (listed in the header)
+  bool plots = true;
+  /// Also plot each category (else only the pooled Mean).
+  bool plots_per_category = true;
+};
+
+/// The fingerprint lines every report starts with.
+std::vector<std::string> fingerprint_lines(const EvalResult& result, const ReportOptions& options);
+
+std::string render_markdown(const EvalResult& result, const ReportOptions& options);
+std::string render_latex(const EvalResult& result, const ReportOptions& options);
+/// One line per table row and column (categories, Mean): frames, AUCs, paper numbers, both curves.
+std::string render_csv(const EvalResult& result, const ReportOptions& options);
+/// One line per run and tracklet.
+std::string render_tracklets_csv(const EvalResult& result, const ReportOptions& options);
+std::string render_json(const EvalResult& result, const ReportOptions& options);
+
+/// PNG of curves: one line per series, AUC in the legend. `precision` selects the error axis.
+struct CurveSeries {
+  std::string label;
+  Curve curve{};
+  double auc = 0;
+};
+/// Encodes the plot as PNG bytes.
+std::string render_curve_png(const std::string& title, bool precision, const std::vector<CurveSeries>& series);
+
+/// Writes every report file into out_dir (atomically) and returns their paths:
+/// report.md, tables.tex, results.csv, tracklets.csv, results.json, success_*.png, precision_*.png.
+std::vector<std::string> write_reports(const EvalResult& result, const std::string& out_dir, const ReportOptions& options);
+
+}  // namespace sot::eval

@@ -1,0 +1,160 @@
+// CSV and JSON with every number.
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "eval/report.hpp"
+#include "eval/report_model.hpp"
+
+namespace sot::eval {
+
+using namespace report;
+
+namespace {
+
+std::string num(const std::optional<double>& v) {
+  if (!v) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", *v);
+  return buf;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+void csv_header_comments(std::ostringstream& o, const EvalResult& r, const ReportOptions& options) {
+  o << "# OPE evaluation by sotbench eval; lines starting with # are the protocol fingerprint\n";
+  for (const auto& l : fingerprint_lines(r, options)) o << "# " << l << "\n";
+  for (const auto& n : r.notes) o << "# Note: " << n << "\n";
+}
+
+const char* kind_name(RowKind k) { return k == RowKind::ours ? "ours" : k == RowKind::paper ? "paper" : "difference"; }
+
+nlohmann::ordered_json curve_json(const Curve& c) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (double v : c) a.push_back(v);
+  return a;
+}
+
+nlohmann::ordered_json opt(const std::optional<double>& v) { return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(); }
+
+}  // namespace
+
+std::string render_csv(const EvalResult& r, const ReportOptions& options) {
+  std::ostringstream o;
+  csv_header_comments(o, r, options);
+  o << "table,kind,row,tracker,variant,bucket,category,frames,success,precision";
+  for (int i = 0; i < kNumThresholds; ++i) o << ",success_at_" << num(overlap_thresholds()[i]);
+  for (int i = 0; i < kNumThresholds; ++i) o << ",precision_at_" << num(error_thresholds()[i]) << "m";
+  o << "\n";
+  for (const DisplayTable& t : build_tables(r, options)) {
+    for (const DisplayRow& row : t.rows) {
+      for (std::size_t c = 0; c < t.columns.size(); ++c) {
+        const Value& v = row.values[c];
+        o << csv_field(t.id) << "," << kind_name(row.kind) << "," << csv_field(row.label) << "," << csv_field(row.tracker)
+          << "," << csv_field(row.variant) << "," << csv_field(row.bucket) << "," << csv_field(t.columns[c]) << ","
+          << (row.kind == RowKind::ours ? std::to_string(v.frames) : "") << "," << num(v.success) << ","
+          << num(v.precision);
+        for (int i = 0; i < kNumThresholds; ++i) o << "," << (v.scores ? num(v.scores->success_curve[i]) : "");
+        for (int i = 0; i < kNumThresholds; ++i) o << "," << (v.scores ? num(v.scores->precision_curve[i]) : "");
+        o << "\n";
+      }
+    }
+  }
+  return o.str();
+}
+
+std::string render_tracklets_csv(const EvalResult& r, const ReportOptions& options) {
+  std::ostringstream o;
+  csv_header_comments(o, r, options);
+  o << "tracker,variant,tracklet_token,category,scene,initial_range_m,frames,success,precision\n";
+  for (std::size_t i = 0; i < r.tracklets.rows.size(); ++i) {
+    const ResultRow& row = r.tracklets.rows[i];
+    const RunSummary& run = r.runs[row.run];
+    std::size_t c = 0;
+    while (c < row.covered.size() && !row.covered[c]) ++c;
+    const auto s = finalize(row.cells[c]);
+    o << csv_field(run.key.tracker) << "," << csv_field(run.key.variant) << "," << row.bucket << ","
+      << csv_field(r.categories[c]) << "," << csv_field(r.tracklet_scene[i]) << "," << num(r.tracklet_range[i]) << ","
+      << row.cells[c].frames << "," << (s ? num(s->success) : "") << "," << (s ? num(s->precision) : "") << "\n";
+  }
+  return o.str();
+}
+
+std::string render_json(const EvalResult& r, const ReportOptions& options) {
+  nlohmann::ordered_json j;
+  j["protocol"] = fingerprint_lines(r, options);
+  j["config"] = {{"overlap_mode", std::string(to_string(r.config.overlap_mode))},
+                 {"error_mode", std::string(to_string(r.config.error_mode))},
+                 {"overlap_thresholds", curve_json(overlap_thresholds())},
+                 {"error_thresholds_m", curve_json(error_thresholds())},
+                 {"range_edges_m", r.config.range_edges},
+                 {"density_edges_points", r.config.density_edges},
+                 {"allow_missing", r.config.allow_missing},
+                 {"paper_reference", options.paper_reference}};
+  nlohmann::ordered_json cats = nlohmann::ordered_json::array();
+  for (std::size_t c = 0; c < r.categories.size(); ++c)
+    cats.push_back({{"category", r.categories[c]}, {"tracklets", r.gt_tracklets[c]}, {"frames", r.gt_frames[c]}});
+  j["categories"] = cats;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (const auto& run : r.runs) {
+    nlohmann::ordered_json x = {{"tracker", run.key.tracker}, {"variant", run.key.variant}, {"files", run.files},
+                                {"records", run.records}, {"first_frame_records", run.first_frame_records},
+                                {"missing_frames", run.missing_frames}, {"cue_point_frames", run.cue_point_frames}};
+    nlohmann::ordered_json covered = nlohmann::ordered_json::object();
+    for (std::size_t c = 0; c < r.categories.size(); ++c) covered[r.categories[c]] = static_cast<bool>(run.covered[c]);
+    x["covered"] = covered;
+    if (run.vars) {
+      nlohmann::ordered_json vars = nlohmann::ordered_json::object();
+      for (const auto& [k, v] : *run.vars) vars[k] = v;
+      x["vars"] = vars;
+    }
+    runs.push_back(x);
+  }
+  j["runs"] = runs;
+  nlohmann::ordered_json tables = nlohmann::ordered_json::array();
+  for (const DisplayTable& t : build_tables(r, options)) {
+    nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+    for (const DisplayRow& row : t.rows) {
+      nlohmann::ordered_json cells = nlohmann::ordered_json::object();
+      for (std::size_t c = 0; c < t.columns.size(); ++c) {
+        const Value& v = row.values[c];
+        nlohmann::ordered_json cell = {{"success", opt(v.success)}, {"precision", opt(v.precision)}};
+        if (row.kind == RowKind::ours) {
+          cell["frames"] = v.frames;
+          if (v.scores) {
+            cell["success_curve"] = curve_json(v.scores->success_curve);
+            cell["precision_curve"] = curve_json(v.scores->precision_curve);
+          }
+        }
+        cells[t.columns[c]] = cell;
+      }
+      rows.push_back({{"kind", kind_name(row.kind)}, {"label", row.label}, {"tracker", row.tracker},
+                      {"variant", row.variant}, {"bucket", row.bucket}, {"note", row.note}, {"cells", cells}});
+    }
+    tables.push_back({{"id", t.id}, {"title", t.title}, {"bucket", t.bucket_header}, {"rows", rows}});
+  }
+  j["tables"] = tables;
+  nlohmann::ordered_json tracklets = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < r.tracklets.rows.size(); ++i) {
+    const ResultRow& row = r.tracklets.rows[i];
+    std::size_t c = 0;
+    while (c < row.covered.size() && !row.covered[c]) ++c;
+    const auto s = finalize(row.cells[c]);
+    tracklets.push_back({{"tracker", r.runs[row.run].key.tracker}, {"variant", r.runs[row.run].key.variant},
+                         {"tracklet_token", row.bucket}, {"category", r.categories[c]}, {"scene", r.tracklet_scene[i]},
+                         {"initial_range_m", r.tracklet_range[i]}, {"frames", row.cells[c].frames},
+                         {"success", s ? nlohmann::ordered_json(s->success) : nlohmann::ordered_json()},
+                         {"precision", s ? nlohmann::ordered_json(s->precision) : nlohmann::ordered_json()}});
+  }
+  j["tracklets"] = tracklets;
+  j["notes"] = r.notes;
+  return j.dump(1) + "\n";
+}
+
+}  // namespace sot::eval

@@ -1,0 +1,50 @@
+// Writes every report file of an evaluation.
+#include <filesystem>
+
+#include "eval/report.hpp"
+#include "eval/report_model.hpp"
+#include "src/core/atomic_file.hpp"
+
+namespace sot::eval {
+
+std::vector<std::string> write_reports(const EvalResult& result, const std::string& out_dir, const ReportOptions& options) {
+  std::vector<std::string> written;
+  auto put = [&](const std::string& name, const std::string& bytes) {
+    const std::string path = (std::filesystem::path(out_dir) / name).string();
+    write_file_atomically(path, bytes);
+    written.push_back(path);
+  };
+  put("report.md", render_markdown(result, options));
+  put("tables.tex", render_latex(result, options));
+  put("results.csv", render_csv(result, options));
+  put("tracklets.csv", render_tracklets_csv(result, options));
+  put("results.json", render_json(result, options));
+  if (!options.plots) return written;
+  // One plot per column of the main table (Mean, then each category), one line per run.
+  const ResultTable& main = result.tables.front();
+  std::vector<int> columns{-1};
+  if (options.plots_per_category)
+    for (int c = 0; c < static_cast<int>(result.categories.size()); ++c) columns.push_back(c);
+  for (const int c : columns) {
+    std::vector<CurveSeries> success, precision;
+    for (const ResultRow& row : main.rows) {
+      const bool covered = c < 0 ? row.mean_covered() : static_cast<bool>(row.covered[c]);
+      const auto s = covered ? finalize(c < 0 ? row.mean() : row.cells[c]) : std::nullopt;
+      if (!s) continue;
+      success.push_back({row.label, s->success_curve, s->success});
+      precision.push_back({row.label, s->precision_curve, s->precision});
+    }
+    const std::string name = c < 0 ? "Mean" : result.categories[c];
+    long frames = 0;
+    if (c < 0)
+      for (long f : result.gt_frames) frames += f;
+    else
+      frames = result.gt_frames[c];
+    const std::string suffix = " - " + name + " [" + report::thousands(frames) + " frames]";
+    put("success_" + name + ".png", render_curve_png("Success" + suffix, false, success));
+    put("precision_" + name + ".png", render_curve_png("Precision" + suffix, true, precision));
+  }
+  return written;
+}
+
+}  // namespace sot::eval

@@ -1,0 +1,172 @@
+#include "eval/report_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "eval/paper_reference.hpp"
+
+namespace sot::eval::report {
+
+std::string thousands(long n) {
+  std::string digits = std::to_string(n < 0 ? -n : n), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return n < 0 ? "-" + out : out;
+}
+
+std::string fixed2(const std::optional<double>& v) {
+  if (!v) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", *v);
+  return buf;
+}
+
+std::string signed2(const std::optional<double>& v) {
+  if (!v) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.2f", *v);
+  return buf;
+}
+
+namespace {
+
+Value ours_value(const OpeCounts& counts, bool covered) {
+  Value v;
+  v.frames = counts.frames;
+  if (!covered) return v;
+  v.scores = finalize(counts);
+  if (v.scores) {
+    v.success = v.scores->success;
+    v.precision = v.scores->precision;
+  }
+  return v;
+}
+
+std::optional<double> minus(const std::optional<double>& a, const std::optional<double>& b) {
+  if (!a || !b) return std::nullopt;
+  // Differences of the numbers as shown (two decimals), so the table adds up.
+  return std::round(*a * 100) / 100 - std::round(*b * 100) / 100;
+}
+
+// Best and second-best (of the values as shown) among the ours rows of each group.
+void mark(DisplayTable& t) {
+  std::vector<std::string> groups;
+  for (const auto& r : t.rows)
+    if (r.kind == RowKind::ours && std::find(groups.begin(), groups.end(), r.bucket) == groups.end()) groups.push_back(r.bucket);
+  for (const auto& g : groups) {
+    for (std::size_t c = 0; c < t.columns.size(); ++c) {
+      for (int metric = 0; metric < 2; ++metric) {
+        std::vector<double> shown;
+        for (const auto& r : t.rows) {
+          if (r.kind != RowKind::ours || r.bucket != g) continue;
+          const auto& v = metric == 0 ? r.values[c].success : r.values[c].precision;
+          if (v) shown.push_back(std::round(*v * 100) / 100);
+        }
+        if (shown.size() < 2) continue;
+        std::sort(shown.begin(), shown.end(), std::greater<>());
+        shown.erase(std::unique(shown.begin(), shown.end()), shown.end());
+        for (auto& r : t.rows) {
+          if (r.kind != RowKind::ours || r.bucket != g) continue;
+          auto& val = r.values[c];
+          const auto& v = metric == 0 ? val.success : val.precision;
+          if (!v) continue;
+          const double s = std::round(*v * 100) / 100;
+          Mark m = s == shown[0] ? Mark::best : (shown.size() > 1 && s == shown[1] ? Mark::second : Mark::none);
+          (metric == 0 ? val.success_mark : val.precision_mark) = m;
+        }
+      }
+    }
+  }
+}
+
+DisplayRow paper_row(const PaperRow& p, const std::vector<std::string>& columns, const std::string& bucket) {
+  DisplayRow row;
+  row.kind = RowKind::paper;
+  row.label = "paper: " + p.tracker + (p.range.empty() ? "" : " " + p.range);
+  row.bucket = bucket;
+  for (const auto& c : columns) {
+    Value v;
+    const auto it = p.results.find(c);
+    if (it != p.results.end() && it->second) {
+      v.success = it->second->success;
+      v.precision = it->second->precision;
+    }
+    row.values.push_back(v);
+  }
+  return row;
+}
+
+DisplayRow diff_row(const DisplayRow& ours, const DisplayRow& paper) {
+  DisplayRow row;
+  row.kind = RowKind::diff;
+  row.label = "difference (ours - paper)";
+  row.bucket = ours.bucket;
+  for (std::size_t c = 0; c < ours.values.size(); ++c) {
+    Value v;
+    v.success = minus(ours.values[c].success, paper.values[c].success);
+    v.precision = minus(ours.values[c].precision, paper.values[c].precision);
+    row.values.push_back(v);
+  }
+  return row;
+}
+
+}  // namespace
+
+std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOptions& options) {
+  std::vector<DisplayTable> out;
+  const PaperTables* paper = options.paper_reference ? &paper_tables() : nullptr;
+  for (const ResultTable& t : result.tables) {
+    DisplayTable d;
+    d.id = t.id;
+    d.title = t.title;
+    d.bucket_header = t.bucket_header;
+    d.columns = result.categories;
+    d.columns.push_back("Mean");
+    long total = 0;
+    for (long f : result.gt_frames) total += f;
+    d.column_frames = result.gt_frames;
+    d.column_frames.push_back(total);
+    for (const ResultRow& r : t.rows) {
+      DisplayRow row;
+      row.label = r.label;
+      row.bucket = r.bucket;
+      row.note = r.note;
+      if (r.run >= 0) {
+        row.tracker = result.runs[r.run].key.tracker;
+        row.variant = result.runs[r.run].key.variant;
+      }
+      for (std::size_t c = 0; c < r.cells.size(); ++c) row.values.push_back(ours_value(r.cells[c], r.covered[c]));
+      const OpeCounts mean = r.mean();
+      row.values.push_back(ours_value(mean, r.mean_covered()));
+      row.frames = mean.frames;
+      d.rows.push_back(std::move(row));
+      if (!paper || r.run < 0) continue;
+      // The paper's row for this tracker (Table I; Table IV for the range buckets).
+      const PaperRow* p = find_paper_row(*paper, result.runs[r.run].key.tracker, options.paper_names);
+      if (p && t.id == "range") p = find_paper_range_row(*paper, p->tracker, r.bucket);
+      else if (p && t.id != "main") p = nullptr;
+      if (!p) continue;
+      DisplayRow pr = paper_row(*p, d.columns, r.bucket);
+      DisplayRow dr = diff_row(d.rows.back(), pr);
+      d.rows.push_back(std::move(pr));
+      d.rows.push_back(std::move(dr));
+    }
+    // Bucket tables list rows grouped by bucket, then run.
+    if (!t.bucket_header.empty() && t.id.rfind("var:", 0) != 0) {
+      std::vector<std::string> order;
+      for (const auto& r : d.rows)
+        if (std::find(order.begin(), order.end(), r.bucket) == order.end()) order.push_back(r.bucket);
+      std::stable_sort(d.rows.begin(), d.rows.end(), [&](const DisplayRow& a, const DisplayRow& b) {
+        return std::find(order.begin(), order.end(), a.bucket) < std::find(order.begin(), order.end(), b.bucket);
+      });
+    }
+    mark(d);
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+}  // namespace sot::eval::report

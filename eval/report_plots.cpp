@@ -1,0 +1,108 @@
+// PNG plots of the Success and Precision curves (OpenCV drawing; no plotting library needed).
+#include <algorithm>
+#include <cstdio>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "eval/report.hpp"
+
+namespace sot::eval {
+namespace {
+
+constexpr int kWidth = 1000, kHeight = 760;
+constexpr int kLeft = 100, kRight = 40, kTop = 70, kBottom = 90;
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+
+// matplotlib's tab10, as BGR.
+const cv::Scalar kColors[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148},
+                              {75, 86, 140},  {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23}};
+
+void text(cv::Mat& img, const std::string& s, cv::Point at, double scale, int thickness = 1,
+          cv::Scalar color = {30, 30, 30}) {
+  cv::putText(img, s, at, kFont, scale, color, thickness, cv::LINE_AA);
+}
+
+cv::Size text_size(const std::string& s, double scale, int thickness = 1) {
+  int base = 0;
+  return cv::getTextSize(s, kFont, scale, thickness, &base);
+}
+
+std::string tick(double v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.1f", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string render_curve_png(const std::string& title, bool precision, const std::vector<CurveSeries>& series) {
+  cv::Mat img(kHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int pw = kWidth - kLeft - kRight, ph = kHeight - kTop - kBottom;
+  const double xmax = precision ? 2.0 : 1.0;
+  auto px = [&](double x, double y) {
+    return cv::Point(kLeft + static_cast<int>(std::lround(x / xmax * pw)), kTop + static_cast<int>(std::lround((1.0 - y) * ph)));
+  };
+  // Grid, axes and ticks.
+  for (int i = 0; i <= 10; ++i) {
+    const double x = xmax * i / 10.0, y = i / 10.0;
+    cv::line(img, px(x, 0), px(x, 1), {225, 225, 225}, 1);
+    cv::line(img, px(0, y), px(xmax, y), {225, 225, 225}, 1);
+    const std::string xs = tick(x), ys = tick(y);
+    const cv::Size sx = text_size(xs, 0.6), sy = text_size(ys, 0.6);
+    text(img, xs, px(x, 0) + cv::Point(-sx.width / 2, 28), 0.6);
+    text(img, ys, px(0, y) + cv::Point(-sy.width - 10, sy.height / 2), 0.6);
+  }
+  cv::rectangle(img, px(0, 1), px(xmax, 0), {60, 60, 60}, 2);
+  const cv::Size st = text_size(title, 0.9, 2);
+  text(img, title, {kWidth / 2 - st.width / 2, 42}, 0.9, 2);
+  const std::string xlabel = precision ? "Center error threshold [m]" : "Overlap (3D IoU) threshold";
+  const cv::Size sxl = text_size(xlabel, 0.75);
+  text(img, xlabel, {kLeft + pw / 2 - sxl.width / 2, kHeight - 25}, 0.75);
+  {  // the y label, drawn horizontally then turned
+    const std::string ylabel = precision ? "Precision (fraction of frames)" : "Success (fraction of frames)";
+    const cv::Size s = text_size(ylabel, 0.75);
+    cv::Mat label(s.height + 12, s.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+    text(label, ylabel, {2, s.height + 4}, 0.75);
+    cv::Mat turned;
+    cv::rotate(label, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int y0 = std::max(0, kTop + ph / 2 - turned.rows / 2);
+    if (y0 + turned.rows <= kHeight && turned.cols <= kLeft)
+      turned.copyTo(img(cv::Rect(8, y0, turned.cols, turned.rows)));
+  }
+  // Curves.
+  const Curve& xs = precision ? error_thresholds() : overlap_thresholds();
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const cv::Scalar color = kColors[s % 10];
+    for (int i = 0; i + 1 < kNumThresholds; ++i)
+      cv::line(img, px(xs[i], series[s].curve[i]), px(xs[i + 1], series[s].curve[i + 1]), color, 2, cv::LINE_AA);
+    for (int i = 0; i < kNumThresholds; ++i) cv::circle(img, px(xs[i], series[s].curve[i]), 3, color, cv::FILLED, cv::LINE_AA);
+  }
+  // Legend: label [AUC], top right for success (curves fall), bottom right for precision (they rise).
+  if (!series.empty()) {
+    std::vector<std::string> labels;
+    int wmax = 0;
+    for (const auto& s : series) {
+      char auc[32];
+      std::snprintf(auc, sizeof auc, " [%.2f]", s.auc);
+      labels.push_back(s.label + auc);
+      wmax = std::max(wmax, text_size(labels.back(), 0.6).width);
+    }
+    const int row_h = 26, lw = wmax + 60, lh = row_h * static_cast<int>(series.size()) + 12;
+    const int x0 = kLeft + pw - lw - 12;
+    const int y0 = precision ? kTop + ph - lh - 12 : kTop + 12;
+    cv::rectangle(img, {x0, y0}, {x0 + lw, y0 + lh}, {255, 255, 255}, cv::FILLED);
+    cv::rectangle(img, {x0, y0}, {x0 + lw, y0 + lh}, {150, 150, 150}, 1);
+    for (std::size_t s = 0; s < series.size(); ++s) {
+      const int y = y0 + 6 + row_h * static_cast<int>(s) + row_h / 2;
+      cv::line(img, {x0 + 10, y}, {x0 + 42, y}, kColors[s % 10], 3, cv::LINE_AA);
+      text(img, labels[s], {x0 + 50, y + 7}, 0.6);
+    }
+  }
+  std::vector<uchar> png;
+  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 3});
+  return std::string(png.begin(), png.end());
+}
+
+}  // namespace sot::eval
