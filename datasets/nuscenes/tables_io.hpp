@@ -1,5 +1,6 @@
 #pragma once
 // Reading and writing the devkit-format tables of one version folder (`<dataroot>/<version>/*.json`).
+#include <cstddef>
 #include <string>
 
 #include "datasets/nuscenes/records.hpp"
@@ -8,6 +9,9 @@ namespace sot::nuscenes {
 
 struct LoadOptions {
   int threads = 0;  ///< tables parsed in parallel; 0 = all hardware threads
+  /// Bytes read per parse chunk (a chunk always holds at least one whole record, so tiny
+  /// values are valid and only slower; tests use them to move chunk boundaries around) [bytes]
+  std::size_t chunk_bytes = std::size_t{4} << 20;
 };
 
 /// Loads every table of `<dataroot>/<version>/` and resolves every link to an index.

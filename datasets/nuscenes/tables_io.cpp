@@ -1,0 +1,124 @@
+// load_tables: every table of a version folder, each read in chunks of whole records
+// (json_chunks) that are parsed in parallel (tables_parse) and appended in file order.
+#include "datasets/nuscenes/tables_io.hpp"
+
+#include <sys/stat.h>
+
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
+#include "datasets/nuscenes/json_chunks.hpp"
+#include "datasets/nuscenes/tables_parse.hpp"
+#include "src/core/error.hpp"
+
+namespace sot::nuscenes {
+namespace {
+
+using Parsers = tbb::enumerable_thread_specific<detail::ChunkParser>;
+
+template <class Record>
+struct Work {
+  json::RecordChunk chunk;
+  std::vector<Record> records;
+  std::optional<detail::RecordError> error;
+};
+
+template <class Record>
+void load_table(const std::filesystem::path& dir, std::vector<Record>& out, bool optional,
+                const LoadOptions& options, Parsers& parsers, std::size_t in_flight) {
+  const std::string file = (dir / (std::string(detail::table_name<Record>()) + ".json")).string();
+  out.clear();
+  if (optional) {
+    struct stat st {};
+    if (::stat(file.c_str(), &st) != 0 && errno == ENOENT) return;  // attribute / visibility
+  }
+  json::RecordChunker chunker(file, options.chunk_bytes);
+  // An upper bound on the record count: the vector never moves, and untouched capacity costs
+  // address space only, not memory.
+  out.reserve(chunker.file_size() / detail::min_record_bytes<Record>() + 1);
+
+  using WorkPtr = std::shared_ptr<Work<Record>>;
+  bool finished = false;
+  tbb::parallel_pipeline(
+      in_flight,
+      tbb::make_filter<void, WorkPtr>(tbb::filter_mode::serial_in_order,
+                                      [&](tbb::flow_control& control) -> WorkPtr {
+                                        auto work = std::make_shared<Work<Record>>();
+                                        if (finished || !chunker.next(work->chunk)) {
+                                          control.stop();
+                                          return nullptr;
+                                        }
+                                        finished = work->chunk.trailing_error.has_value();
+                                        return work;
+                                      }) &
+          tbb::make_filter<WorkPtr, WorkPtr>(tbb::filter_mode::parallel,
+                                             [&](WorkPtr work) {
+                                               work->error = parsers.local().parse(work->chunk, work->records);
+                                               work->chunk.data.reset();  // the text is no longer needed
+                                               return work;
+                                             }) &
+          tbb::make_filter<WorkPtr, void>(tbb::filter_mode::serial_in_order, [&](WorkPtr work) {
+            // Errors surface here, in file order, whatever the thread count.
+            if (work->error) throw InputError(file, work->error->where(), work->error->problem);
+            for (Record& r : work->records) out.push_back(std::move(r));
+            if (work->chunk.trailing_error) throw *work->chunk.trailing_error;
+          }));
+}
+
+}  // namespace
+
+Tables load_tables(const std::string& dataroot, const std::string& version, const LoadOptions& options) {
+  const std::filesystem::path dir = std::filesystem::path(dataroot) / version;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    throw InputError(dir.string(), "", "table folder not found (expected <dataroot>/<version>/ with the devkit's .json tables)");
+  }
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  tbb::task_arena arena(threads);
+  Tables t;
+  arena.execute([&] {
+    Parsers parsers;
+    const std::size_t in_flight = 2 * static_cast<std::size_t>(threads);
+    constexpr int kTables = 12;
+    std::exception_ptr errors[kTables];
+    tbb::task_group group;
+    const auto run = [&](int slot, auto& table, bool optional) {
+      group.run([&, slot, optional] {
+        try {
+          load_table(dir, table, optional, options, parsers, in_flight);
+        } catch (...) {
+          errors[slot] = std::current_exception();
+        }
+      });
+    };
+    // Largest first; errors are reported in the order of the Tables struct.
+    run(6, t.sample_data, false);
+    run(5, t.ego_pose, false);
+    run(11, t.sample_annotation, false);
+    run(10, t.instance, false);
+    run(2, t.sample, false);
+    run(0, t.log, false);
+    run(1, t.scene, false);
+    run(3, t.sensor, false);
+    run(4, t.calibrated_sensor, false);
+    run(7, t.category, false);
+    run(8, t.attribute, true);
+    run(9, t.visibility, true);
+    group.wait();
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+    resolve_links(t, dir.string());
+  });
+  return t;
+}
+
+}  // namespace sot::nuscenes

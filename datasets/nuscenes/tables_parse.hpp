@@ -1,0 +1,53 @@
+#pragma once
+// Parsing the records of one chunk of a table (see json_chunks.hpp) into record structs.
+// Internal to the nuscenes library.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "datasets/nuscenes/json_chunks.hpp"
+#include "datasets/nuscenes/records.hpp"
+
+namespace sot::nuscenes::detail {
+
+/// The first bad record of a chunk.
+struct RecordError {
+  std::int64_t record = 0;  ///< table index
+  std::string token;        ///< the record's token text, "" if it has no valid token
+  std::string field;        ///< "" when not about one field
+  std::string problem;
+
+  /// "token <t>: field \"<f>\"" or "record <n>: field \"<f>\"" (InputError's `where`).
+  std::string where() const;
+};
+
+/// A thread's parser state (a simdjson On-Demand parser), reused across chunks.
+class ChunkParser {
+ public:
+  ChunkParser();
+  ~ChunkParser();
+  ChunkParser(const ChunkParser&) = delete;
+  ChunkParser& operator=(const ChunkParser&) = delete;
+
+  /// Parses every record of the chunk into out (cleared first); on failure returns the first
+  /// bad record's error (out then holds the records before it).
+  template <class Record>
+  std::optional<RecordError> parse(const json::RecordChunk& chunk, std::vector<Record>& out);
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+/// A lower bound on the JSON text of one record of the table, separator included [bytes]; the
+/// record count of a file is at most its size over this.
+template <class Record>
+std::size_t min_record_bytes();
+
+/// The table's file name without ".json" ("sample_data").
+template <class Record>
+const char* table_name();
+
+}  // namespace sot::nuscenes::detail
