@@ -62,14 +62,28 @@ struct ProtocolFingerprint {
 };
 
 struct TrackletSet {
-  std::vector<Tracklet> tracklets;  ///< ordered by category (taxonomy order), then scene, then instance token
+  std::vector<Tracklet> tracklets;  ///< ordered by category (paper order), then instance table order
   ProtocolFingerprint fingerprint;
 };
+
+/// The scene names a selection stands for. Throws InputError for an unknown split name.
+std::vector<std::string> selected_scene_names(const SceneSelection& selection, const Dataset& dataset);
 
 /// Builds the tracklets of the given categories (tracking-category names, e.g. {"Car"}; empty =
 /// all seven). Throws InputError for an unknown split or category or a scene name not in the data
 /// (for a custom list).
 TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& selection,
                             const std::vector<std::string>& categories = {}, const TrackletRule& rule = {});
+
+struct CloudOptions {
+  /// P2P's GT-dependent pre-crop: keep only points strictly inside the axis-aligned bounds of the
+  /// frame's GT box corners, enlarged by gt_crop_offset on every side. Off by default.
+  bool gt_crop = false;
+  double gt_crop_offset = 10.0;  ///< [m]
+};
+
+/// A frame's point cloud: its sample's LIDAR_TOP keyframe alone (no sweeps), moved
+/// sensor -> ego -> global (PROTOCOL section 2).
+PointCloud load_frame_cloud(const Dataset& dataset, const TrackletFrame& frame, const CloudOptions& options = {});
 
 }  // namespace sot::nuscenes

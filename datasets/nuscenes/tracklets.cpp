@@ -1,0 +1,172 @@
+#include "datasets/nuscenes/tracklets.hpp"
+
+#include <algorithm>
+#include <set>
+#include <sstream>
+#include <unordered_set>
+
+#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/core/error.hpp"
+
+namespace sot::nuscenes {
+
+std::string TrackletRule::description() const {
+  return "first annotation in a selected scene with num_lidar_pts >= " + std::to_string(min_first_frame_points) +
+         "; frames first_annotation -> next (keyframes, every frame counted)";
+}
+
+int ProtocolFingerprint::total_tracklets() const {
+  int n = 0;
+  for (const auto& [_, c] : per_category) n += c.tracklets;
+  return n;
+}
+
+long ProtocolFingerprint::total_frames() const {
+  long n = 0;
+  for (const auto& [_, c] : per_category) n += c.frames;
+  return n;
+}
+
+std::string ProtocolFingerprint::to_text() const {
+  std::ostringstream out;
+  out << "dataset: " << version << "  split: " << split << "\n";
+  out << "rule: " << rule << "\n";
+  char line[128];
+  std::snprintf(line, sizeof line, "%-12s %10s %10s\n", "category", "tracklets", "frames");
+  out << line;
+  for (const auto& name : category_order) {
+    const auto it = per_category.find(name);
+    const CategoryCount c = it == per_category.end() ? CategoryCount{} : it->second;
+    std::snprintf(line, sizeof line, "%-12s %10d %10ld\n", name.c_str(), c.tracklets, c.frames);
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "%-12s %10d %10ld\n", "Total", total_tracklets(), total_frames());
+  out << line;
+  return out.str();
+}
+
+std::vector<std::string> selected_scene_names(const SceneSelection& selection, const Dataset& dataset) {
+  if (selection.split == "all") {
+    std::vector<std::string> names;
+    for (const auto& s : dataset.tables().scene) names.push_back(s.name);
+    return names;
+  }
+  if (selection.split == "custom") {
+    for (const auto& name : selection.scene_names) {
+      if (dataset.scene_by_name(name) == kNone) {
+        throw InputError(dataset.dataroot() + "/" + dataset.version(), "scene '" + name + "'",
+                         "scene of the custom list is not in the dataset");
+      }
+    }
+    return selection.scene_names;
+  }
+  const auto& splits = official_splits();
+  const auto it = splits.find(selection.split);
+  if (it == splits.end()) {
+    std::string known = "all, custom";
+    for (const auto& [name, _] : splits) known += ", " + name;
+    throw InputError("", "split '" + selection.split + "'", "unknown split (known: " + known + ")");
+  }
+  return it->second;
+}
+
+TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& selection,
+                            const std::vector<std::string>& categories, const TrackletRule& rule) {
+  const Taxonomy& tax = taxonomy();
+  std::vector<std::string> wanted = categories.empty() ? tax.tracking_categories : categories;
+  for (const auto& c : wanted) {
+    if (std::find(tax.tracking_categories.begin(), tax.tracking_categories.end(), c) == tax.tracking_categories.end()) {
+      throw InputError("", "category '" + c + "'",
+                       "unknown tracking category (Car, Pedestrian, Truck, Trailer, Bus, Bicycle, Motorcycle)");
+    }
+  }
+  const std::vector<std::string> scene_list = selected_scene_names(selection, dataset);
+  const std::unordered_set<std::string> scenes(scene_list.begin(), scene_list.end());
+  const Tables& t = dataset.tables();
+
+  TrackletSet set;
+  set.fingerprint.version = dataset.version();
+  set.fingerprint.split = selection.split;
+  set.fingerprint.rule = rule.description();
+  for (const auto& name : tax.tracking_categories) {
+    if (std::find(wanted.begin(), wanted.end(), name) != wanted.end()) {
+      set.fingerprint.category_order.push_back(name);
+      set.fingerprint.per_category[name] = {};
+    }
+  }
+
+  std::map<std::string, std::vector<Tracklet>> by_category;
+  for (std::size_t i = 0; i < t.instance.size(); ++i) {
+    const Instance& inst = t.instance[i];
+    const std::string& nus_name = t.category[static_cast<std::size_t>(inst.category_index)].name;
+    const std::string category = tax.tracking_category(nus_name);
+    if (category.empty() || !set.fingerprint.per_category.count(category)) continue;
+    if (inst.first_annotation_index == kNone) continue;
+    // Only the first annotation is tested: it must lie in a selected scene and have enough points.
+    const SampleAnnotation& first = t.sample_annotation[static_cast<std::size_t>(inst.first_annotation_index)];
+    const Sample& first_sample = t.sample[static_cast<std::size_t>(first.sample_index)];
+    const std::string& scene_name = t.scene[static_cast<std::size_t>(first_sample.scene_index)].name;
+    if (!scenes.count(scene_name) || first.num_lidar_pts < rule.min_first_frame_points) continue;
+
+    Tracklet tr;
+    tr.instance_token = inst.token;
+    tr.instance = static_cast<Index>(i);
+    tr.category = category;
+    tr.category_name = nus_name;
+    tr.scene_name = scene_name;
+    std::unordered_set<Index> visited;
+    for (Index a = inst.first_annotation_index; a != kNone; a = t.sample_annotation[static_cast<std::size_t>(a)].next_index) {
+      if (!visited.insert(a).second) {
+        throw InputError("sample_annotation.json", "token " + t.sample_annotation[static_cast<std::size_t>(a)].token.str(),
+                         "field \"next\": the chain of instance " + inst.token.str() + " loops");
+      }
+      const SampleAnnotation& ann = t.sample_annotation[static_cast<std::size_t>(a)];
+      TrackletFrame f;
+      f.annotation = a;
+      f.annotation_token = ann.token;
+      f.sample = ann.sample_index;
+      const Sample& s = t.sample[static_cast<std::size_t>(ann.sample_index)];
+      f.sample_token = s.token;
+      f.timestamp = s.timestamp;
+      f.lidar = dataset.keyframe(ann.sample_index, kLidarChannel);
+      if (f.lidar == kNone) {
+        throw InputError("sample_data.json", "sample " + s.token.str(), "no LIDAR_TOP keyframe sample_data for this sample");
+      }
+      for (std::size_t c = 0; c < kCameraChannels.size(); ++c) f.cameras[c] = dataset.keyframe(ann.sample_index, kCameraChannels[c]);
+      f.gt_box.center = Eigen::Vector3d(ann.translation[0], ann.translation[1], ann.translation[2]);
+      f.gt_box.wlh = Eigen::Vector3d(ann.size[0], ann.size[1], ann.size[2]);
+      try {
+        f.gt_box.orientation = quaternion_wxyz(ann.rotation);
+      } catch (const std::invalid_argument& e) {
+        throw InputError("sample_annotation.json", "token " + ann.token.str(), std::string("field \"rotation\": ") + e.what());
+      }
+      f.num_lidar_pts = ann.num_lidar_pts;
+      f.ego_distance = (f.gt_box.center - dataset.ego2global(f.lidar).translation()).norm();
+      tr.frames.push_back(f);
+    }
+    auto& counts = set.fingerprint.per_category[category];
+    counts.tracklets += 1;
+    counts.frames += static_cast<long>(tr.frames.size());
+    by_category[category].push_back(std::move(tr));
+  }
+  for (const auto& name : set.fingerprint.category_order) {
+    auto& v = by_category[name];
+    std::move(v.begin(), v.end(), std::back_inserter(set.tracklets));
+  }
+  return set;
+}
+
+PointCloud load_frame_cloud(const Dataset& dataset, const TrackletFrame& frame, const CloudOptions& options) {
+  PointCloud cloud = dataset.load_lidar_global(frame.lidar);
+  if (!options.gt_crop) return cloud;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+  for (const auto& c : frame.gt_box.corners()) {
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  lo.array() -= options.gt_crop_offset;
+  hi.array() += options.gt_crop_offset;
+  return cloud.select(crop_indices_axis_aligned(0.5 * (lo + hi), 0.5 * (hi - lo), cloud.xyz));
+}
+
+}  // namespace sot::nuscenes
