@@ -162,7 +162,8 @@ BgRing ring_of(const PreparedBox& p, double ox, double oy) {
 double bev_intersection_area_boost(const PreparedBox& a, const PreparedBox& b) {
   if (circles_apart(a, b)) return 0.0;
   const BgRing ra = ring_of(a, a.cx, a.cy), rb = ring_of(b, a.cx, a.cy);
-  std::vector<BgRing> out;
+  thread_local std::vector<BgRing> out;  // reused: no allocation for the output after the first call
+  out.clear();
   bg::intersection(ra, rb, out);
   double area = 0.0;
   for (const auto& r : out) area += bg::area(r);

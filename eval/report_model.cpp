@@ -65,9 +65,9 @@ void mark(DisplayTable& t) {
           const auto& v = metric == 0 ? r.values[c].success : r.values[c].precision;
           if (v) shown.push_back(std::round(*v * 100) / 100);
         }
-        if (shown.size() < 2) continue;
         std::sort(shown.begin(), shown.end(), std::greater<>());
         shown.erase(std::unique(shown.begin(), shown.end()), shown.end());
+        if (shown.size() < 2) continue;  // one row, or all tied: nothing to single out
         for (auto& r : t.rows) {
           if (r.kind != RowKind::ours || r.bucket != g) continue;
           auto& val = r.values[c];

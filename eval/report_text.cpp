@@ -1,4 +1,5 @@
 // Markdown and LaTeX tables (paper Table I layout) and the fingerprint header.
+#include <cctype>
 #include <sstream>
 
 #include "eval/paper_reference.hpp"
@@ -70,8 +71,11 @@ std::string md_value(const DisplayRow& row, const Value& v) {
 
 std::string md_escape(const std::string& s) {
   std::string out;
-  for (const char c : s) {
-    if (c == '|' || c == '*' || c == '_' || c == '<' || c == '>') out += '\\';
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    // '<' only starts an HTML tag before a letter or '/'; "< 30 m" stays readable.
+    const bool tag = c == '<' && i + 1 < s.size() && (std::isalpha(static_cast<unsigned char>(s[i + 1])) || s[i + 1] == '/');
+    if (c == '|' || c == '*' || c == '_' || tag) out += '\\';
     out += c;
   }
   return out;
