@@ -53,6 +53,14 @@ RecordChunker::RecordChunker(std::string path, std::size_t chunk_bytes)
 #endif
 }
 
+void RecordChunker::recycle(RecordChunk& chunk) {
+  if (!chunk.data) return;
+  std::lock_guard<std::mutex> lock(pool_mutex_);
+  pool_.emplace_back(std::move(chunk.data), chunk.capacity);
+  std::sort(pool_.begin(), pool_.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  chunk.capacity = 0;
+}
+
 RecordChunker::~RecordChunker() {
   if (fd_ >= 0) ::close(fd_);
 }
@@ -81,9 +89,24 @@ bool RecordChunker::next(RecordChunk& chunk) {
   chunk.trailing_error.reset();
   chunk.first_record = records_;
 
+  // Bytes of the buffer in use: the carry, one read of chunk_bytes, the tail; doubled while
+  // not even one record fits.
   std::size_t capacity = 1 + carry_.size() + chunk_bytes_ + kTail;
-  chunk.data.reset(new char[capacity]);
-  chunk.capacity = capacity;
+  chunk.data.reset();
+  chunk.capacity = 0;
+  {
+    // Reuse a buffer handed back by recycle(): fresh multi-MB allocations cost page faults.
+    std::lock_guard<std::mutex> lock(pool_mutex_);
+    if (!pool_.empty() && pool_.back().second >= capacity) {
+      chunk.capacity = pool_.back().second;
+      chunk.data = std::move(pool_.back().first);
+      pool_.pop_back();
+    }
+  }
+  if (!chunk.data) {
+    chunk.data.reset(new char[capacity]);
+    chunk.capacity = capacity;
+  }
   char* p = chunk.data.get();
   p[0] = ' ';
   std::memcpy(p + 1, carry_.data(), carry_.size());
@@ -244,12 +267,14 @@ bool RecordChunker::next(RecordChunk& chunk) {
     if (chunk.count() > 0 && (full || eof_)) break;
     if (eof_) break;
     if (full) {  // not even one whole record yet: grow the buffer
-      const std::size_t grown = capacity * 2;
-      std::unique_ptr<char[]> bigger(new char[grown]);
-      std::memcpy(bigger.get(), p, filled);
-      chunk.data = std::move(bigger);
-      chunk.capacity = capacity = grown;
-      p = chunk.data.get();
+      capacity *= 2;
+      if (capacity > chunk.capacity) {
+        std::unique_ptr<char[]> bigger(new char[capacity]);
+        std::memcpy(bigger.get(), p, filled);
+        chunk.data = std::move(bigger);
+        chunk.capacity = capacity;
+        p = chunk.data.get();
+      }
     }
   }
 

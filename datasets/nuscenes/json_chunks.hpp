@@ -8,8 +8,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "src/core/error.hpp"
@@ -52,6 +55,8 @@ class RecordChunker {
   std::uint64_t file_size() const { return file_size_; }
   /// Fills the next chunk; false when the table is finished (no records, no error left).
   bool next(RecordChunk& chunk);
+  /// Hands a parsed chunk's buffer back for reuse by next() (thread-safe).
+  void recycle(RecordChunk& chunk);
 
  private:
   enum class State : std::uint8_t { kStart, kFirst, kAfterRecord, kNext, kInRecord, kDone };
@@ -67,6 +72,8 @@ class RecordChunker {
   State state_ = State::kStart;
   std::int64_t records_ = 0;  ///< whole records handed out so far
   bool eof_ = false, failed_ = false;
+  std::mutex pool_mutex_;
+  std::vector<std::pair<std::unique_ptr<char[]>, std::size_t>> pool_;
 };
 
 }  // namespace sot::nuscenes::json

@@ -41,6 +41,19 @@ void fail_read(od::value& v, std::string_view field, std::string_view expected, 
   fail(field, "expected " + std::string(expected) + ", found " + found);
 }
 
+std::string raw_key_text(const char* raw) {
+  std::string text;
+  for (const char* c = raw; *c != '"' && *c != 0; ++c) {
+    if (*c == '\\' && c[1] != 0) text += *c++;
+    text += *c;
+  }
+  return text;
+}
+
+void fail_token(const char* raw, std::string_view field) {
+  fail(field, "malformed token \"" + raw_key_text(raw) + "\" (expected 32 hex digits)");
+}
+
 int read_int(od::value& v, std::string_view field) {
   const std::int64_t i = read_int64(v, field);
   if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max()) {

@@ -2,8 +2,10 @@
 // (json_chunks) that are parsed in parallel (tables_parse) and appended in file order.
 #include "datasets/nuscenes/tables_io.hpp"
 
+#include <sys/mman.h>
 #include <sys/stat.h>
 
+#include <cstdint>
 #include <exception>
 #include <filesystem>
 #include <memory>
@@ -27,9 +29,19 @@ using Parsers = tbb::enumerable_thread_specific<detail::ChunkParser>;
 template <class Record>
 struct Work {
   json::RecordChunk chunk;
-  std::vector<Record> records;
+  Record* out = nullptr;         ///< where the chunk's records go (inside the table's vector)
+  std::vector<Record> overflow;  ///< used instead when the table outgrew its size bound
   std::optional<detail::RecordError> error;
 };
+
+/// Asks for transparent huge pages on a large buffer (fewer page faults while it is filled).
+void advise_huge_pages(void* data, std::size_t bytes) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  if (bytes < 4 * kHuge) return;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
 
 template <class Record>
 void load_table(const std::filesystem::path& dir, std::vector<Record>& out, bool optional,
@@ -41,34 +53,47 @@ void load_table(const std::filesystem::path& dir, std::vector<Record>& out, bool
     if (::stat(file.c_str(), &st) != 0 && errno == ENOENT) return;  // attribute / visibility
   }
   json::RecordChunker chunker(file, options.chunk_bytes);
-  // An upper bound on the record count: the vector never moves, and untouched capacity costs
-  // address space only, not memory.
+  // A valid record is never shorter than min_record_bytes, so this bounds the record count: the
+  // vector never moves while chunks are parsed into it in parallel, and its untouched capacity
+  // costs address space only. A file that breaks the bound holds an invalid record (see below).
   out.reserve(chunker.file_size() / detail::min_record_bytes<Record>() + 1);
+  advise_huge_pages(out.data(), out.capacity() * sizeof(Record));
+  Record* const storage = out.data();
 
   using WorkPtr = std::shared_ptr<Work<Record>>;
   bool finished = false;
   tbb::parallel_pipeline(
       in_flight,
-      tbb::make_filter<void, WorkPtr>(tbb::filter_mode::serial_in_order,
-                                      [&](tbb::flow_control& control) -> WorkPtr {
-                                        auto work = std::make_shared<Work<Record>>();
-                                        if (finished || !chunker.next(work->chunk)) {
-                                          control.stop();
-                                          return nullptr;
-                                        }
-                                        finished = work->chunk.trailing_error.has_value();
-                                        return work;
-                                      }) &
+      tbb::make_filter<void, WorkPtr>(
+          tbb::filter_mode::serial_in_order,
+          [&](tbb::flow_control& control) -> WorkPtr {
+            auto work = std::make_shared<Work<Record>>();
+            if (finished || !chunker.next(work->chunk)) {
+              control.stop();
+              return nullptr;
+            }
+            finished = work->chunk.trailing_error.has_value();
+            const std::size_t count = work->chunk.count();
+            if (out.size() + count <= out.capacity()) {
+              work->out = storage + out.size();
+              out.resize(out.size() + count);  // within capacity: no reallocation
+            } else {
+              work->overflow.resize(count);  // surely holds a bad record; nothing follows it
+              work->out = work->overflow.data();
+              finished = true;
+            }
+            return work;
+          }) &
           tbb::make_filter<WorkPtr, WorkPtr>(tbb::filter_mode::parallel,
                                              [&](WorkPtr work) {
-                                               work->error = parsers.local().parse(work->chunk, work->records);
-                                               work->chunk.data.reset();  // the text is no longer needed
+                                               work->error = parsers.local().parse(work->chunk, work->out);
+                                               chunker.recycle(work->chunk);
                                                return work;
                                              }) &
           tbb::make_filter<WorkPtr, void>(tbb::filter_mode::serial_in_order, [&](WorkPtr work) {
             // Errors surface here, in file order, whatever the thread count.
             if (work->error) throw InputError(file, work->error->where(), work->error->problem);
-            for (Record& r : work->records) out.push_back(std::move(r));
+            for (Record& r : work->overflow) out.push_back(std::move(r));  // every earlier chunk is done
             if (work->chunk.trailing_error) throw *work->chunk.trailing_error;
           }));
 }

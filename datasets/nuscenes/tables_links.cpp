@@ -1,4 +1,5 @@
 // resolve_links: every token link of the tables -> the index of the record it names.
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <string>
@@ -37,13 +38,46 @@ constexpr int kNoHint = 1 << 30;
 constexpr Index kDangling = -2;
 constexpr Index kEmpty = -3;
 
+// Resolves one link field for records [begin, end) in batches: hash and prefetch every slot,
+// then every candidate record, then compare, so the cache misses of a batch overlap.
 template <class Src, class Dst>
-Index resolve_one(const Src& r, Index i, const Link<Src, Dst>& link) {
-  const Token& t = r.*link.token;
-  if (t.is_null()) return link.may_be_empty ? kNone : kEmpty;
-  const Index hint = link.hint == kNoHint ? kNone : i + link.hint;
-  const Index found = link.target->find(t, hint);
-  return found == kNone ? kDangling : found;
+bool resolve_range(std::vector<Src>& records, std::size_t begin, std::size_t end, const Link<Src, Dst>& link) {
+  constexpr std::size_t kBatch = 16;
+  std::uint64_t hashes[kBatch];
+  std::uint32_t pending[kBatch];
+  bool bad = false;
+  const TokenIndex<Dst>& target = *link.target;
+  for (std::size_t b = begin; b < end; b += kBatch) {
+    const std::size_t e = std::min(end, b + kBatch);
+    std::size_t n = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      Src& r = records[i];
+      const Token& t = r.*link.token;
+      if (t.is_null()) {
+        r.*link.index = link.may_be_empty ? kNone : kEmpty;
+        bad |= !link.may_be_empty;
+        continue;
+      }
+      if (link.hint != kNoHint) {
+        const Index hint = static_cast<Index>(i) + link.hint;
+        if (target.is_at(t, hint)) {
+          r.*link.index = hint;
+          continue;
+        }
+      }
+      hashes[n] = detail::token_hash(t);
+      target.prefetch_slot(hashes[n]);
+      pending[n++] = static_cast<std::uint32_t>(i - b);
+    }
+    for (std::size_t k = 0; k < n; ++k) target.prefetch_record(hashes[k]);
+    for (std::size_t k = 0; k < n; ++k) {
+      Src& r = records[b + pending[k]];
+      const Index found = target.find_hashed(r.*link.token, hashes[k]);
+      r.*link.index = found == kNone ? kDangling : found;
+      bad |= found == kNone;
+    }
+  }
+  return bad;
 }
 
 template <class Src, class... Dst>
@@ -51,11 +85,7 @@ void resolve_table(std::vector<Src>& records, const std::string& table_dir, cons
   std::atomic<bool> failed{false};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, records.size(), 4096), [&](const auto& range) {
     bool bad = false;
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      Src& r = records[i];
-      const auto index = static_cast<Index>(i);
-      (((r.*links.index = resolve_one(r, index, links)), bad |= (r.*links.index < kNone)), ...);
-    }
+    ((bad |= resolve_range(records, range.begin(), range.end(), links)), ...);
     if (bad) failed.store(true, std::memory_order_relaxed);
   });
   if (!failed.load()) return;

@@ -248,7 +248,8 @@ constexpr std::uint32_t required_mask() {
 
 template <class Record>
 void parse_record(json::od::object& object, Record& record) {
-  json::FieldMatcher matcher(Spec<Record>::kNames);
+  static const json::FieldNames<Spec<Record>::kNames.size()> names(Spec<Record>::kNames);
+  json::FieldMatcher matcher(names);
   json::for_each_field(object, matcher, [&](int k, value& v) { Spec<Record>::field(record, k, v); });
   matcher.require(required_mask<Record>());
 }
@@ -307,8 +308,7 @@ struct ChunkParser::Impl {
 
   // Slow path after a failure: each record on its own, to name the first bad one exactly.
   template <class Record>
-  std::optional<RecordError> parse_each(const json::RecordChunk& chunk, std::vector<Record>& out) {
-    out.clear();
+  std::optional<RecordError> parse_each(const json::RecordChunk& chunk, Record* out) {
     for (std::size_t k = 0; k < chunk.count(); ++k) {
       const simdjson::padded_string padded(chunk.record(k));
       Record record;
@@ -323,33 +323,30 @@ struct ChunkParser::Impl {
         if (token.empty()) token = find_token<Record>(chunk.record(k));
         return RecordError{chunk.first_record + static_cast<std::int64_t>(k), token, e.field, e.problem};
       }
-      out.push_back(std::move(record));
+      out[k] = std::move(record);
     }
     return RecordError{chunk.first_record, "", "", "malformed JSON"};  // failed only as a whole
   }
 
   template <class Record>
-  std::optional<RecordError> parse(const json::RecordChunk& chunk, std::vector<Record>& out) {
-    out.clear();
+  std::optional<RecordError> parse(const json::RecordChunk& chunk, Record* out) {
     if (chunk.count() == 0) return std::nullopt;
-    out.reserve(chunk.count());
     const simdjson::padded_string_view text(chunk.data.get() + chunk.begin, chunk.end - chunk.begin,
                                             chunk.capacity - chunk.begin);
     json::od::document doc;
     json::od::array array;
     if (parser.iterate(text).get(doc) || doc.get_array().get(array)) return parse_each(chunk, out);
+    std::size_t k = 0;
     try {
       for (auto element : array) {
         json::od::object object;
-        if (element.get_object().get(object)) return parse_each(chunk, out);
-        Record record;
-        parse_record(object, record);
-        out.push_back(std::move(record));
+        if (k == chunk.count() || element.get_object().get(object)) return parse_each(chunk, out);
+        parse_record(object, out[k++]);
       }
     } catch (const json::FieldError&) {
       return parse_each(chunk, out);
     }
-    if (out.size() != chunk.count()) return parse_each(chunk, out);
+    if (k != chunk.count()) return parse_each(chunk, out);
     return std::nullopt;
   }
 };
@@ -358,7 +355,7 @@ ChunkParser::ChunkParser() : impl_(new Impl) {}
 ChunkParser::~ChunkParser() { delete impl_; }
 
 template <class Record>
-std::optional<RecordError> ChunkParser::parse(const json::RecordChunk& chunk, std::vector<Record>& out) {
+std::optional<RecordError> ChunkParser::parse(const json::RecordChunk& chunk, Record* out) {
   return impl_->parse(chunk, out);
 }
 
@@ -378,7 +375,7 @@ const char* table_name() {
 }
 
 #define SOT_NUSCENES_TABLE(Record)                                                                     \
-  template std::optional<RecordError> ChunkParser::parse<Record>(const json::RecordChunk&, std::vector<Record>&); \
+  template std::optional<RecordError> ChunkParser::parse<Record>(const json::RecordChunk&, Record*);             \
   template std::size_t min_record_bytes<Record>();                                                     \
   template const char* table_name<Record>();
 SOT_NUSCENES_TABLE(Log)

@@ -31,10 +31,10 @@ class ChunkParser {
   ChunkParser(const ChunkParser&) = delete;
   ChunkParser& operator=(const ChunkParser&) = delete;
 
-  /// Parses every record of the chunk into out (cleared first); on failure returns the first
-  /// bad record's error (out then holds the records before it).
+  /// Parses the chunk's records into out[0, chunk.count()) (default-constructed records); on
+  /// failure returns the first bad record's error (out is then partly filled).
   template <class Record>
-  std::optional<RecordError> parse(const json::RecordChunk& chunk, std::vector<Record>& out);
+  std::optional<RecordError> parse(const json::RecordChunk& chunk, Record* out);
 
  private:
   struct Impl;

@@ -50,14 +50,28 @@ class TokenIndex {
   /// The first repeated token: (index of its first record, index of the repeat).
   const std::optional<std::pair<Index, Index>>& duplicate() const { return duplicate_; }
 
-  /// Index of the record with token t (not null), or kNone. `hint` (any index, or kNone) is
-  /// tried first: links often point to a neighbour or to the same position of another table.
-  Index find(const Token& t, Index hint = kNone) const {
+  /// Index of the record with token t (not null), or kNone.
+  Index find(const Token& t) const { return find_hashed(t, token_hash(t)); }
+
+  /// True if record `hint` (any index, or kNone) has token t: links often point to a neighbour
+  /// or to the same position of another table, which is cheaper to try than the hash table.
+  bool is_at(const Token& t, Index hint) const {
     const std::vector<Record>& records = *records_;
-    if (hint >= 0 && static_cast<std::size_t>(hint) < records.size() && records[static_cast<std::size_t>(hint)].token == t) {
-      return hint;
-    }
-    const std::uint64_t h = token_hash(t);
+    return hint >= 0 && static_cast<std::size_t>(hint) < records.size() &&
+           records[static_cast<std::size_t>(hint)].token == t;
+  }
+
+  // Batched lookups hide memory latency: prefetch_slot(h) for a batch, then
+  // prefetch_record(h) for the batch, then find_hashed for the batch.
+  void prefetch_slot(std::uint64_t h) const { __builtin_prefetch(&slots_[h & mask_]); }
+  void prefetch_record(std::uint64_t h) const {
+    const std::uint64_t slot = slots_[h & mask_];
+    if (slot != 0) __builtin_prefetch(&(*records_)[static_cast<std::uint32_t>(slot) - 1].token);
+  }
+
+  /// find() with the token's precomputed token_hash.
+  Index find_hashed(const Token& t, std::uint64_t h) const {
+    const std::vector<Record>& records = *records_;
     const std::uint32_t fingerprint = static_cast<std::uint32_t>(h >> 32);
     for (std::uint64_t pos = h & mask_;; pos = (pos + 1) & mask_) {
       const std::uint64_t slot = slots_[pos];

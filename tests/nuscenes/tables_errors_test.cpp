@@ -69,7 +69,9 @@ TEST_F(TablesErrors, StructuralErrors) {
   testing::write_text(file("log"), "[1]");
   EXPECT_EQ(load_error(), prefix("log") + "record 0: malformed JSON at byte 1: expected a JSON object, found '1'");
   testing::write_text(file("log"), "[{\"token\": \"\\u00zz\"}]");
-  EXPECT_EQ(load_error(), prefix("log") + "record 0: field \"token\": malformed JSON");
+  EXPECT_EQ(load_error(), prefix("log") + "record 0: field \"token\": malformed token \"\\u00zz\" (expected 32 hex digits)");
+  testing::write_text(file("log"), "[{\"token\": \"" + tok(tables_.log[0].token) + "\", \"logfile\": \"\\u00zz\"}]");
+  EXPECT_EQ(load_error(), prefix("log") + "token " + tok(tables_.log[0].token) + ": field \"logfile\": malformed JSON");
   testing::write_text(file("log"), "[{\"token\": \"\xff\"}]");
   EXPECT_EQ(load_error(), prefix("log") + "record 0: malformed JSON (invalid UTF-8)");
 }
