@@ -137,6 +137,13 @@ std::vector<MatchedRun> match(const GroundTruthIndex& gt, const std::vector<Pred
       run.summary.cue_point_frames += rec.num_points_with_cues >= 0;
     }
   }
+  // A category without ground-truth frames has nothing to predict: it counts as covered (its cells
+  // stay "-" because they are empty) so it does not blank the Mean.
+  std::vector<bool> has_frames(nc, false);
+  for (std::size_t f = 0; f < nf; ++f) has_frames[gt.category_of(f)] = true;
+  for (MatchedRun& run : runs)
+    for (std::size_t c = 0; c < nc; ++c)
+      if (!has_frames[c]) run.summary.covered[c] = true;
   // Missing frames: every later frame of every tracklet of a covered category needs a record.
   for (MatchedRun& run : runs) {
     long missing = 0;

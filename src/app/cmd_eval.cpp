@@ -1,0 +1,131 @@
+// `sotbench eval`: scores saved predictions against the nuScenes ground truth (OPE Success /
+// Precision, PROTOCOL section 3) and writes the reports (eval/README.md).
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "datasets/nuscenes/tracklets.hpp"
+#include "eval/evaluate.hpp"
+#include "eval/report.hpp"
+#include "eval/tracklet_adapter.hpp"
+#include "src/app/command.hpp"
+#include "src/core/error.hpp"
+
+namespace {
+
+struct EvalOptions {
+  std::string dataroot, version = "v1.0-trainval", split = "val", out = "eval-out", overlap = "reference", error = "3d";
+  std::string reference, default_tracker;
+  std::vector<std::string> predictions, scenes, by_var, paper_names;
+  std::vector<std::string> categories{"Car", "Pedestrian", "Truck", "Trailer", "Bus"};
+  std::vector<double> range_edges{30.0};
+  std::vector<int> density_edges{50, 300};
+  bool allow_missing = false, no_plots = false;
+  int threads = 0;
+};
+
+const std::vector<std::string> kAllCategories{"Car", "Pedestrian", "Truck", "Trailer", "Bus", "Bicycle", "Motorcycle"};
+
+void run(const EvalOptions& o) {
+  sot::eval::EvalConfig config;
+  try {
+    config.overlap_mode = sot::eval::parse_overlap_mode(o.overlap);
+    config.error_mode = sot::eval::parse_error_mode(o.error);
+  } catch (const std::invalid_argument& e) {
+    throw sot::InputError("", "--overlap / --error", e.what());
+  }
+  config.range_edges = o.range_edges;
+  config.density_edges = o.density_edges;
+  config.var_breakdowns = o.by_var;
+  config.allow_missing = o.allow_missing;
+  config.threads = o.threads;
+
+  sot::eval::ReportOptions report;
+  if (!o.reference.empty() && o.reference != "paper")
+    throw sot::InputError("", "--reference", "unknown reference '" + o.reference + "' (only 'paper')");
+  report.paper_reference = o.reference == "paper";
+  for (const auto& pair : o.paper_names) {
+    const auto eq = pair.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == pair.size())
+      throw sot::InputError("", "--paper-name", "expected TRACKER=PAPER_ROW, got '" + pair + "'");
+    report.paper_names[pair.substr(0, eq)] = pair.substr(eq + 1);
+  }
+  report.inputs = o.predictions;
+  report.plots = !o.no_plots;
+
+  std::vector<std::string> categories = o.categories;
+  if (categories.size() == 1 && categories[0] == "all") categories = kAllCategories;
+
+  // Ground truth: the protocol's tracklets, through the thin adapter.
+  sot::nuscenes::LoadOptions load;
+  load.threads = o.threads;
+  const auto dataset = sot::nuscenes::Dataset::open(o.dataroot, o.version, load);
+  sot::nuscenes::SceneSelection selection;
+  selection.split = o.scenes.empty() ? o.split : "custom";
+  selection.scene_names = o.scenes;
+  const auto set = sot::nuscenes::build_tracklets(dataset, selection, categories);
+  const auto& fp = set.fingerprint;
+  const sot::eval::GroundTruth gt = sot::eval::ground_truth_from(
+      set, categories, {"nuScenes " + fp.version + " (" + o.dataroot + "), split " + fp.split, "tracklet rule: " + fp.rule});
+  const sot::eval::GroundTruthIndex index(gt);
+
+  std::vector<sot::eval::PredictionSet> predictions;
+  for (const auto& file : o.predictions) {
+    const std::string tracker = o.default_tracker.empty() ? std::filesystem::path(file).stem().string() : o.default_tracker;
+    predictions.push_back(sot::eval::read_predictions(file, tracker));
+  }
+  const sot::eval::EvalResult result = sot::eval::evaluate(index, predictions, config);
+  const auto files = sot::eval::write_reports(result, o.out, report);
+
+  // A short summary on stdout: the fingerprint, then each run's Mean.
+  for (const auto& line : sot::eval::fingerprint_lines(result, report)) std::cout << line << "\n";
+  for (const auto& note : result.notes) std::cout << "note: " << note << "\n";
+  for (const auto& row : result.tables.front().rows) {
+    std::cout << row.label << ":";
+    for (std::size_t c = 0; c < row.cells.size(); ++c) {
+      const auto s = row.covered[c] ? sot::eval::finalize(row.cells[c]) : std::nullopt;
+      char buf[64];
+      if (s) std::snprintf(buf, sizeof buf, " %s %.2f / %.2f", result.categories[c].c_str(), s->success, s->precision);
+      else std::snprintf(buf, sizeof buf, " %s - / -", result.categories[c].c_str());
+      std::cout << buf;
+    }
+    const auto m = row.mean_covered() ? sot::eval::finalize(row.mean()) : std::nullopt;
+    char buf[64];
+    if (m) std::snprintf(buf, sizeof buf, " | Mean %.2f / %.2f", m->success, m->precision);
+    else std::snprintf(buf, sizeof buf, " | Mean - / -");
+    std::cout << buf << "\n";
+  }
+  for (const auto& f : files) std::cout << "wrote " << f << "\n";
+}
+
+const sot::app::RegisterCommand kEval(
+    "eval", "Score saved predictions (OPE Success / Precision) and write Markdown, LaTeX, CSV, JSON and PNG reports",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<EvalOptions>();
+      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (folder holding the version folder)")->required();
+      sub.add_option("--version", o->version, "version folder, e.g. v1.0-trainval, v1.0-mini")->capture_default_str();
+      sub.add_option("--predictions", o->predictions, "predictions file (.jsonl or .csv; repeatable)")->required();
+      sub.add_option("--out", o->out, "folder for the report files")->capture_default_str();
+      sub.add_option("--split", o->split, "official split (val, mini_val, ...) or 'all'")->capture_default_str();
+      sub.add_option("--scenes", o->scenes, "explicit scene names (overrides --split)");
+      sub.add_option("--categories", o->categories, "tracking categories, or 'all' for the seven (default: Table I's five)");
+      sub.add_option("--overlap", o->overlap, "overlap: reference ([cz-h, cz]), centred ([cz-h/2, cz+h/2]) or bev")
+          ->capture_default_str();
+      sub.add_option("--error", o->error, "error: 3d or bev centre distance")->capture_default_str();
+      sub.add_option("--range-edges", o->range_edges, "initial-range bucket edges [m]")->capture_default_str()->delimiter(',');
+      sub.add_option("--density-edges", o->density_edges, "GT-box point bucket edges: < e1, e1-e2, > e2 ...")
+          ->capture_default_str()
+          ->delimiter(',');
+      sub.add_option("--by-var", o->by_var, "break down by this experiment variable (repeatable; default: every one)");
+      sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference");
+      sub.add_option("--paper-name", o->paper_names, "TRACKER=PAPER_ROW: match a tracker to a paper row (repeatable)");
+      sub.add_option("--tracker", o->default_tracker, "tracker name for records without one (default: the file's stem)");
+      sub.add_flag("--allow-missing", o->allow_missing, "count missing frames as overlap 0 / error infinity");
+      sub.add_flag("--no-plots", o->no_plots, "do not write the PNG plots");
+      sub.add_option("--threads", o->threads, "threads (0 = all; results do not depend on it)")->capture_default_str();
+      sub.callback([o] { run(*o); });
+    });
+
+}  // namespace

@@ -1,0 +1,134 @@
+// `sotbench eval` end to end on the hand-written dataset (tests/data/handmade): predictions = GT
+// score 100.00 / 100.00; bad predictions files fail with exit code 2 and one line naming the line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "datasets/nuscenes/tracklets.hpp"
+#include "eval/predictions.hpp"
+#include "src/core/atomic_file.hpp"
+#include "tests/support/run_command.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kBin = SOTBENCH_BINARY;
+const std::string kRoot = std::string(SOTBENCH_TEST_DATA) + "/handmade";
+
+struct CliEval : ::testing::Test {
+  fs::path dir = fs::temp_directory_path() / ("sotbench_cli_eval_" + std::to_string(::getpid()));
+  std::vector<std::string> lines;  // predictions = GT, one JSON line per frame
+  std::vector<std::string> first_tracklet_samples;
+  std::string first_tracklet;
+
+  void SetUp() override {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const auto dataset = sot::nuscenes::Dataset::open(kRoot, "v1.0-handmade");
+    const auto set = sot::nuscenes::build_tracklets(dataset, {"val", {}}, {"Car", "Pedestrian", "Truck", "Trailer", "Bus"});
+    for (const auto& t : set.tracklets)
+      for (const auto& f : t.frames)
+        lines.push_back(sot::eval::format_prediction_jsonl({"GT", ""}, {{"cues", "off"}}, t.instance_token, f.sample_token, f.gt_box));
+    first_tracklet = set.tracklets.front().instance_token.str();
+  }
+  void TearDown() override { fs::remove_all(dir); }
+
+  std::string write(const std::string& name, const std::vector<std::string>& ls) {
+    std::string text;
+    for (const auto& l : ls) text += l + "\n";
+    const std::string path = (dir / name).string();
+    sot::write_file_atomically(path, text);
+    return path;
+  }
+  sot::testing::CommandResult eval(const std::string& args) {
+    return sot::testing::run_command(kBin + " eval --dataroot " + kRoot + " --version v1.0-handmade --split val --out " +
+                                     (dir / "out").string() + " " + args);
+  }
+};
+
+TEST_F(CliEval, GroundTruthScores100AndWritesEveryReport) {
+  const auto r = eval("--predictions " + write("gt.jsonl", lines) + " --reference paper");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("GT: Car 100.00 / 100.00 Pedestrian 100.00 / 100.00 Truck 100.00 / 100.00 Trailer - / - Bus - / - "
+                          "| Mean 100.00 / 100.00"),
+            std::string::npos)
+      << r.output;
+  for (const char* f : {"report.md", "tables.tex", "results.csv", "tracklets.csv", "results.json", "success_Mean.png",
+                        "precision_Car.png"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  const std::string md = sot::read_file((dir / "out" / "report.md").string());
+  EXPECT_NE(md.find("- Dataset: nuScenes v1.0-handmade"), std::string::npos) << md;
+  EXPECT_NE(md.find("Car 2 / 6; Pedestrian 2 / 4; Truck 1 / 2; Trailer 0 / 0; Bus 0 / 0; total 5 / 12"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Tracker | Car [6] | Pedestrian [4] | Truck [2] | Trailer [0] | Bus [0] | Mean [12] |"), std::string::npos);
+  EXPECT_NE(md.find("| GT | 100.00 / 100.00 | 100.00 / 100.00 | 100.00 / 100.00 | - / - | - / - | 100.00 / 100.00 |"),
+            std::string::npos) << md;
+  EXPECT_NE(md.find("By experiment variable 'cues'"), std::string::npos);
+}
+
+TEST_F(CliEval, CsvPredictionsAndFirstFramesOptional) {
+  // Same boxes as CSV, without a record for the first frames (the protocol gives them).
+  std::string csv = "tracker,tracklet_token,sample_token,x,y,z,w,l,h,qw,qx,qy,qz\n";
+  const auto dataset = sot::nuscenes::Dataset::open(kRoot, "v1.0-handmade");
+  const auto set = sot::nuscenes::build_tracklets(dataset, {"val", {}}, {"Car", "Pedestrian", "Truck", "Trailer", "Bus"});
+  for (const auto& t : set.tracklets)
+    for (std::size_t i = 1; i < t.frames.size(); ++i) {
+      const auto& b = t.frames[i].gt_box;
+      const auto q = sot::to_wxyz(b.orientation);
+      char buf[512];
+      std::snprintf(buf, sizeof buf, "csvgt,%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                    t.instance_token.str().c_str(), t.frames[i].sample_token.str().c_str(), b.center.x(), b.center.y(),
+                    b.center.z(), b.wlh.x(), b.wlh.y(), b.wlh.z(), q[0], q[1], q[2], q[3]);
+      csv += buf;
+    }
+  sot::write_file_atomically((dir / "p.csv").string(), csv);
+  const auto r = eval("--predictions " + (dir / "p.csv").string() + " --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("csvgt: Car 100.00 / 100.00"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| Mean 100.00 / 100.00"), std::string::npos) << r.output;
+}
+
+TEST_F(CliEval, MissingFrameIsAnErrorUnlessAllowed) {
+  auto ls = lines;
+  ls.erase(ls.begin() + 1);  // the first tracklet's second frame
+  const std::string p = write("missing.jsonl", ls);
+  auto r = eval("--predictions " + p);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("sotbench: error: " + p + ": GT: 1 frame(s) missing, the first: tracklet " + first_tracklet + " frame 1"),
+            std::string::npos)
+      << r.output;
+  r = eval("--predictions " + p + " --allow-missing --no-plots");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("note: GT: 1 missing frame(s) counted as overlap 0 / error infinity (--allow-missing)"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("Car 100.00 / 100.00"), std::string::npos) << r.output;
+}
+
+TEST_F(CliEval, BadLinesAreOneErrorLineNamingTheLine) {
+  auto dup = lines;
+  dup.push_back(lines[2]);
+  auto r = eval("--predictions " + write("dup.jsonl", dup));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("dup.jsonl: line " + std::to_string(dup.size()) + ": duplicate frame for GT: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("is also on line 3"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+
+  auto unknown = lines;
+  unknown[3].replace(unknown[3].find("\"tracklet_token\":\"") + 18, 32, std::string(32, 'e'));
+  r = eval("--predictions " + write("unknown.jsonl", unknown));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown.jsonl: line 4: unknown tracklet token eeeeeeeeeeeeeeeeeeeeeeeeeeeeeeee"), std::string::npos)
+      << r.output;
+
+  auto nan = lines;
+  nan[4].replace(nan[4].find("\"size\":[") + 8, 0, "NaN,");
+  r = eval("--predictions " + write("nan.jsonl", nan));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("nan.jsonl: line 5: malformed JSON"), std::string::npos) << r.output;
+
+  r = eval("--predictions " + write("ok.jsonl", lines) + " --overlap volume");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown overlap mode 'volume'"), std::string::npos) << r.output;
+}
+
+}  // namespace
