@@ -34,6 +34,13 @@ struct RayHit {
 /// Distance along a unit-direction ray to the first intersection with the primitive (t > t_min),
 /// or a negative number when the ray misses.
 double intersect(const Primitive& p, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min = 1e-6);
+/// The same test with the ray already in the primitive's own frame (for callers that cache the inverse pose).
+double intersect_local(Primitive::Kind kind, const Eigen::Vector3d& half_extents, const Eigen::Vector3d& origin,
+                       const Eigen::Vector3d& direction, double t_min = 1e-6);
+/// Radius of a sphere about the primitive's centre that contains it [m].
+double bounding_radius(const Primitive& p);
+/// Unit outward surface normal (global frame) at a point on (or near) the primitive's surface.
+Eigen::Vector3d outward_normal(const Primitive& p, const Eigen::Vector3d& point);
 
 /// The frame's world: every primitive at one instant, in the global frame, with the ground as
 /// the horizontal plane z = ground_z.

@@ -1,0 +1,24 @@
+# The generator of physically plausible nuScenes-format datasets (world, LiDAR, cameras, masks, tables).
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(sotbench_synth ${sources})
+target_link_libraries(sotbench_synth
+  PUBLIC sotbench_core sotbench_nuscenes ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+  PRIVATE TBB::tbb sotbench_warnings)
+if(TARGET sotbench_masks)
+  target_link_libraries(sotbench_synth PUBLIC sotbench_masks)
+endif()
+
+# Embed the presets (configs/presets/*.json) and the real rig calibration (configs/rig_nuscenes.json)
+# so `sotbench generate --preset NAME` needs no files at run time.
+file(GLOB preset_files CONFIGURE_DEPENDS ${SOTBENCH_ROOT}/configs/presets/*.json)
+list(SORT preset_files)
+set(SYNTH_PRESET_ENTRIES "")
+foreach(f ${preset_files})
+  get_filename_component(name ${f} NAME_WE)
+  file(READ ${f} text)
+  string(APPEND SYNTH_PRESET_ENTRIES "    {\"${name}\", R\"sotjson(${text})sotjson\"},\n")
+endforeach()
+file(READ ${SOTBENCH_ROOT}/configs/rig_nuscenes.json SYNTH_RIG_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${preset_files} ${SOTBENCH_ROOT}/configs/rig_nuscenes.json)
+configure_file(presets_embedded.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/datasets/synth/presets_embedded.hpp @ONLY)
+target_include_directories(sotbench_synth PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
