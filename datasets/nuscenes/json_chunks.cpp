@@ -236,6 +236,51 @@ bool RecordChunker::next(RecordChunk& chunk) {
 
 #ifdef __SSE2__
       while (i < filled && !closed && !error) {
+        // Fast path, 64 bytes without a backslash: the quote mask's prefix XOR marks the bytes
+        // inside strings, and only brackets outside them are looked at one by one.
+        if (i + 64 <= filled && i >= s.skip_until) {
+          std::uint64_t quotes = 0, brackets = 0, backslashes = 0;
+          for (int part = 0; part < 4; ++part) {
+            const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i + 16 * part));
+            const __m128i off = _mm_sub_epi8(_mm_or_si128(v, _mm_set1_epi8(0x20)), _mm_set1_epi8(0x7B));
+            const auto shift = 16 * part;
+            brackets |= std::uint64_t{static_cast<std::uint16_t>(_mm_movemask_epi8(
+                            _mm_cmpeq_epi8(_mm_subs_epu8(off, _mm_set1_epi8(2)), _mm_setzero_si128())))}
+                        << shift;
+            quotes |= std::uint64_t{static_cast<std::uint16_t>(
+                          _mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_set1_epi8('"'))))}
+                      << shift;
+            backslashes |= std::uint64_t{static_cast<std::uint16_t>(
+                               _mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_set1_epi8('\\'))))}
+                           << shift;
+          }
+          if (backslashes == 0) {
+            std::uint64_t inside = quotes;  // prefix XOR: bit j = parity of quotes at 0..j
+            inside ^= inside << 1;
+            inside ^= inside << 2;
+            inside ^= inside << 4;
+            inside ^= inside << 8;
+            inside ^= inside << 16;
+            inside ^= inside << 32;
+            if (s.in_string) inside = ~inside;
+            std::uint64_t outside = brackets & ~inside;  // '|' also matches; handle() ignores it
+            std::size_t next = i + 64;
+            s.in_string = false;  // every bracket handled below is outside strings
+            while (outside != 0) {
+              const std::size_t j = i + static_cast<std::size_t>(__builtin_ctzll(outside));
+              outside &= outside - 1;
+              handle(j);
+              if (error) break;
+              if (closed) {
+                next = j + 1;
+                break;
+              }
+            }
+            if (!closed) s.in_string = (inside >> 63) != 0;
+            i = next;
+            continue;
+          }
+        }
         const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i));
         // (c | 0x20) in '{'..'}' selects [ \ ] { | }; quotes separately.
         const __m128i off = _mm_sub_epi8(_mm_or_si128(v, _mm_set1_epi8(0x20)), _mm_set1_epi8(0x7B));
