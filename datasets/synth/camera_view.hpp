@@ -2,6 +2,7 @@
 // Rendering a WorldSnapshot into one camera: the per-pixel object id and depth (a z-buffered
 // rasterisation of the primitives), from which the simulated segmentor, the visibility levels and
 // the JPEG image are made.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -25,9 +26,28 @@ struct RenderedView {
   cv::Mat3b color;       ///< BGR colour of the visible surface (for the JPEG)
   /// Per agent id: visible pixels and pixels it would cover without occluders (for visibility levels).
   std::vector<std::int64_t> visible_pixels, unoccluded_pixels;
+  /// Per agent id: tight box of its visible pixels (empty when none are visible).
+  std::vector<cv::Rect> visible_box;
+  /// Inverse camera-frame depth of the ground plane at the centre of pixel (x, y):
+  /// 1 / z = g[0] * (x + 0.5) + g[1] * (y + 0.5) + g[2]; <= 0 where the pixel's ray misses the ground.
+  std::array<double, 3> ground_inverse_depth{0.0, 0.0, 0.0};
+  /// True where the visible surface is a static primitive (not ground, sky or an agent).
+  bool is_static_structure(int x, int y) const;
+};
+
+/// What render_view fills. Pixel (x, y) is sampled at its centre (x + 0.5, y + 0.5), so a point
+/// projecting to (u, v) lies in pixel (floor(u), floor(v)).
+struct RenderOptions {
+  bool appearance = true;  ///< fill shade and color (only the JPEG needs them; masks use object and depth)
+  double near_plane = 0.1;  ///< near clipping plane [m]
 };
 
 /// Renders the snapshot; `num_objects` is the number of agent ids in use (ids 0..num_objects-1).
+/// Every primitive must have object in -1..num_objects-1 (std::invalid_argument otherwise).
 RenderedView render_view(const CameraModel& camera, const WorldSnapshot& world, int num_objects);
+RenderedView render_view(const CameraModel& camera, const WorldSnapshot& world, int num_objects, const RenderOptions& options);
+/// The same into an existing view, reusing its buffers (no allocation after the first call of a size).
+void render_view_into(const CameraModel& camera, const WorldSnapshot& world, int num_objects, const RenderOptions& options,
+                      RenderedView& view);
 
 }  // namespace sot::synth
