@@ -398,7 +398,7 @@ struct Builder {
           const double len = rng.uniform(12, 40);
           const Pose2 p = r.center.at(s + len / 2);
           const Vector2d n = left_of(p.heading) * sign;
-          const double setback = rng.uniform(0.5, 4.0), depth = rng.uniform(10, 28);
+          const double setback = rng.uniform(1.0, 8.0), depth = rng.uniform(10, 28);
           const Vector2d c = p.position + n * (r.outer_half(side) + setback + depth / 2);
           const double u = rng.uniform();
           if (u < P.building_prob) {

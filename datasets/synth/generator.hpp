@@ -1,0 +1,48 @@
+#pragma once
+// `sotbench generate`: writes a dataset in the exact nuScenes devkit format (tables,
+// samples/LIDAR_TOP/*.pcd.bin, camera JPEGs, instance masks) from a preset, deterministically:
+// the same preset and seed give byte-identical files on any thread count.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "datasets/synth/config.hpp"
+#include "datasets/synth/realism.hpp"
+
+namespace sot::synth {
+
+struct GenerationOptions {
+  std::string dataroot;        ///< output folder (the dataset's dataroot)
+  std::uint64_t seed = 0;
+  int threads = 0;             ///< scenes generated in parallel; 0 = all hardware threads
+  std::optional<bool> images;  ///< overrides the preset's output.images (--no-images)
+};
+
+struct RecordCounts {
+  std::size_t log = 0, scene = 0, sample = 0, sample_data = 0, ego_pose = 0, calibrated_sensor = 0, sensor = 0,
+              instance = 0, sample_annotation = 0, category = 0;
+};
+
+struct GenerationResult {
+  std::string dataroot, version, preset;
+  std::uint64_t seed = 0;
+  RecordCounts records;
+  ScanStatistics scan;
+  AnnotationStatistics annotations;
+  StageTimes times;
+  double wall_seconds = 0.0;
+  int threads = 0;
+  std::string fingerprint_text;     ///< protocol fingerprint (val split) of the generated tables
+  nlohmann::json fingerprint_json;  ///< per category: tracklets, frames
+
+  nlohmann::json to_json() const;
+  std::string to_text() const;
+};
+
+/// Generates the dataset and writes `<dataroot>/<version>/*.json`, the data files and
+/// `<dataroot>/generation_report.json`. Throws InputError on a bad config or an unwritable output.
+GenerationResult generate_dataset(const GeneratorConfig& config, const GenerationOptions& options);
+
+}  // namespace sot::synth
