@@ -1,6 +1,8 @@
 #include "eval/paper_reference.hpp"
 
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
@@ -59,6 +61,24 @@ PaperTables parse_paper_tables(std::string_view json, const std::string& file) {
       r.results = read_results(row.at("results"), file, where);
       t.table4.push_back(std::move(r));
     }
+    auto keyed = [&](const char* table, const char* key, std::vector<PaperRow>& out) {
+      int k = 0;
+      for (const auto& row : j.at(table).at("rows")) {
+        const std::string where = std::string(table) + ".rows[" + std::to_string(k++) + "]";
+        PaperRow r;
+        if (std::string(key) == "tracker") {
+          r.tracker = row.at("tracker").get<std::string>();
+        } else {
+          const auto& v = row.at(key);
+          r.range = v.is_string() ? v.get<std::string>() : v.dump();
+        }
+        r.results = read_results(row.at("results"), file, where);
+        out.push_back(std::move(r));
+      }
+    };
+    keyed("table2_sampling_strategy", "strategy", t.table2);
+    keyed("table3_small_objects", "tracker", t.table3);
+    keyed("table5_resolution", "resolution", t.table5);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(file, "", std::string("unexpected layout: ") + e.what());
   }
@@ -110,6 +130,51 @@ const PaperRow* find_paper_range_row(const PaperTables& tables, const std::strin
       if (c != ' ') range += c;
     if (range == label) return &row;
   }
+  return nullptr;
+}
+
+std::vector<std::string> paper_mean_inconsistencies(const PaperTables& tables) {
+  std::vector<std::string> out;
+  for (const auto& row : tables.table1) {
+    const auto mean = row.results.find("Mean");
+    if (mean == row.results.end() || !mean->second) continue;
+    for (int metric = 0; metric < 2; ++metric) {
+      double sum = 0;
+      long frames = 0;
+      bool complete = true;
+      for (const auto& [cat, n] : tables.table1_frames) {
+        if (cat == "Mean") continue;
+        const auto it = row.results.find(cat);
+        if (it == row.results.end() || !it->second) {
+          complete = false;
+          break;
+        }
+        sum += n * (metric == 0 ? it->second->success : it->second->precision);
+        frames += n;
+      }
+      if (!complete || frames == 0) continue;
+      const double weighted = sum / frames, given = metric == 0 ? mean->second->success : mean->second->precision;
+      if (std::abs(weighted - given) <= 0.01 + 1e-9) continue;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s %s: Mean %.2f, frame-weighted %.3f", row.tracker.c_str(),
+                    metric == 0 ? "success" : "precision", given, weighted);
+      out.push_back(buf);
+    }
+  }
+  return out;
+}
+
+const PaperRow* find_paper_small_objects_row(const PaperTables& tables, const std::string& paper_tracker) {
+  for (const auto& row : tables.table3)
+    if (normalize_name(row.tracker) == normalize_name(paper_tracker)) return &row;
+  return nullptr;
+}
+
+const PaperRow* find_paper_var_row(const PaperTables& tables, const std::string& variable, const std::string& value) {
+  const std::vector<PaperRow>* rows = variable == "strategy" ? &tables.table2 : variable == "resolution" ? &tables.table5 : nullptr;
+  if (!rows) return nullptr;
+  for (const auto& row : *rows)
+    if (normalize_name(row.range) == normalize_name(value)) return &row;
   return nullptr;
 }
 

@@ -15,14 +15,17 @@ struct PaperScore {
 
 struct PaperRow {
   std::string tracker, venue, modality;
-  std::string range;                                          ///< table IV rows only: "<30m", ">=30m"
+  std::string range;                                          ///< table IV: "<30m", ">=30m"; II: strategy; V: resolution
   std::map<std::string, std::optional<PaperScore>> results;   ///< category (and "Mean") -> score; nullopt = "-"
 };
 
 struct PaperTables {
   std::map<std::string, long> table1_frames;  ///< category (and "Mean") -> frames in the header
   std::vector<PaperRow> table1;               ///< Table I
+  std::vector<PaperRow> table2;               ///< Table II (sampling strategy; range = "1", "2", "3")
+  std::vector<PaperRow> table3;               ///< Table III (small objects: Pedestrian, Bicycle)
   std::vector<PaperRow> table4;               ///< Table IV (distance)
+  std::vector<PaperRow> table5;               ///< Table V (segmentor image resolution; range = "800x450", ...)
 };
 
 /// Parses the tables.json layout. Throws InputError naming `file` and the field on a bad layout.
@@ -40,5 +43,15 @@ const PaperRow* find_paper_row(const PaperTables& tables, const std::string& tra
 /// The Table IV row of a tracker and range bucket label ("< 30 m" matches "<30m"), or nullptr.
 const PaperRow* find_paper_range_row(const PaperTables& tables, const std::string& paper_tracker,
                                      const std::string& bucket_label);
+
+/// Table I rows whose Mean is not the frame-weighted mean of their five categories within rounding
+/// (|difference| > 0.01), e.g. "GLT-T precision: Mean 54.33, frame-weighted 54.17".
+std::vector<std::string> paper_mean_inconsistencies(const PaperTables& tables);
+
+/// The Table III row of a paper tracker (its Bicycle number), or nullptr.
+const PaperRow* find_paper_small_objects_row(const PaperTables& tables, const std::string& paper_tracker);
+/// The row of an experiment variable's value: variable "strategy" -> Table II, "resolution" ->
+/// Table V (values compared by letters and digits: "1600x900"). nullptr for other variables.
+const PaperRow* find_paper_var_row(const PaperTables& tables, const std::string& variable, const std::string& value);
 
 }  // namespace sot::eval

@@ -143,13 +143,35 @@ std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOpt
       row.values.push_back(ours_value(mean, r.mean_covered()));
       row.frames = mean.frames;
       d.rows.push_back(std::move(row));
+      if (paper && r.run < 0 && t.id.rfind("var:", 0) == 0) {
+        if (const PaperRow* p = find_paper_var_row(*paper, t.id.substr(4), r.bucket)) {
+          DisplayRow pr = paper_row(*p, d.columns, r.bucket);
+          pr.label = "paper: " + t.id.substr(4) + " " + p->range;
+          DisplayRow dr = diff_row(d.rows.back(), pr);
+          d.rows.push_back(std::move(pr));
+          d.rows.push_back(std::move(dr));
+        }
+      }
       if (!paper || r.run < 0) continue;
       // The paper's row for this tracker (Table I; Table IV for the range buckets).
       const PaperRow* p = find_paper_row(*paper, result.runs[r.run].key.tracker, options.paper_names);
+      const PaperRow* extra = nullptr;  // Table III's Bicycle numbers beside Table I's
+      if (p && t.id == "main") extra = find_paper_small_objects_row(*paper, p->tracker);
       if (p && t.id == "range") p = find_paper_range_row(*paper, p->tracker, r.bucket);
       else if (p && t.id != "main") p = nullptr;
       if (!p) continue;
       DisplayRow pr = paper_row(*p, d.columns, r.bucket);
+      // The paper's Mean pools Table I's five categories: show it only over the same columns.
+      if (result.categories != std::vector<std::string>{"Car", "Pedestrian", "Truck", "Trailer", "Bus"})
+        pr.values.back() = Value{};
+      if (extra) {
+        for (std::size_t c = 0; c < d.columns.size(); ++c) {
+          const auto it = extra->results.find(d.columns[c]);
+          if (pr.values[c].success || it == extra->results.end() || !it->second) continue;
+          pr.values[c].success = it->second->success;
+          pr.values[c].precision = it->second->precision;
+        }
+      }
       DisplayRow dr = diff_row(d.rows.back(), pr);
       d.rows.push_back(std::move(pr));
       d.rows.push_back(std::move(dr));

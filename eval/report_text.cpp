@@ -51,6 +51,9 @@ std::vector<std::string> fingerprint_lines(const EvalResult& r, const ReportOpti
                thousands(it->second) + (it->second == r.gt_frames[c] ? " (same)" : " (DIFFERENT)");
     }
     out.push_back("Paper reference (configs/paper_tables.json): frames " + check);
+    std::string odd;
+    for (const auto& s : paper_mean_inconsistencies(p)) odd += (odd.empty() ? "" : "; ") + s;
+    if (!odd.empty()) out.push_back("Paper check: Means that are not the frame-weighted mean of their categories: " + odd);
   }
   return out;
 }
@@ -132,7 +135,8 @@ std::string render_markdown(const EvalResult& r, const ReportOptions& options) {
     o << "\n";
     for (const DisplayRow& row : t.rows) {
       const std::string label = row.kind == RowKind::ours ? md_escape(row.label) : "&nbsp;&nbsp;" + md_escape(row.label);
-      if (is_var_table(t)) o << "| " << md_escape(row.bucket) << " | " << md_escape(row.note);
+      if (is_var_table(t) && row.kind == RowKind::ours) o << "| " << md_escape(row.bucket) << " | " << md_escape(row.note);
+      else if (is_var_table(t)) o << "| | " << label;
       else o << "| " << label;
       if (!main && !is_var_table(t)) o << " | " << (row.kind == RowKind::ours ? md_escape(row.bucket) : "");
       if (!main) o << " | " << (row.kind == RowKind::ours ? thousands(row.frames) : "");
@@ -167,7 +171,8 @@ std::string render_latex(const EvalResult& r, const ReportOptions& options) {
       if (!main && !var && row.bucket != last_bucket) o << "\\midrule\n";
       last_bucket = row.bucket;
       if (var) {
-        o << latex_escape(row.bucket) << " & " << latex_escape(row.note);
+        if (row.kind == RowKind::ours) o << latex_escape(row.bucket) << " & " << latex_escape(row.note);
+        else o << " & \\quad " << latex_escape(row.label);
       } else {
         o << (row.kind == RowKind::ours ? latex_escape(row.label) : "\\quad " + latex_escape(row.label));
         if (!main) o << " & " << (row.kind == RowKind::ours ? latex_escape(row.bucket) : "");

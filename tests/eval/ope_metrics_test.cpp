@@ -114,4 +114,12 @@ TEST(OpeMetrics, PooledMeanReproducesThePapersFrameWeightedMean) {
   EXPECT_NEAR(mean->precision, m2->results.at("Mean")->precision, 0.005);
 }
 
+TEST(OpeMetrics, PaperMeansCheckedAgainstTheirCategories) {
+  // M2Track and BAT check out (PROTOCOL section 3); these three do not.
+  EXPECT_EQ(sot::eval::paper_mean_inconsistencies(sot::eval::paper_tables()),
+            (std::vector<std::string>{"PTT success: Mean 36.33, frame-weighted 36.316",
+                                      "GLT-T precision: Mean 54.33, frame-weighted 54.174",
+                                      "Baseline (P2P, reimplemented) precision: Mean 71.19, frame-weighted 71.394"}));
+}
+
 }  // namespace

@@ -73,7 +73,8 @@ TEST_F(Reports, MarkdownHasTheTableOneLayoutAndStartsWithTheFingerprint) {
   ASSERT_NE(mvc, std::string::npos);
   EXPECT_NE(md.find("\n| M2Track | <u>"), std::string::npos);
   // Paper rows follow matched trackers, with the difference; unmatched trackers have none.
-  EXPECT_NE(md.find("| &nbsp;&nbsp;paper: MVCTrack | 66.76 / 73.76 | 47.34 / 76.64 | 61.20 / 73.22 |"), std::string::npos);
+  // Columns other than Table I's five: the paper's Mean (over those five) is not shown.
+  EXPECT_NE(md.find("| &nbsp;&nbsp;paper: MVCTrack | 66.76 / 73.76 | 47.34 / 76.64 | - / - |"), std::string::npos);
   EXPECT_NE(md.find("| &nbsp;&nbsp;paper: M2Track | 55.85 / 65.09 |"), std::string::npos);
   EXPECT_NE(md.find("difference (ours - paper)"), std::string::npos);
   EXPECT_EQ(md.find("paper: Mine"), std::string::npos);
@@ -135,6 +136,27 @@ TEST_F(Reports, WritesEveryFileAndPngPlots) {
   if (!std::getenv("SOTBENCH_KEEP_REPORT")) std::filesystem::remove_all(dir);
 }
 
+TEST_F(Reports, PaperRowsForVariablesAndSmallObjects) {
+  // Strategy runs (Table II) and a Bicycle column (Table III next to Table I).
+  GroundTruth g2 = make_gt();
+  g2.categories = {"Pedestrian", "Bicycle"};
+  for (auto& t : g2.tracklets) t.category = t.category == "Car" ? "Bicycle" : "Pedestrian";
+  const GroundTruthIndex i2(g2);
+  PredictionSet s1 = shifted(g2, "MVCTrack", 0.3), s3 = shifted(g2, "MVCTrack", 0.1);
+  s1.runs[0].variant = "s1";
+  s3.runs[0].variant = "s3";
+  s1.var_sets.push_back({{"strategy", "1"}});
+  s3.var_sets.push_back({{"strategy", "3"}});
+  for (auto& r : s1.records) r.vars = 1;
+  for (auto& r : s3.records) r.vars = 1;
+  const EvalResult res = evaluate(i2, {s1, s3, shifted(g2, "MVCTrack", 0.2)}, {});
+  const std::string md = render_markdown(res, options);
+  EXPECT_NE(md.find("| | &nbsp;&nbsp;paper: strategy 3 |  | 47.34 / 76.64 | - / - | - / - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| | &nbsp;&nbsp;paper: strategy 1 |  | 45.59 / 74.64 | - / - | - / - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| &nbsp;&nbsp;paper: MVCTrack | 47.34 / 76.64 | 52.16 / 77.21 | - / - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1 | MVCTrack [s1] | 20 |"), std::string::npos) << md;
+}
+
 TEST(PaperReference, MatchesTrackerNames) {
   const auto& p = paper_tables();
   EXPECT_EQ(p.table1_frames.at("Mean"), 117278);
@@ -145,6 +167,10 @@ TEST(PaperReference, MatchesTrackerNames) {
   EXPECT_EQ(find_paper_row(p, "unknown-tracker", {}), nullptr);
   EXPECT_FALSE(find_paper_row(p, "V2B", {})->results.at("Bus").has_value());
   EXPECT_EQ(find_paper_range_row(p, "M2Track", ">= 30 m")->results.at("Car")->success, 57.24);
+  EXPECT_EQ(find_paper_var_row(p, "strategy", "2")->results.at("Car")->success, 65.59);
+  EXPECT_EQ(find_paper_var_row(p, "resolution", "800x450")->results.at("Pedestrian")->precision, 75.31);
+  EXPECT_EQ(find_paper_var_row(p, "lambda", "120"), nullptr);
+  EXPECT_EQ(find_paper_small_objects_row(p, "M2Track")->results.at("Bicycle")->success, 36.32);
 }
 
 }  // namespace
