@@ -238,7 +238,7 @@ void fill(const ScreenTriangle& t, Target& tg, int row0, int row1) {
     std::int32_t* ids = tg.object + static_cast<std::ptrdiff_t>(py) * tg.width;
     int px = x0;
 #if defined(__SSE2__)
-    if constexpr (!kAppearance) {  // four pixels at a time; same arithmetic as the scalar loop
+    {  // four pixels at a time; the appearance is written only for the pixels that won
       const __m128 vau = _mm_set1_ps(au), vrow = _mm_set1_ps(w_row), four = _mm_set1_ps(4.0f);
       const __m128i vobj = _mm_set1_epi32(object);
       __m128 vpx = _mm_setr_ps(static_cast<float>(px), static_cast<float>(px + 1), static_cast<float>(px + 2),
@@ -252,6 +252,14 @@ void fill(const ScreenTriangle& t, Target& tg, int row0, int row1) {
         __m128i* id4 = reinterpret_cast<__m128i*>(ids + px);
         _mm_storeu_si128(id4, _mm_or_si128(_mm_and_si128(m, vobj), _mm_andnot_si128(m, _mm_loadu_si128(id4))));
         vpx = _mm_add_ps(vpx, four);
+        if constexpr (kAppearance) {
+          const int won = _mm_movemask_ps(nearer);
+          for (int k = 0; k < 4; ++k) {
+            if (!((won >> k) & 1)) continue;
+            tg.shade[static_cast<std::ptrdiff_t>(py) * tg.width + px + k] = t.shade;
+            tg.color[static_cast<std::ptrdiff_t>(py) * tg.width + px + k] = cv::Vec3b(t.color[0], t.color[1], t.color[2]);
+          }
+        }
       }
     }
 #endif

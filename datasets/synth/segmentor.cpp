@@ -100,6 +100,35 @@ int contacts(const cv::Mat1i& ids, int a, int b, cv::Rect region) {
   return n;
 }
 
+/// Mean of a binary image (non-zero = 1) over grid x grid cells with integer pixel edges, in
+/// 0..255 (cells narrower than a pixel take the nearest pixel).
+cv::Mat1b grid_average(const cv::Mat1b& bin, int grid) {
+  const int W = bin.cols, H = bin.rows;
+  auto edges = [grid](int n) {
+    std::vector<int> e(static_cast<std::size_t>(grid) + 1);
+    for (int i = 0; i <= grid; ++i) e[i] = static_cast<int>(static_cast<std::int64_t>(i) * n / grid);
+    return e;
+  };
+  const std::vector<int> xe = edges(W), ye = edges(H);
+  cv::Mat1b out(grid, grid);
+  std::vector<std::int32_t> column_sums(static_cast<std::size_t>(W));
+  for (int j = 0; j < grid; ++j) {
+    const int y0 = std::min(ye[j], H - 1), y1 = std::max(y0 + 1, ye[j + 1]);
+    std::fill(column_sums.begin(), column_sums.end(), 0);
+    for (int y = y0; y < y1; ++y) {
+      const std::uint8_t* row = bin.ptr<std::uint8_t>(y);
+      for (int x = 0; x < W; ++x) column_sums[x] += row[x] != 0;
+    }
+    for (int i = 0; i < grid; ++i) {
+      const int x0 = std::min(xe[i], W - 1), x1 = std::max(x0 + 1, xe[i + 1]);
+      std::int64_t sum = 0;
+      for (int x = x0; x < x1; ++x) sum += column_sums[x];
+      out(j, i) = static_cast<std::uint8_t>((sum * 255 + (x1 - x0) * (y1 - y0) / 2) / ((x1 - x0) * (y1 - y0)));
+    }
+  }
+  return out;
+}
+
 /// Mask R-CNN style prediction of the mask of `truth` (a binary mask over `truth_box`): soft mask
 /// on a grid over a jittered box, noise, upsampling, a jittered threshold, erosion or dilation.
 /// Returns false when nothing is left.
@@ -117,21 +146,21 @@ bool predict_mask(const cv::Mat1b& truth, const cv::Rect& truth_box, const cv::S
   const cv::Rect common = box & truth_box;
   if (common.area() == 0) return false;
   truth(common - truth_box.tl()).copyTo(in_box(common - box.tl()));
+  // Soft mask on the grid (area average), noise, back to the box size (bilinear) and threshold;
+  // the full-resolution steps run on 8-bit images (soft values in 1/255 steps).
   const int grid = p.mask_grid;
-  cv::Mat1f soft;
-  cv::Mat1b(in_box != 0).convertTo(soft, CV_32F, 1.0 / 255.0);
-  cv::resize(soft, soft, cv::Size(grid, grid), 0, 0, cv::INTER_AREA);
+  const cv::Mat1b small = grid_average(in_box, grid);
+  cv::Mat1b soft(grid, grid);
   for (int r = 0; r < grid; ++r)
-    for (int c = 0; c < grid; ++c) soft(r, c) += static_cast<float>(p.mask_noise * rng.normal());
-  cv::Mat1f up;
+    for (int c = 0; c < grid; ++c) soft(r, c) = cv::saturate_cast<std::uint8_t>(small(r, c) + 255.0 * p.mask_noise * rng.normal());
+  cv::Mat1b up;
   cv::resize(soft, up, box.size(), 0, 0, cv::INTER_LINEAR);
   const double threshold = p.mask_threshold + p.mask_threshold_jitter * rng.normal();
   cv::Mat1b mask;
-  cv::threshold(up, up, threshold, 1.0, cv::THRESH_BINARY);
-  up.convertTo(mask, CV_8U);
+  cv::compare(up, cv::Scalar(255.0 * threshold), mask, cv::CMP_GT);
   const int radius = p.boundary_px_max > 0 ? rng.below(2 * p.boundary_px_max + 1) - p.boundary_px_max : 0;
   if (radius != 0) {
-    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * std::abs(radius) + 1, 2 * std::abs(radius) + 1));
+    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * std::abs(radius) + 1, 2 * std::abs(radius) + 1));
     if (radius > 0) {
       cv::dilate(mask, mask, kernel);
     } else {

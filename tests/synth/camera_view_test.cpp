@@ -175,6 +175,13 @@ TEST(CameraView, RandomScenesMatchRayOracle) {
     const RenderedView view = render_view(cam, w, 4);
     const Comparison c = compare(cam, w, view);
     EXPECT_EQ(c.mismatches, 0) << "scene " << scene;
+    // Masks do not depend on whether the appearance is rendered too.
+    RenderOptions lean;
+    lean.appearance = false;
+    const RenderedView ids_only = render_view(cam, w, 4, lean);
+    EXPECT_EQ(cv::countNonZero(view.object != ids_only.object), 0);
+    EXPECT_EQ(cv::countNonZero(view.depth != ids_only.depth), 0);
+    EXPECT_EQ(view.unoccluded_pixels, ids_only.unoccluded_pixels);
     EXPECT_LT(c.ambiguous, cam.width * cam.height / 8) << "scene " << scene;
   }
 }
