@@ -23,13 +23,13 @@ struct WorldParams {
   double turn_prob = 0.35;                   ///< chance that a route piece is a 90 deg turn at an intersection
   double curve_prob = 0.25;                  ///< chance that a route piece is a gentle curve
   // Static occluders
-  double building_prob = 0.62;               ///< chance that a frontage lot holds a building
+  double building_prob = 0.5;                ///< chance that a frontage lot holds a building
   double parking_lot_prob = 0.07;            ///< chance that a frontage lot is a parking lot of parked cars
   double building_height_min_m = 5.0;        ///< building height range [m]
   double building_height_max_m = 40.0;
   double wall_prob = 0.25;                   ///< chance of a wall along an empty / vegetated lot
   double tree_spacing_m = 11.0;              ///< spacing of street trees where a side has them [m]
-  double tree_side_prob = 0.5;               ///< share of road sides with street trees
+  double tree_side_prob = 0.35;              ///< share of road sides with street trees
   double pole_spacing_m = 30.0;              ///< spacing of street lights / poles [m]
   // Agents
   double moving_vehicles_per_100m_lane = 0.9;    ///< density of moving vehicles per lane [1/100 m]
@@ -66,7 +66,7 @@ struct LidarParams {
   double range_noise_m = 0.02;               ///< standard deviation of the range noise [m]
   double dropout_prob = 0.015;               ///< random loss of a return
   double detection_range_m = 85.0;           ///< range at which a surface of reflectivity 0.1 at normal incidence returns with probability 1 - 1/e [m]
-  double intensity_scale = 210.0;            ///< intensity = scale * reflectivity * (0.35 + 0.65 |cos incidence|) * noise, clamped to 0..255
+  double intensity_scale = 225.0;            ///< intensity = scale * reflectivity * (0.35 + 0.65 |cos incidence|) * noise, clamped to 0..255
   double intensity_noise_sd = 0.3;           ///< log-normal noise of the intensity
 };
 

@@ -209,6 +209,13 @@ GenerationResult generate_dataset(const GeneratorConfig& config, const Generatio
   {
     const auto t0 = std::chrono::steady_clock::now();
     nuscenes::write_tables(tables, options.dataroot, result.version);
+    // The official devkit also loads map.json (it links each log to a map); there is no map image.
+    nlohmann::json map = nlohmann::json::array();
+    nlohmann::json log_tokens = nlohmann::json::array();
+    for (const auto& l : tables.log) log_tokens.push_back(l.token.str());
+    map.push_back({{"category", "semantic_prior"}, {"token", make_token("sotbench-synth/map/" + config.preset, options.seed).str()},
+                   {"filename", ""}, {"log_tokens", log_tokens}});
+    write_file_atomically(options.dataroot + "/" + result.version + "/map.json", map.dump(1) + "\n");
     result.times.write_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
 

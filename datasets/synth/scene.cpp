@@ -178,6 +178,8 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
   nuscenes::Scene scene;
   scene.token = tokens_("scene", scene_idx, 0);
   scene.name = job.name;
+  scene.description = "generated (sotbench synth, preset " + config_.preset + ", seed " + std::to_string(options_.seed) + "): " +
+                      std::to_string(world.roads.size()) + " roads, " + std::to_string(world.agents.size()) + " agents";
   scene.log_token = job.log_token;
   scene.nbr_samples = job.keyframes;
   for (int k = 0; k < job.keyframes; ++k) {

@@ -72,6 +72,11 @@ TEST_F(TinyDataset, LoadsWithTheReaderLikeRealNuScenes) {
     EXPECT_EQ(s.nbr_samples, 10);
   }
   EXPECT_EQ(t.log.at(0).location, "synthetic-city");
+  // The devkit's extra table: one map record linking every log.
+  const auto map = nlohmann::json::parse(sot::read_file(root_ + "/v1.0-synth-tiny/map.json"));
+  ASSERT_EQ(map.size(), 1u);
+  EXPECT_EQ(map[0].at("log_tokens").size(), t.log.size());
+  EXPECT_EQ(map[0].at("log_tokens")[0].get<std::string>(), t.log[0].token.str());
   EXPECT_NE(t.log.at(0).logfile.find("synth-tiny-3"), std::string::npos);
   // Every sample has a LIDAR_TOP and six camera keyframes; each sample_data its own ego pose at its timestamp.
   for (sot::nuscenes::Index s = 0; s < static_cast<sot::nuscenes::Index>(t.sample.size()); ++s) {
