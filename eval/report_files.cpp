@@ -1,6 +1,8 @@
 // Writes every report file of an evaluation.
 #include <filesystem>
 
+#include <tbb/parallel_for.h>
+
 #include "eval/report.hpp"
 #include "eval/report_model.hpp"
 #include "src/core/atomic_file.hpp"
@@ -25,7 +27,10 @@ std::vector<std::string> write_reports(const EvalResult& result, const std::stri
   std::vector<int> columns{-1};
   if (options.plots_per_category)
     for (int c = 0; c < static_cast<int>(result.categories.size()); ++c) columns.push_back(c);
-  for (const int c : columns) {
+  // Rendering dominates (about 25 ms a plot): render in parallel, write in order.
+  std::vector<std::string> names(2 * columns.size()), pngs(2 * columns.size());
+  tbb::parallel_for(std::size_t{0}, columns.size(), [&](std::size_t k) {
+    const int c = columns[k];
     std::vector<CurveSeries> success, precision;
     for (const ResultRow& row : main.rows) {
       const bool covered = c < 0 ? row.mean_covered() : static_cast<bool>(row.covered[c]);
@@ -41,9 +46,12 @@ std::vector<std::string> write_reports(const EvalResult& result, const std::stri
     else
       frames = result.gt_frames[c];
     const std::string suffix = " - " + name + " [" + report::thousands(frames) + " frames]";
-    put("success_" + name + ".png", render_curve_png("Success" + suffix, false, success));
-    put("precision_" + name + ".png", render_curve_png("Precision" + suffix, true, precision));
-  }
+    names[2 * k] = "success_" + name + ".png";
+    pngs[2 * k] = render_curve_png("Success" + suffix, false, success);
+    names[2 * k + 1] = "precision_" + name + ".png";
+    pngs[2 * k + 1] = render_curve_png("Precision" + suffix, true, precision);
+  });
+  for (std::size_t i = 0; i < names.size(); ++i) put(names[i], pngs[i]);
   return written;
 }
 

@@ -120,6 +120,15 @@ void BM_EvaluateOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateOnly)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(5);
 
+// One 1000 x 760 PNG with three curves (the reports write 2 x (1 + categories) of them).
+void BM_RenderPlot(benchmark::State& state) {
+  std::vector<CurveSeries> series(3);
+  for (int s = 0; s < 3; ++s)
+    for (int i = 0; i < kNumThresholds; ++i) series[s].curve[i] = 1.0 - i * (0.03 + 0.01 * s);
+  for (auto _ : state) benchmark::DoNotOptimize(render_curve_png("Success - Mean", false, series).size());
+}
+BENCHMARK(BM_RenderPlot)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
