@@ -94,6 +94,7 @@ void run(benchmark::State& state, const std::string& file, bool plots) {
     benchmark::DoNotOptimize(files.size());
   }
   state.counters["frames"] = static_cast<double>(index.num_frames());
+  state.counters["tracklets"] = static_cast<double>(f.gt.tracklets.size());
   state.SetItemsProcessed(state.iterations() * static_cast<long>(index.num_frames()));
 }
 
