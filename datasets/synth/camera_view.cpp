@@ -432,6 +432,12 @@ std::vector<float> ground_rows(const std::array<double, 3>& g, int height) {
   return rows;
 }
 
+// floor() without a libm call (baseline x86-64 has no SSE4.1 round); |v| < 2^31.
+inline int fast_floor(float v) {
+  const int i = static_cast<int>(v);
+  return i - (v < static_cast<float>(i));
+}
+
 /// First fill of rows [row0, row1]: the ground's 1/z (0 = sky), no agent, and the appearance.
 void fill_ground_and_sky(const CameraModel& camera, const std::vector<float>& rows, float g0, bool appearance, RenderedView& view,
                          int row0, int row1) {
@@ -449,18 +455,26 @@ void fill_ground_and_sky(const CameraModel& camera, const std::vector<float>& ro
     const double up = std::clamp(1.0 - static_cast<double>(y) / camera.height, 0.0, 1.0);
     const cv::Vec3b sky(static_cast<std::uint8_t>(235 - 20 * up), static_cast<std::uint8_t>(215 - 45 * up),
                         static_cast<std::uint8_t>(200 - 80 * up));
+    // Ground point of pixel x: origin + (r0 + x * rx) / (1/z), in float (only the tile parity is used).
     const Eigen::Vector3d r0 = ray * Eigen::Vector3d(0.5, y + 0.5, 1.0), rx = ray.col(0);
-    for (int x = 0; x < camera.width; ++x) {
-      if (inv_depth[x] == 0.0f) {
-        shade[x] = 255;
-        color[x] = sky;
-        continue;
-      }
-      // Asphalt in 4 m tiles of slightly different brightness, so distance and motion read well.
-      const Eigen::Vector3d p = origin + (r0 + static_cast<double>(x) * rx) / static_cast<double>(inv_depth[x]);
-      const int tile = static_cast<int>(std::floor(p.x() / 4.0)) + static_cast<int>(std::floor(p.y() / 4.0));
-      shade[x] = (tile & 1) ? 200 : 186;
-      color[x] = cv::Vec3b(112, 116, 118);
+    const float ox = static_cast<float>(origin.x() / 4.0), oy = static_cast<float>(origin.y() / 4.0);
+    const float r0x = static_cast<float>(r0.x() / 4.0), r0y = static_cast<float>(r0.y() / 4.0);
+    const float rxx = static_cast<float>(rx.x() / 4.0), rxy = static_cast<float>(rx.y() / 4.0);
+    const cv::Vec3b asphalt(112, 116, 118);
+    // 1/z of the ground is linear along the row, so its pixels form one run [g0x, g1x).
+    int g0x = 0, g1x = camera.width;
+    while (g0x < camera.width && inv_depth[g0x] == 0.0f) ++g0x;
+    while (g1x > g0x && inv_depth[g1x - 1] == 0.0f) --g1x;
+    std::fill(color, color + g0x, sky);
+    std::fill(color + g0x, color + g1x, asphalt);
+    std::fill(color + g1x, color + camera.width, sky);
+    std::fill(shade, shade + g0x, std::uint8_t{255});
+    std::fill(shade + g1x, shade + camera.width, std::uint8_t{255});
+    // Asphalt in 4 m tiles of slightly different brightness, so distance and motion read well.
+    for (int x = g0x; x < g1x; ++x) {
+      const float z = 1.0f / inv_depth[x], fx = static_cast<float>(x);
+      const int tile = fast_floor(ox + (r0x + fx * rxx) * z) + fast_floor(oy + (r0y + fx * rxy) * z);
+      shade[x] = static_cast<std::uint8_t>(186 + 14 * (tile & 1));
     }
   }
 }
