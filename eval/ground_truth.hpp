@@ -29,7 +29,7 @@ struct GtTracklet {
 struct GroundTruth {
   std::vector<GtTracklet> tracklets;
   std::vector<std::string> categories;     ///< column order of the tables (every category evaluated)
-  std::vector<std::string> protocol_lines; ///< dataset fingerprint: version, split, rule, counts
+  std::vector<std::string> protocol_lines; ///< dataset fingerprint lines as printed: version, split, rule
 };
 
 /// Flat frame numbering over all tracklets and the lookup (tracklet token, sample token) -> frame.

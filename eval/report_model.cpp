@@ -161,8 +161,10 @@ std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOpt
       else if (p && t.id != "main") p = nullptr;
       if (!p) continue;
       DisplayRow pr = paper_row(*p, d.columns, r.bucket);
-      // The paper's Mean pools Table I's five categories: show it only over the same columns.
-      if (result.categories != std::vector<std::string>{"Car", "Pedestrian", "Truck", "Trailer", "Bus"})
+      // The paper's Mean pools Table I's five categories: show it only over the same columns, all
+      // with frames.
+      if (result.categories != std::vector<std::string>{"Car", "Pedestrian", "Truck", "Trailer", "Bus"} ||
+          std::find(result.gt_frames.begin(), result.gt_frames.end(), 0L) != result.gt_frames.end())
         pr.values.back() = Value{};
       if (extra) {
         for (std::size_t c = 0; c < d.columns.size(); ++c) {

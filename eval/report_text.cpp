@@ -12,7 +12,7 @@ using namespace report;
 
 std::vector<std::string> fingerprint_lines(const EvalResult& r, const ReportOptions& options) {
   std::vector<std::string> out;
-  for (const auto& l : r.protocol_lines) out.push_back("Dataset: " + l);
+  out.insert(out.end(), r.protocol_lines.begin(), r.protocol_lines.end());
   std::string counts;
   long frames = 0;
   int tracklets = 0;

@@ -68,7 +68,7 @@ void run(const EvalOptions& o) {
   const auto set = sot::nuscenes::build_tracklets(dataset, selection, categories);
   const auto& fp = set.fingerprint;
   const sot::eval::GroundTruth gt = sot::eval::ground_truth_from(
-      set, categories, {"nuScenes " + fp.version + " (" + o.dataroot + "), split " + fp.split, "tracklet rule: " + fp.rule});
+      set, categories, {"Dataset: nuScenes " + fp.version + " (" + o.dataroot + "), split " + fp.split, "Tracklet rule: " + fp.rule});
   const sot::eval::GroundTruthIndex index(gt);
 
   std::vector<sot::eval::PredictionSet> predictions;

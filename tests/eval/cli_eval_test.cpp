@@ -49,6 +49,7 @@ struct CliEval : ::testing::Test {
 
 TEST_F(CliEval, GroundTruthScores100AndWritesEveryReport) {
   const auto r = eval("--predictions " + write("gt.jsonl", lines) + " --reference paper");
+  // Trailer and Bus have no frames here: the paper's Mean (over five categories) is not shown.
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("GT: Car 100.00 / 100.00 Pedestrian 100.00 / 100.00 Truck 100.00 / 100.00 Trailer - / - Bus - / - "
                           "| Mean 100.00 / 100.00"),
@@ -64,6 +65,7 @@ TEST_F(CliEval, GroundTruthScores100AndWritesEveryReport) {
   EXPECT_NE(md.find("| GT | 100.00 / 100.00 | 100.00 / 100.00 | 100.00 / 100.00 | - / - | - / - | 100.00 / 100.00 |"),
             std::string::npos) << md;
   EXPECT_NE(md.find("By experiment variable 'cues'"), std::string::npos);
+  EXPECT_NE(md.find("- Tracklet rule: first annotation"), std::string::npos) << md;
 }
 
 TEST_F(CliEval, CsvPredictionsAndFirstFramesOptional) {

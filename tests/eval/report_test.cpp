@@ -19,7 +19,7 @@ using namespace sot::eval;
 GroundTruth make_gt() {
   GroundTruth gt;
   gt.categories = {"Car", "Pedestrian"};
-  gt.protocol_lines = {"version v-test, split val, rule first annotation has >= 1 lidar point"};
+  gt.protocol_lines = {"Dataset: version v-test, split val, rule first annotation has >= 1 lidar point"};
   for (int i = 0; i < 4; ++i) {
     GtTracklet t;
     t.token = sot::make_token("inst", i);
