@@ -71,7 +71,8 @@ struct ViewObject {
 
 /// The masks of one camera image. Deterministic in `seed`. Instances come in decreasing score order.
 /// `objects` is indexed by agent id and must cover every id of the view. The instances' boxes are
-/// the segmentor's (jittered) boxes; each mask lies inside its box.
+/// the segmentor's (jittered) boxes; each mask lies inside its box. The file's width and height are
+/// the view's; its sample_data_token is left for the caller to fill.
 masks::MaskFile simulate_segmentor(const RenderedView& view, const std::vector<ViewObject>& objects,
                                    const SegmentorParams& params, std::uint64_t seed);
 
