@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The main job: build sotbench (Release), generate the default dataset (the `mini` preset, 10 scenes
+# with official val scene names), build the protocol's tracklets on it and evaluate every run found
+# under results/runs/ (tracker predictions), printing the tables.
+# Environment: DATA_DIR (default data/), PRESET (default mini), SEED (default 0), BUILD_DIR (default build).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${BUILD_DIR:-build}
+preset=${PRESET:-mini}
+seed=${SEED:-0}
+data=${DATA_DIR:-data}/synth-${preset}-seed${seed}
+version=v1.0-synth-${preset}
+out=results/${preset}
+launcher=()
+if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+
+echo "== build =="
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" >/dev/null
+cmake --build "$build" --target sotbench -j"$(nproc)"
+sotbench=$build/src/app/sotbench
+
+echo "== generate the ${preset} dataset (seed ${seed}) into ${data} =="
+if [ -f "$data/generation_report.json" ] && [ -d "$data/$version" ]; then
+  echo "already generated (remove $data to regenerate; generation is deterministic)"
+else
+  rm -rf "$data"
+  "$sotbench" generate --preset "$preset" --seed "$seed" --out "$data"
+fi
+mkdir -p "$out"
+cp "$data/generation_report.json" "$out/generation_report.json.tmp" && mv "$out/generation_report.json.tmp" "$out/generation_report.json"
+
+echo "== protocol fingerprint (split val) =="
+"$sotbench" tracklets --dataroot "$data" --version "$version" --split val --json "$out/fingerprint.json"
+
+echo "== experiments =="
+shopt -s nullglob
+runs=(results/runs/"$preset"/*.jsonl results/runs/"$preset"/*.csv)
+if [ ${#runs[@]} -eq 0 ]; then
+  echo "no tracker predictions under results/runs/$preset/ yet: trackers are registered by later issues;"
+  echo "evaluate any tracker's predictions with: $sotbench eval --dataroot $data --version $version --predictions FILE --out DIR"
+else
+  args=()
+  for r in "${runs[@]}"; do args+=(--predictions "$r"); done
+  "$sotbench" eval --dataroot "$data" --version "$version" "${args[@]}" --out "$out/eval" --reference paper
+  cat "$out/eval/report.md"
+fi
