@@ -254,15 +254,6 @@ void parse_record(json::od::object& object, Record& record) {
   matcher.require(required_mask<Record>());
 }
 
-template <class Record>
-std::string token_text(const Record& r) {
-  if constexpr (std::is_same_v<Record, Visibility>) {
-    return r.token;
-  } else {
-    return r.token.str();
-  }
-}
-
 std::string describe(simdjson::error_code code) {
   switch (code) {
     case simdjson::UTF8_ERROR:

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "datasets/nuscenes/json_chunks.hpp"
@@ -49,5 +50,15 @@ std::size_t min_record_bytes();
 /// The table's file name without ".json" ("sample_data").
 template <class Record>
 const char* table_name();
+
+/// A record's token as written in its table (visibility tokens are "1".."4", not 32 hex digits).
+template <class Record>
+std::string token_text(const Record& r) {
+  if constexpr (std::is_same_v<Record, Visibility>) {
+    return r.token;
+  } else {
+    return r.token.str();
+  }
+}
 
 }  // namespace sot::nuscenes::detail

@@ -141,15 +141,6 @@ void write(TableWriter& w, const SampleAnnotation& r) {
 }
 
 template <class Record>
-std::string token_text(const Record& r) {
-  if constexpr (std::is_same_v<Record, Visibility>) {
-    return r.token;
-  } else {
-    return r.token.str();
-  }
-}
-
-template <class Record>
 void write_table(const std::vector<Record>& records, const std::filesystem::path& dir) {
   const std::string file = (dir / (std::string(detail::table_name<Record>()) + ".json")).string();
   TableWriter w(file);
@@ -159,7 +150,7 @@ void write_table(const std::vector<Record>& records, const std::filesystem::path
     try {
       write(w, records[i]);
     } catch (const json::UnwritableValue& e) {
-      throw InputError(file, "token " + token_text(records[i]) + ": field \"" + e.field + "\"",
+      throw InputError(file, "token " + detail::token_text(records[i]) + ": field \"" + e.field + "\"",
                        "not a finite number, which JSON cannot hold");
     }
     w.end_record();
