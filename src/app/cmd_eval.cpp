@@ -11,22 +11,20 @@
 #include "eval/report.hpp"
 #include "eval/tracklet_adapter.hpp"
 #include "src/app/command.hpp"
+#include "src/app/dataset_options.hpp"
 #include "src/core/error.hpp"
 
 namespace {
 
 struct EvalOptions {
-  std::string dataroot, version = "v1.0-trainval", split = "val", out = "eval-out", overlap = "reference", error = "3d";
+  sot::app::DatasetOptions data;
+  std::string out = "eval-out", overlap = "reference", error = "3d";
   std::string reference, default_tracker;
-  std::vector<std::string> predictions, scenes, by_var, paper_names;
-  std::vector<std::string> categories{"Car", "Pedestrian", "Truck", "Trailer", "Bus"};
+  std::vector<std::string> predictions, by_var, paper_names;
   std::vector<double> range_edges{30.0};
   std::vector<int> density_edges{50, 300};
   bool allow_missing = false, no_plots = false;
-  int threads = 0;
 };
-
-const std::vector<std::string> kAllCategories{"Car", "Pedestrian", "Truck", "Trailer", "Bus", "Bicycle", "Motorcycle"};
 
 void run(const EvalOptions& o) {
   sot::eval::EvalConfig config;
@@ -40,7 +38,7 @@ void run(const EvalOptions& o) {
   config.density_edges = o.density_edges;
   config.var_breakdowns = o.by_var;
   config.allow_missing = o.allow_missing;
-  config.threads = o.threads;
+  config.threads = o.data.threads;
 
   sot::eval::ReportOptions report;
   if (!o.reference.empty() && o.reference != "paper")
@@ -55,20 +53,12 @@ void run(const EvalOptions& o) {
   report.inputs = o.predictions;
   report.plots = !o.no_plots;
 
-  std::vector<std::string> categories = o.categories;
-  if (categories.size() == 1 && categories[0] == "all") categories = kAllCategories;
-
   // Ground truth: the protocol's tracklets, through the thin adapter.
-  sot::nuscenes::LoadOptions load;
-  load.threads = o.threads;
-  const auto dataset = sot::nuscenes::Dataset::open(o.dataroot, o.version, load);
-  sot::nuscenes::SceneSelection selection;
-  selection.split = o.scenes.empty() ? o.split : "custom";
-  selection.scene_names = o.scenes;
-  const auto set = sot::nuscenes::build_tracklets(dataset, selection, categories);
-  const auto& fp = set.fingerprint;
+  const auto loaded = sot::app::load_tracklets(o.data);
+  const auto& fp = loaded.set.fingerprint;
   const sot::eval::GroundTruth gt = sot::eval::ground_truth_from(
-      set, categories, {"Dataset: nuScenes " + fp.version + " (" + o.dataroot + "), split " + fp.split, "Tracklet rule: " + fp.rule});
+      loaded.set, loaded.categories,
+      {"Dataset: nuScenes " + fp.version + " (" + o.data.dataroot + "), split " + fp.split, "Tracklet rule: " + fp.rule});
   const sot::eval::GroundTruthIndex index(gt);
 
   std::vector<sot::eval::PredictionSet> predictions;
@@ -104,13 +94,10 @@ const sot::app::RegisterCommand kEval(
     "eval", "Score saved predictions (OPE Success / Precision) and write Markdown, LaTeX, CSV, JSON and PNG reports",
     [](CLI::App& sub) {
       auto o = std::make_shared<EvalOptions>();
-      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (folder holding the version folder)")->required();
-      sub.add_option("--version", o->version, "version folder, e.g. v1.0-trainval, v1.0-mini")->capture_default_str();
+      o->data.categories = {"Car", "Pedestrian", "Truck", "Trailer", "Bus"};  // Table I
+      sot::app::add_dataset_options(sub, o->data);
       sub.add_option("--predictions", o->predictions, "predictions file (.jsonl or .csv; repeatable)")->required();
       sub.add_option("--out", o->out, "folder for the report files")->capture_default_str();
-      sub.add_option("--split", o->split, "official split (val, mini_val, ...) or 'all'")->capture_default_str();
-      sub.add_option("--scenes", o->scenes, "explicit scene names (overrides --split)");
-      sub.add_option("--categories", o->categories, "tracking categories, or 'all' for the seven (default: Table I's five)");
       sub.add_option("--overlap", o->overlap, "overlap: reference ([cz-h, cz]), centred ([cz-h/2, cz+h/2]) or bev")
           ->capture_default_str();
       sub.add_option("--error", o->error, "error: 3d or bev centre distance")->capture_default_str();
@@ -124,7 +111,6 @@ const sot::app::RegisterCommand kEval(
       sub.add_option("--tracker", o->default_tracker, "tracker name for records without one (default: the file's stem)");
       sub.add_flag("--allow-missing", o->allow_missing, "count missing frames as overlap 0 / error infinity");
       sub.add_flag("--no-plots", o->no_plots, "do not write the PNG plots");
-      sub.add_option("--threads", o->threads, "threads (0 = all; results do not depend on it)")->capture_default_str();
       sub.callback([o] { run(*o); });
     });
 

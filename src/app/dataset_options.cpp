@@ -1,0 +1,31 @@
+#include "src/app/dataset_options.hpp"
+
+#include "datasets/nuscenes/protocol_data.hpp"
+
+namespace sot::app {
+
+void add_dataset_options(CLI::App& sub, DatasetOptions& o) {
+  sub.add_option("--dataroot", o.dataroot, "nuScenes dataroot (folder holding the version folder)")->required();
+  sub.add_option("--version", o.version, "version folder, e.g. v1.0-trainval, v1.0-mini, v1.0-synth-mini")->capture_default_str();
+  sub.add_option("--split", o.split, "official split (val, train_track, mini_val, ...) or 'all'")->capture_default_str();
+  sub.add_option("--scenes", o.scenes, "explicit scene names (overrides --split)");
+  sub.add_option("--categories", o.categories, "tracking categories, or 'all' for the seven")->capture_default_str();
+  sub.add_option("--threads", o.threads, "threads (0 = all; results do not depend on it)")->capture_default_str();
+}
+
+LoadedTracklets load_tracklets(const DatasetOptions& o) {
+  nuscenes::LoadOptions load;
+  load.threads = o.threads;
+  nuscenes::Dataset dataset = nuscenes::Dataset::open(o.dataroot, o.version, load);
+  nuscenes::SceneSelection selection;
+  selection.split = o.scenes.empty() ? o.split : "custom";
+  selection.scene_names = o.scenes;
+  std::vector<std::string> categories = o.categories;
+  if (categories.empty() || (categories.size() == 1 && categories[0] == "all")) {
+    categories = nuscenes::taxonomy().tracking_categories;
+  }
+  nuscenes::TrackletSet set = nuscenes::build_tracklets(dataset, selection, categories);
+  return {std::move(dataset), std::move(set), std::move(categories)};
+}
+
+}  // namespace sot::app

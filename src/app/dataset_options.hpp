@@ -1,0 +1,34 @@
+#pragma once
+// The options every command that works on a split's tracklets shares (--dataroot, --version,
+// --split, --scenes, --categories, --threads), and the one way they open the data.
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "datasets/nuscenes/tracklets.hpp"
+
+namespace sot::app {
+
+struct DatasetOptions {
+  std::string dataroot;
+  std::string version = "v1.0-trainval";
+  std::string split = "val";
+  std::vector<std::string> scenes;      ///< explicit scene names (override split)
+  std::vector<std::string> categories;  ///< tracking categories; "all" = the seven
+  int threads = 0;                      ///< 0 = all hardware threads; results do not depend on it
+};
+
+/// Adds the options to `sub`; `o.categories` holds the command's default categories.
+void add_dataset_options(CLI::App& sub, DatasetOptions& o);
+
+struct LoadedTracklets {
+  nuscenes::Dataset dataset;
+  nuscenes::TrackletSet set;
+  std::vector<std::string> categories;  ///< the categories asked for, "all" expanded
+};
+
+/// Opens the dataset and builds the protocol's tracklets of the selection.
+LoadedTracklets load_tracklets(const DatasetOptions& o);
+
+}  // namespace sot::app
