@@ -108,6 +108,8 @@ void visit(OutputParams& p, F&& f) {
   f("jpeg_quality", p.jpeg_quality);
   f("masks", p.masks);
   f("match_trainval_counts", p.match_trainval_counts);
+  f("target_instances", p.target_instances);
+  f("target_annotations", p.target_annotations);
 }
 
 template <class T>
@@ -137,6 +139,13 @@ void validate(const GeneratorConfig& c, const std::string& file) {
   check(c.output.scene_names == "val" || c.output.scene_names == "trainval", file, "output.scene_names",
         "must be \"val\" or \"trainval\"");
   check(c.output.jpeg_quality >= 0 && c.output.jpeg_quality <= 100, file, "output.jpeg_quality", "must be 0..100");
+  check(c.output.target_instances >= 0, file, "output.target_instances", "must be >= 0");
+  check(c.output.target_annotations >= 0, file, "output.target_annotations", "must be >= 0");
+  check(c.output.tables_only || (c.output.target_instances == 0 && c.output.target_annotations == 0), file,
+        c.output.target_instances ? "output.target_instances" : "output.target_annotations",
+        "needs output.tables_only (data files would show dropped instances)");
+  check(c.output.target_annotations == 0 || c.output.target_annotations >= c.output.target_instances, file,
+        "output.target_annotations", "must be >= output.target_instances (every instance has an annotation)");
   check(c.world.vehicle_mix.size() == 6, file, "world.vehicle_mix", "needs 6 weights");
   check(c.world.max_lanes_per_direction >= 1, file, "world.max_lanes_per_direction", "must be >= 1");
   check(c.world.annotation_range_m > 0, file, "world.annotation_range_m", "must be > 0");

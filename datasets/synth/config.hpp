@@ -79,7 +79,9 @@ struct OutputParams {
   bool images = true;              ///< write camera JPEGs (masks are written in any case unless tables_only)
   int jpeg_quality = 90;           ///< 0..100
   bool masks = true;               ///< write instance-mask files
-  bool match_trainval_counts = false;  ///< tables_only: trim to the real v1.0-trainval record counts
+  bool match_trainval_counts = false;  ///< tables_only, 850 scenes: keyframes and sweeps at the real v1.0-trainval sample / sample_data counts
+  long target_instances = 0;       ///< tables_only: keep exactly this many instances (0 = every candidate)
+  long target_annotations = 0;     ///< tables_only: keep exactly this many sample_annotations (0 = every one of the kept instances)
 };
 
 struct GeneratorConfig {

@@ -15,6 +15,7 @@
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
+#include "datasets/synth/record_targets.hpp"
 #include "datasets/synth/scene.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
@@ -23,8 +24,8 @@ namespace sot::synth {
 namespace {
 
 // Record counts of the real v1.0-trainval (PROTOCOL section 1), the targets of table-only presets.
-constexpr long kTrainvalSamples = 34149, kTrainvalSampleData = 2631083, kTrainvalAnnotations = 1166187,
-               kTrainvalInstances = 64386, kTrainvalLogs = 68, kTrainvalScenes = 850;
+// (Instances and annotations: the preset's output.target_instances / target_annotations.)
+constexpr long kTrainvalSamples = 34149, kTrainvalSampleData = 2631083, kTrainvalLogs = 68, kTrainvalScenes = 850;
 constexpr std::int64_t kFirstTimestampUs = 1535000000000000;  // 2018-08-23, scenes 100 s apart
 
 SharedRecords shared_records(bool radars) {
@@ -62,45 +63,6 @@ std::vector<std::string> scene_names(const GeneratorConfig& c) {
                          std::to_string(names.size()) + " names");
   names.resize(static_cast<std::size_t>(c.output.scenes));
   return names;
-}
-
-// Table-only presets at the trainval scale: keep as many instances and annotations (trimming
-// instance tails) as the real counts, scene by scene; deficits carry over to later scenes.
-void match_counts(std::vector<SceneResult>& scenes) {
-  long inst_left = kTrainvalInstances, ann_left = kTrainvalAnnotations;
-  for (std::size_t s = 0; s < scenes.size(); ++s) {
-    auto& T = scenes[s].tables;
-    const long scenes_left = static_cast<long>(scenes.size() - s);
-    const long want_inst = (inst_left + scenes_left - 1) / scenes_left, want_ann = (ann_left + scenes_left - 1) / scenes_left;
-    // Group annotations by instance (they are stored instance by instance).
-    std::vector<std::vector<nuscenes::SampleAnnotation>> runs;
-    for (const auto& a : T.sample_annotation) {
-      if (a.prev.is_null()) runs.emplace_back();
-      runs.back().push_back(a);
-    }
-    std::vector<nuscenes::Instance> inst = T.instance;
-    if (static_cast<long>(inst.size()) > want_inst) inst.resize(static_cast<std::size_t>(want_inst)), runs.resize(inst.size());
-    long total = 0;
-    for (const auto& r : runs) total += static_cast<long>(r.size());
-    while (total > want_ann) {  // trim the longest instance's tail
-      std::size_t longest = 0;
-      for (std::size_t i = 1; i < runs.size(); ++i)
-        if (runs[i].size() > runs[longest].size()) longest = i;
-      if (runs[longest].size() <= 1) break;
-      runs[longest].pop_back();
-      --total;
-    }
-    T.sample_annotation.clear();
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      runs[i].back().next = Token::null();
-      inst[i].nbr_annotations = static_cast<int>(runs[i].size());
-      inst[i].last_annotation_token = runs[i].back().token;
-      T.sample_annotation.insert(T.sample_annotation.end(), runs[i].begin(), runs[i].end());
-    }
-    T.instance = inst;
-    inst_left -= static_cast<long>(inst.size());
-    ann_left -= total;
-  }
 }
 
 std::string percent(double v) {
@@ -168,7 +130,9 @@ GenerationResult generate_dataset(const GeneratorConfig& config, const Generatio
   arena.execute([&] {
     tbb::parallel_for(0, n, 1, [&](int i) { results[static_cast<std::size_t>(i)] = generator.run(jobs[static_cast<std::size_t>(i)]); });
   });
-  if (match) match_counts(results);
+  // Exact instance / annotation counts (table-only presets): seeded per scene, after all scenes.
+  if (config.output.target_instances > 0 || config.output.target_annotations > 0)
+    reduce_to_targets(results, config.output.target_instances, config.output.target_annotations, options.seed);
 
   GenerationResult result;
   result.dataroot = options.dataroot;
