@@ -382,14 +382,6 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
             T.sample_annotation.back().next = rec.token;
           }
           T.sample_annotation.push_back(rec);
-          const std::string& cat = world.agents[a].category;
-          ++out.annotations.per_category[cat];
-          if (cat == "vehicle.car") {
-            ++out.annotations.car;
-            out.annotations.car_below_50 += rec.num_lidar_pts < 50;
-            out.annotations.car_above_300 += rec.num_lidar_pts > 300;
-            out.annotations.car_zero += rec.num_lidar_pts == 0;
-          }
         }
         inst.first_annotation_token = T.sample_annotation[T.sample_annotation.size() - (end - begin)].token;
         inst.last_annotation_token = T.sample_annotation.back().token;
@@ -398,7 +390,6 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
       begin = run_end;
     }
   }
-  out.annotations.samples += job.keyframes;
   T.scene.push_back(scene);
   return out;
 }

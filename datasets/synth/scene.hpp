@@ -51,7 +51,6 @@ struct SceneJob {
 struct SceneResult {
   nuscenes::Tables tables;  ///< scene, sample, sample_data, ego_pose, calibrated_sensor, instance, sample_annotation
   ScanStatistics scan;
-  AnnotationStatistics annotations;
   StageTimes times;
 };
 
