@@ -19,6 +19,7 @@
 #include "datasets/synth/image_writer.hpp"
 #include "datasets/synth/segmentor.hpp"
 #include "src/core/transform.hpp"
+#include "tests/support/frame_json.hpp"
 
 namespace {
 
@@ -33,12 +34,7 @@ std::string frame_json_path() {
   return here.substr(0, here.find_last_of('/')) + "/../data/real-frame/frame.json";
 }
 
-Eigen::Matrix4d matrix4(const nlohmann::json& j) {
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m(r, c) = j[r][c].get<double>();
-  return m;
-}
+Eigen::Matrix4d matrix4(const nlohmann::json& j) { return sot::testing::json_matrix4(j); }
 
 Primitive part(Primitive::Kind kind, const Transform& box2global, const Eigen::Vector3d& offset, const Eigen::Vector3d& half,
                int object, const std::uint8_t bgr[3], bool axle = false) {
@@ -126,10 +122,7 @@ void add_static_world(Scene& s) {
 }
 
 Scene build_scene(int max_agents) {
-  std::ifstream in(frame_json_path());
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (std::size_t at = text.find("NaN"); at != std::string::npos; at = text.find("NaN", at)) text.replace(at, 3, "null");  // velocities
-  const nlohmann::json j = nlohmann::json::parse(text);
+  const nlohmann::json j = sot::testing::read_frame_json(frame_json_path());
   Scene s;
   // The ego frame stands in for the global frame (ego2global = identity); the ground is z = 0.
   for (const char* name : {"CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_BACK_RIGHT", "CAM_BACK", "CAM_BACK_LEFT", "CAM_FRONT_LEFT"}) {

@@ -6,26 +6,15 @@
 
 #include "src/core/box.hpp"
 #include "src/core/point_cloud.hpp"
+#include "tests/support/frame_json.hpp"
 
 namespace {
 
 const std::string kDir = std::string(SOTBENCH_TEST_DATA) + "/real-frame/";
 
-// frame.json was written by Python and holds bare NaN literals (unknown velocities); JSON has
-// none, so they are read as null here. No field this test uses is NaN.
-nlohmann::json frame() {
-  std::ifstream in(kDir + "frame.json");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (std::size_t p = text.find("NaN"); p != std::string::npos; p = text.find("NaN", p)) text.replace(p, 3, "null");
-  return nlohmann::json::parse(text);
-}
+nlohmann::json frame() { return sot::testing::read_frame_json(kDir + "frame.json"); }
 
-Eigen::Matrix4d matrix4(const nlohmann::json& j) {
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m(r, c) = j.at(r).at(c).get<double>();
-  return m;
-}
+Eigen::Matrix4d matrix4(const nlohmann::json& j) { return sot::testing::json_matrix4(j); }
 
 TEST(RealFrame, ScanHas34688PointsOn32Rings) {
   const auto f = frame();

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "datasets/nuscenes/records.hpp"
+#include "tests/support/frame_json.hpp"
 #include "src/core/box.hpp"
 #include "src/core/token.hpp"
 #include "src/core/transform.hpp"
@@ -20,17 +21,7 @@
 namespace sot::testing {
 
 inline nlohmann::json real_frame_json() {
-  std::ifstream in(std::string(SOTBENCH_TEST_DATA) + "/real-frame/frame.json");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (std::size_t p = text.find("NaN"); p != std::string::npos; p = text.find("NaN", p)) text.replace(p, 3, "null");
-  return nlohmann::json::parse(text);
-}
-
-inline Eigen::Matrix4d json_matrix4(const nlohmann::json& j) {
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m(r, c) = j.at(r).at(c).get<double>();
-  return m;
+  return read_frame_json(std::string(SOTBENCH_TEST_DATA) + "/real-frame/frame.json");
 }
 
 inline void set_pose(const Transform& T, nuscenes::Vec3& t, nuscenes::Quat& q) {
