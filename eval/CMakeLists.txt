@@ -2,7 +2,7 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sotbench_eval ${sources})
 target_link_libraries(sotbench_eval
-  PUBLIC sotbench_core sotbench_nuscenes
+  PUBLIC sotbench_core sotbench_contracts sotbench_nuscenes
   PRIVATE Boost::boost ${OpenCV_LIBS} nlohmann_json::nlohmann_json simdjson::simdjson TBB::tbb sotbench_warnings)
 target_include_directories(sotbench_eval PRIVATE ${OpenCV_INCLUDE_DIRS})
 

@@ -25,57 +25,12 @@ bool ResultRow::mean_covered() const {
 }
 
 namespace {
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-}  // namespace
-
-std::vector<std::string> range_bucket_labels(const std::vector<double>& edges) {
-  std::vector<std::string> out;
-  if (edges.empty()) return {"all"};
-  out.push_back("< " + num(edges.front()) + " m");
-  for (std::size_t i = 0; i + 1 < edges.size(); ++i) out.push_back(num(edges[i]) + "-" + num(edges[i + 1]) + " m");
-  out.push_back(">= " + num(edges.back()) + " m");
-  return out;
-}
-
-int range_bucket(double range, const std::vector<double>& edges) {
-  int b = 0;
-  for (double e : edges) b += range >= e;
-  return b;
-}
-
-std::vector<std::string> density_bucket_labels(const std::vector<int>& edges) {
-  if (edges.empty()) return {"all"};
-  std::vector<std::string> out{"< " + std::to_string(edges[0]) + " pts"};
-  if (edges.size() >= 2) {
-    out.push_back(std::to_string(edges[0]) + "-" + std::to_string(edges[1]) + " pts");
-    for (std::size_t i = 1; i + 1 < edges.size(); ++i)
-      out.push_back(std::to_string(edges[i] + 1) + "-" + std::to_string(edges[i + 1]) + " pts");
-    out.push_back("> " + std::to_string(edges.back()) + " pts");
-  } else {
-    out.push_back(">= " + std::to_string(edges[0]) + " pts");
-  }
-  return out;
-}
-
-int density_bucket(int points, const std::vector<int>& edges) {
-  if (edges.empty()) return 0;
-  if (points < edges[0]) return 0;
-  int b = 1;
-  for (std::size_t i = 1; i < edges.size(); ++i) b += points > edges[i];
-  return b;
-}
-
-namespace {
 
 // One run after matching: the record of every GT frame (nullptr = none).
 struct MatchedRun {
   RunSummary summary;
-  std::vector<const PredictionRecord*> slot;
-  std::vector<const PredictionSet*> slot_set;
+  std::vector<const TrackRecord*> slot;
+  std::vector<const TrackRecordSet*> slot_set;
 };
 
 // Numbers sort as numbers, other values as text.
@@ -90,13 +45,13 @@ bool value_less(const std::string& a, const std::string& b) {
   return a < b;
 }
 
-std::vector<MatchedRun> match(const GroundTruthIndex& gt, const std::vector<PredictionSet>& predictions,
+std::vector<MatchedRun> match(const GroundTruthIndex& gt, const std::vector<TrackRecordSet>& predictions,
                               const EvalConfig& config) {
   const std::size_t nf = gt.num_frames();
   const std::size_t nc = gt.gt().categories.size();
   std::vector<MatchedRun> runs;
   std::map<RunKey, int> run_of_key;
-  for (const PredictionSet& set : predictions) {
+  for (const TrackRecordSet& set : predictions) {
     std::vector<int> global(set.runs.size());
     for (std::size_t r = 0; r < set.runs.size(); ++r) {
       const auto [it, inserted] = run_of_key.try_emplace(set.runs[r], static_cast<int>(runs.size()));
@@ -112,7 +67,7 @@ std::vector<MatchedRun> match(const GroundTruthIndex& gt, const std::vector<Pred
       auto& files = runs[it->second].summary.files;
       if (std::find(files.begin(), files.end(), set.file) == files.end()) files.push_back(set.file);
     }
-    for (const PredictionRecord& rec : set.records) {
+    for (const TrackRecord& rec : set.records) {
       const std::string where = "line " + std::to_string(rec.line);
       const long f = gt.find_frame(rec.tracklet, rec.sample);
       if (f < 0) {
@@ -164,7 +119,7 @@ std::vector<MatchedRun> match(const GroundTruthIndex& gt, const std::vector<Pred
     run.summary.missing_frames = missing;
     // The run's variables, when constant.
     int vars = -1;
-    const PredictionSet* vars_set = nullptr;
+    const TrackRecordSet* vars_set = nullptr;
     bool constant = true;
     for (std::size_t f = 0; f < nf && constant; ++f) {
       if (!run.slot[f]) continue;
@@ -240,7 +195,7 @@ ResultRow empty_row(std::string label, int run, std::string bucket, std::size_t 
 
 }  // namespace
 
-EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<PredictionSet>& predictions, const EvalConfig& config) {
+EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet>& predictions, const EvalConfig& config) {
   if (!std::is_sorted(config.range_edges.begin(), config.range_edges.end()) ||
       std::adjacent_find(config.range_edges.begin(), config.range_edges.end()) != config.range_edges.end())
     throw InputError("", "range edges", "must be strictly increasing");
@@ -278,51 +233,30 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<PredictionSet>
 
   // Main table (paper Table I): rows = runs, columns = categories.
   {
-    ResultTable t{"main", "Success / Precision by category", "", {}};
+    ResultTable t{"main", "Success / Precision by category", "", {}, TableKind::main, nullptr, ""};
     for (int r = 0; r < nr; ++r) t.rows.push_back(empty_row(runs[r].summary.key.label(), r, "", nc, runs[r].summary.covered));
     accumulate(t, gt, levels, [](int r, std::size_t) { return r; });
     res.tables.push_back(std::move(t));
   }
-  // Initial range (paper Table IV): the range of the tracklet's first box.
-  if (!config.range_edges.empty()) {
-    const auto labels = range_bucket_labels(config.range_edges);
+  // The bucketed breakdowns (eval/breakdowns.hpp): rows = runs x buckets, one loop for all.
+  for (const Breakdown& b : breakdowns()) {
+    const auto labels = b.labels(config);
+    if (labels.empty()) continue;
     const int nb = static_cast<int>(labels.size());
-    ResultTable t{"range", "By initial range of the tracklet (first box from the ego vehicle)", "Initial range", {}};
-    for (int r = 0; r < nr; ++r)
-      for (int b = 0; b < nb; ++b) t.rows.push_back(empty_row(runs[r].summary.key.label(), r, labels[b], nc, runs[r].summary.covered));
-    std::vector<int> bucket(g.tracklets.size());
-    for (std::size_t i = 0; i < g.tracklets.size(); ++i) bucket[i] = range_bucket(g.tracklets[i].initial_range, config.range_edges);
-    accumulate(t, gt, levels, [&](int r, std::size_t f) { return r * nb + bucket[gt.tracklet_of(f)]; });
-    res.tables.push_back(std::move(t));
-  }
-  // Point density of the frame's GT box (raw LiDAR points), and with virtual cues when given.
-  if (!config.density_edges.empty()) {
-    const auto labels = density_bucket_labels(config.density_edges);
-    const int nb = static_cast<int>(labels.size());
-    ResultTable t{"density", "By LiDAR points in the frame's ground-truth box", "GT box points", {}};
-    for (int r = 0; r < nr; ++r)
-      for (int b = 0; b < nb; ++b) t.rows.push_back(empty_row(runs[r].summary.key.label(), r, labels[b], nc, runs[r].summary.covered));
-    accumulate(t, gt, levels, [&](int r, std::size_t f) { return r * nb + density_bucket(gt.frame(f).num_points, config.density_edges); });
-    res.tables.push_back(std::move(t));
-
-    bool any_cues = false;
-    for (const auto& run : runs) any_cues |= run.summary.cue_point_frames > 0;
-    if (any_cues) {
-      ResultTable c{"density_cues", "By points in the frame's ground-truth box, raw plus virtual cues (frames whose record gives num_points_with_cues)",
-                    "GT box points with cues", {}};
-      std::vector<int> run_row(nr, -1);
-      for (int r = 0; r < nr; ++r) {
-        if (runs[r].summary.cue_point_frames == 0) continue;
-        run_row[r] = static_cast<int>(c.rows.size());
-        for (int b = 0; b < nb; ++b) c.rows.push_back(empty_row(runs[r].summary.key.label(), r, labels[b], nc, runs[r].summary.covered));
-      }
-      accumulate(c, gt, levels, [&](int r, std::size_t f) {
-        const PredictionRecord* rec = runs[r].slot[f];
-        if (run_row[r] < 0 || !rec || rec->num_points_with_cues < 0) return -1;
-        return run_row[r] + density_bucket(rec->num_points_with_cues, config.density_edges);
-      });
-      res.tables.push_back(std::move(c));
+    ResultTable t{b.id, b.title, b.bucket_header, {}, TableKind::breakdown, &b, ""};
+    std::vector<int> run_row(nr, -1);
+    for (int r = 0; r < nr; ++r) {
+      if (b.has_rows && !b.has_rows(runs[r].summary)) continue;
+      run_row[r] = static_cast<int>(t.rows.size());
+      for (int k = 0; k < nb; ++k) t.rows.push_back(empty_row(runs[r].summary.key.label(), r, labels[k], nc, runs[r].summary.covered));
     }
+    if (t.rows.empty()) continue;
+    accumulate(t, gt, levels, [&](int r, std::size_t f) {
+      if (run_row[r] < 0) return -1;
+      const int k = b.bucket({g.tracklets[gt.tracklet_of(f)], gt.frame(f), runs[r].slot[f]}, config);
+      return k < 0 ? -1 : run_row[r] + k;
+    });
+    res.tables.push_back(std::move(t));
   }
   // Experiment variables: one row per value, pooled over every run (and frame) carrying it. A frame
   // without a record (a first frame) takes the variables of its tracklet's first record.
@@ -331,7 +265,7 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<PredictionSet>
     std::set<std::string> names;
     for (int r = 0; r < nr; ++r) {
       for (std::size_t f = 0; f < gt.num_frames(); ++f) {
-        const PredictionRecord* rec = runs[r].slot[f];
+        const TrackRecord* rec = runs[r].slot[f];
         if (!rec) continue;
         const VarSet& v = runs[r].slot_set[f]->var_sets[rec->vars];
         for (const auto& [n, _] : v) names.insert(n);
@@ -345,7 +279,7 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<PredictionSet>
       if (!names.count(name))
         throw InputError("", "--by-var " + name, "no prediction record has the variable '" + name + "'");
       auto value_of = [&](int r, std::size_t f) -> const std::string* {
-        const PredictionRecord* rec = runs[r].slot[f];
+        const TrackRecord* rec = runs[r].slot[f];
         const VarSet* v = rec ? &runs[r].slot_set[f]->var_sets[rec->vars] : tracklet_vars[r][gt.tracklet_of(f)];
         if (!v) return nullptr;
         for (const auto& [n, val] : *v)
@@ -374,7 +308,8 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<PredictionSet>
             runs_of_value[index[*v]].insert(r);
           }
       }
-      ResultTable t{"var:" + name, "By experiment variable '" + name + "' (pooled over the runs that have each value)", name, {}};
+      ResultTable t{"var:" + name, "By experiment variable '" + name + "' (pooled over the runs that have each value)", name,
+                    {}, TableKind::variable, nullptr, name};
       for (std::size_t i = 0; i < values.size(); ++i) {
         std::vector<bool> covered(nc, true);
         std::string note;
@@ -392,7 +327,7 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<PredictionSet>
   }
   // Per tracklet: one row per run and tracklet of a covered category.
   {
-    ResultTable t{"tracklet", "Per tracklet", "Tracklet", {}};
+    ResultTable t{"tracklet", "Per tracklet", "Tracklet", {}, TableKind::tracklet, nullptr, ""};
     std::vector<std::vector<int>> row_of(nr, std::vector<int>(g.tracklets.size(), -1));
     for (int r = 0; r < nr; ++r) {
       for (std::size_t i = 0; i < g.tracklets.size(); ++i) {

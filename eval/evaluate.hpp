@@ -8,12 +8,19 @@
 #include <string>
 #include <vector>
 
+#include "eval/breakdowns.hpp"
 #include "eval/ground_truth.hpp"
 #include "eval/ope_metrics.hpp"
 #include "eval/overlap.hpp"
-#include "eval/predictions.hpp"
+#include "src/contracts/records.hpp"
 
 namespace sot::eval {
+
+// The engine's input is the tracker records of src/contracts.
+using contracts::RunKey;
+using contracts::TrackRecord;
+using contracts::TrackRecordSet;
+using contracts::VarSet;
 
 struct EvalConfig {
   OverlapMode overlap_mode = OverlapMode::reference;
@@ -57,11 +64,21 @@ struct ResultRow {
   bool mean_covered() const;
 };
 
+enum class TableKind {
+  main,       ///< rows = runs
+  breakdown,  ///< rows = runs x buckets of one entry of breakdowns()
+  variable,   ///< rows = values of one experiment variable, pooled over the runs having it
+  tracklet,   ///< rows = runs x tracklets
+};
+
 struct ResultTable {
-  std::string id;             ///< main, range, density, density_cues, var:<name>, tracklet
+  std::string id;             ///< main, the breakdown's id (range, density, ...), var:<name>, tracklet
   std::string title;
   std::string bucket_header;  ///< column header of the bucket ("" for the main table)
   std::vector<ResultRow> rows;
+  TableKind kind = TableKind::main;
+  const Breakdown* breakdown = nullptr;  ///< the entry of a breakdown table
+  std::string variable;                  ///< the variable of a variable table
 };
 
 struct EvalResult {
@@ -81,12 +98,6 @@ struct EvalResult {
 /// Scores the predictions against the ground truth. Throws InputError naming the file and line
 /// for an unknown tracklet or sample, a duplicate frame, a degenerate box; naming the run, the
 /// tracklet and the frame for a missing frame (unless allow_missing).
-EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<PredictionSet>& predictions, const EvalConfig& config);
-
-/// Bucket labels and rules, exposed for tests and reports.
-std::vector<std::string> range_bucket_labels(const std::vector<double>& edges);
-int range_bucket(double range, const std::vector<double>& edges);
-std::vector<std::string> density_bucket_labels(const std::vector<int>& edges);
-int density_bucket(int points, const std::vector<int>& edges);
+EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet>& predictions, const EvalConfig& config);
 
 }  // namespace sot::eval

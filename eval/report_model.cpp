@@ -121,6 +121,7 @@ std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOpt
   for (const ResultTable& t : result.tables) {
     DisplayTable d;
     d.id = t.id;
+    d.kind = t.kind;
     d.title = t.title;
     d.bucket_header = t.bucket_header;
     d.columns = result.categories;
@@ -143,10 +144,10 @@ std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOpt
       row.values.push_back(ours_value(mean, r.mean_covered()));
       row.frames = mean.frames;
       d.rows.push_back(std::move(row));
-      if (paper && r.run < 0 && t.id.rfind("var:", 0) == 0) {
-        if (const PaperRow* p = find_paper_var_row(*paper, t.id.substr(4), r.bucket)) {
+      if (paper && r.run < 0 && t.kind == TableKind::variable) {
+        if (const PaperRow* p = find_paper_var_row(*paper, t.variable, r.bucket)) {
           DisplayRow pr = paper_row(*p, d.columns, r.bucket);
-          pr.label = "paper: " + t.id.substr(4) + " " + p->range;
+          pr.label = "paper: " + t.variable + " " + p->range;
           DisplayRow dr = diff_row(d.rows.back(), pr);
           d.rows.push_back(std::move(pr));
           d.rows.push_back(std::move(dr));
@@ -156,9 +157,10 @@ std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOpt
       // The paper's row for this tracker (Table I; Table IV for the range buckets).
       const PaperRow* p = find_paper_row(*paper, result.runs[r.run].key.tracker, options.paper_names);
       const PaperRow* extra = nullptr;  // Table III's Bicycle numbers beside Table I's
-      if (p && t.id == "main") extra = find_paper_small_objects_row(*paper, p->tracker);
-      if (p && t.id == "range") p = find_paper_range_row(*paper, p->tracker, r.bucket);
-      else if (p && t.id != "main") p = nullptr;
+      const bool by_range = t.breakdown && t.breakdown->paper == PaperTable::by_initial_range;
+      if (p && t.kind == TableKind::main) extra = find_paper_small_objects_row(*paper, p->tracker);
+      if (p && by_range) p = find_paper_range_row(*paper, p->tracker, r.bucket);
+      else if (p && t.kind != TableKind::main) p = nullptr;
       if (!p) continue;
       DisplayRow pr = paper_row(*p, d.columns, r.bucket);
       // The paper's Mean pools Table I's five categories: show it only over the same columns, all
@@ -179,7 +181,7 @@ std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOpt
       d.rows.push_back(std::move(dr));
     }
     // Bucket tables list rows grouped by bucket, then run.
-    if (!t.bucket_header.empty() && t.id.rfind("var:", 0) != 0) {
+    if (t.kind == TableKind::breakdown) {
       std::vector<std::string> order;
       for (const auto& r : d.rows)
         if (std::find(order.begin(), order.end(), r.bucket) == order.end()) order.push_back(r.bucket);

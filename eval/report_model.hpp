@@ -32,6 +32,7 @@ struct DisplayRow {
 
 struct DisplayTable {
   std::string id, title, bucket_header;
+  TableKind kind = TableKind::main;
   std::vector<std::string> columns;      ///< category names then "Mean"
   std::vector<long> column_frames;       ///< GT frames per column (main table header)
   std::vector<DisplayRow> rows;

@@ -107,7 +107,7 @@ std::string tex_number(const std::optional<double>& v, Mark m) {
   return s;
 }
 
-bool is_var_table(const DisplayTable& t) { return t.id.rfind("var:", 0) == 0; }
+bool is_var_table(const DisplayTable& t) { return t.kind == TableKind::variable; }
 
 }  // namespace
 
@@ -121,7 +121,7 @@ std::string render_markdown(const EvalResult& r, const ReportOptions& options) {
   }
   for (const DisplayTable& t : build_tables(r, options)) {
     o << "\n## " << md_escape(t.title) << "\n\n";
-    const bool main = t.bucket_header.empty();
+    const bool main = t.kind == TableKind::main;
     o << "| " << (is_var_table(t) ? md_escape(t.bucket_header) : "Tracker");
     if (!main && !is_var_table(t)) o << " | " << md_escape(t.bucket_header);
     if (is_var_table(t)) o << " | Runs";
@@ -155,7 +155,7 @@ std::string render_latex(const EvalResult& r, const ReportOptions& options) {
   for (const auto& l : fingerprint_lines(r, options)) o << "%   " << l << "\n";
   for (const auto& n : r.notes) o << "% Note: " << n << "\n";
   for (const DisplayTable& t : build_tables(r, options)) {
-    const bool main = t.bucket_header.empty(), var = is_var_table(t);
+    const bool main = t.kind == TableKind::main, var = is_var_table(t);
     const int lead = main ? 1 : 2;
     o << "\n\\begin{table*}[t]\n\\centering\n\\caption{" << latex_escape(t.title)
       << ". \\textit{Success} / \\textit{Precision}. \\textbf{Bold} and \\underline{underline} denote the best result and "

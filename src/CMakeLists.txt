@@ -1,4 +1,4 @@
-foreach(dir core masks cues trackers)
+foreach(dir core masks contracts cues trackers)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

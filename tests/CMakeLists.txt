@@ -18,6 +18,7 @@ function(sotbench_area_tests area)
 endfunction()
 
 sotbench_area_tests(core sotbench_core nlohmann_json::nlohmann_json)
+sotbench_area_tests(contracts sotbench_contracts)
 if(TARGET sotbench_nuscenes)
   sotbench_area_tests(nuscenes sotbench_nuscenes)
 endif()

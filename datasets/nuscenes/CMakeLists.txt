@@ -2,7 +2,7 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sotbench_nuscenes ${sources})
 target_link_libraries(sotbench_nuscenes
-  PUBLIC sotbench_core nlohmann_json::nlohmann_json
+  PUBLIC sotbench_core sotbench_contracts sotbench_masks nlohmann_json::nlohmann_json
   PRIVATE simdjson::simdjson TBB::tbb sotbench_warnings)
 
 # Embed the protocol data (splits, taxonomy) so the binary needs no files at run time.

@@ -136,7 +136,7 @@ TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& select
       f.gt_box.center = Eigen::Vector3d(ann.translation[0], ann.translation[1], ann.translation[2]);
       f.gt_box.wlh = Eigen::Vector3d(ann.size[0], ann.size[1], ann.size[2]);
       try {
-        f.gt_box.orientation = quaternion_wxyz(ann.rotation);
+        f.gt_box.orientation = box_rotation_wxyz(ann.rotation);  // the rule of the records reader
       } catch (const std::invalid_argument& e) {
         throw InputError("sample_annotation.json", "token " + ann.token.str(), std::string("field \"rotation\": ") + e.what());
       }

@@ -61,10 +61,10 @@ void run(const EvalOptions& o) {
       {"Dataset: nuScenes " + fp.version + " (" + o.data.dataroot + "), split " + fp.split, "Tracklet rule: " + fp.rule});
   const sot::eval::GroundTruthIndex index(gt);
 
-  std::vector<sot::eval::PredictionSet> predictions;
+  std::vector<sot::contracts::TrackRecordSet> predictions;
   for (const auto& file : o.predictions) {
     const std::string tracker = o.default_tracker.empty() ? std::filesystem::path(file).stem().string() : o.default_tracker;
-    predictions.push_back(sot::eval::read_predictions(file, tracker));
+    predictions.push_back(sot::contracts::read_records(file, tracker));
   }
   const sot::eval::EvalResult result = sot::eval::evaluate(index, predictions, config);
   const auto files = sot::eval::write_reports(result, o.out, report);

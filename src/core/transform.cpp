@@ -14,6 +14,12 @@ Eigen::Quaterniond quaternion_wxyz(const std::array<double, 4>& q) {
   return Eigen::Quaterniond(q[0] / n, q[1] / n, q[2] / n, q[3] / n);
 }
 
+Eigen::Quaterniond box_rotation_wxyz(const std::array<double, 4>& q) {
+  const Eigen::Quaterniond normalised = quaternion_wxyz(q);  // validates
+  const Eigen::Quaterniond raw(q[0], q[1], q[2], q[3]);
+  return std::abs(raw.norm() - 1.0) <= 1e-12 ? raw : normalised;
+}
+
 std::array<double, 4> to_wxyz(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
 
 Transform make_transform(const std::array<double, 3>& translation, const std::array<double, 4>& rotation_wxyz) {

@@ -15,6 +15,11 @@ using Transform = Eigen::Isometry3d;
 /// norm is not finite or is far from 1 (|norm - 1| > 1e-3): such a record is corrupt.
 Eigen::Quaterniond quaternion_wxyz(const std::array<double, 4>& q);
 std::array<double, 4> to_wxyz(const Eigen::Quaterniond& q);
+/// The one rule for the rotation of a box read from a file (annotation tables, tracker records):
+/// a quaternion already unit to 1e-12 is kept bit for bit, any other is normalised as by
+/// quaternion_wxyz (same errors). The rule is idempotent, so a box written with round-trip
+/// precision and read back is the identical box, whichever path read it first.
+Eigen::Quaterniond box_rotation_wxyz(const std::array<double, 4>& q);
 
 /// The transform of a calibrated_sensor or ego_pose record.
 Transform make_transform(const std::array<double, 3>& translation, const std::array<double, 4>& rotation_wxyz);

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "eval/evaluate.hpp"
-#include "eval/predictions.hpp"
+#include "src/contracts/records.hpp"
 #include "eval/report.hpp"
 #include "src/core/atomic_file.hpp"
 
@@ -57,7 +57,7 @@ const Fixture& fixture() {
           t.frames.push_back(fr);
           sot::Box pred = sot::Box::from_yaw(p + Eigen::Vector3d(noise(rng), noise(rng), 0.3 * noise(rng)), fr.box.wlh,
                                              y + 0.2 * noise(rng));
-          jsonl += format_prediction_jsonl({"Bench", ""}, {}, t.token, fr.sample_token, pred) + "\n";
+          jsonl += sot::contracts::format_record_jsonl({{"Bench", ""}, {}, t.token, fr.sample_token, pred}) + "\n";
           const auto q = sot::to_wxyz(pred.orientation);
           char buf[400];
           std::snprintf(buf, sizeof buf, "Bench,%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
@@ -88,7 +88,7 @@ void run(benchmark::State& state, const std::string& file, bool plots) {
   options.paper_reference = true;
   options.inputs = {file};
   for (auto _ : state) {
-    const PredictionSet preds = read_predictions(file, "Bench");
+    const TrackRecordSet preds = sot::contracts::read_records(file, "Bench");
     const EvalResult result = evaluate(index, {preds}, config);
     const auto files = write_reports(result, f.dir + "/out", options);
     benchmark::DoNotOptimize(files.size());
@@ -106,14 +106,14 @@ BENCHMARK(BM_EndToEndJsonlNoPlots)->Unit(benchmark::kMillisecond)->Iterations(5)
 BENCHMARK(BM_EndToEndCsv)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 void BM_ParseJsonl(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(read_predictions(fixture().jsonl, "Bench").records.size());
+  for (auto _ : state) benchmark::DoNotOptimize(sot::contracts::read_records(fixture().jsonl, "Bench").records.size());
   state.SetItemsProcessed(state.iterations() * 117278);
 }
 BENCHMARK(BM_ParseJsonl)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 void BM_EvaluateOnly(benchmark::State& state) {
   const GroundTruthIndex index(fixture().gt);
-  const PredictionSet preds = read_predictions(fixture().jsonl, "Bench");
+  const TrackRecordSet preds = sot::contracts::read_records(fixture().jsonl, "Bench");
   EvalConfig config;
   config.threads = static_cast<int>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(evaluate(index, {preds}, config).tables.size());

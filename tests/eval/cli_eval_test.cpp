@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "datasets/nuscenes/tracklets.hpp"
-#include "eval/predictions.hpp"
+#include "src/contracts/records.hpp"
 #include "src/core/atomic_file.hpp"
 #include "tests/support/run_command.hpp"
 
@@ -29,7 +29,7 @@ struct CliEval : ::testing::Test {
     const auto set = sot::nuscenes::build_tracklets(dataset, {"val", {}}, {"Car", "Pedestrian", "Truck", "Trailer", "Bus"});
     for (const auto& t : set.tracklets)
       for (const auto& f : t.frames)
-        lines.push_back(sot::eval::format_prediction_jsonl({"GT", ""}, {{"cues", "off"}}, t.instance_token, f.sample_token, f.gt_box));
+        lines.push_back(sot::contracts::format_record_jsonl({{"GT", ""}, {{"cues", "off"}}, t.instance_token, f.sample_token, f.gt_box}));
     first_tracklet = set.tracklets.front().instance_token.str();
   }
   void TearDown() override { fs::remove_all(dir); }

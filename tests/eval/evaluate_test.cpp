@@ -35,9 +35,9 @@ GroundTruth make_gt(int tracklets = 6) {
 }
 
 // Predictions = GT (every frame), under one tracker; `shift` moves every non-first box along x.
-PredictionSet predictions_from(const GroundTruth& gt, const std::string& tracker, double shift = 0.0,
+TrackRecordSet predictions_from(const GroundTruth& gt, const std::string& tracker, double shift = 0.0,
                                bool with_first = true, sot::eval::VarSet vars = {}) {
-  PredictionSet set;
+  TrackRecordSet set;
   set.file = tracker + ".jsonl";
   set.runs = {{tracker, ""}};
   if (!vars.empty()) set.var_sets.push_back(vars);
@@ -45,7 +45,7 @@ PredictionSet predictions_from(const GroundTruth& gt, const std::string& tracker
   for (const auto& t : gt.tracklets) {
     for (std::size_t f = 0; f < t.frames.size(); ++f) {
       if (f == 0 && !with_first) continue;
-      PredictionRecord r;
+      TrackRecord r;
       r.tracklet = t.token;
       r.sample = t.frames[f].sample_token;
       r.box = t.frames[f].box;
@@ -162,7 +162,7 @@ TEST(Evaluate, SameNumbersOnOneAndManyThreads) {
       EXPECT_EQ(a.tables[t].rows[r].cells, b.tables[t].rows[r].cells);
 }
 
-std::string error_of(const GroundTruthIndex& index, const std::vector<PredictionSet>& sets, EvalConfig config = {}) {
+std::string error_of(const GroundTruthIndex& index, const std::vector<TrackRecordSet>& sets, EvalConfig config = {}) {
   try {
     evaluate(index, sets, config);
   } catch (const sot::InputError& e) {
@@ -221,7 +221,7 @@ TEST(Evaluate, UnpredictedCategoryIsNotCovered) {
   const GroundTruth gt = make_gt(6);
   const GroundTruthIndex index(gt);
   auto p = predictions_from(gt, "cars-only");
-  std::erase_if(p.records, [&](const PredictionRecord& r) { return index.find_tracklet(r.tracklet) % 3 == 2; });
+  std::erase_if(p.records, [&](const TrackRecord& r) { return index.find_tracklet(r.tracklet) % 3 == 2; });
   const EvalResult r = evaluate(index, {p}, {});
   const auto& row = r.tables[0].rows[0];
   EXPECT_TRUE(row.covered[0]);

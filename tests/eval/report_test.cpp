@@ -33,13 +33,13 @@ GroundTruth make_gt() {
   return gt;
 }
 
-PredictionSet shifted(const GroundTruth& gt, const std::string& tracker, double dx) {
-  PredictionSet s;
+TrackRecordSet shifted(const GroundTruth& gt, const std::string& tracker, double dx) {
+  TrackRecordSet s;
   s.file = tracker + ".jsonl";
   s.runs = {{tracker, ""}};
   for (const auto& t : gt.tracklets)
     for (const auto& f : t.frames) {
-      PredictionRecord r;
+      TrackRecord r;
       r.tracklet = t.token;
       r.sample = f.sample_token;
       r.box = f.box;
@@ -142,7 +142,7 @@ TEST_F(Reports, PaperRowsForVariablesAndSmallObjects) {
   g2.categories = {"Pedestrian", "Bicycle"};
   for (auto& t : g2.tracklets) t.category = t.category == "Car" ? "Bicycle" : "Pedestrian";
   const GroundTruthIndex i2(g2);
-  PredictionSet s1 = shifted(g2, "MVCTrack", 0.3), s3 = shifted(g2, "MVCTrack", 0.1);
+  TrackRecordSet s1 = shifted(g2, "MVCTrack", 0.3), s3 = shifted(g2, "MVCTrack", 0.1);
   s1.runs[0].variant = "s1";
   s3.runs[0].variant = "s3";
   s1.var_sets.push_back({{"strategy", "1"}});

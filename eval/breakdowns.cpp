@@ -1,0 +1,91 @@
+#include "eval/breakdowns.hpp"
+
+#include <cstdio>
+
+#include "eval/evaluate.hpp"
+
+namespace sot::eval {
+
+namespace {
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+}  // namespace
+
+std::vector<std::string> range_bucket_labels(const std::vector<double>& edges) {
+  std::vector<std::string> out;
+  if (edges.empty()) return {"all"};
+  out.push_back("< " + num(edges.front()) + " m");
+  for (std::size_t i = 0; i + 1 < edges.size(); ++i) out.push_back(num(edges[i]) + "-" + num(edges[i + 1]) + " m");
+  out.push_back(">= " + num(edges.back()) + " m");
+  return out;
+}
+
+int range_bucket(double range, const std::vector<double>& edges) {
+  int b = 0;
+  for (double e : edges) b += range >= e;
+  return b;
+}
+
+std::vector<std::string> density_bucket_labels(const std::vector<int>& edges) {
+  if (edges.empty()) return {"all"};
+  std::vector<std::string> out{"< " + std::to_string(edges[0]) + " pts"};
+  if (edges.size() >= 2) {
+    out.push_back(std::to_string(edges[0]) + "-" + std::to_string(edges[1]) + " pts");
+    for (std::size_t i = 1; i + 1 < edges.size(); ++i)
+      out.push_back(std::to_string(edges[i] + 1) + "-" + std::to_string(edges[i + 1]) + " pts");
+    out.push_back("> " + std::to_string(edges.back()) + " pts");
+  } else {
+    out.push_back(">= " + std::to_string(edges[0]) + " pts");
+  }
+  return out;
+}
+
+int density_bucket(int points, const std::vector<int>& edges) {
+  if (edges.empty()) return 0;
+  if (points < edges[0]) return 0;
+  int b = 1;
+  for (std::size_t i = 1; i < edges.size(); ++i) b += points > edges[i];
+  return b;
+}
+
+namespace {
+
+std::vector<std::string> range_labels(const EvalConfig& c) {
+  return c.range_edges.empty() ? std::vector<std::string>{} : range_bucket_labels(c.range_edges);
+}
+std::vector<std::string> density_labels(const EvalConfig& c) {
+  return c.density_edges.empty() ? std::vector<std::string>{} : density_bucket_labels(c.density_edges);
+}
+
+// Initial range (paper Table IV): the range of the tracklet's first box from the ego vehicle.
+int initial_range_bucket(const FrameContext& f, const EvalConfig& c) { return range_bucket(f.tracklet.initial_range, c.range_edges); }
+
+// Point density of the frame's GT box: raw LiDAR points (the annotation's num_lidar_pts).
+int gt_points_bucket(const FrameContext& f, const EvalConfig& c) { return density_bucket(f.gt.num_points, c.density_edges); }
+
+// The same with virtual cues, as the record gives it; frames without the count are left out.
+int gt_points_with_cues_bucket(const FrameContext& f, const EvalConfig& c) {
+  if (!f.record || f.record->num_points_with_cues < 0) return -1;
+  return density_bucket(f.record->num_points_with_cues, c.density_edges);
+}
+bool gives_cue_points(const RunSummary& run) { return run.cue_point_frames > 0; }
+
+}  // namespace
+
+const std::vector<Breakdown>& breakdowns() {
+  static const std::vector<Breakdown> list = {
+      {"range", "By initial range of the tracklet (first box from the ego vehicle)", "Initial range", range_labels,
+       initial_range_bucket, nullptr, PaperTable::by_initial_range},
+      {"density", "By LiDAR points in the frame's ground-truth box", "GT box points", density_labels, gt_points_bucket,
+       nullptr, PaperTable::none},
+      {"density_cues",
+       "By points in the frame's ground-truth box, raw plus virtual cues (frames whose record gives num_points_with_cues)",
+       "GT box points with cues", density_labels, gt_points_with_cues_bucket, gives_cue_points, PaperTable::none},
+  };
+  return list;
+}
+
+}  // namespace sot::eval

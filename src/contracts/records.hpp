@@ -1,0 +1,83 @@
+#pragma once
+// The stage contract between a tracker run and the evaluation engine: one TrackRecord per
+// tracklet frame a tracker predicted, in JSON lines or CSV (formats in src/contracts/README.md).
+// The coming runner writes them; `sotbench eval` reads them (eval/evaluate.hpp). A record names
+// its tracklet (instance token) and sample, carries the predicted box in the global frame
+// (nuScenes convention) and optionally the tracker / variant it belongs to (one table row each),
+// experiment variables and the number of points in the GT box with cues.
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "src/core/box.hpp"
+#include "src/core/token.hpp"
+
+namespace sot::contracts {
+
+/// Experiment variables of a record, sorted by name: {"cues", "on"}, {"lambda", "120"}, ...
+using VarSet = std::vector<std::pair<std::string, std::string>>;
+
+/// One row of the tables: a tracker, optionally a named variant of it.
+struct RunKey {
+  std::string tracker;
+  std::string variant;
+  std::string label() const { return variant.empty() ? tracker : tracker + " [" + variant + "]"; }
+  friend auto operator<=>(const RunKey&, const RunKey&) = default;
+};
+
+/// Longest tracker / variant name, variable name or variable value [bytes].
+inline constexpr std::size_t kMaxNameBytes = 256;
+/// Largest num_points_with_cues accepted (both formats).
+inline constexpr long kMaxCuePoints = 100000000;
+
+/// One record as read: runs and variable sets are interned in its TrackRecordSet.
+struct TrackRecord {
+  int run = 0;                    ///< index into TrackRecordSet::runs
+  int vars = 0;                   ///< index into TrackRecordSet::var_sets (0 = no variables)
+  Token tracklet, sample;
+  Box box;
+  int num_points_with_cues = -1;  ///< -1 = not given
+  int line = 0;                   ///< 1-based line of the record in its file
+};
+
+struct TrackRecordSet {
+  std::string file;
+  std::vector<RunKey> runs;
+  std::vector<VarSet> var_sets{VarSet{}};
+  std::vector<TrackRecord> records;
+};
+
+/// Reads a records file: `.csv` is CSV, anything else JSON lines. Records without a tracker name
+/// take `default_tracker` (the CLI passes the file's stem). Throws InputError naming the file, the
+/// line and the field for a malformed line, an unknown or repeated field, a malformed token, a
+/// non-finite number, a size <= 0, a rotation that is not a unit quaternion, a name longer than
+/// kMaxNameBytes or with a control character, a count outside 0..kMaxCuePoints; and naming the
+/// file for a file without any record (empty, blank or header only).
+TrackRecordSet read_records(const std::string& path, const std::string& default_tracker);
+TrackRecordSet parse_records_jsonl(std::string_view text, const std::string& file, const std::string& default_tracker);
+TrackRecordSet parse_records_csv(std::string_view text, const std::string& file, const std::string& default_tracker);
+
+/// What a writer gives for one frame (runs and variables by value).
+struct TrackRecordOut {
+  RunKey run;
+  VarSet vars;
+  Token tracklet, sample;
+  Box box;
+  int num_points_with_cues = -1;  ///< -1 = not given
+};
+
+/// One JSON line (numbers in shortest round-trip form, so a box reads back bit for bit), no
+/// trailing newline.
+std::string format_record_jsonl(const TrackRecordOut& record);
+/// The CSV header for records carrying the given variable names (sorted, unique), and one CSV
+/// line (quaternion columns, round-trip numbers) under it, no trailing newline. A record's
+/// variables must be among the header's.
+std::string csv_header(const std::vector<std::string>& var_names);
+std::string format_record_csv(const TrackRecordOut& record, const std::vector<std::string>& var_names);
+
+/// A value as it may appear in an error message: printable ASCII kept, other bytes as \xNN,
+/// cut after `max_bytes` with the full length said ("... (1048576 bytes)").
+std::string quote_for_error(std::string_view value, std::size_t max_bytes = 64);
+
+}  // namespace sot::contracts
