@@ -8,6 +8,7 @@
 #include "src/core/error.hpp"
 #include "src/core/point_cloud.hpp"
 #include "src/core/token.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -92,8 +93,8 @@ TEST(Box, StrictCropsInBoxFrameAndAxisAligned) {
 
 class PcdBinFile : public ::testing::Test {
  protected:
-  std::string path = (std::filesystem::temp_directory_path() / ("sotbench_pcd_" + std::to_string(::getpid()) + ".pcd.bin")).string();
-  void TearDown() override { std::remove(path.c_str()); }
+  sot::testing::ScratchDir scratch{"pcd"};
+  std::string path = scratch / "x.pcd.bin";
   void write_raw(const std::vector<float>& v, std::size_t extra_bytes = 0) {
     std::ofstream out(path, std::ios::binary);
     out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(float)));

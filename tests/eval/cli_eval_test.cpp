@@ -9,6 +9,7 @@
 #include "src/contracts/records.hpp"
 #include "src/core/atomic_file.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -17,14 +18,13 @@ const std::string kBin = SOTBENCH_BINARY;
 const std::string kRoot = std::string(SOTBENCH_TEST_DATA) + "/handmade";
 
 struct CliEval : ::testing::Test {
-  fs::path dir = fs::temp_directory_path() / ("sotbench_cli_eval_" + std::to_string(::getpid()));
+  sot::testing::ScratchDir scratch{"cli-eval"};
+  fs::path dir = scratch.path();
   std::vector<std::string> lines;  // predictions = GT, one JSON line per frame
   std::vector<std::string> first_tracklet_samples;
   std::string first_tracklet;
 
   void SetUp() override {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
     const auto dataset = sot::nuscenes::Dataset::open(kRoot, "v1.0-handmade");
     const auto set = sot::nuscenes::build_tracklets(dataset, {"val", {}}, {"Car", "Pedestrian", "Truck", "Trailer", "Bus"});
     for (const auto& t : set.tracklets)
@@ -32,7 +32,6 @@ struct CliEval : ::testing::Test {
         lines.push_back(sot::contracts::format_record_jsonl({{"GT", ""}, {{"cues", "off"}}, t.instance_token, f.sample_token, f.gt_box}));
     first_tracklet = set.tracklets.front().instance_token.str();
   }
-  void TearDown() override { fs::remove_all(dir); }
 
   std::string write(const std::string& name, const std::vector<std::string>& ls) {
     std::string text;

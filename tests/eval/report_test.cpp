@@ -11,6 +11,7 @@
 #include "eval/paper_reference.hpp"
 #include "eval/report.hpp"
 #include "src/core/atomic_file.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -121,7 +122,9 @@ TEST_F(Reports, CsvAndJsonCarryEveryNumber) {
 }
 
 TEST_F(Reports, WritesEveryFileAndPngPlots) {
-  const std::string dir = (std::filesystem::temp_directory_path() / ("sotbench_report_test_" + std::to_string(::getpid()))).string();
+  sot::testing::ScratchDir scratch("report-test");
+  if (std::getenv("SOTBENCH_KEEP_REPORT")) scratch.keep();
+  const std::string dir = scratch / "out";
   const auto files = write_reports(result, dir, options);
   EXPECT_EQ(files.size(), 5u + 2u * 3u);  // 5 text files + success/precision for Mean, Car, Pedestrian
   const std::string png = sot::read_file(dir + "/success_Mean.png");
@@ -133,7 +136,6 @@ TEST_F(Reports, WritesEveryFileAndPngPlots) {
   };
   EXPECT_EQ(be32(16), 1000u);  // IHDR width
   EXPECT_EQ(be32(20), 760u);   // IHDR height
-  if (!std::getenv("SOTBENCH_KEEP_REPORT")) std::filesystem::remove_all(dir);
 }
 
 TEST_F(Reports, PaperRowsForVariablesAndSmallObjects) {

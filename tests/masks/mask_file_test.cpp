@@ -6,14 +6,15 @@
 
 #include "src/core/error.hpp"
 #include "src/masks/mask_file.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace sot::masks {
 namespace {
 
+// One scratch folder for the test program, removed at exit.
 std::string temp_dir() {
-  const auto dir = std::filesystem::temp_directory_path() / ("sotbench_masks_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir.string();
+  static const sot::testing::ScratchDir dir("masks-test");
+  return dir.str();
 }
 
 void write_text(const std::string& path, const std::string& text) { std::ofstream(path) << text; }

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "tests/support/run_command.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -15,7 +16,8 @@ const std::string kBin = SOTBENCH_BINARY;
 const std::string kRoot = std::string(SOTBENCH_TEST_DATA) + "/handmade";
 
 TEST(CliTracklets, PrintsTheFingerprintAndWritesJson) {
-  const std::string json = (fs::temp_directory_path() / ("sotbench_fp_" + std::to_string(::getpid()) + ".json")).string();
+  const sot::testing::ScratchDir scratch("fp");
+  const std::string json = scratch / "fp.json";
   const auto r = sot::testing::run_command(kBin + " tracklets --dataroot " + kRoot + " --version v1.0-handmade --split val --json " + json);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("Car                   2          6"), std::string::npos) << r.output;
@@ -23,7 +25,6 @@ TEST(CliTracklets, PrintsTheFingerprintAndWritesJson) {
   std::ifstream in(json);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"frames\": 15"), std::string::npos) << text;
-  fs::remove(json);
 }
 
 TEST(CliTracklets, HelpListsTheSubcommands) {
@@ -39,9 +40,8 @@ TEST(CliTracklets, UnknownSplitIsOneErrorLine) {
 }
 
 TEST(CliTracklets, DanglingTokenNamesTableTokenAndField) {
-  const fs::path root = fs::temp_directory_path() / ("sotbench_dangling_" + std::to_string(::getpid()));
-  fs::remove_all(root);
-  fs::create_directories(root);
+  const sot::testing::ScratchDir scratch("dangling");
+  const fs::path root = scratch.path();
   fs::copy(kRoot, root, fs::copy_options::recursive);
   // Point the first annotation of car1 at an instance that does not exist.
   const fs::path ann = root / "v1.0-handmade" / "sample_annotation.json";
@@ -59,7 +59,6 @@ TEST(CliTracklets, DanglingTokenNamesTableTokenAndField) {
   EXPECT_NE(r.output.find("instance_token"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(std::string(31, 'a') + "b"), std::string::npos) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-  fs::remove_all(root);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "datasets/nuscenes/tracklets.hpp"
 #include "tests/support/real_frame_dataset.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -14,7 +15,8 @@ using namespace sot::nuscenes;
 class RealFrameDataset : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = (std::filesystem::temp_directory_path() / ("sotbench_real_frame_" + std::to_string(::getpid()))).string();
+    scratch_ = new sot::testing::ScratchDir("real-frame");
+    root_ = scratch_->str();
     const Tables t = sot::testing::real_frame_tables();
     write_tables(t, root_, "v1.0-real-frame");
     sot::testing::copy_real_frame_files(root_, t);
@@ -22,11 +24,13 @@ class RealFrameDataset : public ::testing::Test {
   }
   static void TearDownTestSuite() {
     delete dataset_;
-    std::filesystem::remove_all(root_);
+    delete scratch_;
   }
+  static sot::testing::ScratchDir* scratch_;
   static std::string root_;
   static Dataset* dataset_;
 };
+sot::testing::ScratchDir* RealFrameDataset::scratch_ = nullptr;
 std::string RealFrameDataset::root_;
 Dataset* RealFrameDataset::dataset_ = nullptr;
 

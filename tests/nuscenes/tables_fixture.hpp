@@ -15,6 +15,7 @@
 #include "datasets/nuscenes/records.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace sot::nuscenes::testing {
 
@@ -160,29 +161,7 @@ inline Tables make_tables(std::uint64_t seed, const TableSizes& n = {}) {
   return t;
 }
 
-/// A fresh folder under the system temp dir, removed at destruction.
-class ScratchDir {
- public:
-  explicit ScratchDir(const std::string& name) {
-    path_ = std::filesystem::temp_directory_path() /
-            ("sotbench-" + name + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string str() const { return path_.string(); }
-  std::filesystem::path path() const { return path_; }
-
- private:
-  static int& counter() {
-    static int c = 0;
-    return c;
-  }
-  std::filesystem::path path_;
-};
+using sot::testing::ScratchDir;  // tests/support/scratch_dir.hpp
 
 inline std::string read_text(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -5,6 +5,7 @@
 
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -119,8 +120,8 @@ TEST(Tracklets, BadSelectionsAreErrors) {
 
 TEST(Tracklets, TruncatedCloudNamesTheFileAndTheSampleData) {
   namespace fs = std::filesystem;
-  const fs::path root = fs::temp_directory_path() / ("sotbench_trunc_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const sot::testing::ScratchDir scratch("trunc");
+  const fs::path root = scratch.path() / "handmade";
   fs::copy(kRoot, root, fs::copy_options::recursive);
   const Dataset d = Dataset::open(root.string(), "v1.0-handmade");
   const TrackletSet set = build_tracklets(d, {"val", {}}, {"Car"});
@@ -134,7 +135,6 @@ TEST(Tracklets, TruncatedCloudNamesTheFileAndTheSampleData) {
     EXPECT_EQ(e.where(), "sample_data " + d.tables().sample_data[f.lidar].token.str());
     EXPECT_NE(e.problem().find("33 bytes is not a multiple of 20"), std::string::npos) << e.what();
   }
-  fs::remove_all(root);
 }
 
 TEST(Tracklets, FingerprintText) {

@@ -7,6 +7,7 @@
 
 #include "datasets/synth/image_writer.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace sot::synth {
 namespace {
@@ -38,10 +39,10 @@ WorldSnapshot one_red_box() {
   return w;
 }
 
+// One scratch folder for the test program, removed at exit.
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("sotbench_camera_image_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  static const sot::testing::ScratchDir dir("camera-image");
+  return dir / name;
 }
 
 TEST(CameraImage, ShadedJpegHasSkyGroundAndTheObject) {

@@ -21,39 +21,21 @@
 #include "src/core/box.hpp"
 #include "src/core/error.hpp"
 #include "src/masks/mask_file.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("sotbench-synth-test-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(p);
-  return p.string();
-}
-
+// The tiny preset, seed 3, generated once per ctest run by the CTest fixture `tiny_dataset`
+// (`sotbench generate --preset tiny --seed 3`, tests/CMakeLists.txt) into SOTBENCH_TINY_ROOT.
 class TinyDataset : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    root_ = temp_dir("tiny");
-    sot::synth::GenerationOptions options;
-    options.dataroot = root_;
-    options.seed = 3;
-    options.threads = 2;
-    result_ = new sot::synth::GenerationResult(sot::synth::generate_dataset(sot::synth::builtin_preset("tiny"), options));
-    dataset_ = new sot::nuscenes::Dataset(sot::nuscenes::Dataset::open(root_, "v1.0-synth-tiny"));
-  }
-  static void TearDownTestSuite() {
-    delete dataset_;
-    delete result_;
-    fs::remove_all(root_);
-  }
-  static std::string root_;
-  static sot::synth::GenerationResult* result_;
+  static void SetUpTestSuite() { dataset_ = new sot::nuscenes::Dataset(sot::nuscenes::Dataset::open(root_, "v1.0-synth-tiny")); }
+  static void TearDownTestSuite() { delete dataset_; }
+  static inline const std::string root_ = SOTBENCH_TINY_ROOT;
   static sot::nuscenes::Dataset* dataset_;
 };
-std::string TinyDataset::root_;
-sot::synth::GenerationResult* TinyDataset::result_ = nullptr;
 sot::nuscenes::Dataset* TinyDataset::dataset_ = nullptr;
 
 TEST_F(TinyDataset, LoadsWithTheReaderLikeRealNuScenes) {
@@ -168,12 +150,12 @@ TEST_F(TinyDataset, MasksAndImagesDecodeToTheSizesWritten) {
 }
 
 TEST_F(TinyDataset, ReportMatchesTheTables) {
-  EXPECT_EQ(result_->records.sample_annotation, dataset_->tables().sample_annotation.size());
-  EXPECT_EQ(result_->scan.scans, 20);
-  EXPECT_EQ(result_->scan.min_points_per_ring, 1084);
-  EXPECT_EQ(result_->scan.max_points_per_ring, 1084);
   const auto report = nlohmann::json::parse(sot::read_file(root_ + "/generation_report.json"));
-  EXPECT_EQ(report.at("records").at("sample_annotation").get<std::size_t>(), result_->records.sample_annotation);
+  EXPECT_EQ(report.at("records").at("sample_annotation").get<std::size_t>(), dataset_->tables().sample_annotation.size());
+  EXPECT_EQ(report.at("lidar").at("scans").get<int>(), 20);
+  EXPECT_EQ(report.at("lidar").at("min_points_per_ring").get<int>(), 1084);
+  EXPECT_EQ(report.at("lidar").at("max_points_per_ring").get<int>(), 1084);
+  EXPECT_EQ(report.at("seed").get<int>(), 3);
   EXPECT_TRUE(report.contains("fingerprint_val"));
 }
 
@@ -190,7 +172,8 @@ TEST(Generator, SamePresetAndSeedGiveByteIdenticalFilesOnAnyThreadCount) {
   auto config = sot::synth::builtin_preset("tiny");
   config.output.scenes = 2;
   config.output.keyframes_per_scene = 3;
-  const std::string a = temp_dir("det-a"), b = temp_dir("det-b"), c = temp_dir("det-c");
+  const sot::testing::ScratchDir da("det-a"), db("det-b"), dc("det-c");
+  const std::string a = da.str(), b = db.str(), c = dc.str();
   sot::synth::GenerationOptions options;
   options.seed = 11;
   options.images = false;
@@ -204,7 +187,6 @@ TEST(Generator, SamePresetAndSeedGiveByteIdenticalFilesOnAnyThreadCount) {
   EXPECT_GT(ta.size(), 20u);
   EXPECT_TRUE(ta == tb);
   EXPECT_FALSE(ta == tc);  // another seed, another dataset
-  for (const auto& d : {a, b, c}) fs::remove_all(d);
 }
 
 TEST(Presets, BuiltinPresetsParse) {

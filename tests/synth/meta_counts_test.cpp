@@ -18,18 +18,13 @@
 #include "datasets/synth/record_targets.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using sot::Token;
 using sot::synth::SceneResult;
 
 namespace {
-
-std::string temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("sotbench-meta-test-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(p);
-  return p.string();
-}
 
 // --- spread_evenly -----------------------------------------------------------------------------
 
@@ -254,7 +249,8 @@ std::map<std::string, std::string> table_files(const std::string& root) {
 }
 
 TEST(GeneratedTargets, SmallPresetHitsItsTargetsExactlyOnAnyThreadCount) {
-  const std::string all_dir = temp_dir("all"), two_dir = temp_dir("two"), one_dir = temp_dir("one");
+  const sot::testing::ScratchDir all_scratch("meta-all"), two_scratch("meta-two"), one_scratch("meta-one");
+  const std::string all_dir = all_scratch.str(), two_dir = two_scratch.str(), one_dir = one_scratch.str();
   sot::synth::GenerationOptions options;
   options.seed = 4;
   options.threads = 2;
@@ -329,7 +325,6 @@ TEST(GeneratedTargets, SmallPresetHitsItsTargetsExactlyOnAnyThreadCount) {
   const auto files_two = table_files(two_dir), files_one = table_files(one_dir);
   EXPECT_GE(files_two.size(), 13u);
   EXPECT_TRUE(files_two == files_one);
-  for (const auto& d : {all_dir, two_dir, one_dir}) fs::remove_all(d);
 }
 
 TEST(GeneratedTargets, TargetsNeedTablesOnlyAndEnoughCandidates) {
@@ -344,7 +339,8 @@ TEST(GeneratedTargets, TargetsNeedTablesOnlyAndEnoughCandidates) {
   j = {{"preset", "x"}, {"output", {{"tables_only", true}, {"target_instances", 10}, {"target_annotations", 9}}}};
   EXPECT_THROW(sot::synth::config_from_json(j, "p.json"), sot::InputError);
   sot::synth::GenerationOptions options;
-  options.dataroot = temp_dir("short");
+  const sot::testing::ScratchDir scratch("meta-short");
+  options.dataroot = scratch.str();
   options.threads = 2;
   try {
     sot::synth::generate_dataset(small_tables_preset(100000, 0), options);
@@ -353,7 +349,6 @@ TEST(GeneratedTargets, TargetsNeedTablesOnlyAndEnoughCandidates) {
     EXPECT_EQ(e.where(), "output.target_instances");
     EXPECT_EQ(e.problem().rfind("100000 instances asked but the 3 scenes have only ", 0), 0u) << e.problem();
   }
-  fs::remove_all(options.dataroot);
 }
 
 }  // namespace
