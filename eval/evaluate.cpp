@@ -166,7 +166,7 @@ FrameLevels score_run(const GroundTruthIndex& gt, const std::vector<PreparedBox>
       }
     }
   };
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, 4096), body);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nf, std::max<std::size_t>(1, config.grain)), body);
   return lv;
 }
 
@@ -223,7 +223,7 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
   std::vector<FrameLevels> levels(runs.size());
   tbb::task_arena arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, gt.num_frames(), 4096), [&](const auto& r) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, gt.num_frames(), std::max<std::size_t>(1, config.grain)), [&](const auto& r) {
       for (std::size_t f = r.begin(); f != r.end(); ++f) gt_boxes[f] = PreparedBox::from(gt.frame(f).box);
     });
     for (std::size_t r = 0; r < runs.size(); ++r) levels[r] = score_run(gt, gt_boxes, runs[r], config);

@@ -36,6 +36,8 @@ struct EvalConfig {
   /// Count a missing frame as overlap 0 / error infinity instead of failing.
   bool allow_missing = false;
   int threads = 0;  ///< threads that score frames; 0 = all (results do not depend on it)
+  /// Frames per parallel task (>= 1). Tests lower it so that a small input still runs in parallel.
+  std::size_t grain = 4096;
 };
 
 /// One tracker/variant as it was found in the predictions.

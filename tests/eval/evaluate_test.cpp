@@ -149,17 +149,34 @@ TEST(Evaluate, BucketRules) {
 }
 
 TEST(Evaluate, SameNumbersOnOneAndManyThreads) {
-  const GroundTruth gt = make_gt(12);
+  // 30 tracklets = 525 frames; with a grain of 7 frames that is 75 tasks, so 2 threads really
+  // split the frames (the default grain of 4,096 would give one task). Varying shifts give frames
+  // at many levels, so a frame written to the wrong slot changes the cells.
+  const GroundTruth gt = make_gt(30);
   const GroundTruthIndex index(gt);
-  EvalConfig one, many;
+  ASSERT_EQ(index.num_frames(), 525u);
+  auto preds = predictions_from(gt, "a", 0.0);
+  for (std::size_t i = 0; i < preds.records.size(); ++i) preds.records[i].box.center.x() += 0.05 * static_cast<double>(i % 41);
+  EvalConfig one;
   one.threads = 1;
-  many.threads = 2;
-  const auto preds = predictions_from(gt, "a", 0.7);
-  const EvalResult a = evaluate(index, {preds}, one), b = evaluate(index, {preds}, many);
-  ASSERT_EQ(a.tables.size(), b.tables.size());
-  for (std::size_t t = 0; t < a.tables.size(); ++t)
-    for (std::size_t r = 0; r < a.tables[t].rows.size(); ++r)
-      EXPECT_EQ(a.tables[t].rows[r].cells, b.tables[t].rows[r].cells);
+  const EvalResult a = evaluate(index, {preds}, one);
+  for (int threads : {2}) {
+    EvalConfig many;
+    many.threads = threads;
+    many.grain = 7;
+    const EvalResult b = evaluate(index, {preds}, many);
+    ASSERT_EQ(a.tables.size(), b.tables.size());
+    for (std::size_t t = 0; t < a.tables.size(); ++t) {
+      ASSERT_EQ(a.tables[t].rows.size(), b.tables[t].rows.size());
+      for (std::size_t r = 0; r < a.tables[t].rows.size(); ++r) EXPECT_EQ(a.tables[t].rows[r].cells, b.tables[t].rows[r].cells);
+    }
+    ASSERT_EQ(a.tracklets.rows.size(), b.tracklets.rows.size());
+    for (std::size_t r = 0; r < a.tracklets.rows.size(); ++r) EXPECT_EQ(a.tracklets.rows[r].cells, b.tracklets.rows[r].cells);
+  }
+  // The shifts spread the frames over many overlap levels (the comparison is not of constant cells).
+  int levels = 0;
+  for (auto n : a.tables[0].rows[0].mean().overlap_hist) levels += n > 0;
+  EXPECT_GE(levels, 8);
 }
 
 std::string error_of(const GroundTruthIndex& index, const std::vector<TrackRecordSet>& sets, EvalConfig config = {}) {

@@ -63,12 +63,29 @@ TEST(OpeMetrics, CurvesWithKnownArea) {
 }
 
 TEST(OpeMetrics, CombineIsOrderFree) {
-  OpeCounts a, b;
-  a.add(0.3, 0.4);
-  a.add(0.9, 0.05);
-  b.add(0.1, 3.0);
-  EXPECT_EQ(a + b, b + a);
-  EXPECT_EQ((a + b).frames, 3);
+  // Frames at distinct levels, split into three groups: every order of combining the groups gives
+  // the counts of adding every frame to one group, histogram bin by bin.
+  const std::pair<double, double> frames[] = {{0.32, 0.4}, {0.9, 0.05}, {0.1, 3.0}, {1.0, 0.0}, {0.55, 1.25}, {0.0, 1.9}};
+  OpeCounts all, a, b, c;
+  for (std::size_t i = 0; i < std::size(frames); ++i) {
+    all.add(frames[i].first, frames[i].second);
+    (i < 2 ? a : i < 4 ? b : c).add(frames[i].first, frames[i].second);
+  }
+  for (const OpeCounts& sum : {a + b + c, c + b + a, b + (c + a), (c + a) + b}) {
+    EXPECT_EQ(sum.frames, 6);
+    EXPECT_EQ(sum.overlap_hist, all.overlap_hist);
+    EXPECT_EQ(sum.error_hist, all.error_hist);
+  }
+  // The bins hold what the frames passed (hand-computed): overlap 0.32 passes 0, 0.05, ..., 0.3 = 7 thresholds.
+  EXPECT_EQ(all.overlap_hist[7], 1);
+  EXPECT_EQ(all.overlap_hist[21], 1);  // overlap 1.0
+  EXPECT_EQ(all.error_hist[0], 1);     // error 3.0 passes none
+  EXPECT_EQ(all.error_hist[21], 1);    // error 0.0 passes all
+  const auto s = sot::eval::finalize(a + b + c), t = sot::eval::finalize(all);
+  EXPECT_EQ(s->success, t->success);
+  EXPECT_EQ(s->precision, t->precision);
+  EXPECT_GT(s->success, 0.0);
+  EXPECT_LT(s->success, 100.0);
 }
 
 // A category of n frames whose AUCs are the given values (to 2.5 / n): frames at two adjacent levels.
