@@ -132,4 +132,43 @@ TEST_F(CliEval, BadLinesAreOneErrorLineNamingTheLine) {
   EXPECT_NE(r.output.find("unknown overlap mode 'volume'"), std::string::npos) << r.output;
 }
 
+// Issue 7 items 3, 4, 10, 12 and 14 through the CLI: each bad records file is exit code 2 and one
+// line naming the file (and the line), never a successful empty or silently changed result.
+TEST_F(CliEval, BadRecordFilesAreOneErrorLine) {
+  const std::string header = "tracklet_token,sample_token,x,y,z,w,l,h,yaw,num_points_with_cues\n";
+  auto with_tracker = lines;
+  with_tracker[2].replace(with_tracker[2].find("\"tracker\":\"GT\""), 14, "\"tracker\":\"G\\nT\"");
+  auto long_name = lines;
+  long_name[1].replace(long_name[1].find("\"tracker\":\"GT\""), 14, "\"tracker\":\"" + std::string(300, 'n') + "\"");
+  struct Case {
+    std::string name, text, expected;
+  };
+  const std::vector<Case> cases = {
+      {"empty.jsonl", "", "empty.jsonl: no records: the file is empty"},
+      {"blank.jsonl", "\n\n", "blank.jsonl: no records: the file has only blank lines"},
+      {"header.csv", header, "header.csv: no records: the file has only a header"},
+      {"cues.csv", header + first_tracklet + "," + std::string(32, 'a') + ",1,2,3,1,1,1,0,3e9\n",
+       "cues.csv: line 2: num_points_with_cues must be an integer in 0..100000000"},
+      {"control.jsonl", [&] { std::string t; for (const auto& l : with_tracker) t += l + "\n"; return t; }(),
+       "control.jsonl: line 3: field 'tracker' contains a control character (byte 1): 'G\\x0aT'"},
+      {"long.jsonl", [&] { std::string t; for (const auto& l : long_name) t += l + "\n"; return t; }(),
+       "long.jsonl: line 2: field 'tracker' is 300 bytes long, the limit is 256"},
+      {"binary.csv", std::string("\x01\x02\x7f\xfe", 4) + ",x\n", "binary.csv: line 1 (header): unknown column '\\x01\\x02\\x7f\\xfe'"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = (dir / c.name).string();
+    sot::write_file_atomically(path, c.text);
+    const auto r = eval("--predictions " + path + " --no-plots");
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.output;
+    EXPECT_NE(r.output.find("sotbench: error: " + path.substr(0, path.size() - c.name.size()) + c.expected), std::string::npos)
+        << c.name << ": " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << c.name << ": " << r.output;
+    for (const char ch : r.output) EXPECT_TRUE(ch == '\n' || (ch >= 0x20 && ch < 0x7f)) << c.name;
+  }
+  // /dev/null is a file without records too.
+  const auto r = eval("--predictions /dev/null --no-plots");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("/dev/null: no records"), std::string::npos) << r.output;
+}
+
 }  // namespace
