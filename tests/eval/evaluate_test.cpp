@@ -118,7 +118,19 @@ TEST(Evaluate, BreakdownsSumToTheMainTable) {
       EXPECT_EQ(sum, main.rows[run].mean()) << id;
     }
   }
+  // The bucketed tables are the entries of breakdowns(), in list order, after the main table.
+  ASSERT_EQ(breakdowns().size(), 3u);
+  for (std::size_t k = 0; k < breakdowns().size(); ++k) {
+    const ResultTable& t = r.tables.at(1 + k);
+    EXPECT_EQ(t.kind, TableKind::breakdown);
+    EXPECT_EQ(t.breakdown, &breakdowns()[k]);
+    EXPECT_EQ(t.id, breakdowns()[k].id);
+  }
+  EXPECT_EQ(table(r, "main").kind, TableKind::main);
+  EXPECT_EQ(r.tracklets.kind, TableKind::tracklet);
   const auto& vars = table(r, "var:cues");
+  EXPECT_EQ(vars.kind, TableKind::variable);
+  EXPECT_EQ(vars.variable, "cues");
   ASSERT_EQ(vars.rows.size(), 2u);
   EXPECT_EQ(vars.rows[0].label, "cues = off");
   EXPECT_EQ(vars.rows[0].mean(), main.rows[1].mean());
@@ -135,6 +147,23 @@ TEST(Evaluate, BreakdownsSumToTheMainTable) {
   long near = 0;
   for (std::size_t i = 0; i < gt.tracklets.size(); i += 2) near += static_cast<long>(gt.tracklets[i].frames.size());
   EXPECT_EQ(range.rows[0].mean().frames, near);
+}
+
+TEST(Evaluate, BreakdownsSwitchOffByConfigAndRunsWithoutCueCounts) {
+  const GroundTruth gt = make_gt(4);
+  const GroundTruthIndex index(gt);
+  auto no_cues = predictions_from(gt, "b", 0.2);
+  for (auto& rec : no_cues.records) rec.num_points_with_cues = -1;
+  EvalConfig config;
+  config.range_edges.clear();
+  const EvalResult r = evaluate(index, {predictions_from(gt, "a", 0.1), no_cues}, config);
+  std::vector<std::string> ids;
+  for (const auto& t : r.tables) ids.push_back(t.id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"main", "density", "density_cues"}));
+  // Only run "a" gives cue counts: the with-cues table has its rows only.
+  for (const auto& row : table(r, "density_cues").rows) EXPECT_EQ(row.run, 0);
+  const EvalResult none = evaluate(index, {no_cues}, config);
+  EXPECT_EQ(none.tables.size(), 2u);  // main, density: no run gives cue counts
 }
 
 TEST(Evaluate, BucketRules) {
