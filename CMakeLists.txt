@@ -27,7 +27,8 @@ endif()
 
 # Warnings as errors on our own targets only.
 add_library(sotbench_warnings INTERFACE)
-target_compile_options(sotbench_warnings INTERFACE -Wall -Wextra -Werror)
+target_compile_options(sotbench_warnings INTERFACE
+  -Wall -Wextra -Werror -Wshadow -Wpedantic -Wnon-virtual-dtor -Woverloaded-virtual)
 if(SOTBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -36,11 +37,14 @@ endif()
 # Includes are written from the project root: "src/core/box.hpp", "datasets/nuscenes/reader.hpp".
 set(SOTBENCH_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
+# One folder = one library, in data-flow order; each links only libraries listed before it
+# (README.md, "Architecture"). The coming src/cues, src/trackers and src/runner go between
+# datasets/synth and eval.
 enable_testing()
-add_subdirectory(src)
-add_subdirectory(datasets)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval/CMakeLists.txt)
-  add_subdirectory(eval)
-endif()
+add_subdirectory(src/core)
+add_subdirectory(src/masks)
+add_subdirectory(datasets/nuscenes)
+add_subdirectory(datasets/synth)
+add_subdirectory(eval)
 add_subdirectory(src/app)
 add_subdirectory(tests)

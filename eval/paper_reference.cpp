@@ -6,82 +6,72 @@
 
 #include <nlohmann/json.hpp>
 
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "eval/paper_tables_embedded.hpp"
 #include "src/core/error.hpp"
+#include "src/core/params.hpp"
 
 namespace sot::eval {
 namespace {
 
-std::map<std::string, std::optional<PaperScore>> read_results(const nlohmann::json& j, const std::string& file,
-                                                              const std::string& where) {
+using params::Value;
+
+// A row's results: category (or "Mean") -> null or {success, precision} in 0..100.
+std::map<std::string, std::optional<PaperScore>> read_results(const Value& v) {
+  std::vector<std::string> known = nuscenes::taxonomy().tracking_categories;
+  known.push_back("Mean");
+  v.allow_only(known);
   std::map<std::string, std::optional<PaperScore>> out;
-  if (!j.is_object()) throw InputError(file, where, "'results' must be an object");
-  for (const auto& [cat, v] : j.items()) {
-    if (v.is_null()) {
+  for (const auto& [cat, score] : v.members()) {
+    if (cat == "about" || cat == "comment") continue;
+    if (score.json().is_null()) {
       out[cat] = std::nullopt;
       continue;
     }
-    if (!v.is_object() || !v.contains("success") || !v.contains("precision") || !v["success"].is_number() ||
-        !v["precision"].is_number())
-      throw InputError(file, where + ".results." + cat, "must be null or {success, precision} numbers");
-    out[cat] = PaperScore{v["success"].get<double>(), v["precision"].get<double>()};
+    score.allow_only({"success", "precision"});
+    out[cat] = PaperScore{score.get<double>("success", params::Range::between(0, 100)),
+                          score.get<double>("precision", params::Range::between(0, 100))};
   }
   return out;
+}
+
+// The rows of one table; `label` is the key naming a row ("tracker", or the experiment variable).
+std::vector<PaperRow> read_rows(const Value& table, const std::string& label, const std::vector<std::string>& extra_keys) {
+  table.allow_only({"rows", "frames", "note"});
+  std::vector<std::string> keys = {label, "results"};
+  keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
+  std::vector<PaperRow> rows;
+  for (const Value& row : table.at("rows").elements()) {
+    row.allow_only(keys);
+    PaperRow r;
+    const Value name = row.at(label);
+    if (label == "tracker") r.tracker = name.as<std::string>(params::Check::non_empty());
+    else r.range = name.json().is_string() ? name.as<std::string>() : std::to_string(name.as<long>());
+    for (const auto& key : extra_keys) {
+      const auto v = row.find(key);
+      if (!v) continue;
+      std::string& field = key == "venue" ? r.venue : key == "modality" ? r.modality : r.range;
+      field = v->as<std::string>();
+    }
+    r.results = read_results(row.at("results"));
+    rows.push_back(std::move(r));
+  }
+  return rows;
 }
 
 }  // namespace
 
 PaperTables parse_paper_tables(std::string_view json, const std::string& file) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(json);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file, "", std::string("malformed JSON: ") + e.what());
-  }
+  const nlohmann::json j = params::parse(json, file);
+  const Value root(j, file);
   PaperTables t;
-  try {
-    const auto& t1 = j.at("table1_main");
-    for (const auto& [cat, n] : t1.at("frames").items()) t.table1_frames[cat] = n.get<long>();
-    int i = 0;
-    for (const auto& row : t1.at("rows")) {
-      const std::string where = "table1_main.rows[" + std::to_string(i++) + "]";
-      PaperRow r;
-      r.tracker = row.at("tracker").get<std::string>();
-      r.venue = row.value("venue", "");
-      r.modality = row.value("modality", "");
-      r.results = read_results(row.at("results"), file, where);
-      t.table1.push_back(std::move(r));
-    }
-    i = 0;
-    for (const auto& row : j.at("table4_distance").at("rows")) {
-      const std::string where = "table4_distance.rows[" + std::to_string(i++) + "]";
-      PaperRow r;
-      r.tracker = row.at("tracker").get<std::string>();
-      r.range = row.at("range").get<std::string>();
-      r.results = read_results(row.at("results"), file, where);
-      t.table4.push_back(std::move(r));
-    }
-    auto keyed = [&](const char* table, const char* key, std::vector<PaperRow>& out) {
-      int k = 0;
-      for (const auto& row : j.at(table).at("rows")) {
-        const std::string where = std::string(table) + ".rows[" + std::to_string(k++) + "]";
-        PaperRow r;
-        if (std::string(key) == "tracker") {
-          r.tracker = row.at("tracker").get<std::string>();
-        } else {
-          const auto& v = row.at(key);
-          r.range = v.is_string() ? v.get<std::string>() : v.dump();
-        }
-        r.results = read_results(row.at("results"), file, where);
-        out.push_back(std::move(r));
-      }
-    };
-    keyed("table2_sampling_strategy", "strategy", t.table2);
-    keyed("table3_small_objects", "tracker", t.table3);
-    keyed("table5_resolution", "resolution", t.table5);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file, "", std::string("unexpected layout: ") + e.what());
-  }
+  const Value t1 = root.at("table1_main");
+  for (const auto& [cat, n] : t1.at("frames").members()) t.table1_frames[cat] = n.as<long>(params::Range::at_least(0));
+  t.table1 = read_rows(t1, "tracker", {"venue", "modality"});
+  t.table2 = read_rows(root.at("table2_sampling_strategy"), "strategy", {});
+  t.table3 = read_rows(root.at("table3_small_objects"), "tracker", {});
+  t.table4 = read_rows(root.at("table4_distance"), "tracker", {"range"});
+  t.table5 = read_rows(root.at("table5_resolution"), "resolution", {});
   return t;
 }
 

@@ -15,9 +15,7 @@
 namespace sot::nuscenes {
 
 inline constexpr std::string_view kLidarChannel = "LIDAR_TOP";
-/// Camera ids 0-5 of the MVP / MVCTrack releases.
-inline constexpr std::array<std::string_view, 6> kCameraChannels = {
-    "CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_BACK_RIGHT", "CAM_BACK", "CAM_BACK_LEFT", "CAM_FRONT_LEFT"};
+// The camera channels and their order (ids 0-5) come from the taxonomy: taxonomy().camera_channels.
 
 class Dataset {
  public:

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/core/params.hpp"
+
 #include "datasets/nuscenes/protocol_data_embedded.hpp"
 
 namespace sot::nuscenes {
@@ -14,30 +16,59 @@ std::string Taxonomy::tracking_category(const std::string& nuscenes_name) const 
   return it == category_of_name.end() ? std::string() : it->second;
 }
 
+std::string Taxonomy::segmentor_class(const std::string& nuscenes_name) const {
+  const auto it = segmentor_class_of.find(nuscenes_name);
+  return it == segmentor_class_of.end() ? std::string() : it->second;
+}
+
+int Taxonomy::camera_id(std::string_view channel) const {
+  for (std::size_t i = 0; i < camera_channels.size(); ++i)
+    if (camera_channels[i] == channel) return static_cast<int>(i);
+  return -1;
+}
+
+Taxonomy parse_taxonomy(std::string_view json, const std::string& file) {
+  const nlohmann::json j = params::parse(json, file);
+  const params::Value root(j, file);
+  root.allow_only({"categories", "attributes", "visibility", "tracking_category_order", "tracking_categories", "mean_size_wlh",
+                   "nuimages_segmentor_classes", "segmentor_class_of_category", "lidar_top", "cameras"});
+  Taxonomy t;
+  t.nuscenes_categories = root.get<std::vector<std::string>>("categories", params::Check::non_empty());
+  t.attributes = root.get<std::vector<std::string>>("attributes");
+  t.segmentor_classes = root.get<std::vector<std::string>>("nuimages_segmentor_classes", params::Check::non_empty());
+  // Print order of the paper: Car, Pedestrian, Truck, Trailer, Bus, then Bicycle, Motorcycle.
+  t.tracking_categories = root.get<std::vector<std::string>>("tracking_category_order", params::Check::non_empty());
+  const params::Value tracking = root.at("tracking_categories");
+  tracking.allow_only(t.tracking_categories);
+  for (const auto& cat : t.tracking_categories)
+    for (const auto& name : tracking.get<std::vector<std::string>>(cat, params::Check::one_of(t.nuscenes_categories)))
+      t.category_of_name[name] = cat;
+  const params::Value sizes = root.at("mean_size_wlh");
+  sizes.allow_only(t.tracking_categories);
+  for (const auto& cat : t.tracking_categories) {
+    const auto wlh = sizes.get<std::array<double, 3>>(cat, params::Range::above(0));
+    t.mean_size_wlh[cat] = Eigen::Vector3d(wlh[0], wlh[1], wlh[2]);
+  }
+  const params::Value classes = root.at("segmentor_class_of_category");
+  classes.allow_only(t.nuscenes_categories);
+  for (const auto& [name, cls] : classes.members()) t.segmentor_class_of[name] = cls.as<std::string>(params::Check::one_of(t.segmentor_classes));
+  const params::Value cameras = root.at("cameras");
+  t.camera_channels = cameras.get<std::vector<std::string>>("order", params::Check::count(kCameraCount));
+  return t;
+}
+
 const Taxonomy& taxonomy() {
-  static const Taxonomy tax = [] {
-    const auto j = nlohmann::json::parse(embedded_taxonomy_json());
-    Taxonomy t;
-    t.nuscenes_categories = j.at("categories").get<std::vector<std::string>>();
-    t.attributes = j.at("attributes").get<std::vector<std::string>>();
-    t.segmentor_classes = j.at("nuimages_segmentor_classes").get<std::vector<std::string>>();
-    // Print order of the paper: Car, Pedestrian, Truck, Trailer, Bus, then Bicycle, Motorcycle.
-    t.tracking_categories = {"Car", "Pedestrian", "Truck", "Trailer", "Bus", "Bicycle", "Motorcycle"};
-    for (const auto& [cat, names] : j.at("tracking_categories").items()) {
-      for (const auto& n : names) t.category_of_name[n.get<std::string>()] = cat;
-    }
-    for (const auto& [cat, wlh] : j.at("mean_size_wlh").items()) {
-      t.mean_size_wlh[cat] = Eigen::Vector3d(wlh.at(0).get<double>(), wlh.at(1).get<double>(), wlh.at(2).get<double>());
-    }
-    return t;
-  }();
+  static const Taxonomy tax = parse_taxonomy(embedded_taxonomy_json(), "configs/nuscenes_taxonomy.json (embedded)");
   return tax;
 }
 
 const std::map<std::string, std::vector<std::string>>& official_splits() {
   static const auto splits = [] {
-    const auto j = nlohmann::json::parse(embedded_splits_json());
-    return j.at("splits").get<std::map<std::string, std::vector<std::string>>>();
+    const std::string file = "configs/nuscenes_splits.json (embedded)";
+    const nlohmann::json j = params::parse(embedded_splits_json(), file);
+    std::map<std::string, std::vector<std::string>> out;
+    for (const auto& [name, scenes] : params::Value(j, file).at("splits").members()) out[name] = scenes.as<std::vector<std::string>>();
+    return out;
   }();
   return splits;
 }

@@ -132,7 +132,7 @@ TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& select
       if (f.lidar == kNone) {
         throw InputError("sample_data.json", "sample " + s.token.str(), "no LIDAR_TOP keyframe sample_data for this sample");
       }
-      for (std::size_t c = 0; c < kCameraChannels.size(); ++c) f.cameras[c] = dataset.keyframe(ann.sample_index, kCameraChannels[c]);
+      for (std::size_t c = 0; c < kCameraCount; ++c) f.cameras[c] = dataset.keyframe(ann.sample_index, tax.camera_channels[c]);
       f.gt_box.center = Eigen::Vector3d(ann.translation[0], ann.translation[1], ann.translation[2]);
       f.gt_box.wlh = Eigen::Vector3d(ann.size[0], ann.size[1], ann.size[2]);
       try {

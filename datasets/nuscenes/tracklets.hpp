@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "datasets/nuscenes/dataset.hpp"
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "src/core/box.hpp"
 
 namespace sot::nuscenes {
@@ -19,7 +20,7 @@ struct TrackletFrame {
   Index annotation = kNone;         ///< sample_annotation of the target in this frame
   Token annotation_token;
   Index lidar = kNone;              ///< the sample's LIDAR_TOP keyframe sample_data
-  std::array<Index, 6> cameras{kNone, kNone, kNone, kNone, kNone, kNone};  ///< kCameraChannels order
+  std::array<Index, kCameraCount> cameras{kNone, kNone, kNone, kNone, kNone, kNone};  ///< taxonomy().camera_channels order
   std::int64_t timestamp = 0;       ///< sample timestamp [us]
   Box gt_box;                       ///< ground-truth box, global frame
   int num_lidar_pts = 0;            ///< the annotation's own count

@@ -2,11 +2,8 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sotbench_synth ${sources})
 target_link_libraries(sotbench_synth
-  PUBLIC sotbench_core sotbench_nuscenes ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+  PUBLIC sotbench_core sotbench_masks sotbench_nuscenes ${OpenCV_LIBS}
   PRIVATE TBB::tbb sotbench_warnings)
-if(TARGET sotbench_masks)
-  target_link_libraries(sotbench_synth PUBLIC sotbench_masks)
-endif()
 
 # Embed the presets (configs/presets/*.json) and the real rig calibration (configs/rig_nuscenes.json)
 # so `sotbench generate --preset NAME` needs no files at run time.

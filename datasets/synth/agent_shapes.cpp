@@ -3,6 +3,7 @@
 // stay inside the annotation box (the box is the tight cuboid around them, as in nuScenes).
 #include <cmath>
 
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "datasets/synth/random.hpp"
 #include "datasets/synth/world.hpp"
 
@@ -185,18 +186,6 @@ std::vector<Primitive> agent_parts(const std::string& category, const Eigen::Vec
   return {part(Kind::Cuboid, Eigen::Vector3d::Zero(), Eigen::Vector3d(wlh.y() / 2, wlh.x() / 2, wlh.z() / 2), 0.2f, {128, 128, 128})};
 }
 
-std::string segmentor_class_of(const std::string& category) {
-  if (category == "vehicle.car" || category.rfind("vehicle.emergency", 0) == 0) return "car";
-  if (category == "vehicle.truck") return "truck";
-  if (category == "vehicle.trailer") return "trailer";
-  if (category.rfind("vehicle.bus", 0) == 0) return "bus";
-  if (category == "vehicle.construction") return "construction_vehicle";
-  if (category == "vehicle.bicycle") return "bicycle";
-  if (category == "vehicle.motorcycle") return "motorcycle";
-  if (category.rfind("human.pedestrian", 0) == 0) return "pedestrian";
-  if (category == "movable_object.trafficcone") return "traffic_cone";
-  if (category == "movable_object.barrier") return "barrier";
-  return "";
-}
+std::string segmentor_class_of(const std::string& category) { return nuscenes::taxonomy().segmentor_class(category); }
 
 }  // namespace sot::synth

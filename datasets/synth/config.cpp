@@ -1,185 +1,143 @@
 #include "datasets/synth/config.hpp"
 
-#include <set>
-
 #include "datasets/synth/presets_embedded.hpp"
-#include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 
 namespace sot::synth {
 namespace {
 
-// Reads the fields of one block, remembering which keys were used; finish() rejects the rest.
-class BlockReader {
- public:
-  BlockReader(const nlohmann::json& j, std::string file, std::string block)
-      : j_(j), file_(std::move(file)), block_(std::move(block)) {
-    if (!j_.is_object()) throw InputError(file_, block_, "expected a JSON object");
-  }
-  template <class T>
-  void field(const char* key, T& value) {
-    used_.insert(key);
-    const auto it = j_.find(key);
-    if (it == j_.end()) return;
-    try {
-      value = it->template get<T>();
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(file_, where(key), std::string("wrong type: ") + e.what());
-    }
-  }
-  void finish() const {
-    for (const auto& [key, v] : j_.items()) {
-      if (key == "about" || key == "comment") continue;
-      if (!used_.count(key)) throw InputError(file_, where(key), "unknown key '" + key + "'");
-    }
-  }
-  std::string where(const std::string& key) const { return block_.empty() ? key : block_ + "." + key; }
+using params::Check;
+using params::Range;
 
- private:
-  const nlohmann::json& j_;
-  std::string file_, block_;
-  std::set<std::string> used_;
-};
+const Range kProbability = Range::between(0, 1);
+const Range kPositive = Range::above(0);
+const Range kNonNegative = Range::at_least(0);
 
-// One list of fields per struct serves both reading and writing.
-template <class F>
-void visit(WorldParams& p, F&& f) {
-  f("lane_width_m", p.lane_width_m);
-  f("max_lanes_per_direction", p.max_lanes_per_direction);
-  f("sidewalk_width_min_m", p.sidewalk_width_min_m);
-  f("sidewalk_width_max_m", p.sidewalk_width_max_m);
-  f("parking_lane_prob", p.parking_lane_prob);
-  f("parking_lane_width_m", p.parking_lane_width_m);
-  f("cross_street_spacing_m", p.cross_street_spacing_m);
-  f("cross_street_half_length_m", p.cross_street_half_length_m);
-  f("turn_prob", p.turn_prob);
-  f("curve_prob", p.curve_prob);
-  f("building_prob", p.building_prob);
-  f("parking_lot_prob", p.parking_lot_prob);
-  f("building_height_min_m", p.building_height_min_m);
-  f("building_height_max_m", p.building_height_max_m);
-  f("wall_prob", p.wall_prob);
-  f("tree_spacing_m", p.tree_spacing_m);
-  f("tree_side_prob", p.tree_side_prob);
-  f("pole_spacing_m", p.pole_spacing_m);
-  f("moving_vehicles_per_100m_lane", p.moving_vehicles_per_100m_lane);
-  f("parked_occupancy", p.parked_occupancy);
-  f("parking_lot_occupancy_min", p.parking_lot_occupancy_min);
-  f("parking_lot_occupancy_max", p.parking_lot_occupancy_max);
-  f("pedestrians_per_100m_sidewalk", p.pedestrians_per_100m_sidewalk);
-  f("pedestrian_walking_share", p.pedestrian_walking_share);
-  f("crossing_pedestrians_max", p.crossing_pedestrians_max);
-  f("cyclists_per_100m", p.cyclists_per_100m);
-  f("parked_bicycles_per_100m", p.parked_bicycles_per_100m);
-  f("roadwork_prob", p.roadwork_prob);
-  f("size_sd", p.size_sd);
-  f("vehicle_mix", p.vehicle_mix);
-  f("ego_speed_max_mps", p.ego_speed_max_mps);
-  f("ego_stationary_prob", p.ego_stationary_prob);
-  f("ego_stop_prob", p.ego_stop_prob);
-  f("lateral_accel_mps2", p.lateral_accel_mps2);
-  f("annotation_range_m", p.annotation_range_m);
+const params::Schema<WorldParams>& world_schema() {
+  using P = WorldParams;
+  static const params::Schema<P> schema =
+      params::Schema<P>()
+          // Road layout
+          .field("lane_width_m", &P::lane_width_m, "m", "width of one lane", kPositive)
+          .field("max_lanes_per_direction", &P::max_lanes_per_direction, "", "lanes per direction are drawn from 1..this", Range::between(1, 8))
+          .field("sidewalk_width_min_m", &P::sidewalk_width_min_m, "m", "sidewalk width range, lower end", kPositive)
+          .field("sidewalk_width_max_m", &P::sidewalk_width_max_m, "m", "sidewalk width range, upper end", kPositive)
+          .field("parking_lane_prob", &P::parking_lane_prob, "", "share of road sides with a parking lane", kProbability)
+          .field("parking_lane_width_m", &P::parking_lane_width_m, "m", "width of a parking lane", kPositive)
+          .field("cross_street_spacing_m", &P::cross_street_spacing_m, "m", "mean distance between cross streets along straight route pieces", kPositive)
+          .field("cross_street_half_length_m", &P::cross_street_half_length_m, "m", "cross streets extend this far either side of the route", kPositive)
+          .field("turn_prob", &P::turn_prob, "", "chance that a route piece is a 90 deg turn at an intersection", kProbability)
+          .field("curve_prob", &P::curve_prob, "", "chance that a route piece is a gentle curve", kProbability)
+          // Static occluders
+          .field("building_prob", &P::building_prob, "", "chance that a frontage lot holds a building", kProbability)
+          .field("parking_lot_prob", &P::parking_lot_prob, "", "chance that a frontage lot is a parking lot of parked cars", kProbability)
+          .field("building_height_min_m", &P::building_height_min_m, "m", "building height range, lower end", kPositive)
+          .field("building_height_max_m", &P::building_height_max_m, "m", "building height range, upper end", kPositive)
+          .field("wall_prob", &P::wall_prob, "", "chance of a wall along an empty / vegetated lot", kProbability)
+          .field("tree_spacing_m", &P::tree_spacing_m, "m", "spacing of street trees where a side has them", kPositive)
+          .field("tree_side_prob", &P::tree_side_prob, "", "share of road sides with street trees", kProbability)
+          .field("pole_spacing_m", &P::pole_spacing_m, "m", "spacing of street lights / poles", kPositive)
+          // Agents
+          .field("moving_vehicles_per_100m_lane", &P::moving_vehicles_per_100m_lane, "1/100 m", "density of moving vehicles per lane", kNonNegative)
+          .field("parked_occupancy", &P::parked_occupancy, "", "share of parking slots taken", kProbability)
+          .field("parking_lot_occupancy_min", &P::parking_lot_occupancy_min, "", "range of a parking lot's occupancy, lower end", kProbability)
+          .field("parking_lot_occupancy_max", &P::parking_lot_occupancy_max, "", "range of a parking lot's occupancy, upper end", kProbability)
+          .field("pedestrians_per_100m_sidewalk", &P::pedestrians_per_100m_sidewalk, "1/100 m", "pedestrians per sidewalk", kNonNegative)
+          .field("pedestrian_walking_share", &P::pedestrian_walking_share, "", "share of sidewalk pedestrians walking (the rest stand)", kProbability)
+          .field("crossing_pedestrians_max", &P::crossing_pedestrians_max, "", "crossing pedestrians per crosswalk are drawn from 0..this", Range::between(0, 100))
+          .field("cyclists_per_100m", &P::cyclists_per_100m, "1/100 m", "riding cyclists per road", kNonNegative)
+          .field("parked_bicycles_per_100m", &P::parked_bicycles_per_100m, "1/100 m", "parked bicycles per sidewalk", kNonNegative)
+          .field("roadwork_prob", &P::roadwork_prob, "", "chance of a roadwork zone (barriers, cones, workers) per road", kProbability)
+          .field("size_sd", &P::size_sd, "", "relative standard deviation of instance sizes around the taxonomy means", Range::between(0, 0.5))
+          .field("vehicle_mix", &P::vehicle_mix, "",
+                 "weights of moving vehicles: car, truck, bus, motorcycle, truck with trailer, emergency/police car", Check::count(6, kNonNegative))
+          // Ego
+          .field("ego_speed_max_mps", &P::ego_speed_max_mps, "m/s", "top of the ego's cruise speed range", kNonNegative)
+          .field("ego_stationary_prob", &P::ego_stationary_prob, "", "chance that the ego stands still for the whole scene", kProbability)
+          .field("ego_stop_prob", &P::ego_stop_prob, "", "chance of one stop (red light) during the scene", kProbability)
+          .field("lateral_accel_mps2", &P::lateral_accel_mps2, "m/s^2", "speed limit in curves: v <= sqrt(a * radius)", kPositive)
+          // Annotation
+          .field("annotation_range_m", &P::annotation_range_m, "m", "agents with box centre within this horizontal distance of the ego are annotated", kPositive)
+          .rule([](const P& p, const params::Value& v) {
+            if (p.sidewalk_width_min_m > p.sidewalk_width_max_m) v.fail_at("sidewalk_width_min_m", "is larger than sidewalk_width_max_m");
+            if (p.building_height_min_m > p.building_height_max_m) v.fail_at("building_height_min_m", "is larger than building_height_max_m");
+            if (p.parking_lot_occupancy_min > p.parking_lot_occupancy_max)
+              v.fail_at("parking_lot_occupancy_min", "is larger than parking_lot_occupancy_max");
+          });
+  return schema;
 }
 
-template <class F>
-void visit(LidarParams& p, F&& f) {
-  f("rings", p.rings);
-  f("elevation_min_deg", p.elevation_min_deg);
-  f("elevation_max_deg", p.elevation_max_deg);
-  f("azimuth_steps", p.azimuth_steps);
-  f("start_azimuth_deg", p.start_azimuth_deg);
-  f("sweep_duration_s", p.sweep_duration_s);
-  f("simulate_rotation", p.simulate_rotation);
-  f("max_range_m", p.max_range_m);
-  f("range_noise_m", p.range_noise_m);
-  f("dropout_prob", p.dropout_prob);
-  f("detection_range_m", p.detection_range_m);
-  f("intensity_scale", p.intensity_scale);
-  f("intensity_noise_sd", p.intensity_noise_sd);
+const params::Schema<LidarParams>& lidar_schema() {
+  using P = LidarParams;
+  static const params::Schema<P> schema =
+      params::Schema<P>()
+          .field("rings", &P::rings, "", "laser rings (HDL-32E: 32)", Range::between(2, 255))
+          .field("elevation_min_deg", &P::elevation_min_deg, "deg", "elevation of ring 0", Range::between(-90, 90))
+          .field("elevation_max_deg", &P::elevation_max_deg, "deg", "elevation of the highest ring", Range::between(-90, 90))
+          .field("azimuth_steps", &P::azimuth_steps, "", "firings per ring per scan", Range::between(8, 1 << 16))
+          .field("start_azimuth_deg", &P::start_azimuth_deg, "deg", "azimuth of the first firing in the sensor frame; the head turns clockwise", Range::between(-360, 360))
+          .field("sweep_duration_s", &P::sweep_duration_s, "s", "one revolution (20 Hz: 0.05)", Range::between(1e-3, 1))
+          .field("simulate_rotation", &P::simulate_rotation, "", "the ego moves during the sweep; points are compensated to the scan timestamp")
+          .field("max_range_m", &P::max_range_m, "m", "no return beyond", Range::above(1))
+          .field("range_noise_m", &P::range_noise_m, "m", "standard deviation of the range noise", kNonNegative)
+          .field("dropout_prob", &P::dropout_prob, "", "random loss of a return", kProbability)
+          .field("detection_range_m", &P::detection_range_m, "m",
+                 "range at which a surface of reflectivity 0.1 at normal incidence returns with probability 1 - 1/e", kPositive)
+          .field("intensity_scale", &P::intensity_scale, "",
+                 "intensity = scale * reflectivity * (0.35 + 0.65 |cos incidence|) * noise, clamped to 0..255", kNonNegative)
+          .field("intensity_noise_sd", &P::intensity_noise_sd, "", "log-normal noise of the intensity", kNonNegative)
+          .rule([](const P& p, const params::Value& v) {
+            if (!(p.elevation_min_deg < p.elevation_max_deg)) v.fail_at("elevation_min_deg", "must be below elevation_max_deg");
+          });
+  return schema;
 }
 
-template <class F>
-void visit(OutputParams& p, F&& f) {
-  f("scenes", p.scenes);
-  f("keyframes_per_scene", p.keyframes_per_scene);
-  f("scene_names", p.scene_names);
-  f("tables_only", p.tables_only);
-  f("images", p.images);
-  f("jpeg_quality", p.jpeg_quality);
-  f("masks", p.masks);
-  f("match_trainval_counts", p.match_trainval_counts);
-  f("target_instances", p.target_instances);
-  f("target_annotations", p.target_annotations);
-}
-
-template <class T>
-void read_block(const nlohmann::json& j, const char* name, T& params, const std::string& file) {
-  const auto it = j.find(name);
-  if (it == j.end()) return;
-  BlockReader r(*it, file, name);
-  visit(params, [&](const char* key, auto& v) { r.field(key, v); });
-  r.finish();
-}
-
-template <class T>
-nlohmann::json write_block(T params) {
-  nlohmann::json j = nlohmann::json::object();
-  visit(params, [&](const char* key, const auto& v) { j[key] = v; });
-  return j;
-}
-
-void check(bool ok, const std::string& file, const std::string& where, const std::string& problem) {
-  if (!ok) throw InputError(file, where, problem);
-}
-
-void validate(const GeneratorConfig& c, const std::string& file) {
-  check(!c.preset.empty(), file, "preset", "missing preset name");
-  check(c.output.scenes >= 1, file, "output.scenes", "must be >= 1");
-  check(c.output.keyframes_per_scene >= 1, file, "output.keyframes_per_scene", "must be >= 1");
-  check(c.output.scene_names == "val" || c.output.scene_names == "trainval", file, "output.scene_names",
-        "must be \"val\" or \"trainval\"");
-  check(c.output.jpeg_quality >= 0 && c.output.jpeg_quality <= 100, file, "output.jpeg_quality", "must be 0..100");
-  check(c.output.target_instances >= 0, file, "output.target_instances", "must be >= 0");
-  check(c.output.target_annotations >= 0, file, "output.target_annotations", "must be >= 0");
-  check(c.output.tables_only || (c.output.target_instances == 0 && c.output.target_annotations == 0), file,
-        c.output.target_instances ? "output.target_instances" : "output.target_annotations",
-        "needs output.tables_only (data files would show dropped instances)");
-  check(c.output.target_annotations == 0 || c.output.target_annotations >= c.output.target_instances, file,
-        "output.target_annotations", "must be >= output.target_instances (every instance has an annotation)");
-  check(c.world.vehicle_mix.size() == 6, file, "world.vehicle_mix", "needs 6 weights");
-  check(c.world.max_lanes_per_direction >= 1, file, "world.max_lanes_per_direction", "must be >= 1");
-  check(c.world.annotation_range_m > 0, file, "world.annotation_range_m", "must be > 0");
-  check(c.lidar.rings >= 2 && c.lidar.rings <= 255, file, "lidar.rings", "must be 2..255");
-  check(c.lidar.azimuth_steps >= 8, file, "lidar.azimuth_steps", "must be >= 8");
-  check(c.lidar.max_range_m > 1, file, "lidar.max_range_m", "must be > 1");
+const params::Schema<OutputParams>& output_schema() {
+  using P = OutputParams;
+  static const params::Schema<P> schema =
+      params::Schema<P>()
+          .field("scenes", &P::scenes, "", "number of scenes", Range::between(1, 100000))
+          .field("keyframes_per_scene", &P::keyframes_per_scene, "", "2 Hz samples per scene (a 20 s scene has 40)", Range::between(1, 100000))
+          .field("scene_names", &P::scene_names, "", "split whose official scene names are used (trainval = train + val)", Check::one_of({"val", "trainval"}))
+          .field("tables_only", &P::tables_only, "", "write the tables only, at the real sensor rates (lidar 20 Hz, cameras 12 Hz, radars 13 Hz)")
+          .field("images", &P::images, "", "write camera JPEGs (masks are written in any case unless tables_only)")
+          .field("jpeg_quality", &P::jpeg_quality, "", "JPEG quality", Range::between(0, 100))
+          .field("masks", &P::masks, "", "write instance-mask files")
+          .field("match_trainval_counts", &P::match_trainval_counts, "",
+                 "tables_only, 850 scenes: keyframes and sweeps at the real v1.0-trainval sample / sample_data counts")
+          .field("target_instances", &P::target_instances, "", "tables_only: keep exactly this many instances (0 = every candidate)", kNonNegative)
+          .field("target_annotations", &P::target_annotations, "",
+                 "tables_only: keep exactly this many sample_annotations (0 = every one of the kept instances)", kNonNegative)
+          .rule([](const P& p, const params::Value& v) {
+            if (!p.tables_only && (p.target_instances != 0 || p.target_annotations != 0))
+              v.fail_at(p.target_instances ? "target_instances" : "target_annotations",
+                        "needs output.tables_only (data files would show dropped instances)");
+            if (p.target_annotations != 0 && p.target_annotations < p.target_instances)
+              v.fail_at("target_annotations", "must be >= output.target_instances (every instance has an annotation)");
+          });
+  return schema;
 }
 
 }  // namespace
 
-GeneratorConfig config_from_json(const nlohmann::json& j, const std::string& file) {
-  GeneratorConfig c;
-  BlockReader top(j, file, "");
-  top.field("preset", c.preset);
-  nlohmann::json ignored;
-  for (const char* block : {"output", "world", "lidar", "segmentor"}) top.field(block, ignored);
-  top.finish();
-  read_block(j, "output", c.output, file);
-  read_block(j, "world", c.world, file);
-  read_block(j, "lidar", c.lidar, file);
-  if (j.contains("segmentor")) c.segmentor = j.at("segmentor");
-  validate(c, file);
-  return c;
+const params::Schema<GeneratorConfig>& generator_schema() {
+  static const params::Schema<GeneratorConfig> schema =
+      params::Schema<GeneratorConfig>()
+          .required("preset", &GeneratorConfig::preset, "", "preset name (the version folder is v1.0-synth-<preset>)", [] {
+            Check c = Check::non_empty();
+            c.max_size = 64;
+            return c;
+          }())
+          .block("output", &GeneratorConfig::output, output_schema())
+          .block("world", &GeneratorConfig::world, world_schema())
+          .block("lidar", &GeneratorConfig::lidar, lidar_schema())
+          .block("segmentor", &GeneratorConfig::segmentor, segmentor_schema());
+  return schema;
 }
 
-nlohmann::json to_json(const GeneratorConfig& c) {
-  nlohmann::json j;
-  j["preset"] = c.preset;
-  j["output"] = write_block(c.output);
-  j["world"] = write_block(c.world);
-  j["lidar"] = write_block(c.lidar);
-  j["segmentor"] = c.segmentor;
-  return j;
-}
+GeneratorConfig config_from_json(const nlohmann::json& j, const std::string& file) { return generator_schema().read(j, file); }
+
+nlohmann::json to_json(const GeneratorConfig& c) { return generator_schema().to_json(c); }
 
 std::vector<std::string> builtin_preset_names() {
   std::vector<std::string> names;
@@ -191,13 +149,7 @@ GeneratorConfig builtin_preset(const std::string& name) {
   for (const auto& p : kEmbeddedPresets) {
     if (p.name == name) {
       const std::string file = "configs/presets/" + name + ".json";
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(p.json);
-      } catch (const nlohmann::json::exception& e) {
-        throw InputError(file, "", std::string("malformed JSON: ") + e.what());
-      }
-      return config_from_json(j, file);
+      return config_from_json(params::parse(p.json, file), file);
     }
   }
   std::string known;
@@ -205,15 +157,6 @@ GeneratorConfig builtin_preset(const std::string& name) {
   throw InputError("", "--preset", "unknown preset '" + name + "' (known: " + known + ")");
 }
 
-GeneratorConfig load_preset_file(const std::string& path) {
-  const std::string text = read_file(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, "", std::string("malformed JSON: ") + e.what());
-  }
-  return config_from_json(j, path);
-}
+GeneratorConfig load_preset_file(const std::string& path) { return config_from_json(params::load(path), path); }
 
 }  // namespace sot::synth

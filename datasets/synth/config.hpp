@@ -1,11 +1,16 @@
 #pragma once
 // Parameters of the dataset generator, one plain struct per component with defaults and units
-// (filled from a preset file, configs/presets/<name>.json; unknown keys are rejected by name).
+// (filled from a preset file, configs/presets/<name>.json, by the schemas of config.cpp with the
+// one parameter reader, src/core/params.hpp: unknown keys, wrong types and values out of bounds
+// are rejected by name).
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "datasets/synth/segmentor_params.hpp"
+#include "src/core/params.hpp"
 
 namespace sot::synth {
 
@@ -51,6 +56,8 @@ struct WorldParams {
   double lateral_accel_mps2 = 2.5;           ///< speed limit in curves: v <= sqrt(a * radius) [m/s^2]
   // Annotation
   double annotation_range_m = 70.0;          ///< agents with box centre within this horizontal distance of the ego are annotated [m]
+
+  bool operator==(const WorldParams&) const = default;
 };
 
 /// The LIDAR_TOP model (HDL-32E of the real rig).
@@ -68,6 +75,8 @@ struct LidarParams {
   double detection_range_m = 85.0;           ///< range at which a surface of reflectivity 0.1 at normal incidence returns with probability 1 - 1/e [m]
   double intensity_scale = 225.0;            ///< intensity = scale * reflectivity * (0.35 + 0.65 |cos incidence|) * noise, clamped to 0..255
   double intensity_noise_sd = 0.3;           ///< log-normal noise of the intensity
+
+  bool operator==(const LidarParams&) const = default;
 };
 
 /// What a preset writes.
@@ -82,19 +91,24 @@ struct OutputParams {
   bool match_trainval_counts = false;  ///< tables_only, 850 scenes: keyframes and sweeps at the real v1.0-trainval sample / sample_data counts
   long target_instances = 0;       ///< tables_only: keep exactly this many instances (0 = every candidate)
   long target_annotations = 0;     ///< tables_only: keep exactly this many sample_annotations (0 = every one of the kept instances)
+
+  bool operator==(const OutputParams&) const = default;
 };
 
 struct GeneratorConfig {
-  std::string preset;  ///< preset name (goes into the version folder: v1.0-synth-<preset>)
+  std::string preset = "custom";  ///< preset name, required in a file (goes into the version folder: v1.0-synth-<preset>)
   OutputParams output;
   WorldParams world;
   LidarParams lidar;
-  nlohmann::json segmentor = nlohmann::json::object();  ///< the segmentor block (parsed by segmentor_params_from_json)
+  SegmentorParams segmentor;
 
   std::string version() const { return "v1.0-synth-" + preset; }
+  bool operator==(const GeneratorConfig&) const = default;
 };
 
-/// Parses a preset; `file` names the source in errors. Unknown keys are an InputError naming the key.
+/// The declaration of every preset key (defaults, units, bounds, descriptions).
+const params::Schema<GeneratorConfig>& generator_schema();
+/// Parses a preset; `file` names the source in errors (InputError naming the key path).
 GeneratorConfig config_from_json(const nlohmann::json& j, const std::string& file);
 nlohmann::json to_json(const GeneratorConfig& c);
 /// Loads a preset by name from the presets embedded at build time (configs/presets/*.json).

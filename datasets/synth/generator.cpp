@@ -38,7 +38,7 @@ SharedRecords shared_records(bool radars) {
     s.sensors.sensors.push_back(sensor);
   };
   add_sensor("LIDAR_TOP", "lidar");
-  for (auto c : nuscenes::kCameraChannels) add_sensor(std::string(c), "camera");
+  for (const auto& c : nuscenes::taxonomy().camera_channels) add_sensor(c, "camera");
   if (radars) {
     for (const char* r : {"RADAR_FRONT", "RADAR_FRONT_LEFT", "RADAR_FRONT_RIGHT", "RADAR_BACK_LEFT", "RADAR_BACK_RIGHT"}) add_sensor(r, "radar");
   }

@@ -1,23 +1,13 @@
 #include "datasets/synth/rig.hpp"
 
-#include "datasets/nuscenes/dataset.hpp"
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "datasets/synth/presets_embedded.hpp"
 #include "src/core/error.hpp"
+#include "src/core/params.hpp"
 #include "src/core/transform.hpp"
 
 namespace sot::synth {
 namespace {
-
-template <class T>
-T get(const nlohmann::json& j, const char* key, const std::string& file, const std::string& where) {
-  const auto it = j.find(key);
-  if (it == j.end()) throw InputError(file, where, std::string("missing field '") + key + "'");
-  try {
-    return it->get<T>();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file, where + "." + key, std::string("wrong type: ") + e.what());
-  }
-}
 
 // The roof of the ego (a Renault Zoe with a roof rack): a flat ellipsoid just below the sensor.
 // Its size is chosen so that the lowest rings hit it as often as in the real scan (rings 0-6
@@ -41,43 +31,51 @@ std::vector<Primitive> ego_body(const nuscenes::Vec3& lidar_t) {
 }  // namespace
 
 Rig rig_from_json(const nlohmann::json& j, const std::string& file) {
+  const params::Value root(j, file);
+  root.allow_only({"lidar_top", "cameras"});
   Rig rig;
-  const auto lidar = get<nlohmann::json>(j, "lidar_top", file, "");
-  rig.lidar_translation = get<nuscenes::Vec3>(lidar, "translation", file, "lidar_top");
-  rig.lidar_rotation = get<nuscenes::Quat>(lidar, "rotation", file, "lidar_top");
-  const auto cams = get<nlohmann::json>(j, "cameras", file, "");
+  const params::Value lidar = root.at("lidar_top");
+  lidar.allow_only({"translation", "rotation"});
+  rig.lidar_translation = lidar.get<nuscenes::Vec3>("translation");
+  rig.lidar_rotation = lidar.get<nuscenes::Quat>("rotation");
+  const auto& channels = nuscenes::taxonomy().camera_channels;
+  const params::Value cams = root.at("cameras");
+  if (cams.size() != channels.size()) cams.fail("expected " + std::to_string(channels.size()) + " cameras, got " + std::to_string(cams.size()));
   for (std::size_t i = 0; i < cams.size(); ++i) {
-    const auto& c = cams[i];
-    const std::string where = "cameras[" + std::to_string(i) + "]";
+    const params::Value c = cams.at(i);
+    c.allow_only({"channel", "translation", "rotation", "intrinsic", "width", "height", "timestamp_offset_us"});
     RigCamera cam;
-    cam.channel = get<std::string>(c, "channel", file, where);
-    if (i >= nuscenes::kCameraChannels.size() || cam.channel != nuscenes::kCameraChannels[i])
-      throw InputError(file, where, "cameras must be listed in the order CAM_FRONT, CAM_FRONT_RIGHT, CAM_BACK_RIGHT, CAM_BACK, CAM_BACK_LEFT, CAM_FRONT_LEFT");
-    cam.translation = get<nuscenes::Vec3>(c, "translation", file, where);
-    cam.rotation = get<nuscenes::Quat>(c, "rotation", file, where);
-    const auto k = get<std::vector<std::vector<double>>>(c, "intrinsic", file, where);
-    if (k.size() != 3 || k[0].size() != 3 || k[1].size() != 3 || k[2].size() != 3)
-      throw InputError(file, where + ".intrinsic", "expected a 3x3 matrix");
+    cam.channel = c.get<std::string>("channel");
+    if (cam.channel != channels[i])
+      c.fail_at("channel", "\"" + cam.channel + "\" where the camera order (camera ids 0-5) has " + channels[i]);
+    cam.translation = c.get<nuscenes::Vec3>("translation");
+    cam.rotation = c.get<nuscenes::Quat>("rotation");
+    const auto k = c.get<std::array<std::array<double, 3>, 3>>("intrinsic");
     for (int r = 0; r < 3; ++r)
-      for (int col = 0; col < 3; ++col) cam.intrinsic(r, col) = k[r][col];
-    cam.width = get<int>(c, "width", file, where);
-    cam.height = get<int>(c, "height", file, where);
-    cam.timestamp_offset_us = get<std::int64_t>(c, "timestamp_offset_us", file, where);
+      for (int col = 0; col < 3; ++col) cam.intrinsic(r, col) = k[static_cast<std::size_t>(r)][static_cast<std::size_t>(col)];
+    cam.width = c.get<int>("width", params::Range::between(1, 100000));
+    cam.height = c.get<int>("height", params::Range::between(1, 100000));
+    cam.timestamp_offset_us = c.get<std::int64_t>("timestamp_offset_us");
     rig.cameras.push_back(cam);
   }
-  if (rig.cameras.size() != nuscenes::kCameraChannels.size()) throw InputError(file, "cameras", "expected 6 cameras");
   try {
     (void)quaternion_wxyz(rig.lidar_rotation);
-    for (const auto& c : rig.cameras) (void)quaternion_wxyz(c.rotation);
   } catch (const std::invalid_argument& e) {
-    throw InputError(file, "rotation", e.what());
+    lidar.fail_at("rotation", e.what());
+  }
+  for (std::size_t i = 0; i < rig.cameras.size(); ++i) {
+    try {
+      (void)quaternion_wxyz(rig.cameras[i].rotation);
+    } catch (const std::invalid_argument& e) {
+      cams.at(i).fail_at("rotation", e.what());
+    }
   }
   rig.ego_body = ego_body(rig.lidar_translation);
   return rig;
 }
 
 const Rig& nuscenes_rig() {
-  static const Rig rig = rig_from_json(nlohmann::json::parse(kEmbeddedRigJson), "configs/rig_nuscenes.json");
+  static const Rig rig = rig_from_json(params::parse(kEmbeddedRigJson, "configs/rig_nuscenes.json"), "configs/rig_nuscenes.json");
   return rig;
 }
 

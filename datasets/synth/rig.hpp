@@ -27,7 +27,7 @@ struct RigCamera {
 struct Rig {
   nuscenes::Vec3 lidar_translation{};  ///< LIDAR_TOP -> ego
   nuscenes::Quat lidar_rotation{1, 0, 0, 0};
-  std::vector<RigCamera> cameras;      ///< in kCameraChannels order
+  std::vector<RigCamera> cameras;      ///< in the taxonomy's camera order (taxonomy().camera_channels)
   std::vector<Primitive> ego_body;     ///< the ego vehicle's roof as seen by the LiDAR, in the ego frame
 };
 

@@ -110,7 +110,7 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
   const SceneWorld world = build_scene_world(config_.world, derive_seed(scene_seed, {1}), duration);
   out.times.world_ms += ms_since(t_world);
   const int num_objects = static_cast<int>(world.agents.size());
-  const SegmentorParams seg_params = segmentor_params_from_json(config_.segmentor);
+  const SegmentorParams& seg_params = config_.segmentor;
 
   // Calibrated sensors of this scene (the real rig).
   const auto& sensors = shared_.sensors.sensors;

@@ -28,7 +28,7 @@ class TokenSpace {
 
 /// Sensor channels written: LIDAR_TOP, the six cameras and, for table-only presets, the five radars.
 struct SensorSet {
-  std::vector<nuscenes::Sensor> sensors;  ///< [0] = LIDAR_TOP, [1..6] = cameras in kCameraChannels order, then radars
+  std::vector<nuscenes::Sensor> sensors;  ///< [0] = LIDAR_TOP, [1..6] = cameras in the taxonomy's camera order, then radars
 };
 
 /// Records shared by every scene (category, attribute, visibility, sensor tables).

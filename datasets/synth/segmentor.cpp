@@ -209,12 +209,6 @@ bool false_positive(const RenderedView& view, const SegmentorParams& p, Stream& 
 
 }  // namespace
 
-const std::vector<std::string>& nuimages_classes() {
-  static const std::vector<std::string> classes = {"car",     "truck",      "trailer",    "bus",          "construction_vehicle",
-                                                   "bicycle", "motorcycle", "pedestrian", "traffic_cone", "barrier"};
-  return classes;
-}
-
 masks::MaskFile simulate_segmentor(const RenderedView& view, const std::vector<ViewObject>& objects,
                                    const SegmentorParams& params, std::uint64_t seed) {
   const int n = static_cast<int>(view.visible_pixels.size());
@@ -319,98 +313,6 @@ masks::MaskFile simulate_segmentor(const RenderedView& view, const std::vector<V
     out.instances.push_back(std::move(inst));
   }
   return out;
-}
-
-// ---------------------------------------------------------------------------------------------
-// The preset's "segmentor" block.
-
-namespace {
-
-template <class P, class F>
-void visit_fields(P& p, F&& f) {
-  f("miss_base", p.miss_base, 0.0, 1.0);
-  f("miss_range_mid_m", p.miss_range_mid_m, 0.0, 1e4);
-  f("miss_range_width_m", p.miss_range_width_m, 1e-3, 1e4);
-  f("miss_occlusion_power", p.miss_occlusion_power, 1e-3, 100.0);
-  f("min_visible_pixels", p.min_visible_pixels, 0, 1 << 24);
-  f("miss_size_pixels", p.miss_size_pixels, 1e-3, 1e9);
-  f("score_logit_bias", p.score_logit_bias, -50.0, 50.0);
-  f("score_logit_per_log_area", p.score_logit_per_log_area, -50.0, 50.0);
-  f("score_reference_pixels", p.score_reference_pixels, 1.0, 1e9);
-  f("score_logit_per_occlusion", p.score_logit_per_occlusion, -50.0, 50.0);
-  f("score_logit_noise", p.score_logit_noise, 0.0, 50.0);
-  f("box_jitter", p.box_jitter, 0.0, 1.0);
-  f("mask_grid", p.mask_grid, 2, 1024);
-  f("mask_noise", p.mask_noise, 0.0, 10.0);
-  f("mask_threshold", p.mask_threshold, 0.0, 1.0);
-  f("mask_threshold_jitter", p.mask_threshold_jitter, 0.0, 1.0);
-  f("boundary_px_max", p.boundary_px_max, 0, 50);
-  f("merge_probability", p.merge_probability, 0.0, 1.0);
-  f("merge_min_contact_px", p.merge_min_contact_px, 1, 1 << 24);
-  f("false_positives_per_image", p.false_positives_per_image, 0.0, 100.0);
-  f("false_positive_on_structure", p.false_positive_on_structure, 0.0, 1.0);
-  f("false_positive_min_px", p.false_positive_min_px, 1.0, 1e4);
-  f("false_positive_max_px", p.false_positive_max_px, 1.0, 1e4);
-  f("false_positive_score_min", p.false_positive_score_min, 0.0, 1.0);
-  f("false_positive_score_max", p.false_positive_score_max, 0.0, 1.0);
-  f("false_positive_classes", p.false_positive_classes, 0, 0);
-  f("score_threshold", p.score_threshold, 0.0, 1.0);
-  f("max_instances", p.max_instances, 0, 1 << 20);
-}
-
-}  // namespace
-
-SegmentorParams segmentor_params_from_json(const nlohmann::json& j) {
-  if (!j.is_object()) throw InputError("", "segmentor", "the segmentor block is not a JSON object");
-  SegmentorParams p;
-  std::vector<std::string> known;
-  visit_fields(p, [&](const char* key, auto& value, auto lo, auto hi) {
-    known.emplace_back(key);
-    const auto it = j.find(key);
-    if (it == j.end()) return;
-    const std::string where = std::string("segmentor.") + key;
-    using T = std::decay_t<decltype(value)>;
-    if constexpr (std::is_same_v<T, std::vector<std::string>>) {
-      if (!it->is_array()) throw InputError("", where, "is not an array of class names");
-      value.clear();
-      for (const auto& e : *it) {
-        if (!e.is_string()) throw InputError("", where, "is not an array of class names");
-        const std::string name = e.get<std::string>();
-        const auto& classes = nuimages_classes();
-        if (std::find(classes.begin(), classes.end(), name) == classes.end())
-          throw InputError("", where, "\"" + name + "\" is not a nuImages class");
-        value.push_back(name);
-      }
-    } else if constexpr (std::is_same_v<T, int>) {
-      if (!it->is_number_integer()) throw InputError("", where, "is not an integer");
-      const long long v = it->template get<long long>();
-      if (v < lo || v > hi) throw InputError("", where, std::to_string(v) + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
-      value = static_cast<int>(v);
-    } else {
-      if (!it->is_number()) throw InputError("", where, "is not a number");
-      const double v = it->template get<double>();
-      if (!(v >= lo && v <= hi)) {
-        std::ostringstream msg;
-        msg << v << " is outside " << lo << ".." << hi;
-        throw InputError("", where, msg.str());
-      }
-      value = v;
-    }
-  });
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (std::find(known.begin(), known.end(), it.key()) == known.end())
-      throw InputError("", "segmentor." + it.key(), "unknown key");
-  if (p.false_positive_min_px > p.false_positive_max_px)
-    throw InputError("", "segmentor.false_positive_min_px", "is larger than false_positive_max_px");
-  if (p.false_positive_score_min > p.false_positive_score_max)
-    throw InputError("", "segmentor.false_positive_score_min", "is larger than false_positive_score_max");
-  return p;
-}
-
-nlohmann::json to_json(const SegmentorParams& p) {
-  nlohmann::json j = nlohmann::json::object();
-  visit_fields(p, [&](const char* key, const auto& value, auto, auto) { j[key] = value; });
-  return j;
 }
 
 }  // namespace sot::synth

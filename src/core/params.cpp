@@ -196,13 +196,12 @@ Check Check::non_empty() {
 
 std::string Check::text() const {
   std::vector<std::string> parts;
-  if (min_size == max_size) {
-    parts.push_back(std::to_string(min_size) + " elements");
-  } else {
-    if (min_size == 1 && max_size == std::numeric_limits<std::size_t>::max()) parts.push_back("not empty");
-    else if (min_size > 0) parts.push_back("at least " + std::to_string(min_size) + " elements");
-    if (max_size != std::numeric_limits<std::size_t>::max()) parts.push_back("at most " + std::to_string(max_size));
-  }
+  // Sizes count a string's characters or a list's elements.
+  constexpr std::size_t kAny = std::numeric_limits<std::size_t>::max();
+  if (min_size == max_size) parts.push_back("size " + std::to_string(min_size));
+  else if (min_size == 1 && max_size == kAny) parts.push_back("not empty");
+  else if (max_size != kAny) parts.push_back("size " + std::to_string(min_size) + ".." + std::to_string(max_size));
+  else if (min_size > 0) parts.push_back("size >= " + std::to_string(min_size));
   if (!range.unbounded()) parts.push_back(range.text());
   if (!choices.empty()) {
     std::string list = "one of: ";
@@ -363,21 +362,20 @@ std::string nearest_key(std::string_view key, const std::vector<std::string>& kn
   std::string best;
   std::size_t best_distance = std::numeric_limits<std::size_t>::max();
   for (const auto& candidate : known) {
-    // Levenshtein distance, one row at a time.
-    std::vector<std::size_t> row(candidate.size() + 1);
-    for (std::size_t j = 0; j <= candidate.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= key.size(); ++i) {
-      std::size_t diagonal = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= candidate.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (key[i - 1] == candidate[j - 1] ? 0 : 1)});
-        diagonal = up;
+    // Edit distance with adjacent transpositions ("widht" -> "width" is one edit).
+    const std::size_t n = key.size(), m = candidate.size();
+    std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+    for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+    for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+    for (std::size_t i = 1; i <= n; ++i)
+      for (std::size_t j = 1; j <= m; ++j) {
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (key[i - 1] == candidate[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && key[i - 1] == candidate[j - 2] && key[i - 2] == candidate[j - 1])
+          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
       }
-    }
-    if (row.back() < best_distance) best_distance = row.back(), best = candidate;
+    if (d[n][m] < best_distance) best_distance = d[n][m], best = candidate;
   }
-  return best_distance <= std::max<std::size_t>(2, key.size() / 3) ? best : std::string();
+  return best_distance <= 1 + key.size() / 6 ? best : std::string();
 }
 
 }  // namespace sot::params

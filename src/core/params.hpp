@@ -62,7 +62,7 @@ struct Check {
   static Check one_of(std::vector<std::string> allowed);
   static Check count(std::size_t n, Range element = {});
   static Check non_empty();
-  /// "0..1", "one of: val, trainval", "6 elements, each 0..1" ("" when anything goes).
+  /// "0..1", "one of: val, trainval", "size 6; 0..1" ("" when anything goes).
   std::string text() const;
 };
 
@@ -239,9 +239,10 @@ class Schema {
     for (const Entry& e : entries_) j[e.key] = e.write(s);
     return j;
   }
-  /// Every parameter with its default (from `defaults`), unit, allowed values and description.
-  nlohmann::json describe(const S& defaults = S{}) const {
-    nlohmann::json j = nlohmann::json::object();
+  /// Every parameter, in declaration order, with its default (from `defaults`), type, unit,
+  /// allowed values and description.
+  nlohmann::ordered_json describe(const S& defaults = S{}) const {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
     for (const Entry& e : entries_) j[e.key] = e.describe(defaults);
     return j;
   }
@@ -257,7 +258,7 @@ class Schema {
     bool required = false;
     std::function<void(const Value&, S&)> read;
     std::function<nlohmann::json(const S&)> write;
-    std::function<nlohmann::json(const S&)> describe;
+    std::function<nlohmann::ordered_json(const S&)> describe;
   };
 
   template <class T>
@@ -268,7 +269,7 @@ class Schema {
     e.read = [member, check](const Value& v, S& s) { s.*member = v.as<T>(check); };
     e.write = [member](const S& s) { return nlohmann::json(s.*member); };
     e.describe = [member, check, unit, about, is_required](const S& s) {
-      nlohmann::json d = {{"default", s.*member}, {"type", detail::type_name<T>()}};
+      nlohmann::ordered_json d = {{"default", s.*member}, {"type", detail::type_name<T>()}};
       if (!unit.empty()) d["unit"] = unit;
       if (const std::string allowed = check.text(); !allowed.empty()) d["allowed"] = allowed;
       if (is_required) d["required"] = true;
@@ -283,8 +284,8 @@ class Schema {
   std::vector<std::function<void(const S&, const Value&)>> rules_;
 };
 
-/// The known key nearest to `key` by edit distance, or "" when none is close (distance <= 2, or
-/// a third of the key's length).
+/// The known key nearest to `key` by edit distance (insertions, deletions, substitutions and
+/// swaps of neighbours), or "" when none is close (distance <= 1 + length / 6).
 std::string nearest_key(std::string_view key, const std::vector<std::string>& known);
 
 }  // namespace sot::params

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/core/params.hpp"
 
 namespace sot::masks {
 
@@ -17,69 +19,40 @@ namespace {
 
 constexpr const char* kFormat = "sotbench-masks-1";
 
-const nlohmann::json& field(const nlohmann::json& obj, const char* key, const std::string& file, const std::string& where) {
-  const auto it = obj.find(key);
-  if (it == obj.end()) throw InputError(file, where, std::string("missing field \"") + key + "\"");
-  return *it;
-}
+using params::Range;
+using params::Value;
 
-double number(const nlohmann::json& obj, const char* key, const std::string& file, const std::string& where) {
-  const auto& v = field(obj, key, file, where);
-  if (!v.is_number()) throw InputError(file, where, std::string("field \"") + key + "\" is not a number");
-  const double d = v.get<double>();
-  if (!std::isfinite(d)) throw InputError(file, where, std::string("field \"") + key + "\" is not finite");
-  return d;
-}
+// Image and mask sizes: 0..1,000,000 pixels a side.
+constexpr Range kDimension = Range::between(0, 1'000'000);
 
-int dimension(const nlohmann::json& v, const char* what, const std::string& file, const std::string& where) {
-  if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1'000'000)
-    throw InputError(file, where, std::string(what) + " is not a non-negative integer");
-  return v.get<int>();
-}
-
-std::string text(const nlohmann::json& obj, const char* key, const std::string& file, const std::string& where) {
-  const auto& v = field(obj, key, file, where);
-  if (!v.is_string()) throw InputError(file, where, std::string("field \"") + key + "\" is not a string");
-  return v.get<std::string>();
-}
-
-MaskInstance parse_instance(const nlohmann::json& j, const MaskFile& mf, const std::string& file, const std::string& where) {
-  if (!j.is_object()) throw InputError(file, where, "instance is not a JSON object");
+MaskInstance parse_instance(const Value& v, const MaskFile& mf) {
+  v.allow_only({"label", "score", "box_xyxy", "rle"});
   MaskInstance inst;
-  inst.label = text(j, "label", file, where);
-  if (inst.label.empty()) throw InputError(file, where, "empty label");
-  const double score = number(j, "score", file, where);
-  if (score < 0.0 || score > 1.0) throw InputError(file, where, "score " + std::to_string(score) + " is outside 0..1");
-  inst.score = static_cast<float>(score);
-  const auto& box = field(j, "box_xyxy", file, where);
-  if (!box.is_array() || box.size() != 4) throw InputError(file, where, "field \"box_xyxy\" is not an array of 4 numbers");
-  for (std::size_t k = 0; k < 4; ++k) {
-    if (!box[k].is_number() || !std::isfinite(box[k].get<double>()))
-      throw InputError(file, where, "field \"box_xyxy\" is not an array of 4 numbers");
-    inst.box_xyxy[k] = box[k].get<float>();
-  }
-  const auto& rle = field(j, "rle", file, where);
-  if (!rle.is_object()) throw InputError(file, where, "field \"rle\" is not a JSON object");
-  const auto& size = field(rle, "size", file, where + ".rle");
-  if (!size.is_array() || size.size() != 2) throw InputError(file, where, "rle size is not [height, width]");
-  const int h = dimension(size[0], "rle height", file, where);
-  const int w = dimension(size[1], "rle width", file, where);
+  inst.label = v.get<std::string>("label", [] {
+    params::Check c = params::Check::non_empty();
+    c.max_size = 256;
+    return c;
+  }());
+  inst.score = v.get<float>("score", Range::between(0, 1));
+  inst.box_xyxy = v.get<std::array<float, 4>>("box_xyxy");
+  const Value rle = v.at("rle");
+  rle.allow_only({"size", "counts"});
+  const auto size = rle.get<std::array<int, 2>>("size", kDimension);
+  const int h = size[0], w = size[1];
   if (h != mf.height || w != mf.width)
-    throw InputError(file, where,
-                     "rle size " + std::to_string(h) + "x" + std::to_string(w) + " (height x width) differs from the image size " +
-                         std::to_string(mf.height) + "x" + std::to_string(mf.width));
-  const std::string counts = text(rle, "counts", file, where + ".rle");
+    rle.fail_at("size", "rle size " + std::to_string(h) + "x" + std::to_string(w) + " (height x width) differs from the image size " +
+                            std::to_string(mf.height) + "x" + std::to_string(mf.width));
+  const std::string counts = rle.get<std::string>("counts");
   try {
     inst.rle = from_coco_string(counts, h, w);
   } catch (const std::invalid_argument& e) {
-    throw InputError(file, where, std::string("rle counts do not decode: ") + e.what());
+    rle.fail_at("counts", std::string("rle counts do not decode: ") + e.what());
   }
   std::int64_t sum = 0;
   for (std::uint32_t c : inst.rle.counts) sum += c;
   if (sum != static_cast<std::int64_t>(h) * w)
-    throw InputError(file, where,
-                     "rle counts do not decode: runs add up to " + std::to_string(sum) + " pixels, not " + std::to_string(h) + "x" +
-                         std::to_string(w) + " = " + std::to_string(static_cast<std::int64_t>(h) * w));
+    rle.fail_at("counts", "rle counts do not decode: runs add up to " + std::to_string(sum) + " pixels, not " + std::to_string(h) + "x" +
+                              std::to_string(w) + " = " + std::to_string(static_cast<std::int64_t>(h) * w));
   return inst;
 }
 
@@ -123,25 +96,18 @@ void write_mask_file(const std::string& path, const MaskFile& masks) {
 }
 
 MaskFile read_mask_file(const std::string& path) {
-  const std::string bytes = read_file(path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(bytes);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, "", std::string("malformed JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw InputError(path, "", "top level is not a JSON object");
-  const std::string format = text(j, "format", path, "");
-  if (format != kFormat) throw InputError(path, "format", "unknown format \"" + format + "\" (expected \"" + kFormat + "\")");
+  const nlohmann::json j = params::load(path);
+  const Value root(j, path);
+  root.allow_only({"format", "sample_data_token", "width", "height", "instances"});
+  const std::string format = root.get<std::string>("format");
+  if (format != kFormat) root.fail_at("format", "unknown format \"" + format + "\" (expected \"" + kFormat + "\")");
   MaskFile mf;
-  mf.sample_data_token = text(j, "sample_data_token", path, "");
-  mf.width = dimension(field(j, "width", path, ""), "width", path, "");
-  mf.height = dimension(field(j, "height", path, ""), "height", path, "");
-  const auto& list = field(j, "instances", path, "");
-  if (!list.is_array()) throw InputError(path, "", "field \"instances\" is not an array");
+  mf.sample_data_token = root.get<std::string>("sample_data_token");
+  mf.width = root.get<int>("width", kDimension);
+  mf.height = root.get<int>("height", kDimension);
+  const Value list = root.at("instances");
   mf.instances.reserve(list.size());
-  for (std::size_t i = 0; i < list.size(); ++i)
-    mf.instances.push_back(parse_instance(list[i], mf, path, "instances[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < list.size(); ++i) mf.instances.push_back(parse_instance(list.at(i), mf));
   // The cue generator lets the highest-scoring mask win a pixel: keep decreasing score order.
   std::stable_sort(mf.instances.begin(), mf.instances.end(),
                    [](const MaskInstance& a, const MaskInstance& b) { return a.score > b.score; });

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "datasets/synth/camera_view.hpp"
 #include "datasets/synth/image_writer.hpp"
 #include "datasets/synth/segmentor.hpp"
@@ -26,8 +27,9 @@ namespace {
 using namespace sot;
 using namespace sot::synth;
 
-const char* kClasses[] = {"car", "truck", "trailer", "bus", "construction_vehicle", "bicycle", "motorcycle", "pedestrian",
-                          "traffic_cone", "barrier"};
+// The agents' labels index the taxonomy's nuImages classes (car, truck, trailer, bus, construction_vehicle,
+// bicycle, motorcycle, pedestrian, traffic_cone, barrier).
+const std::string& segmentor_class(int label) { return sot::nuscenes::taxonomy().segmentor_classes.at(static_cast<std::size_t>(label)); }
 
 std::string frame_json_path() {
   std::string here = __FILE__;
@@ -61,7 +63,7 @@ struct Scene {
 // two wheels, pedestrians = legs + torso + head, cones and barriers one primitive.
 void add_agent(Scene& s, int label, const Transform& box2global, double l, double w, double h) {
   const int id = static_cast<int>(s.classes.size());
-  s.classes.emplace_back(kClasses[label]);
+  s.classes.push_back(segmentor_class(label));
   s.centres.push_back(box2global.translation());
   static const std::uint8_t paint[][3] = {{40, 40, 180}, {200, 200, 200}, {30, 30, 30}, {20, 140, 220}, {120, 60, 20}};
   const std::uint8_t* body = paint[id % 5];
@@ -125,7 +127,7 @@ Scene build_scene(int max_agents) {
   const nlohmann::json j = sot::testing::read_frame_json(frame_json_path());
   Scene s;
   // The ego frame stands in for the global frame (ego2global = identity); the ground is z = 0.
-  for (const char* name : {"CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_BACK_RIGHT", "CAM_BACK", "CAM_BACK_LEFT", "CAM_FRONT_LEFT"}) {
+  for (const auto& name : sot::nuscenes::taxonomy().camera_channels) {
     const auto& c = j["cameras"][name];
     CameraModel cam;
     for (int r = 0; r < 3; ++r)
@@ -279,8 +281,8 @@ BENCHMARK(BM_JpegSixCameras)->Arg(40)->Unit(benchmark::kMillisecond);
 void dump(const std::string& dir) {
   const Scene& s = scene(69);
   const int n = static_cast<int>(s.classes.size());
-  const char* names[] = {"CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_BACK_RIGHT", "CAM_BACK", "CAM_BACK_LEFT", "CAM_FRONT_LEFT"};
-  for (int c = 0; c < 6; ++c) {
+  const auto& names = sot::nuscenes::taxonomy().camera_channels;
+  for (std::size_t c = 0; c < names.size(); ++c) {
     const RenderedView v = render_view(s.cameras[c], s.world, n);
     const auto mf = simulate_segmentor(v, view_objects(s, s.cameras[c]), SegmentorParams{}, static_cast<std::uint64_t>(c));
     const cv::Mat3b image = shade_view(v);

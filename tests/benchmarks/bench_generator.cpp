@@ -19,7 +19,7 @@ struct Fixture {
   GeneratorConfig config = builtin_preset("mini");
   SceneWorld world = build_scene_world(config.world, derive_seed(0, {0, 1}), 20.0);
   LidarSimulator lidar{config.lidar, nuscenes_rig()};
-  SegmentorParams seg = segmentor_params_from_json(config.segmentor);
+  SegmentorParams seg = config.segmentor;
 };
 
 Fixture& fixture() {

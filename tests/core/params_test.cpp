@@ -174,10 +174,13 @@ TEST(ParamsSchema, DefaultsPrintedReadBackToTheSameStruct) {
 }
 
 TEST(ParamsSchema, DescribeGivesDefaultUnitAndAllowedValues) {
-  const json d = camera_schema().describe();
-  EXPECT_EQ(d.at("width"), (json{{"default", 1600}, {"type", "integer"}, {"unit", "px"}, {"allowed", "1..10000"}, {"about", "image width"}}));
+  const nlohmann::ordered_json d = camera_schema().describe();
+  EXPECT_EQ(d.at("width"), (nlohmann::ordered_json{
+                               {"default", 1600}, {"type", "integer"}, {"unit", "px"}, {"allowed", "1..10000"}, {"about", "image width"}}));
+  EXPECT_EQ(d.begin().key(), "name");  // declaration order
+  EXPECT_EQ(d.at("name").at("allowed"), "not empty");
   EXPECT_EQ(d.at("lens").at("focal_mm").at("allowed"), "> 0");
-  EXPECT_EQ(d.at("lens").at("distortion").at("allowed"), "2 elements; -1..1");
+  EXPECT_EQ(d.at("lens").at("distortion").at("allowed"), "size 2; -1..1");
   EXPECT_EQ(d.at("lens").at("distortion").at("type"), "list of number");
   EXPECT_EQ(d.at("name").at("required"), true);
   EXPECT_EQ(d.at("mode").at("allowed"), "one of: day, night");
@@ -201,6 +204,8 @@ TEST(ParamsNearestKey, SuggestsOnlyCloseKeys) {
   EXPECT_EQ(nearest_key("lane_widht_m", {"lane_width_m", "max_lanes_per_direction"}), "lane_width_m");
   EXPECT_EQ(nearest_key("colour", {"lane_width_m", "rings"}), "");
   EXPECT_EQ(nearest_key("ring", {"rings", "rang"}), "rings");  // first of equally near keys
+  EXPECT_EQ(nearest_key("Van", {"Car", "Bus"}), "");            // two edits in three letters: no guess
+  EXPECT_EQ(nearest_key("widht", {"width"}), "width");          // a swap is one edit
 }
 
 }  // namespace

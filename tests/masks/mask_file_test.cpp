@@ -100,8 +100,9 @@ TEST_P(MaskFileBad, NamesFileInstanceAndProblem) {
   const BadCase& c = GetParam();
   const std::string path = temp_dir() + "/" + c.name + ".json";
   write_text(path, c.body);
-  if (c.message == nullptr) {  // the parser's own wording follows the prefix
-    EXPECT_EQ(error_of(path).rfind(path + ": malformed JSON: ", 0), 0u) << error_of(path);
+  if (c.message == nullptr) {  // the parser's own wording follows the position
+    EXPECT_EQ(error_of(path).rfind(path + ": line 1, column ", 0), 0u) << error_of(path);
+    EXPECT_NE(error_of(path).find(": malformed JSON: "), std::string::npos) << error_of(path);
   } else {
     EXPECT_EQ(error_of(path), path + ": " + c.message);
   }
@@ -119,27 +120,38 @@ const BadCase kBad[] = {
     {"size_mismatch",
      HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}},"
           "{\"label\":\"car\",\"score\":0.4,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[2,3],\"counts\":\"6\"}}]}",
-     "instances[1]: rle size 2x3 (height x width) differs from the image size 4x6"},
+     "instances[1].rle.size: rle size 2x3 (height x width) differs from the image size 4x6"},
     {"counts_short",
      HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"52\"}}]}",
-     "instances[0]: rle counts do not decode: runs add up to 7 pixels, not 4x6 = 24"},
+     "instances[0].rle.counts: rle counts do not decode: runs add up to 7 pixels, not 4x6 = 24"},
     {"counts_bad_char",
      HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"5 2\"}}]}",
-     "instances[0]: rle counts do not decode: character 1 (' ') is outside the code range '0'..'o'"},
+     "instances[0].rle.counts: rle counts do not decode: character 1 (' ') is outside the code range '0'..'o'"},
     {"counts_unterminated",
      HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"5X\"}}]}",
-     "instances[0]: rle counts do not decode: string ends inside a count (character 2)"},
+     "instances[0].rle.counts: rle counts do not decode: string ends inside a count (character 2)"},
     {"score_range", HEAD "{\"label\":\"car\",\"score\":1.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
-     "instances[0]: score 1.500000 is outside 0..1"},
+     "instances[0].score: 1.5 is out of range (must be 0..1)"},
     {"box_short", HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
-     "instances[0]: field \"box_xyxy\" is not an array of 4 numbers"},
+     "instances[0].box_xyxy: has 3 elements, expected 4"},
+    // Issue 7 item 16: a number beyond the double range is an InputError with its position.
+    {"score_overflow", HEAD "{\"label\":\"car\",\"score\":1e999,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
+     "line 1, column 115: number 1e999 is outside the range of a double"},
+    {"score_type", HEAD "{\"label\":\"car\",\"score\":\"high\",\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
+     "instances[0].score: wrong type: expected a number, got a string"},
+    {"box_huge", HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1e300],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
+     "instances[0].box_xyxy[3]: 1e+300 is outside the range of its type"},
+    {"unknown_key", HEAD "{\"label\":\"car\",\"scor\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
+     "instances[0].scor: unknown key 'scor' (did you mean 'score'?)"},
+    {"negative_width", "{\"format\":\"sotbench-masks-1\",\"sample_data_token\":\"t\",\"width\":-6,\"height\":4,\"instances\":[]}",
+     "width: -6 is out of range (must be 0..1000000)"},
     {"format", "{\"format\":\"other\",\"sample_data_token\":\"t\",\"width\":6,\"height\":4,\"instances\":[]}",
      "format: unknown format \"other\" (expected \"sotbench-masks-1\")"},
 };
 #undef HEAD
 
 INSTANTIATE_TEST_SUITE_P(All, MaskFileBad, ::testing::ValuesIn(kBad),
-                         [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+                         [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
 }  // namespace sot::masks

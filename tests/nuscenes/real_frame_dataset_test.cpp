@@ -36,7 +36,7 @@ TEST_F(RealFrameDataset, LoadsWithAllSevenChannels) {
   EXPECT_EQ(t.sample[0].token.str(), "ca9a282c9e77460f8360f564131a8af5");
   EXPECT_EQ(t.sample_annotation.size(), 69u);
   EXPECT_NE(dataset_->keyframe(0, "LIDAR_TOP"), kNone);
-  for (auto ch : kCameraChannels) EXPECT_NE(dataset_->keyframe(0, ch), kNone) << ch;
+  for (const auto& ch : taxonomy().camera_channels) EXPECT_NE(dataset_->keyframe(0, ch), kNone) << ch;
   EXPECT_EQ(t.sample_data[static_cast<std::size_t>(dataset_->keyframe(0, "CAM_FRONT"))].token.str(),
             "e3d495d4ac534d54b321f50006683844");
 }

@@ -84,7 +84,7 @@ TEST_F(TinyDataset, LoadsWithTheReaderLikeRealNuScenes) {
     ASSERT_NE(lidar, sot::nuscenes::kNone);
     EXPECT_EQ(t.sample_data[static_cast<std::size_t>(lidar)].timestamp, t.sample[static_cast<std::size_t>(s)].timestamp);
     for (std::size_t c = 0; c < 6; ++c) {
-      const auto cam = dataset_->keyframe(s, sot::nuscenes::kCameraChannels[c]);
+      const auto cam = dataset_->keyframe(s, sot::nuscenes::taxonomy().camera_channels[c]);
       ASSERT_NE(cam, sot::nuscenes::kNone);
       const auto& sd = t.sample_data[static_cast<std::size_t>(cam)];
       EXPECT_EQ(sd.timestamp - t.sample[static_cast<std::size_t>(s)].timestamp, sot::synth::nuscenes_rig().cameras[c].timestamp_offset_us);
@@ -229,18 +229,26 @@ TEST(Presets, UnknownKeysAreRejectedByName) {
       EXPECT_EQ(e.problem(), problem);
     }
   };
-  expect_error({{"preset", "x"}, {"world", {{"lane_widht_m", 3.0}}}}, "world.lane_widht_m", "unknown key 'lane_widht_m'");
+  expect_error({{"preset", "x"}, {"world", {{"lane_widht_m", 3.0}}}}, "world.lane_widht_m",
+               "unknown key 'lane_widht_m' (did you mean 'lane_width_m'?)");
   expect_error({{"preset", "x"}, {"colour", 1}}, "colour", "unknown key 'colour'");
-  expect_error({{"preset", "x"}, {"lidar", {{"rings", "many"}}}}, "lidar.rings",
-               std::string("wrong type: ") + "[json.exception.type_error.302] type must be number, but is string");
-  expect_error({{"preset", "x"}, {"output", {{"scenes", 0}}}}, "output.scenes", "must be >= 1");
+  expect_error({{"preset", "x"}, {"lidar", {{"rings", "many"}}}}, "lidar.rings", "wrong type: expected an integer, got a string");
+  expect_error({{"preset", "x"}, {"output", {{"scenes", 0}}}}, "output.scenes", "0 is out of range (must be 1..100000)");
+  expect_error({{"preset", "x"}, {"segmentor", {{"miss_base", 1.5}}}}, "segmentor.miss_base", "1.5 is out of range (must be 0..1)");
+  expect_error({{"preset", "x"}, {"world", {{"vehicle_mix", {1, 1}}}}}, "world.vehicle_mix", "has 2 elements, expected 6");
+  expect_error({{"output", {{"scenes", 1}}}}, "", "missing field \"preset\"");
   EXPECT_THROW(sot::synth::builtin_preset("huge"), sot::InputError);
 }
 
 TEST(Presets, WrittenConfigReadsBackEqual) {
-  const auto c = sot::synth::builtin_preset("mini");
-  const auto j = sot::synth::to_json(c);
-  EXPECT_EQ(sot::synth::to_json(sot::synth::config_from_json(j, "x")), j);
+  for (const auto& name : sot::synth::builtin_preset_names()) {
+    const auto c = sot::synth::builtin_preset(name);
+    const auto j = sot::synth::to_json(c);
+    EXPECT_EQ(sot::synth::config_from_json(j, "x"), c) << name;
+  }
+  // The defaults printed (sotbench config-defaults generator) read back to the defaults.
+  const sot::synth::GeneratorConfig defaults;
+  EXPECT_EQ(sot::synth::config_from_json(nlohmann::json::parse(sot::synth::to_json(defaults).dump()), "x"), defaults);
 }
 
 }  // namespace

@@ -291,31 +291,36 @@ TEST(Segmentor, FalsePositivesSitOnStructuresWithLowScores) {
 }
 
 TEST(SegmentorParams, JsonRoundTripAndErrors) {
+  const auto& schema = segmentor_schema();
   SegmentorParams p;
   p.miss_base = 0.1;
   p.mask_grid = 14;
   p.false_positive_classes = {"barrier"};
-  const SegmentorParams q = segmentor_params_from_json(to_json(p));
-  EXPECT_EQ(to_json(q), to_json(p));
-  EXPECT_EQ(q.mask_grid, 14);
-  EXPECT_EQ(segmentor_params_from_json(nlohmann::json::object()).score_threshold, 0.05);
-  EXPECT_EQ(segmentor_params_from_json({{"score_threshold", 0.2}}).score_threshold, 0.2);
-  auto error = [](const nlohmann::json& j) -> std::string {
+  const SegmentorParams q = schema.read(schema.to_json(p), "s.json");
+  EXPECT_EQ(q, p);
+  EXPECT_EQ(schema.read(schema.to_json(SegmentorParams{}), "s.json"), SegmentorParams{});
+  EXPECT_EQ(schema.read(nlohmann::json::object(), "s.json").score_threshold, 0.05);
+  EXPECT_EQ(schema.read(nlohmann::json{{"score_threshold", 0.2}}, "s.json").score_threshold, 0.2);
+  auto error = [&](const nlohmann::json& j) -> std::string {
     try {
-      segmentor_params_from_json(j);
+      schema.read(sot::params::Value(j, "s.json", "segmentor"));
     } catch (const InputError& e) {
       return e.what();
     }
     return "(no error)";
   };
-  EXPECT_EQ(error({{"miss_bass", 0.1}}), "segmentor.miss_bass: unknown key");
-  EXPECT_EQ(error({{"miss_base", "high"}}), "segmentor.miss_base: is not a number");
-  EXPECT_EQ(error({{"miss_base", 1.5}}), "segmentor.miss_base: 1.5 is outside 0..1");
-  EXPECT_EQ(error({{"mask_grid", 2.5}}), "segmentor.mask_grid: is not an integer");
-  EXPECT_EQ(error({{"false_positive_classes", {"car", "tree"}}}), "segmentor.false_positive_classes: \"tree\" is not a nuImages class");
+  EXPECT_EQ(error({{"miss_bass", 0.1}}), "s.json: segmentor.miss_bass: unknown key 'miss_bass' (did you mean 'miss_base'?)");
+  EXPECT_EQ(error({{"miss_base", "high"}}), "s.json: segmentor.miss_base: wrong type: expected a number, got a string");
+  EXPECT_EQ(error({{"miss_base", 1.5}}), "s.json: segmentor.miss_base: 1.5 is out of range (must be 0..1)");
+  EXPECT_EQ(error({{"mask_grid", 2.5}}), "s.json: segmentor.mask_grid: wrong type: expected an integer, got the number 2.5");
+  EXPECT_EQ(error({{"false_positive_classes", {"car", "tree"}}}),
+            "s.json: segmentor.false_positive_classes[1]: \"tree\" is not one of: car, truck, trailer, bus, construction_vehicle, "
+            "bicycle, motorcycle, pedestrian, traffic_cone, barrier");
+  EXPECT_EQ(error({{"false_positive_classes", nlohmann::json::array()}}),
+            "s.json: segmentor.false_positive_classes: has 0 elements, expected at least 1");
   EXPECT_EQ(error({{"false_positive_min_px", 50}, {"false_positive_max_px", 20}}),
-            "segmentor.false_positive_min_px: is larger than false_positive_max_px");
-  EXPECT_EQ(error(nlohmann::json::array()), "segmentor: the segmentor block is not a JSON object");
+            "s.json: segmentor.false_positive_min_px: is larger than false_positive_max_px");
+  EXPECT_EQ(error(nlohmann::json::array()), "s.json: segmentor: wrong type: expected an object, got an array");
 }
 
 }  // namespace
