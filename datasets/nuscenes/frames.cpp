@@ -1,5 +1,6 @@
 #include "datasets/nuscenes/frames.hpp"
 
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "src/core/error.hpp"
 #include "src/masks/mask_file.hpp"
 
@@ -23,16 +24,17 @@ contracts::Frame make_frame(const Dataset& dataset, const TrackletFrame& frame, 
                        e.problem());
     }
   }
-  for (std::size_t c = 0; c < kCameraChannels.size(); ++c) {
+  const std::vector<std::string>& channels = taxonomy().camera_channels;
+  for (std::size_t c = 0; c < channels.size(); ++c) {
     const Index sd_index = frame.cameras[c];
     if (sd_index == kNone) continue;
     const SampleData& sd = t.sample_data[static_cast<std::size_t>(sd_index)];
     const CalibratedSensor& cs = t.calibrated_sensor[static_cast<std::size_t>(sd.calibrated_sensor_index)];
     if (!cs.camera_intrinsic)
       throw InputError("calibrated_sensor.json", "token " + cs.token.str(),
-                       "camera " + std::string(kCameraChannels[c]) + " has no camera_intrinsic");
+                       "camera " + channels[c] + " has no camera_intrinsic");
     contracts::CameraView cam;
-    cam.channel = std::string(kCameraChannels[c]);
+    cam.channel = channels[c];
     cam.sample_data_token = sd.token;
     cam.timestamp = sd.timestamp;
     cam.intrinsic = *cs.camera_intrinsic;

@@ -14,7 +14,7 @@ struct FrameOptions {
 };
 
 /// The keyframe of a tracklet frame: its LIDAR_TOP scan (sensor frame and global frame, via the
-/// scan's own calibrated_sensor and ego_pose), the cameras of kCameraChannels that have a keyframe
+/// scan's own calibrated_sensor and ego_pose), the cameras of taxonomy().camera_channels that have a keyframe
 /// (intrinsics, camera -> ego, ego pose at the camera's timestamp, image size, image and mask
 /// paths). Throws InputError naming the scan file and its sample_data token for a missing or
 /// corrupt scan, and the calibrated_sensor for a camera without intrinsics.

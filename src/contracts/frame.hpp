@@ -56,7 +56,7 @@ struct Frame {
   std::vector<PointSource> source;
 
   /// The cameras that have a keyframe, in the reader's camera order (for nuScenes the release's
-  /// camera ids 0-5, datasets/nuscenes kCameraChannels); a camera without a keyframe is left out.
+  /// camera ids 0-5, datasets/nuscenes taxonomy().camera_channels); a camera without a keyframe is left out.
   std::vector<CameraView> cameras;
 
   Transform lidar2global() const { return sensor_to_global(ego2global, lidar2ego); }

@@ -60,9 +60,12 @@ TEST_F(RealFrameFrames, SixCamerasWithTheirOwnPosesAndPaths) {
   const sot::contracts::Frame f = make_frame(*dataset_, set_->tracklets.front().frames.front(), {.load_points = false});
   EXPECT_EQ(f.num_points(), 0u);
   ASSERT_EQ(f.cameras.size(), 6u);
+  // The release's camera ids 0-5 (PROTOCOL section 5).
+  const char* const expected_order[6] = {"CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_BACK_RIGHT",
+                                         "CAM_BACK", "CAM_BACK_LEFT", "CAM_FRONT_LEFT"};
   for (std::size_t c = 0; c < 6; ++c) {
     const auto& cam = f.cameras[c];
-    EXPECT_EQ(cam.channel, kCameraChannels[c]);
+    EXPECT_EQ(cam.channel, expected_order[c]);
     EXPECT_EQ(cam.width, 1600);
     EXPECT_EQ(cam.height, 900);
     EXPECT_TRUE(std::filesystem::exists(cam.image_path)) << cam.image_path;
