@@ -139,11 +139,11 @@ std::vector<std::string> paper_mean_inconsistencies(const PaperTables& tables) {
           complete = false;
           break;
         }
-        sum += n * (metric == 0 ? it->second->success : it->second->precision);
+        sum += static_cast<double>(n) * (metric == 0 ? it->second->success : it->second->precision);
         frames += n;
       }
       if (!complete || frames == 0) continue;
-      const double weighted = sum / frames, given = metric == 0 ? mean->second->success : mean->second->precision;
+      const double weighted = sum / static_cast<double>(frames), given = metric == 0 ? mean->second->success : mean->second->precision;
       if (std::abs(weighted - given) <= 0.01 + 1e-9) continue;
       char buf[160];
       std::snprintf(buf, sizeof buf, "%s %s: Mean %.2f, frame-weighted %.3f", row.tracker.c_str(),

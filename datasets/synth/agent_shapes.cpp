@@ -42,7 +42,7 @@ Colour paint(Rng& rng) {
 }
 
 // Paint reflectivity: light paints return more.
-float paint_reflectivity(Colour c) { return 0.06f + 0.22f * (c.r + c.g + c.b) / (3.0f * 255.0f); }
+float paint_reflectivity(Colour c) { return 0.06f + 0.22f * static_cast<float>(c.r + c.g + c.b) / (3.0f * 255.0f); }
 
 void add_person(std::vector<Primitive>& out, double base_z, double height, double width, double x, Colour shirt,
                 bool seated) {

@@ -241,7 +241,7 @@ nlohmann::json GenerationResult::to_json() const {
                           {"nuscenes", {{"below_50", 0.81}, {"above_300", 0.07}}}};
   j["annotations_per_category"] = annotations.per_category;
   j["fingerprint_val"] = fingerprint_json;
-  const double kf = std::max(1L, times.keyframes);
+  const double kf = static_cast<double>(std::max(1L, times.keyframes));
   j["timing"] = {{"wall_seconds", wall_seconds}, {"threads", threads}, {"keyframes", times.keyframes},
                  {"per_keyframe_ms", {{"world", times.world_ms / kf}, {"scan", times.scan_ms / kf}, {"count", times.count_ms / kf},
                                       {"render", times.render_ms / kf}, {"segment", times.segment_ms / kf}, {"jpeg", times.jpeg_ms / kf},
@@ -272,7 +272,7 @@ std::string GenerationResult::to_text() const {
                 gt >= 0.03 && gt <= 0.11 ? "ok" : "OUT OF RANGE");
   o << line;
   o << "annotations per sample:";
-  const double ns = std::max(1L, annotations.samples);
+  const double ns = static_cast<double>(std::max(1L, annotations.samples));
   long total = 0;
   for (const auto& [cat, count] : annotations.per_category) total += count;
   std::snprintf(line, sizeof line, " %.1f in all;", double(total) / ns);
@@ -282,12 +282,12 @@ std::string GenerationResult::to_text() const {
     o << line;
   }
   o << "\nprotocol fingerprint:\n" << fingerprint_text;
-  const double kf = std::max(1L, times.keyframes);
+  const double kf = static_cast<double>(std::max(1L, times.keyframes));
   std::snprintf(line, sizeof line,
                 "time: %.1f s wall on %d threads; per keyframe (one core): scan %.1f ms, points in boxes %.1f ms, render %.1f ms, "
                 "masks %.1f ms, jpeg %.1f ms, file writes %.1f ms; world %.1f ms per scene\n",
                 wall_seconds, threads, times.scan_ms / kf, times.count_ms / kf, times.render_ms / kf, times.segment_ms / kf,
-                times.jpeg_ms / kf, times.write_ms / kf, times.world_ms / std::max<std::size_t>(1, records.scene));
+                times.jpeg_ms / kf, times.write_ms / kf, times.world_ms / static_cast<double>(std::max<std::size_t>(1, records.scene)));
   o << line;
   return o.str();
 }

@@ -20,7 +20,7 @@ cv::Mat3b shade_view(const RenderedView& view, const ImageOptions& options) {
   const cv::Vec3f fog(228.0f, 222.0f, 214.0f);
   // Fog factor per 0.25 m of depth up to 2 km, so the per-pixel exp() becomes a lookup.
   std::vector<float> keep(8001);
-  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = static_cast<float>(std::exp(-0.25 * i / options.fog_distance_m));
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = static_cast<float>(std::exp(-0.25 * static_cast<double>(i) / options.fog_distance_m));
   cv::Mat3b out(view.color.size());
   for (int y = 0; y < out.rows; ++y) {
     const cv::Vec3b* c = view.color.ptr<cv::Vec3b>(y);

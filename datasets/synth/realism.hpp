@@ -22,9 +22,9 @@ struct ScanStatistics {
 
   void add(const PointCloud& sensor_frame_scan, int rings);
   void merge(const ScanStatistics& o);
-  double near_share() const { return points ? double(near_1m) / points : 0.0; }
-  double beyond_50m_share() const { return points ? double(beyond_50m) / points : 0.0; }
-  double mean_intensity() const { return points ? intensity_sum / points : 0.0; }
+  double near_share() const { return points ? double(near_1m) / double(points) : 0.0; }
+  double beyond_50m_share() const { return points ? double(beyond_50m) / double(points) : 0.0; }
+  double mean_intensity() const { return points ? intensity_sum / double(points) : 0.0; }
   /// Quantile of the horizontal range [m] (bin resolution 0.1 m).
   double horizontal_range_quantile(double q) const;
 };
@@ -34,8 +34,8 @@ struct AnnotationStatistics {
   long car = 0, car_below_50 = 0, car_above_300 = 0, car_zero = 0;
   long samples = 0;
   void merge(const AnnotationStatistics& o);
-  double car_below_50_share() const { return car ? double(car_below_50) / car : 0.0; }
-  double car_above_300_share() const { return car ? double(car_above_300) / car : 0.0; }
+  double car_below_50_share() const { return car ? double(car_below_50) / double(car) : 0.0; }
+  double car_above_300_share() const { return car ? double(car_above_300) / double(car) : 0.0; }
 };
 
 /// Wall-clock time spent per stage, summed over threads [ms].

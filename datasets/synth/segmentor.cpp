@@ -226,12 +226,12 @@ masks::MaskFile simulate_segmentor(const RenderedView& view, const std::vector<V
     const std::int64_t visible = view.visible_pixels[i];
     if (objects[i].segmentor_class.empty() || visible < params.min_visible_pixels) continue;
     const double occluded = view.unoccluded_pixels[i] > 0
-                                ? std::clamp(1.0 - static_cast<double>(visible) / view.unoccluded_pixels[i], 0.0, 1.0)
+                                ? std::clamp(1.0 - static_cast<double>(visible) / static_cast<double>(view.unoccluded_pixels[i]), 0.0, 1.0)
                                 : 0.0;
     const double p_detect = (1.0 - params.miss_base) *
                             (1.0 - logistic((objects[i].distance - params.miss_range_mid_m) / params.miss_range_width_m)) *
                             (1.0 - std::pow(occluded, params.miss_occlusion_power)) *
-                            (1.0 - std::exp(-(visible - params.min_visible_pixels) / params.miss_size_pixels));
+                            (1.0 - std::exp(-static_cast<double>(visible - params.min_visible_pixels) / params.miss_size_pixels));
     Stream rng(seed, kDetect, static_cast<std::uint64_t>(i));
     found[i] = rng.uniform() < p_detect;
   }
@@ -279,7 +279,7 @@ masks::MaskFile simulate_segmentor(const RenderedView& view, const std::vector<V
     }
     const int first = g.members.front();
     Stream rng(seed, kMask, static_cast<std::uint64_t>(first));
-    const double occluded = g.unoccluded > 0 ? std::clamp(1.0 - static_cast<double>(g.visible) / g.unoccluded, 0.0, 1.0) : 0.0;
+    const double occluded = g.unoccluded > 0 ? std::clamp(1.0 - static_cast<double>(g.visible) / static_cast<double>(g.unoccluded), 0.0, 1.0) : 0.0;
     const double logit = params.score_logit_bias +
                          params.score_logit_per_log_area * std::log(static_cast<double>(g.visible) / params.score_reference_pixels) -
                          params.score_logit_per_occlusion * occluded + params.score_logit_noise * rng.normal();

@@ -213,7 +213,7 @@ TEST(Evaluate, BadPredictionsAreErrorsNamingTheLine) {
     const auto s = finalize(r.tables[0].rows[0].cells[0]);
     EXPECT_LT(s->success, 100.0);
     const long n = r.tables[0].rows[0].cells[0].frames;
-    EXPECT_NEAR(s->precision, 100.0 * (n - 1) / n, 1e-9);
+    EXPECT_NEAR(s->precision, 100.0 * static_cast<double>(n - 1) / static_cast<double>(n), 1e-9);
   }
 }
 

@@ -81,7 +81,7 @@ OpeCounts counts_with_scores(long n, double success, double precision) {
     const double per = target / 100.0;         // mean per-frame area (as a fraction)
     const double x = (per + 0.025) / 0.05;     // fractional level
     const int k = static_cast<int>(std::floor(x));
-    const long upper = std::lround((x - k) * n);  // frames at level k + 1
+    const long upper = std::lround((x - static_cast<double>(k)) * static_cast<double>(n));  // frames at level k + 1
     hist[k] += n - upper;
     hist[k + 1] += upper;
   };

@@ -152,7 +152,7 @@ TEST(CameraView, SingleCuboidMatchesRayOracleExactly) {
   EXPECT_EQ(view.visible_pixels[0], view.unoccluded_pixels[0]);
   EXPECT_EQ(view.visible_pixels[0], cv::countNonZero(view.object == 0));
   // Visible box is the tight box of the id image.
-  cv::Mat1b m = view.object == 0;
+  cv::Mat1b m(view.object == 0);
   std::vector<cv::Point> pts;
   cv::findNonZero(m, pts);
   EXPECT_EQ(view.visible_box[0], cv::boundingRect(pts));

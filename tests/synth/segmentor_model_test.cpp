@@ -27,9 +27,9 @@ struct ViewBuilder {
     view.unoccluded_pixels.assign(num_objects, 0);
     view.visible_box.assign(num_objects, cv::Rect());
     for (int i = 0; i < num_objects; ++i) {
-      cv::Mat1b m = view.object == i;
+      cv::Mat1b m(view.object == i);
       view.visible_pixels[i] = cv::countNonZero(m);
-      view.unoccluded_pixels[i] = static_cast<std::int64_t>(std::llround(view.visible_pixels[i] * unoccluded_scale));
+      view.unoccluded_pixels[i] = static_cast<std::int64_t>(std::llround(static_cast<double>(view.visible_pixels[i]) * unoccluded_scale));
       std::vector<cv::Point> pts;
       cv::findNonZero(m, pts);
       if (!pts.empty()) view.visible_box[i] = cv::boundingRect(pts);
@@ -144,7 +144,7 @@ TEST(Segmentor, BoundaryNoiseIsModerate) {
   p.false_positives_per_image = 0.0;
   double iou_sum = 0.0;
   int n = 0, exact = 0;
-  const cv::Mat1b truth = (v.object == 0) / 255;
+  const cv::Mat1b truth((v.object == 0) / 255);
   for (std::uint64_t s = 0; s < 100; ++s) {
     const auto mf = simulate_segmentor(v, {{"car", 12.0}}, p, s);
     ASSERT_EQ(mf.instances.size(), 1u);
