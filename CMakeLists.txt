@@ -28,7 +28,7 @@ endif()
 # Warnings as errors on our own targets only.
 add_library(sotbench_warnings INTERFACE)
 target_compile_options(sotbench_warnings INTERFACE
-  -Wall -Wextra -Werror -Wshadow -Wpedantic -Wnon-virtual-dtor -Woverloaded-virtual)
+  -Wall -Wextra -Werror -Wshadow -Wpedantic -Wnon-virtual-dtor -Woverloaded-virtual -Wconversion)
 if(SOTBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
