@@ -1,6 +1,7 @@
 #include "eval/evaluate.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <charconv>
 #include <cstdio>
 #include <map>
@@ -241,12 +242,16 @@ ResultRow empty_row(std::string label, int run, std::string bucket, std::size_t 
 }  // namespace
 
 EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<PredictionSet>& predictions, const EvalConfig& config) {
-  if (!std::is_sorted(config.range_edges.begin(), config.range_edges.end()) ||
-      std::adjacent_find(config.range_edges.begin(), config.range_edges.end()) != config.range_edges.end())
-    throw InputError("", "range edges", "must be strictly increasing");
-  if (!std::is_sorted(config.density_edges.begin(), config.density_edges.end()) ||
-      std::adjacent_find(config.density_edges.begin(), config.density_edges.end()) != config.density_edges.end())
-    throw InputError("", "density edges", "must be strictly increasing");
+  // Bucket edges: finite, non-negative, strictly increasing (NaN would put every frame in "< nan").
+  const auto check_edges = [](const auto& edges, const char* name) {
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const double e = static_cast<double>(edges[i]);
+      if (!std::isfinite(e) || e < 0) throw InputError("", name, "edge " + std::to_string(i + 1) + " is not a finite number >= 0");
+      if (i > 0 && !(e > static_cast<double>(edges[i - 1]))) throw InputError("", name, "must be strictly increasing");
+    }
+  };
+  check_edges(config.range_edges, "range edges");
+  check_edges(config.density_edges, "density edges");
 
   const GroundTruth& g = gt.gt();
   const std::size_t nc = g.categories.size();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "eval/evaluate.hpp"
+#include "src/core/staged_folder.hpp"
 
 namespace sot::eval {
 
@@ -40,8 +41,15 @@ struct CurveSeries {
 /// Encodes the plot as PNG bytes.
 std::string render_curve_png(const std::string& title, bool precision, const std::vector<CurveSeries>& series);
 
-/// Writes every report file into out_dir (atomically) and returns their paths:
-/// report.md, tables.tex, results.csv, tracklets.csv, results.json, success_*.png, precision_*.png.
+/// True for the names write_reports writes (report.md, ..., success_*.png, precision_*.png).
+bool is_report_file(const std::string& name);
+/// The report folder may be new, empty or hold only report files (it is then replaced whole).
+ReplacePolicy report_folder_policy();
+
+/// Writes every report file and returns their paths: report.md, tables.tex, results.csv,
+/// tracklets.csv, results.json, success_*.png, precision_*.png. They are written into a staging
+/// sibling of out_dir that then replaces out_dir whole (src/core/staged_folder.hpp), so out_dir
+/// shows exactly one run. Throws InputError when out_dir holds other files or cannot be written.
 std::vector<std::string> write_reports(const EvalResult& result, const std::string& out_dir, const ReportOptions& options);
 
 }  // namespace sot::eval

@@ -6,22 +6,39 @@
 #include "eval/report.hpp"
 #include "eval/report_model.hpp"
 #include "src/core/atomic_file.hpp"
+#include "src/core/staged_folder.hpp"
 
 namespace sot::eval {
 
+bool is_report_file(const std::string& name) {
+  for (const char* fixed : {"report.md", "tables.tex", "results.csv", "tracklets.csv", "results.json"})
+    if (name == fixed) return true;
+  const bool png = name.size() > 4 && name.compare(name.size() - 4, 4, ".png") == 0;
+  return png && (name.rfind("success_", 0) == 0 || name.rfind("precision_", 0) == 0);
+}
+
+ReplacePolicy report_folder_policy() {
+  return {false, is_report_file, "only a folder of earlier report files is replaced; choose another --out"};
+}
+
 std::vector<std::string> write_reports(const EvalResult& result, const std::string& out_dir, const ReportOptions& options) {
+  // Every file goes into a staging sibling that replaces out_dir whole at the end, so the folder
+  // shows one run only, even after a kill or a rerun with fewer files (--no-plots).
+  StagedFolder staged(out_dir, report_folder_policy());
   std::vector<std::string> written;
   auto put = [&](const std::string& name, const std::string& bytes) {
-    const std::string path = (std::filesystem::path(out_dir) / name).string();
-    write_file_atomically(path, bytes);
-    written.push_back(path);
+    write_file_atomically((std::filesystem::path(staged.staging()) / name).string(), bytes);
+    written.push_back((std::filesystem::path(out_dir) / name).string());
   };
   put("report.md", render_markdown(result, options));
   put("tables.tex", render_latex(result, options));
   put("results.csv", render_csv(result, options));
   put("tracklets.csv", render_tracklets_csv(result, options));
   put("results.json", render_json(result, options));
-  if (!options.plots) return written;
+  if (!options.plots) {
+    staged.commit();
+    return written;
+  }
   // One plot per column of the main table (Mean, then each category), one line per run.
   const ResultTable& main = result.tables.front();
   std::vector<int> columns{-1};
@@ -52,6 +69,7 @@ std::vector<std::string> write_reports(const EvalResult& result, const std::stri
     pngs[2 * k + 1] = render_curve_png("Precision" + suffix, true, precision);
   });
   for (std::size_t i = 0; i < names.size(); ++i) put(names[i], pngs[i]);
+  staged.commit();
   return written;
 }
 

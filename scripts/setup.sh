@@ -15,6 +15,7 @@ PACKAGES=(
   libnanoflann-dev       # k-d tree for nearest-neighbour depth
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  clang libclang-rt-14-dev   # libFuzzer targets (scripts/fuzz.sh)
 )
 
 missing=()

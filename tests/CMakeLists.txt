@@ -31,6 +31,24 @@ if(TARGET sotbench_synth)
   sotbench_area_tests(synth sotbench_synth sotbench_masks sotbench_nuscenes)
 endif()
 
+# The bad-input catalogue (tests/cli): runs the sotbench binary on a generated tiny dataset (made
+# once by the fixture test cli_tiny_dataset) and on tests/data/handmade.
+if(TARGET sotbench_synth)
+  set(SOTBENCH_TINY_DATASET ${CMAKE_CURRENT_BINARY_DIR}/tiny-seed1)
+  add_test(NAME cli_tiny_dataset
+           COMMAND sotbench generate --preset tiny --seed 1 --no-images --replace --out ${SOTBENCH_TINY_DATASET})
+  set_tests_properties(cli_tiny_dataset PROPERTIES FIXTURES_SETUP tiny_dataset LABELS cli)
+  file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+  add_executable(cli_tests ${cli_sources})
+  target_link_libraries(cli_tests PRIVATE sotbench_nuscenes GTest::gtest GTest::gtest_main sotbench_warnings)
+  target_compile_definitions(cli_tests PRIVATE
+    SOTBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    SOTBENCH_TINY_DATASET="${SOTBENCH_TINY_DATASET}"
+    SOTBENCH_BINARY="$<TARGET_FILE:sotbench>")
+  add_dependencies(cli_tests sotbench)
+  gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli FIXTURES_REQUIRED tiny_dataset)
+endif()
+
 # Google Benchmark programs: tests/benchmarks/bench_*.cpp, one program each (not run by ctest).
 if(SOTBENCH_BENCHMARKS)
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_*.cpp)

@@ -1,6 +1,7 @@
 #include "datasets/nuscenes/dataset.hpp"
 
 #include <algorithm>
+#include <filesystem>
 
 #include "src/core/error.hpp"
 
@@ -53,6 +54,11 @@ Transform Dataset::ego2global(Index sample_data) const {
   const SampleData& sd = tables_.sample_data.at(static_cast<std::size_t>(sample_data));
   const EgoPose& ep = tables_.ego_pose.at(static_cast<std::size_t>(sd.ego_pose_index));
   return make_transform(ep.translation, ep.rotation);
+}
+
+std::string Dataset::table_path(std::string_view table) const {
+  std::filesystem::path p(dataroot_);
+  return (p / version_ / (std::string(table) + ".json")).string();
 }
 
 std::string Dataset::path(Index sample_data) const {

@@ -34,6 +34,8 @@ class Dataset {
   const std::string& channel(Index sample_data) const;
   Transform sensor2ego(Index sample_data) const;
   Transform ego2global(Index sample_data) const;
+  /// Path of a table file, `<dataroot>/<version>/<table>.json`, for error messages.
+  std::string table_path(std::string_view table) const;
   /// Absolute path of a sample_data's file.
   std::string path(Index sample_data) const;
   /// The keyframe sample_data of `sample` for `channel`, or kNone (devkit sample.data[channel]).

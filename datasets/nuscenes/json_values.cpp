@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "src/core/error_text.hpp"
+
 namespace sot::nuscenes::json {
 namespace {
 
@@ -51,7 +53,9 @@ std::string raw_key_text(const char* raw) {
 }
 
 void fail_token(const char* raw, std::string_view field) {
-  fail(field, "malformed token \"" + raw_key_text(raw) + "\" (expected 32 hex digits)");
+  const std::string text = raw_key_text(raw);
+  if (text == std::string(32, '0')) fail(field, "the all-zero token is reserved (it stands for an empty link)");
+  fail(field, "malformed token " + quote_for_error(text) + " (expected 32 hex digits)");
 }
 
 int read_int(od::value& v, std::string_view field) {

@@ -16,6 +16,7 @@
 #include <simdjson.h>
 
 #include "datasets/nuscenes/json_token.hpp"
+#include "src/core/error_text.hpp"
 
 namespace sot::nuscenes::json {
 
@@ -191,7 +192,7 @@ void for_each_field(od::object& obj, FieldMatcher<N>& matcher, Fn&& fn) {
     od::field field;
     if (std::move(item).get(field) != simdjson::SUCCESS) {
       fail("", last_key == nullptr ? std::string("malformed JSON")
-                                   : "malformed JSON after field \"" + raw_key_text(last_key) + "\"");
+                                   : "malformed JSON after field " + quote_for_error(raw_key_text(last_key)));
     }
     const char* raw = field.key().raw();
     int k = matcher.find_raw(raw);

@@ -142,6 +142,7 @@ Tables load_tables(const std::string& dataroot, const std::string& version, cons
       if (e) std::rethrow_exception(e);
     }
     resolve_links(t, dir.string());
+    check_tables(t, dir.string());
   });
   return t;
 }

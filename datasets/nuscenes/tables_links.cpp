@@ -11,6 +11,7 @@
 #include "datasets/nuscenes/tables_parse.hpp"
 #include "datasets/nuscenes/tables_token_index.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 
 namespace sot::nuscenes {
 namespace {
@@ -137,12 +138,10 @@ void check_visibility(const Tables& t, const std::string& table_dir) {
   }
 }
 
-// attribute_tokens and visibility_token have no index fields; they are checked when their
-// (optional) tables are present.
+// attribute_tokens and visibility_token have no index fields. They are always checked: a missing
+// (optional) table or an empty one ([]) holds no record, so an annotation may then name none.
 void check_annotation_extras(const Tables& t, const TokenIndex<Attribute>& attributes, const std::string& table_dir) {
-  const bool have_attributes = !t.attribute.empty();
-  const bool have_visibility = !t.visibility.empty();
-  if (!have_attributes && !have_visibility) return;
+  constexpr bool have_attributes = true, have_visibility = true;
   std::atomic<bool> failed{false};
   const auto bad_record = [&](const SampleAnnotation& a) {
     if (have_attributes) {
@@ -172,12 +171,14 @@ void check_annotation_extras(const Tables& t, const TokenIndex<Attribute>& attri
         if (at.is_null()) throw InputError(file, where + ": field \"attribute_tokens\"", "empty link to attribute");
         if (attributes.find(at) == kNone) {
           throw InputError(file, where + ": field \"attribute_tokens\"",
-                           "dangling link to attribute \"" + at.str() + "\"");
+                           "dangling link to attribute \"" + at.str() + "\"" +
+                               (t.attribute.empty() ? " (attribute.json is missing or empty)" : ""));
         }
       }
     }
     throw InputError(file, where + ": field \"visibility_token\"",
-                     "dangling link to visibility \"" + a.visibility_token + "\"");
+                     "dangling link to visibility " + quote_for_error(a.visibility_token) +
+                         (t.visibility.empty() ? " (visibility.json is missing or empty)" : ""));
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 
 namespace sot::nuscenes {
 
@@ -54,7 +55,7 @@ std::vector<std::string> selected_scene_names(const SceneSelection& selection, c
   if (selection.split == "custom") {
     for (const auto& name : selection.scene_names) {
       if (dataset.scene_by_name(name) == kNone) {
-        throw InputError(dataset.dataroot() + "/" + dataset.version(), "scene '" + name + "'",
+        throw InputError(dataset.table_path("scene"), "scene " + quote_for_error(name),
                          "scene of the custom list is not in the dataset");
       }
     }
@@ -65,7 +66,7 @@ std::vector<std::string> selected_scene_names(const SceneSelection& selection, c
   if (it == splits.end()) {
     std::string known = "all, custom";
     for (const auto& [name, _] : splits) known += ", " + name;
-    throw InputError("", "split '" + selection.split + "'", "unknown split (known: " + known + ")");
+    throw InputError("", "split " + quote_for_error(selection.split), "unknown split (known: " + known + ")");
   }
   return it->second;
 }
@@ -76,7 +77,7 @@ TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& select
   std::vector<std::string> wanted = categories.empty() ? tax.tracking_categories : categories;
   for (const auto& c : wanted) {
     if (std::find(tax.tracking_categories.begin(), tax.tracking_categories.end(), c) == tax.tracking_categories.end()) {
-      throw InputError("", "category '" + c + "'",
+      throw InputError("", "category " + quote_for_error(c),
                        "unknown tracking category (Car, Pedestrian, Truck, Trailer, Bus, Bicycle, Motorcycle)");
     }
   }
@@ -117,7 +118,7 @@ TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& select
     std::unordered_set<Index> visited;
     for (Index a = inst.first_annotation_index; a != kNone; a = t.sample_annotation[static_cast<std::size_t>(a)].next_index) {
       if (!visited.insert(a).second) {
-        throw InputError("sample_annotation.json", "token " + t.sample_annotation[static_cast<std::size_t>(a)].token.str(),
+        throw InputError(dataset.table_path("sample_annotation"), "token " + t.sample_annotation[static_cast<std::size_t>(a)].token.str(),
                          "field \"next\": the chain of instance " + inst.token.str() + " loops");
       }
       const SampleAnnotation& ann = t.sample_annotation[static_cast<std::size_t>(a)];
@@ -130,7 +131,7 @@ TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& select
       f.timestamp = s.timestamp;
       f.lidar = dataset.keyframe(ann.sample_index, kLidarChannel);
       if (f.lidar == kNone) {
-        throw InputError("sample_data.json", "sample " + s.token.str(), "no LIDAR_TOP keyframe sample_data for this sample");
+        throw InputError(dataset.table_path("sample_data"), "sample " + s.token.str(), "no LIDAR_TOP keyframe sample_data for this sample");
       }
       for (std::size_t c = 0; c < kCameraChannels.size(); ++c) f.cameras[c] = dataset.keyframe(ann.sample_index, kCameraChannels[c]);
       f.gt_box.center = Eigen::Vector3d(ann.translation[0], ann.translation[1], ann.translation[2]);
@@ -138,7 +139,7 @@ TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& select
       try {
         f.gt_box.orientation = quaternion_wxyz(ann.rotation);
       } catch (const std::invalid_argument& e) {
-        throw InputError("sample_annotation.json", "token " + ann.token.str(), std::string("field \"rotation\": ") + e.what());
+        throw InputError(dataset.table_path("sample_annotation"), "token " + ann.token.str() + ": field \"rotation\"", e.what());
       }
       f.num_lidar_pts = ann.num_lidar_pts;
       f.ego_distance = (f.gt_box.center - dataset.ego2global(f.lidar).translation()).norm();

@@ -12,6 +12,7 @@
 #include "eval/tracklet_adapter.hpp"
 #include "src/app/command.hpp"
 #include "src/app/dataset_options.hpp"
+#include "src/app/options.hpp"
 #include "src/core/error.hpp"
 
 namespace {
@@ -27,6 +28,11 @@ struct EvalOptions {
 };
 
 void run(const EvalOptions& o) {
+  // Options and the output folder are checked before the (long) loading and scoring.
+  sot::app::check_output_path("--out", o.out);
+  sot::app::check_bucket_edges("--range-edges", o.range_edges);
+  sot::app::check_bucket_edges("--density-edges", std::vector<double>(o.density_edges.begin(), o.density_edges.end()));
+  sot::check_output_folder(o.out, sot::eval::report_folder_policy());
   sot::eval::EvalConfig config;
   try {
     config.overlap_mode = sot::eval::parse_overlap_mode(o.overlap);
@@ -97,7 +103,8 @@ const sot::app::RegisterCommand kEval(
       o->data.categories = {"Car", "Pedestrian", "Truck", "Trailer", "Bus"};  // Table I
       sot::app::add_dataset_options(sub, o->data);
       sub.add_option("--predictions", o->predictions, "predictions file (.jsonl or .csv; repeatable)")->required();
-      sub.add_option("--out", o->out, "folder for the report files")->capture_default_str();
+      sub.add_option("--out", o->out, "folder for the report files (replaced whole; new, empty or earlier reports only)")
+          ->capture_default_str();
       sub.add_option("--overlap", o->overlap, "overlap: reference ([cz-h, cz]), centred ([cz-h/2, cz+h/2]) or bev")
           ->capture_default_str();
       sub.add_option("--error", o->error, "error: 3d or bev centre distance")->capture_default_str();

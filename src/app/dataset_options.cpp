@@ -1,6 +1,7 @@
 #include "src/app/dataset_options.hpp"
 
 #include "datasets/nuscenes/protocol_data.hpp"
+#include "src/app/options.hpp"
 
 namespace sot::app {
 
@@ -10,7 +11,7 @@ void add_dataset_options(CLI::App& sub, DatasetOptions& o) {
   sub.add_option("--split", o.split, "official split (val, train_track, mini_val, ...) or 'all'")->capture_default_str();
   sub.add_option("--scenes", o.scenes, "explicit scene names (overrides --split)");
   sub.add_option("--categories", o.categories, "tracking categories, or 'all' for the seven")->capture_default_str();
-  sub.add_option("--threads", o.threads, "threads (0 = all; results do not depend on it)")->capture_default_str();
+  add_threads_option(sub, o.threads, "threads; results do not depend on it");
 }
 
 LoadedTracklets load_tracklets(const DatasetOptions& o) {

@@ -1,47 +1,98 @@
 #include "src/core/atomic_file.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "src/core/error.hpp"
+#include "src/core/interrupt_cleanup.hpp"
 
 namespace sot {
+namespace {
+
+std::string system_reason(int err) { return std::strerror(err); }
+
+/// Closes a file descriptor when it goes out of scope.
+struct FileDescriptor {
+  int fd = -1;
+  ~FileDescriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+}  // namespace
 
 void write_file_atomically(const std::string& path, std::string_view bytes) {
   namespace fs = std::filesystem;
   const fs::path target(path);
+  if (path.empty()) throw InputError("", "", "empty output file name");
   std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, "", std::string("cannot create output file: ") + std::strerror(errno));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError(path, "", "write failed (disk full?)");
-    }
+  if (target.has_parent_path() && !fs::is_directory(target.parent_path(), ec)) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw InputError(path, "", "cannot create the output folder " + target.parent_path().string() + ": " + ec.message());
   }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw InputError(path, "", "cannot move output into place: " + ec.message());
+  if (fs::is_directory(target, ec)) throw InputError(path, "", "cannot write the output file: is a directory");
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const CleanupOnInterrupt cleanup(tmp);
+  FileDescriptor out{::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644)};
+  if (out.fd < 0) throw InputError(path, "", "cannot create the output file: " + system_reason(errno));
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(out.fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : EIO;
+      ::unlink(tmp.c_str());
+      throw InputError(path, "", "write failed: " + system_reason(err));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  const int closed = ::close(out.fd);
+  out.fd = -1;
+  if (closed != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw InputError(path, "", "write failed: " + system_reason(err));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw InputError(path, "", "cannot move the output into place: " + system_reason(err));
   }
 }
 
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(path, "", "cannot open file");
-  const std::streamoff size = in.tellg();
-  std::string data(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  if (size > 0 && !in.read(data.data(), size)) throw InputError(path, "", "short read");
+  if (path.empty()) throw InputError("", "", "empty file name");
+  FileDescriptor in{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  if (in.fd < 0) throw InputError(path, "", "cannot open file: " + system_reason(errno));
+  struct stat st {};
+  if (::fstat(in.fd, &st) != 0) throw InputError(path, "", "cannot read file status: " + system_reason(errno));
+  if (S_ISDIR(st.st_mode)) throw InputError(path, "", "is a directory (expected a file)");
+  // A regular file is read into a buffer of its size; a pipe or device (or a file that grew) in
+  // blocks to its end.
+  std::string data(S_ISREG(st.st_mode) ? static_cast<std::size_t>(st.st_size) : 0, '\0');
+  std::size_t got = 0;
+  char block[1 << 16];
+  for (;;) {
+    const bool into_data = got < data.size();
+    char* dst = into_data ? data.data() + got : block;
+    const std::size_t want = into_data ? data.size() - got : sizeof block;
+    const ssize_t n = ::read(in.fd, dst, want);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(path, "", "read failed: " + system_reason(errno));
+    if (n == 0) break;
+    if (into_data) {
+      got += static_cast<std::size_t>(n);
+    } else {
+      data.resize(got);
+      data.append(block, static_cast<std::size_t>(n));
+      got = data.size();
+    }
+  }
+  data.resize(got);
   return data;
 }
 

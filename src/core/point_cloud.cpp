@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <fstream>
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
@@ -42,27 +41,22 @@ void PointCloud::append(const PointCloud& other) {
   else ring.clear();
 }
 
-PointCloud read_pcd_bin(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(path, "", "cannot open point cloud file");
-  const std::streamoff bytes = in.tellg();
-  if (bytes < 0) throw InputError(path, "", "cannot read point cloud file size");
-  if (static_cast<std::size_t>(bytes) % kPcdBinPointBytes != 0) {
-    throw InputError(path, "", "corrupt .pcd.bin: " + std::to_string(bytes) +
+PointCloud read_pcd_bin(const std::string& path) { return parse_pcd_bin(read_file(path), path); }
+
+PointCloud parse_pcd_bin(std::string_view bytes, const std::string& path) {
+  if (bytes.empty()) throw InputError(path, "", "empty .pcd.bin (0 bytes; a LiDAR scan always has points)");
+  if (bytes.size() % kPcdBinPointBytes != 0) {
+    throw InputError(path, "", "corrupt .pcd.bin: " + std::to_string(bytes.size()) +
                                    " bytes is not a multiple of 20 (5 float32 per point)");
   }
-  const std::size_t n = static_cast<std::size_t>(bytes) / kPcdBinPointBytes;
-  std::vector<float> raw(n * 5);
-  in.seekg(0);
-  if (n > 0 && !in.read(reinterpret_cast<char*>(raw.data()), bytes)) {
-    throw InputError(path, "", "short read of " + std::to_string(bytes) + " bytes");
-  }
+  const std::size_t n = bytes.size() / kPcdBinPointBytes;
   PointCloud cloud;
   cloud.xyz.resize(3, static_cast<Eigen::Index>(n));
   cloud.intensity.resize(n);
   cloud.ring.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const float* p = &raw[5 * i];
+    float p[5];
+    std::memcpy(p, bytes.data() + i * kPcdBinPointBytes, kPcdBinPointBytes);  // little-endian host
     for (int k = 0; k < 5; ++k) {
       if (!std::isfinite(p[k])) {
         throw InputError(path, "point " + std::to_string(i), "non-finite value in field " + std::to_string(k));

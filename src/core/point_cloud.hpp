@@ -2,6 +2,7 @@
 // LiDAR point clouds and the nuScenes `.pcd.bin` format: little-endian float32 x 5 per point
 // (x, y, z, intensity 0..255, ring index 0..31), in the sensor frame.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,10 +28,12 @@ struct PointCloud {
 /// Bytes per point in a `.pcd.bin` file.
 inline constexpr std::size_t kPcdBinPointBytes = 5 * sizeof(float);
 
-/// Reads a `.pcd.bin` file. Throws InputError naming the file when it cannot be read, when its size
-/// is not a multiple of 20 bytes (giving the byte count) or when a value is not finite (giving the
-/// point index).
+/// Reads a `.pcd.bin` file. Throws InputError naming the file when it cannot be read (or is a
+/// directory), when it is empty (a real scan always has points), when its size is not a multiple
+/// of 20 bytes (giving the byte count) or when a value is not finite (giving the point index).
 PointCloud read_pcd_bin(const std::string& path);
+/// The same from the file's bytes; `path` names the source in errors.
+PointCloud parse_pcd_bin(std::string_view bytes, const std::string& path);
 
 /// Writes a `.pcd.bin` file atomically (temporary file, then rename). Points without intensity or
 /// ring get 0. Throws InputError when a value is not finite or the file cannot be written.

@@ -37,9 +37,11 @@ inline double random_double(std::mt19937_64& rng) {
 inline Tables make_tables(std::uint64_t seed, const TableSizes& n = {}) {
   std::mt19937_64 rng(seed);
   const auto tok = [seed](const char* space, std::size_t i) { return make_token(space, seed * 1000003 + i); };
-  const auto quat = [&] {
+  const auto quat = [&] {  // a unit quaternion (the reader checks) with full-mantissa components
     Quat q;
-    for (double& v : q) v = random_double(rng);
+    for (double& v : q) v = std::uniform_real_distribution<double>(-1.0, 1.0)(rng);
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double& v : q) v /= n;
     return q;
   };
   const auto vec = [&] {

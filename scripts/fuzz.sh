@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (tests/fuzz) with clang, AddressSanitizer and
+# UndefinedBehaviorSanitizer in their own build folder, then runs each for FUZZ_SECONDS
+# (default 60) from its committed seed corpus (tests/fuzz/corpus/<target>/). Fails on the first
+# crash, leak, sanitizer report or uncaught exception; the input that caused it is kept as
+# <build>/crash-<target>-* and printed.
+#   FUZZ_SECONDS=60 FUZZ_BUILD_DIR=build-fuzz FUZZ_TARGETS="fuzz_tables fuzz_rle" bash scripts/fuzz.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=${FUZZ_BUILD_DIR:-build-fuzz}
+SECONDS_EACH=${FUZZ_SECONDS:-60}
+TARGETS=${FUZZ_TARGETS:-"fuzz_tables fuzz_pcd_bin fuzz_mask_file fuzz_rle"}
+LAUNCHER=()
+if command -v ccache >/dev/null; then LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+
+CXX=clang++ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSOTBENCH_FUZZ=ON \
+  -DSOTBENCH_BENCHMARKS=OFF "${LAUNCHER[@]}" \
+  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
+# shellcheck disable=SC2086
+cmake --build "$BUILD_DIR" -j"${FUZZ_JOBS:-2}" --target $TARGETS
+
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+status=0
+for target in $TARGETS; do
+  corpus="tests/fuzz/corpus/${target}"
+  work="$BUILD_DIR/corpus-${target}"  # new inputs found go here, never into the committed corpus
+  mkdir -p "$work"
+  echo "== $target: ${SECONDS_EACH} s from $corpus =="
+  if ! "$BUILD_DIR/tests/fuzz/$target" -max_total_time="$SECONDS_EACH" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+       -print_final_stats=1 -artifact_prefix="$BUILD_DIR/crash-${target}-" "$work" "$corpus"; then
+    echo "fuzz: $target FAILED; reproducer: $(ls "$BUILD_DIR"/crash-"${target}"-* 2>/dev/null | head -1)"
+    status=1
+  fi
+done
+exit $status

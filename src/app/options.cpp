@@ -1,0 +1,48 @@
+#include "src/app/options.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
+
+namespace sot::app {
+
+CLI::Option* add_threads_option(CLI::App& sub, int& threads, const std::string& help) {
+  return sub.add_option("--threads", threads, help + " (0 = all cores, at most " + std::to_string(kMaxThreads) + ")")
+      ->capture_default_str()
+      ->check(CLI::Range(0, kMaxThreads));
+}
+
+CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed, const std::string& help) {
+  auto* option = sub.add_option_function<std::string>(
+      "--seed",
+      [&seed](const std::string& text) {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ec != std::errc() || ptr != end) {
+          throw CLI::ValidationError("--seed", quote_for_error(text) + " is not an integer from 0 to 18446744073709551615");
+        }
+        seed = value;
+      },
+      help + " (0 to 2^64-1)");
+  option->default_str(std::to_string(seed));
+  return option;
+}
+
+void check_bucket_edges(const std::string& option, const std::vector<double>& edges) {
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const double e = edges[i];
+    const std::string where = option + " edge " + std::to_string(i + 1);
+    if (!std::isfinite(e)) throw InputError("", where, "not a finite number");
+    if (e < 0) throw InputError("", where, "negative (" + std::to_string(e) + ")");
+    if (i > 0 && !(e > edges[i - 1])) throw InputError("", where, "edges must increase strictly");
+  }
+}
+
+void check_output_path(const std::string& option, const std::string& path) {
+  if (path.empty()) throw InputError("", option, "empty path (give a folder or file name)");
+}
+
+}  // namespace sot::app

@@ -1,0 +1,30 @@
+#pragma once
+// Command-line options that several commands share, each checked in one place: a bad value is a
+// usage error (one line naming the option, exit code 2), never a crash or a silent change.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace sot::app {
+
+/// Largest accepted --threads (a TBB arena beyond a few thousand threads crashes; no machine this
+/// harness targets has more cores).
+inline constexpr int kMaxThreads = 1024;
+
+/// --threads N: 0 = all hardware threads, 1..kMaxThreads; anything else is rejected.
+CLI::Option* add_threads_option(CLI::App& sub, int& threads, const std::string& help);
+
+/// --seed S: a decimal integer 0..2^64-1; a sign, other characters or overflow are rejected
+/// (the plain integer parse would wrap "-1" to 2^64-1).
+CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed, const std::string& help);
+
+/// Throws InputError naming `option` unless every edge is finite, >= 0 and the list strictly
+/// increases (bucket edges such as --range-edges, --density-edges).
+void check_bucket_edges(const std::string& option, const std::vector<double>& edges);
+
+/// Throws InputError naming `option` when an output path is empty ("" is not the current folder).
+void check_output_path(const std::string& option, const std::string& path);
+
+}  // namespace sot::app

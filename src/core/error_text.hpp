@@ -1,0 +1,14 @@
+#pragma once
+// Values quoted inside error messages: one line, bounded length, no raw control bytes, so a
+// 10 MB token or a binary header never floods a terminal (issue 7, item 14).
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace sot {
+
+/// `"value"` for an error message: control bytes, DEL, backslash and quote escaped (\n, \t, \xNN,
+/// \\, \"), cut after max_bytes input bytes with `..." (N bytes)` appended when longer.
+std::string quote_for_error(std::string_view value, std::size_t max_bytes = 80);
+
+}  // namespace sot

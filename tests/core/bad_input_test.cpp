@@ -1,0 +1,112 @@
+// Core readers and writers on bad input (issue 7, items 5, 6, 8, 14, 15): directories, pipes,
+// empty scans, long values in messages, staged output folders.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "src/core/atomic_file.hpp"
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
+#include "src/core/point_cloud.hpp"
+#include "src/core/staged_folder.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BadInput : ::testing::Test {
+  fs::path dir = fs::temp_directory_path() / ("sotbench_core_bad_" + std::to_string(::getpid()));
+  void SetUp() override {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+};
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const sot::InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+TEST(QuoteForError, EscapesControlBytesAndCutsLongValues) {
+  EXPECT_EQ(sot::quote_for_error("abc"), "\"abc\"");
+  EXPECT_EQ(sot::quote_for_error("a\nb\t\x01\"\\"), "\"a\\nb\\t\\x01\\\"\\\\\"");
+  const std::string big(10'000'000, 'x');
+  const std::string q = sot::quote_for_error(big);
+  EXPECT_EQ(q, "\"" + std::string(80, 'x') + "...\" (10000000 bytes)");
+  // A cut never splits a UTF-8 sequence: 79 ASCII bytes then a 2-byte character.
+  const std::string utf8 = std::string(79, 'a') + "\xc3\xbc" + "tail";
+  EXPECT_EQ(sot::quote_for_error(utf8), "\"" + std::string(79, 'a') + "...\" (85 bytes)");
+}
+
+TEST_F(BadInput, ReadFileNamesADirectory) {
+  EXPECT_EQ(message_of([&] { sot::read_file(dir.string()); }), dir.string() + ": is a directory (expected a file)");
+  EXPECT_EQ(message_of([&] { sot::read_file((dir / "none").string()); }),
+            (dir / "none").string() + ": cannot open file: No such file or directory");
+}
+
+TEST_F(BadInput, ReadFileStreamsAPipe) {
+  const std::string fifo = (dir / "fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string payload(300'000, 'p');  // more than one pipe buffer and one read block
+  std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << payload; });
+  const std::string got = sot::read_file(fifo);
+  writer.join();
+  EXPECT_EQ(got, payload);
+}
+
+TEST_F(BadInput, PointCloudFileEmptyOrADirectory) {
+  const std::string empty = (dir / "empty.pcd.bin").string();
+  sot::write_file_atomically(empty, "");
+  EXPECT_EQ(message_of([&] { sot::read_pcd_bin(empty); }), empty + ": empty .pcd.bin (0 bytes; a LiDAR scan always has points)");
+  fs::create_directories(dir / "scan.pcd.bin");
+  EXPECT_NE(message_of([&] { sot::read_pcd_bin((dir / "scan.pcd.bin").string()); }).find("is a directory"), std::string::npos);
+}
+
+TEST_F(BadInput, WriteIntoADirectoryOrUnderAFile) {
+  fs::create_directories(dir / "taken");
+  EXPECT_NE(message_of([&] { sot::write_file_atomically((dir / "taken").string(), "x"); }).find("is a directory"), std::string::npos);
+  sot::write_file_atomically((dir / "file").string(), "x");
+  EXPECT_NE(message_of([&] { sot::write_file_atomically((dir / "file" / "sub.txt").string(), "x"); }).find("cannot create the output folder"),
+            std::string::npos);
+}
+
+TEST_F(BadInput, StagedFolderReplacesWholeAndRefusesForeignFiles) {
+  const fs::path out = dir / "out";
+  const sot::ReplacePolicy reports{false, [](const std::string& n) { return n.rfind("r", 0) == 0; }, "hint"};
+  {
+    sot::StagedFolder staged(out.string(), reports);
+    sot::write_file_atomically(staged.staging() + "/r1", "1");
+    sot::write_file_atomically(staged.staging() + "/r2", "2");
+    EXPECT_FALSE(fs::exists(out));  // nothing visible before commit
+    staged.commit();
+  }
+  {
+    sot::StagedFolder staged(out.string(), reports);
+    sot::write_file_atomically(staged.staging() + "/r1", "new");
+    staged.commit();
+  }
+  EXPECT_EQ(sot::read_file((out / "r1").string()), "new");
+  EXPECT_FALSE(fs::exists(out / "r2"));  // the earlier run's extra file is gone
+  {
+    sot::StagedFolder abandoned(out.string(), reports);  // an error before commit: target untouched
+    sot::write_file_atomically(abandoned.staging() + "/r1", "lost");
+  }
+  EXPECT_EQ(sot::read_file((out / "r1").string()), "new");
+  sot::write_file_atomically((out / "thesis.tex").string(), "mine");
+  EXPECT_EQ(message_of([&] { sot::StagedFolder s(out.string(), reports); }),
+            out.string() + ": folder is not empty (it holds \"thesis.tex\"); hint");
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1u);  // no staging sibling left
+}
+
+}  // namespace
