@@ -55,7 +55,9 @@ std::string raw_key_text(const char* raw) {
 void fail_token(const char* raw, std::string_view field) {
   const std::string text = raw_key_text(raw);
   if (text == std::string(32, '0')) fail(field, "the all-zero token is reserved (it stands for an empty link)");
-  fail(field, "malformed token " + quote_for_error(text) + " (expected 32 hex digits)");
+  // The text is still JSON-escaped (it holds no control bytes): shown as written, cut if long.
+  const std::string shown = text.size() <= 80 ? "\"" + text + "\"" : quote_for_error(text);
+  fail(field, "malformed token " + shown + " (expected 32 hex digits)");
 }
 
 int read_int(od::value& v, std::string_view field) {

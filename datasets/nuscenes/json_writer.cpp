@@ -12,10 +12,15 @@
 namespace sot::nuscenes::json {
 
 TableWriter::TableWriter(std::string path)
-    : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())), buf_(new char[kBuffer]) {
+    : path_(std::move(path)),
+      tmp_(path_ + ".tmp." + std::to_string(::getpid())),
+      writing_(std::make_unique<WriteInProgress>()),
+      cleanup_(std::make_unique<CleanupOnInterrupt>(tmp_)),
+      buf_(new char[kBuffer]) {
   std::error_code ec;
   const std::filesystem::path target(path_);
   if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path(), ec);
+  if (ec) throw InputError(path_, "", "cannot create the output folder: " + ec.message());
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw InputError(path_, "", std::string("cannot create output file: ") + std::strerror(errno));
 }
@@ -93,6 +98,8 @@ void TableWriter::commit() {
     ::unlink(tmp_.c_str());
     throw InputError(path_, "", std::string("cannot move output into place: ") + std::strerror(err));
   }
+  cleanup_.reset();
+  writing_.reset();
 }
 
 }  // namespace sot::nuscenes::json

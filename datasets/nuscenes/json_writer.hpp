@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "datasets/nuscenes/json_token.hpp"
+#include "src/core/interrupt_cleanup.hpp"
 
 namespace sot::nuscenes::json {
 
@@ -113,6 +114,8 @@ class TableWriter {
   void write_out(const char* data, std::size_t n);
 
   std::string path_, tmp_;
+  std::unique_ptr<WriteInProgress> writing_;     ///< an interrupt waits for this table
+  std::unique_ptr<CleanupOnInterrupt> cleanup_;  ///< and then removes its temporary file
   int fd_ = -1;
   std::unique_ptr<char[]> buf_;
   std::size_t pos_ = 0;

@@ -30,6 +30,7 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   if (path.empty()) throw InputError("", "", "empty output file name");
+  const WriteInProgress writing;
   std::error_code ec;
   if (target.has_parent_path() && !fs::is_directory(target.parent_path(), ec)) {
     fs::create_directories(target.parent_path(), ec);

@@ -19,8 +19,20 @@ class CleanupOnInterrupt {
   long id_;
 };
 
-/// Removes every registered path (ignoring errors) and blocks further registrations' removal
-/// races by holding the registry lock. Called once, from the signal-handling thread.
+/// Held while one output file is written (folders created, bytes written, renamed): the cleanup
+/// waits for writes in progress and lets no new one start, so no worker thread recreates a folder
+/// after it was removed.
+class WriteInProgress {
+ public:
+  WriteInProgress();
+  ~WriteInProgress();
+  WriteInProgress(const WriteInProgress&) = delete;
+  WriteInProgress& operator=(const WriteInProgress&) = delete;
+};
+
+/// Waits for the writes in progress, blocks every later write and registration change for good
+/// (the process is about to die), then removes every registered path, ignoring errors. Called
+/// once, from the signal-handling thread.
 void remove_registered_paths() noexcept;
 
 }  // namespace sot

@@ -177,8 +177,14 @@ TEST_F(TablesErrors, DanglingAttributeAndVisibility) {
                      "\"attribute_tokens\": [\n\"" + tok(nowhere));
   EXPECT_EQ(load_error(), prefix("sample_annotation") + "token " + tok(a.token) +
                               ": field \"attribute_tokens\": dangling link to attribute \"" + tok(nowhere) + "\"");
-  std::filesystem::remove(file("attribute"));  // without the table the tokens cannot be checked
-  EXPECT_EQ(load_error(), "");
+  std::filesystem::copy_file(file("attribute"), file("attribute").string() + ".kept");
+  std::filesystem::remove(file("attribute"));  // a missing table holds no attribute: still an error
+  EXPECT_EQ(load_error(), prefix("sample_annotation") + "token " + tok(a.token) +
+                              ": field \"attribute_tokens\": dangling link to attribute \"" + tok(nowhere) +
+                              "\" (attribute.json is missing or empty)");
+  std::filesystem::rename(file("attribute").string() + ".kept", file("attribute"));
+  testing::edit_file(file("sample_annotation"), "\"attribute_tokens\": [\n\"" + tok(nowhere),
+                     "\"attribute_tokens\": [\n\"" + tok(a.attribute_tokens[0]));
 
   std::size_t v = 0;
   while (tables_.sample_annotation[v].visibility_token.empty()) ++v;

@@ -96,6 +96,10 @@ TEST(TablesFormat, ReaderAcceptsAnyFieldOrderCompactLayoutAndUnknownFields) {
 
 TEST(TablesLoad, OptionalTablesMayBeAbsent) {
   Tables t = testing::make_tables(5);
+  for (auto& a : t.sample_annotation) {  // without the tables, annotations can name none
+    a.attribute_tokens.clear();
+    a.visibility_token.clear();
+  }
   resolve_links(t);
   ScratchDir dir("optional");
   write_tables(t, dir.str(), "v");

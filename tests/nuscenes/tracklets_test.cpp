@@ -111,7 +111,7 @@ TEST(Tracklets, BadSelectionsAreErrors) {
     build_tracklets(handmade(), {"valid", {}});
     FAIL();
   } catch (const sot::InputError& e) {
-    EXPECT_EQ(e.where(), "split 'valid'");
+    EXPECT_EQ(e.where(), "split \"valid\"");
   }
   EXPECT_THROW(build_tracklets(handmade(), {"custom", {"scene-9999"}}), sot::InputError);
   EXPECT_THROW(build_tracklets(handmade(), {"val", {}}, {"Cars"}), sot::InputError);
