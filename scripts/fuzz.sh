@@ -20,6 +20,8 @@ CXX=clang++ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInf
 # shellcheck disable=SC2086
 cmake --build "$BUILD_DIR" -j"${FUZZ_JOBS:-2}" --target $TARGETS
 
+# fuzz_tables rewrites a table file per input: keep its scratch copy in memory when possible.
+if [ -z "${TMPDIR:-}" ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0
