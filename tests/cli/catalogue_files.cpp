@@ -27,6 +27,14 @@ const AddCases kFiles({
                                          fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
      },
      "eval --dataroot {dir}/none --predictions {dir}/p.jsonl --out {dir}/ro/out", 2, "Permission denied", true, "", true},
+    {"GenerateOutInReadOnlyFolder", "",
+     [](const Workspace& w) {
+       make_dir(w, "ro");
+       fs::permissions(w.dir / "ro", fs::perms::owner_read | fs::perms::owner_exec | fs::perms::others_read |
+                                         fs::perms::others_exec);
+     },
+     "generate --preset tiny --out {dir}/ro/g", 2, "{dir}/ro/g: cannot create the output folder in {dir}/ro: Permission denied",
+     true, "", true},
     {"TrackletsJsonInReadOnlyFolder", "handmade",
      [](const Workspace& w) {
        make_dir(w, "ro");
