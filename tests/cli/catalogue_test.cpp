@@ -125,7 +125,7 @@ TEST_P(Catalogue, ExitCodeAndMessage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, Catalogue, ::testing::ValuesIn(cases()),
-                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<Case>& param_info) { return param_info.param.name; });
 
 }  // namespace
 }  // namespace sot::catalogue

@@ -40,8 +40,8 @@ inline Tables make_tables(std::uint64_t seed, const TableSizes& n = {}) {
   const auto quat = [&] {  // a unit quaternion (the reader checks) with full-mantissa components
     Quat q;
     for (double& v : q) v = std::uniform_real_distribution<double>(-1.0, 1.0)(rng);
-    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    for (double& v : q) v /= n;
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double& v : q) v /= norm;
     return q;
   };
   const auto vec = [&] {
