@@ -59,6 +59,22 @@ sotbench_area_tests(nuscenes sotbench_nuscenes sotbench_contracts)
 sotbench_area_tests(synth sotbench_synth FIXTURES tiny_dataset)
 sotbench_area_tests(eval sotbench_eval FIXTURES tiny_dataset)
 
+# The bad-input catalogue (tests/cli): runs the sotbench binary on a generated tiny dataset (made
+# once by the fixture test cli_tiny_dataset) and on tests/data/handmade.
+set(SOTBENCH_TINY_DATASET ${CMAKE_CURRENT_BINARY_DIR}/tiny-seed1)
+add_test(NAME cli_tiny_dataset
+         COMMAND sotbench generate --preset tiny --seed 1 --no-images --replace --out ${SOTBENCH_TINY_DATASET})
+set_tests_properties(cli_tiny_dataset PROPERTIES FIXTURES_SETUP cli_tiny_dataset LABELS cli)
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(cli_tests ${cli_sources})
+target_link_libraries(cli_tests PRIVATE sotbench_nuscenes GTest::gtest GTest::gtest_main sotbench_warnings)
+target_compile_definitions(cli_tests PRIVATE
+  SOTBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SOTBENCH_TINY_DATASET="${SOTBENCH_TINY_DATASET}"
+  SOTBENCH_BINARY="$<TARGET_FILE:sotbench>")
+add_dependencies(cli_tests sotbench)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli FIXTURES_REQUIRED cli_tiny_dataset)
+
 # Google Benchmark programs: tests/benchmarks/bench_*.cpp, one program each (not run by ctest).
 function(sotbench_benchmark name)
   add_executable(${name} benchmarks/${name}.cpp)

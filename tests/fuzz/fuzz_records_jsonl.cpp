@@ -1,6 +1,6 @@
 // libFuzzer target: the JSON-lines tracker-record reader (src/contracts/records.hpp). Any input
 // must either parse or throw sot::InputError; anything else (a crash, another exception, a
-// sanitizer report) is a bug. Seed corpus: tests/fuzz/corpus/records_jsonl/.
+// sanitizer report) is a bug. Seed corpus: tests/fuzz/corpus/fuzz_records_jsonl/.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
