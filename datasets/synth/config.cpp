@@ -112,6 +112,68 @@ void visit(OutputParams& p, F&& f) {
   f("target_annotations", p.target_annotations);
 }
 
+
+// ---- begin: motion and annotation blocks (issue 9, issue 8 defect 2; motion_params.hpp)
+template <class F>
+void visit(MotionParams& p, F&& f) {
+  f("car_moving_share", p.car_moving_share);
+  f("truck_moving_share", p.truck_moving_share);
+  f("motorcycle_moving_share", p.motorcycle_moving_share);
+  f("bicycle_moving_share", p.bicycle_moving_share);
+  f("pedestrian_moving_share", p.pedestrian_moving_share);
+  f("vehicle_max_speed_mps", p.vehicle_max_speed_mps);
+  f("vehicle_max_accel_mps2", p.vehicle_max_accel_mps2);
+  f("vehicle_min_turn_radius_m", p.vehicle_min_turn_radius_m);
+  f("cycle_max_speed_mps", p.cycle_max_speed_mps);
+  f("pedestrian_max_speed_mps", p.pedestrian_max_speed_mps);
+  f("pedestrian_max_accel_mps2", p.pedestrian_max_accel_mps2);
+  f("pedestrian_max_turn_rate_dps", p.pedestrian_max_turn_rate_dps);
+  f("speed_change_sd_mps", p.speed_change_sd_mps);
+  f("lane_wander_sd_m", p.lane_wander_sd_m);
+  f("lane_change_prob", p.lane_change_prob);
+  f("pedestrian_heading_sd_dps", p.pedestrian_heading_sd_dps);
+  f("pedestrian_speed_sd_mps", p.pedestrian_speed_sd_mps);
+  f("pedestrian_pause_rate_hz", p.pedestrian_pause_rate_hz);
+  f("pedestrian_turn_back_rate_hz", p.pedestrian_turn_back_rate_hz);
+  f("pedestrian_group_prob", p.pedestrian_group_prob);
+}
+
+template <class F>
+void visit(AnnotationParams& p, F&& f) {
+  f("center_sd_m", p.center_sd_m);
+  f("center_z_sd_m", p.center_z_sd_m);
+  f("yaw_sd_deg", p.yaw_sd_deg);
+  f("slack_min_m", p.slack_min_m);
+  f("slack_max_m", p.slack_max_m);
+  f("slack_top_max_m", p.slack_top_max_m);
+  f("bottom_lift_max_m", p.bottom_lift_max_m);
+}
+
+void validate_motion_and_annotation(const GeneratorConfig& c, const std::string& file) {
+  const MotionParams& m = c.motion;
+  for (const auto& [key, v] : {std::pair{"car_moving_share", m.car_moving_share}, {"truck_moving_share", m.truck_moving_share},
+                               {"motorcycle_moving_share", m.motorcycle_moving_share}, {"bicycle_moving_share", m.bicycle_moving_share},
+                               {"pedestrian_moving_share", m.pedestrian_moving_share}, {"lane_change_prob", m.lane_change_prob},
+                               {"pedestrian_group_prob", m.pedestrian_group_prob}})
+    if (!(v >= 0.0 && v <= 1.0)) throw InputError(file, std::string("motion.") + key, "must be 0..1");
+  for (const auto& [key, v] : {std::pair{"vehicle_max_speed_mps", m.vehicle_max_speed_mps}, {"vehicle_max_accel_mps2", m.vehicle_max_accel_mps2},
+                               {"vehicle_min_turn_radius_m", m.vehicle_min_turn_radius_m}, {"cycle_max_speed_mps", m.cycle_max_speed_mps},
+                               {"pedestrian_max_speed_mps", m.pedestrian_max_speed_mps}, {"pedestrian_max_accel_mps2", m.pedestrian_max_accel_mps2},
+                               {"pedestrian_max_turn_rate_dps", m.pedestrian_max_turn_rate_dps}})
+    if (!(v > 0.0)) throw InputError(file, std::string("motion.") + key, "must be > 0");
+  for (const auto& [key, v] : {std::pair{"speed_change_sd_mps", m.speed_change_sd_mps}, {"lane_wander_sd_m", m.lane_wander_sd_m},
+                               {"pedestrian_heading_sd_dps", m.pedestrian_heading_sd_dps}, {"pedestrian_speed_sd_mps", m.pedestrian_speed_sd_mps},
+                               {"pedestrian_pause_rate_hz", m.pedestrian_pause_rate_hz}, {"pedestrian_turn_back_rate_hz", m.pedestrian_turn_back_rate_hz}})
+    if (!(v >= 0.0)) throw InputError(file, std::string("motion.") + key, "must be >= 0");
+  const AnnotationParams& a = c.annotation;
+  for (const auto& [key, v] : {std::pair{"center_sd_m", a.center_sd_m}, {"center_z_sd_m", a.center_z_sd_m}, {"yaw_sd_deg", a.yaw_sd_deg},
+                               {"slack_min_m", a.slack_min_m}, {"slack_max_m", a.slack_max_m}, {"slack_top_max_m", a.slack_top_max_m},
+                               {"bottom_lift_max_m", a.bottom_lift_max_m}})
+    if (!(v >= 0.0 && v <= 1.0)) throw InputError(file, std::string("annotation.") + key, "must be 0..1");
+  if (a.slack_max_m < a.slack_min_m) throw InputError(file, "annotation.slack_max_m", "must be >= annotation.slack_min_m");
+}
+// ---- end: motion and annotation blocks
+
 template <class T>
 void read_block(const nlohmann::json& j, const char* name, T& params, const std::string& file) {
   const auto it = j.find(name);
@@ -152,6 +214,7 @@ void validate(const GeneratorConfig& c, const std::string& file) {
   check(c.lidar.rings >= 2 && c.lidar.rings <= 255, file, "lidar.rings", "must be 2..255");
   check(c.lidar.azimuth_steps >= 8, file, "lidar.azimuth_steps", "must be >= 8");
   check(c.lidar.max_range_m > 1, file, "lidar.max_range_m", "must be > 1");
+  validate_motion_and_annotation(c, file);
 }
 
 }  // namespace
@@ -161,11 +224,13 @@ GeneratorConfig config_from_json(const nlohmann::json& j, const std::string& fil
   BlockReader top(j, file, "");
   top.field("preset", c.preset);
   nlohmann::json ignored;
-  for (const char* block : {"output", "world", "lidar", "segmentor"}) top.field(block, ignored);
+  for (const char* block : {"output", "world", "lidar", "motion", "annotation", "segmentor"}) top.field(block, ignored);
   top.finish();
   read_block(j, "output", c.output, file);
   read_block(j, "world", c.world, file);
   read_block(j, "lidar", c.lidar, file);
+  read_block(j, "motion", c.motion, file);
+  read_block(j, "annotation", c.annotation, file);
   if (j.contains("segmentor")) c.segmentor = j.at("segmentor");
   validate(c, file);
   return c;
@@ -177,6 +242,8 @@ nlohmann::json to_json(const GeneratorConfig& c) {
   j["output"] = write_block(c.output);
   j["world"] = write_block(c.world);
   j["lidar"] = write_block(c.lidar);
+  j["motion"] = write_block(c.motion);
+  j["annotation"] = write_block(c.annotation);
   j["segmentor"] = c.segmentor;
   return j;
 }

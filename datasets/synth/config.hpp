@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "datasets/synth/motion_params.hpp"
+
 namespace sot::synth {
 
 /// The world of one scene: road layout, static occluders and agent densities.
@@ -24,7 +26,7 @@ struct WorldParams {
   double curve_prob = 0.25;                  ///< chance that a route piece is a gentle curve
   // Static occluders
   double building_prob = 0.5;                ///< chance that a frontage lot holds a building
-  double parking_lot_prob = 0.07;            ///< chance that a frontage lot is a parking lot of parked cars
+  double parking_lot_prob = 0.10;            ///< chance that a frontage lot is a parking lot of parked cars
   double building_height_min_m = 5.0;        ///< building height range [m]
   double building_height_max_m = 40.0;
   double wall_prob = 0.25;                   ///< chance of a wall along an empty / vegetated lot
@@ -89,6 +91,8 @@ struct GeneratorConfig {
   OutputParams output;
   WorldParams world;
   LidarParams lidar;
+  MotionParams motion;          ///< the `motion` block (motion_params.hpp)
+  AnnotationParams annotation;  ///< the `annotation` block (motion_params.hpp)
   nlohmann::json segmentor = nlohmann::json::object();  ///< the segmentor block (parsed by segmentor_params_from_json)
 
   std::string version() const { return "v1.0-synth-" + preset; }

@@ -65,6 +65,9 @@ std::vector<std::string> scene_names(const GeneratorConfig& c) {
   return names;
 }
 
+// 0.1%-scaling sensitivity of the real frame's 69 boxes (tests/synth/box_fit_test.cpp, RealFrameSlack).
+constexpr double kRealShrinkShare = 0.0030, kRealGrowShare = 0.0030;
+
 std::string percent(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f%%", 100.0 * v);
@@ -166,6 +169,7 @@ GenerationResult generate_dataset(const GeneratorConfig& config, const Generatio
     append(tables.instance, r.tables.instance);
     append(tables.sample_annotation, r.tables.sample_annotation);
     result.scan.merge(r.scan);
+    result.box_scaling.merge(r.box_scaling);
     result.times.merge(r.times);
   }
   results.clear();
@@ -201,6 +205,7 @@ GenerationResult generate_dataset(const GeneratorConfig& config, const Generatio
   const nuscenes::Dataset dataset(options.dataroot, result.version, std::move(tables));
   const nuscenes::TrackletSet tracklets = nuscenes::build_tracklets(dataset, {"val", {}});
   result.fingerprint_text = tracklets.fingerprint.to_text();
+  if (options.extra_report) result.extra = options.extra_report(tracklets);
   for (const auto& name : tracklets.fingerprint.category_order) {
     const auto it = tracklets.fingerprint.per_category.find(name);
     const nuscenes::CategoryCount c = it == tracklets.fingerprint.per_category.end() ? nuscenes::CategoryCount{} : it->second;
@@ -239,8 +244,14 @@ nlohmann::json GenerationResult::to_json() const {
                           {"required_below_50", {0.73, 0.89}},
                           {"required_above_300", {0.03, 0.11}},
                           {"nuscenes", {{"below_50", 0.81}, {"above_300", 0.07}}}};
+  if (box_scaling.inside > 0)
+    j["box_scaling"] = {{"points_in_boxes", box_scaling.inside},
+                        {"share_leaving_at_0.999", box_scaling.shrink_share()},
+                        {"share_entering_at_1.001", box_scaling.grow_share()},
+                        {"real_scan", {{"share_leaving_at_0.999", kRealShrinkShare}, {"share_entering_at_1.001", kRealGrowShare}}}};
   j["annotations_per_category"] = annotations.per_category;
   j["fingerprint_val"] = fingerprint_json;
+  if (!extra.key.empty()) j[extra.key] = extra.json;
   const double kf = std::max(1L, times.keyframes);
   j["timing"] = {{"wall_seconds", wall_seconds}, {"threads", threads}, {"keyframes", times.keyframes},
                  {"per_keyframe_ms", {{"world", times.world_ms / kf}, {"scan", times.scan_ms / kf}, {"count", times.count_ms / kf},
@@ -271,6 +282,14 @@ std::string GenerationResult::to_text() const {
                 annotations.car, percent(lt).c_str(), lt >= 0.73 && lt <= 0.89 ? "ok" : "OUT OF RANGE", percent(gt).c_str(),
                 gt >= 0.03 && gt <= 0.11 ? "ok" : "OUT OF RANGE");
   o << line;
+  if (box_scaling.inside > 0) {
+    std::snprintf(line, sizeof line,
+                  "box slack: of %ld points in annotation boxes, %s leave when every box is scaled by 0.999 [real scan %s], %s enter at "
+                  "1.001 [%s]\n",
+                  box_scaling.inside, percent(box_scaling.shrink_share()).c_str(), percent(kRealShrinkShare).c_str(),
+                  percent(box_scaling.grow_share()).c_str(), percent(kRealGrowShare).c_str());
+    o << line;
+  }
   o << "annotations per sample:";
   const double ns = std::max(1L, annotations.samples);
   long total = 0;
@@ -282,6 +301,7 @@ std::string GenerationResult::to_text() const {
     o << line;
   }
   o << "\nprotocol fingerprint:\n" << fingerprint_text;
+  o << extra.text;
   const double kf = std::max(1L, times.keyframes);
   std::snprintf(line, sizeof line,
                 "time: %.1f s wall on %d threads; per keyframe (one core): scan %.1f ms, points in boxes %.1f ms, render %.1f ms, "

@@ -3,21 +3,38 @@
 // samples/LIDAR_TOP/*.pcd.bin, camera JPEGs, instance masks) from a preset, deterministically:
 // the same preset and seed give byte-identical files on any thread count.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "datasets/synth/box_fit.hpp"
 #include "datasets/synth/config.hpp"
 #include "datasets/synth/realism.hpp"
 
+namespace sot::nuscenes {
+struct TrackletSet;
+}
+
 namespace sot::synth {
+
+/// A section the caller adds to the report (JSON key, value and the lines printed).
+struct ReportSection {
+  std::string key;
+  nlohmann::json json;
+  std::string text;
+};
 
 struct GenerationOptions {
   std::string dataroot;        ///< output folder (the dataset's dataroot)
   std::uint64_t seed = 0;
   int threads = 0;             ///< scenes generated in parallel; 0 = all hardware threads
   std::optional<bool> images;  ///< overrides the preset's output.images (--no-images)
+  /// Computed from the val-split tracklets of the written tables, added to the report and the
+  /// printed summary. `sotbench generate` scores the difficulty floors with it: they need the
+  /// evaluation engine, which this library must not use (data-flow order).
+  std::function<ReportSection(const nuscenes::TrackletSet&)> extra_report;
 };
 
 struct RecordCounts {
@@ -31,11 +48,13 @@ struct GenerationResult {
   RecordCounts records;
   ScanStatistics scan;
   AnnotationStatistics annotations;
+  ScalingSensitivity box_scaling;  ///< points in the annotation boxes at scale 1, 0.999, 1.001 (not for table-only presets)
   StageTimes times;
   double wall_seconds = 0.0;
   int threads = 0;
   std::string fingerprint_text;     ///< protocol fingerprint (val split) of the generated tables
   nlohmann::json fingerprint_json;  ///< per category: tracklets, frames
+  ReportSection extra;              ///< from GenerationOptions::extra_report (empty key: none)
 
   nlohmann::json to_json() const;
   std::string to_text() const;

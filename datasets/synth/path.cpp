@@ -33,6 +33,13 @@ Pose2 Polyline::at(double s) const {
   return pose;
 }
 
+Pose2 Polyline::at_smooth(double s) const {
+  Pose2 pose = at(s);
+  const Eigen::Vector2d d = at(s + 0.5).position - at(s - 0.5).position;
+  if (d.squaredNorm() > 1e-18) pose.heading = std::atan2(d.y(), d.x());
+  return pose;
+}
+
 Polyline Polyline::offset(double left) const {
   std::vector<Eigen::Vector2d> out(pts_.size());
   for (std::size_t i = 0; i < pts_.size(); ++i) {

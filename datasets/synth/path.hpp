@@ -22,6 +22,9 @@ class Polyline {
   const std::vector<Eigen::Vector2d>& points() const { return pts_; }
   /// Pose at arc length s; beyond either end the path is extended along its end tangent.
   Pose2 at(double s) const;
+  /// The same position with the heading of the chord from s - 0.5 m to s + 0.5 m: continuous in s
+  /// (no jumps at vertices), for poses offset sideways from the path.
+  Pose2 at_smooth(double s) const;
   /// The curve shifted sideways by `left` metres (negative = to the right).
   Polyline offset(double left) const;
   /// Shortest distance from q to the polyline [m].

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "datasets/nuscenes/dataset.hpp"
+#include "datasets/synth/annotation_model.hpp"
 #include "datasets/synth/camera_view.hpp"
 #include "datasets/synth/random.hpp"
 #include "datasets/synth/image_writer.hpp"
@@ -107,7 +108,7 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
   const double duration = 0.5 * job.keyframes;
 
   auto t_world = Clock::now();
-  const SceneWorld world = build_scene_world(config_.world, derive_seed(scene_seed, {1}), duration);
+  const SceneWorld world = build_scene_world(config_.world, derive_seed(scene_seed, {1}), duration, config_.motion);
   out.times.world_ms += ms_since(t_world);
   const int num_objects = static_cast<int>(world.agents.size());
   const SegmentorParams seg_params = segmentor_params_from_json(config_.segmentor);
@@ -197,6 +198,12 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
   scene.last_sample_token = T.sample.back().token;
 
   std::vector<std::vector<PendingAnnotation>> per_agent(world.agents.size());
+  // Per-instance annotation slack (sizes constant per instance), from (scene, agent).
+  std::vector<BoxSlack> slack(world.agents.size());
+  for (std::size_t a = 0; a < world.agents.size(); ++a) {
+    Rng rng(derive_seed(scene_seed, {5, static_cast<std::uint64_t>(a)}));
+    slack[a] = draw_slack(config_.annotation, rng);
+  }
   const double range = config_.world.annotation_range_m;
   const std::string pcd_ext = ".pcd.bin";
 
@@ -229,8 +236,11 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
     std::vector<int> annotated, near;
     for (std::size_t a = 0; a < world.agents.size(); ++a) {
       const Agent& agent = world.agents[a];
-      const Box box = agent.box_at(t);
-      if ((box.center.head<2>() - ego_xy).norm() > range) continue;
+      const Box truth = agent.box_at(t);
+      if ((truth.center.head<2>() - ego_xy).norm() > range) continue;
+      // The label: slack-enlarged, jittered per keyframe (annotation_model.hpp).
+      Rng jitter(derive_seed(scene_seed, {6, static_cast<std::uint64_t>(a), static_cast<std::uint64_t>(k)}));
+      const Box box = annotation_box(truth, slack[a], config_.annotation, jitter);
       nuscenes::SampleAnnotation rec;
       rec.sample_token = T.sample[static_cast<std::size_t>(k)].token;
       rec.translation = vec3(box.center);
@@ -246,6 +256,7 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
       Eigen::Matrix3Xd sub(3, static_cast<Eigen::Index>(near.size()));
       for (std::size_t i = 0; i < near.size(); ++i) sub.col(static_cast<Eigen::Index>(i)) = global.col(near[i]);
       rec.num_lidar_pts = count_points_in_box(rbox, sub);
+      if (files) out.box_scaling.add(rbox, sub);  // (a realism figure; skipped for table-only presets)
       rec.num_radar_pts = 0;
       per_agent[a].push_back({k, rec});
       annotated.push_back(static_cast<int>(a));

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "datasets/nuscenes/records.hpp"
+#include "datasets/synth/box_fit.hpp"
 #include "datasets/synth/config.hpp"
 #include "datasets/synth/generator.hpp"
 #include "datasets/synth/lidar.hpp"
@@ -51,6 +52,7 @@ struct SceneJob {
 struct SceneResult {
   nuscenes::Tables tables;  ///< scene, sample, sample_data, ego_pose, calibrated_sensor, instance, sample_annotation
   ScanStatistics scan;
+  ScalingSensitivity box_scaling;  ///< points in the annotation boxes at scale 1, 0.999, 1.001
   StageTimes times;
 };
 

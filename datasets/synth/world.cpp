@@ -17,11 +17,22 @@ double Agent::s(double t) const {
 }
 
 Box Agent::box_at(double t) const {
-  const Pose2 p = path.at(s(t));
+  Pose2 p;
+  if (!trajectory.empty()) {
+    p = trajectory.at(t);
+  } else {
+    const double st = s(t);
+    p = lateral.empty() ? path.at(st) : path.at_smooth(st);
+    if (!lateral.empty()) {
+      p.position += lateral.at(st) * Eigen::Vector2d(-std::sin(p.heading), std::cos(p.heading));
+      p.heading += std::atan(lateral.slope(st));
+    }
+  }
   return Box::from_yaw(Eigen::Vector3d(p.position.x(), p.position.y(), 0.5 * wlh.z()), wlh, wrap_angle(p.heading + yaw_offset));
 }
 
 double Agent::speed(double t) const {
+  if (!trajectory.empty()) return (trajectory.at(t + 0.25).position - trajectory.at(t - 0.25).position).norm() / 0.5;
   if (clamp_to_path) return std::abs(s(t + 0.25) - s(t - 0.25)) / 0.5;
   return motion.speed(t);
 }
@@ -118,13 +129,14 @@ Polyline still_path(const Vector2d& at, double heading) { return straight_line(a
 
 struct Builder {
   const WorldParams& P;
+  const MotionParams& M;
   Rng rng;
   double duration;
   SceneWorld w;
   GroundMap occupied;  // 1 where a building, lot or static object stands
   std::vector<std::pair<Pose2, double>> crosswalks;  // centre pose across the route, length
 
-  Builder(const WorldParams& p, std::uint64_t seed, double d) : P(p), rng(seed), duration(d) {}
+  Builder(const WorldParams& p, const MotionParams& m, std::uint64_t seed, double d) : P(p), M(m), rng(seed), duration(d) {}
 
   // ---- sizes
   Vector3d size_of(const std::string& category) {
@@ -249,16 +261,50 @@ struct Builder {
     }
     const double v0 = rng.uniform(std::min(3.0, v_max), v_max);
     if (u < stationary_prob + stop_prob) {
-      const double t_a = rng.uniform(1.0, 0.6 * duration), t_stop = t_a + v0 / 2.0, t_go = t_stop + rng.uniform(2.0, 7.0);
-      prof.knots = {{t_a, v0}, {t_stop, 0.0}, {t_go, 0.0}, {t_go + v0 / 1.5, v0}};
+      // Cruise with speed changes, brake for a red light (queue), wait, drive off, cruise again.
+      const double t_a = rng.uniform(1.0, 0.6 * duration);
+      cruise_knots(prof, -1.0, v0, t_a, v_max);
+      const double v_a = prof.knots.back().second, t_stop = t_a + v_a / 2.0, t_go = t_stop + rng.uniform(2.0, 7.0);
+      prof.knots.push_back({t_stop, 0.0});
+      prof.knots.push_back({t_go, 0.0});
+      cruise_knots(prof, t_go + v0 / 1.5, v0, duration + 1.0, v_max);
     } else if (u < stationary_prob + 1.5 * stop_prob) {
       const double t_go = rng.uniform(0.5, 0.5 * duration);  // waits at a light, then drives off
-      prof.knots = {{t_go, 0.0}, {t_go + v0 / 1.5, v0}};
+      prof.knots = {{t_go, 0.0}};
+      cruise_knots(prof, t_go + v0 / 1.5, v0, duration + 1.0, v_max);
     } else {
-      const double v1 = std::clamp(v0 + rng.uniform(-2.0, 2.0), 1.0, v_max);
-      prof.knots = {{0.0, v0}, {duration, v1}};
+      cruise_knots(prof, -1.0, v0, duration + 1.0, v_max);
     }
     return prof;
+  }
+
+  // Appends cruise knots from (t, v) to t_end: every 3-7 s the speed changes by N(0, sd), within
+  // 1..v_max and at most 60% of the acceleration limit (drivers speed up and brake).
+  void cruise_knots(SpeedProfile& prof, double t, double v, double t_end, double v_max) {
+    prof.knots.push_back({t, v});
+    for (;;) {
+      const double dt = rng.uniform(3.0, 7.0), dv_max = 0.6 * M.vehicle_max_accel_mps2 * dt;
+      if (t + dt >= t_end) break;
+      v = std::clamp(v + std::clamp(rng.normal(0.0, M.speed_change_sd_mps), -dv_max, dv_max), std::min(1.0, v_max), v_max);
+      t += dt;
+      prof.knots.push_back({t, v});
+    }
+    prof.knots.push_back({t_end, v});  // held from here
+  }
+
+  // Lateral motion of a vehicle in its lane: wander, and maybe one lane change (2+ lanes per
+  // direction; lane 0 is next to the centre line, lane 1 to its right).
+  // Lane changes only where the lane stays straight or gently curved (R > 60 m) from the change to
+  // the end of the scene, so the vehicle does not take a tight turn from the neighbouring lane.
+  LateralProfile lane_motion(const Agent& a, const Polyline& path, const Motion& motion, double s_shift, int lane, int lanes) {
+    LateralProfile lat;
+    lat.add_wander(rng, M.lane_wander_sd_m * (a.category == "vehicle.motorcycle" ? 2.5 : 1.0));
+    if (lanes >= 2 && lane <= 1 && rng.chance(M.lane_change_prob)) {
+      const double s_c = s_shift + motion.s(rng.uniform(-2.0, duration));
+      if (path.min_radius(s_c, s_shift + motion.s(duration + 1.0) + 10.0) > 60.0)
+        lat.add_step(s_c, rng.uniform(30.0, 60.0), lane == 0 ? -P.lane_width_m : P.lane_width_m);
+    }
+    return lat;
   }
 
   // A motion along a path whose speed also obeys the curvature limit v <= sqrt(a R).
@@ -372,6 +418,12 @@ struct Builder {
     a.yaw_offset = rng.normal(0.0, 0.03);
     w.agents.push_back(std::move(a));
   }
+  // The same, remembering the road position (so the agent can later be turned into a mover).
+  void add_parked_at(const std::string& category, const Vector2d& q, double heading, int road, int side, double s, double lateral) {
+    add_parked(category, q, heading);
+    Agent& a = w.agents.back();
+    a.road = road, a.side = side, a.road_s = s, a.road_lateral = lateral;
+  }
 
   void add_parking_lot(const Vector2d& c, double h, double len, double depth, double side_sign) {
     occupy(c, h, len, depth, &w.ground, Ground::ParkingLot);
@@ -471,11 +523,12 @@ struct Builder {
           s += len + gap;
           if (sc > blocked_lo - 8 && sc < blocked_hi + 3) continue;
           const Pose2 p = r.center.at(sc);
-          const Vector2d q = p.position + left_of(p.heading) * sign * (lanes_half + r.parking[side] / 2 + rng.uniform(-0.15, 0.1));
+          const double lateral = sign * (lanes_half + r.parking[side] / 2 + rng.uniform(-0.15, 0.1));
+          const Vector2d q = p.position + left_of(p.heading) * lateral;
           if (on_other_carriageway(q, ri, 2.5)) continue;
           if (!rng.chance(P.parked_occupancy)) continue;
           const double heading = side == 0 ? p.heading : p.heading + M_PI;  // parked in the direction of traffic
-          add_parked(cat, q, heading);
+          add_parked_at(cat, q, heading, static_cast<int>(ri), side, sc, lateral);
         }
       }
       // Poles and trees at the curb, parked bicycles at the building side of the sidewalk.
@@ -501,9 +554,11 @@ struct Builder {
         const int n = rng.integer(1, 4);
         for (int k = 0; k < n; ++k) {
           const Pose2 p = r.center.at(s0 + 0.75 * k);
-          const Vector2d q = p.position + left_of(p.heading) * sign * (r.outer_half(side) - 0.9);
+          const double lateral = sign * (r.outer_half(side) - 0.9);
+          const Vector2d q = p.position + left_of(p.heading) * lateral;
           if (on_other_carriageway(q, ri, 1.0)) continue;
-          add_parked(rng.chance(0.85) ? "vehicle.bicycle" : "vehicle.motorcycle", q, p.heading + M_PI / 2 + rng.normal(0, 0.1));
+          add_parked_at(rng.chance(0.85) ? "vehicle.bicycle" : "vehicle.motorcycle", q, p.heading + M_PI / 2 + rng.normal(0, 0.1),
+                        static_cast<int>(ri), side, s0 + 0.75 * k, lateral);
         }
       }
     }
@@ -519,7 +574,8 @@ struct Builder {
 
   // Fills one lane with a platoon sharing one motion (so its vehicles keep their gaps): shifts are
   // arc-length offsets from the motion's s. `keep_clear` is an interval of shifts left empty (the ego).
-  void platoon(const Polyline& lane, const Motion& motion, double lo, double hi, double keep_lo, double keep_hi) {
+  void platoon(const Polyline& lane, const Motion& motion, double lo, double hi, double keep_lo, double keep_hi, int lane_index,
+               int lanes) {
     const double mean_gap = 100.0 / std::max(1e-3, P.moving_vehicles_per_100m_lane);
     double prev_half = 0;
     for (double s = lo + rng.uniform(0, mean_gap); s < hi;) {
@@ -542,10 +598,12 @@ struct Builder {
       a.path = lane;
       a.motion = motion;
       a.s_shift = s;
+      a.lateral = lane_motion(a, lane, motion, s, lane_index, lanes);
       w.agents.push_back(a);
       if (tractor) {
         trailer.path = lane;
         trailer.motion = motion;
+        trailer.lateral = a.lateral;  // the trailer passes where the truck passed
         trailer.s_shift = s - half - 0.6 - trailer.wlh.y() / 2;
         w.agents.push_back(std::move(trailer));
       }
@@ -564,12 +622,12 @@ struct Builder {
         const bool ego_lane = ri == 0 && direction == 0 && (path.at(0).position - w.ego_path.at(0).position).norm() < 0.5;
         if (ego_lane) {
           const double e = w.ego_motion.s(0.0);
-          platoon(path, w.ego_motion, -e - 20, L - e, -4.8, 4.8);
+          platoon(path, w.ego_motion, -e - 20, L - e, -4.8, 4.8, lane, r.lanes_per_direction);
         } else {
           const bool tight = path.min_radius(0, L) < 40;
           SpeedProfile prof = cruise_profile(tight ? 6.0 : 13.0, 0.1, 0.35);
           Motion m = Motion::integrate(0.0, -1.0, duration + 1.0, 0.05, [&prof](double t, double) { return prof(t); });
-          platoon(path, m, -30, L + 30, 1, -1);
+          platoon(path, m, -30, L + 30, 1, -1, lane, r.lanes_per_direction);
         }
       }
       // Cyclists at the right edge of the carriageway.
@@ -578,8 +636,9 @@ struct Builder {
       for (int k = 0; k < cyclists; ++k) {
         Agent a = make_agent("vehicle.bicycle", Behaviour::Riding, true);
         a.path = edge;
-        const double v = rng.uniform(2.5, 7.0);
-        a.motion = Motion::integrate(rng.uniform(0, L), -1.0, duration + 1.0, 0.05, [v](double, double) { return v; });
+        WalkParams wp = cyclist_walk(rng.uniform(2.5, 6.5));
+        wp.band_lo = -0.35, wp.band_hi = 0.35;
+        a.trajectory = to_trajectory(edge, random_walk({rng.uniform(0, L), 0.0, 0.0}, edge.length(), -1.0, duration + 1.0, -2.0, wp, rng), -1.0);
         w.agents.push_back(std::move(a));
       }
     }
@@ -596,16 +655,14 @@ struct Builder {
         const double u = rng.uniform();
         const std::string cat = u < 0.05 ? "human.pedestrian.child" : (u < 0.06 ? "human.pedestrian.police_officer" : "human.pedestrian.adult");
         if (rng.chance(P.pedestrian_walking_share)) {
-          Agent a = make_agent(cat, Behaviour::Walking);
           const bool back = rng.chance(0.5);
-          a.path = back ? reversed(r.center.offset(lateral)) : r.center.offset(lateral);
-          const double v = rng.uniform(0.9, 1.7);
-          a.motion = Motion::integrate(back ? a.path.length() - s : s, -1.0, duration + 1.0, 0.05, [v](double, double) { return v; });
-          w.agents.push_back(std::move(a));
+          const int companions = rng.chance(M.pedestrian_group_prob) ? rng.integer(1, 2) : 0;
+          add_walkers(cat, static_cast<int>(ri), side, back, s, lateral, 0.0, -2.0, companions);
         } else {
           const int group = rng.chance(0.3) ? rng.integer(2, 3) : 1;
           for (int g = 0; g < group; ++g) {
-            add_parked(g == 0 ? cat : "human.pedestrian.adult", q + dir(p.heading) * (0.8 * g), rng.uniform(-M_PI, M_PI));
+            add_parked_at(g == 0 ? cat : "human.pedestrian.adult", q + dir(p.heading) * (0.8 * g), rng.uniform(-M_PI, M_PI),
+                          static_cast<int>(ri), side, s + 0.8 * g, lateral);
             w.agents.back().behaviour = Behaviour::Standing;
           }
         }
@@ -622,12 +679,184 @@ struct Builder {
         const Vector2d across = left_of(pose.heading) * side;
         const Vector2d start = pose.position - across * (len / 2) + dir(pose.heading) * rng.uniform(-1.2, 1.2);
         a.path = straight_line(start, std::atan2(across.y(), across.x()), len);
-        a.clamp_to_path = true;
-        const double t_go = rng.uniform(-5.0, duration), v = rng.uniform(1.0, 1.6);
-        a.motion = Motion::integrate(0.0, -1.0, duration + 1.0, 0.05, [=](double t, double) { return t < t_go ? 0.0 : v; });
+        WalkParams wp = pedestrian_walk();
+        wp.band_lo = -1.0, wp.band_hi = 1.0;
+        wp.pause_rate = 0.0;
+        wp.stop_at_end = true;
+        const double t_go = rng.uniform(-5.0, duration);
+        a.trajectory = to_trajectory(a.path, random_walk({0.0, 0.0, 0.0}, len, -1.0, duration + 1.0, t_go, wp, rng), -1.0);
         w.agents.push_back(std::move(a));
       }
     }
+  }
+
+  // ---- random walks (agent_motion.hpp) and moving shares
+  WalkParams pedestrian_walk() {
+    WalkParams wp;
+    wp.preferred_speed = rng.uniform(0.9, 1.6);
+    wp.speed_sd = M.pedestrian_speed_sd_mps;
+    wp.max_speed = 0.9 * M.pedestrian_max_speed_mps;
+    wp.max_accel = 0.7 * M.pedestrian_max_accel_mps2;
+    wp.max_turn_rate = 0.8 * M.pedestrian_max_turn_rate_dps * M_PI / 180.0;
+    wp.heading_sd = M.pedestrian_heading_sd_dps * M_PI / 180.0;
+    wp.pause_rate = M.pedestrian_pause_rate_hz;
+    wp.turn_back_rate = M.pedestrian_turn_back_rate_hz;
+    return wp;
+  }
+  WalkParams cyclist_walk(double speed) {
+    WalkParams wp;
+    wp.preferred_speed = std::min(speed, 0.9 * M.cycle_max_speed_mps);
+    wp.speed_sd = 0.4;
+    wp.max_speed = 0.95 * M.cycle_max_speed_mps;
+    wp.max_accel = 0.5 * M.vehicle_max_accel_mps2;
+    wp.max_turn_rate = 1.0;
+    wp.max_curvature = 0.8 / 3.0;  // turning radius >= 3.75 m
+    wp.heading_sd = 0.08;
+    return wp;
+  }
+
+  // Walkers on a sidewalk of road ri: the leader and its companions (a group walks side by side).
+  // `lateral` is the offset from the road centre (left positive), `phi` the heading relative to the
+  // walking direction's path, t_go when they set off.
+  void add_walkers(const std::string& category, int ri, int side, bool back, double s, double lateral, double phi, double t_go,
+                   int companions) {
+    const Road& r = w.roads[static_cast<std::size_t>(ri)];
+    const double sign = side == 0 ? -1.0 : 1.0;
+    double lo = sign * (r.carriage_half(side) + 0.4), hi = sign * (r.outer_half(side) - 0.4);
+    if (back) lo = -lo, hi = -hi;
+    const double mid = 0.5 * (lo + hi);  // the walk runs along the sidewalk's centre line
+    const Polyline base = (back ? reversed(r.center) : r.center).offset(mid);
+    const double fs = back ? r.center.length() - s : s, fl = (back ? -lateral : lateral) - mid;
+    WalkParams wp = pedestrian_walk();
+    wp.band_lo = std::min(lo, hi) - mid, wp.band_hi = std::max(lo, hi) - mid;
+    const auto walk = random_walk({fs, fl, phi}, base.length(), -1.0, duration + 1.0, t_go, wp, rng);
+    const double towards_middle = fl < 0.5 * (wp.band_lo + wp.band_hi) ? 1.0 : -1.0;
+    for (int g = 0; g <= companions; ++g) {
+      Agent a = make_agent(g == 0 ? category : "human.pedestrian.adult", Behaviour::Walking);
+      a.path = base;
+      a.trajectory = to_trajectory(base, walk, -1.0, towards_middle * 0.75 * g);
+      w.agents.push_back(std::move(a));
+    }
+  }
+
+  static int share_class(const std::string& c) {
+    if (c == "vehicle.car" || c.rfind("vehicle.emergency", 0) == 0) return 0;
+    if (c == "vehicle.truck") return 1;
+    if (c == "vehicle.motorcycle") return 2;
+    if (c == "vehicle.bicycle") return 3;
+    if (c == "human.pedestrian.adult" || c == "human.pedestrian.child" || c == "human.pedestrian.police_officer") return 4;
+    return -1;
+  }
+
+  // A vehicle parked in a parking lane pulls out into the rightmost lane at a random time and drives off.
+  void pull_out(Agent& a) {
+    const Road& r = w.roads[static_cast<std::size_t>(a.road)];
+    const bool back = a.side == 1;
+    const Polyline lane = (back ? reversed(r.center) : r.center).offset(-(r.lanes_per_direction - 0.5) * r.lane_width);
+    const double s_lane = back ? r.center.length() - a.road_s : a.road_s;
+    const double d0 = (back ? -a.road_lateral : a.road_lateral) + (r.lanes_per_direction - 0.5) * r.lane_width;
+    const double t_go = rng.uniform(0.0, 0.7 * duration), v = rng.uniform(4.0, 9.0);
+    SpeedProfile prof;
+    prof.knots = {{t_go, 0.0}};
+    cruise_knots(prof, t_go + v / 1.2, v, duration + 1.0, 11.0);
+    a.path = lane;
+    a.motion = Motion::integrate(s_lane, -1.0, duration + 1.0, 0.05, [&prof](double t, double) { return prof(t); });
+    a.s_shift = 0.0;
+    a.yaw_offset = 0.0;
+    a.lateral = LateralProfile();
+    a.lateral.add_offset(d0);
+    a.lateral.add_step(s_lane + 0.5, rng.uniform(12.0, 18.0), -d0);
+    a.behaviour = Behaviour::Driving;
+    a.road = -1;
+  }
+
+  // A parked bicycle / motorcycle is mounted and ridden off along the sidewalk.
+  void ride_off(Agent& a) {
+    const Road& r = w.roads[static_cast<std::size_t>(a.road)];
+    const bool back = rng.chance(0.5);
+    const double sign = (a.side == 0 ? -1.0 : 1.0) * (back ? -1.0 : 1.0);
+    const double lo = sign * (r.carriage_half(a.side) + 0.5), hi = sign * (r.outer_half(a.side) - 0.5), mid = 0.5 * (lo + hi);
+    const Polyline base = (back ? reversed(r.center) : r.center).offset(mid);
+    const double fs = back ? r.center.length() - a.road_s : a.road_s, fl = (back ? -a.road_lateral : a.road_lateral) - mid;
+    WalkParams wp = cyclist_walk(rng.uniform(2.0, 4.0));
+    wp.band_lo = std::min(lo, hi) - mid, wp.band_hi = std::max(lo, hi) - mid;
+    const double phi = wrap_angle(a.box_at(0.0).yaw() - base.at(fs).heading);
+    a.trajectory = to_trajectory(base, random_walk({fs, fl, phi}, base.length(), -1.0, duration + 1.0, rng.uniform(0.0, 0.7 * duration), wp, rng), -1.0);
+    a.with_rider = true;
+    if (a.category == "vehicle.bicycle") a.wlh.z() = std::max(a.wlh.z() * 1.3, 1.5);
+    a.parts = agent_parts(a.category, a.wlh, true, rng);
+    a.yaw_offset = 0.0;
+    a.behaviour = Behaviour::Riding;
+    a.road = -1;
+  }
+
+  // Moving shares (MotionParams): parked / standing agents become movers, or walkers stop, until
+  // each class has its share of movers (as far as convertible agents exist).
+  void balance_moving_shares() {
+    const double target[5] = {M.car_moving_share, M.truck_moving_share, M.motorcycle_moving_share, M.bicycle_moving_share,
+                              M.pedestrian_moving_share};
+    for (int c = 0; c < 5; ++c) {
+      std::vector<std::size_t> movers, convertible;
+      long statics = 0;
+      for (std::size_t i = 0; i < w.agents.size(); ++i) {
+        const Agent& a = w.agents[i];
+        if (share_class(a.category) != c) continue;
+        if (a.moving_behaviour()) {
+          movers.push_back(i);
+        } else {
+          ++statics;
+          if (a.road >= 0 && (a.behaviour == Behaviour::Parked || a.behaviour == Behaviour::Standing)) convertible.push_back(i);
+        }
+      }
+      const long total = static_cast<long>(movers.size()) + statics;
+      const long want = std::lround(target[c] * static_cast<double>(total));
+      auto shuffle = [&](std::vector<std::size_t>& v) {
+        for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[static_cast<std::size_t>(rng.integer(0, static_cast<int>(i) - 1))]);
+      };
+      if (want > static_cast<long>(movers.size())) {
+        shuffle(convertible);
+        const auto n = std::min<std::size_t>(convertible.size(), static_cast<std::size_t>(want - static_cast<long>(movers.size())));
+        for (std::size_t k = 0; k < n; ++k) {
+          Agent& a = w.agents[convertible[k]];
+          if (c == 4) {
+            start_walking(a);
+          } else if (c == 3 || c == 2) {
+            if (a.road_lateral != 0.0 && std::abs(a.road_lateral) > w.roads[static_cast<std::size_t>(a.road)].carriage_half(a.side)) ride_off(a);
+            else pull_out(a);
+          } else {
+            pull_out(a);
+          }
+        }
+      } else if (c == 4 && want < static_cast<long>(movers.size())) {
+        std::vector<std::size_t> walkers;
+        for (std::size_t i : movers)
+          if (!w.agents[i].trajectory.empty()) walkers.push_back(i);
+        shuffle(walkers);
+        const auto n = std::min<std::size_t>(walkers.size(), static_cast<std::size_t>(static_cast<long>(movers.size()) - want));
+        for (std::size_t k = 0; k < n; ++k) {
+          Agent& a = w.agents[walkers[k]];
+          a.trajectory = Trajectory(0.0, 0.1, {a.trajectory.at(0.0)});
+          a.behaviour = Behaviour::Standing;
+        }
+      }
+    }
+  }
+
+  // A standing pedestrian sets off along its sidewalk (its companions in a standing group stay).
+  void start_walking(Agent& a) {
+    const Road& r = w.roads[static_cast<std::size_t>(a.road)];
+    const bool back = rng.chance(0.5);
+    const double sign = (a.side == 0 ? -1.0 : 1.0) * (back ? -1.0 : 1.0);
+    const double lo = sign * (r.carriage_half(a.side) + 0.4), hi = sign * (r.outer_half(a.side) - 0.4), mid = 0.5 * (lo + hi);
+    const Polyline base = (back ? reversed(r.center) : r.center).offset(mid);
+    const double fs = back ? r.center.length() - a.road_s : a.road_s, fl = (back ? -a.road_lateral : a.road_lateral) - mid;
+    WalkParams wp = pedestrian_walk();
+    wp.band_lo = std::min(lo, hi) - mid, wp.band_hi = std::max(lo, hi) - mid;
+    const double phi = wrap_angle(a.box_at(0.0).yaw() - base.at(fs).heading);
+    a.trajectory = to_trajectory(base, random_walk({fs, fl, phi}, base.length(), -1.0, duration + 1.0, rng.uniform(-5.0, 0.7 * duration), wp, rng), -1.0);
+    a.yaw_offset = 0.0;
+    a.behaviour = Behaviour::Walking;
+    a.road = -1;
   }
 
   SceneWorld build() {
@@ -637,14 +866,15 @@ struct Builder {
     for (std::size_t ri = 0; ri < w.roads.size(); ++ri) build_street(ri);
     for (std::size_t ri = 0; ri < w.roads.size(); ++ri) build_traffic(ri);
     build_crossers();
+    balance_moving_shares();
     return std::move(w);
   }
 };
 
 }  // namespace
 
-SceneWorld build_scene_world(const WorldParams& params, std::uint64_t seed, double duration_s) {
-  return Builder(params, seed, duration_s).build();
+SceneWorld build_scene_world(const WorldParams& params, std::uint64_t seed, double duration_s, const MotionParams& motion) {
+  return Builder(params, motion, seed, duration_s).build();
 }
 
 }  // namespace sot::synth

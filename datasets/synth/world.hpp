@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "datasets/synth/agent_motion.hpp"
 #include "datasets/synth/config.hpp"
 #include "datasets/synth/path.hpp"
 #include "datasets/synth/shapes.hpp"
@@ -66,13 +67,21 @@ struct Agent {
   Motion motion;               ///< arc length along the path over time
   double s_shift = 0.0;        ///< added to motion.s(t) (towed trailers share the truck's motion)
   double yaw_offset = 0.0;     ///< added to the path heading [rad] (parked / standing agents)
-  bool clamp_to_path = false;  ///< stop at the path's end (crossing pedestrians)
+  bool clamp_to_path = false;  ///< stop at the path's end
+  LateralProfile lateral;      ///< sideways offset from the path over arc length (lane wander, lane changes, pulling out)
+  Trajectory trajectory;       ///< when set: the pose over time (random walks of pedestrians, cyclists), instead of path + motion
+  /// Where a parked / standing agent stands (road index, side 0 = right / 1 = left, arc length and
+  /// signed lateral offset from the road centre), so it can be turned into a mover; road = -1: elsewhere.
+  int road = -1, side = 0;
+  double road_s = 0.0, road_lateral = 0.0;
   std::vector<Primitive> parts;  ///< shape in the box frame (x forward, y left, z up, origin at the box centre)
 
   double s(double t) const;
   /// Annotation box at time t, global frame (upright; bottom on the ground z = 0).
   Box box_at(double t) const;
+  /// Speed of the box centre at time t, a central difference over +-0.25 s [m/s].
   double speed(double t) const;
+  bool moving_behaviour() const { return behaviour == Behaviour::Driving || behaviour == Behaviour::Walking || behaviour == Behaviour::Riding; }
   /// nuScenes attribute names at time t.
   std::vector<std::string> attributes(double t) const;
 };
@@ -94,7 +103,7 @@ struct SceneWorld {
 };
 
 /// Builds a scene's world (deterministic in seed) for a scene of `duration_s` seconds.
-SceneWorld build_scene_world(const WorldParams& params, std::uint64_t seed, double duration_s);
+SceneWorld build_scene_world(const WorldParams& params, std::uint64_t seed, double duration_s, const MotionParams& motion = {});
 
 /// The primitives of an agent of a nuScenes category and size, in the box frame.
 class Rng;

@@ -4,6 +4,7 @@
 
 #include "datasets/synth/config.hpp"
 #include "datasets/synth/generator.hpp"
+#include "eval/difficulty.hpp"
 #include "src/app/command.hpp"
 
 namespace {
@@ -36,6 +37,10 @@ const sot::app::RegisterCommand kGenerate(
         options.seed = args->seed;
         options.threads = args->threads;
         if (args->no_images) options.images = false;
+        options.extra_report = [threads = args->threads](const sot::nuscenes::TrackletSet& set) {
+          const auto d = sot::eval::measure_difficulty(set, threads);  // the two trivial floors and the motion (eval/difficulty.hpp)
+          return sot::synth::ReportSection{"difficulty_val", d.to_json(), "difficulty (val split; eval/difficulty.hpp):\n" + d.to_text()};
+        };
         const auto result = sot::synth::generate_dataset(config, options);
         std::cout << result.to_text();
         std::cout << "report: " << args->out << "/generation_report.json\n";

@@ -177,6 +177,51 @@ TEST_F(TinyDataset, ReportMatchesTheTables) {
   EXPECT_TRUE(report.contains("fingerprint_val"));
 }
 
+// Annotation noise (issue 9): sizes are constant per instance; every box, parked ones too, jitters
+// from keyframe to keyframe by about the preset's centre / heading noise.
+TEST_F(TinyDataset, LabelsJitterAndSizesStayConstantPerInstance) {
+  const auto& t = dataset_->tables();
+  const auto& noise = sot::synth::builtin_preset("tiny").annotation;
+  std::map<sot::Token, std::string> attribute;
+  for (const auto& a : t.attribute) attribute[a.token] = a.name;
+  std::vector<double> dx, dyaw;
+  for (const auto& inst : t.instance) {
+    std::vector<const sot::nuscenes::SampleAnnotation*> chain;
+    for (sot::nuscenes::Index i = inst.first_annotation_index; i != sot::nuscenes::kNone;
+         i = t.sample_annotation[static_cast<std::size_t>(i)].next_index)
+      chain.push_back(&t.sample_annotation[static_cast<std::size_t>(i)]);
+    for (const auto* a : chain) ASSERT_EQ(a->size, chain.front()->size) << inst.token.str();
+    for (std::size_t k = 1; k < chain.size(); ++k) {
+      const bool parked = chain[k]->attribute_tokens.size() == 1 && attribute[chain[k]->attribute_tokens[0]] == "vehicle.parked" &&
+                          chain[k - 1]->attribute_tokens.size() == 1 && attribute[chain[k - 1]->attribute_tokens[0]] == "vehicle.parked";
+      if (!parked) continue;
+      dx.push_back(chain[k]->translation[0] - chain[k - 1]->translation[0]);
+      dyaw.push_back(sot::wrap_angle(sot::yaw_of(sot::quaternion_wxyz(chain[k]->rotation)) - sot::yaw_of(sot::quaternion_wxyz(chain[k - 1]->rotation))));
+    }
+  }
+  ASSERT_GT(dx.size(), 30u);
+  auto rms = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x * x;
+    return std::sqrt(s / static_cast<double>(v.size()));
+  };
+  // The difference of two independent jitters has sd sqrt(2) x the jitter's.
+  EXPECT_NEAR(rms(dx), std::sqrt(2.0) * noise.center_sd_m, 0.4 * std::sqrt(2.0) * noise.center_sd_m);
+  EXPECT_NEAR(rms(dyaw), std::sqrt(2.0) * noise.yaw_sd_deg * M_PI / 180.0, 0.4 * std::sqrt(2.0) * noise.yaw_sd_deg * M_PI / 180.0);
+}
+
+// Box slack (issue 8, defect 2): scaling every annotation box by 0.999 / 1.001 moves a small share
+// of the points in boxes (real scan 0.3%; boxes drawn at the object's surface moved 4.7%).
+TEST_F(TinyDataset, AnnotationBoxesHaveSlack) {
+  const auto& s = result_->box_scaling;
+  ASSERT_GT(s.inside, 1000);
+  EXPECT_GT(s.inside, s.inside_shrunk);
+  EXPECT_LT(s.shrink_share(), 0.015);
+  EXPECT_LT(s.grow_share(), 0.015);
+  const auto report = nlohmann::json::parse(sot::read_file(root_ + "/generation_report.json"));
+  EXPECT_NEAR(report.at("box_scaling").at("share_leaving_at_0.999").get<double>(), s.shrink_share(), 1e-12);
+}
+
 // Every file of a tree, path -> bytes.
 std::map<std::string, std::string> tree(const std::string& root) {
   std::map<std::string, std::string> files;

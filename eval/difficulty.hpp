@@ -1,0 +1,43 @@
+#pragma once
+// How hard a set of tracklets is (issue 9), per category: the two trivial floors scored by the OPE
+// engine, and the motion the ground truth shows.
+//   static floor:            every frame predicts the first GT box (never moved);
+//   constant-velocity floor: frame k predicts the first box moved by k times the centre step from
+//                            the first to the second GT box (size and heading of the first box).
+// Motion figures over every step between consecutive frames (dt from the sample timestamps):
+// the share of steps faster than 0.5 m/s (horizontal centre speed), speed quantiles [m/s] and
+// turn-rate quantiles [deg/s] (|heading change| / dt). They are measured on the boxes as written,
+// so annotation jitter is in them.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "datasets/nuscenes/tracklets.hpp"
+#include "eval/ope_metrics.hpp"
+
+namespace sot::eval {
+
+struct CategoryDifficulty {
+  std::string category;
+  int tracklets = 0;
+  long frames = 0;
+  OpeScores static_floor, constant_velocity_floor;  ///< Success / Precision of the two trivial trackers
+  long steps = 0;                                   ///< frame-to-frame steps
+  double moving_share = 0.0;                        ///< steps faster than 0.5 m/s
+  double speed_q50 = 0.0, speed_q90 = 0.0;          ///< [m/s]
+  double turn_rate_q50 = 0.0, turn_rate_q90 = 0.0;  ///< [deg/s]
+};
+
+struct DatasetDifficulty {
+  std::vector<CategoryDifficulty> categories;  ///< in the tracklet set's category order; categories without tracklets left out
+
+  nlohmann::json to_json() const;
+  /// A Markdown table, one row per category.
+  std::string to_text() const;
+};
+
+/// Scores the two floors with evaluate() and measures the motion. threads: as EvalConfig::threads.
+DatasetDifficulty measure_difficulty(const nuscenes::TrackletSet& set, int threads = 0);
+
+}  // namespace sot::eval
