@@ -12,7 +12,7 @@ namespace sot::synth {
 /// exist. The only real evidence at hand: the two real nuScenes samples of PROTOCOL.md section 1
 /// (4 of 8 and 2 of 20 cars moving, 22 of 28 and about 6 of 7 pedestrians).
 struct MotionParams {
-  double car_moving_share = 0.5;          ///< cars (incl. police / emergency cars)
+  double car_moving_share = 0.6;          ///< cars (incl. police / emergency cars)
   double truck_moving_share = 0.45;
   double motorcycle_moving_share = 0.5;
   double bicycle_moving_share = 0.5;

@@ -779,6 +779,7 @@ struct Builder {
     const Polyline base = (back ? reversed(r.center) : r.center).offset(mid);
     const double fs = back ? r.center.length() - a.road_s : a.road_s, fl = (back ? -a.road_lateral : a.road_lateral) - mid;
     WalkParams wp = cyclist_walk(rng.uniform(2.0, 4.0));
+    if (a.category == "vehicle.motorcycle") wp.max_curvature = 0.8 / M.vehicle_min_turn_radius_m;  // a vehicle's turning radius
     wp.band_lo = std::min(lo, hi) - mid, wp.band_hi = std::max(lo, hi) - mid;
     const double phi = wrap_angle(a.box_at(0.0).yaw() - base.at(fs).heading);
     a.trajectory = to_trajectory(base, random_walk({fs, fl, phi}, base.length(), -1.0, duration + 1.0, rng.uniform(0.0, 0.7 * duration), wp, rng), -1.0);
