@@ -118,6 +118,56 @@ const params::Schema<OutputParams>& output_schema() {
   return schema;
 }
 
+// The motion and annotation blocks (issue 9, issue 8 defect 2; datasets/synth/motion_params.hpp).
+const params::Schema<MotionParams>& motion_schema() {
+  using P = MotionParams;
+  static const params::Schema<P> schema =
+      params::Schema<P>()
+          // Moving shares
+          .field("car_moving_share", &P::car_moving_share, "", "share of a scene's cars (incl. police / emergency) that move at some time", kProbability)
+          .field("truck_moving_share", &P::truck_moving_share, "", "share of a scene's trucks that move", kProbability)
+          .field("motorcycle_moving_share", &P::motorcycle_moving_share, "", "share of a scene's motorcycles that move", kProbability)
+          .field("bicycle_moving_share", &P::bicycle_moving_share, "", "share of a scene's bicycles that are ridden", kProbability)
+          .field("pedestrian_moving_share", &P::pedestrian_moving_share, "", "share of a scene's pedestrians (not construction workers) that walk", kProbability)
+          // Physical limits
+          .field("vehicle_max_speed_mps", &P::vehicle_max_speed_mps, "m/s", "top speed of cars, trucks, buses, trailers, motorcycles", kPositive)
+          .field("vehicle_max_accel_mps2", &P::vehicle_max_accel_mps2, "m/s^2", "largest |longitudinal acceleration| of vehicles", kPositive)
+          .field("vehicle_min_turn_radius_m", &P::vehicle_min_turn_radius_m, "m", "vehicle path curvature <= 1 / this", kPositive)
+          .field("cycle_max_speed_mps", &P::cycle_max_speed_mps, "m/s", "top speed of bicycles", kPositive)
+          .field("pedestrian_max_speed_mps", &P::pedestrian_max_speed_mps, "m/s", "top walking speed", kPositive)
+          .field("pedestrian_max_accel_mps2", &P::pedestrian_max_accel_mps2, "m/s^2", "largest |acceleration| of walkers", kPositive)
+          .field("pedestrian_max_turn_rate_dps", &P::pedestrian_max_turn_rate_dps, "deg/s", "largest turn rate of walkers", kPositive)
+          // Vehicles
+          .field("speed_change_sd_mps", &P::speed_change_sd_mps, "m/s", "speed change between knots of a cruise profile, 3-7 s apart", kNonNegative)
+          .field("lane_wander_sd_m", &P::lane_wander_sd_m, "m", "lateral wander of vehicles inside their lane (motorcycles x2.5)", kNonNegative)
+          .field("lane_change_prob", &P::lane_change_prob, "", "chance that a vehicle on a road with 2+ lanes per direction changes lane once", kProbability)
+          // Pedestrians: a correlated random walk of heading and speed
+          .field("pedestrian_heading_sd_dps", &P::pedestrian_heading_sd_dps, "deg/sqrt(s)", "heading noise of walkers", kNonNegative)
+          .field("pedestrian_speed_sd_mps", &P::pedestrian_speed_sd_mps, "m/s", "speed wander around the preferred speed", kNonNegative)
+          .field("pedestrian_pause_rate_hz", &P::pedestrian_pause_rate_hz, "1/s", "rate of pauses (1-6 s)", kNonNegative)
+          .field("pedestrian_turn_back_rate_hz", &P::pedestrian_turn_back_rate_hz, "1/s", "rate of turning back", kNonNegative)
+          .field("pedestrian_group_prob", &P::pedestrian_group_prob, "", "chance that a walker has 1-2 companions walking beside it", kProbability);
+  return schema;
+}
+
+const params::Schema<AnnotationParams>& annotation_schema() {
+  using P = AnnotationParams;
+  const Range kSmall = Range::between(0, 1);
+  static const params::Schema<P> schema =
+      params::Schema<P>()
+          .field("center_sd_m", &P::center_sd_m, "m", "per-keyframe jitter of the box centre, each horizontal axis", kSmall)
+          .field("center_z_sd_m", &P::center_z_sd_m, "m", "per-keyframe jitter of the box centre height", kSmall)
+          .field("yaw_sd_deg", &P::yaw_sd_deg, "deg", "per-keyframe jitter of the heading", kSmall)
+          .field("slack_min_m", &P::slack_min_m, "m", "per instance: each side face lies uniform(min, max) outside the object", kSmall)
+          .field("slack_max_m", &P::slack_max_m, "m", "upper end of the side-face slack", kSmall)
+          .field("slack_top_max_m", &P::slack_top_max_m, "m", "top face above the object's top, uniform 0..this", kSmall)
+          .field("bottom_lift_max_m", &P::bottom_lift_max_m, "m", "bottom face above the ground, uniform 0.01..this (keeps ground returns out)", kSmall)
+          .rule([](const P& p, const params::Value& v) {
+            if (p.slack_max_m < p.slack_min_m) v.fail_at("slack_max_m", "must be >= slack_min_m");
+          });
+  return schema;
+}
+
 }  // namespace
 
 const params::Schema<GeneratorConfig>& generator_schema() {
@@ -131,6 +181,8 @@ const params::Schema<GeneratorConfig>& generator_schema() {
           .block("output", &GeneratorConfig::output, output_schema())
           .block("world", &GeneratorConfig::world, world_schema())
           .block("lidar", &GeneratorConfig::lidar, lidar_schema())
+          .block("motion", &GeneratorConfig::motion, motion_schema())
+          .block("annotation", &GeneratorConfig::annotation, annotation_schema())
           .block("segmentor", &GeneratorConfig::segmentor, segmentor_schema());
   return schema;
 }

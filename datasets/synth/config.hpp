@@ -11,6 +11,7 @@
 
 #include "datasets/synth/segmentor_params.hpp"
 #include "src/core/params.hpp"
+#include "datasets/synth/motion_params.hpp"
 
 namespace sot::synth {
 
@@ -29,7 +30,7 @@ struct WorldParams {
   double curve_prob = 0.25;                  ///< chance that a route piece is a gentle curve
   // Static occluders
   double building_prob = 0.5;                ///< chance that a frontage lot holds a building
-  double parking_lot_prob = 0.07;            ///< chance that a frontage lot is a parking lot of parked cars
+  double parking_lot_prob = 0.10;            ///< chance that a frontage lot is a parking lot of parked cars
   double building_height_min_m = 5.0;        ///< building height range [m]
   double building_height_max_m = 40.0;
   double wall_prob = 0.25;                   ///< chance of a wall along an empty / vegetated lot
@@ -101,6 +102,8 @@ struct GeneratorConfig {
   WorldParams world;
   LidarParams lidar;
   SegmentorParams segmentor;
+  MotionParams motion;          ///< the `motion` block (motion_params.hpp)
+  AnnotationParams annotation;  ///< the `annotation` block (motion_params.hpp)
 
   std::string version() const { return "v1.0-synth-" + preset; }
   bool operator==(const GeneratorConfig&) const = default;

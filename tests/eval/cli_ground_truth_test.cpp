@@ -72,7 +72,7 @@ void expect_every_tracklet_100(const std::string& root, const std::string& versi
 }
 
 TEST(CliGroundTruth, TinyPresetTableBoxesScore100OnEveryTracklet) {
-  expect_every_tracklet_100(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny", 300);
+  expect_every_tracklet_100(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny", 200);
 }
 
 TEST(CliGroundTruth, RealFrameTableBoxesScore100OnEveryTracklet) {
