@@ -1,0 +1,50 @@
+#pragma once
+// Projection of the raw scan into one camera (paper Eq. 1-2, PROTOCOL.md section 5): lidar ->
+// ego at the LiDAR time -> global -> ego at the camera time -> camera -> pixels, and the inverse
+// chain that lifts a pixel with a depth back to the lidar frame (Eq. 3-6).
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "src/contracts/frame.hpp"
+#include "src/core/transform.hpp"
+
+namespace sot::cues {
+
+/// Everything needed to go between the lidar frame and the pixels of one camera image.
+struct CameraModel {
+  Transform lidar2cam = Transform::Identity();  ///< the full chain of the frame and the camera
+  Eigen::Matrix3d intrinsic = Eigen::Matrix3d::Identity();  ///< at the image size below
+  int width = 0, height = 0;                    ///< [px]
+
+  /// The chain camera^-1 * ego2global(camera)^-1 * ego2global(lidar) * lidar2ego of `frame`, with
+  /// the camera's intrinsics scaled to an image of width x height (the masks' size; 0 = the
+  /// camera's own size): rows 0 and 1 of K times width / camera width and height / camera height.
+  static CameraModel of(const contracts::Frame& frame, const contracts::CameraView& camera, int width = 0,
+                        int height = 0);
+
+  /// Pixel coordinates (u, v) and camera depth of a lidar-frame point (depth <= 0: behind).
+  Eigen::Vector3d project(const Eigen::Vector3d& lidar_xyz) const;
+  /// The lidar-frame point seen at pixel coordinates (u, v) with camera depth `depth`.
+  Eigen::Vector3d lift(double u, double v, double depth) const;
+};
+
+/// A scan point that lands in the image.
+struct ProjectedPoint {
+  int index = 0;       ///< column of the scan
+  int px = 0, py = 0;  ///< its pixel: (floor u, floor v)
+  float depth = 0;     ///< camera depth [m]
+};
+
+struct ProjectionOptions {
+  double min_depth_m = 0.0;  ///< keep depth > this
+  int margin_px = 0;         ///< keep margin <= u < width - margin and margin <= v < height - margin
+};
+
+/// The points of `lidar_xyz` (3 x N, lidar frame) in front of the camera and inside the image, in
+/// scan order.
+std::vector<ProjectedPoint> project_points(const Eigen::Matrix3Xd& lidar_xyz, const CameraModel& camera,
+                                           const ProjectionOptions& options = {});
+
+}  // namespace sot::cues
