@@ -1,0 +1,194 @@
+// `sotbench cues`: MVCP virtual cues for every keyframe of a selection (src/cues), in parallel,
+// with totals and an optional JSON summary (per annotation: raw points and raw plus cues inside
+// the box; per run: the share of cues inside 1.2x an annotated box, the association's quality).
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <regex>
+
+#include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "datasets/nuscenes/frames.hpp"
+#include "src/app/command.hpp"
+#include "src/app/cue_keyframes.hpp"
+#include "src/core/atomic_file.hpp"
+#include "src/core/error.hpp"
+#include "src/core/params.hpp"
+#include "src/cues/generator.hpp"
+#include "src/cues/mask_runs.hpp"
+#include "src/masks/mask_file.hpp"
+
+namespace {
+
+struct CuesOptions {
+  std::string dataroot, version = "v1.0-trainval", split = "val";
+  std::vector<std::string> scenes;
+  std::string masks = "files";
+  std::string config_file, resolution, json_out;
+  int lambda = 0, strategy = 0, threads = 0;
+  std::string association;
+  bool print_config = false;
+};
+
+struct KeyframeResult {
+  std::size_t masks = 0, masks_with_lidar = 0, cues = 0, cues_in_box = 0;
+  std::vector<std::pair<int, int>> per_box;  ///< raw, raw + cues inside each box
+};
+
+void parse_resolution(const std::string& text, int& w, int& h) {
+  static const std::regex re("([1-9][0-9]{0,4})x([1-9][0-9]{0,4})");
+  std::smatch m;
+  if (!std::regex_match(text, m, re)) throw sot::InputError("", "--resolution", "expected WIDTHxHEIGHT, e.g. 800x450, got '" + text + "'");
+  w = std::stoi(m[1]);
+  h = std::stoi(m[2]);
+}
+
+KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::app::CueKeyframe& k, const CuesOptions& o,
+                            const sot::cues::CueConfig& config, int width, int height) {
+  sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
+  std::vector<sot::masks::MaskFile> files;
+  if (o.masks == "oracle") {
+    files = sot::cues::oracle_masks(f, sot::app::oracle_boxes(k), width, height);
+  } else {
+    for (const auto& cam : f.cameras) {
+      sot::masks::MaskFile file = sot::masks::read_mask_file(cam.mask_path);
+      if (file.width != cam.width || file.height != cam.height)
+        throw sot::InputError(cam.mask_path, "sample_data " + cam.sample_data_token.str(),
+                              "masks are " + std::to_string(file.width) + "x" + std::to_string(file.height) + ", image is " +
+                                  std::to_string(cam.width) + "x" + std::to_string(cam.height));
+      files.push_back(width > 0 ? sot::cues::resize_masks(file, width, height) : std::move(file));
+    }
+  }
+  const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
+  KeyframeResult r;
+  r.masks = set.masks.size();
+  r.masks_with_lidar = set.masks_with_lidar();
+  r.cues = set.cues.size();
+  for (const auto& c : set.cues)
+    for (const auto& b : k.boxes)
+      if (b.box.contains(c.global_xyz, 1.2)) {
+        ++r.cues_in_box;
+        break;
+      }
+  const Eigen::Matrix3Xd cue_xyz = set.global_xyz();
+  for (const auto& b : k.boxes) {
+    const int raw = sot::count_points_in_box(b.box, f.points.xyz);
+    r.per_box.emplace_back(raw, raw + sot::count_points_in_box(b.box, cue_xyz));
+  }
+  return r;
+}
+
+void run(const CuesOptions& o) {
+  sot::cues::CueConfig config;
+  if (!o.config_file.empty()) config = sot::cues::read_cue_config(sot::params::load(o.config_file), o.config_file);
+  nlohmann::json overrides = sot::cues::to_json(config);
+  if (o.lambda != 0) overrides["lambda"] = o.lambda;
+  if (o.strategy != 0) overrides["strategy"] = o.strategy;
+  if (!o.association.empty()) overrides["association"] = o.association;
+  config = sot::cues::read_cue_config(overrides, "command line");
+  if (o.print_config) {
+    std::cout << sot::cues::cue_config_schema().describe(config).dump(2) << "\n";
+    return;
+  }
+  if (o.masks != "files" && o.masks != "oracle") throw sot::InputError("", "--masks", "expected files or oracle, got '" + o.masks + "'");
+  if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
+  int width = 0, height = 0;
+  if (!o.resolution.empty()) parse_resolution(o.resolution, width, height);
+
+  sot::nuscenes::LoadOptions load;
+  load.threads = o.threads;
+  const auto d = sot::nuscenes::Dataset::open(o.dataroot, o.version, load);
+  sot::nuscenes::SceneSelection selection;
+  selection.split = o.scenes.empty() ? o.split : "custom";
+  selection.scene_names = o.scenes;
+  const auto keyframes = sot::app::cue_keyframes(d, sot::nuscenes::selected_scene_names(selection, d));
+
+  std::vector<KeyframeResult> results(keyframes.size());
+  std::atomic<std::size_t> done{0};
+  std::mutex print;
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, keyframes.size(), [&](std::size_t i) {
+      results[i] = run_keyframe(d, keyframes[i], o, config, width, height);
+      const std::size_t n = ++done;
+      const auto now = std::chrono::steady_clock::now();
+      std::lock_guard lock(print);
+      if (n == keyframes.size() || now - last > std::chrono::milliseconds(500)) {
+        last = now;
+        const double s = std::chrono::duration<double>(now - start).count();
+        std::fprintf(stderr, "\rcues: %zu / %zu keyframes, %.1f s, ETA %.0f s   ", n, keyframes.size(), s,
+                     s / static_cast<double>(n) * static_cast<double>(keyframes.size() - n));
+        if (n == keyframes.size()) std::fprintf(stderr, "\n");
+      }
+    });
+  });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  KeyframeResult total;
+  std::size_t boxes = 0, sparse_raw = 0, sparse_cues = 0;
+  nlohmann::json annotations = nlohmann::json::array();
+  for (std::size_t i = 0; i < keyframes.size(); ++i) {
+    const KeyframeResult& r = results[i];
+    total.masks += r.masks;
+    total.masks_with_lidar += r.masks_with_lidar;
+    total.cues += r.cues;
+    total.cues_in_box += r.cues_in_box;
+    for (std::size_t b = 0; b < keyframes[i].boxes.size(); ++b) {
+      const auto& box = keyframes[i].boxes[b];
+      ++boxes;
+      sparse_raw += r.per_box[b].first < 50;
+      sparse_cues += r.per_box[b].second < 50;
+      if (!o.json_out.empty())
+        annotations.push_back({{"token", box.token.str()}, {"category", box.category}, {"num_lidar_pts_file", box.num_lidar_pts},
+                               {"num_lidar_pts", r.per_box[b].first}, {"num_points_with_cues", r.per_box[b].second}});
+    }
+  }
+  const double in_box = total.cues > 0 ? static_cast<double>(total.cues_in_box) / static_cast<double>(total.cues) : 0.0;
+  const auto share = [&](std::size_t n) { return boxes > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(boxes) : 0.0; };
+  std::printf("keyframes %zu, masks %zu (%zu with LiDAR points), cues %zu, cues inside 1.2x a box %.1f%%\n", keyframes.size(),
+              total.masks, total.masks_with_lidar, total.cues, 100.0 * in_box);
+  std::printf("annotations %zu: < 50 points raw %.1f%%, raw + cues %.1f%%\n", boxes, share(sparse_raw), share(sparse_cues));
+  std::printf("time %.2f s (%.2f ms per keyframe)\n", seconds, keyframes.empty() ? 0.0 : 1e3 * seconds / static_cast<double>(keyframes.size()));
+  if (!o.json_out.empty()) {
+    nlohmann::json j;
+    j["config"] = sot::cues::to_json(config);
+    j["masks_source"] = o.masks;
+    j["resolution"] = o.resolution.empty() ? "native" : o.resolution;
+    j["keyframes"] = keyframes.size();
+    j["masks"] = total.masks;
+    j["masks_with_lidar"] = total.masks_with_lidar;
+    j["cues"] = total.cues;
+    j["cues_inside_box_1_2"] = total.cues_in_box;
+    j["annotations"] = std::move(annotations);
+    sot::write_file_atomically(o.json_out, j.dump(1) + "\n");
+    std::cout << "wrote " << o.json_out << "\n";
+  }
+}
+
+const sot::app::RegisterCommand kCues(
+    "cues", "Generate MVCP virtual cues for every keyframe of a selection and print totals", [](CLI::App& sub) {
+      auto o = std::make_shared<CuesOptions>();
+      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (folder holding the version folder)");
+      sub.add_option("--version", o->version, "version folder, e.g. v1.0-trainval, v1.0-synth-mini")->capture_default_str();
+      sub.add_option("--split", o->split, "official split (val, mini_val, ...) or 'all'")->capture_default_str();
+      sub.add_option("--scenes", o->scenes, "explicit scene names (overrides --split)");
+      sub.add_option("--masks", o->masks, "mask source: files (masks/CAM_*/*.json) or oracle (from the 3D boxes)")->capture_default_str();
+      sub.add_option("--config", o->config_file, "cue configuration JSON (keys: see --print-config)");
+      sub.add_option("--lambda", o->lambda, "cues per mask (overrides the configuration)");
+      sub.add_option("--strategy", o->strategy, "sampling strategy 1, 2 or 3 (overrides the configuration)");
+      sub.add_option("--association", o->association, "depth association: nearest, median, front, robust");
+      sub.add_option("--resolution", o->resolution, "masks at WIDTHxHEIGHT (e.g. 800x450) with scaled intrinsics");
+      sub.add_option("--json", o->json_out, "write a JSON summary (totals and per annotation counts) to this file");
+      sub.add_option("--threads", o->threads, "threads (0 = all; results do not depend on it)")->capture_default_str();
+      sub.add_flag("--print-config", o->print_config, "print the cue configuration with units and bounds, and exit");
+      sub.callback([o] { run(*o); });
+    });
+
+}  // namespace
