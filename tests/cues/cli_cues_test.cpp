@@ -1,0 +1,72 @@
+// `sotbench cues` on the generated tiny dataset: the JSON summary's totals and per-annotation
+// counts, identical summaries on 1 and 2 threads, and bad options as one error line with exit 2.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/run_command.hpp"
+#include "tests/support/scratch_dir.hpp"
+
+namespace {
+
+const std::string kCues = std::string(SOTBENCH_BINARY) + " cues --dataroot " + SOTBENCH_TINY_ROOT +
+                          " --version v1.0-synth-tiny --split all";
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(CliCues, JsonSummaryHasTotalsAndPerAnnotationCounts) {
+  sot::testing::ScratchDir dir("cli-cues");
+  const std::string one = dir.str() + "/one.json", two = dir.str() + "/two.json";
+  const auto r1 = sot::testing::run_command(kCues + " --threads 1 --json " + one);
+  ASSERT_EQ(r1.exit_code, 0) << r1.output;
+  EXPECT_NE(r1.output.find("cues inside 1.2x a box"), std::string::npos) << r1.output;
+  const auto r2 = sot::testing::run_command(kCues + " --threads 2 --json " + two);
+  ASSERT_EQ(r2.exit_code, 0) << r2.output;
+  EXPECT_EQ(slurp(one), slurp(two));
+
+  const auto j = nlohmann::json::parse(slurp(one));
+  EXPECT_EQ(j["keyframes"].get<int>(), 20);
+  EXPECT_GT(j["masks_with_lidar"].get<int>(), 0);
+  EXPECT_LE(j["masks_with_lidar"].get<int>(), j["masks"].get<int>());
+  EXPECT_EQ(j["cues"].get<int>(), 120 * j["masks_with_lidar"].get<int>());  // strategy 3, lambda 120
+  long raw = 0, with_cues = 0;
+  for (const auto& a : j["annotations"]) {
+    EXPECT_EQ(a["token"].get<std::string>().size(), 32u);
+    EXPECT_EQ(a["num_lidar_pts"].get<int>(), a["num_lidar_pts_file"].get<int>()) << a.dump();
+    EXPECT_GE(a["num_points_with_cues"].get<int>(), a["num_lidar_pts"].get<int>());
+    raw += a["num_lidar_pts"].get<int>();
+    with_cues += a["num_points_with_cues"].get<int>();
+  }
+  EXPECT_GT(j["annotations"].size(), 100u);
+  EXPECT_GT(with_cues, raw);
+
+  // Strategy 1 gives more cues than lambda per mask (near masks get up to 2 lambda).
+  const auto r3 = sot::testing::run_command(kCues + " --strategy 1 --json " + one);
+  ASSERT_EQ(r3.exit_code, 0) << r3.output;
+  const auto k = nlohmann::json::parse(slurp(one));
+  EXPECT_GT(k["cues"].get<int>(), 120 * k["masks_with_lidar"].get<int>());
+  EXPECT_LE(k["cues"].get<int>(), 240 * k["masks_with_lidar"].get<int>());
+}
+
+TEST(CliCues, BadOptionsAreOneErrorLineWithExitTwo) {
+  sot::testing::ScratchDir dir("cli-cues-bad");
+  auto r = sot::testing::run_command(kCues + " --resolution 800by450");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--resolution"), std::string::npos) << r.output;
+  r = sot::testing::run_command(kCues + " --association closest");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("association"), std::string::npos) << r.output;
+  const std::string config = dir.str() + "/cues.json";
+  std::ofstream(config) << "{\"lamda\": 50}\n";
+  r = sot::testing::run_command(kCues + " --config " + config);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("lamda"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(config), std::string::npos) << r.output;
+}
+
+}  // namespace
