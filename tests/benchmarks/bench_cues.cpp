@@ -1,0 +1,84 @@
+// Speed of the MVCP virtual-cue generator on one core: the real keyframe of tests/data/real-frame
+// (34,688 points, six 1600x900 cameras) with oracle masks from its boxes, lambda 120, masks decoded
+// from their COCO RLE strings inside the timed loop. Arguments: masks kept per camera (10: 40 masks
+// in all, the load; 100: all 79), association index (nearest, median, front, robust).
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "datasets/nuscenes/frames.hpp"
+#include "datasets/nuscenes/tables_io.hpp"
+#include "src/app/cue_keyframes.hpp"
+#include "src/cues/generator.hpp"
+#include "src/cues/oracle_masks.hpp"
+#include "tests/support/real_frame_dataset.hpp"
+#include "tests/support/scratch_dir.hpp"
+
+namespace {
+
+struct EncodedMask {
+  std::string label, counts;
+  float score;
+};
+
+struct Input {
+  sot::contracts::Frame frame;
+  std::vector<std::vector<EncodedMask>> masks;  // per camera, COCO strings
+};
+
+const Input& real_frame_input() {
+  static const Input input = [] {
+    sot::testing::ScratchDir dir("bench-cues");
+    const auto t = sot::testing::real_frame_tables();
+    sot::nuscenes::write_tables(t, dir.str(), "v1.0-real-frame");
+    sot::testing::copy_real_frame_files(dir.str(), t);
+    const auto d = sot::nuscenes::Dataset::open(dir.str(), "v1.0-real-frame");
+    const auto keyframes = sot::app::cue_keyframes(d, {"scene-0061"});
+    Input in;
+    in.frame = sot::nuscenes::make_frame(d, keyframes.at(0).frame);
+    for (const auto& file : sot::cues::oracle_masks(in.frame, sot::app::oracle_boxes(keyframes[0]))) {
+      in.masks.emplace_back();
+      for (const auto& inst : file.instances) in.masks.back().push_back({inst.label, sot::masks::to_coco_string(inst.rle), inst.score});
+    }
+    return in;
+  }();
+  return input;
+}
+
+void BM_CuesPerKeyframe(benchmark::State& state) {
+  const Input& in = real_frame_input();
+  const auto per_camera = static_cast<std::size_t>(state.range(0));
+  sot::cues::CueConfig config;
+  config.association = sot::cues::association_names().at(static_cast<std::size_t>(state.range(1)));
+  std::size_t masks = 0, cues = 0;
+  for (auto _ : state) {
+    std::vector<sot::masks::MaskFile> files(in.frame.cameras.size());
+    masks = 0;
+    for (std::size_t c = 0; c < files.size(); ++c) {
+      files[c].width = 1600;
+      files[c].height = 900;
+      for (std::size_t m = 0; m < std::min(per_camera, in.masks[c].size()); ++m) {
+        const auto& e = in.masks[c][m];
+        files[c].instances.push_back({e.label, e.score, {}, sot::masks::from_coco_string(e.counts, 900, 1600)});
+        ++masks;
+      }
+    }
+    const auto set = sot::cues::generate_cues(in.frame, files, config);
+    cues = set.cues.size();
+    benchmark::DoNotOptimize(set.cues.data());
+  }
+  state.counters["masks"] = static_cast<double>(masks);
+  state.counters["cues"] = static_cast<double>(cues);
+  state.counters["points"] = static_cast<double>(in.frame.sensor_points.size());
+  state.SetLabel(config.association);
+}
+BENCHMARK(BM_CuesPerKeyframe)
+    ->ArgsProduct({{10, 100}, {0, 1, 2, 3}})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
