@@ -15,6 +15,7 @@ PACKAGES=(
   libnanoflann-dev       # k-d tree for nearest-neighbour depth
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  python3-numpy          # test: `sotbench cues --export mvp` files load with np.load
 )
 
 missing=()

@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "datasets/nuscenes/frames.hpp"
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "src/app/command.hpp"
 #include "src/app/cue_keyframes.hpp"
 #include "src/core/atomic_file.hpp"
@@ -21,6 +22,7 @@
 #include "src/core/params.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/mask_runs.hpp"
+#include "src/cues/mvp_export.hpp"
 #include "src/masks/mask_file.hpp"
 
 namespace {
@@ -31,7 +33,7 @@ struct CuesOptions {
   std::string masks = "files";
   std::string config_file, resolution, json_out;
   int lambda = 0, strategy = 0, threads = 0;
-  std::string association;
+  std::string association, export_format;
   bool print_config = false;
 };
 
@@ -65,6 +67,7 @@ KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::app::Cue
     }
   }
   const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
+  if (o.export_format == "mvp") sot::cues::write_mvp_file(o.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
   KeyframeResult r;
   r.masks = set.masks.size();
   r.masks_with_lidar = set.masks_with_lidar();
@@ -96,6 +99,8 @@ void run(const CuesOptions& o) {
     return;
   }
   if (o.masks != "files" && o.masks != "oracle") throw sot::InputError("", "--masks", "expected files or oracle, got '" + o.masks + "'");
+  if (!o.export_format.empty() && o.export_format != "mvp")
+    throw sot::InputError("", "--export", "expected mvp, got '" + o.export_format + "'");
   if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
   int width = 0, height = 0;
   if (!o.resolution.empty()) parse_resolution(o.resolution, width, height);
@@ -186,6 +191,8 @@ const sot::app::RegisterCommand kCues(
       sub.add_option("--association", o->association, "depth association: nearest, median, front, robust");
       sub.add_option("--resolution", o->resolution, "masks at WIDTHxHEIGHT (e.g. 800x450) with scaled intrinsics");
       sub.add_option("--json", o->json_out, "write a JSON summary (totals and per annotation counts) to this file");
+      sub.add_option("--export", o->export_format,
+                     "mvp: also write samples/LIDAR_TOP_VIRTUAL/<scan>.pcd.bin.pkl.npy per keyframe (the MVCTrack release's input)");
       sub.add_option("--threads", o->threads, "threads (0 = all; results do not depend on it)")->capture_default_str();
       sub.add_flag("--print-config", o->print_config, "print the cue configuration with units and bounds, and exit");
       sub.callback([o] { run(*o); });

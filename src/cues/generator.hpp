@@ -37,9 +37,17 @@ struct MaskSummary {
   int cues = 0;
 };
 
+/// A raw point owned by a mask (the release's "real points"); a point owned in two cameras
+/// appears once per camera.
+struct ForegroundPoint {
+  int scan_index = 0;  ///< column of the scan
+  int camera = 0, mask = 0;
+};
+
 struct CueSet {
   std::vector<Cue> cues;            ///< camera by camera, mask by mask, in draw order
   std::vector<MaskSummary> masks;   ///< camera by camera, in file order
+  std::vector<ForegroundPoint> foreground;  ///< camera by camera, mask by mask, in scan order
   std::size_t masks_with_lidar() const;
   Eigen::Matrix3Xd global_xyz() const;
   Eigen::Matrix3Xd lidar_xyz() const;

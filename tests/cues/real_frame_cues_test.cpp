@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 
@@ -15,10 +16,13 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
 #include "src/app/cue_keyframes.hpp"
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "src/cues/generator.hpp"
+#include "src/cues/mvp_export.hpp"
 #include "src/cues/projection.hpp"
 #include "src/masks/mask_file.hpp"
 #include "tests/support/real_frame_dataset.hpp"
+#include "tests/support/run_command.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace {
@@ -87,6 +91,70 @@ TEST_F(RealFrameCues, OracleCuesLowerTheShareOfSparseBoxes) {
             << set.cues.size() << " cues; boxes < 50 points: raw " << sparse_raw << " / 69, with cues " << sparse_with_cues
             << " / 69\n";
   EXPECT_LT(sparse_with_cues, sparse_raw);
+}
+
+// --export mvp: numpy's own loader reads the file back with the right shapes, types and values.
+TEST_F(RealFrameCues, MvpExportLoadsWithNumpy) {
+  if (sot::testing::run_command("/usr/bin/python3 -c 'import numpy'").exit_code != 0)
+    GTEST_SKIP() << "python3-numpy is not installed (scripts/setup.sh installs it)";
+  const auto keyframes = app::cue_keyframes(*dataset_, {"scene-0061"});
+  const contracts::Frame f = nuscenes::make_frame(*dataset_, keyframes.at(0).frame);
+  const auto set = cues::generate_cues(f, cues::oracle_masks(f, app::oracle_boxes(keyframes[0])), cues::CueConfig{});
+  const auto& classes = nuscenes::taxonomy().segmentor_classes;
+  ASSERT_EQ(classes.size(), 10u);
+  cues::write_mvp_file(scratch_->str(), f, set, classes);
+  const std::string npy = cues::mvp_path(scratch_->str(), f);
+  EXPECT_NE(npy.find("/samples/LIDAR_TOP_VIRTUAL/n015-2018-07-24-11-22-45+0800__LIDAR_TOP__1532402927647951.pcd.bin.pkl.npy"),
+            std::string::npos) << npy;
+  // The expected arrays as text: virtual (x y z class score), real (x y z intensity class score index).
+  const std::string vtxt = scratch_->str() + "/virtual.txt", rtxt = scratch_->str() + "/real.txt";
+  {
+    std::ofstream v(vtxt), r(rtxt);
+    v.precision(9);
+    r.precision(9);
+    const auto class_of = [&](int camera, int mask, float& score) {
+      for (const auto& m : set.masks)
+        if (m.camera == camera && m.mask == mask) {
+          score = m.score;
+          const auto it = std::find(classes.begin(), classes.end(), m.label);
+          return it == classes.end() ? -1 : static_cast<int>(it - classes.begin());  // -1: all-zero one-hot
+        }
+      return -1;
+    };
+    for (const auto& c : set.cues) {
+      float score = 0;
+      const int k = class_of(c.camera, c.mask, score);
+      v << c.lidar_xyz.x() << " " << c.lidar_xyz.y() << " " << c.lidar_xyz.z() << " " << k << " " << score << "\n";
+    }
+    for (const auto& p : set.foreground) {
+      float score = 0;
+      const int k = class_of(p.camera, p.mask, score);
+      r << f.sensor_points.xyz(0, p.scan_index) << " " << f.sensor_points.xyz(1, p.scan_index) << " "
+        << f.sensor_points.xyz(2, p.scan_index) << " " << f.sensor_points.intensity[static_cast<std::size_t>(p.scan_index)] << " "
+        << k << " " << score << " " << p.scan_index << "\n";
+    }
+  }
+  ASSERT_GT(set.cues.size(), 1000u);
+  ASSERT_GT(set.foreground.size(), 100u);
+  const std::string script =
+      "import numpy as np, sys\n"
+      "d = np.load(sys.argv[1], allow_pickle=True).item()\n"
+      "v, r = np.loadtxt(sys.argv[2], ndmin=2), np.loadtxt(sys.argv[3], ndmin=2)\n"
+      "V, R, I = d['virtual_points'], d['real_points'], d['real_points_indice']\n"
+      "assert sorted(d) == ['real_points', 'real_points_indice', 'virtual_points'], sorted(d)\n"
+      "assert V.dtype == np.float32 and V.shape == (len(v), 14), (V.dtype, V.shape)\n"
+      "assert R.dtype == np.float32 and R.shape == (len(r), 15), (R.dtype, R.shape)\n"
+      "assert I.dtype == np.int64 and I.shape == (len(r),), (I.dtype, I.shape)\n"
+      "assert np.allclose(V[:, :3], v[:, :3], atol=1e-4) and np.allclose(V[:, 13], v[:, 4])\n"
+      "assert (V[:, 3:13].sum(1) == (v[:, 3] >= 0)).all() and (V[v[:, 3] >= 0, 3:13].argmax(1) == v[v[:, 3] >= 0, 3]).all()\n"
+      "assert np.allclose(R[:, :4], r[:, :4], atol=1e-4) and (I == r[:, 6]).all() and np.allclose(R[:, 14], r[:, 5])\n"
+      "assert (R[:, 4:14].sum(1) == (r[:, 4] >= 0)).all() and (R[r[:, 4] >= 0, 4:14].argmax(1) == r[r[:, 4] >= 0, 4]).all()\n"
+      "print('numpy read', V.shape, R.shape)\n";
+  const std::string py = scratch_->str() + "/check.py";
+  std::ofstream(py) << script;
+  const auto run = sot::testing::run_command("/usr/bin/python3 " + py + " '" + npy + "' " + vtxt + " " + rtxt);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("numpy read"), std::string::npos) << run.output;
 }
 
 // Every keyframe of the generated tiny dataset (its segmentor's mask files).
