@@ -59,6 +59,9 @@ KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::app::Cue
   } else {
     for (const auto& cam : f.cameras) {
       sot::masks::MaskFile file = sot::masks::read_mask_file(cam.mask_path);
+      if (file.sample_data_token != cam.sample_data_token.str())
+        throw sot::InputError(cam.mask_path, "sample_data " + cam.sample_data_token.str(),
+                              "the mask file is for sample_data '" + file.sample_data_token + "'");
       if (file.width != cam.width || file.height != cam.height)
         throw sot::InputError(cam.mask_path, "sample_data " + cam.sample_data_token.str(),
                               "masks are " + std::to_string(file.width) + "x" + std::to_string(file.height) + ", image is " +

@@ -2,7 +2,10 @@
 // counts, identical summaries on 1 and 2 threads, and bad options as one error line with exit 2.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -67,6 +70,33 @@ TEST(CliCues, BadOptionsAreOneErrorLineWithExitTwo) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("lamda"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(config), std::string::npos) << r.output;
+}
+
+// A copy of tiny's tables, scans and masks (no images: cues never read them) with one mask file
+// replaced by another camera's, then removed.
+TEST(CliCues, WrongOrMissingMaskFileIsOneErrorLine) {
+  namespace fs = std::filesystem;
+  sot::testing::ScratchDir dir("cli-cues-masks");
+  const fs::path src(SOTBENCH_TINY_ROOT), dst(dir.str());
+  for (const char* sub : {"v1.0-synth-tiny", "samples/LIDAR_TOP", "masks"}) {
+    fs::create_directories(dst / sub);
+    fs::copy(src / sub, dst / sub, fs::copy_options::recursive);
+  }
+  std::vector<fs::path> front;
+  for (const auto& e : fs::directory_iterator(dst / "masks/CAM_FRONT")) front.push_back(e.path());
+  std::sort(front.begin(), front.end());
+  ASSERT_GE(front.size(), 2u);
+  const std::string cues = std::string(SOTBENCH_BINARY) + " cues --dataroot " + dir.str() + " --version v1.0-synth-tiny --split all";
+  ASSERT_EQ(sot::testing::run_command(cues).exit_code, 0);
+  fs::copy_file(front[1], front[0], fs::copy_options::overwrite_existing);
+  auto r = sot::testing::run_command(cues);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(front[0].string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the mask file is for sample_data"), std::string::npos) << r.output;
+  fs::remove(front[0]);
+  r = sot::testing::run_command(cues);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(front[0].string()), std::string::npos) << r.output;
 }
 
 }  // namespace
