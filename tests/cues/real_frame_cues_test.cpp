@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -155,6 +156,25 @@ TEST_F(RealFrameCues, MvpExportLoadsWithNumpy) {
   const auto run = sot::testing::run_command("/usr/bin/python3 " + py + " '" + npy + "' " + vtxt + " " + rtxt);
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("numpy read"), std::string::npos) << run.output;
+}
+
+// render-cues on the real frame: both images written, a bad camera is one error line with exit 2.
+// SOTBENCH_KEEP_RENDER=1 keeps the scratch folder (the README's pictures come from it).
+TEST_F(RealFrameCues, RenderCuesWritesTheImages) {
+  const std::string img = scratch_->str() + "/cues_front.jpg", bev = scratch_->str() + "/cues_bev.png";
+  const std::string cmd = std::string(SOTBENCH_BINARY) + " render-cues --dataroot " + scratch_->str() +
+                          " --version v1.0-real-frame --scene scene-0061 --masks oracle";
+  const auto r = sot::testing::run_command(cmd + " --image " + img + " --bev " + bev);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_GT(std::filesystem::file_size(img), 10000u);
+  EXPECT_GT(std::filesystem::file_size(bev), 1000u);
+  const auto bad = sot::testing::run_command(cmd + " --camera CAM_SIDE --image " + img);
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("CAM_SIDE"), std::string::npos) << bad.output;
+  if (std::getenv("SOTBENCH_KEEP_RENDER") != nullptr) {
+    scratch_->keep();
+    std::cout << "kept " << scratch_->str() << "\n";
+  }
 }
 
 // Every keyframe of the generated tiny dataset (its segmentor's mask files).

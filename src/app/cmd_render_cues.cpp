@@ -1,0 +1,124 @@
+// `sotbench render-cues`: one keyframe's raw points and virtual cues over a camera image (cues
+// coloured by the camera they came from), and a bird's-eye view around a chosen box, as images.
+#include <algorithm>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "datasets/nuscenes/frames.hpp"
+#include "datasets/nuscenes/tracklets.hpp"
+#include "src/app/command.hpp"
+#include "src/app/cue_keyframes.hpp"
+#include "src/core/atomic_file.hpp"
+#include "src/core/error.hpp"
+#include "src/cues/generator.hpp"
+#include "src/cues/projection.hpp"
+#include "src/masks/mask_file.hpp"
+
+namespace {
+
+struct RenderOptions {
+  std::string dataroot, version = "v1.0-trainval", scene, masks = "oracle", camera = "CAM_FRONT", association = "nearest";
+  std::string out_image, out_bev;
+  int sample = 0, box = -1;
+  double bev_half_m = 6.0;
+};
+
+const cv::Scalar kCameraColours[6] = {{0, 0, 255}, {0, 165, 255}, {0, 255, 255}, {0, 255, 0}, {255, 128, 0}, {255, 0, 255}};
+
+void write_image(const std::string& path, const cv::Mat& img) {
+  std::vector<unsigned char> bytes;
+  const std::string ext = path.size() > 4 && path.substr(path.size() - 4) == ".jpg" ? ".jpg" : ".png";
+  if (!cv::imencode(ext, img, bytes)) throw sot::InputError(path, "", "image encoding failed");
+  sot::write_file_atomically(path, std::string(bytes.begin(), bytes.end()));
+  std::cout << "wrote " << path << "\n";
+}
+
+void run(const RenderOptions& o) {
+  const auto d = sot::nuscenes::Dataset::open(o.dataroot, o.version);
+  const auto keyframes = sot::app::cue_keyframes(d, {o.scene});
+  if (keyframes.empty()) throw sot::InputError("", "--scene", "no keyframes for scene '" + o.scene + "'");
+  if (o.sample < 0 || o.sample >= static_cast<int>(keyframes.size()))
+    throw sot::InputError("", "--sample", "scene has " + std::to_string(keyframes.size()) + " keyframes");
+  const auto& k = keyframes[static_cast<std::size_t>(o.sample)];
+  sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
+  std::vector<sot::masks::MaskFile> files;
+  if (o.masks == "oracle") {
+    files = sot::cues::oracle_masks(f, sot::app::oracle_boxes(k));
+  } else {
+    for (const auto& cam : f.cameras) files.push_back(sot::masks::read_mask_file(cam.mask_path));
+  }
+  const sot::cues::CueConfig config = sot::cues::read_cue_config(nlohmann::json{{"association", o.association}}, "command line");
+  const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
+  std::cout << "keyframe " << k.frame.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";
+
+  if (!o.out_image.empty()) {
+    const auto it = std::find_if(f.cameras.begin(), f.cameras.end(), [&](const auto& c) { return c.channel == o.camera; });
+    if (it == f.cameras.end()) throw sot::InputError("", "--camera", "no keyframe image for " + o.camera);
+    cv::Mat img = cv::imread(it->image_path, cv::IMREAD_COLOR);
+    if (img.empty()) throw sot::InputError(it->image_path, "sample_data " + it->sample_data_token.str(), "cannot read the image");
+    const auto cam = sot::cues::CameraModel::of(f, *it, img.cols, img.rows);
+    for (const auto& p : sot::cues::project_points(f.sensor_points.xyz, cam))
+      cv::circle(img, {p.px, p.py}, 2, cv::Scalar(200, 200, 200), -1);
+    for (const auto& c : set.cues) {
+      const Eigen::Vector3d uv = cam.project(c.lidar_xyz);
+      if (uv.z() > 0 && uv.x() >= 0 && uv.x() < img.cols && uv.y() >= 0 && uv.y() < img.rows)
+        cv::circle(img, {static_cast<int>(uv.x()), static_cast<int>(uv.y())}, 2, kCameraColours[c.camera % 6], -1);
+    }
+    write_image(o.out_image, img);
+  }
+  if (!o.out_bev.empty()) {
+    if (k.boxes.empty()) throw sot::InputError("", "--box", "the keyframe has no annotations");
+    // Default box: the one with most cues inside (1.2x).
+    std::size_t b = 0;
+    if (o.box >= 0) {
+      if (o.box >= static_cast<int>(k.boxes.size())) throw sot::InputError("", "--box", "keyframe has " + std::to_string(k.boxes.size()) + " boxes");
+      b = static_cast<std::size_t>(o.box);
+    } else {
+      const Eigen::Matrix3Xd xyz = set.global_xyz();
+      int best = -1;
+      for (std::size_t i = 0; i < k.boxes.size(); ++i) {
+        const int n = sot::count_points_in_box(k.boxes[i].box, xyz, 1.2);
+        if (n > best) best = n, b = i;
+      }
+    }
+    const sot::Box& box = k.boxes[b].box;
+    const int size = 800;
+    const double scale = size / (2 * o.bev_half_m);
+    cv::Mat img(size, size, CV_8UC3, cv::Scalar(255, 255, 255));
+    // Box frame: x (length) right, y up.
+    const auto to_px = [&](const Eigen::Vector3d& global) {
+      const Eigen::Vector3d l = box.to_local(global);
+      return cv::Point(static_cast<int>(size / 2 + l.x() * scale), static_cast<int>(size / 2 - l.y() * scale));
+    };
+    for (Eigen::Index i = 0; i < f.points.size(); ++i) cv::circle(img, to_px(f.points.xyz.col(i)), 2, cv::Scalar(60, 60, 60), -1);
+    for (const auto& c : set.cues) cv::circle(img, to_px(c.global_xyz), 2, kCameraColours[c.camera % 6], -1);
+    const auto corners = box.corners();
+    for (int i = 0; i < 4; ++i) cv::line(img, to_px(corners[static_cast<std::size_t>(i)]), to_px(corners[static_cast<std::size_t>((i + 1) % 4)]), cv::Scalar(0, 0, 0), 2);
+    cv::putText(img, k.boxes[b].category + " " + k.boxes[b].token.str().substr(0, 8), {10, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 2);
+    write_image(o.out_bev, img);
+  }
+}
+
+const sot::app::RegisterCommand kRenderCues(
+    "render-cues", "Draw one keyframe's raw points and virtual cues over a camera image and in a bird's-eye view",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<RenderOptions>();
+      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot")->required();
+      sub.add_option("--version", o->version, "version folder")->capture_default_str();
+      sub.add_option("--scene", o->scene, "scene name")->required();
+      sub.add_option("--sample", o->sample, "keyframe index in the scene")->capture_default_str();
+      sub.add_option("--masks", o->masks, "files or oracle")->capture_default_str()->check(CLI::IsMember({"files", "oracle"}));
+      sub.add_option("--association", o->association, "depth association")->capture_default_str();
+      sub.add_option("--camera", o->camera, "camera of --image")->capture_default_str();
+      sub.add_option("--image", o->out_image, "write the camera image with raw points (grey) and cues (colour of their camera)");
+      sub.add_option("--bev", o->out_bev, "write a bird's-eye view around --box (default: the box with most cues)");
+      sub.add_option("--box", o->box, "annotation index in the keyframe for --bev");
+      sub.add_option("--bev-half-m", o->bev_half_m, "half width of the bird's-eye view [m]")->capture_default_str();
+      sub.callback([o] { run(*o); });
+    });
+
+}  // namespace
