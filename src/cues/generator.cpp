@@ -120,6 +120,7 @@ CueSet generate_cues(const contracts::Frame& frame, const std::vector<masks::Mas
     if (file.width <= 0 || file.height <= 0 || file.instances.empty()) continue;
     const contracts::CameraView& view = frame.cameras[c];
     const CameraModel camera = CameraModel::of(frame, view, file.width, file.height);
+    const CameraModel::Lifter lift(camera);
 
     // The masks that pass the filters, in file order.
     std::vector<int> kept;
@@ -197,7 +198,7 @@ CueSet generate_cues(const contracts::Frame& frame, const std::vector<masks::Mas
         cue.py = py;
         cue.depth = pts.depth[static_cast<std::size_t>(source)];
         // Lifted at the pixel's centre (the point of the pixel, floor u = px, nearest to all of it).
-        cue.lidar_xyz = camera.lift(px + 0.5, py + 0.5, cue.depth);
+        cue.lidar_xyz = lift(px + 0.5, py + 0.5, cue.depth);
         cue.global_xyz = lidar2global * cue.lidar_xyz;
         out.cues.push_back(cue);
         ++summary.cues;

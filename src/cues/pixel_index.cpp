@@ -54,8 +54,8 @@ void PixelIndex::nearest(int qx, int qy, int k, std::vector<int>& out) const {
   out.clear();
   if (points_.empty() || k <= 0) return;
   const std::size_t want = std::min(static_cast<std::size_t>(k), points_.size());
-  std::vector<std::pair<std::int64_t, int>> best;
-  best.reserve(want + 1);
+  thread_local std::vector<std::pair<std::int64_t, int>> best;  // reused: no allocation per query
+  best.clear();
   // Cell of the query, unclamped (floor division).
   const auto cell_coord = [this](int v, int origin) {
     const int d = v - origin;

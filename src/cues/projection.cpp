@@ -27,26 +27,38 @@ Eigen::Vector3d CameraModel::project(const Eigen::Vector3d& lidar_xyz) const {
 
 Eigen::Vector3d CameraModel::lift(double u, double v, double depth) const {
   // Eq. 3-4: inverse intrinsics at the given depth; Eq. 5-6: the inverse chain back to the lidar.
-  const Eigen::Vector3d cam = depth * (intrinsic.inverse() * Eigen::Vector3d(u, v, 1.0));
-  return lidar2cam.inverse() * cam;
+  return Lifter(*this)(u, v, depth);
+}
+
+CameraModel::Lifter::Lifter(const CameraModel& camera)
+    : intrinsic_inverse(camera.intrinsic.inverse()), cam2lidar(camera.lidar2cam.inverse()) {}
+
+Eigen::Vector3d CameraModel::Lifter::operator()(double u, double v, double depth) const {
+  return cam2lidar * (depth * (intrinsic_inverse * Eigen::Vector3d(u, v, 1.0)));
 }
 
 std::vector<ProjectedPoint> project_points(const Eigen::Matrix3Xd& lidar_xyz, const CameraModel& camera,
                                            const ProjectionOptions& options) {
   std::vector<ProjectedPoint> out;
+  out.reserve(static_cast<std::size_t>(lidar_xyz.cols()) / 4);
+  // One 3x4 matrix K [R | t] for the pixels and the camera z row for the depth.
   const Eigen::Matrix3d R = camera.lidar2cam.linear();
   const Eigen::Vector3d t = camera.lidar2cam.translation();
-  const Eigen::Matrix3d& K = camera.intrinsic;
+  const Eigen::Matrix3d KR = camera.intrinsic * R;
+  const Eigen::Vector3d Kt = camera.intrinsic * t;
+  const Eigen::RowVector3d rz = R.row(2);
+  const double tz = t.z();
   const double lo = options.margin_px;
   const double hi_u = camera.width - options.margin_px, hi_v = camera.height - options.margin_px;
   for (Eigen::Index i = 0; i < lidar_xyz.cols(); ++i) {
-    const Eigen::Vector3d p = R * lidar_xyz.col(i) + t;
-    if (!(p.z() > options.min_depth_m)) continue;
-    const Eigen::Vector3d uvw = K * p;
+    const auto x = lidar_xyz.col(i);
+    const double depth = rz.dot(x) + tz;
+    if (!(depth > options.min_depth_m)) continue;
+    const Eigen::Vector3d uvw = KR * x + Kt;
     const double u = uvw.x() / uvw.z(), v = uvw.y() / uvw.z();
     if (!(u >= lo && u < hi_u && v >= lo && v < hi_v)) continue;
     out.push_back({static_cast<int>(i), static_cast<int>(std::floor(u)), static_cast<int>(std::floor(v)),
-                   static_cast<float>(p.z())});
+                   static_cast<float>(depth)});
   }
   return out;
 }

@@ -28,6 +28,14 @@ struct CameraModel {
   Eigen::Vector3d project(const Eigen::Vector3d& lidar_xyz) const;
   /// The lidar-frame point seen at pixel coordinates (u, v) with camera depth `depth`.
   Eigen::Vector3d lift(double u, double v, double depth) const;
+
+  /// lift() with the inverses computed once (for many pixels of one camera).
+  struct Lifter {
+    explicit Lifter(const CameraModel& camera);
+    Eigen::Vector3d operator()(double u, double v, double depth) const;
+    Eigen::Matrix3d intrinsic_inverse;
+    Transform cam2lidar;
+  };
 };
 
 /// A scan point that lands in the image.
