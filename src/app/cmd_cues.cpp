@@ -2,6 +2,7 @@
 // with totals and an optional JSON summary (per annotation: raw points and raw plus cues inside
 // the box; per run: the share of cues inside 1.2x an annotated box, the association's quality).
 #include <atomic>
+#include <map>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -158,11 +159,35 @@ void run(const CuesOptions& o) {
                                {"num_lidar_pts", r.per_box[b].first}, {"num_points_with_cues", r.per_box[b].second}});
     }
   }
+  // Paper Fig. 1: per tracking category, the share of annotations with < 50, 50-300, > 300 points.
+  struct Bins {
+    std::size_t n = 0, raw[3] = {0, 0, 0}, cues[3] = {0, 0, 0};
+  };
+  const auto bin = [](int points) { return points < 50 ? 0 : points <= 300 ? 1 : 2; };
+  std::map<std::string, Bins> per_category;
+  for (std::size_t i = 0; i < keyframes.size(); ++i)
+    for (std::size_t b = 0; b < keyframes[i].boxes.size(); ++b) {
+      std::string cat = sot::nuscenes::taxonomy().tracking_category(keyframes[i].boxes[b].category);
+      Bins& bins = per_category[cat.empty() ? "(other)" : cat];
+      ++bins.n;
+      ++bins.raw[bin(results[i].per_box[b].first)];
+      ++bins.cues[bin(results[i].per_box[b].second)];
+    }
   const double in_box = total.cues > 0 ? static_cast<double>(total.cues_in_box) / static_cast<double>(total.cues) : 0.0;
   const auto share = [&](std::size_t n) { return boxes > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(boxes) : 0.0; };
   std::printf("keyframes %zu, masks %zu (%zu with LiDAR points), cues %zu, cues inside 1.2x a box %.1f%%\n", keyframes.size(),
               total.masks, total.masks_with_lidar, total.cues, 100.0 * in_box);
   std::printf("annotations %zu: < 50 points raw %.1f%%, raw + cues %.1f%%\n", boxes, share(sparse_raw), share(sparse_cues));
+  std::printf("%-12s %8s   %-26s %-26s\n", "category", "boxes", "raw: <50 / 50-300 / >300", "raw + cues: <50 / 50-300 / >300");
+  nlohmann::json categories = nlohmann::json::object();
+  for (const auto& [cat, bins] : per_category) {
+    const auto pct = [&](std::size_t v) { return 100.0 * static_cast<double>(v) / static_cast<double>(bins.n); };
+    std::printf("%-12s %8zu   %5.1f%% / %5.1f%% / %5.1f%%      %5.1f%% / %5.1f%% / %5.1f%%\n", cat.c_str(), bins.n, pct(bins.raw[0]),
+                pct(bins.raw[1]), pct(bins.raw[2]), pct(bins.cues[0]), pct(bins.cues[1]), pct(bins.cues[2]));
+    categories[cat] = {{"annotations", bins.n},
+                       {"raw", {bins.raw[0], bins.raw[1], bins.raw[2]}},
+                       {"raw_plus_cues", {bins.cues[0], bins.cues[1], bins.cues[2]}}};
+  }
   std::printf("time %.2f s (%.2f ms per keyframe)\n", seconds, keyframes.empty() ? 0.0 : 1e3 * seconds / static_cast<double>(keyframes.size()));
   if (!o.json_out.empty()) {
     nlohmann::json j;
@@ -174,6 +199,8 @@ void run(const CuesOptions& o) {
     j["masks_with_lidar"] = total.masks_with_lidar;
     j["cues"] = total.cues;
     j["cues_inside_box_1_2"] = total.cues_in_box;
+    j["points_per_annotation_bins"] = "< 50, 50-300, > 300";
+    j["categories"] = std::move(categories);
     j["annotations"] = std::move(annotations);
     sot::write_file_atomically(o.json_out, j.dump(1) + "\n");
     std::cout << "wrote " << o.json_out << "\n";

@@ -46,6 +46,17 @@ TEST(CliCues, JsonSummaryHasTotalsAndPerAnnotationCounts) {
     with_cues += a["num_points_with_cues"].get<int>();
   }
   EXPECT_GT(j["annotations"].size(), 100u);
+  // The Fig. 1 bins per category count every annotation once, raw and with cues.
+  std::size_t in_categories = 0;
+  for (const auto& [name, c] : j["categories"].items()) {
+    const auto n = c["annotations"].get<std::size_t>();
+    in_categories += n;
+    EXPECT_EQ(c["raw"][0].get<std::size_t>() + c["raw"][1].get<std::size_t>() + c["raw"][2].get<std::size_t>(), n) << name;
+    EXPECT_EQ(c["raw_plus_cues"][0].get<std::size_t>() + c["raw_plus_cues"][1].get<std::size_t>() + c["raw_plus_cues"][2].get<std::size_t>(), n) << name;
+    EXPECT_LE(c["raw_plus_cues"][0].get<std::size_t>(), c["raw"][0].get<std::size_t>()) << name;
+  }
+  EXPECT_EQ(in_categories, j["annotations"].size());
+  EXPECT_TRUE(j["categories"].contains("Car"));
   EXPECT_GT(with_cues, raw);
 
   // Strategy 1 gives more cues than lambda per mask (near masks get up to 2 lambda).
