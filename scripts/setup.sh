@@ -16,6 +16,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   clang libclang-rt-14-dev   # libFuzzer targets (scripts/fuzz.sh)
+  python3-numpy          # test: `sotbench cues --export mvp` files load with np.load
 )
 
 missing=()

@@ -1,0 +1,48 @@
+// Catalogue cases: the virtual-cue commands (`cues`, `render-cues`) and `config-defaults`: absurd
+// option values and unusable paths are one error line with exit code 2 (issue 7's rule for every
+// new command).
+#include "tests/cli/catalogue.hpp"
+
+namespace sot::catalogue {
+namespace {
+
+const std::string kCues = "cues --dataroot {root} --version {version} --split all --masks files";
+const std::string kRender = "render-cues --dataroot {root} --version {version} --scene scene-0003 --masks oracle";
+
+const AddCases kCueCases({
+    {"CuesUnknownMaskSource", "tiny", {}, "cues --dataroot {root} --version {version} --split all --masks nosuch", 2,
+     "--masks: expected files or oracle, got 'nosuch'"},
+    {"CuesLambdaZero", "tiny", {}, kCues + " --lambda 0", 2, "lambda: 0 is out of range (must be 1..100000)"},
+    {"CuesLambdaHuge", "tiny", {}, kCues + " --lambda 1000000000", 2, "lambda: 1000000000 is out of range"},
+    {"CuesLambdaNan", "tiny", {}, kCues + " --lambda nan", 2, "--lambda"},
+    {"CuesStrategyFour", "tiny", {}, kCues + " --strategy 4", 2, "strategy: 4 is out of range (must be 1..3)"},
+    {"CuesUnknownAssociation", "tiny", {}, kCues + " --association nope", 2,
+     "association: \"nope\" is not one of: nearest, median, front, robust"},
+    {"CuesResolutionZero", "tiny", {}, kCues + " --resolution 0x0", 2, "--resolution: expected WIDTHxHEIGHT"},
+    {"CuesResolutionText", "tiny", {}, kCues + " --resolution abc", 2, "--resolution: expected WIDTHxHEIGHT"},
+    {"CuesThreadsTooLarge", "tiny", {}, kCues + " --threads 5000", 2, "--threads: Value 5000 not in range 0 to 1024"},
+    {"CuesConfigIsADirectory", "tiny", {}, kCues + " --config {dir}", 2, "is a directory"},
+    {"CuesConfigMalformed", "tiny", [](const Workspace& w) { w.write(w.dir / "c.json", "{\"lambda\": 12,"); },
+     kCues + " --config {dir}/c.json", 2, "malformed JSON"},
+    {"CuesConfigUnknownKey", "tiny", [](const Workspace& w) { w.write(w.dir / "c.json", "{\"lambdaa\": 12}"); },
+     kCues + " --config {dir}/c.json", 2, "unknown key 'lambdaa'"},
+    {"CuesMaskFileTruncated", "tiny",
+     [](const Workspace& w) {
+       for (const auto& e : fs::directory_iterator(w.root / "masks" / "CAM_FRONT")) {
+         w.write(e.path(), "{\"width\": 1600, \"height\": 9");
+         break;
+       }
+     },
+     kCues, 2, "masks/CAM_FRONT/"},
+    {"RenderCuesUnknownScene", "tiny", {}, "render-cues --dataroot {root} --version {version} --scene nosuch --masks oracle --bev {dir}/b.png",
+     2, "--scene: no keyframes for scene 'nosuch'"},
+    {"RenderCuesSampleOutOfRange", "tiny", {}, kRender + " --sample 999 --bev {dir}/b.png", 2, "--sample: scene has 10 keyframes"},
+    {"RenderCuesBoxOutOfRange", "tiny", {}, kRender + " --box 99999 --bev {dir}/b.png", 2, "--box: keyframe has"},
+    {"RenderCuesBevHalfWidthZero", "tiny", {}, kRender + " --bev {dir}/b.png --bev-half-m 0", 2, "--bev-half-m"},
+    {"RenderCuesBevHalfWidthNan", "tiny", {}, kRender + " --bev {dir}/b.png --bev-half-m nan", 2, "--bev-half-m"},
+    {"RenderCuesOutputIsADirectory", "tiny", {}, kRender + " --bev {dir}", 2, "is a directory"},
+    {"ConfigDefaultsUnknownComponent", "", {}, "config-defaults nosuch", 2, "unknown component 'nosuch' (known: generator)"},
+});
+
+}  // namespace
+}  // namespace sot::catalogue
