@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: build sotbench (Release), generate the default dataset (the `mini` preset, 10 scenes
-# with official val scene names), build the protocol's tracklets on it and evaluate every run found
-# under results/runs/ (tracker predictions), printing the tables.
+# with official val scene names), build the protocol's tracklets on it, generate its virtual cues
+# (totals and points per annotation, raw and with cues) and evaluate every run found under
+# results/runs/ (tracker predictions), printing the tables.
 # Environment: DATA_DIR (default data/), PRESET (default mini), SEED (default 0), BUILD_DIR (default build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,6 +32,9 @@ cp "$data/generation_report.json" "$out/generation_report.json.tmp" && mv "$out/
 
 echo "== protocol fingerprint (split val) =="
 "$sotbench" tracklets --dataroot "$data" --version "$version" --split val --json "$out/fingerprint.json"
+
+echo "== virtual cues (MVCP; the simulated segmentor's mask files; default cue configuration) =="
+"$sotbench" cues --dataroot "$data" --version "$version" --split val --masks files --json "$out/cues.json"
 
 echo "== experiments =="
 shopt -s nullglob
