@@ -12,7 +12,6 @@ PACKAGES=(
   libboost-dev           # Boost.Geometry (BEV polygon overlap)
   libcli11-dev           # the sotbench command line
   libtbb-dev             # deterministic parallel loops
-  libnanoflann-dev       # k-d tree for nearest-neighbour depth
   libgtest-dev libgmock-dev
   libbenchmark-dev
   clang libclang-rt-14-dev   # libFuzzer targets (scripts/fuzz.sh)
