@@ -7,13 +7,15 @@
 #include <initializer_list>
 #include <vector>
 
+#include "src/core/splitmix.hpp"
+
 namespace sot::synth {
 
+/// One step of the splitmix64 generator: advances the state x and returns its output.
 inline std::uint64_t splitmix64(std::uint64_t& x) {
-  std::uint64_t z = (x += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  const std::uint64_t out = sot::splitmix64(x);
+  x += kSplitmix64Gamma;
+  return out;
 }
 
 /// Seed of a sub-stream: a hash of a parent seed and a list of integers (scene, keyframe, camera, ...).

@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "src/core/error.hpp"
+#include "src/core/splitmix.hpp"
 
 namespace sot::synth {
 
@@ -22,23 +23,16 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Random streams: splitmix64, identical on every platform.
 
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+std::uint64_t mix(std::uint64_t x) { return sot::splitmix64(x); }
 
 class Stream {
  public:
   Stream(std::uint64_t seed, std::uint64_t purpose, std::uint64_t a = 0, std::uint64_t b = 0)
       : state_(mix(mix(mix(seed) ^ purpose) ^ a) ^ mix(b + 0x51ed2701ULL)) {}
   std::uint64_t next() {
-    state_ += 0x9e3779b97f4a7c15ULL;
-    std::uint64_t z = state_;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
+    const std::uint64_t out = sot::splitmix64(state_);
+    state_ += kSplitmix64Gamma;
+    return out;
   }
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
   double normal() {  // Box-Muller

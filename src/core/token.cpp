@@ -1,5 +1,7 @@
 #include "src/core/token.hpp"
 
+#include "src/core/splitmix.hpp"
+
 namespace sot {
 namespace {
 int hex_value(char c) {
@@ -8,12 +10,7 @@ int hex_value(char c) {
   if (c >= 'A' && c <= 'F') return c - 'A' + 10;
   return -1;
 }
-std::uint64_t mix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+std::uint64_t mix64(std::uint64_t x) { return splitmix64(x); }
 }  // namespace
 
 std::optional<Token> Token::parse(std::string_view text) {

@@ -7,16 +7,10 @@
 #include "src/cues/mask_runs.hpp"
 #include "src/cues/pixel_index.hpp"
 #include "src/cues/projection.hpp"
+#include "src/core/splitmix.hpp"
 
 namespace sot::cues {
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 // A small, fully specified generator (the standard distributions differ between libraries).
 struct Rng {
