@@ -30,6 +30,11 @@ endif()
 add_library(sotbench_warnings INTERFACE)
 target_compile_options(sotbench_warnings INTERFACE
   -Wall -Wextra -Werror -Wshadow -Wpedantic -Wnon-virtual-dtor -Woverloaded-virtual -Wconversion)
+# clang's -Wconversion also implies -Wsign-conversion, which GCC's does not: keep one warning set
+# on both compilers (clang builds the fuzz targets, scripts/fuzz.sh).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  target_compile_options(sotbench_warnings INTERFACE -Wno-sign-conversion)
+endif()
 if(SOTBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
