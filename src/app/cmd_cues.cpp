@@ -8,7 +8,8 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
-#include <regex>
+#include <charconv>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
@@ -21,6 +22,7 @@
 #include "src/app/options.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/mask_runs.hpp"
@@ -44,12 +46,18 @@ struct KeyframeResult {
   std::vector<std::pair<int, int>> per_box;  ///< raw, raw + cues inside each box
 };
 
+// WIDTHxHEIGHT, each 1..9999 without leading zeros (no std::regex: GCC 12's <regex> trips
+// -Wmaybe-uninitialized under the sanitizer build).
 void parse_resolution(const std::string& text, int& w, int& h) {
-  static const std::regex re("([1-9][0-9]{0,4})x([1-9][0-9]{0,4})");
-  std::smatch m;
-  if (!std::regex_match(text, m, re)) throw sot::InputError("", "--resolution", "expected WIDTHxHEIGHT, e.g. 800x450, got '" + text + "'");
-  w = std::stoi(m[1]);
-  h = std::stoi(m[2]);
+  const auto number = [](std::string_view part, int& out) {
+    if (part.empty() || part.size() > 4 || part[0] == '0') return false;
+    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), out);
+    return ec == std::errc() && end == part.data() + part.size();
+  };
+  const std::size_t x = text.find('x');
+  const std::string_view all(text);
+  if (x == std::string::npos || !number(all.substr(0, x), w) || !number(all.substr(x + 1), h))
+    throw sot::InputError("", "--resolution", "expected WIDTHxHEIGHT, e.g. 800x450, got " + sot::quote_for_error(text));
 }
 
 KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::app::CueKeyframe& k, const CuesOptions& o,

@@ -20,6 +20,7 @@ const AddCases kCueCases({
      "association: \"nope\" is not one of: nearest, median, front, robust"},
     {"CuesResolutionZero", "tiny", {}, kCues + " --resolution 0x0", 2, "--resolution: expected WIDTHxHEIGHT"},
     {"CuesResolutionText", "tiny", {}, kCues + " --resolution abc", 2, "--resolution: expected WIDTHxHEIGHT"},
+    {"CuesResolutionHuge", "tiny", {}, kCues + " --resolution 99999x99999", 2, "--resolution: expected WIDTHxHEIGHT, e.g. 800x450, got \"99999x99999\""},
     {"CuesThreadsTooLarge", "tiny", {}, kCues + " --threads 5000", 2, "--threads: Value 5000 not in range 0 to 1024"},
     {"CuesConfigIsADirectory", "tiny", {}, kCues + " --config {dir}", 2, "is a directory"},
     {"CuesConfigMalformed", "tiny", [](const Workspace& w) { w.write(w.dir / "c.json", "{\"lambda\": 12,"); },
