@@ -770,19 +770,34 @@ struct Builder {
     a.road = -1;
   }
 
-  // A parked bicycle / motorcycle is mounted and ridden off along the sidewalk.
-  void ride_off(Agent& a) {
+  // The path an agent on a sidewalk sets off along: the sidewalk's centre line, in a random
+  // direction, with the agent's position on it and the walkable band (margin from both edges).
+  struct SidewalkPath {
+    Polyline base;
+    double s = 0.0, l = 0.0;            ///< the agent's arc length and lateral offset on `base`
+    double band_lo = 0.0, band_hi = 0.0;  ///< walkable lateral band around `base`
+  };
+  SidewalkPath sidewalk_path(const Agent& a, double margin_m) {
     const Road& r = w.roads[static_cast<std::size_t>(a.road)];
     const bool back = rng.chance(0.5);
     const double sign = (a.side == 0 ? -1.0 : 1.0) * (back ? -1.0 : 1.0);
-    const double lo = sign * (r.carriage_half(a.side) + 0.5), hi = sign * (r.outer_half(a.side) - 0.5), mid = 0.5 * (lo + hi);
-    const Polyline base = (back ? reversed(r.center) : r.center).offset(mid);
-    const double fs = back ? r.center.length() - a.road_s : a.road_s, fl = (back ? -a.road_lateral : a.road_lateral) - mid;
+    const double lo = sign * (r.carriage_half(a.side) + margin_m), hi = sign * (r.outer_half(a.side) - margin_m), mid = 0.5 * (lo + hi);
+    SidewalkPath p;
+    p.base = (back ? reversed(r.center) : r.center).offset(mid);
+    p.s = back ? r.center.length() - a.road_s : a.road_s;
+    p.l = (back ? -a.road_lateral : a.road_lateral) - mid;
+    p.band_lo = std::min(lo, hi) - mid, p.band_hi = std::max(lo, hi) - mid;
+    return p;
+  }
+
+  // A parked bicycle / motorcycle is mounted and ridden off along the sidewalk.
+  void ride_off(Agent& a) {
+    const SidewalkPath p = sidewalk_path(a, 0.5);
     WalkParams wp = cyclist_walk(rng.uniform(2.0, 4.0));
     if (a.category == "vehicle.motorcycle") wp.max_curvature = 0.8 / M.vehicle_min_turn_radius_m;  // a vehicle's turning radius
-    wp.band_lo = std::min(lo, hi) - mid, wp.band_hi = std::max(lo, hi) - mid;
-    const double phi = wrap_angle(a.box_at(0.0).yaw() - base.at(fs).heading);
-    a.trajectory = to_trajectory(base, random_walk({fs, fl, phi}, base.length(), -1.0, duration + 1.0, rng.uniform(0.0, 0.7 * duration), wp, rng), -1.0);
+    wp.band_lo = p.band_lo, wp.band_hi = p.band_hi;
+    const double phi = wrap_angle(a.box_at(0.0).yaw() - p.base.at(p.s).heading);
+    a.trajectory = to_trajectory(p.base, random_walk({p.s, p.l, phi}, p.base.length(), -1.0, duration + 1.0, rng.uniform(0.0, 0.7 * duration), wp, rng), -1.0);
     a.with_rider = true;
     if (a.category == "vehicle.bicycle") a.wlh.z() = std::max(a.wlh.z() * 1.3, 1.5);
     a.parts = agent_parts(a.category, a.wlh, true, rng);
@@ -845,16 +860,11 @@ struct Builder {
 
   // A standing pedestrian sets off along its sidewalk (its companions in a standing group stay).
   void start_walking(Agent& a) {
-    const Road& r = w.roads[static_cast<std::size_t>(a.road)];
-    const bool back = rng.chance(0.5);
-    const double sign = (a.side == 0 ? -1.0 : 1.0) * (back ? -1.0 : 1.0);
-    const double lo = sign * (r.carriage_half(a.side) + 0.4), hi = sign * (r.outer_half(a.side) - 0.4), mid = 0.5 * (lo + hi);
-    const Polyline base = (back ? reversed(r.center) : r.center).offset(mid);
-    const double fs = back ? r.center.length() - a.road_s : a.road_s, fl = (back ? -a.road_lateral : a.road_lateral) - mid;
+    const SidewalkPath p = sidewalk_path(a, 0.4);
     WalkParams wp = pedestrian_walk();
-    wp.band_lo = std::min(lo, hi) - mid, wp.band_hi = std::max(lo, hi) - mid;
-    const double phi = wrap_angle(a.box_at(0.0).yaw() - base.at(fs).heading);
-    a.trajectory = to_trajectory(base, random_walk({fs, fl, phi}, base.length(), -1.0, duration + 1.0, rng.uniform(-5.0, 0.7 * duration), wp, rng), -1.0);
+    wp.band_lo = p.band_lo, wp.band_hi = p.band_hi;
+    const double phi = wrap_angle(a.box_at(0.0).yaw() - p.base.at(p.s).heading);
+    a.trajectory = to_trajectory(p.base, random_walk({p.s, p.l, phi}, p.base.length(), -1.0, duration + 1.0, rng.uniform(-5.0, 0.7 * duration), wp, rng), -1.0);
     a.yaw_offset = 0.0;
     a.behaviour = Behaviour::Walking;
     a.road = -1;
