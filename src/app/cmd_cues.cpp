@@ -8,8 +8,6 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
-#include <charconv>
-#include <string_view>
 
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
@@ -18,14 +16,14 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/app/command.hpp"
-#include "src/app/cue_keyframes.hpp"
+#include "src/cues/keyframes.hpp"
 #include "src/app/options.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
 #include "src/cues/generator.hpp"
-#include "src/cues/mask_runs.hpp"
+#include "src/cues/mask_source.hpp"
 #include "src/cues/mvp_export.hpp"
 #include "src/masks/mask_file.hpp"
 
@@ -46,39 +44,10 @@ struct KeyframeResult {
   std::vector<std::pair<int, int>> per_box;  ///< raw, raw + cues inside each box
 };
 
-// WIDTHxHEIGHT, each 1..9999 without leading zeros (no std::regex: GCC 12's <regex> trips
-// -Wmaybe-uninitialized under the sanitizer build).
-void parse_resolution(const std::string& text, int& w, int& h) {
-  const auto number = [](std::string_view part, int& out) {
-    if (part.empty() || part.size() > 4 || part[0] == '0') return false;
-    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), out);
-    return ec == std::errc() && end == part.data() + part.size();
-  };
-  const std::size_t x = text.find('x');
-  const std::string_view all(text);
-  if (x == std::string::npos || !number(all.substr(0, x), w) || !number(all.substr(x + 1), h))
-    throw sot::InputError("", "--resolution", "expected WIDTHxHEIGHT, e.g. 800x450, got " + sot::quote_for_error(text));
-}
-
-KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::app::CueKeyframe& k, const CuesOptions& o,
-                            const sot::cues::CueConfig& config, int width, int height) {
+KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::cues::CueKeyframe& k, const CuesOptions& o,
+                            const sot::cues::CueConfig& config, const sot::cues::MaskSource& source) {
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
-  std::vector<sot::masks::MaskFile> files;
-  if (o.masks == "oracle") {
-    files = sot::cues::oracle_masks(f, sot::app::oracle_boxes(k), width, height);
-  } else {
-    for (const auto& cam : f.cameras) {
-      sot::masks::MaskFile file = sot::masks::read_mask_file(cam.mask_path);
-      if (file.sample_data_token != cam.sample_data_token.str())
-        throw sot::InputError(cam.mask_path, "sample_data " + cam.sample_data_token.str(),
-                              "the mask file is for sample_data '" + file.sample_data_token + "'");
-      if (file.width != cam.width || file.height != cam.height)
-        throw sot::InputError(cam.mask_path, "sample_data " + cam.sample_data_token.str(),
-                              "masks are " + std::to_string(file.width) + "x" + std::to_string(file.height) + ", image is " +
-                                  std::to_string(cam.width) + "x" + std::to_string(cam.height));
-      files.push_back(width > 0 ? sot::cues::resize_masks(file, width, height) : std::move(file));
-    }
-  }
+  const std::vector<sot::masks::MaskFile> files = sot::cues::load_masks(f, source, sot::cues::oracle_boxes(k));
   const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
   if (o.export_format == "mvp") sot::cues::write_mvp_file(o.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
   KeyframeResult r;
@@ -111,12 +80,11 @@ void run(const CuesOptions& o) {
     std::cout << sot::cues::cue_config_schema().describe(config).dump(2) << "\n";
     return;
   }
-  if (o.masks != "files" && o.masks != "oracle") throw sot::InputError("", "--masks", "expected files or oracle, got '" + o.masks + "'");
+  sot::cues::MaskSource source = sot::cues::MaskSource::parse(o.masks);
   if (!o.export_format.empty() && o.export_format != "mvp")
     throw sot::InputError("", "--export", "expected mvp, got '" + o.export_format + "'");
   if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
-  int width = 0, height = 0;
-  if (!o.resolution.empty()) parse_resolution(o.resolution, width, height);
+  if (!o.resolution.empty()) sot::cues::parse_resolution(o.resolution, source.width, source.height);
 
   sot::nuscenes::LoadOptions load;
   load.threads = o.threads;
@@ -124,7 +92,7 @@ void run(const CuesOptions& o) {
   sot::nuscenes::SceneSelection selection;
   selection.split = o.scenes.empty() ? o.split : "custom";
   selection.scene_names = o.scenes;
-  const auto keyframes = sot::app::cue_keyframes(d, sot::nuscenes::selected_scene_names(selection, d));
+  const auto keyframes = sot::cues::cue_keyframes(d, sot::nuscenes::selected_scene_names(selection, d));
 
   std::vector<KeyframeResult> results(keyframes.size());
   std::atomic<std::size_t> done{0};
@@ -134,7 +102,7 @@ void run(const CuesOptions& o) {
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, keyframes.size(), [&](std::size_t i) {
-      results[i] = run_keyframe(d, keyframes[i], o, config, width, height);
+      results[i] = run_keyframe(d, keyframes[i], o, config, source);
       const std::size_t n = ++done;
       const auto now = std::chrono::steady_clock::now();
       std::lock_guard lock(print);

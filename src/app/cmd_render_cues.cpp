@@ -14,11 +14,12 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/app/command.hpp"
-#include "src/app/cue_keyframes.hpp"
+#include "src/cues/keyframes.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/projection.hpp"
+#include "src/cues/mask_source.hpp"
 #include "src/masks/mask_file.hpp"
 
 namespace {
@@ -42,7 +43,7 @@ void write_image(const std::string& path, const cv::Mat& img) {
 
 void run(const RenderOptions& o) {
   const auto d = sot::nuscenes::Dataset::open(o.dataroot, o.version);
-  const auto keyframes = sot::app::cue_keyframes(d, {o.scene});
+  const auto keyframes = sot::cues::cue_keyframes(d, {o.scene});
   if (keyframes.empty()) throw sot::InputError("", "--scene", "no keyframes for scene '" + o.scene + "'");
   if (o.sample < 0 || o.sample >= static_cast<int>(keyframes.size()))
     throw sot::InputError("", "--sample", "scene has " + std::to_string(keyframes.size()) + " keyframes");
@@ -55,12 +56,8 @@ void run(const RenderOptions& o) {
     if (!out->empty() && std::filesystem::is_directory(*out))
       throw sot::InputError(*out, "", "cannot write the output file: is a directory");
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
-  std::vector<sot::masks::MaskFile> files;
-  if (o.masks == "oracle") {
-    files = sot::cues::oracle_masks(f, sot::app::oracle_boxes(k));
-  } else {
-    for (const auto& cam : f.cameras) files.push_back(sot::masks::read_mask_file(cam.mask_path));
-  }
+  const std::vector<sot::masks::MaskFile> files =
+      sot::cues::load_masks(f, sot::cues::MaskSource::parse(o.masks), sot::cues::oracle_boxes(k));
   const sot::cues::CueConfig config = sot::cues::read_cue_config(nlohmann::json{{"association", o.association}}, "command line");
   const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
   std::cout << "keyframe " << k.frame.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";

@@ -11,7 +11,7 @@
 
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
-#include "src/app/cue_keyframes.hpp"
+#include "src/cues/keyframes.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/oracle_masks.hpp"
 #include "tests/support/real_frame_dataset.hpp"
@@ -36,10 +36,10 @@ const Input& real_frame_input() {
     sot::nuscenes::write_tables(t, dir.str(), "v1.0-real-frame");
     sot::testing::copy_real_frame_files(dir.str(), t);
     const auto d = sot::nuscenes::Dataset::open(dir.str(), "v1.0-real-frame");
-    const auto keyframes = sot::app::cue_keyframes(d, {"scene-0061"});
+    const auto keyframes = sot::cues::cue_keyframes(d, {"scene-0061"});
     Input in;
     in.frame = sot::nuscenes::make_frame(d, keyframes.at(0).frame);
-    for (const auto& file : sot::cues::oracle_masks(in.frame, sot::app::oracle_boxes(keyframes[0]))) {
+    for (const auto& file : sot::cues::oracle_masks(in.frame, sot::cues::oracle_boxes(keyframes[0]))) {
       in.masks.emplace_back();
       for (const auto& inst : file.instances) in.masks.back().push_back({inst.label, sot::masks::to_coco_string(inst.rle), inst.score});
     }

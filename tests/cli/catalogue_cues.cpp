@@ -11,7 +11,7 @@ const std::string kRender = "render-cues --dataroot {root} --version {version} -
 
 const AddCases kCueCases({
     {"CuesUnknownMaskSource", "tiny", {}, "cues --dataroot {root} --version {version} --split all --masks nosuch", 2,
-     "--masks: expected files or oracle, got 'nosuch'"},
+     "--masks: expected files or oracle, got \"nosuch\""},
     {"CuesLambdaZero", "tiny", {}, kCues + " --lambda 0", 2, "lambda: 0 is out of range (must be 1..100000)"},
     {"CuesLambdaHuge", "tiny", {}, kCues + " --lambda 1000000000", 2, "lambda: 1000000000 is out of range"},
     {"CuesLambdaNan", "tiny", {}, kCues + " --lambda nan", 2, "--lambda"},

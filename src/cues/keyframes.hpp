@@ -1,7 +1,7 @@
 #pragma once
 // The keyframes of a scene selection as the cue generator's inputs: each sample's LIDAR_TOP and
 // camera keyframes (for nuscenes::make_frame) and every annotation of the sample with its box,
-// category and the annotation's own point count. Header-only: used by `sotbench cues` and its tests.
+// category and the annotation's own point count. Used by `sotbench cues`, `sotbench render-cues`, the runner, the cue tests and the cue benchmark.
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -12,7 +12,7 @@
 #include "src/core/box.hpp"
 #include "src/cues/oracle_masks.hpp"
 
-namespace sot::app {
+namespace sot::cues {
 
 struct AnnotatedBox {
   Token token;           ///< sample_annotation
@@ -70,8 +70,8 @@ inline std::vector<CueKeyframe> cue_keyframes(const nuscenes::Dataset& dataset, 
 
 /// The oracle-mask inputs of a keyframe: every box, labelled with the nuImages class of its
 /// category (the taxonomy, datasets/nuscenes/protocol_data.hpp), or the category name when it has none.
-inline std::vector<cues::OracleBox> oracle_boxes(const CueKeyframe& k) {
-  std::vector<cues::OracleBox> out;
+inline std::vector<OracleBox> oracle_boxes(const CueKeyframe& k) {
+  std::vector<OracleBox> out;
   for (const AnnotatedBox& b : k.boxes) {
     std::string label = nuscenes::taxonomy().segmentor_class(b.category);
     out.push_back({b.box, label.empty() ? b.category : label});
@@ -79,4 +79,4 @@ inline std::vector<cues::OracleBox> oracle_boxes(const CueKeyframe& k) {
   return out;
 }
 
-}  // namespace sot::app
+}  // namespace sot::cues

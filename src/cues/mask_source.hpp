@@ -1,0 +1,36 @@
+#pragma once
+// Where the masks of a keyframe come from: the dataset's mask files (src/masks, one per camera
+// image), or oracle masks drawn from the annotated 3D boxes (an upper bound; the runner holds the
+// boxes, a tracker never sees them). Optionally degraded to another resolution (the paper's
+// 800x450 experiment): masks downsampled, projection with scaled intrinsics.
+// Used by `sotbench cues`, `sotbench render-cues` and the runner.
+#include <string>
+#include <vector>
+
+#include "src/contracts/frame.hpp"
+#include "src/cues/oracle_masks.hpp"
+#include "src/masks/mask_file.hpp"
+
+namespace sot::cues {
+
+struct MaskSource {
+  enum class Kind { files, oracle };
+  Kind kind = Kind::files;
+  int width = 0, height = 0;  ///< resolution of the masks used (0: the images' own)
+
+  /// "files" or "oracle" (the --masks value; `option` names it in errors).
+  static MaskSource parse(const std::string& text, const std::string& option = "--masks");
+  /// Its --masks spelling.
+  std::string name() const;
+};
+
+/// WIDTHxHEIGHT, each 1..9999 without leading zeros. Throws InputError naming `option`.
+void parse_resolution(const std::string& text, int& width, int& height, const std::string& option = "--resolution");
+
+/// The masks of every camera of `frame`, in frame.cameras order, at the source's resolution.
+/// files: each camera's mask file must exist, name the camera's sample_data and have the image's
+/// size (InputError naming the mask file and the sample_data otherwise). oracle: from `boxes`.
+std::vector<masks::MaskFile> load_masks(const contracts::Frame& frame, const MaskSource& source,
+                                        const std::vector<OracleBox>& boxes = {});
+
+}  // namespace sot::cues

@@ -1,0 +1,39 @@
+#include "src/trackers/registry.hpp"
+
+#include <stdexcept>
+
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
+
+namespace sot::trackers {
+
+void Registry::add(TrackerSpec spec) {
+  if (find(spec.name)) throw std::logic_error("tracker '" + spec.name + "' registered twice");
+  specs_.push_back(std::move(spec));
+}
+
+const TrackerSpec* Registry::find(const std::string& name) const {
+  for (const TrackerSpec& s : specs_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+const TrackerSpec& Registry::at(const std::string& name, const std::string& file, const std::string& where) const {
+  if (const TrackerSpec* s = find(name)) return *s;
+  std::vector<std::string> names;
+  std::string list;
+  for (const TrackerSpec& s : specs_) {
+    names.push_back(s.name);
+    list += (list.empty() ? "" : ", ") + s.name;
+  }
+  std::string problem = "unknown tracker " + quote_for_error(name);
+  if (const std::string near = params::nearest_key(name, names); !near.empty()) problem += " (did you mean '" + near + "'?)";
+  throw InputError(file, where, problem + "; known: " + list);
+}
+
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+}  // namespace sot::trackers
