@@ -22,6 +22,7 @@
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
+#include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/mask_source.hpp"
 #include "src/cues/mvp_export.hpp"
@@ -33,7 +34,7 @@ struct CuesOptions {
   std::string dataroot, version = "v1.0-trainval", split = "val";
   std::vector<std::string> scenes;
   std::string masks = "files";
-  std::string config_file, resolution, json_out;
+  std::string config_file, resolution, json_out, cache_dir;
   int lambda = -1, strategy = -1, threads = 0;  // -1: not given (the configuration's value)
   std::string association, export_format;
   bool print_config = false;
@@ -45,10 +46,11 @@ struct KeyframeResult {
 };
 
 KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::cues::CueKeyframe& k, const CuesOptions& o,
-                            const sot::cues::CueConfig& config, const sot::cues::MaskSource& source) {
+                            const sot::cues::CueConfig& config, const sot::cues::MaskSource& source, sot::cues::CueCache* cache) {
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
-  const std::vector<sot::masks::MaskFile> files = sot::cues::load_masks(f, source, sot::cues::oracle_boxes(k));
-  const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
+  const std::vector<sot::cues::OracleBox> boxes = sot::cues::oracle_boxes(k);
+  const sot::cues::CueSet set = cache ? cache->get_or_generate(f, source, boxes, config)
+                                      : sot::cues::generate_cues(f, sot::cues::load_masks(f, source, boxes), config);
   if (o.export_format == "mvp") sot::cues::write_mvp_file(o.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
   KeyframeResult r;
   r.masks = set.masks.size();
@@ -85,6 +87,8 @@ void run(const CuesOptions& o) {
     throw sot::InputError("", "--export", "expected mvp, got '" + o.export_format + "'");
   if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
   if (!o.resolution.empty()) sot::cues::parse_resolution(o.resolution, source.width, source.height);
+  std::unique_ptr<sot::cues::CueCache> cache;
+  if (!o.cache_dir.empty()) cache = std::make_unique<sot::cues::CueCache>(o.cache_dir);
 
   sot::nuscenes::LoadOptions load;
   load.threads = o.threads;
@@ -102,7 +106,7 @@ void run(const CuesOptions& o) {
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, keyframes.size(), [&](std::size_t i) {
-      results[i] = run_keyframe(d, keyframes[i], o, config, source);
+      results[i] = run_keyframe(d, keyframes[i], o, config, source, cache.get());
       const std::size_t n = ++done;
       const auto now = std::chrono::steady_clock::now();
       std::lock_guard lock(print);
@@ -165,6 +169,11 @@ void run(const CuesOptions& o) {
                        {"raw", {bins.raw[0], bins.raw[1], bins.raw[2]}},
                        {"raw_plus_cues", {bins.cues[0], bins.cues[1], bins.cues[2]}}};
   }
+  if (cache) {
+    const sot::cues::CueCacheStats st = cache->stats();
+    std::printf("cache %s: %zu keyframes read, %zu generated (%zu of them replaced a truncated or corrupt entry)\n", o.cache_dir.c_str(),
+                st.hits, st.generated, st.rejected);
+  }
   std::printf("time %.2f s (%.2f ms per keyframe)\n", seconds, keyframes.empty() ? 0.0 : 1e3 * seconds / static_cast<double>(keyframes.size()));
   if (!o.json_out.empty()) {
     nlohmann::json j;
@@ -191,12 +200,13 @@ const sot::app::RegisterCommand kCues(
       sub.add_option("--version", o->version, "version folder, e.g. v1.0-trainval, v1.0-synth-mini")->capture_default_str();
       sub.add_option("--split", o->split, "official split (val, mini_val, ...) or 'all'")->capture_default_str();
       sub.add_option("--scenes", o->scenes, "explicit scene names (overrides --split)");
-      sub.add_option("--masks", o->masks, "mask source: files (masks/CAM_*/*.json) or oracle (from the 3D boxes)")->capture_default_str();
+      sub.add_option("--masks", o->masks, "mask source: files (masks/CAM_*/*.json), oracle (from the 3D boxes), coco:FILE (COCO results JSON) or png:DIR (instance-id PNGs)")->capture_default_str();
       sub.add_option("--config", o->config_file, "cue configuration JSON (keys: see --print-config)");
       sub.add_option("--lambda", o->lambda, "cues per mask (overrides the configuration)");
       sub.add_option("--strategy", o->strategy, "sampling strategy 1, 2 or 3 (overrides the configuration)");
       sub.add_option("--association", o->association, "depth association: nearest, median, front, robust");
       sub.add_option("--resolution", o->resolution, "masks at WIDTHxHEIGHT (e.g. 800x450) with scaled intrinsics");
+      sub.add_option("--cache", o->cache_dir, "cue cache folder: cues stored per keyframe and configuration, read back by later runs");
       sub.add_option("--json", o->json_out, "write a JSON summary (totals and per annotation counts) to this file");
       sub.add_option("--export", o->export_format,
                      "mvp: also write samples/LIDAR_TOP_VIRTUAL/<scan>.pcd.bin.pkl.npy per keyframe (the MVCTrack release's input)");

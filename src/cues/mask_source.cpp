@@ -1,23 +1,50 @@
 #include "src/cues/mask_source.hpp"
 
 #include <charconv>
+#include <filesystem>
+#include <stdexcept>
 #include <string_view>
 
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
+#include "src/core/atomic_file.hpp"
 #include "src/cues/mask_runs.hpp"
+#include "src/cues/png_masks.hpp"
 
 namespace sot::cues {
 
 MaskSource MaskSource::parse(const std::string& text, const std::string& option) {
   MaskSource s;
-  if (text == "files") s.kind = Kind::files;
-  else if (text == "oracle") s.kind = Kind::oracle;
-  else throw InputError("", option, "expected files or oracle, got " + quote_for_error(text));
+  const auto starts = [&](std::string_view prefix) { return text.compare(0, prefix.size(), prefix) == 0; };
+  if (text == "files") {
+    s.kind = Kind::files;
+  } else if (text == "oracle") {
+    s.kind = Kind::oracle;
+  } else if (starts("coco:") || starts("png:")) {
+    s.kind = starts("coco:") ? Kind::coco : Kind::png;
+    s.path = text.substr(text.find(':') + 1);
+    if (s.path.empty()) throw InputError("", option, "expected a file or folder after " + quote_for_error(text));
+    if (s.kind == Kind::coco) {
+      s.coco = read_coco_masks(s.path);
+    } else {
+      std::error_code ec;
+      if (!std::filesystem::is_directory(s.path, ec)) throw InputError(s.path, option, "png: needs a folder of PNG instance images (not found or not a folder)");
+    }
+  } else {
+    throw InputError("", option, "expected files, oracle, coco:FILE or png:DIR, got " + quote_for_error(text));
+  }
   return s;
 }
 
-std::string MaskSource::name() const { return kind == Kind::files ? "files" : "oracle"; }
+std::string MaskSource::name() const {
+  switch (kind) {
+    case Kind::files: return "files";
+    case Kind::oracle: return "oracle";
+    case Kind::coco: return "coco:" + path;
+    case Kind::png: return "png:" + path;
+  }
+  return "";
+}
 
 // No std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized under the sanitizer build.
 void parse_resolution(const std::string& text, int& width, int& height, const std::string& option) {
@@ -38,6 +65,12 @@ std::vector<masks::MaskFile> load_masks(const contracts::Frame& frame, const Mas
   std::vector<masks::MaskFile> files;
   files.reserve(frame.cameras.size());
   for (const auto& cam : frame.cameras) {
+    if (source.kind != MaskSource::Kind::files) {
+      if (source.kind == MaskSource::Kind::coco && !source.coco) throw std::invalid_argument("MaskSource coco without its parsed file");
+      masks::MaskFile file = source.kind == MaskSource::Kind::coco ? source.coco->masks_of(cam) : read_png_masks(source.path, cam);
+      files.push_back(source.width > 0 ? resize_masks(file, source.width, source.height) : std::move(file));
+      continue;
+    }
     masks::MaskFile file = masks::read_mask_file(cam.mask_path);
     const std::string where = "sample_data " + cam.sample_data_token.str();
     if (file.sample_data_token != cam.sample_data_token.str())
@@ -49,6 +82,30 @@ std::vector<masks::MaskFile> load_masks(const contracts::Frame& frame, const Mas
     files.push_back(source.width > 0 ? resize_masks(file, source.width, source.height) : std::move(file));
   }
   return files;
+}
+
+Hash128 mask_fingerprint(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes) {
+  ContentHash h;
+  h.add_u64(static_cast<std::uint64_t>(source.kind)).add_u64(static_cast<std::uint64_t>(source.width)).add_u64(static_cast<std::uint64_t>(source.height));
+  switch (source.kind) {
+    case MaskSource::Kind::files:
+      for (const auto& cam : frame.cameras) h.add_string(cam.sample_data_token.str()).add_string(read_file(cam.mask_path));
+      break;
+    case MaskSource::Kind::coco:
+      if (!source.coco) throw std::invalid_argument("MaskSource coco without its parsed file");
+      h.add_hash(source.coco->content);
+      for (const auto& cam : frame.cameras) h.add_string(cam.sample_data_token.str()).add_string(base_name(cam.image_path));
+      break;
+    case MaskSource::Kind::png:
+      for (const auto& cam : frame.cameras) h.add_string(cam.sample_data_token.str()).add_hash(png_masks_fingerprint(source.path, cam));
+      break;
+    case MaskSource::Kind::oracle:
+      h.add_u64(boxes.size());
+      for (const OracleBox& b : boxes)
+        h.add_matrix(b.box.center).add_matrix(b.box.wlh).add_matrix(b.box.orientation.coeffs()).add_string(b.label);
+      break;
+  }
+  return h.digest();
 }
 
 }  // namespace sot::cues

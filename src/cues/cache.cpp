@@ -1,0 +1,233 @@
+// The cue cache's entry files and its get-or-generate. Layout (little-endian; src/cues/README.md):
+//   header  char[8] "SOTCUES\0", u32 format, u8[16] key (lo, hi), u64 payload bytes, u64 checksum
+//   payload u32 masks, u32 cues, u32 foreground points;
+//           per mask  i32 camera, i32 mask, f32 score, i32 lidar_points, f64 range_m, i32 cues, u32 label bytes, label
+//           per cue   f64 lidar xyz, f64 global xyz, i32 camera, i32 mask, i32 source_point, i32 px, i32 py, f32 depth
+//           per point i32 scan_index, i32 camera, i32 mask
+// Doubles stay 64-bit so loaded cues are bit-identical to generated ones.
+#include "src/cues/cache.hpp"
+
+#include <bit>
+#include <cstring>
+#include <filesystem>
+#include <type_traits>
+
+#include "src/core/atomic_file.hpp"
+#include "src/core/error.hpp"
+
+namespace sot::cues {
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "cache entries are written in the machine's (little-endian) order");
+constexpr char kMagic[8] = {'S', 'O', 'T', 'C', 'U', 'E', 'S', '\0'};
+constexpr std::size_t kHeaderBytes = 8 + 4 + 16 + 8 + 8;
+constexpr std::size_t kMaskBytes = 4 * 4 + 8 + 4 + 4;  // without the label
+constexpr std::size_t kCueBytes = 6 * 8 + 5 * 4 + 4;
+constexpr std::size_t kForegroundBytes = 3 * 4;
+// A field added to these structs must be added to the layout (and kCueCacheFormat bumped).
+static_assert(sizeof(Cue) == 72, "Cue changed: update the cache entry layout and kCueCacheFormat");
+static_assert(sizeof(MaskSummary) - sizeof(std::string) == 32, "MaskSummary changed: update the cache entry layout and kCueCacheFormat");
+static_assert(sizeof(ForegroundPoint) == 12, "ForegroundPoint changed: update the cache entry layout and kCueCacheFormat");
+
+class Writer {
+ public:
+  template <class T>
+  void put(T v) {
+    static_assert(std::is_arithmetic_v<T>);
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    bytes.append(b, sizeof(T));
+  }
+  std::string bytes;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string_view b) : bytes_(b) {}
+  template <class T>
+  bool get(T& v) {
+    if (bytes_.size() - at_ < sizeof(T)) return false;
+    std::memcpy(&v, bytes_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return true;
+  }
+  bool get_string(std::size_t n, std::string& s) {
+    if (bytes_.size() - at_ < n) return false;
+    s.assign(bytes_.data() + at_, n);
+    at_ += n;
+    return true;
+  }
+  std::size_t left() const { return bytes_.size() - at_; }
+
+ private:
+  std::string_view bytes_;
+  std::size_t at_ = 0;
+};
+
+std::uint64_t checksum(std::string_view payload) { return ContentHash().add_bytes(payload).digest().lo; }
+
+std::string encode_payload(const CueSet& set) {
+  Writer w;
+  w.put(static_cast<std::uint32_t>(set.masks.size()));
+  w.put(static_cast<std::uint32_t>(set.cues.size()));
+  w.put(static_cast<std::uint32_t>(set.foreground.size()));
+  for (const MaskSummary& m : set.masks) {
+    w.put<std::int32_t>(m.camera);
+    w.put<std::int32_t>(m.mask);
+    w.put<float>(m.score);
+    w.put<std::int32_t>(m.lidar_points);
+    w.put<double>(m.range_m);
+    w.put<std::int32_t>(m.cues);
+    w.put(static_cast<std::uint32_t>(m.label.size()));
+    w.bytes += m.label;
+  }
+  for (const Cue& c : set.cues) {
+    for (int i = 0; i < 3; ++i) w.put<double>(c.lidar_xyz[i]);
+    for (int i = 0; i < 3; ++i) w.put<double>(c.global_xyz[i]);
+    w.put<std::int32_t>(c.camera);
+    w.put<std::int32_t>(c.mask);
+    w.put<std::int32_t>(c.source_point);
+    w.put<std::int32_t>(c.px);
+    w.put<std::int32_t>(c.py);
+    w.put<float>(c.depth);
+  }
+  for (const ForegroundPoint& p : set.foreground) {
+    w.put<std::int32_t>(p.scan_index);
+    w.put<std::int32_t>(p.camera);
+    w.put<std::int32_t>(p.mask);
+  }
+  return std::move(w.bytes);
+}
+
+std::optional<CueSet> decode_payload(std::string_view payload) {
+  Reader r(payload);
+  std::uint32_t masks = 0, cues = 0, foreground = 0;
+  if (!r.get(masks) || !r.get(cues) || !r.get(foreground)) return std::nullopt;
+  // Counts are checked against the bytes left before anything is allocated.
+  if (masks > r.left() / kMaskBytes) return std::nullopt;
+  CueSet set;
+  set.masks.resize(masks);
+  for (MaskSummary& m : set.masks) {
+    std::uint32_t label = 0;
+    if (!r.get(m.camera) || !r.get(m.mask) || !r.get(m.score) || !r.get(m.lidar_points) || !r.get(m.range_m) || !r.get(m.cues) ||
+        !r.get(label) || !r.get_string(label, m.label))
+      return std::nullopt;
+  }
+  if (cues > r.left() / kCueBytes) return std::nullopt;
+  set.cues.resize(cues);
+  for (Cue& c : set.cues) {
+    for (int i = 0; i < 3; ++i)
+      if (!r.get(c.lidar_xyz[i])) return std::nullopt;
+    for (int i = 0; i < 3; ++i)
+      if (!r.get(c.global_xyz[i])) return std::nullopt;
+    if (!r.get(c.camera) || !r.get(c.mask) || !r.get(c.source_point) || !r.get(c.px) || !r.get(c.py) || !r.get(c.depth))
+      return std::nullopt;
+  }
+  if (foreground != r.left() / kForegroundBytes || r.left() % kForegroundBytes != 0) return std::nullopt;
+  set.foreground.resize(foreground);
+  for (ForegroundPoint& p : set.foreground)
+    if (!r.get(p.scan_index) || !r.get(p.camera) || !r.get(p.mask)) return std::nullopt;
+  return set;
+}
+
+}  // namespace
+
+Hash128 cue_cache_key(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,
+                      const CueConfig& config) {
+  ContentHash h;
+  h.add_string("sotbench cue cache").add_u64(kCueCacheFormat);
+  h.add_string(to_json(config).dump());  // nlohmann sorts keys: one spelling per configuration
+  h.add_hash(mask_fingerprint(frame, source, boxes));
+  h.add_string(frame.lidar_token.str());
+  h.add_matrix(frame.sensor_points.xyz);
+  h.add_matrix(frame.lidar2ego.matrix()).add_matrix(frame.ego2global.matrix());
+  h.add_u64(frame.cameras.size());
+  for (const contracts::CameraView& cam : frame.cameras) {
+    h.add_string(cam.channel).add_string(cam.sample_data_token.str());
+    h.add_matrix(cam.intrinsic).add_matrix(cam.sensor2ego.matrix()).add_matrix(cam.ego2global.matrix());
+    h.add_u64(static_cast<std::uint64_t>(cam.width)).add_u64(static_cast<std::uint64_t>(cam.height));
+  }
+  return h.digest();
+}
+
+std::string encode_cue_entry(const Hash128& key, const CueSet& cues) {
+  const std::string payload = encode_payload(cues);
+  Writer w;
+  w.bytes.append(kMagic, sizeof kMagic);
+  w.put(kCueCacheFormat);
+  w.put(key.lo);
+  w.put(key.hi);
+  w.put(static_cast<std::uint64_t>(payload.size()));
+  w.put(checksum(payload));
+  return w.bytes + payload;
+}
+
+std::optional<CueSet> decode_cue_entry(std::string_view bytes, const Hash128& key) {
+  if (bytes.size() < kHeaderBytes || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return std::nullopt;
+  Reader r(bytes.substr(sizeof kMagic));
+  std::uint32_t format = 0;
+  Hash128 stored;
+  std::uint64_t length = 0, sum = 0;
+  r.get(format);
+  r.get(stored.lo);
+  r.get(stored.hi);
+  r.get(length);
+  r.get(sum);
+  if (format != kCueCacheFormat || stored != key || length != bytes.size() - kHeaderBytes) return std::nullopt;
+  const std::string_view payload = bytes.substr(kHeaderBytes);
+  if (checksum(payload) != sum) return std::nullopt;
+  return decode_payload(payload);
+}
+
+CueCache::CueCache(std::string folder) : folder_(std::move(folder)) {
+  if (folder_.empty()) throw InputError("", "--cache", "empty cache folder name");
+  std::error_code ec;
+  if (std::filesystem::exists(folder_, ec) && !std::filesystem::is_directory(folder_, ec))
+    throw InputError(folder_, "", "the cue cache must be a folder");
+}
+
+std::string CueCache::entry_path(const contracts::Frame& frame, const Hash128& key) const {
+  return (std::filesystem::path(folder_) / (frame.lidar_token.str() + "-" + key.hex() + ".cues")).string();
+}
+
+std::optional<CueSet> CueCache::load(const std::string& path, const Hash128& key, bool* rejected) const {
+  if (rejected) *rejected = false;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  std::string bytes;
+  try {
+    bytes = read_file(path);
+  } catch (const InputError&) {  // vanished or unreadable: regenerate (the store then names any lasting problem)
+    if (rejected) *rejected = true;
+    return std::nullopt;
+  }
+  std::optional<CueSet> set = decode_cue_entry(bytes, key);
+  if (!set && rejected) *rejected = true;
+  return set;
+}
+
+void CueCache::store(const std::string& path, const Hash128& key, const CueSet& cues) {
+  const std::string bytes = encode_cue_entry(key, cues);
+  const std::lock_guard lock(writers_[key.lo % writers_.size()]);
+  write_file_atomically(path, bytes);
+}
+
+CueSet CueCache::get_or_generate(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,
+                                 const CueConfig& config) {
+  const Hash128 key = cue_cache_key(frame, source, boxes, config);
+  const std::string path = entry_path(frame, key);
+  bool rejected = false;
+  if (std::optional<CueSet> hit = load(path, key, &rejected)) {
+    ++hits_;
+    return std::move(*hit);
+  }
+  if (rejected) ++rejected_;
+  CueSet set = generate_cues(frame, load_masks(frame, source, boxes), config);
+  store(path, key, set);
+  ++generated_;
+  return set;
+}
+
+CueCacheStats CueCache::stats() const { return {hits_.load(), generated_.load(), rejected_.load()}; }
+
+}  // namespace sot::cues

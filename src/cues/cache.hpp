@@ -1,0 +1,77 @@
+#pragma once
+// The virtual-cue cache: one file per keyframe and cue configuration, so later runs skip
+// generation. The key is a 128-bit content hash (content_hash.hpp) of everything the cues depend
+// on: the normalised cue configuration JSON, the mask source (kind, resolution and the masks'
+// bytes or boxes, mask_fingerprint), the scan's points, the lidar and camera geometry and the
+// LiDAR sample_data token; a changed input never reads a stale entry. The file layout is in
+// src/cues/README.md ("Cue cache"). An entry that is truncated, corrupt (checksum) or for another
+// key is regenerated and rewritten, never trusted. Thread-safe: any number of TBB tasks may call
+// get_or_generate at once, on the same key too (entries are written atomically, one writer per
+// key at a time in this process; other processes write through their own temporary files).
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "src/contracts/frame.hpp"
+#include "src/cues/config.hpp"
+#include "src/cues/content_hash.hpp"
+#include "src/cues/generator.hpp"
+#include "src/cues/mask_source.hpp"
+
+namespace sot::cues {
+
+/// Version of the entry layout; bump it when Cue, MaskSummary, ForegroundPoint or the layout
+/// change (old entries are then regenerated, not misread).
+inline constexpr std::uint32_t kCueCacheFormat = 1;
+
+/// The cache key of one keyframe's cues.
+Hash128 cue_cache_key(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,
+                      const CueConfig& config);
+
+/// A CueSet as an entry file's bytes (header with magic, format, key, payload length and checksum;
+/// then the payload), and back. decode returns nothing when the bytes are not a complete, intact
+/// entry of `key` (wrong magic, format or key, truncated, checksum mismatch, inconsistent counts).
+std::string encode_cue_entry(const Hash128& key, const CueSet& cues);
+std::optional<CueSet> decode_cue_entry(std::string_view bytes, const Hash128& key);
+
+struct CueCacheStats {
+  std::size_t hits = 0;       ///< entries read
+  std::size_t generated = 0;  ///< cue sets generated and stored (missing entries)
+  std::size_t rejected = 0;   ///< entries found truncated or corrupt, regenerated (counted in generated too)
+};
+
+class CueCache {
+ public:
+  /// The cache folder (created on the first store). InputError when `folder` is empty or names
+  /// something that is not a folder.
+  explicit CueCache(std::string folder);
+
+  /// The keyframe's cues from its entry, or generated (load_masks + generate_cues) and stored.
+  /// Errors of the inputs (mask files, ...) are load_masks' InputErrors; a cache file that cannot
+  /// be written is an InputError naming it.
+  CueSet get_or_generate(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,
+                         const CueConfig& config);
+
+  /// The entry file of a key: <folder>/<lidar token>-<key hex>.cues.
+  std::string entry_path(const contracts::Frame& frame, const Hash128& key) const;
+  /// The entry's cues; nothing when the file is missing or not an intact entry of `key`
+  /// (`rejected` then tells which).
+  std::optional<CueSet> load(const std::string& path, const Hash128& key, bool* rejected = nullptr) const;
+  /// Writes the entry atomically.
+  void store(const std::string& path, const Hash128& key, const CueSet& cues);
+
+  const std::string& folder() const { return folder_; }
+  CueCacheStats stats() const;
+
+ private:
+  std::string folder_;
+  std::array<std::mutex, 64> writers_;  ///< one writer per key stripe (atomic writes share a temporary name per process)
+  std::atomic<std::size_t> hits_{0}, generated_{0}, rejected_{0};
+};
+
+}  // namespace sot::cues
