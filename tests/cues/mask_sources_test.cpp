@@ -1,0 +1,274 @@
+// The COCO results file and PNG instance-image mask sources: the tiny dataset's mask files written
+// out in both forms give the same masks and bit-identical cues as the files themselves (PNG: as
+// flattened, a PNG holds one instance per pixel); polygons rasterise as documented; every bad
+// input is one InputError naming the file and the image.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "datasets/nuscenes/frames.hpp"
+#include "src/core/atomic_file.hpp"
+#include "src/core/error.hpp"
+#include "src/cues/coco_masks.hpp"
+#include "src/cues/keyframes.hpp"
+#include "src/cues/mask_source.hpp"
+#include "src/cues/png_masks.hpp"
+#include "tests/cues/mask_export.hpp"
+#include "tests/support/scratch_dir.hpp"
+
+namespace {
+
+using namespace sot;
+namespace fs = std::filesystem;
+
+struct Tiny {
+  std::vector<contracts::Frame> frames;
+  std::vector<std::vector<masks::MaskFile>> files;
+};
+
+const Tiny& tiny() {
+  static const Tiny t = [] {
+    const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
+    std::vector<std::string> scenes;
+    for (const auto& s : d.tables().scene) scenes.push_back(s.name);
+    Tiny out;
+    for (const auto& k : cues::cue_keyframes(d, scenes)) {
+      out.frames.push_back(nuscenes::make_frame(d, k.frame));
+      out.files.push_back(cues::load_masks(out.frames.back(), cues::MaskSource{}));
+    }
+    return out;
+  }();
+  return t;
+}
+
+void expect_same_masks(const masks::MaskFile& a, const masks::MaskFile& b) {
+  EXPECT_EQ(a.sample_data_token, b.sample_data_token);
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.height, b.height);
+  ASSERT_EQ(a.instances.size(), b.instances.size());
+  for (std::size_t i = 0; i < a.instances.size(); ++i) {
+    EXPECT_EQ(a.instances[i].label, b.instances[i].label) << i;
+    EXPECT_EQ(a.instances[i].score, b.instances[i].score) << i;
+    EXPECT_EQ(a.instances[i].rle.counts, b.instances[i].rle.counts) << i;
+  }
+}
+
+/// The message of the InputError `f` throws ("" when it throws none).
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CocoMasks, TinyMaskFilesAsCocoGiveTheSameMasksAndCues) {
+  sot::testing::ScratchDir dir("coco-masks");
+  const std::string path = dir.str() + "/results.json";
+  write_file_atomically(path, sot::testing::coco_dict_of(tiny().frames, tiny().files).dump());
+  const cues::MaskSource coco = cues::MaskSource::parse("coco:" + path);
+  EXPECT_EQ(coco.name(), "coco:" + path);
+  std::size_t masks = 0, cue_count = 0;
+  for (std::size_t i = 0; i < tiny().frames.size(); ++i) {
+    const auto loaded = cues::load_masks(tiny().frames[i], coco);
+    ASSERT_EQ(loaded.size(), tiny().files[i].size());
+    for (std::size_t c = 0; c < loaded.size(); ++c) expect_same_masks(loaded[c], tiny().files[i][c]);
+    const cues::CueConfig config;
+    const cues::CueSet from_coco = cues::generate_cues(tiny().frames[i], loaded, config);
+    sot::testing::expect_identical(from_coco, cues::generate_cues(tiny().frames[i], tiny().files[i], config));
+    for (const auto& f : loaded) masks += f.instances.size();
+    cue_count += from_coco.cues.size();
+  }
+  EXPECT_GT(masks, 50u);
+  EXPECT_GT(cue_count, 1000u);
+}
+
+TEST(CocoMasks, PolygonsAreRasterisedInPixelEdgeCoordinates) {
+  // OpenCV's fillPoly includes every pixel the outline touches (src/cues/README.md): the rectangle
+  // with corners (2, 1) and (6, 4), area 12, covers columns 2-6 of rows 1-4; a small triangle.
+  const std::string text = R"({"images": [{"id": 1, "file_name": "x.jpg", "width": 10, "height": 8}],
+    "categories": [{"id": 3, "name": "car"}],
+    "annotations": [{"image_id": 1, "category_id": 3, "score": 0.5, "segmentation": [[2, 1, 6, 1, 6, 4, 2, 4]]},
+                    {"image_id": 1, "category_id": 3, "score": 0.9, "segmentation": [[0, 0, 2, 0, 0, 2]]}]})";
+  const cues::CocoMasks coco = cues::parse_coco_masks(text, "p.json");
+  contracts::CameraView cam;
+  cam.width = 10;
+  cam.height = 8;
+  cam.image_path = "/data/samples/CAM_FRONT/x.jpg";
+  const masks::MaskFile file = coco.masks_of(cam);
+  ASSERT_EQ(file.instances.size(), 2u);
+  EXPECT_FLOAT_EQ(file.instances[0].score, 0.9f);  // decreasing score
+  const cv::Mat1b square = masks::decode(file.instances[1].rle);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 10; ++x) EXPECT_EQ(square(y, x) != 0, x >= 2 && x <= 6 && y >= 1 && y <= 4) << x << "," << y;
+  EXPECT_EQ(masks::box_of(file.instances[1].rle), (std::array<float, 4>{2, 1, 7, 5}));
+  // The triangle (0,0)-(2,0)-(0,2): rows 0, 1, 2 cover columns 0-2, 0-1, 0.
+  const cv::Mat1b tri = masks::decode(file.instances[0].rle);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 10; ++x) EXPECT_EQ(tri(y, x) != 0, y <= 2 && x <= 2 - y) << x << "," << y;
+}
+
+TEST(CocoMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
+  const std::string head = R"({"images": [{"id": 7, "file_name": "samples/CAM_FRONT/a.jpg", "width": 6, "height": 4}],
+    "categories": [{"id": 1, "name": "car"}], "annotations": [)";
+  const auto ann = [&](const std::string& a) { return head + a + "]}"; };
+  const auto parse = [](const std::string& text) { return error_of([&] { cues::parse_coco_masks(text, "r.json"); }); };
+  // "5220;" is a 2 x 2 square of the 4 x 6 image (src/masks/README.md).
+  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": "5220;"}})")), "");
+  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": [5, 2, 2, 2, 13]}})")), "");
+  EXPECT_EQ(parse(ann(R"({"image_id": 8, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": "5220;"}})")),
+            "r.json: annotations[0].image_id: unknown image id 8 (not in \"images\")");
+  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 2, "score": 0.5, "segmentation": {"size": [4, 6], "counts": "5220;"}})")),
+            "r.json: annotations[0].category_id: unknown category id 2 of image 7 (\"samples/CAM_FRONT/a.jpg\") (not in \"categories\")");
+  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 5], "counts": "5220;"}})")),
+            "r.json: annotations[0].segmentation.size: segmentation size 4x5 (height x width) differs from image 7 "
+            "(\"samples/CAM_FRONT/a.jpg\")'s size 4x6");
+  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": "522"}})")),
+            "r.json: annotations[0].segmentation.counts: rle counts of image 7 (\"samples/CAM_FRONT/a.jpg\") add up to 9 pixels, not 4x6 = 24");
+  EXPECT_NE(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": "52 0;"}})"))
+                .find("r.json: annotations[0].segmentation.counts: rle counts of image 7 (\"samples/CAM_FRONT/a.jpg\") do not decode: character"),
+            std::string::npos);
+  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": [5, 2, 2]}})")),
+            "r.json: annotations[0].segmentation.counts: rle counts of image 7 (\"samples/CAM_FRONT/a.jpg\") add up to 9 pixels, not 4x6 = 24");
+  EXPECT_NE(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": [5, -2]}})"))
+                .find("r.json: annotations[0].segmentation.counts[1]"),
+            std::string::npos);
+  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": [[1, 1, 2, 2]]})")),
+            "r.json: annotations[0].segmentation[0]: a polygon of image 7 (\"samples/CAM_FRONT/a.jpg\") needs an even number of at least 6 "
+            "coordinates, got 4");
+  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": 3})")),
+            "r.json: annotations[0].segmentation: expected an RLE object or a list of polygons for image 7 (\"samples/CAM_FRONT/a.jpg\"), got number");
+  EXPECT_NE(parse(ann(R"({"image_id": 7, "category_id": 1, "score": "high", "segmentation": [[0, 0, 1, 0, 0, 1]]})")).find("r.json: annotations[0].score"),
+            std::string::npos);
+  EXPECT_NE(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 1.5, "segmentation": [[0, 0, 1, 0, 0, 1]]})")).find("out of range"),
+            std::string::npos);
+  EXPECT_NE(parse(ann(R"({"image_id": 7, "category_id": 1, "scor": 0.5})")).find("unknown key 'scor' (did you mean 'score'?)"), std::string::npos);
+  EXPECT_NE(parse(head).find("r.json: line"), std::string::npos);  // malformed JSON
+  EXPECT_NE(parse("[]").find("a bare results list"), std::string::npos);
+  EXPECT_NE(parse(R"({"images": [{"id": 1, "file_name": "a/x.jpg", "width": 6, "height": 4}, {"id": 2, "file_name": "b/x.jpg", "width": 6, "height": 4}],
+                      "categories": [], "annotations": []})")
+                .find("images[1].file_name: \"x.jpg\" also names image 1"),
+            std::string::npos);
+  EXPECT_NE(parse(R"({"images": [{"id": 1, "file_name": "x.jpg", "width": 0, "height": 4}], "categories": [], "annotations": []})")
+                .find("images[0].width: 0 is out of range"),
+            std::string::npos);
+
+  // Matching camera images: by file name (or token); a missing entry and a wrong size name the image.
+  const cues::CocoMasks ok = cues::parse_coco_masks(ann(""), "r.json");
+  contracts::CameraView cam;
+  cam.sample_data_token = *Token::parse("0123456789abcdef0123456789abcdef");
+  cam.width = 6;
+  cam.height = 4;
+  cam.image_path = "/d/samples/CAM_FRONT/a.jpg";
+  EXPECT_EQ(ok.masks_of(cam).instances.size(), 0u);
+  cam.width = 8;
+  EXPECT_EQ(error_of([&] { ok.masks_of(cam); }),
+            "r.json: image \"samples/CAM_FRONT/a.jpg\": image size 6x4 differs from the camera image's 8x4");
+  cam.image_path = "/d/samples/CAM_FRONT/b.jpg";
+  EXPECT_EQ(error_of([&] { ok.masks_of(cam); }),
+            "r.json: sample_data 0123456789abcdef0123456789abcdef: no image entry for it (file_name \"b.jpg\" or the token)");
+}
+
+TEST(PngMasks, TinyMaskFilesAsPngGiveTheFlattenedMasksAndTheirCues) {
+  sot::testing::ScratchDir dir("png-masks");
+  for (std::size_t i = 0; i < tiny().frames.size(); ++i)
+    for (std::size_t c = 0; c < tiny().frames[i].cameras.size(); ++c)
+      cues::write_png_masks(dir.str(), tiny().frames[i].cameras[c], tiny().files[i][c]);
+  const cues::MaskSource png = cues::MaskSource::parse("png:" + dir.str());
+  std::size_t masks = 0, overlapping = 0;
+  for (std::size_t i = 0; i < tiny().frames.size(); ++i) {
+    const auto loaded = cues::load_masks(tiny().frames[i], png);
+    std::vector<masks::MaskFile> flat;
+    for (std::size_t c = 0; c < loaded.size(); ++c) {
+      flat.push_back(sot::testing::flattened(tiny().files[i][c]));
+      expect_same_masks(loaded[c], flat.back());
+      masks += loaded[c].instances.size();
+      for (std::size_t m = 0; m < flat.back().instances.size(); ++m)
+        overlapping += flat.back().instances[m].rle.counts != tiny().files[i][c].instances[m].rle.counts;
+    }
+    const cues::CueConfig config;
+    sot::testing::expect_identical(cues::generate_cues(tiny().frames[i], loaded, config), cues::generate_cues(tiny().frames[i], flat, config));
+    if (overlapping == 0)  // without overlaps the PNGs hold exactly the files' masks
+      sot::testing::expect_identical(cues::generate_cues(tiny().frames[i], loaded, config),
+                                cues::generate_cues(tiny().frames[i], tiny().files[i], config));
+  }
+  EXPECT_GT(masks, 50u);
+  std::cout << "tiny: " << masks << " masks, " << overlapping << " of them lose pixels to an overlapping higher-scoring mask in a PNG\n";
+}
+
+TEST(PngMasks, SixteenBitImagesHoldMoreThan255Instances) {
+  sot::testing::ScratchDir dir("png-16");
+  contracts::CameraView cam;
+  cam.channel = "CAM_BACK";
+  cam.width = 40;
+  cam.height = 30;
+  cam.image_path = "/d/samples/CAM_BACK/z.jpg";
+  masks::MaskFile file;
+  file.width = 40;
+  file.height = 30;
+  for (int i = 0; i < 300; ++i) {
+    cv::Mat1b m(30, 40, std::uint8_t{0});
+    m(i / 40, i % 40) = 1;
+    masks::MaskInstance inst;
+    inst.label = i % 2 ? "car" : "pedestrian";
+    inst.score = 1.0f - static_cast<float>(i) / 1000.0f;
+    inst.rle = masks::encode(m);
+    file.instances.push_back(inst);
+  }
+  cues::write_png_masks(dir.str(), cam, file);
+  EXPECT_EQ(cv::imread(dir.str() + "/CAM_BACK/z.png", cv::IMREAD_UNCHANGED).depth(), CV_16U);
+  expect_same_masks(cues::read_png_masks(dir.str(), cam), file);
+}
+
+TEST(PngMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
+  sot::testing::ScratchDir dir("png-bad");
+  contracts::CameraView cam;
+  cam.channel = "CAM_FRONT";
+  cam.sample_data_token = *Token::parse("0123456789abcdef0123456789abcdef");
+  cam.width = 6;
+  cam.height = 4;
+  cam.image_path = "/d/samples/CAM_FRONT/a.jpg";
+  const cues::PngMaskPaths paths = cues::png_mask_paths(dir.str(), cam);
+  EXPECT_EQ(paths.png, dir.str() + "/CAM_FRONT/a.png");
+  EXPECT_EQ(paths.sidecar, dir.str() + "/CAM_FRONT/a.json");
+  const auto read = [&] { return error_of([&] { cues::read_png_masks(dir.str(), cam); }); };
+  EXPECT_NE(read().find(paths.png + ": cannot open file"), std::string::npos) << read();
+  const auto write_png = [&](const cv::Mat& image) {
+    std::vector<std::uint8_t> bytes;
+    cv::imencode(".png", image, bytes);
+    write_file_atomically(paths.png, std::string(bytes.begin(), bytes.end()));
+  };
+  cv::Mat1b ids(4, 6, std::uint8_t{0});
+  ids(1, 1) = 1;
+  ids(2, 3) = 2;
+  write_png(ids);
+  write_file_atomically(paths.sidecar, R"({"instances": [{"id": 1, "label": "car", "score": 0.4}, {"id": 2, "label": "truck", "score": 0.8}]})");
+  const masks::MaskFile file = cues::read_png_masks(dir.str(), cam);
+  ASSERT_EQ(file.instances.size(), 2u);
+  EXPECT_EQ(file.instances[0].label, "truck");  // decreasing score
+  EXPECT_EQ(masks::area(file.instances[1].rle), 1);
+  const std::string where = ": sample_data 0123456789abcdef0123456789abcdef: ";
+  write_file_atomically(paths.sidecar, R"({"instances": [{"id": 1, "label": "car", "score": 0.4}]})");
+  EXPECT_EQ(read(), paths.png + where + "pixel (3, 2) has instance id 2, which the sidecar " + paths.sidecar + " does not list");
+  write_file_atomically(paths.sidecar, R"({"instances": [{"id": 1, "label": "car", "score": 0.4}, {"id": 1, "label": "car", "score": 0.3}]})");
+  EXPECT_EQ(read(), paths.sidecar + ": instances[1].id: instance id 1 is given twice");
+  write_file_atomically(paths.sidecar, R"({"instances": [{"id": 1, "lable": "car", "score": 0.4}]})");
+  EXPECT_NE(read().find(paths.sidecar + ": instances[0]: unknown key 'lable'"), std::string::npos) << read();
+  write_png(cv::Mat1b(5, 6, std::uint8_t{0}));
+  EXPECT_EQ(read(), paths.png + where + "image is 6x5, the camera image is 6x4");
+  write_png(cv::Mat3b(4, 6, cv::Vec3b(0, 0, 0)));
+  EXPECT_EQ(read(), paths.png + where + "expected a single-channel 8- or 16-bit instance-id PNG, got 3 channel(s) of 8 bits");
+  write_file_atomically(paths.png, "\x89PNG\r\n\x1a\ntruncated");
+  EXPECT_EQ(read(), paths.png + where + "unreadable PNG (the decoder rejected it)");
+  write_file_atomically(paths.png, "GIF89a");
+  EXPECT_EQ(read(), paths.png + where + "not a PNG file (no PNG signature)");
+  EXPECT_NE(error_of([&] { cues::MaskSource::parse("png:" + dir.str() + "/nosuch"); }).find("not found or not a folder"), std::string::npos);
+}
+
+}  // namespace
