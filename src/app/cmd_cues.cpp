@@ -37,7 +37,7 @@ struct CuesOptions {
   std::string config_file, resolution, json_out, cache_dir;
   int lambda = -1, strategy = -1, threads = 0;  // -1: not given (the configuration's value)
   std::string association, export_format;
-  bool print_config = false;
+  bool print_config = false, cache_given = false;
 };
 
 struct KeyframeResult {
@@ -88,7 +88,7 @@ void run(const CuesOptions& o) {
   if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
   if (!o.resolution.empty()) sot::cues::parse_resolution(o.resolution, source.width, source.height);
   std::unique_ptr<sot::cues::CueCache> cache;
-  if (!o.cache_dir.empty()) cache = std::make_unique<sot::cues::CueCache>(o.cache_dir);
+  if (o.cache_given) cache = std::make_unique<sot::cues::CueCache>(o.cache_dir);
 
   sot::nuscenes::LoadOptions load;
   load.threads = o.threads;
@@ -206,7 +206,8 @@ const sot::app::RegisterCommand kCues(
       sub.add_option("--strategy", o->strategy, "sampling strategy 1, 2 or 3 (overrides the configuration)");
       sub.add_option("--association", o->association, "depth association: nearest, median, front, robust");
       sub.add_option("--resolution", o->resolution, "masks at WIDTHxHEIGHT (e.g. 800x450) with scaled intrinsics");
-      sub.add_option("--cache", o->cache_dir, "cue cache folder: cues stored per keyframe and configuration, read back by later runs");
+      sub.add_option("--cache", o->cache_dir, "cue cache folder: cues stored per keyframe and configuration, read back by later runs")
+          ->each([o](const std::string&) { o->cache_given = true; });
       sub.add_option("--json", o->json_out, "write a JSON summary (totals and per annotation counts) to this file");
       sub.add_option("--export", o->export_format,
                      "mvp: also write samples/LIDAR_TOP_VIRTUAL/<scan>.pcd.bin.pkl.npy per keyframe (the MVCTrack release's input)");

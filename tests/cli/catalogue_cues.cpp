@@ -7,11 +7,40 @@ namespace sot::catalogue {
 namespace {
 
 const std::string kCues = "cues --dataroot {root} --version {version} --split all --masks files";
+const std::string kCuesWith = "cues --dataroot {root} --version {version} --split all";  // + --masks
 const std::string kRender = "render-cues --dataroot {root} --version {version} --scene scene-0003 --masks oracle";
 
 const AddCases kCueCases({
     {"CuesUnknownMaskSource", "tiny", {}, "cues --dataroot {root} --version {version} --split all --masks nosuch", 2,
-     "--masks: expected files or oracle, got \"nosuch\""},
+     "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
+    {"CuesCocoEmptyName", "tiny", {}, kCuesWith + " --masks coco:", 2, "--masks: expected a file or folder after \"coco:\""},
+    {"CuesCocoMissingFile", "tiny", {}, kCuesWith + " --masks coco:{dir}/nosuch.json", 2, "{dir}/nosuch.json: cannot open file"},
+    {"CuesCocoIsADirectory", "tiny", {}, kCuesWith + " --masks coco:{dir}", 2, "is a directory"},
+    {"CuesCocoEmptyFile", "tiny", [](const Workspace& w) { w.write(w.dir / "r.json", ""); }, kCuesWith + " --masks coco:{dir}/r.json", 2,
+     "{dir}/r.json: line 1, column 0: malformed JSON"},
+    {"CuesCocoMalformed", "tiny", [](const Workspace& w) { w.write(w.dir / "r.json", "{\"images\": ["); },
+     kCuesWith + " --masks coco:{dir}/r.json", 2, "malformed JSON"},
+    {"CuesCocoWrongType", "tiny", [](const Workspace& w) { w.write(w.dir / "r.json", "{\"images\": 3, \"categories\": [], \"annotations\": []}"); },
+     kCuesWith + " --masks coco:{dir}/r.json", 2, "{dir}/r.json: images"},
+    {"CuesCocoHugeRunList", "tiny",
+     [](const Workspace& w) {
+       std::string runs = "[1";
+       for (int i = 0; i < 200000; ++i) runs += ",1";
+       w.write(w.dir / "r.json", "{\"images\": [{\"id\": 1, \"file_name\": \"a.jpg\", \"width\": 3, \"height\": 2}], \"categories\": "
+                                 "[{\"id\": 1, \"name\": \"car\"}], \"annotations\": [{\"image_id\": 1, \"category_id\": 1, \"score\": 1, "
+                                 "\"segmentation\": {\"size\": [2, 3], \"counts\": " + runs + "]}}]}");
+     },
+     kCuesWith + " --masks coco:{dir}/r.json", 2, "annotations[0].segmentation.counts: more runs than pixels in image 1 (\"a.jpg\")"},
+    {"CuesCocoNoEntryForACamera", "tiny",
+     [](const Workspace& w) { w.write(w.dir / "r.json", "{\"images\": [], \"categories\": [], \"annotations\": []}"); },
+     kCuesWith + " --masks coco:{dir}/r.json", 2, "{dir}/r.json: sample_data "},
+    {"CuesPngMissingFolder", "tiny", {}, kCuesWith + " --masks png:{dir}/nosuch", 2, "png: needs a folder of PNG instance images"},
+    {"CuesPngFolderIsAFile", "tiny", [](const Workspace& w) { w.write(w.dir / "f", "x"); }, kCuesWith + " --masks png:{dir}/f", 2,
+     "png: needs a folder"},
+    {"CuesPngMissingImage", "tiny", {}, kCuesWith + " --masks png:{dir}", 2, "cannot open file"},
+    {"CuesCacheIsAFile", "tiny", [](const Workspace& w) { w.write(w.dir / "f", "x"); }, kCues + " --cache {dir}/f", 2,
+     "{dir}/f: the cue cache must be a folder"},
+    {"CuesCacheEmptyName", "tiny", {}, kCues + " --cache ''", 2, "--cache: empty cache folder name"},
     {"CuesLambdaZero", "tiny", {}, kCues + " --lambda 0", 2, "lambda: 0 is out of range (must be 1..100000)"},
     {"CuesLambdaHuge", "tiny", {}, kCues + " --lambda 1000000000", 2, "lambda: 1000000000 is out of range"},
     {"CuesLambdaNan", "tiny", {}, kCues + " --lambda nan", 2, "--lambda"},

@@ -9,10 +9,33 @@
 
 #include <nlohmann/json.hpp>
 
+#include "datasets/nuscenes/frames.hpp"
+#include "src/core/atomic_file.hpp"
+#include "src/cues/keyframes.hpp"
+#include "src/cues/mask_source.hpp"
+#include "tests/cues/mask_export.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace {
+
+namespace nuscenes_free {  // the tiny dataset's frames and mask files, read through the library
+struct TinyMasks {
+  std::vector<sot::contracts::Frame> frames;
+  std::vector<std::vector<sot::masks::MaskFile>> files;
+};
+TinyMasks tiny_masks() {
+  const auto d = sot::nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
+  std::vector<std::string> scenes;
+  for (const auto& s : d.tables().scene) scenes.push_back(s.name);
+  TinyMasks out;
+  for (const auto& k : sot::cues::cue_keyframes(d, scenes)) {
+    out.frames.push_back(sot::nuscenes::make_frame(d, k.frame));
+    out.files.push_back(sot::cues::load_masks(out.frames.back(), sot::cues::MaskSource{}));
+  }
+  return out;
+}
+}  // namespace nuscenes_free
 
 const std::string kCues = std::string(SOTBENCH_BINARY) + " cues --dataroot " + SOTBENCH_TINY_ROOT +
                           " --version v1.0-synth-tiny --split all";
@@ -108,6 +131,39 @@ TEST(CliCues, WrongOrMissingMaskFileIsOneErrorLine) {
   r = sot::testing::run_command(cues);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(front[0].string()), std::string::npos) << r.output;
+}
+
+// The cue cache: a cold run stores every keyframe, a warm run reads them all, and both give the
+// summary of a run without cache, byte for byte. The tiny mask files as a COCO results file
+// (--masks coco:FILE) give that summary too (but for the source's name).
+TEST(CliCues, CacheAndCocoSourceGiveTheSameSummary) {
+  sot::testing::ScratchDir dir("cli-cues-cache");
+  const std::string plain = dir.str() + "/plain.json", cold = dir.str() + "/cold.json", warm = dir.str() + "/warm.json";
+  const std::string cache = " --cache " + dir.str() + "/cache";
+  auto r = sot::testing::run_command(kCues + " --json " + plain);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = sot::testing::run_command(kCues + cache + " --json " + cold);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("0 keyframes read, 20 generated"), std::string::npos) << r.output;
+  r = sot::testing::run_command(kCues + cache + " --threads 2 --json " + warm);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("20 keyframes read, 0 generated"), std::string::npos) << r.output;
+  EXPECT_EQ(slurp(plain), slurp(cold));
+  EXPECT_EQ(slurp(plain), slurp(warm));
+  r = sot::testing::run_command(kCues + cache + " --lambda 60 --json " + warm);  // another configuration: new entries
+  EXPECT_NE(r.output.find("0 keyframes read, 20 generated"), std::string::npos) << r.output;
+
+  const nuscenes_free::TinyMasks tiny = nuscenes_free::tiny_masks();
+  const std::string coco = dir.str() + "/results.json";
+  sot::write_file_atomically(coco, sot::testing::coco_dict_of(tiny.frames, tiny.files).dump());
+  const std::string from_coco = dir.str() + "/coco.json";
+  r = sot::testing::run_command(kCues + " --masks coco:" + coco + " --json " + from_coco);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto a = nlohmann::json::parse(slurp(plain)), b = nlohmann::json::parse(slurp(from_coco));
+  EXPECT_EQ(b["masks_source"], "coco:" + coco);
+  b["masks_source"] = a["masks_source"];
+  EXPECT_EQ(a, b);
+  EXPECT_GT(a["cues"].get<int>(), 1000);
 }
 
 }  // namespace

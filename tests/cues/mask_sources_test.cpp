@@ -177,12 +177,13 @@ TEST(CocoMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
 
 TEST(PngMasks, TinyMaskFilesAsPngGiveTheFlattenedMasksAndTheirCues) {
   sot::testing::ScratchDir dir("png-masks");
-  for (std::size_t i = 0; i < tiny().frames.size(); ++i)
+  const std::size_t frames = 6;  // of 20: PNG writing is the slow part
+  for (std::size_t i = 0; i < frames; ++i)
     for (std::size_t c = 0; c < tiny().frames[i].cameras.size(); ++c)
       cues::write_png_masks(dir.str(), tiny().frames[i].cameras[c], tiny().files[i][c]);
   const cues::MaskSource png = cues::MaskSource::parse("png:" + dir.str());
   std::size_t masks = 0, overlapping = 0;
-  for (std::size_t i = 0; i < tiny().frames.size(); ++i) {
+  for (std::size_t i = 0; i < frames; ++i) {
     const auto loaded = cues::load_masks(tiny().frames[i], png);
     std::vector<masks::MaskFile> flat;
     for (std::size_t c = 0; c < loaded.size(); ++c) {
@@ -198,8 +199,9 @@ TEST(PngMasks, TinyMaskFilesAsPngGiveTheFlattenedMasksAndTheirCues) {
       sot::testing::expect_identical(cues::generate_cues(tiny().frames[i], loaded, config),
                                 cues::generate_cues(tiny().frames[i], tiny().files[i], config));
   }
-  EXPECT_GT(masks, 50u);
-  std::cout << "tiny: " << masks << " masks, " << overlapping << " of them lose pixels to an overlapping higher-scoring mask in a PNG\n";
+  EXPECT_GT(masks, 30u);
+  EXPECT_GT(overlapping, 0u);  // the flattening is exercised
+  std::cout << "tiny, first 6 keyframes: " << masks << " masks, " << overlapping << " of them lose pixels to an overlapping higher-scoring mask in a PNG\n";
 }
 
 TEST(PngMasks, SixteenBitImagesHoldMoreThan255Instances) {

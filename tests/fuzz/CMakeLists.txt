@@ -22,5 +22,6 @@ sotbench_add_fuzzer(fuzz_mask_file fuzz_mask_file.cpp sotbench_masks)
 sotbench_add_fuzzer(fuzz_rle fuzz_rle.cpp sotbench_masks)
 sotbench_add_fuzzer(fuzz_records_jsonl fuzz_records_jsonl.cpp sotbench_contracts)
 sotbench_add_fuzzer(fuzz_records_csv fuzz_records_csv.cpp sotbench_contracts)
+sotbench_add_fuzzer(fuzz_coco_masks fuzz_coco_masks.cpp sotbench_cues)
 
 add_custom_target(fuzzers DEPENDS ${SOTBENCH_FUZZERS})
