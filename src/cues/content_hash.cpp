@@ -14,9 +14,11 @@ std::string Hash128::hex() const {
   return text;
 }
 
+// Per word, two independent multiply-rotate lanes (each step a bijection of the lane for a fixed
+// word, so a changed word always changes both lanes); splitmix64 finalises them in digest().
 void ContentHash::word(std::uint64_t w) {
-  a_ = splitmix64(a_ ^ w);
-  b_ = splitmix64(b_ + std::rotl(w, 29) + 0x9E3779B97F4A7C15ull);
+  a_ = std::rotl((a_ ^ w) * 0x9E3779B97F4A7C15ull, 31);
+  b_ = std::rotl((b_ + w) * 0xC2B2AE3D27D4EB4Full, 27) ^ w;
 }
 
 static_assert(std::endian::native == std::endian::little, "the cache key reads bytes as little-endian words");

@@ -1,6 +1,6 @@
 #pragma once
-// A 128-bit content hash (two splitmix64 lanes over 8-byte little-endian words, the byte count
-// mixed in at the end), the key of the cue cache. Not cryptographic: it tells changed inputs
+// A 128-bit content hash (two multiply-rotate lanes over 8-byte little-endian words, the byte
+// count mixed in at the end, finalised with splitmix64), the key of the cue cache. Not cryptographic: it tells changed inputs
 // apart, it does not resist someone forging a collision.
 #include <cstdint>
 #include <string>

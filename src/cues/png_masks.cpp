@@ -22,6 +22,41 @@ namespace {
 
 constexpr std::string_view kPngSignature("\x89PNG\r\n\x1a\n", 8);
 
+std::uint32_t crc32(std::string_view bytes) {
+  static const std::array<std::uint32_t, 256> table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t n = 0; n < 256; ++n) {
+      std::uint32_t c = n;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[n] = c;
+    }
+    return t;
+  }();
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (const char ch : bytes) c = table[(c ^ static_cast<unsigned char>(ch)) & 0xFF] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+std::uint32_t big_endian(std::string_view b) {
+  return static_cast<std::uint32_t>(static_cast<unsigned char>(b[0])) << 24 | static_cast<std::uint32_t>(static_cast<unsigned char>(b[1])) << 16 |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(b[2])) << 8 | static_cast<std::uint32_t>(static_cast<unsigned char>(b[3]));
+}
+
+/// The PNG's chunk structure (lengths, CRCs, IEND last) before libpng sees it, so a truncated or
+/// damaged file is one error of ours rather than libpng's messages on stderr. "" when intact.
+std::string png_structure_problem(std::string_view png) {
+  std::size_t at = kPngSignature.size();
+  while (at + 12 <= png.size()) {
+    const std::uint32_t length = big_endian(png.substr(at, 4));
+    if (length > png.size() - at - 12) return "truncated (a chunk runs past the end of the file)";
+    const std::string_view typed = png.substr(at + 4, 4 + length);
+    if (crc32(typed) != big_endian(png.substr(at + 8 + length, 4))) return "damaged (chunk " + std::to_string(at) + ": CRC mismatch)";
+    at += 12 + length;
+    if (typed.substr(0, 4) == "IEND") return at == png.size() ? "" : "data after the IEND chunk";
+  }
+  return "truncated (no IEND chunk)";
+}
+
 struct SidecarInstance {
   int id = 0;
   std::string label;
@@ -117,6 +152,8 @@ masks::MaskFile parse_png_masks(std::string_view png, std::string_view sidecar, 
                                 const contracts::CameraView& camera) {
   const std::string where = "sample_data " + camera.sample_data_token.str();
   if (png.substr(0, kPngSignature.size()) != kPngSignature) throw InputError(paths.png, where, "not a PNG file (no PNG signature)");
+  if (const std::string problem = png_structure_problem(png); !problem.empty())
+    throw InputError(paths.png, where, "unreadable PNG: " + problem);
   const std::vector<std::uint8_t> buffer(png.begin(), png.end());
   cv::Mat image;
   try {
@@ -142,7 +179,8 @@ masks::MaskFile parse_png_masks(std::string_view png, std::string_view sidecar, 
 
 masks::MaskFile read_png_masks(const std::string& dir, const contracts::CameraView& camera) {
   const PngMaskPaths paths = png_mask_paths(dir, camera);
-  return parse_png_masks(read_file(paths.png), read_file(paths.sidecar), paths, camera);
+  const std::string png = read_file(paths.png);  // the PNG's errors first
+  return parse_png_masks(png, read_file(paths.sidecar), paths, camera);
 }
 
 Hash128 png_masks_fingerprint(const std::string& dir, const contracts::CameraView& camera) {

@@ -261,13 +261,23 @@ TEST(PngMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
   write_file_atomically(paths.sidecar, R"({"instances": [{"id": 1, "label": "car", "score": 0.4}, {"id": 1, "label": "car", "score": 0.3}]})");
   EXPECT_EQ(read(), paths.sidecar + ": instances[1].id: instance id 1 is given twice");
   write_file_atomically(paths.sidecar, R"({"instances": [{"id": 1, "lable": "car", "score": 0.4}]})");
-  EXPECT_NE(read().find(paths.sidecar + ": instances[0]: unknown key 'lable'"), std::string::npos) << read();
+  EXPECT_NE(read().find(paths.sidecar + ": instances[0].lable: unknown key 'lable'"), std::string::npos) << read();
   write_png(cv::Mat1b(5, 6, std::uint8_t{0}));
   EXPECT_EQ(read(), paths.png + where + "image is 6x5, the camera image is 6x4");
   write_png(cv::Mat3b(4, 6, cv::Vec3b(0, 0, 0)));
   EXPECT_EQ(read(), paths.png + where + "expected a single-channel 8- or 16-bit instance-id PNG, got 3 channel(s) of 8 bits");
-  write_file_atomically(paths.png, "\x89PNG\r\n\x1a\ntruncated");
-  EXPECT_EQ(read(), paths.png + where + "unreadable PNG (the decoder rejected it)");
+  write_file_atomically(paths.png, std::string("\x89PNG\r\n\x1a\n\0\0\x10\0IHDRtruncated", 25));
+  EXPECT_EQ(read(), paths.png + where + "unreadable PNG: truncated (a chunk runs past the end of the file)");
+  {
+    std::vector<std::uint8_t> bytes;
+    cv::imencode(".png", ids, bytes);
+    std::string png(bytes.begin(), bytes.end());
+    write_file_atomically(paths.png, png.substr(0, png.size() - 12));  // without IEND
+    EXPECT_EQ(read(), paths.png + where + "unreadable PNG: truncated (no IEND chunk)");
+    png[40] = static_cast<char>(png[40] ^ 0x10);
+    write_file_atomically(paths.png, png);
+    EXPECT_NE(read().find("unreadable PNG: damaged (chunk"), std::string::npos) << read();
+  }
   write_file_atomically(paths.png, "GIF89a");
   EXPECT_EQ(read(), paths.png + where + "not a PNG file (no PNG signature)");
   EXPECT_NE(error_of([&] { cues::MaskSource::parse("png:" + dir.str() + "/nosuch"); }).find("not found or not a folder"), std::string::npos);
