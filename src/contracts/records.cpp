@@ -10,27 +10,10 @@
 #include "src/contracts/records_parse.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 #include "src/core/transform.hpp"
 
 namespace sot::contracts {
-
-std::string quote_for_error(std::string_view value, std::size_t max_bytes) {
-  std::string out = "'";
-  const std::size_t n = std::min(value.size(), max_bytes);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(value[i]);
-    if (c >= 0x20 && c < 0x7f && c != '\\') {
-      out += static_cast<char>(c);
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(c));
-      out += buf;
-    }
-  }
-  out += '\'';
-  if (value.size() > max_bytes) out += "... (" + std::to_string(value.size()) + " bytes)";
-  return out;
-}
 
 namespace detail {
 

@@ -76,8 +76,4 @@ std::string format_record_jsonl(const TrackRecordOut& record);
 std::string csv_header(const std::vector<std::string>& var_names);
 std::string format_record_csv(const TrackRecordOut& record, const std::vector<std::string>& var_names);
 
-/// A value as it may appear in an error message: printable ASCII kept, other bytes as \xNN,
-/// cut after `max_bytes` with the full length said ("... (1048576 bytes)").
-std::string quote_for_error(std::string_view value, std::size_t max_bytes = 64);
-
 }  // namespace sot::contracts

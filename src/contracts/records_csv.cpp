@@ -7,6 +7,7 @@
 #include "src/contracts/records.hpp"
 #include "src/contracts/records_parse.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 
 namespace sot::contracts {
 namespace {

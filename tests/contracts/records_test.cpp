@@ -73,20 +73,20 @@ TEST(Records, FormatRoundTripsBitForBit) {
 }
 
 TEST(Records, BadJsonLinesNameTheLine) {
-  EXPECT_EQ(error_jsonl(record() + "\n" + record(",\"score\":0.9")), "p.jsonl: line 2: unknown field 'score'");
+  EXPECT_EQ(error_jsonl(record() + "\n" + record(",\"score\":0.9")), "p.jsonl: line 2: unknown field \"score\"");
   EXPECT_EQ(error_jsonl(record("", "[1.9,0,1.6]")), "p.jsonl: line 1: size [w, l, h] has a value <= 0 (degenerate box)");
   EXPECT_EQ(error_jsonl(record("", "[1.9,4.5]")), "p.jsonl: line 1: field 'size' must be an array of 3 numbers");
   EXPECT_EQ(error_jsonl(std::string(1, '\n').append(record("", "[1.9,NaN,1.6]"))).substr(0, 33), "p.jsonl: line 2: malformed JSON: ");
   EXPECT_EQ(error_jsonl(record(",\"tracker\":\"a\",\"tracker\":\"b\"")), "p.jsonl: line 1: field 'tracker' appears twice");
   EXPECT_EQ(error_jsonl(record(",\"yaw\":0.5")), "p.jsonl: line 1: give exactly one of 'rotation' [w, x, y, z] and 'yaw'");
-  EXPECT_EQ(error_jsonl("{\"tracklet_token\":\"xyz\"}"), "p.jsonl: line 1: field 'tracklet_token' is not a 32-hex token: 'xyz'");
+  EXPECT_EQ(error_jsonl("{\"tracklet_token\":\"xyz\"}"), "p.jsonl: line 1: field 'tracklet_token' is not a 32-hex token: \"xyz\"");
   EXPECT_EQ(error_jsonl(record() + " 5").substr(0, 33), "p.jsonl: line 1: malformed JSON: ");
   std::string bad_rot = record();
   bad_rot.replace(bad_rot.find("[1,0,0,0]"), 9, "[2,0,0,0]");
   EXPECT_EQ(error_jsonl(bad_rot), "p.jsonl: line 1: rotation is not a finite unit quaternion [w, x, y, z]");
   std::string no_sample = record();
   no_sample.replace(no_sample.find("\"sample_token\""), 14, "\"sample\"");
-  EXPECT_EQ(error_jsonl(no_sample), "p.jsonl: line 1: unknown field 'sample'");
+  EXPECT_EQ(error_jsonl(no_sample), "p.jsonl: line 1: unknown field \"sample\"");
 }
 
 TEST(Records, ParsesCsv) {
@@ -108,12 +108,12 @@ TEST(Records, BadCsvNamesTheLine) {
   const std::string good = kT + "," + kS + ",1,2,3,1.9,4.5,1.6,1,0,0,0\n";
   EXPECT_EQ(error_csv(header + good), "no error");
   EXPECT_EQ(error_csv("tracklet_token,sample_token,x,y,z,w,l,h,qw,qx,qy,qz,score\n"),
-            "p.csv: line 1 (header): unknown column 'score'");
+            "p.csv: line 1 (header): unknown column \"score\"");
   EXPECT_EQ(error_csv(header + good + kT + "," + kS + ",1,2,nan,1.9,4.5,1.6,1,0,0,0\n"),
             "p.csv: line 3: column 'z' is not finite");
   EXPECT_EQ(error_csv(header + kT + "," + kS + ",1,2,3,1.9,4.5\n"), "p.csv: line 2: has 7 fields, the header has 12");
   EXPECT_EQ(error_csv(header + kT + "," + kS + ",1,2,3,1.9,4.5,abc,1,0,0,0\n"),
-            "p.csv: line 2: column 'h' is not a number: 'abc'");
+            "p.csv: line 2: column 'h' is not a number: \"abc\"");
   EXPECT_EQ(error_csv("tracklet_token,sample_token,x,y,z,w,l,h\n"),
             "p.csv: line 1 (header): give either the columns qw, qx, qy, qz or the column yaw");
 }
@@ -167,17 +167,17 @@ TEST(Records, CuePointCountsAreBoundedInBothFormats) {
 // Issue 7 item 10: a control character would break the Markdown row and the CSV / LaTeX comments.
 TEST(Records, ControlCharactersInNamesAreRejectedWithTheLine) {
   EXPECT_EQ(error_jsonl(record() + "\n" + record(",\"tracker\":\"MVC\\nTrack\"")),
-            "p.jsonl: line 2: field 'tracker' contains a control character (byte 3): 'MVC\\x0aTrack'");
-  EXPECT_EQ(error_jsonl(record(",\"variant\":\"a\\u0007\"")), "p.jsonl: line 1: field 'variant' contains a control character (byte 1): 'a\\x07'");
+            "p.jsonl: line 2: field 'tracker' contains a control character (byte 3): \"MVC\\nTrack\"");
+  EXPECT_EQ(error_jsonl(record(",\"variant\":\"a\\u0007\"")), "p.jsonl: line 1: field 'variant' contains a control character (byte 1): \"a\\x07\"");
   EXPECT_EQ(error_jsonl(record(",\"vars\":{\"cu\\tes\":\"on\"}")),
-            "p.jsonl: line 1: field 'vars name' contains a control character (byte 2): 'cu\\x09es'");
+            "p.jsonl: line 1: field 'vars name' contains a control character (byte 2): \"cu\\tes\"");
   EXPECT_EQ(error_jsonl(record(",\"vars\":{\"cues\":\"o\\rn\"}")),
-            "p.jsonl: line 1: field 'vars.cues' contains a control character (byte 1): 'o\\x0dn'");
+            "p.jsonl: line 1: field 'vars.cues' contains a control character (byte 1): \"o\\rn\"");
   const std::string header = "tracker,tracklet_token,sample_token,x,y,z,w,l,h,yaw\n";
   EXPECT_EQ(error_csv(header + "a\tb," + kT + "," + kS + ",1,2,3,1.9,4.5,1.6,0\n"),
-            "p.csv: line 2: field 'tracker' contains a control character (byte 1): 'a\\x09b'");
+            "p.csv: line 2: field 'tracker' contains a control character (byte 1): \"a\\tb\"");
   EXPECT_EQ(error_csv(header + "\"a\x7f\"," + kT + "," + kS + ",1,2,3,1.9,4.5,1.6,0\n"),
-            "p.csv: line 2: field 'tracker' contains a control character (byte 1): 'a\\x7f'");
+            "p.csv: line 2: field 'tracker' contains a control character (byte 1): \"a\\x7f\"");
 }
 
 // Issue 7 item 12: names are bounded, and the error says the limit.
@@ -185,14 +185,14 @@ TEST(Records, NamesAreAtMost256Bytes) {
   const std::string ok(256, 'n'), long_name(257, 'n');
   EXPECT_EQ(parse_records_jsonl(record(",\"tracker\":\"" + ok + "\""), "p.jsonl", "d").runs[0].tracker, ok);
   const std::string msg = error_jsonl(record(",\"tracker\":\"" + long_name + "\""));
-  EXPECT_EQ(msg.substr(0, msg.find(": '")), "p.jsonl: line 1: field 'tracker' is 257 bytes long, the limit is 256");
-  EXPECT_NE(msg.find("... (257 bytes)"), std::string::npos) << msg;
+  EXPECT_EQ(msg.substr(0, msg.find(": \"")), "p.jsonl: line 1: field 'tracker' is 257 bytes long, the limit is 256");
+  EXPECT_NE(msg.find("...\" (257 bytes)"), std::string::npos) << msg;
   EXPECT_LT(msg.size(), 200u);
   const std::string csv = error_csv("variant,tracklet_token,sample_token,x,y,z,w,l,h,yaw\n" + long_name + "," + kT + "," + kS +
                                     ",1,2,3,1.9,4.5,1.6,0\n");
-  EXPECT_EQ(csv.substr(0, csv.find(": '")), "p.csv: line 2: field 'variant' is 257 bytes long, the limit is 256");
+  EXPECT_EQ(csv.substr(0, csv.find(": \"")), "p.csv: line 2: field 'variant' is 257 bytes long, the limit is 256");
   const std::string var = error_jsonl(record(",\"vars\":{\"cues\":\"" + long_name + "\"}"));
-  EXPECT_EQ(var.substr(0, var.find(": '")), "p.jsonl: line 1: field 'vars.cues' is 257 bytes long, the limit is 256");
+  EXPECT_EQ(var.substr(0, var.find(": \"")), "p.jsonl: line 1: field 'vars.cues' is 257 bytes long, the limit is 256");
 }
 
 // Issue 7 item 14: values echoed in errors are cut and escaped (a binary header stays one
@@ -200,8 +200,8 @@ TEST(Records, NamesAreAtMost256Bytes) {
 TEST(Records, ErrorsEscapeAndCutTheValuesTheyEcho) {
   const std::string binary = std::string("\x01\x02\xff\x1b[31m", 8) + std::string(1000, 'A');
   const std::string msg = error_csv(binary + ",tracklet_token\n");
-  EXPECT_EQ(msg.rfind("p.csv: line 1 (header): unknown column '\\x01\\x02\\xff\\x1b[31mAAA", 0), 0u) << msg;
-  EXPECT_NE(msg.find("... (1008 bytes)"), std::string::npos) << msg;
+  EXPECT_EQ(msg.rfind("p.csv: line 1 (header): unknown column \"\\x01\\x02\\xff\\x1b[31mAAA", 0), 0u) << msg;
+  EXPECT_NE(msg.find("...\" (1008 bytes)"), std::string::npos) << msg;
   EXPECT_LT(msg.size(), 160u);
   for (const char c : msg) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << static_cast<int>(c);
   // A huge token is cut too.
@@ -209,8 +209,7 @@ TEST(Records, ErrorsEscapeAndCutTheValuesTheyEcho) {
   EXPECT_LT(tok.size(), 200u);
   EXPECT_NE(tok.find("(1000000 bytes)"), std::string::npos);
   // The header is named by its own line, after blank lines.
-  EXPECT_EQ(error_csv("\n\nnope\n"), "p.csv: line 3 (header): unknown column 'nope'");
-  EXPECT_EQ(quote_for_error("a\\b"), "'a\\x5cb'");
+  EXPECT_EQ(error_csv("\n\nnope\n"), "p.csv: line 3 (header): unknown column \"nope\"");
 }
 
 // Defect 1 of issue 8: a near-unit quaternion (|norm - 1| <= 1e-12) is kept bit for bit, another

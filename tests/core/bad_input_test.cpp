@@ -47,6 +47,20 @@ TEST(QuoteForError, EscapesControlBytesAndCutsLongValues) {
   EXPECT_EQ(sot::quote_for_error(utf8), "\"" + std::string(79, 'a') + "...\" (85 bytes)");
 }
 
+TEST(QuoteForError, KeepsWellFormedUtf8AndEscapesOtherBytes) {
+  EXPECT_EQ(sot::quote_for_error("Stra\xc3\x9f" "e \xe2\x82\xac \xf0\x9f\x9a\x97"), "\"Stra\xc3\x9f" "e \xe2\x82\xac \xf0\x9f\x9a\x97\"");
+  // A binary header: lone continuation bytes, invalid lead bytes, a truncated sequence, an overlong
+  // form and an encoded surrogate are escaped byte by byte.
+  EXPECT_EQ(sot::quote_for_error(std::string("\x01\x02\x7f\xfe\xff\x80", 6)), "\"\\x01\\x02\\x7f\\xfe\\xff\\x80\"");
+  EXPECT_EQ(sot::quote_for_error("\xc3"), "\"\\xc3\"");
+  EXPECT_EQ(sot::quote_for_error("\xc0\xaf"), "\"\\xc0\\xaf\"");
+  EXPECT_EQ(sot::quote_for_error("\xed\xa0\x80"), "\"\\xed\\xa0\\x80\"");
+  // A long run of continuation bytes is cut where the limit says, not walked back to nothing.
+  const std::string q = sot::quote_for_error(std::string(200, '\x80'));
+  EXPECT_EQ(q.substr(0, 9), "\"\\x80\\x80");
+  EXPECT_EQ(q.size(), 1 + 80 * 4 + 4 + std::string(" (200 bytes)").size());
+}
+
 TEST_F(BadInput, ReadFileNamesADirectory) {
   EXPECT_EQ(message_of([&] { sot::read_file(dir.string()); }), dir.string() + ": is a directory (expected a file)");
   EXPECT_EQ(message_of([&] { sot::read_file((dir / "none").string()); }),

@@ -150,10 +150,10 @@ TEST_F(CliEval, BadRecordFilesAreOneErrorLine) {
       {"cues.csv", header + first_tracklet + "," + std::string(32, 'a') + ",1,2,3,1,1,1,0,3e9\n",
        "cues.csv: line 2: num_points_with_cues must be an integer in 0..100000000"},
       {"control.jsonl", [&] { std::string t; for (const auto& l : with_tracker) t += l + "\n"; return t; }(),
-       "control.jsonl: line 3: field 'tracker' contains a control character (byte 1): 'G\\x0aT'"},
+       "control.jsonl: line 3: field 'tracker' contains a control character (byte 1): \"G\\nT\""},
       {"long.jsonl", [&] { std::string t; for (const auto& l : long_name) t += l + "\n"; return t; }(),
        "long.jsonl: line 2: field 'tracker' is 300 bytes long, the limit is 256"},
-      {"binary.csv", std::string("\x01\x02\x7f\xfe", 4) + ",x\n", "binary.csv: line 1 (header): unknown column '\\x01\\x02\\x7f\\xfe'"},
+      {"binary.csv", std::string("\x01\x02\x7f\xfe", 4) + ",x\n", "binary.csv: line 1 (header): unknown column \"\\x01\\x02\\x7f\\xfe\""},
   };
   for (const auto& c : cases) {
     const std::string path = (dir / c.name).string();
