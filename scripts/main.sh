@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job: build sotbench (Release), generate the default dataset (the `mini` preset, 10 scenes
 # with official val scene names), build the protocol's tracklets on it, generate its virtual cues
-# (totals and points per annotation, raw and with cues) and evaluate every run found under
-# results/runs/ (tracker predictions), printing the tables.
+# (totals and points per annotation, raw and with cues), the paper's Fig. 1 (stats) and the depth
+# associations' quality (cue-quality), and evaluate every run found under results/runs/ (tracker
+# predictions), printing the tables.
 # Environment: DATA_DIR (default data/), PRESET (default mini), SEED (default 0), BUILD_DIR (default build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,6 +36,12 @@ echo "== protocol fingerprint (split val) =="
 
 echo "== virtual cues (MVCP; the simulated segmentor's mask files; default cue configuration) =="
 "$sotbench" cues --dataroot "$data" --version "$version" --split val --masks files --json "$out/cues.json"
+
+echo "== points per annotation, raw and with cues (the paper's Fig. 1): $out/fig1.png, $out/stats.json =="
+"$sotbench" stats --dataroot "$data" --version "$version" --split val --cues default --masks files --png "$out/fig1.png" --json "$out/stats.json"
+
+echo "== depth associations: cues on their own object's box ($out/associations.json) =="
+"$sotbench" cue-quality --dataroot "$data" --version "$version" --split val --masks files oracle --json "$out/associations.json"
 
 echo "== experiments =="
 shopt -s nullglob

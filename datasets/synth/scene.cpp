@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <tuple>
 
 #include "datasets/nuscenes/dataset.hpp"
@@ -78,6 +79,15 @@ class PointGrid {
 struct PendingAnnotation {
   int keyframe = 0;
   nuscenes::SampleAnnotation record;
+};
+
+// A camera's mask file, written once the scene's sample_annotation tokens are known (each mask
+// names the annotation it shows).
+struct PendingMasks {
+  std::string path;
+  masks::MaskFile file;
+  std::vector<int> source_agent;  // per instance (-1: a false positive)
+  int keyframe = 0;
 };
 
 }  // namespace
@@ -208,6 +218,7 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
   const std::string pcd_ext = ".pcd.bin";
 
   RenderedView view;  // buffers reused by every camera of the scene
+  std::vector<PendingMasks> pending_masks;
   for (int k = 0; k < job.keyframes; ++k) {
     const std::int64_t ts = T.sample[static_cast<std::size_t>(k)].timestamp;
     const double t = static_cast<double>(ts - job.start_us) * 1e-6;
@@ -298,15 +309,14 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
           objects[a].segmentor_class = world.agents[a].segmentor_class;
           objects[a].distance = (world.agents[a].box_at(tc).center - cam_pos).norm();
         }
-        masks::MaskFile mf = simulate_segmentor(view, objects, seg_params,
-                                                derive_seed(scene_seed, {3, static_cast<std::uint64_t>(k), c}));
-        mf.sample_data_token = T.sample_data[sd].token.str();
-        mf.width = cam.width;
-        mf.height = cam.height;
+        SegmentorOutput seg = simulate_segmentor_with_sources(view, objects, seg_params,
+                                                              derive_seed(scene_seed, {3, static_cast<std::uint64_t>(k), c}));
+        seg.masks.sample_data_token = T.sample_data[sd].token.str();
+        seg.masks.width = cam.width;
+        seg.masks.height = cam.height;
         out.times.segment_ms += ms_since(t_seg);
-        auto t_write = Clock::now();
-        masks::write_mask_file(options_.dataroot + "/" + masks::mask_path_for(image_file), mf);
-        out.times.write_ms += ms_since(t_write);
+        pending_masks.push_back({options_.dataroot + "/" + masks::mask_path_for(image_file), std::move(seg.masks),
+                                 std::move(seg.source_agent), k});
       }
       if (images_) {
         auto t_jpeg = Clock::now();
@@ -368,6 +378,7 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
   }
 
   // Instances: one per run of consecutive annotated keyframes of an agent that is seen at least once.
+  std::vector<std::map<int, Token>> annotation_of(world.agents.size());  // agent -> keyframe -> token
   for (std::size_t a = 0; a < world.agents.size(); ++a) {
     const auto& list = per_agent[a];
     std::size_t begin = 0;
@@ -388,6 +399,7 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
           nuscenes::SampleAnnotation rec = list[i].record;
           rec.token = tokens_("sample_annotation", scene_idx, T.sample_annotation.size());
           rec.instance_token = inst.token;
+          annotation_of[a][list[i].keyframe] = rec.token;
           if (i > begin) {
             rec.prev = T.sample_annotation.back().token;
             T.sample_annotation.back().next = rec.token;
@@ -401,6 +413,19 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
       begin = run_end;
     }
   }
+  // The mask files, each mask naming the annotation of the agent it shows (none for a false
+  // positive or an agent not annotated at that keyframe).
+  auto t_write = Clock::now();
+  for (PendingMasks& m : pending_masks) {
+    for (std::size_t i = 0; i < m.file.instances.size(); ++i) {
+      const int a = m.source_agent[i];
+      if (a < 0) continue;
+      const auto& tokens = annotation_of[static_cast<std::size_t>(a)];
+      if (const auto it = tokens.find(m.keyframe); it != tokens.end()) m.file.instances[i].annotation = it->second.str();
+    }
+    masks::write_mask_file(m.path, m.file);
+  }
+  out.times.write_ms += ms_since(t_write);
   T.scene.push_back(scene);
   return out;
 }

@@ -69,6 +69,7 @@ struct Candidate {
   float score = 0.0f;
   cv::Rect box;       // the predicted box (clipped to the image)
   cv::Mat1b mask;     // inside `box`
+  int agent = -1;     // the agent id it shows (-1: a false positive)
 };
 
 int find_root(std::vector<int>& parent, int i) {
@@ -205,12 +206,18 @@ bool false_positive(const RenderedView& view, const SegmentorParams& p, Stream& 
 
 masks::MaskFile simulate_segmentor(const RenderedView& view, const std::vector<ViewObject>& objects,
                                    const SegmentorParams& params, std::uint64_t seed) {
+  return simulate_segmentor_with_sources(view, objects, params, seed).masks;
+}
+
+SegmentorOutput simulate_segmentor_with_sources(const RenderedView& view, const std::vector<ViewObject>& objects,
+                                                const SegmentorParams& params, std::uint64_t seed) {
   const int n = static_cast<int>(view.visible_pixels.size());
   if (static_cast<int>(objects.size()) < n || view.unoccluded_pixels.size() != view.visible_pixels.size() ||
       view.visible_box.size() != view.visible_pixels.size())
     throw std::invalid_argument("simulate_segmentor: objects or view statistics do not cover every agent id of the view");
   const cv::Size image(view.object.cols, view.object.rows);
-  masks::MaskFile out;
+  SegmentorOutput result;
+  masks::MaskFile& out = result.masks;
   out.width = image.width;
   out.height = image.height;
 
@@ -280,6 +287,8 @@ masks::MaskFile simulate_segmentor(const RenderedView& view, const std::vector<V
     Candidate c;
     c.label = g.label;
     c.score = static_cast<float>(logistic(logit));
+    for (int m : g.members)  // the member most of the mask shows (members are in increasing id)
+      if (c.agent < 0 || view.visible_pixels[static_cast<std::size_t>(m)] > view.visible_pixels[static_cast<std::size_t>(c.agent)]) c.agent = m;
     if (predict_mask(truth, g.box, image, params, rng, c)) candidates.push_back(std::move(c));
   }
 
@@ -305,8 +314,9 @@ masks::MaskFile simulate_segmentor(const RenderedView& view, const std::vector<V
                      static_cast<float>(c.box.y + c.box.height)};
     inst.rle = masks::encode_roi(c.mask, c.box.x, c.box.y, image.height, image.width);
     out.instances.push_back(std::move(inst));
+    result.source_agent.push_back(c.agent);
   }
-  return out;
+  return result;
 }
 
 }  // namespace sot::synth

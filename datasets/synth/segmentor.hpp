@@ -25,4 +25,15 @@ struct ViewObject {
 masks::MaskFile simulate_segmentor(const RenderedView& view, const std::vector<ViewObject>& objects,
                                    const SegmentorParams& params, std::uint64_t seed);
 
+/// The same masks (same draws, same bytes) with, per instance, the agent id of the view it shows:
+/// for neighbours merged into one mask the member with most visible pixels (ties: the lower id),
+/// -1 for a false positive. The generator turns the ids into sample_annotation tokens
+/// (MaskInstance::annotation) once the scene's tokens are known.
+struct SegmentorOutput {
+  masks::MaskFile masks;
+  std::vector<int> source_agent;  ///< aligned with masks.instances
+};
+SegmentorOutput simulate_segmentor_with_sources(const RenderedView& view, const std::vector<ViewObject>& objects,
+                                                const SegmentorParams& params, std::uint64_t seed);
+
 }  // namespace sot::synth

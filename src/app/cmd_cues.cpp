@@ -25,6 +25,7 @@
 #include "src/cues/generator.hpp"
 #include "src/cues/mask_source.hpp"
 #include "src/cues/mvp_export.hpp"
+#include "src/cues/point_stats.hpp"
 #include "src/masks/mask_file.hpp"
 
 namespace {
@@ -60,11 +61,7 @@ KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::cues::Cu
         ++r.cues_in_box;
         break;
       }
-  const Eigen::Matrix3Xd cue_xyz = set.global_xyz();
-  for (const auto& b : k.boxes) {
-    const int raw = sot::count_points_in_box(b.box, f.points.xyz);
-    r.per_box.emplace_back(raw, raw + sot::count_points_in_box(b.box, cue_xyz));
-  }
+  for (const auto& p : sot::cues::count_box_points(k, f.points.xyz, set.global_xyz())) r.per_box.emplace_back(p.raw, p.with_cues);
   return r;
 }
 
@@ -140,7 +137,7 @@ void run(const CuesOptions& o) {
   struct Bins {
     std::size_t n = 0, raw[3] = {0, 0, 0}, cues[3] = {0, 0, 0};
   };
-  const auto bin = [](int points) { return points < 50 ? 0 : points <= 300 ? 1 : 2; };
+  const auto bin = sot::cues::coarse_bin;
   std::map<std::string, Bins> per_category;
   for (std::size_t i = 0; i < keyframes.size(); ++i)
     for (std::size_t b = 0; b < keyframes[i].boxes.size(); ++b) {

@@ -1,5 +1,6 @@
-// `sotbench render-cues`: one keyframe's raw points and virtual cues over a camera image (cues
-// coloured by the camera they came from), and a bird's-eye view around a chosen box, as images.
+// `sotbench render-cues`: one keyframe's raw points and virtual cues over a camera image and in a
+// bird's-eye view around a chosen box, as images; cues coloured by the camera they came from, by
+// how they fit their own object's box (src/cues/association_quality.hpp), or all alike (raw vs cue).
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "src/cues/keyframes.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/cues/association_quality.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/projection.hpp"
 #include "src/cues/mask_source.hpp"
@@ -26,12 +28,50 @@ namespace {
 
 struct RenderOptions {
   std::string dataroot, version = "v1.0-trainval", scene, masks = "oracle", camera = "CAM_FRONT", association = "nearest";
-  std::string out_image, out_bev;
+  std::string out_image, out_bev, colour = "camera";
   int sample = 0, box = -1;
   double bev_half_m = 6.0;
 };
 
 const cv::Scalar kCameraColours[6] = {{0, 0, 255}, {0, 165, 255}, {0, 255, 255}, {0, 255, 0}, {255, 128, 0}, {255, 0, 255}};
+// --colour association: inside 1.2x the own box green, behind it red, anything else (in front of
+// it, off it, no own box) blue. --colour source: every cue blue (the paper's Fig. 1 b).
+const cv::Scalar kInside{0, 170, 0}, kBehind{0, 0, 230}, kElsewhere{230, 90, 0}, kCue{230, 90, 0};
+
+std::vector<cv::Scalar> cue_colours(const std::string& mode, const sot::contracts::Frame& f, const sot::cues::CueKeyframe& k,
+                                    const sot::cues::CueSet& set) {
+  std::vector<cv::Scalar> out;
+  if (mode == "association") {
+    const sot::cues::CueFits fits = sot::cues::fit_cues(f, k, set);
+    for (const auto& fit : fits.own)
+      out.push_back(fit.fit == sot::cues::CueFit::inside ? kInside : fit.fit == sot::cues::CueFit::behind ? kBehind : kElsewhere);
+  } else {
+    for (const auto& c : set.cues) out.push_back(mode == "source" ? kCue : kCameraColours[c.camera % 6]);
+  }
+  return out;
+}
+
+// The legend of the colouring, bottom left.
+void legend(cv::Mat& img, const std::string& mode, const cv::Scalar& raw) {
+  std::vector<std::pair<std::string, cv::Scalar>> items = {{"raw points", raw}};
+  if (mode == "association") {
+    items.push_back({"cue inside 1.2x its own box", kInside});
+    items.push_back({"cue behind its box", kBehind});
+    items.push_back({"cue elsewhere", kElsewhere});
+  } else if (mode == "source") {
+    items.push_back({"virtual cues", kCue});
+  } else {
+    const auto& channels = sot::nuscenes::taxonomy().camera_channels;
+    for (std::size_t c = 0; c < channels.size() && c < 6; ++c) items.push_back({"cue from " + channels[c], kCameraColours[c]});
+  }
+  int y = img.rows - 12 - 24 * static_cast<int>(items.size() - 1);
+  for (const auto& [name, colour] : items) {
+    cv::rectangle(img, {10, y - 14}, {26, y + 2}, colour, cv::FILLED);
+    cv::putText(img, name, {34, y}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+    cv::putText(img, name, {34, y}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    y += 24;
+  }
+}
 
 void write_image(const std::string& path, const cv::Mat& img) {
   std::vector<unsigned char> bytes;
@@ -61,6 +101,7 @@ void run(const RenderOptions& o) {
   const sot::cues::CueConfig config = sot::cues::read_cue_config(nlohmann::json{{"association", o.association}}, "command line");
   const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
   std::cout << "keyframe " << k.frame.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";
+  const std::vector<cv::Scalar> colours = cue_colours(o.colour, f, k, set);
 
   if (!o.out_image.empty()) {
     const auto it = std::find_if(f.cameras.begin(), f.cameras.end(), [&](const auto& c) { return c.channel == o.camera; });
@@ -70,11 +111,12 @@ void run(const RenderOptions& o) {
     const auto cam = sot::cues::CameraModel::of(f, *it, img.cols, img.rows);
     for (const auto& p : sot::cues::project_points(f.sensor_points.xyz, cam))
       cv::circle(img, {p.px, p.py}, 2, cv::Scalar(200, 200, 200), -1);
-    for (const auto& c : set.cues) {
-      const Eigen::Vector3d uv = cam.project(c.lidar_xyz);
+    for (std::size_t i = 0; i < set.cues.size(); ++i) {
+      const Eigen::Vector3d uv = cam.project(set.cues[i].lidar_xyz);
       if (uv.z() > 0 && uv.x() >= 0 && uv.x() < img.cols && uv.y() >= 0 && uv.y() < img.rows)
-        cv::circle(img, {static_cast<int>(uv.x()), static_cast<int>(uv.y())}, 2, kCameraColours[c.camera % 6], -1);
+        cv::circle(img, {static_cast<int>(uv.x()), static_cast<int>(uv.y())}, 2, colours[i], -1);
     }
+    legend(img, o.colour, cv::Scalar(200, 200, 200));
     write_image(o.out_image, img);
   }
   if (!o.out_bev.empty()) {
@@ -102,10 +144,11 @@ void run(const RenderOptions& o) {
       return cv::Point(static_cast<int>(size / 2 + l.x() * scale), static_cast<int>(size / 2 - l.y() * scale));
     };
     for (Eigen::Index i = 0; i < f.points.size(); ++i) cv::circle(img, to_px(f.points.xyz.col(i)), 2, cv::Scalar(60, 60, 60), -1);
-    for (const auto& c : set.cues) cv::circle(img, to_px(c.global_xyz), 2, kCameraColours[c.camera % 6], -1);
+    for (std::size_t i = 0; i < set.cues.size(); ++i) cv::circle(img, to_px(set.cues[i].global_xyz), 2, colours[i], -1);
     const auto corners = box.corners();
     for (int i = 0; i < 4; ++i) cv::line(img, to_px(corners[static_cast<std::size_t>(i)]), to_px(corners[static_cast<std::size_t>((i + 1) % 4)]), cv::Scalar(0, 0, 0), 2);
     cv::putText(img, k.boxes[b].category + " " + k.boxes[b].token.str().substr(0, 8), {10, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 2);
+    legend(img, o.colour, cv::Scalar(60, 60, 60));
     write_image(o.out_bev, img);
   }
 }
@@ -121,7 +164,12 @@ const sot::app::RegisterCommand kRenderCues(
       sub.add_option("--masks", o->masks, "files or oracle")->capture_default_str()->check(CLI::IsMember({"files", "oracle"}));
       sub.add_option("--association", o->association, "depth association")->capture_default_str();
       sub.add_option("--camera", o->camera, "camera of --image")->capture_default_str();
-      sub.add_option("--image", o->out_image, "write the camera image with raw points (grey) and cues (colour of their camera)");
+      sub.add_option("--colour", o->colour,
+                     "colour of the cues: camera (the camera they came from), association (inside their own object's 1.2x box / "
+                     "behind it / elsewhere; needs masks naming their annotation) or source (raw grey, cues blue)")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"camera", "association", "source"}));
+      sub.add_option("--image", o->out_image, "write the camera image with raw points (grey) and cues (coloured as --colour says)");
       sub.add_option("--bev", o->out_bev, "write a bird's-eye view around --box (default: the box with most cues)");
       sub.add_option("--box", o->box, "annotation index in the keyframe for --bev");
       sub.add_option("--bev-half-m", o->bev_half_m, "half width of the bird's-eye view [m]")->capture_default_str()->check(CLI::Range(1.0, 200.0))

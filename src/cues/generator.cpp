@@ -144,7 +144,8 @@ CueSet generate_cues(const contracts::Frame& frame, const std::vector<masks::Mas
 
     for (std::size_t m = 0; m < kept.size(); ++m) {
       const auto& inst = file.instances[static_cast<std::size_t>(kept[m])];
-      MaskSummary summary{static_cast<int>(c), kept[m], inst.label, inst.score, static_cast<int>(owned[m].pixels.size()), 0.0, 0};
+      MaskSummary summary{static_cast<int>(c), kept[m], inst.label, inst.score, static_cast<int>(owned[m].pixels.size()), 0.0, 0,
+                          inst.annotation};
       const MaskPoints& pts = owned[m];
       for (const int i : pts.scan_index) out.foreground.push_back({i, static_cast<int>(c), kept[m]});
       if (pts.pixels.empty() || runs[m].area() == 0) {  // no LiDAR point: no cues

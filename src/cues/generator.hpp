@@ -35,6 +35,7 @@ struct MaskSummary {
   int lidar_points = 0;  ///< projected scan points the mask owns
   double range_m = 0;    ///< their mean camera depth (0 without points)
   int cues = 0;
+  std::string annotation;  ///< the mask file's sample_annotation token of the object ("" = unknown); for measuring only
 };
 
 /// A raw point owned by a mask (the release's "real points"); a point owned in two cameras

@@ -74,7 +74,7 @@ inline std::vector<OracleBox> oracle_boxes(const CueKeyframe& k) {
   std::vector<OracleBox> out;
   for (const AnnotatedBox& b : k.boxes) {
     std::string label = nuscenes::taxonomy().segmentor_class(b.category);
-    out.push_back({b.box, label.empty() ? b.category : label});
+    out.push_back({b.box, label.empty() ? b.category : label, b.token.str()});
   }
   return out;
 }

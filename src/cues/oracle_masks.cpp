@@ -65,6 +65,7 @@ std::vector<masks::MaskFile> oracle_masks(const contracts::Frame& frame, const s
       masks::MaskInstance inst;
       inst.label = boxes[b].label;
       inst.score = 1.0f;
+      inst.annotation = boxes[b].annotation;
       inst.rle = masks::encode_roi(roi, r.x, r.y, camera.height, camera.width);
       inst.box_xyxy = masks::box_of(inst.rle);
       file.instances.push_back(std::move(inst));

@@ -17,6 +17,7 @@ namespace sot::cues {
 struct OracleBox {
   Box box;            ///< global frame
   std::string label;  ///< the mask label (the caller's taxonomy)
+  std::string annotation;  ///< the box's sample_annotation token, copied into its masks ("" = none)
 };
 
 /// The oracle masks of every camera of `frame` (aligned with frame.cameras), at the cameras' size

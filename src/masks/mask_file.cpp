@@ -11,7 +11,9 @@
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
+#include "src/core/token.hpp"
 
 namespace sot::masks {
 
@@ -26,7 +28,7 @@ using params::Value;
 constexpr Range kDimension = Range::between(0, 1'000'000);
 
 MaskInstance parse_instance(const Value& v, const MaskFile& mf) {
-  v.allow_only({"label", "score", "box_xyxy", "rle"});
+  v.allow_only({"label", "score", "box_xyxy", "rle", "annotation"});
   MaskInstance inst;
   inst.label = v.get<std::string>("label", [] {
     params::Check c = params::Check::non_empty();
@@ -35,6 +37,12 @@ MaskInstance parse_instance(const Value& v, const MaskFile& mf) {
   }());
   inst.score = v.get<float>("score", Range::between(0, 1));
   inst.box_xyxy = v.get<std::array<float, 4>>("box_xyxy");
+  if (v.has("annotation")) {  // optional (a real segmentor does not know it): a sample_annotation token
+    inst.annotation = v.get<std::string>("annotation");
+    const auto token = Token::parse(inst.annotation);
+    if (!token || token->is_null())
+      v.fail_at("annotation", "not a sample_annotation token (32 hex digits): " + quote_for_error(inst.annotation));
+  }
   const Value rle = v.at("rle");
   rle.allow_only({"size", "counts"});
   const auto size = rle.get<std::array<int, 2>>("size", kDimension);
@@ -91,6 +99,7 @@ void write_mask_file(const std::string& path, const MaskFile& masks) {
                      {std::round(inst.box_xyxy[0] * 100.0) / 100.0, std::round(inst.box_xyxy[1] * 100.0) / 100.0,
                       std::round(inst.box_xyxy[2] * 100.0) / 100.0, std::round(inst.box_xyxy[3] * 100.0) / 100.0}},
                     {"rle", {{"size", {inst.rle.height, inst.rle.width}}, {"counts", to_coco_string(inst.rle)}}}});
+    if (!inst.annotation.empty()) list.back()["annotation"] = inst.annotation;
   }
   write_file_atomically(path, j.dump() + "\n");
 }

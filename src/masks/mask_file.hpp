@@ -39,6 +39,10 @@ struct MaskInstance {
   float score = 0.0f;                 ///< detection score 0..1
   std::array<float, 4> box_xyxy{};    ///< 2D box [x0, y0, x1, y1] in pixels
   Rle rle;
+  /// Optional: the sample_annotation token of the object the mask shows, when the producer knows
+  /// it (the generator's simulated segmentor, oracle masks); "" for a real segmentor's output and
+  /// for false positives. Never used to make cues, only to measure them.
+  std::string annotation;
 };
 
 struct MaskFile {

@@ -62,7 +62,7 @@ void BM_CuesPerKeyframe(benchmark::State& state) {
       files[c].height = 900;
       for (std::size_t m = 0; m < std::min(per_camera, in.masks[c].size()); ++m) {
         const auto& e = in.masks[c][m];
-        files[c].instances.push_back({e.label, e.score, {}, sot::masks::from_coco_string(e.counts, 900, 1600)});
+        files[c].instances.push_back({e.label, e.score, {}, sot::masks::from_coco_string(e.counts, 900, 1600), ""});
         ++masks;
       }
     }

@@ -4,6 +4,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "datasets/nuscenes/tables_io.hpp"
 #include "tests/support/real_frame_dataset.hpp"
@@ -39,6 +43,19 @@ TEST_F(RealFrameCues, RenderCuesWritesTheImages) {
   const auto bad = sot::testing::run_command(cmd + " --camera CAM_SIDE --image " + img);
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("CAM_SIDE"), std::string::npos) << bad.output;
+  // --colour: every mode draws, and the association and source colourings differ from the camera one.
+  std::vector<cv::Mat> drawn;
+  for (const std::string mode : {"camera", "association", "source"}) {
+    const std::string out = scratch_->str() + "/bev_" + mode + ".png";
+    const auto c = sot::testing::run_command(cmd + " --colour " + mode + " --bev " + out);
+    ASSERT_EQ(c.exit_code, 0) << c.output;
+    drawn.push_back(cv::imread(out, cv::IMREAD_COLOR));
+    ASSERT_FALSE(drawn.back().empty()) << mode;
+  }
+  EXPECT_EQ(cv::norm(drawn[0], cv::imread(bev, cv::IMREAD_COLOR)), 0.0) << "camera is the default";
+  EXPECT_GT(cv::norm(drawn[0], drawn[1]), 0.0);
+  EXPECT_GT(cv::norm(drawn[0], drawn[2]), 0.0);
+  EXPECT_GT(cv::norm(drawn[1], drawn[2]), 0.0);
   if (std::getenv("SOTBENCH_KEEP_RENDER") != nullptr) {
     scratch_->keep();
     std::cout << "kept " << scratch_->str() << "\n";

@@ -27,8 +27,8 @@ MaskFile sample() {
   cv::Mat1b a(4, 6, std::uint8_t{0}), b(4, 6, std::uint8_t{0});
   a(cv::Rect(1, 1, 2, 2)) = 1;
   b(cv::Rect(3, 0, 3, 4)) = 1;
-  mf.instances.push_back({"car", 0.9f, {1, 1, 3, 3}, encode(a)});
-  mf.instances.push_back({"pedestrian", 0.25f, {3, 0, 6, 4}, encode(b)});
+  mf.instances.push_back({"car", 0.9f, {1, 1, 3, 3}, encode(a), ""});
+  mf.instances.push_back({"pedestrian", 0.25f, {3, 0, 6, 4}, encode(b), ""});
   return mf;
 }
 
@@ -77,6 +77,30 @@ TEST(MaskFile, ExactLayout) {
             "{\"format\":\"sotbench-masks-1\",\"height\":4,\"instances\":[{\"box_xyxy\":[1.0,1.0,3.0,3.0],\"label\":\"car\","
             "\"rle\":{\"counts\":\"5220;\",\"size\":[4,6]},\"score\":0.9}],\"sample_data_token\":"
             "\"0123456789abcdef0123456789abcdef\",\"width\":6}\n");
+}
+
+// The optional annotation token: written only when known, read back, absent stays "".
+TEST(MaskFile, AnnotationTokenIsOptionalAndRoundTrips) {
+  MaskFile mf = sample();
+  mf.instances[0].annotation = "00112233445566778899aabbccddeeff";
+  const std::string path = temp_dir() + "/annotation.json";
+  write_mask_file(path, mf);
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"annotation\":\"00112233445566778899aabbccddeeff\""), std::string::npos) << text;
+  EXPECT_EQ(text.find("annotation"), text.rfind("annotation")) << "only the instance that has one writes the field";
+  const MaskFile back = read_mask_file(path);
+  ASSERT_EQ(back.instances.size(), 2u);
+  std::size_t with = 0;
+  for (const auto& inst : back.instances) {
+    if (inst.label == mf.instances[0].label) {
+      EXPECT_EQ(inst.annotation, mf.instances[0].annotation);
+      ++with;
+    } else {
+      EXPECT_EQ(inst.annotation, "");
+    }
+  }
+  EXPECT_EQ(with, 1u);
 }
 
 TEST(MaskFile, ReadSortsByDecreasingScore) {
@@ -144,6 +168,12 @@ const BadCase kBad[] = {
      "instances[0].box_xyxy[3]: 1e+300 is outside the range of its type"},
     {"unknown_key", HEAD "{\"label\":\"car\",\"scor\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
      "instances[0].scor: unknown key 'scor' (did you mean 'score'?)"},
+    {"annotation_not_token",
+     HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"},\"annotation\":\"car-1\"}]}",
+     "instances[0].annotation: not a sample_annotation token (32 hex digits): \"car-1\""},
+    {"annotation_type",
+     HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"},\"annotation\":7}]}",
+     "instances[0].annotation: wrong type: expected a string, got the integer 7"},
     {"negative_width", "{\"format\":\"sotbench-masks-1\",\"sample_data_token\":\"t\",\"width\":-6,\"height\":4,\"instances\":[]}",
      "width: -6 is out of range (must be 0..1000000)"},
     {"format", "{\"format\":\"other\",\"sample_data_token\":\"t\",\"width\":6,\"height\":4,\"instances\":[]}",

@@ -70,7 +70,7 @@ TEST(CameraImage, OverlayOutlinesMasksInTheirClassColour) {
   mf.height = 90;
   cv::Mat1b m(90, 160, std::uint8_t{0});
   m(cv::Rect(40, 30, 50, 30)) = 1;
-  mf.instances.push_back({"pedestrian", 0.7f, {40, 30, 90, 60}, masks::encode(m)});
+  mf.instances.push_back({"pedestrian", 0.7f, {40, 30, 90, 60}, masks::encode(m), ""});
   const cv::Mat3b out = draw_overlay(img, mf, {{cv::Point2f(150, 80), cv::Scalar(0, 255, 0), 2}});
   const cv::Scalar red = class_color("pedestrian");
   EXPECT_EQ(out(45, 40), cv::Vec3b(static_cast<uchar>(red[0]), static_cast<uchar>(red[1]), static_cast<uchar>(red[2])));  // outline

@@ -1,0 +1,76 @@
+#include "src/app/cue_pass.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "datasets/nuscenes/frames.hpp"
+#include "datasets/nuscenes/tracklets.hpp"
+#include "src/cues/generator.hpp"
+
+namespace sot::app {
+
+std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const std::string& split,
+                                                  const std::vector<std::string>& scenes) {
+  nuscenes::SceneSelection selection;
+  selection.split = scenes.empty() ? split : "custom";
+  selection.scene_names = scenes;
+  return cues::cue_keyframes(dataset, nuscenes::selected_scene_names(selection, dataset));
+}
+
+CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<cues::CueKeyframe>& keyframes,
+                           const std::optional<cues::CueConfig>& config, const cues::MaskSource& source, int threads,
+                           const std::string& progress) {
+  struct PerKeyframe {
+    std::vector<cues::BoxPoints> points;
+    cues::AssociationQuality quality;
+    std::size_t masks = 0, masks_with_lidar = 0;
+  };
+  std::vector<PerKeyframe> results(keyframes.size());
+  std::atomic<std::size_t> done{0};
+  std::mutex print;
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, keyframes.size(), [&](std::size_t i) {
+      const cues::CueKeyframe& k = keyframes[i];
+      const contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
+      PerKeyframe& r = results[i];
+      if (config) {
+        const cues::CueSet set = cues::generate_cues(f, cues::load_masks(f, source, cues::oracle_boxes(k)), *config);
+        r.points = cues::count_box_points(k, f.points.xyz, set.global_xyz());
+        r.quality.add(cues::fit_cues(f, k, set));
+        r.masks = set.masks.size();
+        r.masks_with_lidar = set.masks_with_lidar();
+      } else {
+        r.points = cues::count_box_points(k, f.points.xyz, Eigen::Matrix3Xd(3, 0));
+      }
+      const std::size_t n = ++done;
+      if (progress.empty()) return;
+      const auto now = std::chrono::steady_clock::now();
+      std::lock_guard lock(print);
+      if (n == keyframes.size() || now - last > std::chrono::milliseconds(500)) {
+        last = now;
+        const double s = std::chrono::duration<double>(now - start).count();
+        std::fprintf(stderr, "\r%s: %zu / %zu keyframes, %.1f s, ETA %.0f s   ", progress.c_str(), n, keyframes.size(), s,
+                     s / static_cast<double>(n) * static_cast<double>(keyframes.size() - n));
+        if (n == keyframes.size()) std::fprintf(stderr, "\n");
+      }
+    });
+  });
+  CuePassResult out;
+  for (PerKeyframe& r : results) {  // keyframe order: the same totals on any thread count
+    out.box_points.push_back(std::move(r.points));
+    out.quality.merge(r.quality);
+    out.masks += r.masks;
+    out.masks_with_lidar += r.masks_with_lidar;
+  }
+  return out;
+}
+
+}  // namespace sot::app

@@ -1,0 +1,36 @@
+#pragma once
+// One pass of the cue generator over the keyframes of a selection, in parallel (TBB; results in
+// keyframe order, so they do not depend on the thread count): per keyframe the points of every
+// annotated box, raw and raw plus cues (src/cues/point_stats.hpp), and the fit of every cue
+// against its own object's box (src/cues/association_quality.hpp). Used by `sotbench stats` and
+// `sotbench cue-quality`.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "datasets/nuscenes/dataset.hpp"
+#include "src/cues/association_quality.hpp"
+#include "src/cues/config.hpp"
+#include "src/cues/keyframes.hpp"
+#include "src/cues/mask_source.hpp"
+#include "src/cues/point_stats.hpp"
+
+namespace sot::app {
+
+struct CuePassResult {
+  std::vector<std::vector<cues::BoxPoints>> box_points;  ///< per keyframe, per box
+  cues::AssociationQuality quality;                       ///< empty without cues
+  std::size_t masks = 0, masks_with_lidar = 0;
+};
+
+/// `config` empty: raw counts only (no masks are read). `progress` names the command on the
+/// stderr progress line ("" = none).
+CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<cues::CueKeyframe>& keyframes,
+                           const std::optional<cues::CueConfig>& config, const cues::MaskSource& source, int threads,
+                           const std::string& progress);
+
+/// The keyframes of --split / --scenes.
+std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const std::string& split,
+                                                  const std::vector<std::string>& scenes);
+
+}  // namespace sot::app
