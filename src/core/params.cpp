@@ -146,9 +146,12 @@ json parse(std::string_view text, const std::string& file) {
   std::string problem = strip_prefix(builder.error_text);
   if (builder.error_id == 406) {  // number overflow
     const auto open = problem.find('\''), close = problem.rfind('\'');
-    const std::string number = open != std::string::npos && close > open ? problem.substr(open + 1, close - open - 1) : "";
+    std::string number = open != std::string::npos && close > open ? problem.substr(open + 1, close - open - 1) : "";
+    if (number.size() > 80) number = number.substr(0, 80) + "... (" + std::to_string(number.size()) + " characters)";  // a 3 MB number
     problem = "number " + number + " is outside the range of a double";
   } else {
+    // nlohmann quotes the last token read, which may be megabytes long.
+    if (problem.size() > 300) problem = problem.substr(0, 300) + "... (" + std::to_string(problem.size()) + " bytes)";
     problem = "malformed JSON: " + problem;
   }
   throw InputError(file, where, problem);
