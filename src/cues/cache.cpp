@@ -1,7 +1,8 @@
 // The cue cache's entry files and its get-or-generate. Layout (little-endian; src/cues/README.md):
 //   header  char[8] "SOTCUES\0", u32 format, u8[16] key (lo, hi), u64 payload bytes, u64 checksum
 //   payload u32 masks, u32 cues, u32 foreground points;
-//           per mask  i32 camera, i32 mask, f32 score, i32 lidar_points, f64 range_m, i32 cues, u32 label bytes, label
+//           per mask  i32 camera, i32 mask, f32 score, i32 lidar_points, f64 range_m, i32 cues, u32 label bytes, label,
+//                     u32 annotation bytes, annotation
 //           per cue   f64 lidar xyz, f64 global xyz, i32 camera, i32 mask, i32 source_point, i32 px, i32 py, f32 depth
 //           per point i32 scan_index, i32 camera, i32 mask
 // Doubles stay 64-bit so loaded cues are bit-identical to generated ones.
@@ -21,12 +22,12 @@ namespace {
 static_assert(std::endian::native == std::endian::little, "cache entries are written in the machine's (little-endian) order");
 constexpr char kMagic[8] = {'S', 'O', 'T', 'C', 'U', 'E', 'S', '\0'};
 constexpr std::size_t kHeaderBytes = 8 + 4 + 16 + 8 + 8;
-constexpr std::size_t kMaskBytes = 4 * 4 + 8 + 4 + 4;  // without the label
+constexpr std::size_t kMaskBytes = 4 * 4 + 8 + 4 + 4 + 4;  // without the label and annotation bytes
 constexpr std::size_t kCueBytes = 6 * 8 + 5 * 4 + 4;
 constexpr std::size_t kForegroundBytes = 3 * 4;
 // A field added to these structs must be added to the layout (and kCueCacheFormat bumped).
 static_assert(sizeof(Cue) == 72, "Cue changed: update the cache entry layout and kCueCacheFormat");
-static_assert(sizeof(MaskSummary) - sizeof(std::string) == 32, "MaskSummary changed: update the cache entry layout and kCueCacheFormat");
+static_assert(sizeof(MaskSummary) - 2 * sizeof(std::string) == 32, "MaskSummary changed: update the cache entry layout and kCueCacheFormat");
 static_assert(sizeof(ForegroundPoint) == 12, "ForegroundPoint changed: update the cache entry layout and kCueCacheFormat");
 
 class Writer {
@@ -80,6 +81,8 @@ std::string encode_payload(const CueSet& set) {
     w.put<std::int32_t>(m.cues);
     w.put(static_cast<std::uint32_t>(m.label.size()));
     w.bytes += m.label;
+    w.put(static_cast<std::uint32_t>(m.annotation.size()));
+    w.bytes += m.annotation;
   }
   for (const Cue& c : set.cues) {
     for (int i = 0; i < 3; ++i) w.put<double>(c.lidar_xyz[i]);
@@ -108,9 +111,9 @@ std::optional<CueSet> decode_payload(std::string_view payload) {
   CueSet set;
   set.masks.resize(masks);
   for (MaskSummary& m : set.masks) {
-    std::uint32_t label = 0;
+    std::uint32_t label = 0, annotation = 0;
     if (!r.get(m.camera) || !r.get(m.mask) || !r.get(m.score) || !r.get(m.lidar_points) || !r.get(m.range_m) || !r.get(m.cues) ||
-        !r.get(label) || !r.get_string(label, m.label))
+        !r.get(label) || !r.get_string(label, m.label) || !r.get(annotation) || !r.get_string(annotation, m.annotation))
       return std::nullopt;
   }
   if (cues > r.left() / kCueBytes) return std::nullopt;

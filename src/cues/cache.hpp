@@ -27,7 +27,7 @@ namespace sot::cues {
 
 /// Version of the entry layout; bump it when Cue, MaskSummary, ForegroundPoint or the layout
 /// change (old entries are then regenerated, not misread).
-inline constexpr std::uint32_t kCueCacheFormat = 1;
+inline constexpr std::uint32_t kCueCacheFormat = 2;
 
 /// The cache key of one keyframe's cues.
 Hash128 cue_cache_key(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,

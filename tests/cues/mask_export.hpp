@@ -77,7 +77,7 @@ inline void expect_identical(const cues::CueSet& a, const cues::CueSet& b) {
   }
   for (std::size_t i = 0; i < a.masks.size(); ++i) {
     const auto &x = a.masks[i], &y = b.masks[i];
-    ASSERT_TRUE(x.camera == y.camera && x.mask == y.mask && x.label == y.label && same_bits(x.score, y.score) &&
+    ASSERT_TRUE(x.camera == y.camera && x.mask == y.mask && x.label == y.label && x.annotation == y.annotation && same_bits(x.score, y.score) &&
                 x.lidar_points == y.lidar_points && same_bits(x.range_m, y.range_m) && x.cues == y.cues)
         << "mask " << i;
   }

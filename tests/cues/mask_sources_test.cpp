@@ -39,6 +39,10 @@ const Tiny& tiny() {
     for (const auto& k : cues::cue_keyframes(d, scenes)) {
       out.frames.push_back(nuscenes::make_frame(d, k.frame));
       out.files.push_back(cues::load_masks(out.frames.back(), cues::MaskSource{}));
+      // COCO results and PNG instance images carry no sample_annotation token (a real segmentor
+      // knows none): compare with the mask files without theirs.
+      for (auto& file : out.files.back())
+        for (auto& instance : file.instances) instance.annotation.clear();
     }
     return out;
   }();
