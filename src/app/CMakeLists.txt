@@ -1,7 +1,7 @@
 # The `sotbench` program: one cmd_*.cpp per subcommand, each registering itself. It composes every
 # library (the last folder of the data flow).
 file(GLOB SOTBENCH_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(sotbench main.cpp command.cpp dataset_options.cpp options.cpp ${SOTBENCH_COMMAND_SOURCES})
+add_executable(sotbench main.cpp command.cpp dataset_options.cpp options.cpp eval_summary.cpp run_evaluation.cpp ${SOTBENCH_COMMAND_SOURCES})
 target_link_libraries(sotbench PRIVATE
   sotbench_core sotbench_masks sotbench_contracts sotbench_nuscenes sotbench_synth sotbench_cues sotbench_trackers sotbench_runner sotbench_eval
   CLI11::CLI11 TBB::tbb sotbench_warnings)

@@ -12,6 +12,7 @@
 #include "eval/tracklet_adapter.hpp"
 #include "src/app/command.hpp"
 #include "src/app/dataset_options.hpp"
+#include "src/app/eval_summary.hpp"
 #include "src/app/options.hpp"
 #include "src/core/error.hpp"
 
@@ -76,23 +77,7 @@ void run(const EvalOptions& o) {
   const auto files = sot::eval::write_reports(result, o.out, report);
 
   // A short summary on stdout: the fingerprint, then each run's Mean.
-  for (const auto& line : sot::eval::fingerprint_lines(result, report)) std::cout << line << "\n";
-  for (const auto& note : result.notes) std::cout << "note: " << note << "\n";
-  for (const auto& row : result.tables.front().rows) {
-    std::cout << row.label << ":";
-    for (std::size_t c = 0; c < row.cells.size(); ++c) {
-      const auto s = row.covered[c] ? sot::eval::finalize(row.cells[c]) : std::nullopt;
-      char buf[64];
-      if (s) std::snprintf(buf, sizeof buf, " %s %.2f / %.2f", result.categories[c].c_str(), s->success, s->precision);
-      else std::snprintf(buf, sizeof buf, " %s - / -", result.categories[c].c_str());
-      std::cout << buf;
-    }
-    const auto m = row.mean_covered() ? sot::eval::finalize(row.mean()) : std::nullopt;
-    char buf[64];
-    if (m) std::snprintf(buf, sizeof buf, " | Mean %.2f / %.2f", m->success, m->precision);
-    else std::snprintf(buf, sizeof buf, " | Mean - / -");
-    std::cout << buf << "\n";
-  }
+  sot::app::print_eval_summary(std::cout, result, report);
   for (const auto& f : files) std::cout << "wrote " << f << "\n";
 }
 

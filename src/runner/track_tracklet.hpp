@@ -46,10 +46,27 @@ struct TrackletResult {
   double seconds = 0;               ///< wall time of the tracker calls (diagnostic)
 };
 
+/// A TrackerError of track_tracklet / track_frames, with the tracklet frame it happened at.
+class TrackletFrameError : public trackers::TrackerError {
+ public:
+  TrackletFrameError(const std::string& message, std::size_t frame) : trackers::TrackerError(message), frame_(frame) {}
+  std::size_t frame() const { return frame_; }
+
+ private:
+  std::size_t frame_;
+};
+
 /// Runs `tracker` over every frame of `tracklet`. Throws InputError for a bad scan (naming the
 /// file and sample_data) and TrackerError, naming the tracklet and the frame, for a tracker that
 /// throws one or returns a box that is not finite.
 TrackletResult track_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
                               trackers::Tracker& tracker, const TrackletOptions& options = {});
+
+/// The same loop over frames already read (frames[i] is the Frame of tracklet.frames[i], with or
+/// without cues), so several trackers and cue variants share one reading of a tracklet.
+/// `count_points`: fill points_in_gt_box and cues (the frames hold points). Throws
+/// TrackletFrameError as track_tracklet does; std::invalid_argument when the sizes differ.
+TrackletResult track_frames(const nuscenes::Tracklet& tracklet, const std::vector<contracts::Frame>& frames,
+                            trackers::Tracker& tracker, ReferenceMode reference, bool count_points);
 
 }  // namespace sot::runner

@@ -1,12 +1,14 @@
 // The trackers shipped with sotbench: one line each (src/trackers/registry.hpp says how to add one).
+#include "src/trackers/kalman/kalman_tracker.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace sot::trackers {
 
 void register_builtin_trackers() {
   static const bool once = [] {
-    [[maybe_unused]] Registry& registry = trackers::registry();
-    // registry.add<KalmanTracker>("kalman", "...", kalman_params_schema(), /*uses_points=*/false);
+    Registry& registry = trackers::registry();
+    registry.add<KalmanTracker>("kalman", "constant-velocity Kalman filter over the reference boxes, no points: the floor",
+                                kalman_params_schema(), /*uses_points=*/false);
     return true;
   }();
   (void)once;

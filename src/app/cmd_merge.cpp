@@ -1,0 +1,54 @@
+// `sotbench merge`: combines the output folders of `sotbench run --shard i/N` (i = 0..N-1) into
+// one folder with the same predictions, failures and reports as one unsharded run.
+#include <iostream>
+#include <memory>
+
+#include "src/app/command.hpp"
+#include "src/app/options.hpp"
+#include "src/app/run_evaluation.hpp"
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
+#include "src/runner/run_folder.hpp"
+#include "src/trackers/registry.hpp"
+
+namespace {
+
+struct MergeOptions {
+  std::vector<std::string> dirs;
+  std::string out, dataroot, version, reference;
+  int threads = 0;
+};
+
+void run(const MergeOptions& o) {
+  sot::trackers::register_builtin_trackers();
+  sot::app::check_output_path("--out", o.out);
+  if (!o.reference.empty() && o.reference != "paper")
+    throw sot::InputError("", "--reference", "unknown reference " + sot::quote_for_error(o.reference) + " (only 'paper')");
+  // The shards are checked (one run, every shard once, every tracklet finished) before the merge.
+  const sot::runner::Assembled files = sot::runner::merge_shards(o.dirs, o.out);
+  const nlohmann::json header = sot::runner::read_run_header(o.out);
+  const std::string run_json = o.out + "/run.json";
+  sot::runner::ExperimentConfig config = sot::runner::read_experiment_config(header["config"], run_json);
+  if (!o.dataroot.empty()) config.dataroot = o.dataroot;
+  if (!o.version.empty()) config.version = o.version;
+  const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads));
+  if (sot::app::fingerprint_lines_of(loaded.set) != header["fingerprint"].get<std::vector<std::string>>())
+    throw sot::InputError(run_json, "fingerprint", "differs from the data at " + config.dataroot + " (another dataset or version)");
+  std::cout << "merge: " << o.dirs.size() << " shard folder(s), " << files.records << " records, " << files.failures.size()
+            << " failed tracklet x run(s)\n";
+  sot::app::evaluate_run_folder(o.out, config, loaded, files, o.reference == "paper", o.threads);
+}
+
+const sot::app::RegisterCommand kMerge(
+    "merge", "Combine the output folders of `sotbench run --shard i/N` into one run and evaluate it", [](CLI::App& sub) {
+      auto o = std::make_shared<MergeOptions>();
+      sub.add_option("DIR", o->dirs, "the shard folders, one per shard 0..N-1 (any order)")->required();
+      sub.add_option("--out", o->out, "output folder of the merged run (new or empty)")->required();
+      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (default: the one in the shards' run.json)");
+      sub.add_option("--version", o->version, "version folder (default: the one in the shards' run.json)");
+      sot::app::add_threads_option(sub, o->threads, "threads of the evaluation; results do not depend on it");
+      sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference in the reports");
+      sub.callback([o] { run(*o); });
+    });
+
+}  // namespace

@@ -1,0 +1,77 @@
+// `sotbench run`: an experiment config (configs/experiments/NAME.json) run into an output folder:
+// every tracker x cue variant over the selection's tracklets (src/runner), then scored by the OPE
+// engine with the reports written beside the predictions (src/runner/README.md).
+#include <iostream>
+#include <memory>
+
+#include "src/app/command.hpp"
+#include "src/app/options.hpp"
+#include "src/app/run_evaluation.hpp"
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
+#include "src/core/params.hpp"
+#include "src/runner/experiment_config.hpp"
+#include "src/runner/run_experiment.hpp"
+#include "src/trackers/registry.hpp"
+
+namespace {
+
+struct RunCommandOptions {
+  std::string config, dataroot, version, out, shard = "0/1", reference;
+  int threads = 0;
+  bool resume = false, strict = false;
+};
+
+void run(const RunCommandOptions& o) {
+  sot::trackers::register_builtin_trackers();
+  // Everything given is checked before the (long) loading.
+  sot::runner::RunOptions options;
+  options.shard = sot::runner::Shard::parse(o.shard);
+  if (!o.reference.empty() && o.reference != "paper")
+    throw sot::InputError("", "--reference", "unknown reference " + sot::quote_for_error(o.reference) + " (only 'paper')");
+  sot::runner::ExperimentConfig config = sot::runner::read_experiment_config(sot::params::load(o.config), o.config);
+  if (!o.dataroot.empty()) config.dataroot = o.dataroot;
+  if (!o.version.empty()) config.version = o.version;
+  if (config.dataroot.empty()) throw sot::InputError(o.config, "dataset.dataroot", "not given (set it or pass --dataroot)");
+  const std::string out = o.out.empty() ? config.output : o.out;
+  sot::app::check_output_path("--out", out);
+  options.threads = o.threads;
+  options.resume = o.resume;
+  options.strict = o.strict;
+  options.progress = sot::app::make_progress_printer();
+
+  const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads));
+  const auto fingerprint = sot::app::fingerprint_lines_of(loaded.set);
+  sot::runner::prepare_run_folder(out, sot::runner::run_header(sot::runner::to_json(config), fingerprint,
+                                                                loaded.set.tracklets.size(), options.shard),
+                                  o.resume);
+  const sot::runner::RunOutcome outcome = sot::runner::run_experiment(loaded.dataset, loaded.set, config, out, options);
+  std::cout << "run: " << outcome.tracklets.size() << " tracklets (" << outcome.resumed << " finished earlier), " << outcome.frames
+            << " frames, " << config.trackers.size() << " tracker(s) x " << config.variants.size() << " variant(s), "
+            << outcome.files.failures.size() << " failed tracklet x run(s), " << outcome.seconds << " s\n";
+  if (options.shard.count > 1) {
+    std::cout << "shard " << options.shard.text() << ": wrote " << outcome.files.predictions << " and " << outcome.files.failures_file
+              << "; combine the shards with: sotbench merge DIR... --out DIR\n";
+    return;
+  }
+  sot::app::evaluate_run_folder(out, config, loaded, outcome.files, o.reference == "paper", o.threads);
+}
+
+const sot::app::RegisterCommand kRun(
+    "run", "Run an experiment config: trackers x cue variants over the tracklets, records, then the OPE reports",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<RunCommandOptions>();
+      sub.add_option("--config", o->config, "experiment config (configs/experiments/NAME.json)")->required();
+      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (overrides the config's dataset.dataroot)");
+      sub.add_option("--version", o->version, "version folder (overrides the config's dataset.version)");
+      sub.add_option("--out", o->out, "output folder (overrides the config's output; new or empty unless --resume)");
+      sot::app::add_threads_option(sub, o->threads, "threads; results do not depend on it");
+      sub.add_flag("--resume", o->resume, "continue the run in --out: finished tracklets are kept, the final files are the same");
+      sub.add_option("--shard", o->shard, "i/N: run only the tracklets t with t mod N = i (0 <= i < N); combine with `sotbench merge`")
+          ->capture_default_str();
+      sub.add_flag("--strict", o->strict, "stop at the first failing tracklet (exit 2) instead of recording it");
+      sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference in the reports");
+      sub.callback([o] { run(*o); });
+    });
+
+}  // namespace

@@ -1,0 +1,88 @@
+#include "src/app/run_evaluation.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "eval/evaluate.hpp"
+#include "eval/report.hpp"
+#include "eval/tracklet_adapter.hpp"
+#include "src/app/eval_summary.hpp"
+#include "src/core/error.hpp"
+
+namespace sot::app {
+
+DatasetOptions dataset_options_of(const runner::ExperimentConfig& config, int threads) {
+  DatasetOptions o;
+  o.dataroot = config.dataroot;
+  o.version = config.version;
+  o.split = config.split;
+  o.scenes = config.scenes;
+  o.categories = config.categories;
+  o.threads = threads;
+  return o;
+}
+
+std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set) {
+  std::vector<std::string> lines;
+  std::istringstream in(set.fingerprint.to_text());
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+runner::RunOptions::ProgressFn make_progress_printer(double period_s) {
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  struct State {
+    std::chrono::steady_clock::time_point last{};
+  };
+  auto state = std::make_shared<State>();
+  return [tty, period_s, state](const runner::Progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    const bool done = p.tracklets_done == p.tracklets_total;
+    const double since = std::chrono::duration<double>(now - state->last).count();
+    if (!done && since < (tty ? 0.25 : period_s)) return;
+    state->last = now;
+    const double fps = p.seconds > 0 ? static_cast<double>(p.frames_done - p.frames_resumed) / p.seconds : 0.0;
+    const double eta = fps > 0 ? static_cast<double>(p.frames_total - p.frames_done) / fps : 0.0;
+    std::fprintf(stderr, "%srun: %ld / %ld frames (%zu / %zu tracklets), %.0f frames/s, ETA %.0f s%s", tty ? "\r" : "",
+                 p.frames_done, p.frames_total, p.tracklets_done, p.tracklets_total, fps, eta, tty && !done ? "   " : "\n");
+  };
+}
+
+void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentConfig& config, const LoadedTracklets& loaded,
+                         const runner::Assembled& files, bool paper_reference, int threads) {
+  const auto& fp = loaded.set.fingerprint;
+  const eval::GroundTruth gt = eval::ground_truth_from(
+      loaded.set, loaded.categories,
+      {"Dataset: nuScenes " + fp.version + " (" + config.dataroot + "), split " + fp.split, "Tracklet rule: " + fp.rule});
+  const eval::GroundTruthIndex index(gt);
+  eval::EvalConfig ec;
+  ec.range_edges = config.breakdowns.range_edges;
+  ec.density_edges = config.breakdowns.density_edges;
+  ec.var_breakdowns = config.breakdowns.variables;
+  // A failed tracklet x run has no records: its frames count as overlap 0 / error infinity.
+  ec.allow_missing = !files.failures.empty();
+  ec.threads = threads;
+  std::vector<contracts::TrackRecordSet> predictions;
+  if (files.records > 0) predictions.push_back(contracts::read_records(files.predictions, "run"));
+  if (predictions.empty()) throw InputError(files.predictions, "", "no records: every tracklet failed (see " + files.failures_file + ")");
+  eval::EvalResult result = eval::evaluate(index, predictions, ec);
+  if (!files.failures.empty())
+    result.notes.push_back(std::to_string(files.failures.size()) + " tracklet x run(s) failed (" + files.failures_file +
+                           "): their frames are scored as overlap 0 / error infinity");
+  eval::ReportOptions report;
+  report.paper_reference = paper_reference;
+  report.inputs = {files.predictions};
+  const std::string report_dir = (std::filesystem::path(out_dir) / "report").string();
+  const auto written = eval::write_reports(result, report_dir, report);
+  print_eval_summary(std::cout, result, report);
+  std::cout << "wrote " << files.predictions << ", " << files.failures_file << " and " << written.size() << " report files in "
+            << report_dir << "\n";
+}
+
+}  // namespace sot::app

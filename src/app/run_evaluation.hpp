@@ -1,0 +1,28 @@
+#pragma once
+// What `sotbench run` and `sotbench merge` share: opening the data of an experiment, the progress
+// line, and the evaluation of a finished run folder (the engine and the report writer, composed
+// here because the runner library does not use eval).
+#include <string>
+#include <vector>
+
+#include "src/app/dataset_options.hpp"
+#include "src/runner/experiment_config.hpp"
+#include "src/runner/run_experiment.hpp"
+
+namespace sot::app {
+
+/// The experiment's selection as DatasetOptions (threads as given).
+DatasetOptions dataset_options_of(const runner::ExperimentConfig& config, int threads);
+/// The fingerprint's lines (ProtocolFingerprint::to_text, one entry per line).
+std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set);
+
+/// Prints progress to stderr: on a terminal one line rewritten at most 4 times a second (frames
+/// done / total, frames per second, ETA); otherwise a plain line every `period_s` seconds.
+runner::RunOptions::ProgressFn make_progress_printer(double period_s = 10.0);
+
+/// Scores out_dir/predictions.jsonl (a failed tracklet x run counts as overlap 0, and the report
+/// says how many failed), writes the reports into out_dir/report and prints the main table.
+void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentConfig& config, const LoadedTracklets& loaded,
+                         const runner::Assembled& files, bool paper_reference, int threads);
+
+}  // namespace sot::app

@@ -1,0 +1,22 @@
+#pragma once
+// The one place the runner computes virtual cues: a frame of a tracklet, one cue variant, the
+// annotated boxes of the frame's sample (for oracle masks; the runner holds them, a tracker never
+// sees them). After merging, the cue cache (cues::CueCache) is plugged in here.
+#include <vector>
+
+#include "src/contracts/frame.hpp"
+#include "src/cues/oracle_masks.hpp"
+#include "src/runner/experiment_config.hpp"
+
+namespace sot::runner {
+
+/// Adds the variant's cues to `frame` (nothing when the variant has cues off). Throws InputError
+/// for a missing or malformed mask file (naming it and the sample_data).
+void add_variant_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<cues::OracleBox>& sample_boxes);
+
+/// The records' experiment variables of a tracker run x cue variant (sorted by name): tracker,
+/// cues, masks, strategy, lambda, resolution, association, reference ("-" where cues are off).
+std::vector<std::pair<std::string, std::string>> run_vars(const TrackerRun& tracker, const CueVariant& variant,
+                                                          ReferenceMode reference);
+
+}  // namespace sot::runner

@@ -1,0 +1,249 @@
+#include "src/runner/experiment_config.hpp"
+
+#include <set>
+
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
+#include "src/core/params.hpp"
+#include "src/trackers/registry.hpp"
+
+namespace sot::runner {
+
+namespace {
+
+using params::Check;
+using params::Range;
+using params::Value;
+
+// The plain fields of a config, declared once (the lists of trackers and variants are read below).
+struct Plain {
+  std::string dataroot, version = "v1.0-trainval", split = "val";
+  std::vector<std::string> scenes, categories;
+  std::string reference = "previous_result", output = "runs/experiment", on_error = "skip";
+  std::uint64_t seed = 0;
+  Breakdowns breakdowns;
+};
+
+struct DatasetBlock {
+  std::string dataroot, version = "v1.0-trainval";
+};
+
+const params::Schema<DatasetBlock>& dataset_schema() {
+  static const params::Schema<DatasetBlock> s = [] {
+    params::Schema<DatasetBlock> b;
+    b.field("dataroot", &DatasetBlock::dataroot, "", "nuScenes dataroot (relative: to the working folder); --dataroot overrides")
+        .field("version", &DatasetBlock::version, "", "version folder, e.g. v1.0-trainval; --version overrides", Check::non_empty());
+    return b;
+  }();
+  return s;
+}
+
+const params::Schema<Breakdowns>& breakdowns_schema() {
+  static const params::Schema<Breakdowns> s = [] {
+    params::Schema<Breakdowns> b;
+    b.field("range_edges", &Breakdowns::range_edges, "m", "initial-range bucket edges (increasing)", Range::between(0, 1e6))
+        .field("density_edges", &Breakdowns::density_edges, "points", "GT-box point bucket edges (increasing)", Range::between(0, 1e8))
+        .field("variables", &Breakdowns::variables, "", "experiment variables to break down by (empty: every one)")
+        .rule([](const Breakdowns& d, const Value& v) {
+          for (std::size_t i = 1; i < d.range_edges.size(); ++i)
+            if (!(d.range_edges[i] > d.range_edges[i - 1])) v.fail_at("range_edges", "edges must increase");
+          for (std::size_t i = 1; i < d.density_edges.size(); ++i)
+            if (d.density_edges[i] <= d.density_edges[i - 1]) v.fail_at("density_edges", "edges must increase");
+        });
+    return b;
+  }();
+  return s;
+}
+
+const params::Schema<Plain>& plain_schema() {
+  static const params::Schema<Plain> s = [] {
+    params::Schema<Plain> p;
+    p.field("split", &Plain::split, "", "official split (val, mini_val, ...) or 'all'", Check::non_empty())
+        .field("scenes", &Plain::scenes, "", "explicit scene names (override split)")
+        .field("categories", &Plain::categories, "", "tracking categories (empty or [\"all\"]: the seven)")
+        .field("reference", &Plain::reference, "", "reference box of frame t: the tracker's previous result (protocol) or the previous GT",
+               Check::one_of({"previous_result", "previous_gt"}))
+        .field("output", &Plain::output, "", "output folder (--out overrides)", Check::non_empty())
+        .field("seed", &Plain::seed, "", "default seed of every cue variant's draws")
+        .field("on_error", &Plain::on_error, "", "skip: a failing tracklet is recorded and scored 0; fail: it stops the run",
+               Check::one_of({"skip", "fail"}))
+        .block("breakdowns", &Plain::breakdowns, breakdowns_schema());
+    return p;
+  }();
+  return s;
+}
+
+struct VariantFields {
+  std::string label;
+  bool cues = false;
+  std::string masks = "files", resolution;
+};
+
+const params::Schema<VariantFields>& variant_schema() {
+  static const params::Schema<VariantFields> s = [] {
+    params::Schema<VariantFields> v;
+    v.field("label", &VariantFields::label, "", "the records' variant name (default cues-off / cues-on)")
+        .field("cues", &VariantFields::cues, "", "add the virtual cues to every frame")
+        .field("masks", &VariantFields::masks, "", "mask source: the dataset's mask files or oracle masks from the GT boxes",
+               Check::one_of({"files", "oracle"}))
+        .field("resolution", &VariantFields::resolution, "", "masks at WIDTHxHEIGHT (empty: the images' own)");
+    return v;
+  }();
+  return s;
+}
+
+void check_name(const Value& v, const std::string& name) {
+  if (name.empty()) v.fail("must not be empty");
+  if (name.size() > 64) v.fail("longer than 64 bytes: " + quote_for_error(name));
+  for (const char c : name)
+    if (static_cast<unsigned char>(c) < 0x21 || c == 0x7f || c == '"' || c == '\\' || c == '/' || c == '[' || c == ']')
+      v.fail("may not hold spaces, control bytes, quotes, '/', '[' or ']': " + quote_for_error(name));
+}
+
+// Parameters of a tracker, read by its own schema; errors get the key path inside the config.
+nlohmann::json normalise_params(const trackers::TrackerSpec& spec, const Value& v) {
+  try {
+    return spec.normalise(v.json(), v.file());
+  } catch (const InputError& e) {
+    throw InputError(e.file(), v.path() + (e.where().empty() ? "" : "." + e.where()), e.problem());
+  }
+}
+
+TrackerRun read_tracker(const Value& v) {
+  v.expect_object();
+  v.allow_only({"name", "label", "params"});
+  TrackerRun t;
+  const Value name = v.at("name");
+  t.name = name.as<std::string>();
+  const trackers::TrackerSpec& spec = trackers::registry().at(t.name, v.file(), name.path());
+  t.label = t.name;
+  if (const auto label = v.find("label")) {
+    t.label = label->as<std::string>();
+    check_name(*label, t.label);
+  }
+  const nlohmann::json empty = nlohmann::json::object();
+  if (const auto p = v.find("params")) {
+    p->expect_object();
+    t.params = normalise_params(spec, *p);
+  } else {
+    t.params = normalise_params(spec, Value(empty, v.file(), v.path_of("params")));
+  }
+  return t;
+}
+
+CueVariant read_variant(const Value& v, std::uint64_t seed) {
+  v.expect_object();
+  std::vector<std::string> known = variant_schema().keys();
+  known.push_back("config");
+  v.allow_only(known);
+  nlohmann::json plain = v.json();
+  plain.erase("config");
+  const VariantFields f = variant_schema().read(Value(plain, v.file(), v.path()));
+  CueVariant c;
+  c.cues = f.cues;
+  c.label = f.label.empty() ? (f.cues ? "cues-on" : "cues-off") : f.label;
+  if (!f.label.empty()) check_name(v.at("label"), f.label);
+  c.masks = cues::MaskSource::parse(f.masks, v.path_of("masks"));
+  c.resolution = f.resolution;
+  if (!f.resolution.empty()) {
+    try {
+      cues::parse_resolution(f.resolution, c.masks.width, c.masks.height, v.path_of("resolution"));
+    } catch (const InputError& e) {
+      throw InputError(v.file(), e.where(), e.problem());
+    }
+  }
+  c.config.seed = seed;
+  if (const auto block = v.find("config")) {
+    block->expect_object();
+    cues::cue_config_schema().read(*block, c.config);
+  }
+  if (!c.cues && (v.has("config") || v.has("masks") || v.has("resolution")))
+    v.fail("a variant with cues off takes no config, masks or resolution");
+  return c;
+}
+
+}  // namespace
+
+bool ExperimentConfig::any_points() const {
+  for (const TrackerRun& t : trackers)
+    if (const auto* spec = trackers::registry().find(t.name); spec == nullptr || spec->uses_points) return true;
+  return false;
+}
+
+ExperimentConfig read_experiment_config(const nlohmann::json& j, const std::string& file) {
+  const Value root(j, file);
+  root.expect_object();
+  std::vector<std::string> known = plain_schema().keys();
+  for (const char* k : {"dataset", "trackers", "variants"}) known.emplace_back(k);
+  root.allow_only(known);
+  nlohmann::json plain_json = j;
+  for (const char* k : {"dataset", "trackers", "variants"}) plain_json.erase(k);
+  const Plain plain = plain_schema().read(Value(plain_json, file));
+
+  ExperimentConfig c;
+  DatasetBlock data;
+  if (const auto block = root.find("dataset")) dataset_schema().read(*block, data);
+  c.dataroot = data.dataroot;
+  c.version = data.version;
+  c.split = plain.split;
+  c.scenes = plain.scenes;
+  c.categories = plain.categories;
+  c.reference = parse_reference_mode(plain.reference, file, "reference");
+  c.breakdowns = plain.breakdowns;
+  c.output = plain.output;
+  c.seed = plain.seed;
+  c.on_error = plain.on_error == "fail" ? OnError::fail : OnError::skip;
+
+  const Value list = root.at("trackers");
+  list.expect_array();
+  if (list.size() == 0) list.fail("needs at least one tracker");
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    c.trackers.push_back(read_tracker(list.at(i)));
+    if (!labels.insert(c.trackers.back().label).second)
+      list.at(i).fail("tracker label '" + c.trackers.back().label + "' used twice (give each a distinct \"label\")");
+  }
+  if (const auto variants = root.find("variants")) {
+    variants->expect_array();
+    if (variants->size() == 0) variants->fail("needs at least one variant (or leave it out: cues off)");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < variants->size(); ++i) {
+      c.variants.push_back(read_variant(variants->at(i), c.seed));
+      if (!names.insert(c.variants.back().label).second)
+        variants->at(i).fail("variant label '" + c.variants.back().label + "' used twice (give each a distinct \"label\")");
+    }
+  } else {
+    CueVariant off;
+    off.label = "cues-off";
+    c.variants.push_back(std::move(off));
+  }
+  return c;
+}
+
+nlohmann::json to_json(const ExperimentConfig& c) {
+  nlohmann::json j;
+  j["dataset"] = {{"dataroot", c.dataroot}, {"version", c.version}};
+  j["split"] = c.split;
+  j["scenes"] = c.scenes;
+  j["categories"] = c.categories;
+  j["trackers"] = nlohmann::json::array();
+  for (const TrackerRun& t : c.trackers) j["trackers"].push_back({{"name", t.name}, {"label", t.label}, {"params", t.params}});
+  j["variants"] = nlohmann::json::array();
+  for (const CueVariant& v : c.variants) {
+    nlohmann::json e = {{"label", v.label}, {"cues", v.cues}};
+    if (v.cues) {
+      e["masks"] = v.masks.kind == cues::MaskSource::Kind::oracle ? "oracle" : "files";
+      e["resolution"] = v.resolution;
+      e["config"] = cues::to_json(v.config);
+    }
+    j["variants"].push_back(std::move(e));
+  }
+  j["reference"] = reference_mode_name(c.reference);
+  j["breakdowns"] = breakdowns_schema().to_json(c.breakdowns);
+  j["output"] = c.output;
+  j["seed"] = c.seed;
+  j["on_error"] = c.on_error == OnError::fail ? "fail" : "skip";
+  return j;
+}
+
+}  // namespace sot::runner

@@ -1,0 +1,66 @@
+#pragma once
+// An experiment: configs/experiments/NAME.json, read with the one parameter reader
+// (src/core/params.hpp): unknown keys are errors naming their path ("trackers[0].params.q"),
+// every value is checked, and the config as run is written back whole (normalised: every default
+// spelled out), so a run folder says exactly what ran. Format in src/runner/README.md.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "src/cues/config.hpp"
+#include "src/cues/mask_source.hpp"
+#include "src/runner/track_tracklet.hpp"
+
+namespace sot::runner {
+
+/// One tracker of the run: a registered name, its parameters (normalised by TrackerSpec::normalise)
+/// and the run label its records carry (`tracker` field; default: the name).
+struct TrackerRun {
+  std::string name;
+  std::string label;
+  nlohmann::json params = nlohmann::json::object();
+};
+
+/// One cue variant: cues off, or on with a cue configuration, a mask source and a resolution.
+struct CueVariant {
+  std::string label;       ///< the records' `variant` (default: "cues-off" / "cues-on")
+  bool cues = false;
+  cues::MaskSource masks;  ///< files | oracle, with the resolution (0x0: the images' own)
+  std::string resolution;  ///< WIDTHxHEIGHT as given ("" = native)
+  cues::CueConfig config;  ///< the generator's parameters (seed: the experiment's unless given)
+};
+
+/// The breakdowns the app hands to the engine (eval's EvalConfig); the runner only carries them.
+struct Breakdowns {
+  std::vector<double> range_edges{30.0};     ///< [m] initial-range bucket edges
+  std::vector<int> density_edges{50, 300};   ///< [points] GT-box density bucket edges
+  std::vector<std::string> variables;        ///< experiment variables to break down by (empty: all)
+};
+
+enum class OnError { fail, skip };
+
+struct ExperimentConfig {
+  std::string dataroot, version = "v1.0-trainval";
+  std::string split = "val";
+  std::vector<std::string> scenes;       ///< explicit scene names (override split)
+  std::vector<std::string> categories;   ///< tracking categories; empty or ["all"] = the seven
+  std::vector<TrackerRun> trackers;
+  std::vector<CueVariant> variants;      ///< default: one, cues off
+  ReferenceMode reference = ReferenceMode::previous_result;
+  Breakdowns breakdowns;
+  std::string output = "runs/experiment";  ///< output folder (the command line's --out overrides it)
+  std::uint64_t seed = 0;                ///< default seed of every cue variant
+  OnError on_error = OnError::skip;      ///< fail: the first failing tracklet stops the run (--strict)
+
+  bool any_points() const;  ///< some tracker reads points (else scans are not read at all)
+};
+
+/// Reads an experiment from a JSON document (`file` names it in errors). Tracker names must be
+/// registered (trackers::registry()); labels must be unique.
+ExperimentConfig read_experiment_config(const nlohmann::json& j, const std::string& file);
+/// The config as run: every parameter, defaults included; reads back to the same config.
+nlohmann::json to_json(const ExperimentConfig& c);
+
+}  // namespace sot::runner

@@ -1,0 +1,67 @@
+#pragma once
+// The experiment runner: every tracker x cue variant of a config over the tracklets of a
+// selection (or of one shard of it), in parallel over tracklets (oneTBB) with results that do not
+// depend on the thread count. Each tracklet's frames are read once; each cue variant's cues are
+// computed once per frame and shared by every tracker; each tracker gets a fresh instance per
+// tracklet and variant. A finished tracklet is one part file of the run folder (run_folder.hpp),
+// so --resume skips it. The runner does not evaluate: the app hands predictions.jsonl to the
+// engine (src/app/cmd_run.cpp).
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "datasets/nuscenes/dataset.hpp"
+#include "datasets/nuscenes/tracklets.hpp"
+#include "src/runner/experiment_config.hpp"
+#include "src/runner/run_folder.hpp"
+
+namespace sot::runner {
+
+struct Progress {
+  long frames_done = 0, frames_total = 0;   ///< tracklet frames of this run (resumed ones count as done)
+  long frames_resumed = 0;                  ///< of which done by an earlier run
+  std::size_t tracklets_done = 0, tracklets_total = 0;
+  double seconds = 0;                       ///< since the start of this run
+};
+
+struct RunOptions {
+  int threads = 0;       ///< 0 = all hardware threads; results do not depend on it
+  bool resume = false;   ///< reuse the folder's finished tracklets
+  bool strict = false;   ///< the first failure stops the run (also the config's on_error: fail)
+  Shard shard;
+  /// Called after each tracklet (from worker threads, one call at a time).
+  using ProgressFn = std::function<void(const Progress&)>;
+  ProgressFn progress;
+};
+
+struct RunOutcome {
+  Assembled files;                 ///< predictions.jsonl, failures.json
+  std::vector<std::size_t> tracklets;  ///< the tracklet indices of this shard
+  std::size_t resumed = 0;         ///< tracklets finished by an earlier run
+  long frames = 0;                 ///< tracklet frames of this shard
+  double seconds = 0;              ///< wall time of the tracklet loop
+};
+
+/// Runs the experiment into `out_dir` (prepared with run_header(to_json(config), ...)). Throws
+/// InputError for a folder that cannot be used, and, when strict, for the first failure (a bad
+/// scan or mask file, a tracker that throws or returns a non-finite box) naming the tracklet, the
+/// frame and the problem.
+RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, const ExperimentConfig& config,
+                          const std::string& out_dir, const RunOptions& options);
+
+/// The records of one tracklet for every tracker x variant (tracker-major, then variant, then
+/// frame), and its failures: what one part file holds. Used by run_experiment and the tests.
+struct TrackletRecords {
+  std::string records;  ///< JSON lines, each ending in '\n'
+  std::vector<Failure> failures;
+};
+TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
+                                 const ExperimentConfig& config, const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
+                                 bool strict);
+
+/// The oracle-mask inputs (annotated boxes) of every sample, indexed by sample; empty when no
+/// variant uses oracle masks.
+std::vector<std::vector<cues::OracleBox>> oracle_boxes_by_sample(const nuscenes::Dataset& dataset, const ExperimentConfig& config);
+
+}  // namespace sot::runner

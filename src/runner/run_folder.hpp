@@ -1,0 +1,76 @@
+#pragma once
+// The output folder of a run (src/runner/README.md):
+//   run.json           the config as run (normalised), the protocol fingerprint, the shard
+//   parts/NNNNNN.jsonl one file per finished tracklet, written atomically: a header line (the
+//                      tracklet and its failures) then its records; --resume skips tracklets that
+//                      have one, so an interrupted run finishes with the same bytes
+//   predictions.jsonl  every record (engine format), parts in tracklet order
+//   failures.json      every failed tracklet x run: tracklet, category, run, frame, message
+// (the app adds the engine's reports under report/).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace sot::runner {
+
+/// One of N disjoint parts of a run: tracklet i belongs to shard i mod N.
+struct Shard {
+  int index = 0, count = 1;
+  /// "i/N" with 0 <= i < N <= 100000, decimal digits only. Throws InputError naming `option`.
+  static Shard parse(const std::string& text, const std::string& option = "--shard");
+  std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
+  bool owns(std::size_t tracklet) const { return tracklet % static_cast<std::size_t>(count) == static_cast<std::size_t>(index); }
+};
+
+/// A tracklet x tracker run that could not finish. Its frames have no records; the report counts
+/// them as overlap 0 (the engine's allow_missing) and says how many there were.
+struct Failure {
+  std::size_t index = 0;    ///< tracklet index in the run's tracklet set
+  std::string tracklet;     ///< instance token
+  std::string category;
+  std::string run;          ///< "label [variant]"
+  long frame = -1;          ///< tracklet frame index (-1: not known)
+  std::string message;
+};
+nlohmann::json to_json(const Failure& f);
+Failure failure_from_json(const nlohmann::json& j, const std::string& file);
+
+/// What run.json holds: the config (without the output folder), the fingerprint lines, the
+/// tracklet count and the shard.
+nlohmann::json run_header(const nlohmann::json& config, const std::vector<std::string>& fingerprint, std::size_t tracklets,
+                          const Shard& shard);
+
+/// Makes `dir` ready for a run with this header: a new or empty folder gets run.json; with
+/// `resume`, a folder whose run.json equals the header is reused (its parts are kept). Throws
+/// InputError naming the folder otherwise (not empty without --resume, a different run.json).
+void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bool resume);
+/// Reads run.json of a run folder.
+nlohmann::json read_run_header(const std::string& dir);
+
+std::string part_path(const std::string& dir, std::size_t tracklet);
+bool has_part(const std::string& dir, std::size_t tracklet);
+/// Writes a part atomically: the header line (tracklet, failures), then the record lines.
+void write_part(const std::string& dir, std::size_t tracklet, const std::string& token, const std::vector<Failure>& failures,
+                const std::string& records);
+
+struct Assembled {
+  std::string predictions;      ///< path of predictions.jsonl
+  std::string failures_file;    ///< path of failures.json
+  std::vector<Failure> failures;
+  long records = 0;
+};
+/// Writes predictions.jsonl and failures.json of `dir` from the parts of the given tracklets
+/// (ascending), read from `part_dirs[k]` for tracklet k's shard folder (`part_dir_of`).
+Assembled assemble(const std::string& dir, const std::vector<std::size_t>& tracklets,
+                   const std::vector<std::string>& part_dir_of);
+
+/// Combines the folders of shards 0..N-1 of one run (the same run.json apart from the shard, the
+/// output and the dataroot) into `out` (new or empty): run.json as an unsharded run's, every
+/// part, predictions.jsonl and failures.json, byte for byte what one unsharded run writes.
+/// Throws InputError naming the folder for a missing, repeated or unfinished shard or a
+/// different run.
+Assembled merge_shards(const std::vector<std::string>& dirs, const std::string& out);
+
+}  // namespace sot::runner
