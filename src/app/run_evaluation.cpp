@@ -38,7 +38,7 @@ std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set) 
 runner::RunOptions::ProgressFn make_progress_printer(double period_s) {
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   struct State {
-    std::chrono::steady_clock::time_point last{};
+    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
   };
   auto state = std::make_shared<State>();
   return [tty, period_s, state](const runner::Progress& p) {

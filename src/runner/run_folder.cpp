@@ -91,6 +91,10 @@ void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bo
     const nlohmann::json existing = read_run_header(dir);
     if (existing != header)
       throw InputError(header_path(dir), "", "holds another run (its config, data, fingerprint or shard differ): cannot resume it with this one");
+    // A part being written when the run was killed (SIGKILL leaves its temporary file).
+    for (const auto& e : fs::directory_iterator(p / "parts", ec))
+      if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
+    fs::create_directories(p / "parts", ec);
     return;
   }
   fs::create_directories(p / "parts", ec);

@@ -1,0 +1,201 @@
+// `sotbench run` and `sotbench merge` on the generated tiny dataset: predictions byte-identical on
+// 1 and 2 threads, after a SIGKILL and --resume, and after --shard i/N + merge; a tracklet with a
+// corrupt scan is recorded in failures.json and counted in the report, and --strict stops at it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/run_command.hpp"
+#include "tests/support/scratch_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sot::testing::run_command;
+const std::string kBin = SOTBENCH_BINARY;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// A report file without its "# Predictions: PATH" line (the path differs between folders).
+std::string report_without_paths(const std::string& path) {
+  std::string text = slurp(path), out;
+  for (std::size_t begin = 0; begin < text.size();) {
+    std::size_t end = text.find('\n', begin);
+    end = end == std::string::npos ? text.size() : end + 1;
+    if (text.compare(begin, 14, "# Predictions:") != 0) out.append(text, begin, end - begin);
+    begin = end;
+  }
+  return out;
+}
+
+/// Whether two files hold the same bytes (without printing megabytes on failure).
+::testing::AssertionResult same_bytes(const std::string& a, const std::string& b) {
+  const std::string x = slurp(a), y = slurp(b);
+  if (x == y) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << a << " (" << x.size() << " bytes) and " << b << " (" << y.size() << " bytes) differ";
+}
+
+void spit(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// kalman, cues off and on (mask files): every scan and mask of the selection is read.
+std::string config_text(const std::string& dataroot) {
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "dataset": {"version": "v1.0-synth-tiny"}, "split": "all", "categories": ["all"],
+    "trackers": [{"name": "kalman"}, {"name": "kalman", "label": "kalman-moving", "params": {"prior_speed_mps": 1.0}}],
+    "variants": [{"cues": false}, {"cues": true, "masks": "files", "config": {"lambda": 40}}]})");
+  j["dataset"]["dataroot"] = dataroot;
+  return j.dump(2);
+}
+
+struct CliRun : ::testing::Test {
+  static inline sot::testing::ScratchDir* dir = nullptr;
+  static inline std::string config, single;  // the reference run: 1 thread
+
+  static void SetUpTestSuite() {
+    dir = new sot::testing::ScratchDir("cli-run");
+    config = *dir / "experiment.json";
+    spit(config, config_text(SOTBENCH_TINY_ROOT));
+    single = *dir / "single";
+    const auto r = run_command(kBin + " run --config " + config + " --out " + single + " --threads 1");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  static void TearDownTestSuite() {
+    delete dir;
+    dir = nullptr;
+  }
+  static std::string run(const std::string& args) { return kBin + " run --config " + config + " " + args; }
+};
+
+TEST_F(CliRun, WritesRecordsOfEveryTrackerAndVariantAndTheReports) {
+  const std::string predictions = slurp(single + "/predictions.jsonl");
+  for (const char* label : {"\"tracker\":\"kalman\",\"variant\":\"cues-off\"", "\"tracker\":\"kalman\",\"variant\":\"cues-on\"",
+                            "\"tracker\":\"kalman-moving\",\"variant\":\"cues-on\"", "\"cues\":\"on\"", "\"lambda\":\"40\"",
+                            "\"reference\":\"previous_result\"", "\"num_points_with_cues\":"})
+    EXPECT_NE(predictions.find(label), std::string::npos) << label;
+  const auto header = nlohmann::json::parse(slurp(single + "/run.json"));
+  EXPECT_EQ(header["shard"], "0/1");
+  EXPECT_EQ(header["config"]["trackers"][1]["params"]["prior_speed_mps"], 1.0);
+  EXPECT_GT(header["tracklets"].get<int>(), 8);
+  // Every frame of every tracklet, four runs: the report's record count.
+  const std::string report = slurp(single + "/report/report.md");
+  EXPECT_NE(report.find("kalman-moving [cues-on]"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(slurp(single + "/failures.json"))["failed"], 0);
+}
+
+TEST_F(CliRun, TwoThreadsGiveTheSameBytes) {
+  const std::string out = *dir / "two";
+  const auto r = run_command(run("--out " + out + " --threads 2"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(same_bytes(out + "/predictions.jsonl", single + "/predictions.jsonl"));
+  EXPECT_TRUE(same_bytes(out + "/failures.json", single + "/failures.json"));
+  EXPECT_TRUE(report_without_paths(out + "/report/results.csv") == report_without_paths(single + "/report/results.csv"));
+}
+
+TEST_F(CliRun, ResumeAfterSigkillGivesTheSameBytes) {
+  const std::string out = *dir / "killed";
+  const std::size_t total = nlohmann::json::parse(slurp(single + "/run.json"))["tracklets"].get<std::size_t>();
+  // Killed once a few tracklets are finished (polling the part files), long before the end.
+  run_command(std::string("(") + run("--out " + out + " --threads 1") + " >/dev/null 2>&1 & pid=$!; " + "while [ $(ls " + out +
+              "/parts 2>/dev/null | grep -c 'jsonl$') -lt 3 ]; do sleep 0.02; done; kill -KILL $pid; wait $pid)");
+  std::size_t parts = 0;
+  for (const auto& e : fs::directory_iterator(out + "/parts")) parts += e.path().extension() == ".jsonl";
+  ASSERT_GE(parts, 3u);
+  ASSERT_LT(parts, total) << "the run finished before the kill: the test tested nothing";
+  EXPECT_FALSE(fs::exists(out + "/predictions.jsonl"));
+  // Without --resume the folder is refused; with it the run finishes with the same bytes.
+  const auto refused = run_command(run("--out " + out));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.output.find("pass --resume"), std::string::npos) << refused.output;
+  const auto r = run_command(run("--out " + out + " --threads 2 --resume"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(std::string("(").append(std::to_string(parts)).append(" finished earlier)")), std::string::npos) << r.output;
+  EXPECT_TRUE(same_bytes(out + "/predictions.jsonl", single + "/predictions.jsonl"));
+  EXPECT_TRUE(same_bytes(out + "/failures.json", single + "/failures.json"));
+  for (const auto& e : fs::directory_iterator(out + "/parts"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  // Resuming with another config is refused.
+  spit(*dir / "other.json", config_text(SOTBENCH_TINY_ROOT).replace(config_text(SOTBENCH_TINY_ROOT).find("40"), 2, "41"));
+  const auto other = run_command(kBin + " run --config " + (*dir / "other.json") + " --out " + out + " --resume");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.output.find("holds another run"), std::string::npos) << other.output;
+}
+
+TEST_F(CliRun, ShardsMergedAreTheSingleRun) {
+  const std::string a = *dir / "shard0", b = *dir / "shard1", c = *dir / "shard2", merged = *dir / "merged";
+  for (const auto& [out, shard] : {std::pair{a, "0/3"}, std::pair{b, "1/3"}, std::pair{c, "2/3"}}) {
+    const auto r = run_command(run("--out " + out + " --shard " + shard));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("sotbench merge"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out + "/report"));
+  }
+  // The shards are disjoint and cover the run.
+  const std::string all = slurp(single + "/predictions.jsonl");
+  EXPECT_EQ(slurp(a + "/predictions.jsonl").size() + slurp(b + "/predictions.jsonl").size() + slurp(c + "/predictions.jsonl").size(),
+            all.size());
+  const auto missing = run_command(kBin + " merge " + a + " " + c + " --out " + merged);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("shards missing: 1/3"), std::string::npos) << missing.output;
+  EXPECT_FALSE(fs::exists(merged));
+  const auto twice = run_command(kBin + " merge " + a + " " + a + " " + b + " --out " + merged);
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.output.find("given twice"), std::string::npos) << twice.output;
+  const auto r = run_command(kBin + " merge " + c + " " + a + " " + b + " --out " + merged);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(slurp(merged + "/predictions.jsonl"), all);
+  EXPECT_TRUE(same_bytes(merged + "/failures.json", single + "/failures.json"));
+  EXPECT_TRUE(same_bytes(merged + "/run.json", single + "/run.json"));
+  EXPECT_TRUE(report_without_paths(merged + "/report/results.csv") == report_without_paths(single + "/report/results.csv"));
+}
+
+TEST_F(CliRun, AFailingTrackletIsRecordedAndCountedAndStrictStops) {
+  // A copy of the dataset (hard links) whose first LIDAR_TOP scan is truncated.
+  const fs::path root = dir->path() / "broken-root";
+  fs::copy(SOTBENCH_TINY_ROOT, root, fs::copy_options::recursive | fs::copy_options::create_hard_links);
+  std::vector<fs::path> scans;
+  for (const auto& e : fs::directory_iterator(root / "samples" / "LIDAR_TOP")) scans.push_back(e.path());
+  ASSERT_FALSE(scans.empty());
+  std::sort(scans.begin(), scans.end());
+  const fs::path broken = scans.front();
+  const std::string bytes = slurp(broken.string());
+  fs::remove(broken);
+  spit(broken.string(), bytes.substr(0, 10));
+  spit(*dir / "broken.json", config_text(root.string()));
+
+  const std::string out = *dir / "broken-out";
+  const auto r = run_command(kBin + " run --config " + (*dir / "broken.json") + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto failures = nlohmann::json::parse(slurp(out + "/failures.json"));
+  ASSERT_GT(failures["failed"].get<int>(), 0);
+  // Every run of a tracklet that sees the scan fails at the frame of the scan.
+  EXPECT_EQ(failures["failed"].get<int>() % 4, 0);
+  const auto& f = failures["failures"][0];
+  EXPECT_NE(f["message"].get<std::string>().find(broken.filename().string()), std::string::npos) << f.dump();
+  EXPECT_GE(f["frame"].get<int>(), 0);
+  EXPECT_EQ(f["tracklet"].get<std::string>().size(), 32u);
+  EXPECT_NE(r.output.find(std::string("note: ").append(std::to_string(failures["failed"].get<int>())).append(" tracklet x run(s) failed")), std::string::npos)
+      << r.output;
+  EXPECT_NE(slurp(out + "/report/report.md").find("failed"), std::string::npos);
+  // Their frames count as overlap 0: the mean is lower than the intact run's.
+  EXPECT_FALSE(report_without_paths(out + "/report/results.csv") == report_without_paths(single + "/report/results.csv"));
+
+  const auto strict = run_command(kBin + " run --config " + (*dir / "broken.json") + " --out " + (*dir / "strict-out") + " --strict");
+  EXPECT_EQ(strict.exit_code, 2) << strict.output;
+  EXPECT_NE(strict.output.find(broken.filename().string()), std::string::npos) << strict.output;
+  // One error line (progress lines may precede it on a slow machine).
+  std::size_t errors = 0;
+  for (std::size_t p = strict.output.find("error:"); p != std::string::npos; p = strict.output.find("error:", p + 1)) ++errors;
+  EXPECT_EQ(errors, 1u) << strict.output;
+}
+
+}  // namespace
