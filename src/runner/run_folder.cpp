@@ -8,6 +8,7 @@
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
+#include "src/runner/experiment_config.hpp"
 
 namespace sot::runner {
 
@@ -72,7 +73,8 @@ nlohmann::json read_run_header(const std::string& dir) {
   const params::Value v(j, path);
   v.allow_only({"sotbench_run", "config", "fingerprint", "tracklets", "shard"});
   if (v.get<int>("sotbench_run") != 1) v.fail_at("sotbench_run", "unknown run folder format");
-  v.at("config").expect_object();
+  // The config as run must read back (a hand-edited run.json is caught here, not half-way).
+  (void)read_experiment_config(v.at("config").json(), path + " (config)");
   (void)v.get<std::vector<std::string>>("fingerprint");
   (void)v.get<std::size_t>("tracklets");
   (void)Shard::parse(v.get<std::string>("shard"), path + ": shard");

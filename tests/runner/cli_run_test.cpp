@@ -80,7 +80,7 @@ struct CliRun : ::testing::Test {
 TEST_F(CliRun, WritesRecordsOfEveryTrackerAndVariantAndTheReports) {
   const std::string predictions = slurp(single + "/predictions.jsonl");
   for (const char* label : {"\"tracker\":\"kalman\",\"variant\":\"cues-off\"", "\"tracker\":\"kalman\",\"variant\":\"cues-on\"",
-                            "\"tracker\":\"kalman-moving\",\"variant\":\"cues-on\"", "\"cues\":\"on\"", "\"lambda\":\"40\"",
+                            "\"tracker\":\"kalman-moving\",\"variant\":\"cues-on\"", "\"cues\":\"on\"", "\"lambda\":40",
                             "\"reference\":\"previous_result\"", "\"num_points_with_cues\":"})
     EXPECT_NE(predictions.find(label), std::string::npos) << label;
   const auto header = nlohmann::json::parse(slurp(single + "/run.json"));

@@ -1,0 +1,126 @@
+// Catalogue cases: `sotbench run`, `sotbench merge` and `sotbench trackers`: bad experiment
+// configs (empty, a directory, malformed JSON, unknown keys, wrong types, unknown trackers, huge
+// values), absurd options (--threads, --shard) and unusable folders are one error line, exit 2.
+#include <string>
+
+#include "tests/cli/catalogue.hpp"
+
+namespace sot::catalogue {
+namespace {
+
+const std::string kRun = "run --config {dir}/e.json --out {dir}/out";
+
+/// A config over the case's dataset (kalman only, cues off: no scan is read), with `extra`
+/// members merged in (null removes a member).
+std::function<void(const Workspace&)> config(const std::string& extra) {
+  return [extra](const Workspace& w) {
+    nlohmann::json j = {{"dataset", {{"dataroot", w.root.string()}, {"version", w.version}}},
+                        {"split", "all"},
+                        {"trackers", nlohmann::json::array({{{"name", "kalman"}}})}};
+    j.merge_patch(nlohmann::json::parse(extra));
+    w.write(w.dir / "e.json", j.dump());
+  };
+}
+
+/// A run folder's run.json (a shard of a run of nothing), for merge cases.
+std::function<void(const Workspace&)> shard_folder(const std::string& name, const std::string& shard) {
+  return [name, shard](const Workspace& w) {
+    const nlohmann::json config = {{"dataset", {{"dataroot", "d"}, {"version", "v"}}}, {"trackers", {{{"name", "kalman"}}}}};
+    const nlohmann::json header = {{"sotbench_run", 1}, {"config", config}, {"fingerprint", nlohmann::json::array()},
+                                   {"tracklets", 0}, {"shard", shard}};
+    w.write(w.dir / name / "run.json", header.dump());
+  };
+}
+
+const AddCases kRunnerCases({
+    {"RunConfigMissing", "", {}, kRun, 2, "e.json: cannot open file"},
+    {"RunConfigEmpty", "", [](const Workspace& w) { w.write(w.dir / "e.json", ""); }, kRun, 2, "e.json"},
+    {"RunConfigIsADirectory", "", {}, "run --config {dir} --out {dir}/out", 2, "is a directory"},
+    {"RunConfigMalformed", "", [](const Workspace& w) { w.write(w.dir / "e.json", "{\"trackers\": [{\"name\": \"kalman\"},"); },
+     kRun, 2, "malformed JSON"},
+    {"RunConfigNotAnObject", "", [](const Workspace& w) { w.write(w.dir / "e.json", "[1, 2]"); }, kRun, 2, "e.json"},
+    {"RunConfigUnknownKey", "tiny", config(R"({"trakers": []})"), kRun, 2, "unknown key 'trakers' (did you mean 'trackers'?)"},
+    {"RunConfigUnknownTrackerParameter", "tiny", config(R"({"trackers": [{"name": "kalman", "params": {"prior_sped_mps": 1}}]})"),
+     kRun, 2, "trackers[0].params.prior_sped_mps: unknown key 'prior_sped_mps' (did you mean 'prior_speed_mps'?)"},
+    {"RunConfigTrackerParameterWrongType", "tiny", config(R"({"trackers": [{"name": "kalman", "params": {"prior_speed_mps": "fast"}}]})"),
+     kRun, 2, "trackers[0].params.prior_speed_mps"},
+    {"RunConfigTrackerParameterAbsurd", "tiny", config(R"({"trackers": [{"name": "kalman", "params": {"prior_speed_mps": 1e300}}]})"),
+     kRun, 2, "out of range"},
+    {"RunConfigUnknownTracker", "tiny", config(R"({"trackers": [{"name": "kalmann"}]})"), kRun, 2,
+     "trackers[0].name: unknown tracker \"kalmann\" (did you mean 'kalman'?)"},
+    {"RunConfigNoTracker", "tiny", config(R"({"trackers": []})"), kRun, 2, "trackers: needs at least one tracker"},
+    {"RunConfigTrackersNotAList", "tiny", config(R"({"trackers": "kalman"})"), kRun, 2, "trackers"},
+    {"RunConfigSeedWrongType", "tiny", config(R"({"seed": "zero"})"), kRun, 2, "seed"},
+    {"RunConfigSeedNegative", "tiny", config(R"({"seed": -1})"), kRun, 2, "seed"},
+    {"RunConfigUnknownReference", "tiny", config(R"({"reference": "current_gt"})"), kRun, 2, "reference"},
+    {"RunConfigUnknownCueKey", "tiny", config(R"({"variants": [{"cues": true, "config": {"lambdaa": 5}}]})"), kRun, 2,
+     "variants[0].config.lambdaa: unknown key 'lambdaa' (did you mean 'lambda'?)"},
+    {"RunConfigBadResolution", "tiny", config(R"({"variants": [{"cues": true, "resolution": "99999x99999"}]})"), kRun, 2,
+     "variants[0].resolution"},
+    {"RunConfigHugeLabel", "tiny",
+     [](const Workspace& w) {
+       config("{}")(w);
+       const std::string label(1 << 20, 'x');
+       nlohmann::json j = nlohmann::json::parse(R"({"trackers": [{"name": "kalman"}]})");
+       j["trackers"][0]["label"] = label;
+       j["dataset"] = {{"dataroot", w.root.string()}, {"version", w.version}};
+       w.write(w.dir / "e.json", j.dump());
+     },
+     kRun, 2, "longer than 64 bytes"},
+    {"RunConfigHugeFile", "",
+     [](const Workspace& w) { w.write(w.dir / "e.json", "{\"about\": \"" + std::string(8 << 20, 'a') + "\", \"trackers\": 3}"); }, kRun, 2,
+     "trackers"},
+    {"RunNoDataroot", "", [](const Workspace& w) { w.write(w.dir / "e.json", R"({"trackers": [{"name": "kalman"}]})"); }, kRun, 2,
+     "dataset.dataroot: not given (set it or pass --dataroot)"},
+    {"RunThreadsAbsurd", "tiny", config("{}"), kRun + " --threads 5000", 2, "--threads: Value 5000 not in range 0 to 1024"},
+    {"RunThreadsNegative", "tiny", config("{}"), kRun + " --threads -3", 2, "--threads"},
+    {"RunShardIndexTooLarge", "tiny", config("{}"), kRun + " --shard 3/2", 2, "--shard: expected i/N with 0 <= i < N"},
+    {"RunShardZeroOfZero", "tiny", config("{}"), kRun + " --shard 0/0", 2, "--shard: expected i/N"},
+    {"RunShardNegative", "tiny", config("{}"), kRun + " --shard -1/2", 2, "--shard"},
+    {"RunShardLetters", "tiny", config("{}"), kRun + " --shard a/b", 2, "--shard: expected i/N"},
+    {"RunShardHuge", "tiny", config("{}"), kRun + " --shard 0/99999999999", 2, "--shard: expected i/N"},
+    {"RunOutIsAFile", "tiny",
+     [](const Workspace& w) {
+       config("{}")(w);
+       w.write(w.dir / "file", "x");
+     },
+     "run --config {dir}/e.json --out {dir}/file", 2, "is not a folder"},
+    {"RunOutNotEmpty", "tiny", config("{}"), "run --config {dir}/e.json --out {dir}", 2, "is not empty (pass --resume"},
+    {"RunConfigEmptyOutput", "tiny", config(R"({"output": ""})"), "run --config {dir}/e.json", 2, "output"},
+    {"RunResumeNotARunFolder", "tiny", config("{}"), "run --config {dir}/e.json --out {dir} --resume", 2, "run.json: missing"},
+    {"RunUnknownReferenceOption", "tiny", config("{}"), kRun + " --reference papers", 2, "--reference"},
+    {"TrackersUnknownOption", "", {}, "trackers --jsn", 2, "--jsn"},
+    {"TrackersLists", "", {}, "trackers", 0, "kalman: constant-velocity Kalman filter", false},
+    {"MergeNotARunFolder", "", {}, "merge {dir} --out {dir}/m", 2, "run.json: missing: not a run folder"},
+    {"MergeNoSuchFolder", "", {}, "merge {dir}/nosuch --out {dir}/m", 2, "no such run folder"},
+    {"MergeFolderIsAFile", "", [](const Workspace& w) { w.write(w.dir / "f", "x"); }, "merge {dir}/f --out {dir}/m", 2,
+     "is not a folder"},
+    {"MergeRunJsonMalformed", "", [](const Workspace& w) { w.write(w.dir / "a" / "run.json", "{"); }, "merge {dir}/a --out {dir}/m", 2,
+     "malformed JSON"},
+    {"MergeRunJsonBadConfig", "",
+     [](const Workspace& w) {
+       w.write(w.dir / "a" / "run.json",
+               R"({"sotbench_run": 1, "config": {"trackers": [{"name": "nosuch"}]}, "fingerprint": [], "tracklets": 0, "shard": "0/1"})");
+     },
+     "merge {dir}/a --out {dir}/m", 2, "run.json (config): trackers[0].name: unknown tracker"},
+    {"MergeRunJsonUnknownKey", "", [](const Workspace& w) { w.write(w.dir / "a" / "run.json", R"({"sotbench_run": 1, "extra": 2})"); },
+     "merge {dir}/a --out {dir}/m", 2, "unknown key 'extra'"},
+    {"MergeMissingShard", "", shard_folder("a", "0/2"), "merge {dir}/a --out {dir}/m", 2, "shards missing: 1/2"},
+    {"MergeShardTwice", "",
+     [](const Workspace& w) {
+       shard_folder("a", "0/2")(w);
+       shard_folder("b", "0/2")(w);
+     },
+     "merge {dir}/a {dir}/b --out {dir}/m", 2, "shard 0/2 given twice"},
+    {"MergeShardCountsDiffer", "",
+     [](const Workspace& w) {
+       shard_folder("a", "0/2")(w);
+       shard_folder("b", "1/3")(w);
+     },
+     "merge {dir}/a {dir}/b --out {dir}/m", 2, "has 2 shards"},
+    {"MergeBadShardInRunJson", "", shard_folder("a", "2/1"), "merge {dir}/a --out {dir}/m", 2, "expected i/N"},
+    {"MergeNoOut", "", shard_folder("a", "0/1"), "merge {dir}/a", 2, "--out is required"},
+});
+
+}  // namespace
+}  // namespace sot::catalogue
