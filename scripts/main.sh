@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job: build sotbench (Release), generate the default dataset (the `mini` preset, 10 scenes
 # with official val scene names), build the protocol's tracklets on it, generate its virtual cues
-# (totals and points per annotation, raw and with cues) and evaluate every run found under
-# results/runs/ (tracker predictions), printing the tables.
+# (totals and points per annotation, raw and with cues), run the example experiment
+# (configs/experiments/example.json) and evaluate every run found under results/runs/ (tracker
+# predictions), printing the tables.
 # Environment: DATA_DIR (default data/), PRESET (default mini), SEED (default 0), BUILD_DIR (default build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,11 +37,17 @@ echo "== protocol fingerprint (split val) =="
 echo "== virtual cues (MVCP; the simulated segmentor's mask files; default cue configuration) =="
 "$sotbench" cues --dataroot "$data" --version "$version" --split val --masks files --json "$out/cues.json"
 
-echo "== experiments =="
+echo "== the example experiment (configs/experiments/example.json: kalman, cues off and on) =="
+# A fresh run folder each time (the run is deterministic; --resume would continue a killed one).
+rm -rf "$out/example"
+"$sotbench" run --config configs/experiments/example.json --dataroot "$data" --version "$version" --out "$out/example"
+cat "$out/example/report/report.md" | sed -n '/^## Success/,/^## By/p' | sed '$d'
+
+echo "== other tracker predictions =="
 shopt -s nullglob
 runs=(results/runs/"$preset"/*.jsonl results/runs/"$preset"/*.csv)
 if [ ${#runs[@]} -eq 0 ]; then
-  echo "no tracker predictions under results/runs/$preset/ yet: trackers are registered by later issues;"
+  echo "no other tracker predictions under results/runs/$preset/;"
   echo "evaluate any tracker's predictions with: $sotbench eval --dataroot $data --version $version --predictions FILE --out DIR"
 else
   args=()
