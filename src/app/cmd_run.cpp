@@ -48,7 +48,8 @@ void run(const RunCommandOptions& o) {
   const sot::runner::RunOutcome outcome = sot::runner::run_experiment(loaded.dataset, loaded.set, config, out, options);
   std::cout << "run: " << outcome.tracklets.size() << " tracklets (" << outcome.resumed << " finished earlier), " << outcome.frames
             << " frames, " << config.trackers.size() << " tracker(s) x " << config.variants.size() << " variant(s), "
-            << outcome.files.failures.size() << " failed tracklet x run(s), " << outcome.seconds << " s\n";
+            << outcome.files.failures.size() << " failed tracklet x run(s), " << outcome.seconds << " s; frames made "
+            << outcome.cache_misses << ", reused " << outcome.cache_hits << "\n";
   if (options.shard.count > 1) {
     std::cout << "shard " << options.shard.text() << ": wrote " << outcome.files.predictions << " and " << outcome.files.failures_file
               << "; combine the shards with: sotbench merge DIR... --out DIR\n";

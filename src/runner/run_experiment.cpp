@@ -1,6 +1,8 @@
 #include "src/runner/run_experiment.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <tuple>
 #include <chrono>
 #include <mutex>
 
@@ -49,7 +51,7 @@ std::vector<std::vector<cues::OracleBox>> oracle_boxes_by_sample(const nuscenes:
 
 TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
                                  const ExperimentConfig& config, const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
-                                 bool strict) {
+                                 KeyframeCache& cache, bool strict) {
   TrackletRecords out;
   const std::size_t n_runs = config.trackers.size() * config.variants.size();
   std::vector<std::string> slots(n_runs);  // tracker-major
@@ -59,42 +61,45 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
                             contracts::RunKey{config.trackers[t].label, config.variants[v].label}.label(), frame, message});
   };
 
-  // 1. The frames, read once.
+  // 1. The raw frames (scans read once per keyframe while it stays in the cache).
   const bool points = reads_points(config);
-  std::vector<contracts::Frame> raw(tracklet.frames.size());
   const nuscenes::FrameOptions frame_options{.load_points = points};
+  std::vector<std::shared_ptr<const contracts::Frame>> raw(tracklet.frames.size());
   std::size_t i = 0;
   try {
-    for (; i < tracklet.frames.size(); ++i) raw[i] = nuscenes::make_frame(dataset, tracklet.frames[i], frame_options);
+    for (; i < tracklet.frames.size(); ++i)
+      raw[i] = cache.get_or_make(tracklet.frames[i].sample, -1,
+                                 [&] { return nuscenes::make_frame(dataset, tracklet.frames[i], frame_options); });
   } catch (const InputError& e) {
     if (strict) throw;
     for (std::size_t t = 0; t < config.trackers.size(); ++t)
       for (std::size_t v = 0; v < config.variants.size(); ++v) fail(t, v, static_cast<long>(i), frame_where(tracklet, i) + ": " + describe(e));
+    return out;
   }
-  if (!out.failures.empty()) return out;
 
   static const std::vector<cues::OracleBox> kNoBoxes;
   for (std::size_t v = 0; v < config.variants.size(); ++v) {
     const CueVariant& variant = config.variants[v];
-    // 2. The variant's cues, once per frame, shared by every tracker.
-    std::vector<contracts::Frame> with_cues;
-    bool cues_ok = true;
-    if (variant.cues && points) {
-      with_cues = raw;
-      std::size_t f = 0;
-      try {
-        for (; f < with_cues.size(); ++f) {
+    // 2. The variant's frames: the raw ones, or with its cues (computed once per keyframe while cached).
+    std::vector<std::shared_ptr<const contracts::Frame>> held = raw;
+    std::size_t f = 0;
+    try {
+      if (variant.cues && points)
+        for (; f < held.size(); ++f) {
           const auto sample = static_cast<std::size_t>(tracklet.frames[f].sample);
-          add_variant_cues(with_cues[f], variant, boxes_by_sample.empty() ? kNoBoxes : boxes_by_sample[sample]);
+          held[f] = cache.get_or_make(tracklet.frames[f].sample, static_cast<int>(v), [&] {
+            contracts::Frame frame = *raw[f];
+            add_variant_cues(frame, variant, boxes_by_sample.empty() ? kNoBoxes : boxes_by_sample[sample]);
+            return frame;
+          });
         }
-      } catch (const InputError& e) {
-        if (strict) throw;
-        for (std::size_t t = 0; t < config.trackers.size(); ++t) fail(t, v, static_cast<long>(f), frame_where(tracklet, f) + ": " + describe(e));
-        cues_ok = false;
-      }
+    } catch (const InputError& e) {
+      if (strict) throw;
+      for (std::size_t t = 0; t < config.trackers.size(); ++t) fail(t, v, static_cast<long>(f), frame_where(tracklet, f) + ": " + describe(e));
+      continue;
     }
-    if (!cues_ok) continue;
-    const std::vector<contracts::Frame>& frames = variant.cues && points ? with_cues : raw;
+    std::vector<const contracts::Frame*> frames(held.size());
+    for (std::size_t k = 0; k < held.size(); ++k) frames[k] = held[k].get();
 
     // 3. Every tracker on them.
     for (std::size_t t = 0; t < config.trackers.size(); ++t) {
@@ -106,14 +111,14 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
         const std::unique_ptr<trackers::Tracker> tracker = spec.make(run.params, "config");
         const TrackletResult result = track_frames(tracklet, frames, *tracker, config.reference, points);
         std::string& text = slot(t, v);
-        for (std::size_t f = 0; f < result.frames.size(); ++f) {
+        for (std::size_t k = 0; k < result.frames.size(); ++k) {
           contracts::TrackRecordOut r;
           r.run = key;
           r.vars = vars;
           r.tracklet = tracklet.instance_token;
-          r.sample = tracklet.frames[f].sample_token;
-          r.box = result.frames[f].output.box;
-          r.num_points_with_cues = result.frames[f].points_in_gt_box;
+          r.sample = tracklet.frames[k].sample_token;
+          r.box = result.frames[k].output.box;
+          r.num_points_with_cues = result.frames[k].points_in_gt_box;
           text += contracts::format_record_jsonl(r);
           text += '\n';
         }
@@ -155,29 +160,46 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
   progress.tracklets_total = outcome.tracklets.size();
   progress.tracklets_done = outcome.resumed;
 
+  // Scene and time order: the tracklets running at once share keyframes (the cache's hits).
+  // Parts are per tracklet and assembled in index order, so the order of work changes nothing.
+  std::stable_sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) {
+    const auto& ta = set.tracklets[a];
+    const auto& tb = set.tracklets[b];
+    const std::int64_t sa = ta.frames.empty() ? 0 : ta.frames.front().timestamp;
+    const std::int64_t sb = tb.frames.empty() ? 0 : tb.frames.front().timestamp;
+    return std::tie(ta.scene_name, sa) < std::tie(tb.scene_name, sb);
+  });
   const auto boxes = oracle_boxes_by_sample(dataset, config);
+  KeyframeCache cache(options.cache_bytes);
   std::mutex report;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
   const auto start = std::chrono::steady_clock::now();
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
-    // One tracklet per task: tracklets differ a lot in length, and each is much longer than a task.
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, todo.size(), 1),
-        [&](const tbb::blocked_range<std::size_t>& range) {
-          for (std::size_t k = range.begin(); k != range.end(); ++k) {
-            const std::size_t t = todo[k];
-            const nuscenes::Tracklet& tracklet = set.tracklets[t];
-            const TrackletRecords r = run_one_tracklet(dataset, tracklet, t, config, boxes, strict);
-            write_part(out_dir, t, tracklet.instance_token.str(), r.failures, r.records);
-            std::lock_guard lock(report);
-            progress.frames_done += static_cast<long>(tracklet.frames.size());
-            ++progress.tracklets_done;
-            progress.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            if (options.progress) options.progress(progress);
-          }
-        },
-        tbb::simple_partitioner());
+    // Each worker takes the next tracklet in that order (a shared counter, not a split range).
+    const int workers = arena.max_concurrency();
+    tbb::parallel_for(0, workers, [&](int) {
+      try {
+        for (std::size_t k = next++; k < todo.size() && !stop; k = next++) {
+          const std::size_t t = todo[k];
+          const nuscenes::Tracklet& tracklet = set.tracklets[t];
+          const TrackletRecords r = run_one_tracklet(dataset, tracklet, t, config, boxes, cache, strict);
+          write_part(out_dir, t, tracklet.instance_token.str(), r.failures, r.records);
+          std::lock_guard lock(report);
+          progress.frames_done += static_cast<long>(tracklet.frames.size());
+          ++progress.tracklets_done;
+          progress.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (options.progress) options.progress(progress);
+        }
+      } catch (...) {
+        stop = true;
+        throw;
+      }
+    });
   });
+  outcome.cache_hits = cache.hits();
+  outcome.cache_misses = cache.misses();
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.files = assemble(out_dir, outcome.tracklets, std::vector<std::string>(outcome.tracklets.size(), out_dir));
   return outcome;

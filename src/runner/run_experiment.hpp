@@ -14,6 +14,7 @@
 #include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/runner/experiment_config.hpp"
+#include "src/runner/keyframe_cache.hpp"
 #include "src/runner/run_folder.hpp"
 
 namespace sot::runner {
@@ -30,6 +31,8 @@ struct RunOptions {
   bool resume = false;   ///< reuse the folder's finished tracklets
   bool strict = false;   ///< the first failure stops the run (also the config's on_error: fail)
   Shard shard;
+  /// Memory budget of the frames kept for other tracklets (KeyframeCache) [bytes].
+  std::size_t cache_bytes = std::size_t{256} << 20;
   /// Called after each tracklet (from worker threads, one call at a time).
   using ProgressFn = std::function<void(const Progress&)>;
   ProgressFn progress;
@@ -41,6 +44,7 @@ struct RunOutcome {
   std::size_t resumed = 0;         ///< tracklets finished by an earlier run
   long frames = 0;                 ///< tracklet frames of this shard
   double seconds = 0;              ///< wall time of the tracklet loop
+  std::size_t cache_hits = 0, cache_misses = 0;  ///< frames (raw or with a variant's cues) reused / made
 };
 
 /// Runs the experiment into `out_dir` (prepared with run_header(to_json(config), ...)). Throws
@@ -58,7 +62,7 @@ struct TrackletRecords {
 };
 TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
                                  const ExperimentConfig& config, const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
-                                 bool strict);
+                                 KeyframeCache& cache, bool strict);
 
 /// The oracle-mask inputs (annotated boxes) of every sample, indexed by sample; empty when no
 /// variant uses oracle masks.

@@ -93,12 +93,12 @@ TrackletResult track_tracklet(const nuscenes::Dataset& dataset, const nuscenes::
   return run_loop(tracklet, read, tracker, options.reference, options.load_points);
 }
 
-TrackletResult track_frames(const nuscenes::Tracklet& tracklet, const std::vector<contracts::Frame>& frames,
+TrackletResult track_frames(const nuscenes::Tracklet& tracklet, const std::vector<const contracts::Frame*>& frames,
                             trackers::Tracker& tracker, ReferenceMode reference, bool count_points) {
   if (frames.size() != tracklet.frames.size())
     throw std::invalid_argument("track_frames: " + std::to_string(frames.size()) + " frames for a tracklet of " +
                                 std::to_string(tracklet.frames.size()));
-  return run_loop(tracklet, [&](std::size_t i) -> const contracts::Frame& { return frames[i]; }, tracker, reference, count_points);
+  return run_loop(tracklet, [&](std::size_t i) -> const contracts::Frame& { return *frames[i]; }, tracker, reference, count_points);
 }
 
 }  // namespace sot::runner

@@ -62,11 +62,11 @@ class TrackletFrameError : public trackers::TrackerError {
 TrackletResult track_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
                               trackers::Tracker& tracker, const TrackletOptions& options = {});
 
-/// The same loop over frames already read (frames[i] is the Frame of tracklet.frames[i], with or
+/// The same loop over frames already read (*frames[i] is the Frame of tracklet.frames[i], with or
 /// without cues), so several trackers and cue variants share one reading of a tracklet.
 /// `count_points`: fill points_in_gt_box and cues (the frames hold points). Throws
 /// TrackletFrameError as track_tracklet does; std::invalid_argument when the sizes differ.
-TrackletResult track_frames(const nuscenes::Tracklet& tracklet, const std::vector<contracts::Frame>& frames,
+TrackletResult track_frames(const nuscenes::Tracklet& tracklet, const std::vector<const contracts::Frame*>& frames,
                             trackers::Tracker& tracker, ReferenceMode reference, bool count_points);
 
 }  // namespace sot::runner
