@@ -1,4 +1,5 @@
 // The trackers shipped with sotbench: one line each (src/trackers/registry.hpp says how to add one).
+#include "src/trackers/p2p_style/p2p_style.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace sot::trackers {
@@ -7,6 +8,7 @@ void register_builtin_trackers() {
   static const bool once = [] {
     [[maybe_unused]] Registry& registry = trackers::registry();
     // registry.add<KalmanTracker>("kalman", "...", kalman_params_schema(), /*uses_points=*/false);
+    registry.add<P2PStyleTracker>("p2p-style", "P2P re-created without learning: bird's-eye template correlation between frames (not the trained P2P)", p2p_style_params_schema());
     return true;
   }();
   (void)once;
