@@ -210,7 +210,7 @@ TEST(P2PStyleParams, ReadWithTheSchemaAndRegistered) {
   trackers::register_builtin_trackers();
   const auto& spec = trackers::registry().at("p2p-style");
   EXPECT_TRUE(spec.uses_points);
-  EXPECT_EQ(spec.describe()["search_region"]["Pedestrian"]["half_extent_m"]["default"], nlohmann::json({1.92, 1.92, 1.5}));
+  EXPECT_EQ(spec.describe()["search_region"]["Pedestrian"]["half_extent_m"]["default"], nlohmann::ordered_json({1.92, 1.92, 1.5}));
   EXPECT_NE(spec.make(nlohmann::json::object(), ""), nullptr);
 }
 
