@@ -31,6 +31,7 @@ using sot::runner::ReferenceMode;
 const std::map<std::string, nlohmann::json>& test_params() {
   static const std::map<std::string, nlohmann::json> table{
       {"kalman", nlohmann::json::object()},
+      {"p2p-style", nlohmann::json::object()},
   };
   return table;
 }
