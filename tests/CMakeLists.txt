@@ -59,6 +59,7 @@ sotbench_area_tests(nuscenes sotbench_nuscenes sotbench_contracts)
 sotbench_area_tests(synth sotbench_synth FIXTURES tiny_dataset)
 sotbench_area_tests(cues sotbench_cues sotbench_nuscenes sotbench_synth TBB::tbb FIXTURES tiny_dataset)
 sotbench_area_tests(eval sotbench_eval FIXTURES tiny_dataset)
+sotbench_area_tests(trackers sotbench_runner sotbench_eval FIXTURES tiny_dataset)
 
 # The bad-input catalogue (tests/cli): runs the sotbench binary on a generated tiny dataset (made
 # once by the fixture test cli_tiny_dataset) and on tests/data/handmade.
@@ -89,4 +90,6 @@ if(SOTBENCH_BENCHMARKS)
   sotbench_benchmark(bench_overlap sotbench_eval)
   sotbench_benchmark(bench_eval sotbench_eval)
   sotbench_benchmark(bench_cues sotbench_cues sotbench_nuscenes)
+  sotbench_benchmark(bench_m2track sotbench_trackers sotbench_cues sotbench_nuscenes)
+  target_compile_definitions(bench_m2track PRIVATE SOTBENCH_TINY_ROOT="${SOTBENCH_TINY_ROOT}")
 endif()

@@ -1,6 +1,7 @@
 # Plug-in trackers: the contract (tracker.hpp), the registry (registry.hpp) and one folder per
 # shipped tracker, registered in builtin.cpp.
-add_library(sotbench_trackers registry.cpp builtin.cpp)
+add_library(sotbench_trackers registry.cpp builtin.cpp
+  m2track_style/params.cpp m2track_style/voxel_index.cpp m2track_style/registration.cpp m2track_style/m2track_style.cpp)
 target_link_libraries(sotbench_trackers
   PUBLIC sotbench_core sotbench_contracts
   PRIVATE ${OpenCV_LIBS} sotbench_warnings)

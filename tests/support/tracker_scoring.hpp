@@ -1,0 +1,71 @@
+#pragma once
+// Scores a tracker on the tracklets of a dataset with the OPE engine's functions (eval/overlap,
+// eval/ope_metrics), through the runner's inner loop (src/runner/track_tracklet.hpp), with or
+// without virtual cues from the dataset's mask files; and the standing-still floor (the first box
+// kept for every frame). Used by the tracker tests and bench_m2track.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "datasets/nuscenes/dataset.hpp"
+#include "datasets/nuscenes/tracklets.hpp"
+#include "eval/ope_metrics.hpp"
+#include "eval/overlap.hpp"
+#include "src/cues/config.hpp"
+#include "src/cues/generator.hpp"
+#include "src/cues/mask_source.hpp"
+#include "src/runner/track_tracklet.hpp"
+#include "src/trackers/tracker.hpp"
+
+namespace sot::testing {
+
+/// The cue hook of the runner: mask files -> virtual cues -> appended to the frame.
+inline runner::CueHook mask_file_cues(const cues::CueConfig& config = {}) {
+  return [config](contracts::Frame& frame, const nuscenes::TrackletFrame&) {
+    const auto masks = cues::load_masks(frame, cues::MaskSource{});
+    cues::append_cues(frame, cues::generate_cues(frame, masks, config));
+  };
+}
+
+struct TrackerRun {
+  eval::OpeCounts counts;
+  std::vector<std::vector<Box>> boxes;  ///< per tracklet, per frame
+  long fallbacks = 0;
+  double seconds = 0;  ///< tracker calls only
+};
+
+/// Runs a new tracker from `make` over each tracklet and scores every frame against its GT box.
+inline TrackerRun run_tracker(const nuscenes::Dataset& dataset, const std::vector<nuscenes::Tracklet>& tracklets,
+                              const std::function<std::unique_ptr<trackers::Tracker>()>& make,
+                              const runner::TrackletOptions& options = {}) {
+  TrackerRun run;
+  for (const auto& t : tracklets) {
+    const auto tracker = make();
+    const runner::TrackletResult r = runner::track_tracklet(dataset, t, *tracker, options);
+    run.seconds += r.seconds;
+    std::vector<Box> boxes;
+    for (std::size_t i = 0; i < r.frames.size(); ++i) {
+      const Box& b = r.frames[i].output.box;
+      boxes.push_back(b);
+      run.fallbacks += r.frames[i].output.fallback ? 1 : 0;
+      run.counts.add(eval::overlap(b, t.frames[i].gt_box), eval::center_error(b, t.frames[i].gt_box));
+    }
+    run.boxes.push_back(std::move(boxes));
+  }
+  return run;
+}
+
+/// The standing-still floor: the first box for every frame.
+inline eval::OpeCounts standing_still(const std::vector<nuscenes::Tracklet>& tracklets) {
+  eval::OpeCounts c;
+  for (const auto& t : tracklets)
+    for (const auto& f : t.frames) c.add(eval::overlap(t.frames[0].gt_box, f.gt_box), eval::center_error(t.frames[0].gt_box, f.gt_box));
+  return c;
+}
+
+inline std::vector<nuscenes::Tracklet> tracklets_of(const nuscenes::Dataset& dataset, const std::string& category) {
+  return nuscenes::build_tracklets(dataset, nuscenes::SceneSelection{}, {category}).tracklets;
+}
+
+}  // namespace sot::testing
