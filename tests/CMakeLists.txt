@@ -92,4 +92,7 @@ if(SOTBENCH_BENCHMARKS)
   sotbench_benchmark(bench_cues sotbench_cues sotbench_nuscenes)
   sotbench_benchmark(bench_m2track sotbench_trackers sotbench_cues sotbench_nuscenes)
   target_compile_definitions(bench_m2track PRIVATE SOTBENCH_TINY_ROOT="${SOTBENCH_TINY_ROOT}")
+  # Whole-run accuracy of m2track-style per category (a plain program; `sotbench run` will replace it).
+  add_executable(score_m2track benchmarks/score_m2track.cpp)
+  target_link_libraries(score_m2track PRIVATE sotbench_runner sotbench_eval sotbench_warnings)
 endif()

@@ -1,10 +1,11 @@
 // Speed of `m2track-style` on one core, data in memory: the Car tracklets of a generated dataset
-// (default: the tests' tiny fixture, build/tests/fixtures/tiny; or SOTBENCH_BENCH_DATAROOT with
-// SOTBENCH_BENCH_VERSION, e.g. a mini dataset), their frames read and given their virtual cues
+// (SOTBENCH_BENCH_DATAROOT with SOTBENCH_BENCH_VERSION, e.g. data/mini v1.0-synth-mini; default:
+// the tests' tiny fixture, build/tests/fixtures/tiny, which exists while ctest runs), their frames read and given their virtual cues
 // (the dataset's mask files, default cue config) before timing, then the tracker run over every
 // frame with its own previous boxes as references (the protocol). Argument: cues on (1) / off (0).
 // Counters: frames/s (items_per_second), mean points per frame, fallback share.
 #include <cstdlib>
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,7 +59,14 @@ const std::vector<LoadedTracklet>& tracklets(bool cues) {
 }
 
 void BM_M2TrackCarFrames(benchmark::State& state) {
-  const auto& data = tracklets(state.range(0) != 0);
+  const std::vector<LoadedTracklet>* loaded = nullptr;
+  try {
+    loaded = &tracklets(state.range(0) != 0);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const auto& data = *loaded;
   const sot::trackers::M2TrackParams params;
   std::int64_t frames = 0, fallbacks = 0, points = 0;
   for (auto _ : state) {

@@ -181,7 +181,8 @@ TrackOutput M2TrackStyleTracker::track(const contracts::Frame& frame, const Box&
   m2track::Motion m = prior;
   state_ = M2TrackState::fallback;
   if (source.cols() >= params_.min_points && target.cols() >= params_.min_points) {
-    const m2track::VoxelIndex index(target, params_.max_distance_m / 2);
+    // Cells of half the largest query radius: a query visits at most 5 x 5 x 5 cells.
+    const m2track::VoxelIndex index(target, std::max(params_.max_distance_m, params_.coarse_step_m) / 2);
     const m2track::Motion start = m2track::coarse_start(source, index, prior, params_.coarse_search());
     const m2track::RegistrationResult fit = m2track::register_points(source, target, index, start, registration_);
     const double ratio = static_cast<double>(fit.inliers) / static_cast<double>(source.cols());
