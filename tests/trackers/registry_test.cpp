@@ -32,6 +32,7 @@ const std::map<std::string, nlohmann::json>& test_params() {
   static const std::map<std::string, nlohmann::json> table{
       {"kalman", nlohmann::json::object()},
       {"p2p-style", nlohmann::json::object()},
+      {"m2track-style", nlohmann::json::object()},
   };
   return table;
 }
