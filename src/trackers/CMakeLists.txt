@@ -1,6 +1,8 @@
 # Plug-in trackers: the contract (tracker.hpp), the registry (registry.hpp) and one folder per
 # shipped tracker, registered in builtin.cpp.
-add_library(sotbench_trackers registry.cpp builtin.cpp)
+add_library(sotbench_trackers registry.cpp builtin.cpp
+  external/child_process.cpp external/external_params.cpp external/external_tracker.cpp
+  replay/replay_tracker.cpp)
 target_link_libraries(sotbench_trackers
   PUBLIC sotbench_core sotbench_contracts
   PRIVATE ${OpenCV_LIBS} sotbench_warnings)
