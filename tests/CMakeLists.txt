@@ -59,6 +59,8 @@ sotbench_area_tests(nuscenes sotbench_nuscenes sotbench_contracts)
 sotbench_area_tests(synth sotbench_synth FIXTURES tiny_dataset)
 sotbench_area_tests(cues sotbench_cues sotbench_nuscenes sotbench_synth TBB::tbb FIXTURES tiny_dataset)
 sotbench_area_tests(eval sotbench_eval FIXTURES tiny_dataset)
+sotbench_area_tests(trackers sotbench_trackers sotbench_runner sotbench_nuscenes FIXTURES tiny_dataset)
+target_compile_definitions(trackers_tests PRIVATE SOTBENCH_SOURCE_ROOT="${SOTBENCH_ROOT}")
 
 # The bad-input catalogue (tests/cli): runs the sotbench binary on a generated tiny dataset (made
 # once by the fixture test cli_tiny_dataset) and on tests/data/handmade.
