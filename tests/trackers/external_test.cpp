@@ -319,3 +319,44 @@ TEST(ExternalParams, RegisteredWithDefaults) {
 }
 
 }  // namespace
+
+namespace {
+
+// The PyTorch example client (needs python3-torch): plumbing end to end, the scores payload
+// counted as points_used, and its refusal of the global frame.
+TEST(TorchClient, FollowsTheMovingClusterInTheReferenceFrame) {
+  if (python3_with_torch().empty()) GTEST_SKIP() << "no python3 with torch (Debian: apt-get install python3-torch)";
+  ExternalParams p;
+  p.command = {python3_with_torch(), std::string(SOTBENCH_SOURCE_ROOT) + "/scripts/external_client_torch.py"};
+  p.point_frame = "reference";
+  pid_t pid = -1;
+  {
+    ExternalTracker tracker(p);
+    std::vector<Box> boxes{moving_cluster_box(0)};
+    tracker.init(moving_cluster_frame(0), moving_cluster_first());
+    for (int t = 1; t <= 4; ++t) {
+      const trackers::TrackOutput out = tracker.track(moving_cluster_frame(t), boxes.back());
+      EXPECT_FALSE(out.fallback);
+      EXPECT_GT(out.points_used, 0);   // points with score >= 0.5 from the payload
+      EXPECT_LE(out.points_used, 60);  // never a ground point far outside
+      boxes.push_back(out.box);
+      EXPECT_NEAR(out.box.center.x(), moving_cluster_box(t).center.x(), 0.1) << "frame " << t;
+      EXPECT_NEAR(out.box.center.y(), 5.0, 0.1) << "frame " << t;
+    }
+    EXPECT_EQ(tracker.client_name(), "tiny-pointnet-torch");
+    pid = tracker.client_pid();
+  }
+  EXPECT_TRUE(no_children());
+  EXPECT_TRUE(group_gone(pid));
+
+  p.point_frame = "global";
+  ExternalTracker refuses(p);
+  try {
+    refuses.init(moving_cluster_frame(0), moving_cluster_first());
+    FAIL() << "no error";
+  } catch (const TrackerError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs \\\"point_frame\\\": \\\"reference\\\""), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
