@@ -6,11 +6,14 @@ tracker parameters {"command": ["python3", "scripts/external_client_stdlib.py"]}
 
 The tracker: at init it notes where the first box's points lie relative to the box centre (the
 offset of their centroid, in the box frame). On each frame it takes the points around the
-reference box (the box enlarged by `margin` metres, above its lowest fifth, so ground points stay
+reference box (the box grown by MARGIN_M metres, above its lowest fifth, so ground points stay
 out), moves the centre to their centroid minus that offset (x and y; z and yaw are the reference
 box's), and repeats once inside the box enlarged by 25 %. Fewer than MIN_POINTS points: it keeps
 the reference box and says so (fallback). It works in whatever frame sotbench sends (global or the
 reference box's), since every box and point of a message is in the same frame.
+
+A constant-velocity prediction before the centroid step did worse on the generated data (sparse
+points: the noisy steps get extrapolated), so there is none; see src/trackers/external/README.md.
 """
 import json
 import math
@@ -18,7 +21,7 @@ import struct
 import sys
 
 MIN_POINTS = 3
-MARGIN_M = 1.0
+MARGIN_M = 0.5
 
 
 def read_message(stdin):

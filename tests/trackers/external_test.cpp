@@ -7,7 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include "datasets/nuscenes/dataset.hpp"
+#include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/error.hpp"
+#include "src/runner/track_tracklet.hpp"
 #include "src/trackers/external/external_tracker.hpp"
 #include "src/trackers/registry.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -357,6 +360,56 @@ TEST(TorchClient, FollowsTheMovingClusterInTheReferenceFrame) {
   } catch (const TrackerError& e) {
     EXPECT_NE(std::string(e.what()).find("needs \\\"point_frame\\\": \\\"reference\\\""), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+
+namespace {
+
+// The stdlib client through the runner's inner loop on every Car tracklet of the tiny preset:
+// a finite box for every frame, the same boxes on a second run (determinism), and a smaller
+// mean centre error than keeping the first box (the cars of tiny have few points, so only a
+// little smaller).
+TEST(StdlibClientOnTiny, FollowsTheCarsDeterministically) {
+  if (python3().empty()) GTEST_SKIP() << "python3 not found";
+  const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
+  const nuscenes::TrackletSet set = nuscenes::build_tracklets(d, {"all", {}}, {"Car"});
+  ASSERT_GE(set.tracklets.size(), 2u);
+  ExternalParams p;
+  p.command = {python3(), kStdlibClient};
+  p.crop_radius_m = 20.0;
+  const auto run_all = [&](std::size_t tracklets) {
+    std::vector<Box> boxes;
+    ExternalTracker tracker(p);  // one process for every tracklet (init after end)
+    for (std::size_t j = 0; j < tracklets; ++j) {
+      const nuscenes::Tracklet& t = set.tracklets[j];
+      for (const runner::FrameResult& f : runner::track_tracklet(d, t, tracker).frames) {
+        boxes.push_back(f.output.box);
+      }
+    }
+    return boxes;
+  };
+  const std::vector<Box> first = run_all(set.tracklets.size()), second = run_all(2);  // second: a determinism check
+  ASSERT_LE(second.size(), first.size());
+  double err = 0, err_static = 0;
+  std::size_t k = 0, frames = 0;
+  for (const nuscenes::Tracklet& t : set.tracklets) {
+    for (std::size_t i = 0; i < t.frames.size(); ++i, ++k) {
+      ASSERT_TRUE(first[k].is_valid());
+      if (k < second.size()) {
+        EXPECT_EQ(first[k].center, second[k].center);
+      }
+      if (i == 0) continue;
+      err += (first[k].center - t.frames[i].gt_box.center).head<2>().norm();
+      err_static += (t.frames[0].gt_box.center - t.frames[i].gt_box.center).head<2>().norm();
+      ++frames;
+    }
+  }
+  ASSERT_GT(frames, 0u);
+  std::printf("stdlib client on %zu Car tracklets of tiny, %zu frames: mean centre error %.3f m, first box kept %.3f m\n",
+              set.tracklets.size(), frames, err / static_cast<double>(frames), err_static / static_cast<double>(frames));
+  EXPECT_LT(err, err_static);  // 1.95 m against 2.24 m (a centroid on 5-40 points per car)
+  EXPECT_TRUE(no_children());
 }
 
 }  // namespace
