@@ -16,6 +16,7 @@ PACKAGES=(
   libbenchmark-dev
   clang libclang-rt-14-dev   # libFuzzer targets (scripts/fuzz.sh)
   python3-numpy          # test: `sotbench cues --export mvp` files load with np.load
+  python3-torch          # test: scripts/external_client_torch.py (18 packages, 139 MB beyond libtorch1.13; skipped without it)
 )
 
 missing=()
