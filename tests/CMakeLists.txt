@@ -59,7 +59,8 @@ sotbench_area_tests(nuscenes sotbench_nuscenes sotbench_contracts)
 sotbench_area_tests(synth sotbench_synth FIXTURES tiny_dataset)
 sotbench_area_tests(cues sotbench_cues sotbench_nuscenes sotbench_synth TBB::tbb FIXTURES tiny_dataset)
 sotbench_area_tests(eval sotbench_eval FIXTURES tiny_dataset)
-sotbench_area_tests(trackers sotbench_trackers sotbench_runner sotbench_cues sotbench_eval TBB::tbb FIXTURES tiny_dataset)
+sotbench_area_tests(trackers sotbench_trackers sotbench_runner sotbench_cues sotbench_nuscenes sotbench_eval TBB::tbb FIXTURES tiny_dataset)
+target_compile_definitions(trackers_tests PRIVATE SOTBENCH_SOURCE_ROOT="${SOTBENCH_ROOT}")
 sotbench_area_tests(runner sotbench_runner FIXTURES tiny_dataset)
 
 # The bad-input catalogue (tests/cli): runs the sotbench binary on a generated tiny dataset (made
@@ -98,4 +99,5 @@ if(SOTBENCH_BENCHMARKS)
   # Whole-run accuracy of m2track-style per category (a plain program; `sotbench run` will replace it).
   add_executable(score_m2track benchmarks/score_m2track.cpp)
   target_link_libraries(score_m2track PRIVATE sotbench_runner sotbench_eval sotbench_warnings)
+  sotbench_benchmark(bench_external sotbench_trackers)
 endif()

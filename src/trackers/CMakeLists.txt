@@ -3,7 +3,9 @@
 add_library(sotbench_trackers registry.cpp builtin.cpp
   kalman/kalman_tracker.cpp
   p2p_style/bev_match.cpp p2p_style/p2p_style.cpp
-  m2track_style/params.cpp m2track_style/voxel_index.cpp m2track_style/registration.cpp m2track_style/m2track_style.cpp)
+  m2track_style/params.cpp m2track_style/voxel_index.cpp m2track_style/registration.cpp m2track_style/m2track_style.cpp
+  external/child_process.cpp external/external_params.cpp external/external_tracker.cpp
+  replay/replay_tracker.cpp)
 target_link_libraries(sotbench_trackers
   PUBLIC sotbench_core sotbench_contracts
   PRIVATE ${OpenCV_LIBS} sotbench_warnings)

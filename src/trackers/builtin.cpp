@@ -1,8 +1,10 @@
 // The trackers shipped with sotbench: one line each (src/trackers/registry.hpp says how to add one).
+#include "src/trackers/external/external_tracker.hpp"
 #include "src/trackers/kalman/kalman_tracker.hpp"
 #include "src/trackers/m2track_style/m2track_style.hpp"
 #include "src/trackers/p2p_style/p2p_style.hpp"
 #include "src/trackers/registry.hpp"
+#include "src/trackers/replay/replay_tracker.hpp"
 
 namespace sot::trackers {
 
@@ -13,6 +15,10 @@ void register_builtin_trackers() {
                                 kalman_params_schema(), /*uses_points=*/false);
     registry.add<P2PStyleTracker>("p2p-style", "P2P re-created without learning: bird's-eye template correlation between frames (not the trained P2P)", p2p_style_params_schema());
     registry.add<M2TrackStyleTracker>("m2track-style", "motion-centric, learning-free M2Track re-creation: robust 4-DOF registration of the target between frames, static/moving state, box refinement", m2track_params_schema());
+    registry.add<ExternalTracker>("external", "a separate program over stdin/stdout (src/trackers/external/PROTOCOL-external.md)",
+                                  external_params_schema());
+    registry.add<ReplayTracker>("replay", "plays back a predictions file (records, JSONL or CSV)", replay_params_schema(),
+                                /*uses_points=*/false);
     return true;
   }();
   (void)once;

@@ -18,6 +18,7 @@
 #include "eval/evaluate.hpp"
 #include "eval/tracklet_adapter.hpp"
 #include "src/contracts/records.hpp"
+#include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/runner/track_tracklet.hpp"
 #include "src/trackers/registry.hpp"
@@ -25,17 +26,6 @@
 namespace {
 
 using sot::runner::ReferenceMode;
-
-/// The parameters each tracker is tested with. Trackers that need external resources (a command,
-/// a predictions file, weights) say here where they are; a tracker without an entry fails.
-const std::map<std::string, nlohmann::json>& test_params() {
-  static const std::map<std::string, nlohmann::json> table{
-      {"kalman", nlohmann::json::object()},
-      {"p2p-style", nlohmann::json::object()},
-      {"m2track-style", nlohmann::json::object()},
-  };
-  return table;
-}
 
 std::vector<std::string> tracker_names() {
   sot::trackers::register_builtin_trackers();
@@ -59,6 +49,42 @@ struct TinyData {
     return d;
   }
 };
+
+/// How each tracker is tested. Trackers that need external resources (a command, a predictions
+/// file, weights) say here where they are; a tracker without an entry fails.
+struct TestEntry {
+  nlohmann::json params = nlohmann::json::object();
+  bool uses_reference = true;  ///< false: the reference box does not change its output (replay)
+};
+
+/// The ground-truth boxes of every tiny tracklet as a predictions file (what `replay` plays back).
+std::string ground_truth_predictions() {
+  const TinyData& d = TinyData::get();
+  const std::string path = ::testing::TempDir() + "/registry_test_replay.jsonl";
+  std::string text;
+  for (const auto& t : d.set.tracklets)
+    for (const auto& f : t.frames) {
+      sot::contracts::TrackRecordOut r;
+      r.run = {"replay", ""};
+      r.tracklet = t.instance_token;
+      r.sample = f.sample_token;
+      r.box = f.gt_box;
+      text += sot::contracts::format_record_jsonl(r) + "\n";
+    }
+  sot::write_file_atomically(path, text);
+  return path;
+}
+
+const std::map<std::string, TestEntry>& test_params() {
+  static const std::map<std::string, TestEntry> table{
+      {"kalman", {}},
+      {"p2p-style", {}},
+      {"m2track-style", {}},
+      {"external", {{{"command", {"/usr/bin/python3", std::string(SOTBENCH_SOURCE_ROOT) + "/scripts/external_client_stdlib.py"}}}}},
+      {"replay", {{{"predictions", ground_truth_predictions()}}, false}},
+  };
+  return table;
+}
 
 /// Every tracklet's boxes, frame by frame.
 using Boxes = std::vector<std::vector<sot::Box>>;
@@ -115,14 +141,14 @@ TEST_P(EveryTracker, FiniteDeterministicAndBetterWithGroundTruthReferences) {
   ASSERT_NE(entry, test_params().end()) << "tracker '" << name << "' has no entry in test_params() of " << __FILE__
                                         << ": add its test parameters there";
   const auto& spec = sot::trackers::registry().at(name);
-  const Boxes own = run_all(name, entry->second, ReferenceMode::previous_result);
+  const Boxes own = run_all(name, entry->second.params, ReferenceMode::previous_result);
   ASSERT_GT(own.size(), 8u);
   for (const auto& boxes : own)
     for (const auto& b : boxes) {
       ASSERT_TRUE(b.center.allFinite() && b.orientation.coeffs().allFinite());
       ASSERT_TRUE(b.wlh.allFinite() && (b.wlh.array() > 0).all());
     }
-  const Boxes again = run_all(name, entry->second, ReferenceMode::previous_result);
+  const Boxes again = run_all(name, entry->second.params, ReferenceMode::previous_result);
   for (std::size_t t = 0; t < own.size(); ++t)
     for (std::size_t f = 0; f < own[t].size(); ++f) {
       ASSERT_EQ(own[t][f].center, again[t][f].center) << "tracklet " << t << " frame " << f;
@@ -130,10 +156,12 @@ TEST_P(EveryTracker, FiniteDeterministicAndBetterWithGroundTruthReferences) {
     }
 
   const auto s_own = success(own);
-  const auto s_gt = success(run_all(name, entry->second, ReferenceMode::previous_gt));
-  EXPECT_GT(s_gt.at("Mean"), s_own.at("Mean")) << name << ": previous-GT reference boxes should help";
+  if (entry->second.uses_reference) {
+    const auto s_gt = success(run_all(name, entry->second.params, ReferenceMode::previous_gt));
+    EXPECT_GT(s_gt.at("Mean"), s_own.at("Mean")) << name << ": previous-GT reference boxes should help";
+  }
   if (spec.uses_points) {
-    const auto s_floor = success(run_all("kalman", test_params().at("kalman"), ReferenceMode::previous_result));
+    const auto s_floor = success(run_all("kalman", test_params().at("kalman").params, ReferenceMode::previous_result));
     EXPECT_GT(s_own.at("Car"), s_floor.at("Car")) << name << " does not beat the kalman floor on Car Success";
   }
 }
