@@ -12,6 +12,7 @@ endif()
 
 option(SOTBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SOTBENCH_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SOTBENCH_TORCH "Build the learned trackers (p2p-lite, m2track-lite) and `sotbench train` with Debian's libtorch (libtorch-dev)" ON)
 option(SOTBENCH_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang: CXX=clang++; see scripts/fuzz.sh)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -24,6 +25,23 @@ find_package(TBB REQUIRED)
 find_package(GTest REQUIRED)
 if(SOTBENCH_BENCHMARKS)
   find_package(benchmark REQUIRED)
+endif()
+# libtorch (C++ API, CPU) for src/trackers/learned: optional but on by default. Without it the
+# learned trackers are not registered and `sotbench train` says why.
+set(SOTBENCH_HAVE_TORCH OFF)
+set(SOTBENCH_TORCH_MISSING_REASON "")
+if(SOTBENCH_TORCH)
+  find_package(Torch QUIET)
+  if(Torch_FOUND OR TORCH_FOUND)
+    set(SOTBENCH_HAVE_TORCH ON)
+    message(STATUS "libtorch found (${Torch_DIR}): building the learned trackers p2p-lite, m2track-lite and `sotbench train`")
+  else()
+    set(SOTBENCH_TORCH_MISSING_REASON "built without libtorch: find_package(Torch) failed (install libtorch-dev: bash scripts/setup.sh)")
+    message(STATUS "libtorch NOT found: the learned trackers p2p-lite, m2track-lite and `sotbench train` are left out (install libtorch-dev: bash scripts/setup.sh)")
+  endif()
+else()
+  set(SOTBENCH_TORCH_MISSING_REASON "built with -DSOTBENCH_TORCH=OFF")
+  message(STATUS "SOTBENCH_TORCH=OFF: the learned trackers p2p-lite, m2track-lite and `sotbench train` are left out")
 endif()
 
 # Warnings as errors on our own targets only.

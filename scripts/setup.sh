@@ -15,6 +15,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   clang libclang-rt-14-dev   # libFuzzer targets (scripts/fuzz.sh)
+  libtorch-dev           # learned trackers p2p-lite / m2track-lite and `sotbench train` (CPU, optional: -DSOTBENCH_TORCH=OFF)
   python3-numpy          # test: `sotbench cues --export mvp` files load with np.load
 )
 

@@ -59,6 +59,10 @@ sotbench_area_tests(nuscenes sotbench_nuscenes sotbench_contracts)
 sotbench_area_tests(synth sotbench_synth FIXTURES tiny_dataset)
 sotbench_area_tests(cues sotbench_cues sotbench_nuscenes sotbench_synth TBB::tbb FIXTURES tiny_dataset)
 sotbench_area_tests(eval sotbench_eval FIXTURES tiny_dataset)
+# The learned trackers (libtorch): only in builds that have it (SOTBENCH_HAVE_TORCH).
+if(SOTBENCH_HAVE_TORCH)
+  sotbench_area_tests(learned sotbench_trackers sotbench_runner FIXTURES tiny_dataset)
+endif()
 
 # The bad-input catalogue (tests/cli): runs the sotbench binary on a generated tiny dataset (made
 # once by the fixture test cli_tiny_dataset) and on tests/data/handmade.
@@ -73,6 +77,7 @@ target_compile_definitions(cli_tests PRIVATE
   SOTBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SOTBENCH_TINY_DATASET="${SOTBENCH_TINY_DATASET}"
   SOTBENCH_BINARY="$<TARGET_FILE:sotbench>")
+target_compile_definitions(cli_tests PRIVATE SOTBENCH_HAVE_TORCH=$<BOOL:${SOTBENCH_HAVE_TORCH}>)
 add_dependencies(cli_tests sotbench)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli FIXTURES_REQUIRED cli_tiny_dataset)
 
@@ -89,4 +94,7 @@ if(SOTBENCH_BENCHMARKS)
   sotbench_benchmark(bench_overlap sotbench_eval)
   sotbench_benchmark(bench_eval sotbench_eval)
   sotbench_benchmark(bench_cues sotbench_cues sotbench_nuscenes)
+  if(SOTBENCH_HAVE_TORCH)
+    sotbench_benchmark(bench_learned sotbench_trackers)
+  endif()
 endif()

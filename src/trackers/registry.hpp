@@ -66,5 +66,8 @@ class Registry {
 Registry& registry();
 /// Adds every tracker shipped with sotbench to registry() (idempotent).
 void register_builtin_trackers();
+/// "" when the learned trackers (p2p-lite, m2track-lite) are registered, else why not (a build
+/// without libtorch): for `sotbench trackers` and `sotbench info`.
+std::string learned_trackers_status();
 
 }  // namespace sot::trackers

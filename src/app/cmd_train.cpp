@@ -1,0 +1,66 @@
+// `sotbench train --config F [--resume]`: trains p2p-lite or m2track-lite (src/trackers/learned).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "src/app/command.hpp"
+#include "src/core/error.hpp"
+#include "src/core/params.hpp"
+#include "src/trackers/registry.hpp"
+#if SOTBENCH_HAVE_TORCH
+#include "src/trackers/learned/train.hpp"
+#endif
+
+namespace {
+
+struct TrainCommandOptions {
+  std::string config;
+  bool resume = false;
+  bool print_config = false;
+};
+
+void run(const TrainCommandOptions& o) {
+#if SOTBENCH_HAVE_TORCH
+  namespace learned = sot::trackers::learned;
+  const learned::TrainConfig config = learned::read_train_config(sot::params::load(o.config), o.config);
+  if (o.print_config) {
+    std::cout << learned::train_config_schema().to_json(config).dump(2) << "\n";
+    return;
+  }
+  learned::TrainOptions options;
+  options.resume = o.resume;
+  auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  options.progress = [&last](const learned::TrainProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (p.done != p.total && now - last < std::chrono::milliseconds(500)) return;
+    last = now;
+    if (p.phase == "loading")
+      std::fprintf(stderr, "\rtrain: loading %ld / %ld keyframes   ", p.done, p.total);
+    else
+      std::fprintf(stderr, "\rtrain: step %ld / %ld, epoch %d, loss %.5f, %.0f pairs/s   ", p.done, p.total, p.epoch + 1, p.loss,
+                   p.pairs_per_second);
+    if (p.done == p.total) std::fprintf(stderr, "\n");
+  };
+  const learned::TrainResult r = learned::train(config, o.config, options);
+  std::cout << "trained " << config.model << " on " << r.pairs << " pairs: steps " << r.start_step + 1 << ".." << r.steps
+            << (r.start_step > 0 ? " (resumed)" : "") << ", loading " << r.seconds_loading << " s, training " << r.seconds_training
+            << " s, " << r.pairs_per_second << " pairs/s\n";
+  if (!r.losses.empty()) std::cout << "loss: first step " << r.losses.front() << ", last step " << r.losses.back() << "\n";
+  std::cout << "wrote " << r.weights << " (and checkpoint.pt, loss.csv, loss.png, config.json in " << config.out << ")\n";
+#else
+  (void)o;
+  throw sot::InputError("", "train", sot::trackers::learned_trackers_status());
+#endif
+}
+
+const sot::app::RegisterCommand kTrain(
+    "train", "Train a learned tracker (p2p-lite, m2track-lite) on a generated or real dataset's split", [](CLI::App& sub) {
+      auto o = std::make_shared<TrainCommandOptions>();
+      sub.add_option("--config", o->config, "training config (JSON; src/trackers/learned/README.md)")->required();
+      sub.add_flag("--resume", o->resume, "continue the training in the config's out folder from its checkpoint.pt");
+      sub.add_flag("--print-config", o->print_config, "print the effective config (every key with its value) and exit");
+      sub.callback([o] { run(*o); });
+    });
+
+}  // namespace

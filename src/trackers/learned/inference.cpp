@@ -1,0 +1,142 @@
+// Inference of the learned trackers: the weights cache, the tracker's steps, predict().
+#include <map>
+#include <mutex>
+
+#include "src/core/error.hpp"
+#include "src/trackers/learned/learned.hpp"
+#include "src/trackers/learned/nets.hpp"
+
+namespace sot::trackers::learned {
+namespace {
+
+struct LoadedNet {
+  std::shared_ptr<LearnedNet> net;
+  WeightsInfo info;
+};
+
+std::mutex& cache_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<std::string, LoadedNet>& cache() {
+  static std::map<std::string, LoadedNet> c;
+  return c;
+}
+
+/// The network of a weights file, loaded once per process (trackers are made per tracklet and run
+/// on several threads; forward passes only read the parameters). "" = untrained of `seed`.
+LoadedNet loaded_net(ModelKind kind, const std::string& weights, std::uint64_t seed) {
+  const std::string key = model_name(kind) + "\n" + (weights.empty() ? "untrained:" + std::to_string(seed) : weights);
+  const std::lock_guard lock(cache_mutex());
+  if (const auto it = cache().find(key); it != cache().end()) return it->second;
+  LoadedNet l;
+  if (weights.empty()) {
+    l.net = make_net(kind, seed);
+    l.net->eval();
+    l.info.kind = kind;
+  } else {
+    l.net = load_weights(weights, kind, &l.info);
+  }
+  cache().emplace(key, l);
+  return l;
+}
+
+torch::Tensor as_tensor(const std::vector<float>& values, std::vector<std::int64_t> shape) {
+  return torch::from_blob(const_cast<float*>(values.data()), shape, torch::kFloat);  // read only
+}
+
+}  // namespace
+
+void clear_weights_cache() {
+  const std::lock_guard lock(cache_mutex());
+  cache().clear();
+}
+
+struct LearnedTracker::Impl {
+  ModelKind kind;
+  LearnedParams params;
+  LoadedNet loaded;
+  int points = 256;
+  Token tracklet;
+  std::string category;
+  Eigen::Vector3d wlh = Eigen::Vector3d::Ones();
+  Eigen::Matrix3Xd previous;  ///< the previous frame's points, global frame
+  Eigen::Vector4d last_motion = Eigen::Vector4d::Zero();
+};
+
+LearnedTracker::LearnedTracker(ModelKind kind, const LearnedParams& params) : impl_(std::make_unique<Impl>()) {
+  impl_->kind = kind;
+  impl_->params = params;
+  impl_->loaded = loaded_net(kind, params.weights, params.seed);
+  impl_->points = params.points > 0 ? params.points : impl_->loaded.info.points;
+  set_torch_threads(1);
+}
+
+LearnedTracker::~LearnedTracker() = default;
+
+void LearnedTracker::init(const contracts::Frame& frame, const contracts::FirstBox& first) {
+  impl_->tracklet = first.tracklet;
+  impl_->category = first.category;
+  impl_->wlh = first.box.wlh;
+  impl_->previous = frame.points.xyz;
+  impl_->last_motion.setZero();
+}
+
+TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& reference) {
+  Impl& s = *impl_;
+  const SearchRegion region = search_region(s.kind, s.category, s.wlh);
+  const Eigen::Matrix3Xd prev_local = crop_to_box_frame(reference, s.previous, region);
+  const Eigen::Matrix3Xd cur_local = crop_to_box_frame(reference, frame.points.xyz, region);
+  s.previous = frame.points.xyz;
+
+  TrackOutput out;
+  out.points_used = static_cast<int>(cur_local.cols());
+  const auto fallback = [&] {
+    out.box = apply_motion(reference, s.last_motion);
+    out.fallback = true;
+    return out;
+  };
+  if (cur_local.cols() < s.params.min_points) return fallback();
+
+  std::vector<float> rows;
+  rows.reserve(static_cast<std::size_t>(2 * s.points * kPointChannels));
+  const std::uint64_t seed = frame_seed(s.params.seed, s.tracklet, frame.sample_token);
+  append_frame_rows(rows, prev_local, s.points, 0.0f, seed);
+  append_frame_rows(rows, cur_local, s.points, 1.0f, seed ^ 1u);
+  const std::vector<float> wlh{static_cast<float>(s.wlh.x()), static_cast<float>(s.wlh.y()), static_cast<float>(s.wlh.z())};
+
+  Eigen::Vector4d motion;
+  {
+    c10::InferenceMode guard;
+    const NetOutput o = s.loaded.net->forward(as_tensor(rows, {1, 2 * s.points, kPointChannels}), as_tensor(wlh, {1, 3}), true);
+    const torch::Tensor m = o.motion.contiguous();
+    const float* p = m.data_ptr<float>();
+    motion = Eigen::Vector4d(p[0], p[1], p[2], p[3]);
+  }
+  if (!motion.allFinite()) return fallback();
+  s.last_motion = motion;
+  out.box = apply_motion(reference, motion);
+  return out;
+}
+
+Prediction predict(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
+                   const std::vector<float>& wlh, int batch) {
+  if (batch < 1 || wlh.size() != static_cast<std::size_t>(3 * batch) || rows.size() % static_cast<std::size_t>(batch * 2 * kPointChannels) != 0)
+    throw std::invalid_argument("predict: rows / wlh sizes do not match the batch");
+  const auto n2 = static_cast<std::int64_t>(rows.size() / static_cast<std::size_t>(batch * kPointChannels));
+  const LoadedNet l = loaded_net(kind, weights, seed);
+  set_torch_threads(1);
+  c10::InferenceMode guard;
+  const NetOutput o = l.net->forward(as_tensor(rows, {batch, n2, kPointChannels}), as_tensor(wlh, {batch, 3}), true);
+  const auto copy = [](const torch::Tensor& t) {
+    const torch::Tensor c = t.contiguous();
+    return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+  };
+  Prediction p;
+  p.motion = copy(o.motion);
+  if (o.seg_logits.defined()) p.target_probability = copy(torch::softmax(o.seg_logits, 2).select(2, 1));
+  if (o.state_logits.defined()) p.moving_probability = copy(torch::softmax(o.state_logits, 1).select(1, 1));
+  return p;
+}
+
+}  // namespace sot::trackers::learned

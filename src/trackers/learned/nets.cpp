@@ -1,0 +1,220 @@
+#include "src/trackers/learned/nets.hpp"
+
+#include <mutex>
+
+#include "src/core/atomic_file.hpp"
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
+
+namespace sot::trackers::learned {
+namespace {
+
+namespace nn = torch::nn;
+
+/// A PointNet shared MLP: Linear + ReLU per step, applied to the last axis of [B, P, C].
+nn::Sequential shared_mlp(const std::vector<std::int64_t>& channels) {
+  nn::Sequential s;
+  for (std::size_t i = 0; i + 1 < channels.size(); ++i) {
+    s->push_back(nn::Linear(channels[i], channels[i + 1]));
+    s->push_back(nn::ReLU());
+  }
+  return s;
+}
+
+/// Max over the points (axis 1) of features already zeroed at padding rows (they are >= 0 after ReLU).
+torch::Tensor max_pool(const torch::Tensor& features) { return std::get<0>(features.max(1)); }
+
+/// Weighted centroid of xyz [B, P, 3] with weights w [B, P, 1] (0 when the weights sum to 0).
+torch::Tensor centroid(const torch::Tensor& xyz, const torch::Tensor& w) {
+  return (xyz * w).sum(1) / w.sum(1).clamp_min(1e-3);
+}
+
+/// p2p-lite: P2P-point's idea. One shared MLP (5 -> 16 -> 32 -> 64 -> 128, the paper's backbone
+/// channels, tables.json "training") over the rows of both frames; max-pooled features per frame
+/// (previous, current, their difference), each frame's centroid and the box size go to a head
+/// regressing (dx, dy, dz, dyaw).
+class P2PLiteNet final : public LearnedNet {
+ public:
+  P2PLiteNet() {
+    backbone_ = register_module("backbone", shared_mlp({kPointChannels, 16, 32, 64, 128}));
+    head_ = register_module("head", nn::Sequential(nn::Linear(3 * 128 + 3 + 3 + 3, 256), nn::ReLU(), nn::Linear(256, 128),
+                                                   nn::ReLU(), nn::Linear(128, 4)));
+  }
+  ModelKind kind() const override { return ModelKind::p2p_lite; }
+
+  NetOutput forward(const torch::Tensor& rows, const torch::Tensor& wlh, bool) override {
+    const std::int64_t n = rows.size(1) / 2;
+    const torch::Tensor valid = rows.narrow(2, 4, 1);
+    const torch::Tensor xyz = rows.narrow(2, 0, 3);
+    const torch::Tensor f = backbone_->forward(rows) * valid;
+    const torch::Tensor prev = max_pool(f.narrow(1, 0, n)), cur = max_pool(f.narrow(1, n, n));
+    const torch::Tensor c_prev = centroid(xyz.narrow(1, 0, n), valid.narrow(1, 0, n));
+    const torch::Tensor c_cur = centroid(xyz.narrow(1, n, n), valid.narrow(1, n, n));
+    NetOutput out;
+    out.motion = head_->forward(torch::cat({prev, cur, cur - prev, c_prev, c_cur, wlh}, 1));
+    out.coarse = out.motion;
+    return out;
+  }
+
+ private:
+  nn::Sequential backbone_{nullptr}, head_{nullptr};
+};
+
+/// m2track-lite: M2Track's motion-centric idea in two stages.
+/// Stage 1: per-row features of the merged two-frame cloud (5 -> 16 -> 32 -> 64) with the cloud's
+/// pooled feature give a target / background segmentation; features weighted by the target
+/// probability and pooled per frame give the relative motion and a static / moving state.
+/// Stage 2: the current frame's points, moved into the box the motion predicts and weighted by
+/// their target probability, give a residual (dx, dy, dz, dyaw) refining that box.
+class M2TrackLiteNet final : public LearnedNet {
+ public:
+  M2TrackLiteNet() {
+    point_ = register_module("point", shared_mlp({kPointChannels, 16, 32, 64}));
+    seg_ = register_module("seg", nn::Sequential(nn::Linear(128, 64), nn::ReLU(), nn::Linear(64, 2)));
+    motion_feat_ = register_module("motion_feat", shared_mlp({64 + kPointChannels, 128}));
+    motion_head_ = register_module("motion_head", nn::Sequential(nn::Linear(2 * 128 + 3, 128), nn::ReLU(), nn::Linear(128, 4)));
+    state_head_ = register_module("state_head", nn::Sequential(nn::Linear(2 * 128 + 3, 64), nn::ReLU(), nn::Linear(64, 2)));
+    refine_feat_ = register_module("refine_feat", shared_mlp({4, 32, 64, 128}));
+    refine_head_ = register_module("refine_head", nn::Sequential(nn::Linear(128 + 3 + 3, 128), nn::ReLU(), nn::Linear(128, 4)));
+  }
+  ModelKind kind() const override { return ModelKind::m2track_lite; }
+
+  NetOutput forward(const torch::Tensor& rows, const torch::Tensor& wlh, bool zero_static) override {
+    const std::int64_t n = rows.size(1) / 2;
+    const torch::Tensor valid = rows.narrow(2, 4, 1);
+    NetOutput out;
+    // Stage 1: segmentation, motion and state.
+    const torch::Tensor f = point_->forward(rows) * valid;
+    const torch::Tensor g = max_pool(f).unsqueeze(1).expand_as(f);
+    out.seg_logits = seg_->forward(torch::cat({f, g}, 2));
+    const torch::Tensor p = torch::softmax(out.seg_logits, 2).narrow(2, 1, 1) * valid;
+    const torch::Tensor h = motion_feat_->forward(torch::cat({rows, f}, 2)) * p;
+    const torch::Tensor z = torch::cat({max_pool(h.narrow(1, 0, n)), max_pool(h.narrow(1, n, n)), wlh}, 1);
+    out.coarse = motion_head_->forward(z);
+    out.state_logits = state_head_->forward(z);
+    torch::Tensor m = out.coarse;
+    if (zero_static) m = m * out.state_logits.argmax(1).unsqueeze(1).to(torch::kFloat);
+    // Stage 2: the current points in the predicted box frame (motion detached: the refinement
+    // learns from where stage 1 puts the box).
+    const torch::Tensor d = m.narrow(1, 0, 3).detach(), yaw = m.narrow(1, 3, 1).detach();
+    const torch::Tensor q = rows.narrow(1, n, n).narrow(2, 0, 3) - d.unsqueeze(1);
+    const torch::Tensor c = torch::cos(yaw).unsqueeze(1), s = torch::sin(yaw).unsqueeze(1);
+    const torch::Tensor qx = q.narrow(2, 0, 1), qy = q.narrow(2, 1, 1);
+    const torch::Tensor local = torch::cat({c * qx + s * qy, -s * qx + c * qy, q.narrow(2, 2, 1)}, 2);
+    const torch::Tensor pc = p.narrow(1, n, n);
+    const torch::Tensor r = max_pool(refine_feat_->forward(torch::cat({local, pc}, 2)) * pc);
+    const torch::Tensor residual = refine_head_->forward(torch::cat({r, centroid(local, pc), wlh}, 1));
+    // Compose: the residual is expressed in the predicted box frame.
+    const torch::Tensor cm = torch::cos(m.narrow(1, 3, 1)), sm = torch::sin(m.narrow(1, 3, 1));
+    const torch::Tensor rx = residual.narrow(1, 0, 1), ry = residual.narrow(1, 1, 1);
+    out.motion = torch::cat({m.narrow(1, 0, 1) + cm * rx - sm * ry, m.narrow(1, 1, 1) + sm * rx + cm * ry,
+                             m.narrow(1, 2, 1) + residual.narrow(1, 2, 1), m.narrow(1, 3, 1) + residual.narrow(1, 3, 1)},
+                            1);
+    return out;
+  }
+
+ private:
+  nn::Sequential point_{nullptr}, seg_{nullptr}, motion_feat_{nullptr}, motion_head_{nullptr}, state_head_{nullptr},
+      refine_feat_{nullptr}, refine_head_{nullptr};
+};
+
+constexpr std::int64_t kFormat = 1;
+
+/// Archive keys cannot hold '.', so "backbone.0.weight" is stored as "model/backbone/0/weight"
+/// with '/' replaced by "__".
+std::string archive_key(const std::string& name) {
+  std::string k = "model__";
+  for (const char ch : name) k += ch == '.' ? std::string("__") : std::string(1, ch);
+  return k;
+}
+
+}  // namespace
+
+std::shared_ptr<LearnedNet> make_net(ModelKind kind, std::uint64_t seed) {
+  torch::manual_seed(seed);
+  std::shared_ptr<LearnedNet> net;
+  if (kind == ModelKind::p2p_lite) net = std::make_shared<P2PLiteNet>();
+  else net = std::make_shared<M2TrackLiteNet>();
+  return net;
+}
+
+void write_weights(torch::serialize::OutputArchive& archive, LearnedNet& net, const WeightsInfo& info) {
+  archive.write("sotbench__format", c10::IValue(kFormat));
+  archive.write("sotbench__model", c10::IValue(model_name(info.kind)));
+  archive.write("sotbench__points", c10::IValue(static_cast<std::int64_t>(info.points)));
+  archive.write("sotbench__about", c10::IValue(info.about.dump()));
+  for (const auto& p : net.named_parameters(true)) archive.write(archive_key(p.key()), p.value().detach());
+}
+
+void save_weights(const std::string& path, LearnedNet& net, const WeightsInfo& info) {
+  torch::serialize::OutputArchive archive;
+  write_weights(archive, net, info);
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  write_file_atomically(path, bytes.str());
+}
+
+std::shared_ptr<LearnedNet> read_weights(torch::serialize::InputArchive& archive, const std::string& file,
+                                         ModelKind expected, WeightsInfo* info) {
+  const auto read_value = [&](const std::string& key) {
+    c10::IValue v;
+    if (!archive.try_read(key, v)) throw InputError(file, key, "not a sotbench weights file (missing '" + key + "')");
+    return v;
+  };
+  const c10::IValue format = read_value("sotbench__format");
+  if (!format.isInt() || format.toInt() != kFormat)
+    throw InputError(file, "sotbench__format", "unsupported weights format (expected " + std::to_string(kFormat) + ")");
+  const c10::IValue model = read_value("sotbench__model");
+  if (!model.isString() || model.toStringRef() != model_name(expected))
+    throw InputError(file, "sotbench__model",
+                     "weights of " + (model.isString() ? quote_for_error(model.toStringRef()) : std::string("an unknown model")) +
+                         ", expected '" + model_name(expected) + "'");
+  const c10::IValue points = read_value("sotbench__points");
+  if (!points.isInt() || points.toInt() < 1 || points.toInt() > 65536)
+    throw InputError(file, "sotbench__points", "points per frame must be an integer 1..65536");
+  const c10::IValue about = read_value("sotbench__about");
+  WeightsInfo w;
+  w.kind = expected;
+  w.points = static_cast<int>(points.toInt());
+  if (about.isString()) w.about = nlohmann::json::parse(about.toStringRef(), nullptr, false);
+  if (w.about.is_discarded()) w.about = nullptr;
+
+  std::shared_ptr<LearnedNet> net = make_net(expected, 0);
+  torch::NoGradGuard no_grad;
+  for (auto& p : net->named_parameters(true)) {
+    torch::Tensor t;
+    if (!archive.try_read(archive_key(p.key()), t)) throw InputError(file, p.key(), "tensor missing");
+    if (t.sizes() != p.value().sizes() || t.scalar_type() != torch::kFloat)
+      throw InputError(file, p.key(), "tensor of shape " + c10::str(t.sizes()) + " (" + std::string(c10::toString(t.scalar_type())) +
+                                          "), expected " + c10::str(p.value().sizes()) + " (Float)");
+    if (!torch::isfinite(t).all().item<bool>()) throw InputError(file, p.key(), "tensor holds values that are not finite");
+    p.value().copy_(t);
+  }
+  net->eval();
+  if (info) *info = std::move(w);
+  return net;
+}
+
+std::shared_ptr<LearnedNet> load_weights(const std::string& path, ModelKind expected, WeightsInfo* info) {
+  const std::string bytes = read_file(path);  // InputError naming the file: missing, directory, unreadable
+  if (bytes.empty()) throw InputError(path, "", "empty weights file");
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(bytes.data(), bytes.size());
+  } catch (const c10::Error&) {
+    throw InputError(path, "", "not a torch weights archive (unreadable or truncated)");
+  }
+  try {
+    return read_weights(archive, path, expected, info);
+  } catch (const c10::Error& e) {
+    throw InputError(path, "", std::string("corrupt weights archive: ") + e.what_without_backtrace());
+  }
+}
+
+void set_torch_threads(int threads) {
+  static std::mutex mutex;
+  const std::lock_guard lock(mutex);
+  if (torch::get_num_threads() != threads) torch::set_num_threads(threads);
+}
+
+}  // namespace sot::trackers::learned

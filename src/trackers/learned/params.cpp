@@ -1,0 +1,32 @@
+#include "src/trackers/learned/learned.hpp"
+
+namespace sot::trackers::learned {
+
+const params::Schema<LearnedParams>& learned_params_schema() {
+  using params::Range;
+  static const params::Schema<LearnedParams> schema = [] {
+    params::Schema<LearnedParams> s;
+    s.field("weights", &LearnedParams::weights, "path",
+            "weights file written by `sotbench train` (src/trackers/learned/README.md); \"\" = the untrained network of `seed` (tests only)")
+        .field("points", &LearnedParams::points, "", "points sampled per frame; 0 = the number the weights were trained with (256 untrained)",
+               Range::between(0, 65536))
+        .field("seed", &LearnedParams::seed, "", "with the tracklet and sample tokens, seeds the point draws (and the untrained weights)")
+        .field("min_points", &LearnedParams::min_points, "",
+               "fewer current-frame points in the search region: the box moves by the motion prior", Range::between(1, 65536));
+    return s;
+  }();
+  return schema;
+}
+
+void register_learned_trackers(Registry& registry) {
+  registry.add<P2PLiteTracker>("p2p-lite",
+                               "learned (libtorch): P2P-style PointNet over both frames' crops regressing the motion; "
+                               "weights file: parameter `weights`",
+                               learned_params_schema());
+  registry.add<M2TrackLiteTracker>("m2track-lite",
+                                   "learned (libtorch): M2Track-style segmentation, motion + state, box refinement; "
+                                   "weights file: parameter `weights`",
+                                   learned_params_schema());
+}
+
+}  // namespace sot::trackers::learned

@@ -1,0 +1,420 @@
+// `sotbench train`'s work: the training pairs, the batches, the losses, the checkpoints.
+#include "src/trackers/learned/train.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "datasets/nuscenes/dataset.hpp"
+#include "datasets/nuscenes/frames.hpp"
+#include "datasets/nuscenes/tracklets.hpp"
+#include "src/core/atomic_file.hpp"
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
+#include "src/core/splitmix.hpp"
+#include "src/cues/generator.hpp"
+#include "src/cues/keyframes.hpp"
+#include "src/cues/mask_source.hpp"
+#include "src/trackers/learned/loss_plot.hpp"
+#include "src/trackers/learned/nets.hpp"
+
+namespace sot::trackers::learned {
+
+const params::Schema<TrainConfig>& train_config_schema() {
+  using params::Check;
+  using params::Range;
+  static const params::Schema<TrainConfig> schema = [] {
+    params::Schema<TrainData> d;
+    d.required("dataroot", &TrainData::dataroot, "path", "dataset root", Check::non_empty())
+        .field("version", &TrainData::version, "", "version folder", Check::non_empty())
+        .field("split", &TrainData::split, "", "split whose tracklets give the pairs (a key of configs/nuscenes_splits.json, or all)",
+               Check::non_empty())
+        .field("categories", &TrainData::categories, "", "tracking categories; [] = all seven (one class-agnostic model)",
+               Check::one_of({"Car", "Pedestrian", "Truck", "Trailer", "Bus", "Bicycle", "Motorcycle"}))
+        .field("max_pairs", &TrainData::max_pairs, "", "0 = every pair; else a seeded subset of this size", Range::between(0, 100000000))
+        .field("min_target_points", &TrainData::min_target_points, "",
+               "a pair needs the current annotation to hold at least this many LiDAR points", Range::between(0, 1000000));
+    params::Schema<TrainCues> c;
+    c.field("enabled", &TrainCues::enabled, "", "train on raw points + virtual cues")
+        .field("masks", &TrainCues::masks, "", "mask source of the cues", Check::one_of({"files", "oracle"}))
+        .block("config", &TrainCues::config, cues::cue_config_schema());
+    params::Schema<TrainConfig> s;
+    s.field("model", &TrainConfig::model, "", "model to train", Check::one_of({"p2p-lite", "m2track-lite"}))
+        .required("out", &TrainConfig::out, "path",
+                  "output folder: weights.pt, checkpoint.pt, loss.csv, loss.png, config.json", Check::non_empty())
+        .block("data", &TrainConfig::data, d)
+        .block("cues", &TrainConfig::cues, c)
+        .field("points", &TrainConfig::points, "", "points sampled per frame", Range::between(1, 65536))
+        .field("batch", &TrainConfig::batch, "", "pairs per step", Range::between(1, 65536))
+        .field("epochs", &TrainConfig::epochs, "", "passes over the pairs", Range::between(1, 100000))
+        .field("max_steps", &TrainConfig::max_steps, "", "0 = epochs x steps per epoch; else stop after this many steps",
+               Range::between(0, 100000000))
+        .field("lr", &TrainConfig::lr, "", "AdamW learning rate (the paper: 1e-4)", Range::between(1e-9, 1.0))
+        .field("weight_decay", &TrainConfig::weight_decay, "", "AdamW weight decay (the paper: 1e-5)", Range::between(0.0, 1.0))
+        .field("jitter_xy_m", &TrainConfig::jitter_xy_m, "m", "reference offset along the box's x and y, uniform +-", Range::between(0.0, 10.0))
+        .field("jitter_z_m", &TrainConfig::jitter_z_m, "m", "reference offset along z, uniform +-", Range::between(0.0, 10.0))
+        .field("jitter_yaw_deg", &TrainConfig::jitter_yaw_deg, "deg", "reference yaw offset, uniform +-", Range::between(0.0, 180.0))
+        .field("seg_weight", &TrainConfig::seg_weight, "", "m2track-lite: weight of the segmentation loss", Range::between(0.0, 1000.0))
+        .field("state_weight", &TrainConfig::state_weight, "", "m2track-lite: weight of the static / moving loss", Range::between(0.0, 1000.0))
+        .field("moving_threshold_m", &TrainConfig::moving_threshold_m, "m",
+               "the target is moving when its centre moved more than this between the two frames", Range::between(0.0, 100.0))
+        .field("seed", &TrainConfig::seed, "", "initial weights, pair order, jitter and point draws")
+        .field("threads", &TrainConfig::threads, "", "torch threads while training (results identical for a fixed count)",
+               Range::between(1, 1024))
+        .field("checkpoint_every", &TrainConfig::checkpoint_every, "", "steps between checkpoints (one is also written at the end)",
+               Range::between(1, 100000000));
+    return s;
+  }();
+  return schema;
+}
+
+TrainConfig read_train_config(const nlohmann::json& j, const std::string& file) { return train_config_schema().read(j, file); }
+
+namespace {
+
+/// One training pair: the points near the previous box in both frames (global frame) and the
+/// ground truth the runner would hold.
+struct TrainingPair {
+  Token tracklet;
+  Token sample;           ///< the current frame's sample (seeds the point draws)
+  std::string category;
+  Eigen::Vector3d wlh;    ///< the tracklet's first box size (what a tracker keeps)
+  Box prev_gt, cur_gt;
+  nuscenes::Index prev_sample = nuscenes::kNone, cur_sample = nuscenes::kNone;
+  Eigen::Matrix3Xd prev_points, cur_points;
+};
+
+std::uint64_t mix(std::uint64_t a, std::uint64_t b) { return splitmix64(a ^ splitmix64(b)); }
+
+/// Uniform in [-1, 1) from a splitmix state (advanced).
+double uniform_pm1(std::uint64_t& state) {
+  state = splitmix64(state);
+  return static_cast<double>(state >> 11) * 0x1.0p-52 - 1.0;
+}
+
+/// The pairs of consecutive frames of the split's tracklets, points not yet loaded.
+std::vector<TrainingPair> make_pairs(const nuscenes::TrackletSet& set, const TrainConfig& c) {
+  std::vector<TrainingPair> pairs;
+  for (const nuscenes::Tracklet& t : set.tracklets)
+    for (std::size_t i = 1; i < t.frames.size(); ++i) {
+      if (t.frames[i].num_lidar_pts < c.data.min_target_points) continue;
+      TrainingPair p;
+      p.tracklet = t.instance_token;
+      p.sample = t.frames[i].sample_token;
+      p.category = t.category;
+      p.wlh = t.frames[0].gt_box.wlh;
+      p.prev_gt = t.frames[i - 1].gt_box;
+      p.cur_gt = t.frames[i].gt_box;
+      p.prev_sample = t.frames[i - 1].sample;
+      p.cur_sample = t.frames[i].sample;
+      pairs.push_back(std::move(p));
+    }
+  if (c.data.max_pairs > 0 && static_cast<int>(pairs.size()) > c.data.max_pairs) {
+    const std::vector<int> keep = sample_indices(static_cast<int>(pairs.size()), c.data.max_pairs, mix(c.seed, 0x70616972));
+    std::vector<int> sorted = keep;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<TrainingPair> subset;
+    for (const int k : sorted) subset.push_back(std::move(pairs[static_cast<std::size_t>(k)]));
+    pairs = std::move(subset);
+  }
+  return pairs;
+}
+
+/// Keeps the points within `radius` of `center` (the reference box can move by the jitter only).
+Eigen::Matrix3Xd near(const Eigen::Matrix3Xd& xyz, const Eigen::Vector3d& center, double radius) {
+  Eigen::Matrix3Xd out(3, xyz.cols());
+  Eigen::Index k = 0;
+  const double r2 = radius * radius;
+  for (Eigen::Index i = 0; i < xyz.cols(); ++i)
+    if ((xyz.col(i) - center).squaredNorm() < r2) out.col(k++) = xyz.col(i);
+  out.conservativeResize(3, k);
+  return out;
+}
+
+/// Loads each needed keyframe once (with its cues when enabled) and keeps, per pair, the points
+/// near the previous box in both frames.
+void load_points(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, std::vector<TrainingPair>& pairs,
+                 const TrainConfig& c, ModelKind kind, const TrainOptions& options) {
+  std::map<nuscenes::Index, std::vector<std::pair<std::size_t, bool>>> users;  // sample -> (pair, is current)
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    users[pairs[i].prev_sample].push_back({i, false});
+    users[pairs[i].cur_sample].push_back({i, true});
+  }
+  std::vector<std::string> scenes;
+  for (const nuscenes::Tracklet& t : set.tracklets)
+    if (std::find(scenes.begin(), scenes.end(), t.scene_name) == scenes.end()) scenes.push_back(t.scene_name);
+  const cues::MaskSource source = cues::MaskSource::parse(c.cues.masks, "cues.masks");
+  const double jitter = std::hypot(c.jitter_xy_m * std::numbers::sqrt2, c.jitter_z_m);
+  long done = 0;
+  for (const cues::CueKeyframe& k : cues::cue_keyframes(dataset, scenes)) {
+    const auto it = users.find(k.frame.sample);
+    if (it == users.end()) continue;
+    contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
+    if (c.cues.enabled) cues::append_cues(f, cues::generate_cues(f, cues::load_masks(f, source, cues::oracle_boxes(k)), c.cues.config));
+    for (const auto& [index, is_current] : it->second) {
+      TrainingPair& p = pairs[index];
+      const SearchRegion region = search_region(kind, p.category, p.wlh);
+      const double radius = region.hi.cwiseAbs().cwiseMax(region.lo.cwiseAbs()).norm() + jitter + 0.5;
+      (is_current ? p.cur_points : p.prev_points) = near(f.points.xyz, p.prev_gt.center, radius);
+    }
+    ++done;
+    if (options.progress) options.progress({"loading", done, static_cast<long>(users.size()), 0, 0, 0});
+  }
+}
+
+/// The tensors of one batch.
+struct Batch {
+  std::vector<float> rows, wlh, target, valid, moving;
+  std::vector<std::int64_t> seg;  ///< per row: 1 inside the frame's ground-truth box
+  int size = 0;
+};
+
+Batch make_batch(const std::vector<TrainingPair>& pairs, const std::vector<int>& order, int first, int count,
+                 const TrainConfig& c, ModelKind kind, int epoch) {
+  Batch b;
+  b.size = count;
+  const double yaw_range = c.jitter_yaw_deg * std::numbers::pi / 180.0;
+  for (int j = 0; j < count; ++j) {
+    const int index = order[static_cast<std::size_t>(first + j)];
+    const TrainingPair& p = pairs[static_cast<std::size_t>(index)];
+    // Open3DSOT's getOffsetBB: the reference is the previous GT box moved by a random offset.
+    std::uint64_t state = mix(mix(c.seed, static_cast<std::uint64_t>(epoch)), static_cast<std::uint64_t>(index));
+    const Eigen::Vector4d offset(c.jitter_xy_m * uniform_pm1(state), c.jitter_xy_m * uniform_pm1(state),
+                                 c.jitter_z_m * uniform_pm1(state), yaw_range * uniform_pm1(state));
+    Box reference = apply_motion(p.prev_gt, offset);
+    reference.wlh = p.wlh;
+    const SearchRegion region = search_region(kind, p.category, p.wlh);
+    const Eigen::Matrix3Xd prev_local = crop_to_box_frame(reference, p.prev_points, region);
+    const Eigen::Matrix3Xd cur_local = crop_to_box_frame(reference, p.cur_points, region);
+    const std::uint64_t seed = frame_seed(state, p.tracklet, p.sample);
+    const std::vector<int> used_prev = append_frame_rows(b.rows, prev_local, c.points, 0.0f, seed);
+    const std::vector<int> used_cur = append_frame_rows(b.rows, cur_local, c.points, 1.0f, seed ^ 1u);
+    const auto label = [&](const std::vector<int>& used, const Eigen::Matrix3Xd& local, const Box& gt) {
+      Box gt_local;
+      gt_local.center = reference.orientation.conjugate() * (gt.center - reference.center);
+      gt_local.orientation = reference.orientation.conjugate() * gt.orientation;
+      gt_local.wlh = gt.wlh;
+      for (const int u : used) {
+        b.valid.push_back(u < 0 ? 0.0f : 1.0f);
+        b.seg.push_back(u >= 0 && gt_local.contains(local.col(u)) ? 1 : 0);
+      }
+    };
+    label(used_prev, prev_local, p.prev_gt);
+    label(used_cur, cur_local, p.cur_gt);
+    const Eigen::Vector4d target = motion_between(reference, p.cur_gt);
+    for (int k = 0; k < 4; ++k) b.target.push_back(static_cast<float>(target[k]));
+    for (int k = 0; k < 3; ++k) b.wlh.push_back(static_cast<float>(p.wlh[k]));
+    b.moving.push_back((p.cur_gt.center - p.prev_gt.center).norm() > c.moving_threshold_m ? 1.0f : 0.0f);
+  }
+  return b;
+}
+
+torch::Tensor tensor_of(std::vector<float>& v, std::vector<std::int64_t> shape) { return torch::from_blob(v.data(), shape, torch::kFloat); }
+
+struct Losses {
+  torch::Tensor total;
+  double motion = 0, seg = 0, state = 0;
+};
+
+Losses losses(LearnedNet& net, Batch& b, const TrainConfig& c) {
+  const std::int64_t n2 = 2 * c.points;
+  const torch::Tensor rows = tensor_of(b.rows, {b.size, n2, kPointChannels});
+  const torch::Tensor wlh = tensor_of(b.wlh, {b.size, 3});
+  const torch::Tensor target = tensor_of(b.target, {b.size, 4});
+  const NetOutput o = net.forward(rows, wlh, false);
+  Losses l;
+  torch::Tensor motion = torch::smooth_l1_loss(o.motion, target);
+  l.total = motion;
+  if (net.kind() == ModelKind::m2track_lite) {
+    motion = motion + torch::smooth_l1_loss(o.coarse, target);
+    const torch::Tensor seg_labels = torch::from_blob(b.seg.data(), {b.size * n2}, torch::kLong);
+    const torch::Tensor valid = tensor_of(b.valid, {b.size * n2});
+    const torch::Tensor ce = torch::nn::functional::cross_entropy(
+        o.seg_logits.reshape({b.size * n2, 2}), seg_labels, torch::nn::functional::CrossEntropyFuncOptions().reduction(torch::kNone));
+    const torch::Tensor seg = (ce * valid).sum() / valid.sum().clamp_min(1.0);
+    const torch::Tensor state = torch::nn::functional::cross_entropy(o.state_logits, tensor_of(b.moving, {b.size}).to(torch::kLong));
+    l.total = motion + c.seg_weight * seg + c.state_weight * state;
+    l.seg = seg.item<double>();
+    l.state = state.item<double>();
+  }
+  l.motion = motion.item<double>();
+  return l;
+}
+
+constexpr const char* kLogHeader = "step,epoch,loss,motion_loss,seg_loss,state_loss\n";
+
+std::string checkpoint_path(const TrainConfig& c) { return (std::filesystem::path(c.out) / "checkpoint.pt").string(); }
+
+void write_checkpoint(const TrainConfig& c, LearnedNet& net, torch::optim::AdamW& optimizer, const WeightsInfo& info,
+                      const nlohmann::json& config_json, int step, const std::string& log) {
+  torch::serialize::OutputArchive archive;
+  write_weights(archive, net, info);
+  torch::serialize::OutputArchive opt;
+  optimizer.save(opt);
+  archive.write("train__optimizer", opt);
+  archive.write("train__step", c10::IValue(static_cast<std::int64_t>(step)));
+  archive.write("train__config", c10::IValue(config_json.dump()));
+  archive.write("train__log", c10::IValue(log));
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  write_file_atomically(checkpoint_path(c), bytes.str());
+}
+
+/// Restores net, optimiser, step and log from out/checkpoint.pt; its config must equal this one.
+int read_checkpoint(const TrainConfig& c, std::shared_ptr<LearnedNet>& net, torch::optim::AdamW& optimizer,
+                    const nlohmann::json& config_json, ModelKind kind, std::string& log) {
+  const std::string path = checkpoint_path(c);
+  const std::string bytes = read_file(path);
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(bytes.data(), bytes.size());
+  } catch (const c10::Error&) {
+    throw InputError(path, "", "not a torch checkpoint (unreadable or truncated)");
+  }
+  try {
+    c10::IValue config, step, text;
+    if (!archive.try_read("train__config", config) || !config.isString() || !archive.try_read("train__step", step) ||
+        !step.isInt() || !archive.try_read("train__log", text) || !text.isString())
+      throw InputError(path, "", "not a sotbench training checkpoint");
+    const nlohmann::json saved = nlohmann::json::parse(config.toStringRef(), nullptr, false);
+    if (saved != config_json) {
+      std::string key;
+      if (saved.is_object())
+        for (const auto& [k, v] : config_json.items())
+          if (!saved.contains(k) || saved[k] != v) { key = k; break; }
+      throw InputError(path, key, "the checkpoint was written with another config" + (key.empty() ? std::string() : " (key '" + key + "' differs)") +
+                                      "; resume with the same config or remove the folder");
+    }
+    const std::shared_ptr<LearnedNet> loaded = read_weights(archive, path, kind, nullptr);
+    {
+      torch::NoGradGuard no_grad;
+      auto dst = net->named_parameters(true);
+      for (const auto& p : loaded->named_parameters(true)) dst[p.key()].copy_(p.value());
+    }
+    torch::serialize::InputArchive opt;
+    if (!archive.try_read("train__optimizer", opt)) throw InputError(path, "train__optimizer", "optimizer state missing");
+    optimizer.load(opt);
+    log = text.toStringRef();
+    return static_cast<int>(step.toInt());
+  } catch (const c10::Error& e) {
+    throw InputError(path, "", std::string("corrupt checkpoint: ") + e.what_without_backtrace());
+  }
+}
+
+std::vector<double> losses_of_log(const std::string& log) {
+  std::vector<double> out;
+  std::istringstream in(log);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1), e = line.find(',', b + 1);
+    if (a == std::string::npos || b == std::string::npos) continue;
+    out.push_back(std::stod(line.substr(b + 1, e - b - 1)));
+  }
+  return out;
+}
+
+}  // namespace
+
+TrainResult train(const TrainConfig& c, const std::string& config_file, const TrainOptions& options) {
+  using clock = std::chrono::steady_clock;
+  const ModelKind kind = parse_model_kind(c.model, config_file, "model");
+  const nlohmann::json config_json = train_config_schema().to_json(c);
+  const std::filesystem::path out(c.out);
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
+    throw InputError(config_file, "out", quote_for_error(c.out) + " exists and is not a folder");
+  if (!options.resume && std::filesystem::exists(out / "checkpoint.pt", ec))
+    throw InputError(config_file, "out", quote_for_error(c.out) + " already holds a training (checkpoint.pt): pass --resume to continue it, or remove the folder");
+  if (options.resume && !std::filesystem::exists(out / "checkpoint.pt", ec))
+    throw InputError(config_file, "out", "--resume: " + quote_for_error(c.out) + " holds no checkpoint.pt");
+
+  TrainResult result;
+  const auto t_load = clock::now();
+  const nuscenes::Dataset dataset = nuscenes::Dataset::open(c.data.dataroot, c.data.version);
+  const nuscenes::TrackletSet set = nuscenes::build_tracklets(dataset, {c.data.split, {}}, c.data.categories);
+  std::vector<TrainingPair> pairs = make_pairs(set, c);
+  if (pairs.empty())
+    throw InputError(config_file, "data", "no training pairs: split " + quote_for_error(c.data.split) + " of " + quote_for_error(c.data.dataroot) +
+                                              " has no tracklet with two frames (and enough target points)");
+  load_points(dataset, set, pairs, c, kind, options);
+  result.pairs = static_cast<long>(pairs.size());
+  result.seconds_loading = std::chrono::duration<double>(clock::now() - t_load).count();
+
+  set_torch_threads(c.threads);
+  std::shared_ptr<LearnedNet> net = make_net(kind, c.seed);
+  net->train();
+  torch::optim::AdamW optimizer(net->parameters(), torch::optim::AdamWOptions(c.lr).weight_decay(c.weight_decay));
+  WeightsInfo info;
+  info.kind = kind;
+  info.points = c.points;
+
+  const int n = static_cast<int>(pairs.size());
+  const int per_epoch = (n + c.batch - 1) / c.batch;
+  const int total = c.max_steps > 0 ? c.max_steps : c.epochs * per_epoch;
+  std::string log = kLogHeader;
+  int step = 0;
+  if (options.resume) step = read_checkpoint(c, net, optimizer, config_json, kind, log);
+  result.start_step = step;
+  const auto order_of = [&](int epoch) { return sample_indices(n, n, mix(mix(c.seed, 0x6f72646572), static_cast<std::uint64_t>(epoch))); };
+
+  const auto t_train = clock::now();
+  long pairs_done = 0;
+  int order_epoch = -1;
+  std::vector<int> order;
+  while (step < total) {
+    const int epoch = step / per_epoch, first = (step % per_epoch) * c.batch;
+    if (epoch != order_epoch) order = order_of(order_epoch = epoch);
+    Batch b = make_batch(pairs, order, first, std::min(c.batch, n - first), c, kind, epoch);
+    const Losses l = losses(*net, b, c);
+    optimizer.zero_grad();
+    l.total.backward();
+    optimizer.step();
+    ++step;
+    pairs_done += b.size;
+    const double loss = l.total.item<double>();
+    if (!std::isfinite(loss))
+      throw InputError(config_file, "lr", "the loss is not finite at step " + std::to_string(step) + " (lower lr?)");
+    char line[160];
+    std::snprintf(line, sizeof line, "%d,%d,%.7g,%.7g,%.7g,%.7g\n", step, epoch, loss, l.motion, l.seg, l.state);
+    log += line;
+    const double secs = std::chrono::duration<double>(clock::now() - t_train).count();
+    if (options.progress) options.progress({"training", step, total, epoch, loss, secs > 0 ? static_cast<double>(pairs_done) / secs : 0});
+    if (step % c.checkpoint_every == 0 || step == total || step == options.stop_after_step) {
+      write_checkpoint(c, *net, optimizer, info, config_json, step, log);
+      write_file_atomically((out / "loss.csv").string(), log);
+    }
+    if (step == options.stop_after_step) break;
+  }
+  result.seconds_training = std::chrono::duration<double>(clock::now() - t_train).count();
+  result.pairs_per_second = result.seconds_training > 0 ? static_cast<double>(pairs_done) / result.seconds_training : 0;
+  result.steps = step;
+  result.losses = losses_of_log(log);
+
+  info.about = {{"config", config_json}, {"steps", step}, {"pairs", result.pairs}};
+  result.weights = (out / "weights.pt").string();
+  write_file_atomically((out / "config.json").string(), config_json.dump(2) + "\n");
+  write_file_atomically((out / "loss.png").string(), loss_curve_png(result.losses, model_name(kind)));
+  if (step < total) return result;  // stopped early (tests): no weights file
+  net->eval();
+  save_weights(result.weights, *net, info);
+
+  // The probe: the trained network on epoch 0's first batch, on one thread (as the trackers run).
+  set_torch_threads(1);
+  Batch probe = make_batch(pairs, order_of(0), 0, std::min(c.batch, n), c, kind, 0);
+  {
+    c10::InferenceMode guard;
+    const NetOutput o = net->forward(tensor_of(probe.rows, {probe.size, 2 * c.points, kPointChannels}), tensor_of(probe.wlh, {probe.size, 3}), true);
+    const torch::Tensor m = o.motion.contiguous();
+    result.probe_motion.assign(m.data_ptr<float>(), m.data_ptr<float>() + m.numel());
+  }
+  result.probe_rows = std::move(probe.rows);
+  result.probe_wlh = std::move(probe.wlh);
+  result.probe_batch = probe.size;
+  return result;
+}
+
+}  // namespace sot::trackers::learned

@@ -1,0 +1,92 @@
+#pragma once
+// Training of the learned trackers (`sotbench train`, README.md here): pairs of consecutive frames
+// of a split's tracklets, the previous ground-truth box jittered as the reference (after
+// Open3DSOT's getOffsetBB), AdamW, smooth-L1 motion loss (+ cross-entropy segmentation and state
+// losses for m2track-lite), seeded, with a loss log, a loss-curve PNG and atomic checkpoints that
+// `--resume` continues. No torch in this header.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "src/core/params.hpp"
+#include "src/cues/config.hpp"
+
+namespace sot::trackers::learned {
+
+struct TrainData {
+  std::string dataroot;                  ///< dataset root (required)
+  std::string version = "v1.0-trainval"; ///< version folder
+  std::string split = "train_track";     ///< split whose tracklets give the pairs ("all" for every scene)
+  std::vector<std::string> categories;   ///< tracking categories; empty = all seven (class-agnostic model)
+  int max_pairs = 0;                     ///< 0 = every pair; else a seeded subset of this size
+  int min_target_points = 1;             ///< a pair needs the current annotation to have at least this many LiDAR points
+};
+
+struct TrainCues {
+  bool enabled = false;         ///< train on raw points + virtual cues
+  std::string masks = "files";  ///< files | oracle
+  cues::CueConfig config;       ///< the cue generator's parameters (src/cues/README.md)
+};
+
+struct TrainConfig {
+  std::string model = "p2p-lite";  ///< p2p-lite | m2track-lite
+  std::string out;                 ///< output folder (required): weights.pt, checkpoint.pt, loss.csv, loss.png, config.json
+  TrainData data;
+  TrainCues cues;
+  int points = 256;                ///< points sampled per frame
+  int batch = 64;                  ///< pairs per step
+  int epochs = 1;                  ///< passes over the pairs
+  int max_steps = 0;               ///< 0 = epochs x steps per epoch; else stop after this many steps
+  double lr = 1e-4;                ///< AdamW learning rate (the paper's)
+  double weight_decay = 1e-5;      ///< AdamW weight decay (the paper's)
+  double jitter_xy_m = 0.3;        ///< [m] reference offset along the box's x and y, uniform +-
+  double jitter_z_m = 0.0;         ///< [m] reference offset along z, uniform +-
+  double jitter_yaw_deg = 5.0;     ///< [deg] reference yaw offset, uniform +-
+  double seg_weight = 1.0;         ///< m2track-lite: weight of the segmentation loss
+  double state_weight = 1.0;       ///< m2track-lite: weight of the static / moving loss
+  double moving_threshold_m = 0.15;  ///< [m] the target is "moving" when its centre moved more between the frames
+  std::uint64_t seed = 0;          ///< initial weights, pair order, jitter, point draws
+  int threads = 2;                 ///< torch intra-op threads during training (results are identical for a fixed count)
+  int checkpoint_every = 200;      ///< steps between checkpoints (and at the end)
+};
+
+const params::Schema<TrainConfig>& train_config_schema();
+/// Reads a config file's JSON; InputError naming `file` and the key.
+TrainConfig read_train_config(const nlohmann::json& j, const std::string& file);
+
+struct TrainProgress {
+  std::string phase;          ///< "loading" or "training"
+  long done = 0, total = 0;   ///< keyframes loaded / steps done
+  int epoch = 0;
+  double loss = 0;            ///< this step's loss
+  double pairs_per_second = 0;
+};
+
+struct TrainOptions {
+  bool resume = false;        ///< continue from out/checkpoint.pt (its config must be the same)
+  int stop_after_step = 0;    ///< > 0: stop (as if killed) after this step's checkpoint; tests
+  std::function<void(const TrainProgress&)> progress;
+};
+
+struct TrainResult {
+  long pairs = 0;             ///< training pairs
+  long steps = 0;             ///< steps done in total (with those before a resume)
+  int start_step = 0;         ///< 0, or the checkpoint's step when resumed
+  std::vector<double> losses; ///< per step, from step 1 (with those before a resume)
+  double seconds_loading = 0, seconds_training = 0;  ///< this run
+  double pairs_per_second = 0;  ///< training throughput of this run
+  std::string weights;        ///< the weights file written (out/weights.pt)
+  /// The trained network's motion (batch x 4) on the first batch of epoch 0 (probe_rows x
+  /// probe_wlh, on one torch thread): what a save -> load must reproduce.
+  std::vector<float> probe_rows, probe_wlh, probe_motion;
+  int probe_batch = 0;
+};
+
+/// Trains. InputError for bad data or config (naming the file), a checkpoint of another config,
+/// an out folder that already holds a training without `resume`, no training pairs.
+TrainResult train(const TrainConfig& config, const std::string& config_file, const TrainOptions& options = {});
+
+}  // namespace sot::trackers::learned

@@ -1,0 +1,228 @@
+// Training and inference of the learned trackers on the tiny preset (a few steps each): the loss
+// goes down, save -> load reproduces the predictions, a killed and resumed training equals an
+// uninterrupted one from the checkpoint on, inference is deterministic, bad weights files error.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "datasets/nuscenes/dataset.hpp"
+#include "datasets/nuscenes/tracklets.hpp"
+#include "src/core/error.hpp"
+#include "src/runner/track_tracklet.hpp"
+#include "src/trackers/learned/learned.hpp"
+#include "src/trackers/learned/train.hpp"
+#include "src/trackers/registry.hpp"
+
+namespace sot::trackers::learned {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("sotbench-learned-test-" + std::to_string(::getpid())) / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+/// A few steps on a fixed subset of tiny's pairs, learning rate raised so that the loss drops in
+/// tens of steps (the shipped configs use the paper's 1e-4).
+TrainConfig tiny_config(const std::string& model, const std::string& out) {
+  TrainConfig c;
+  c.model = model;
+  c.out = out;
+  c.data.dataroot = SOTBENCH_TINY_ROOT;
+  c.data.version = "v1.0-synth-tiny";
+  c.data.split = "val";
+  c.data.max_pairs = 24;
+  c.points = 64;
+  c.batch = 8;
+  c.max_steps = 45;
+  c.lr = 2e-3;
+  c.seed = 5;
+  c.threads = 1;
+  c.checkpoint_every = 1000;
+  return c;
+}
+
+double mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
+  return std::accumulate(v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(to), 0.0) / static_cast<double>(to - from);
+}
+
+struct Trained {
+  TrainConfig config;
+  TrainResult result;
+};
+
+/// One training per model, shared by the tests below.
+const Trained& trained(const std::string& model) {
+  static std::map<std::string, Trained> runs;
+  if (!runs.count(model)) {
+    Trained t{tiny_config(model, scratch("train-" + model).string()), {}};
+    t.result = train(t.config, "tiny-config");
+    runs[model] = t;
+  }
+  return runs[model];
+}
+
+class Training : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Training, LossGoesDown) {
+  const TrainResult& r = trained(GetParam()).result;
+  ASSERT_EQ(r.steps, 45);
+  ASSERT_EQ(r.losses.size(), 45u);
+  const double first = mean(r.losses, 0, 9), last = mean(r.losses, 36, 45);
+  EXPECT_LT(last, 0.7 * first) << "first 9 steps " << first << ", last 9 " << last;
+  for (const char* f : {"weights.pt", "checkpoint.pt", "loss.csv", "loss.png", "config.json"})
+    EXPECT_TRUE(fs::is_regular_file(fs::path(trained(GetParam()).config.out) / f)) << f;
+}
+
+TEST_P(Training, SaveThenLoadGivesIdenticalPredictions) {
+  const TrainResult& r = trained(GetParam()).result;
+  clear_weights_cache();
+  const Prediction p = predict(parse_model_kind(GetParam(), "", ""), r.weights, 0, r.probe_rows, r.probe_wlh, r.probe_batch);
+  ASSERT_EQ(p.motion.size(), r.probe_motion.size());
+  EXPECT_EQ(p.motion, r.probe_motion);  // bit for bit
+  // and the trained weights are not the untrained ones
+  const Prediction untrained = predict(parse_model_kind(GetParam(), "", ""), "", 5, r.probe_rows, r.probe_wlh, r.probe_batch);
+  EXPECT_NE(untrained.motion, r.probe_motion);
+}
+
+TEST_P(Training, KilledAndResumedEqualsUninterrupted) {
+  TrainConfig straight = tiny_config(GetParam(), scratch("straight-" + GetParam()).string());
+  straight.max_steps = 6;
+  const TrainResult a = train(straight, "c");
+  TrainConfig pieces = straight;
+  pieces.out = scratch("pieces-" + GetParam()).string();
+  TrainOptions stop;
+  stop.stop_after_step = 3;  // as if killed after step 3's checkpoint
+  const TrainResult first = train(pieces, "c", stop);
+  EXPECT_EQ(first.steps, 3);
+  EXPECT_FALSE(fs::exists(fs::path(pieces.out) / "weights.pt"));
+  EXPECT_THROW(train(pieces, "c"), InputError);  // a training is there: --resume needed
+  TrainOptions resume;
+  resume.resume = true;
+  const TrainResult b = train(pieces, "c", resume);
+  EXPECT_EQ(b.start_step, 3);
+  EXPECT_EQ(b.steps, 6);
+  EXPECT_EQ(a.losses, b.losses);  // steps 1-3 from the checkpoint's log, 4-6 recomputed
+  EXPECT_EQ(a.probe_motion, b.probe_motion);
+  // Another config cannot resume this checkpoint.
+  TrainConfig other = pieces;
+  other.lr = 1e-4;
+  try {
+    train(other, "c", resume);
+    ADD_FAILURE() << "resumed with another config";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("another config (key 'lr' differs)"), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, Training, ::testing::Values("p2p-lite", "m2track-lite"),
+                         [](const auto& info) { return info.param == "p2p-lite" ? std::string("P2PLite") : std::string("M2TrackLite"); });
+
+class Inference : public ::testing::TestWithParam<std::string> {};
+
+std::vector<Box> run_tracklets(const std::string& model, const std::string& weights, int count) {
+  const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
+  const nuscenes::TrackletSet set = nuscenes::build_tracklets(d, {"val", {}});
+  register_builtin_trackers();
+  const TrackerSpec& spec = registry().at(model);
+  std::vector<Box> boxes;
+  for (int i = 0; i < count && i < static_cast<int>(set.tracklets.size()); ++i) {
+    auto tracker = spec.make(nlohmann::json{{"weights", weights}}, "params");
+    for (const runner::FrameResult& f : runner::track_tracklet(d, set.tracklets[static_cast<std::size_t>(i)], *tracker).frames)
+      boxes.push_back(f.output.box);
+  }
+  return boxes;
+}
+
+bool same(const std::vector<Box>& a, const std::vector<Box>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].center != b[i].center || a[i].orientation.coeffs() != b[i].orientation.coeffs()) return false;
+  return true;
+}
+
+TEST_P(Inference, RunsUnderTheRunnerDeterministicallyOnAnyThread) {
+  const std::string weights = trained(GetParam()).result.weights;
+  const std::vector<Box> a = run_tracklets(GetParam(), weights, 4);
+  ASSERT_GT(a.size(), 8u);
+  for (const Box& b : a) EXPECT_TRUE(b.is_valid());
+  EXPECT_TRUE(same(a, run_tracklets(GetParam(), weights, 4)));
+  std::vector<Box> b, c;
+  std::thread t1([&] { b = run_tracklets(GetParam(), weights, 4); });
+  std::thread t2([&] { c = run_tracklets(GetParam(), weights, 4); });
+  t1.join();
+  t2.join();
+  EXPECT_TRUE(same(a, b));
+  EXPECT_TRUE(same(a, c));
+}
+
+TEST_P(Inference, EmptyCropFallsBackToTheMotionPrior) {
+  register_builtin_trackers();
+  auto tracker = registry().at(GetParam()).make(nlohmann::json::object(), "params");
+  contracts::Frame f0, f1;
+  f0.points.xyz = Eigen::Matrix3Xd::Zero(3, 10);
+  f1.points.xyz = Eigen::Matrix3Xd::Constant(3, 10, 500.0);  // far away: nothing in the crop
+  contracts::FirstBox first;
+  first.category = "Car";
+  first.box = Box::from_yaw({0, 0, 0}, {2, 4, 1.5}, 0.3);
+  tracker->init(f0, first);
+  const TrackOutput out = tracker->track(f1, first.box);
+  EXPECT_TRUE(out.fallback);
+  EXPECT_EQ(out.points_used, 0);
+  EXPECT_TRUE(out.box.center.isApprox(first.box.center));
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, Inference, ::testing::Values("p2p-lite", "m2track-lite"),
+                         [](const auto& info) { return info.param == "p2p-lite" ? std::string("P2PLite") : std::string("M2TrackLite"); });
+
+void expect_weights_error(const std::string& model, const std::string& path, const std::string& text) {
+  register_builtin_trackers();
+  clear_weights_cache();
+  try {
+    registry().at(model).make(nlohmann::json{{"weights", path}}, "params");
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(text), std::string::npos) << what;
+  }
+}
+
+TEST(BadWeights, MissingDirectoryGarbageTruncatedAndOtherModel) {
+  const fs::path dir = scratch("bad-weights");
+  fs::create_directories(dir);
+  expect_weights_error("p2p-lite", (dir / "none.pt").string(), "none.pt");
+  expect_weights_error("p2p-lite", dir.string(), "is a directory");
+  std::ofstream(dir / "garbage.pt") << "this is not a zip archive";
+  expect_weights_error("p2p-lite", (dir / "garbage.pt").string(), "not a torch weights archive");
+  std::ofstream(dir / "empty.pt").close();
+  expect_weights_error("p2p-lite", (dir / "empty.pt").string(), "empty weights file");
+  const std::string good = trained("p2p-lite").result.weights;
+  std::ifstream in(good, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir / "truncated.pt", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  expect_weights_error("p2p-lite", (dir / "truncated.pt").string(), "not a torch weights archive");
+  expect_weights_error("m2track-lite", good, "weights of 'p2p-lite', expected 'm2track-lite'");
+}
+
+TEST(Registry, BothLearnedTrackersAreRegistered) {
+  register_builtin_trackers();
+  EXPECT_EQ(learned_trackers_status(), "");
+  for (const char* name : {"p2p-lite", "m2track-lite"}) {
+    const TrackerSpec* s = registry().find(name);
+    ASSERT_NE(s, nullptr) << name;
+    EXPECT_NE(s->summary.find("weights"), std::string::npos);
+    EXPECT_THROW(s->normalise(nlohmann::json{{"weigths", "x"}}, "p.json"), InputError);
+    EXPECT_EQ(s->normalise(nlohmann::json::object(), "p.json")["points"], 0);
+  }
+}
+
+}  // namespace
+}  // namespace sot::trackers::learned
