@@ -98,7 +98,7 @@ const params::Schema<OutputParams>& output_schema() {
       params::Schema<P>()
           .field("scenes", &P::scenes, "", "number of scenes", Range::between(1, 100000))
           .field("keyframes_per_scene", &P::keyframes_per_scene, "", "2 Hz samples per scene (a 20 s scene has 40)", Range::between(1, 100000))
-          .field("scene_names", &P::scene_names, "", "split whose official scene names are used (trainval = train + val)", Check::one_of({"val", "trainval"}))
+          .field("scene_names", &P::scene_names, "", "split whose official scene names are used (trainval = train + val; train_track = the tracking half of train, for `sotbench train`)", Check::one_of({"val", "trainval", "train_track"}))
           .field("tables_only", &P::tables_only, "", "write the tables only, at the real sensor rates (lidar 20 Hz, cameras 12 Hz, radars 13 Hz)")
           .field("images", &P::images, "", "write camera JPEGs (masks are written in any case unless tables_only)")
           .field("jpeg_quality", &P::jpeg_quality, "", "JPEG quality", Range::between(0, 100))

@@ -84,7 +84,7 @@ struct LidarParams {
 struct OutputParams {
   int scenes = 10;                 ///< number of scenes
   int keyframes_per_scene = 40;    ///< 2 Hz samples per scene (a 20 s scene has 40)
-  std::string scene_names = "val"; ///< split whose official scene names are used ("val", or "trainval" = train + val)
+  std::string scene_names = "val"; ///< split whose official scene names are used ("val", "trainval" = train + val, or "train_track")
   bool tables_only = false;        ///< write the tables only, at the real sensor rates (lidar 20 Hz, cameras 12 Hz, radars 13 Hz)
   bool images = true;              ///< write camera JPEGs (masks are written in any case unless tables_only)
   int jpeg_quality = 90;           ///< 0..100

@@ -51,7 +51,7 @@ SharedRecords shared_records(bool radars) {
 
 std::vector<std::string> scene_names(const GeneratorConfig& c) {
   const auto& splits = nuscenes::official_splits();
-  std::vector<std::string> names = splits.at("val");
+  std::vector<std::string> names = splits.at(c.output.scene_names == "train_track" ? "train_track" : "val");
   if (c.output.scene_names == "trainval") {
     const auto& train = splits.at("train");
     names.insert(names.end(), train.begin(), train.end());

@@ -237,7 +237,7 @@ TEST(Generator, SamePresetAndSeedGiveByteIdenticalFilesOnAnyThreadCount) {
 }
 
 TEST(Presets, BuiltinPresetsParse) {
-  for (const auto& name : {"tiny", "mini", "val", "trainval-meta"}) {
+  for (const auto& name : {"tiny", "mini", "val", "trainval-meta", "train"}) {
     const auto c = sot::synth::builtin_preset(name);
     EXPECT_EQ(c.preset, name);
     EXPECT_EQ(c.version(), std::string("v1.0-synth-") + name);
@@ -245,6 +245,8 @@ TEST(Presets, BuiltinPresetsParse) {
   EXPECT_EQ(sot::synth::builtin_preset("mini").output.scenes, 10);
   EXPECT_EQ(sot::synth::builtin_preset("val").output.scenes, 150);
   EXPECT_TRUE(sot::synth::builtin_preset("trainval-meta").output.tables_only);
+  EXPECT_EQ(sot::synth::builtin_preset("train").output.scene_names, "train_track");  // `sotbench train`'s data
+  EXPECT_FALSE(sot::synth::builtin_preset("train").output.images);
 }
 
 TEST(Presets, UnknownKeysAreRejectedByName) {

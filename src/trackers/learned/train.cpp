@@ -333,6 +333,20 @@ TrainResult train(const TrainConfig& c, const std::string& config_file, const Tr
     throw InputError(config_file, "out", "--resume: " + quote_for_error(c.out) + " holds no checkpoint.pt");
 
   TrainResult result;
+  // The network, the optimiser and (with --resume) the checkpoint first: a bad checkpoint fails
+  // before the data is loaded.
+  set_torch_threads(c.threads);
+  std::shared_ptr<LearnedNet> net = make_net(kind, c.seed);
+  net->train();
+  torch::optim::AdamW optimizer(net->parameters(), torch::optim::AdamWOptions(c.lr).weight_decay(c.weight_decay));
+  WeightsInfo info;
+  info.kind = kind;
+  info.points = c.points;
+  std::string log = kLogHeader;
+  int step = 0;
+  if (options.resume) step = read_checkpoint(c, net, optimizer, config_json, kind, log);
+  result.start_step = step;
+
   const auto t_load = clock::now();
   const nuscenes::Dataset dataset = nuscenes::Dataset::open(c.data.dataroot, c.data.version);
   const nuscenes::TrackletSet set = nuscenes::build_tracklets(dataset, {c.data.split, {}}, c.data.categories);
@@ -344,21 +358,9 @@ TrainResult train(const TrainConfig& c, const std::string& config_file, const Tr
   result.pairs = static_cast<long>(pairs.size());
   result.seconds_loading = std::chrono::duration<double>(clock::now() - t_load).count();
 
-  set_torch_threads(c.threads);
-  std::shared_ptr<LearnedNet> net = make_net(kind, c.seed);
-  net->train();
-  torch::optim::AdamW optimizer(net->parameters(), torch::optim::AdamWOptions(c.lr).weight_decay(c.weight_decay));
-  WeightsInfo info;
-  info.kind = kind;
-  info.points = c.points;
-
   const int n = static_cast<int>(pairs.size());
   const int per_epoch = (n + c.batch - 1) / c.batch;
   const int total = c.max_steps > 0 ? c.max_steps : c.epochs * per_epoch;
-  std::string log = kLogHeader;
-  int step = 0;
-  if (options.resume) step = read_checkpoint(c, net, optimizer, config_json, kind, log);
-  result.start_step = step;
   const auto order_of = [&](int epoch) { return sample_indices(n, n, mix(mix(c.seed, 0x6f72646572), static_cast<std::uint64_t>(epoch))); };
 
   const auto t_train = clock::now();

@@ -1,0 +1,79 @@
+// Catalogue cases: `sotbench train` (src/trackers/learned): a bad config file, bad keys and
+// absurd values, unusable data or output folders are one error line with exit code 2.
+#include "tests/cli/catalogue.hpp"
+
+namespace sot::catalogue {
+namespace {
+
+const std::string kTrain = "train --config {dir}/t.json";
+
+/// A config of the tiny dataset with `extra` members added (or replacing the defaults).
+std::function<void(const Workspace&)> config(const std::string& extra) {
+  return [extra](const Workspace& w) {
+    nlohmann::json j = {{"model", "p2p-lite"},
+                        {"out", (w.dir / "run").string()},
+                        {"data", {{"dataroot", w.root.string()}, {"version", w.version}, {"split", "val"}, {"max_pairs", 4}}},
+                        {"points", 16},
+                        {"batch", 2},
+                        {"max_steps", 1}};
+    if (!extra.empty()) j.merge_patch(nlohmann::json::parse(extra));
+    w.write(w.dir / "t.json", j.dump());
+  };
+}
+
+#if SOTBENCH_HAVE_TORCH
+const AddCases kTrainCases({
+    {"TrainConfigMissing", "", {}, kTrain, 2, "{dir}/t.json: cannot open file: No such file or directory"},
+    {"TrainConfigIsADirectory", "", {}, "train --config {dir}", 2, "is a directory"},
+    {"TrainConfigEmpty", "", [](const Workspace& w) { w.write(w.dir / "t.json", ""); }, kTrain, 2, "malformed JSON"},
+    {"TrainConfigHuge", "", [](const Workspace& w) { w.write(w.dir / "t.json", std::string(20'000'000, ' ') + "{\"model\": 1"); },
+     kTrain, 2, "malformed JSON"},
+    {"TrainConfigNotAnObject", "", [](const Workspace& w) { w.write(w.dir / "t.json", "[1, 2]"); }, kTrain, 2, "object"},
+    {"TrainUnknownKey", "tiny", config(R"({"modle": "p2p-lite"})"), kTrain, 2, "unknown key 'modle' (did you mean 'model'?)"},
+    {"TrainUnknownModel", "tiny", config(R"({"model": "p3p-lite"})"), kTrain, 2, "model: \"p3p-lite\" is not one of: p2p-lite, m2track-lite"},
+    {"TrainMissingOut", "tiny", config(R"({"out": null})"), kTrain, 2, "missing field \"out\""},
+    {"TrainMissingDataroot", "tiny", config(R"({"data": {"dataroot": null}})"), kTrain, 2, "missing field \"dataroot\""},
+    {"TrainBatchZero", "tiny", config(R"({"batch": 0})"), kTrain, 2, "batch: 0 is out of range (must be 1..65536)"},
+    {"TrainPointsHuge", "tiny", config(R"({"points": 1000000000})"), kTrain, 2, "points: 1000000000 is out of range"},
+    {"TrainPointsText", "tiny", config(R"({"points": "many"})"), kTrain, 2, "points: wrong type"},
+    {"TrainLrBeyondDouble", "tiny", [](const Workspace& w) {
+       config("")(w);
+       w.replace_text(w.dir / "t.json", "\"batch\":2", "\"batch\":2,\"lr\":1e999");
+     },
+     kTrain, 2, "1e999"},
+    {"TrainLrTooLarge", "tiny", config(R"({"lr": 5})"), kTrain, 2, "lr: 5 is out of range"},
+    {"TrainJitterNegative", "tiny", config(R"({"jitter_xy_m": -1})"), kTrain, 2, "jitter_xy_m: -1 is out of range"},
+    {"TrainThreadsHuge", "tiny", config(R"({"threads": 100000})"), kTrain, 2, "threads: 100000 is out of range"},
+    {"TrainUnknownCategory", "tiny", config(R"({"data": {"categories": ["Cat"]}})"), kTrain, 2, "is not one of"},
+    {"TrainCueConfigUnknownKey", "tiny", config(R"({"cues": {"config": {"lambdaa": 3}}})"), kTrain, 2,
+     "cues.config.lambdaa: unknown key 'lambdaa' (did you mean 'lambda'?)"},
+    {"TrainUnknownMaskSource", "tiny", config(R"({"cues": {"masks": "magic"}})"), kTrain, 2, "is not one of: files, oracle"},
+    {"TrainDatarootMissing", "tiny", config(R"({"data": {"dataroot": "/nonexistent-sotbench"}})"), kTrain, 2, "/nonexistent-sotbench"},
+    {"TrainSplitWithoutPairs", "tiny", config(R"({"data": {"split": "mini_train"}})"), kTrain, 2, "no training pairs"},
+    {"TrainUnknownSplit", "tiny", config(R"({"data": {"split": "nosuch"}})"), kTrain, 2, "nosuch"},
+    {"TrainOutIsAFile", "tiny", [](const Workspace& w) {
+       config("")(w);
+       w.write(w.dir / "run", "x");
+     },
+     kTrain, 2, "exists and is not a folder"},
+    {"TrainResumeWithoutCheckpoint", "tiny", config(""), kTrain + " --resume", 2, "holds no checkpoint.pt"},
+    {"TrainCorruptCheckpoint", "tiny", [](const Workspace& w) {
+       config("")(w);
+       w.write(w.dir / "run" / "checkpoint.pt", "garbage");
+     },
+     kTrain + " --resume", 2, "run/checkpoint.pt: not a torch checkpoint"},
+    {"TrainExistingTrainingWithoutResume", "tiny", [](const Workspace& w) {
+       config("")(w);
+       w.write(w.dir / "run" / "checkpoint.pt", "garbage");
+     },
+     kTrain, 2, "already holds a training (checkpoint.pt): pass --resume"},
+    {"TrainOneStepOnTiny", "tiny", config(""), kTrain, 0, "wrote {dir}/run/weights.pt", false},
+});
+#else
+const AddCases kTrainCases({
+    {"TrainWithoutTorch", "tiny", config(""), kTrain, 2, "built without libtorch"},
+});
+#endif
+
+}  // namespace
+}  // namespace sot::catalogue
