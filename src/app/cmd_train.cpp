@@ -43,9 +43,13 @@ void run(const TrainCommandOptions& o) {
     if (p.done == p.total) std::fprintf(stderr, "\n");
   };
   const learned::TrainResult r = learned::train(config, o.config, options);
+  if (r.start_step >= r.steps) {
+    std::cout << "the training in " << config.out << " is already complete (" << r.steps << " steps); weights rewritten to " << r.weights << "\n";
+    return;
+  }
   std::cout << "trained " << config.model << " on " << r.pairs << " pairs: steps " << r.start_step + 1 << ".." << r.steps
             << (r.start_step > 0 ? " (resumed)" : "") << ", loading " << r.seconds_loading << " s, training " << r.seconds_training
-            << " s, " << r.pairs_per_second << " pairs/s\n";
+            << " s wall (" << r.cpu_seconds_training << " s CPU), " << r.pairs_per_second << " pairs/s\n";
   if (!r.losses.empty()) std::cout << "loss: first step " << r.losses.front() << ", last step " << r.losses.back() << "\n";
   std::cout << "wrote " << r.weights << " (and checkpoint.pt, loss.csv, loss.png, config.json in " << config.out << ")\n";
 #else

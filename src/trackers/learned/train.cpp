@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <numbers>
@@ -364,6 +365,7 @@ TrainResult train(const TrainConfig& c, const std::string& config_file, const Tr
   const auto order_of = [&](int epoch) { return sample_indices(n, n, mix(mix(c.seed, 0x6f72646572), static_cast<std::uint64_t>(epoch))); };
 
   const auto t_train = clock::now();
+  const std::clock_t cpu_train = std::clock();
   long pairs_done = 0;
   int order_epoch = -1;
   std::vector<int> order;
@@ -392,6 +394,7 @@ TrainResult train(const TrainConfig& c, const std::string& config_file, const Tr
     if (step == options.stop_after_step) break;
   }
   result.seconds_training = std::chrono::duration<double>(clock::now() - t_train).count();
+  result.cpu_seconds_training = static_cast<double>(std::clock() - cpu_train) / CLOCKS_PER_SEC;
   result.pairs_per_second = result.seconds_training > 0 ? static_cast<double>(pairs_done) / result.seconds_training : 0;
   result.steps = step;
   result.losses = losses_of_log(log);

@@ -77,7 +77,8 @@ struct TrainResult {
   int start_step = 0;         ///< 0, or the checkpoint's step when resumed
   std::vector<double> losses; ///< per step, from step 1 (with those before a resume)
   double seconds_loading = 0, seconds_training = 0;  ///< this run
-  double pairs_per_second = 0;  ///< training throughput of this run
+  double pairs_per_second = 0;  ///< training throughput of this run (wall time)
+  double cpu_seconds_training = 0;  ///< process CPU time of the training steps of this run (all threads)
   std::string weights;        ///< the weights file written (out/weights.pt)
   /// The trained network's motion (batch x 4) on the first batch of epoch 0 (probe_rows x
   /// probe_wlh, on one torch thread): what a save -> load must reproduce.
