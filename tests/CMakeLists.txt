@@ -62,6 +62,10 @@ sotbench_area_tests(eval sotbench_eval FIXTURES tiny_dataset)
 sotbench_area_tests(trackers sotbench_trackers sotbench_runner sotbench_cues sotbench_nuscenes sotbench_eval TBB::tbb FIXTURES tiny_dataset)
 target_compile_definitions(trackers_tests PRIVATE SOTBENCH_SOURCE_ROOT="${SOTBENCH_ROOT}")
 sotbench_area_tests(runner sotbench_runner FIXTURES tiny_dataset)
+# The learned trackers (libtorch): only in builds that have it (SOTBENCH_HAVE_TORCH).
+if(SOTBENCH_HAVE_TORCH)
+  sotbench_area_tests(learned sotbench_trackers sotbench_runner FIXTURES tiny_dataset)
+endif()
 
 # The bad-input catalogue (tests/cli): runs the sotbench binary on a generated tiny dataset (made
 # once by the fixture test cli_tiny_dataset) and on tests/data/handmade.
@@ -76,6 +80,7 @@ target_compile_definitions(cli_tests PRIVATE
   SOTBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SOTBENCH_TINY_DATASET="${SOTBENCH_TINY_DATASET}"
   SOTBENCH_BINARY="$<TARGET_FILE:sotbench>")
+target_compile_definitions(cli_tests PRIVATE SOTBENCH_HAVE_TORCH=$<BOOL:${SOTBENCH_HAVE_TORCH}>)
 add_dependencies(cli_tests sotbench)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli FIXTURES_REQUIRED cli_tiny_dataset)
 
@@ -100,4 +105,7 @@ if(SOTBENCH_BENCHMARKS)
   add_executable(score_m2track benchmarks/score_m2track.cpp)
   target_link_libraries(score_m2track PRIVATE sotbench_runner sotbench_eval sotbench_warnings)
   sotbench_benchmark(bench_external sotbench_trackers)
+  if(SOTBENCH_HAVE_TORCH)
+    sotbench_benchmark(bench_learned sotbench_trackers)
+  endif()
 endif()

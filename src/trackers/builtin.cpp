@@ -6,6 +6,10 @@
 #include "src/trackers/registry.hpp"
 #include "src/trackers/replay/replay_tracker.hpp"
 
+#if SOTBENCH_HAVE_TORCH
+#include "src/trackers/learned/learned.hpp"
+#endif
+
 namespace sot::trackers {
 
 void register_builtin_trackers() {
@@ -19,9 +23,20 @@ void register_builtin_trackers() {
                                   external_params_schema());
     registry.add<ReplayTracker>("replay", "plays back a predictions file (records, JSONL or CSV)", replay_params_schema(),
                                 /*uses_points=*/false);
+#if SOTBENCH_HAVE_TORCH
+    learned::register_learned_trackers(registry);  // p2p-lite, m2track-lite
+#endif
     return true;
   }();
   (void)once;
+}
+
+std::string learned_trackers_status() {
+#if SOTBENCH_HAVE_TORCH
+  return "";
+#else
+  return std::string("p2p-lite and m2track-lite are not available: ") + SOTBENCH_TORCH_MISSING_REASON;
+#endif
 }
 
 }  // namespace sot::trackers
