@@ -10,9 +10,26 @@
 
 namespace {
 
+// One line per parameter; a nested block (no "type": a schema block, e.g. p2p-style's
+// search_region.Car) prints its members with the dotted key path.
+void print_params(const nlohmann::ordered_json& params, const std::string& prefix) {
+  for (const auto& [key, d] : params.items()) {
+    if (!d.contains("type")) {
+      print_params(d, prefix + key + ".");
+      continue;
+    }
+    std::cout << "  " << prefix << key << " = " << d["default"].dump();
+    if (d.contains("unit")) std::cout << " [" << d["unit"].get<std::string>() << "]";
+    std::cout << " (" << d["type"].get<std::string>();
+    if (d.contains("allowed")) std::cout << "; " << d["allowed"].get<std::string>();
+    std::cout << "): " << d["about"].get<std::string>() << "\n";
+  }
+}
+
 void run(bool json) {
   sot::trackers::register_builtin_trackers();
   const auto& specs = sot::trackers::registry().specs();
+  const std::string learned = sot::trackers::learned_trackers_status();
   if (json) {
     nlohmann::ordered_json out = nlohmann::ordered_json::array();
     for (const auto& s : specs)
@@ -24,14 +41,9 @@ void run(bool json) {
     std::cout << s.name << ": " << s.summary << (s.uses_points ? "" : " (uses no points)") << "\n";
     const nlohmann::ordered_json params = s.describe();
     if (params.empty()) std::cout << "  (no parameters)\n";
-    for (const auto& [key, d] : params.items()) {
-      std::cout << "  " << key << " = " << d["default"].dump();
-      if (d.contains("unit")) std::cout << " [" << d["unit"].get<std::string>() << "]";
-      std::cout << " (" << d["type"].get<std::string>();
-      if (d.contains("allowed")) std::cout << "; " << d["allowed"].get<std::string>();
-      std::cout << "): " << d["about"].get<std::string>() << "\n";
-    }
+    print_params(params, "");
   }
+  if (!learned.empty()) std::cout << "not registered: p2p-lite, m2track-lite (" << learned << ")\n";
 }
 
 const sot::app::RegisterCommand kTrackers(

@@ -91,6 +91,7 @@ const AddCases kRunnerCases({
     {"RunUnknownReferenceOption", "tiny", config("{}"), kRun + " --reference papers", 2, "--reference"},
     {"TrackersUnknownOption", "", {}, "trackers --jsn", 2, "--jsn"},
     {"TrackersLists", "", {}, "trackers", 0, "kalman: constant-velocity Kalman filter", false},
+    {"TrackersListNestedParameters", "", {}, "trackers", 0, "  search_region.Car.cell_m = 0.1 [m]", false},
     {"MergeNotARunFolder", "", {}, "merge {dir} --out {dir}/m", 2, "run.json: missing: not a run folder"},
     {"MergeNoSuchFolder", "", {}, "merge {dir}/nosuch --out {dir}/m", 2, "no such run folder"},
     {"MergeFolderIsAFile", "", [](const Workspace& w) { w.write(w.dir / "f", "x"); }, "merge {dir}/f --out {dir}/m", 2,

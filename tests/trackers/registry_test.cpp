@@ -83,7 +83,9 @@ const std::map<std::string, TestEntry>& test_params() {
       {"kalman", {}},
       {"p2p-style", {}},
       {"m2track-style", {}},
-      {"external", {{{"command", {"/usr/bin/python3", std::string(SOTBENCH_SOURCE_ROOT) + "/scripts/external_client_stdlib.py"}}}}},
+      // The stdlib example client is a centroid tracker showing the protocol, not a tracker meant to
+      // beat the floor (tests/trackers/external_test.cpp tests its plumbing).
+      {"external", {{{"command", {"/usr/bin/python3", std::string(SOTBENCH_SOURCE_ROOT) + "/scripts/external_client_stdlib.py"}}}, true, false}},
       {"replay", {{{"predictions", ground_truth_predictions()}}, false}},
       {"p2p-lite", {nlohmann::json::object(), true, false}},
       {"m2track-lite", {nlohmann::json::object(), true, false}},
