@@ -12,12 +12,13 @@
 #include "src/core/params.hpp"
 #include "src/runner/experiment_config.hpp"
 #include "src/runner/run_experiment.hpp"
+#include "src/cues/cache.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace {
 
 struct RunCommandOptions {
-  std::string config, dataroot, version, out, shard = "0/1", reference;
+  std::string config, dataroot, version, out, shard = "0/1", reference, cue_cache;
   int threads = 0;
   bool resume = false, strict = false;
 };
@@ -38,6 +39,8 @@ void run(const RunCommandOptions& o) {
   options.threads = o.threads;
   options.resume = o.resume;
   options.strict = o.strict;
+  options.cue_cache = o.cue_cache;
+  if (!o.cue_cache.empty()) (void)sot::cues::CueCache(o.cue_cache);  // a file there: the error now, not after loading
   options.progress = sot::app::make_progress_printer();
 
   const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads));
@@ -70,6 +73,8 @@ const sot::app::RegisterCommand kRun(
       sub.add_flag("--resume", o->resume, "continue the run in --out: finished tracklets are kept, the final files are the same");
       sub.add_option("--shard", o->shard, "i/N: run only the tracklets t with t mod N = i (0 <= i < N); combine with `sotbench merge`")
           ->capture_default_str();
+      sub.add_option("--cue-cache", o->cue_cache,
+                     "cue cache folder (src/cues/README.md): cues stored per keyframe and cue configuration, read back by later runs (same results)");
       sub.add_flag("--strict", o->strict, "stop at the first failing tracklet (exit 2) instead of recording it");
       sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference in the reports");
       sub.callback([o] { run(*o); });

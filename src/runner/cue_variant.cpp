@@ -7,10 +7,11 @@
 
 namespace sot::runner {
 
-void add_variant_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<cues::OracleBox>& sample_boxes) {
+void add_variant_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<cues::OracleBox>& sample_boxes,
+                      cues::CueCache* cache) {
   if (!variant.cues) return;
-  const std::vector<masks::MaskFile> masks = cues::load_masks(frame, variant.masks, sample_boxes);
-  const cues::CueSet set = cues::generate_cues(frame, masks, variant.config);
+  const cues::CueSet set = cache ? cache->get_or_generate(frame, variant.masks, sample_boxes, variant.config)
+                                 : cues::generate_cues(frame, cues::load_masks(frame, variant.masks, sample_boxes), variant.config);
   cues::append_cues(frame, set);
 }
 

@@ -5,6 +5,7 @@
 #include <tuple>
 #include <chrono>
 #include <mutex>
+#include <optional>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -51,7 +52,7 @@ std::vector<std::vector<cues::OracleBox>> oracle_boxes_by_sample(const nuscenes:
 
 TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
                                  const ExperimentConfig& config, const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
-                                 KeyframeCache& cache, bool strict) {
+                                 KeyframeCache& cache, cues::CueCache* cue_cache, bool strict) {
   TrackletRecords out;
   const std::size_t n_runs = config.trackers.size() * config.variants.size();
   std::vector<std::string> slots(n_runs);  // tracker-major
@@ -89,7 +90,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
           const auto sample = static_cast<std::size_t>(tracklet.frames[f].sample);
           held[f] = cache.get_or_make(tracklet.frames[f].sample, static_cast<int>(v), [&] {
             contracts::Frame frame = *raw[f];
-            add_variant_cues(frame, variant, boxes_by_sample.empty() ? kNoBoxes : boxes_by_sample[sample]);
+            add_variant_cues(frame, variant, boxes_by_sample.empty() ? kNoBoxes : boxes_by_sample[sample], cue_cache);
             return frame;
           });
         }
@@ -171,6 +172,8 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
   });
   const auto boxes = oracle_boxes_by_sample(dataset, config);
   KeyframeCache cache(options.cache_bytes);
+  std::optional<cues::CueCache> cue_cache;
+  if (!options.cue_cache.empty()) cue_cache.emplace(options.cue_cache);
   std::mutex report;
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
@@ -184,7 +187,7 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
         for (std::size_t k = next++; k < todo.size() && !stop; k = next++) {
           const std::size_t t = todo[k];
           const nuscenes::Tracklet& tracklet = set.tracklets[t];
-          const TrackletRecords r = run_one_tracklet(dataset, tracklet, t, config, boxes, cache, strict);
+          const TrackletRecords r = run_one_tracklet(dataset, tracklet, t, config, boxes, cache, cue_cache ? &*cue_cache : nullptr, strict);
           write_part(out_dir, t, tracklet.instance_token.str(), r.failures, r.records);
           std::lock_guard lock(report);
           progress.frames_done += static_cast<long>(tracklet.frames.size());

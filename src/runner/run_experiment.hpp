@@ -33,6 +33,8 @@ struct RunOptions {
   Shard shard;
   /// Memory budget of the frames kept for other tracklets (KeyframeCache) [bytes].
   std::size_t cache_bytes = std::size_t{256} << 20;
+  /// Folder of the cue cache (cues::CueCache) shared by later runs; "" = none. Changes no result.
+  std::string cue_cache;
   /// Called after each tracklet (from worker threads, one call at a time).
   using ProgressFn = std::function<void(const Progress&)>;
   ProgressFn progress;

@@ -72,6 +72,12 @@ const AddCases kRunnerCases({
      "trackers"},
     {"RunNoDataroot", "", [](const Workspace& w) { w.write(w.dir / "e.json", R"({"trackers": [{"name": "kalman"}]})"); }, kRun, 2,
      "dataset.dataroot: not given (set it or pass --dataroot)"},
+    {"RunCueCacheIsAFile", "tiny",
+     [](const Workspace& w) {
+       config(R"({"variants": [{"cues": true, "masks": "files"}]})")(w);
+       w.write(w.dir / "f", "x");
+     },
+     kRun + " --cue-cache {dir}/f", 2, "the cue cache must be a folder"},
     {"RunThreadsAbsurd", "tiny", config("{}"), kRun + " --threads 5000", 2, "--threads: Value 5000 not in range 0 to 1024"},
     {"RunThreadsNegative", "tiny", config("{}"), kRun + " --threads -3", 2, "--threads"},
     {"RunShardIndexTooLarge", "tiny", config("{}"), kRun + " --shard 3/2", 2, "--shard: expected i/N with 0 <= i < N"},

@@ -102,6 +102,21 @@ TEST_F(CliRun, TwoThreadsGiveTheSameBytes) {
   EXPECT_TRUE(report_without_paths(out + "/report/results.csv") == report_without_paths(single + "/report/results.csv"));
 }
 
+TEST_F(CliRun, CueCacheColdAndWarmGiveTheSameBytes) {
+  // The cue cache (src/cues/cache.hpp) stores each keyframe's cues of the cues-on variant; the
+  // second run reads them back. Both give the run without a cache byte for byte.
+  const std::string cache = *dir / "cue-cache";
+  for (const char* name : {"cold", "warm"}) {
+    const std::string out = *dir / name;
+    const auto r = run_command(run("--out " + out + " --threads 2 --cue-cache " + cache));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(same_bytes(out + "/predictions.jsonl", single + "/predictions.jsonl")) << name;
+  }
+  std::size_t entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(cache)) entries += e.path().extension() == ".cues";
+  EXPECT_GT(entries, 10u);
+}
+
 TEST_F(CliRun, ResumeAfterSigkillGivesTheSameBytes) {
   const std::string out = *dir / "killed";
   const std::size_t total = nlohmann::json::parse(slurp(single + "/run.json"))["tracklets"].get<std::size_t>();
