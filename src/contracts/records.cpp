@@ -149,8 +149,10 @@ bool looks_numeric(const std::string& s) {
   return ec == std::errc() && p == s.data() + s.size() && std::isfinite(v) && s.front() != '+' && s.front() != '.';
 }
 
+// An empty value is written quoted (""), so that it reads back as an empty value and not as an
+// unset variable (an unquoted empty cell).
 void append_csv_field(std::string& out, std::string_view s) {
-  if (s.find_first_of(",\"") == std::string_view::npos) {
+  if (!s.empty() && s.find_first_of(",\"") == std::string_view::npos) {
     out += s;
     return;
   }

@@ -14,9 +14,12 @@ namespace {
 
 using namespace detail;
 
-// Splits one CSV line; fields may be double-quoted ("" inside quotes is a quote).
-std::vector<std::string> split_csv(std::string_view line, const std::string& file, int line_no) {
+// Splits one CSV line; fields may be double-quoted ("" inside quotes is a quote). `quoted[i]`
+// says whether field i was quoted (a quoted empty field `""` is an empty value, an unquoted empty
+// cell is no value).
+std::vector<std::string> split_csv(std::string_view line, const std::string& file, int line_no, std::vector<bool>& quoted_fields) {
   std::vector<std::string> out;
+  quoted_fields.clear();
   std::string cur;
   bool quoted = false, was_quoted = false;
   for (std::size_t i = 0; i < line.size(); ++i) {
@@ -36,6 +39,7 @@ std::vector<std::string> split_csv(std::string_view line, const std::string& fil
       quoted = was_quoted = true;
     } else if (c == ',') {
       out.push_back(std::move(cur));
+      quoted_fields.push_back(was_quoted);
       cur.clear();
       was_quoted = false;
     } else {
@@ -44,6 +48,7 @@ std::vector<std::string> split_csv(std::string_view line, const std::string& fil
   }
   if (quoted) throw InputError(file, line_name(line_no), "unterminated quote");
   out.push_back(std::move(cur));
+  quoted_fields.push_back(was_quoted);
   for (auto& f : out) {
     if (!f.empty() && f.back() == '\r') f.pop_back();
   }
@@ -122,7 +127,8 @@ TrackRecordSet parse_records_csv(std::string_view text, const std::string& file,
     const std::string_view raw = text.substr(pos, end - pos);
     pos = end + 1;
     if (trim(raw).empty()) continue;
-    const std::vector<std::string> fields = split_csv(raw, file, line);
+    std::vector<bool> quoted;
+    const std::vector<std::string> fields = split_csv(raw, file, line, quoted);
     if (!have_header) {
       header = parse_header(fields, file, line);
       have_header = true;
@@ -157,7 +163,7 @@ TrackRecordSet parse_records_csv(std::string_view text, const std::string& file,
           break;
         case kVar:
           check_name(f, file, line, col);
-          if (!f.empty()) vars.emplace_back(header.var_names[i], f);
+          if (!f.empty() || quoted[i]) vars.emplace_back(header.var_names[i], f);
           break;
       }
     }

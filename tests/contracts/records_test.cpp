@@ -141,6 +141,20 @@ TEST(Records, CsvWriterRoundTripsBitForBit) {
   EXPECT_THROW(format_record_csv(out, {"cues"}), std::invalid_argument);  // lambda has no column
 }
 
+// An empty variable value is a value: written as a quoted empty cell, it reads back set to "",
+// while an unquoted empty cell stays "not set" (issue 13's review note).
+TEST(Records, CsvEmptyVariableValueIsNotAnUnsetVariable) {
+  const sot::Box box = sot::Box::from_yaw({1.0, 2.0, 0.5}, {1.9, 4.6, 1.7}, 0.3);
+  const std::vector<std::string> names{"note"};
+  TrackRecordOut empty{{"T", ""}, {{"note", ""}}, *sot::Token::parse(kT), *sot::Token::parse(kS), box, -1};
+  TrackRecordOut unset{{"T", "b"}, {}, *sot::Token::parse(kT), *sot::Token::parse(kS), box, -1};
+  const std::string text = csv_header(names) + "\n" + format_record_csv(empty, names) + "\n" + format_record_csv(unset, names) + "\n";
+  const TrackRecordSet set = parse_records_csv(text, "p.csv", "d");
+  ASSERT_EQ(set.records.size(), 2u);
+  EXPECT_EQ(set.var_sets[set.records[0].vars], empty.vars);
+  EXPECT_EQ(set.records[1].vars, 0);
+}
+
 // Issue 7 item 4: a file without records is an error naming the file, never an empty result.
 TEST(Records, FileWithoutRecordsIsAnError) {
   EXPECT_EQ(error_jsonl(""), "p.jsonl: no records: the file is empty (a tracker that wrote nothing is not a result)");
