@@ -2,7 +2,7 @@
 # The main job: build sotbench (Release), generate the default dataset (the `mini` preset, 10 scenes
 # with official val scene names), build the protocol's tracklets on it, generate its virtual cues
 # (totals and points per annotation, raw and with cues), the paper's Fig. 1 (stats) and the depth
-# associations' quality (cue-quality), run the example experiment (configs/experiments/example.json)
+# associations' quality (cue-quality), run the classical trackers' experiment (configs/experiments/classical.json)
 # and evaluate every run found under results/runs/ (tracker
 # predictions), printing the tables.
 # Environment: DATA_DIR (default data/), PRESET (default mini), SEED (default 0), BUILD_DIR (default build).
@@ -44,11 +44,16 @@ echo "== points per annotation, raw and with cues (the paper's Fig. 1): $out/fig
 echo "== depth associations: cues on their own object's box ($out/associations.json) =="
 "$sotbench" cue-quality --dataroot "$data" --version "$version" --split val --masks files oracle --json "$out/associations.json"
 
-echo "== the example experiment (configs/experiments/example.json: kalman, cues off and on) =="
-# A fresh run folder each time (the run is deterministic; --resume would continue a killed one).
-rm -rf "$out/example"
-"$sotbench" run --config configs/experiments/example.json --dataroot "$data" --version "$version" --out "$out/example"
-cat "$out/example/report/report.md" | sed -n '/^## Success/,/^## By/p' | sed '$d'
+echo "== experiment: kalman, p2p-style, m2track-style, cues off and on (configs/experiments/classical.json) =="
+# A fresh run folder each time (the run is deterministic; --resume would continue a killed one); its
+# report files are copied to $out/classical/ (committed for the mini preset).
+rm -rf "$out/classical-run"
+"$sotbench" run --config configs/experiments/classical.json --dataroot "$data" --version "$version" --out "$out/classical-run"
+mkdir -p "$out/classical"
+for f in report.md results.csv results.json tables.tex success_Mean.png success_Car.png precision_Pedestrian.png; do
+  cp "$out/classical-run/report/$f" "$out/classical/$f"
+done
+sed -n '/^## Success/,/^## By/p' "$out/classical/report.md" | sed '$d'
 
 echo "== other tracker predictions =="
 shopt -s nullglob
