@@ -11,7 +11,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/cache.hpp"
@@ -20,29 +19,14 @@
 #include "src/cues/mask_source.hpp"
 #include "tests/cues/mask_export.hpp"
 #include "tests/support/scratch_dir.hpp"
+#include "tests/support/tiny_keyframes.hpp"
 
 namespace {
 
 using namespace sot;
 namespace fs = std::filesystem;
 
-struct Tiny {
-  std::vector<cues::CueKeyframe> keyframes;
-  std::vector<contracts::Frame> frames;
-};
-
-const Tiny& tiny() {
-  static const Tiny t = [] {
-    const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
-    std::vector<std::string> scenes;
-    for (const auto& s : d.tables().scene) scenes.push_back(s.name);
-    Tiny out;
-    out.keyframes = cues::cue_keyframes(d, scenes);
-    for (const auto& k : out.keyframes) out.frames.push_back(nuscenes::make_frame(d, k.frame));
-    return out;
-  }();
-  return t;
-}
+const sot::testing::TinyKeyframes& tiny() { return sot::testing::tiny_keyframes(); }
 
 cues::CueSet generated(const contracts::Frame& f, const cues::MaskSource& s, const std::vector<cues::OracleBox>& boxes,
                        const cues::CueConfig& c) {

@@ -9,33 +9,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "src/core/atomic_file.hpp"
-#include "src/cues/keyframes.hpp"
-#include "src/cues/mask_source.hpp"
 #include "tests/cues/mask_export.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/scratch_dir.hpp"
+#include "tests/support/tiny_keyframes.hpp"
 
 namespace {
-
-namespace nuscenes_free {  // the tiny dataset's frames and mask files, read through the library
-struct TinyMasks {
-  std::vector<sot::contracts::Frame> frames;
-  std::vector<std::vector<sot::masks::MaskFile>> files;
-};
-TinyMasks tiny_masks() {
-  const auto d = sot::nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
-  std::vector<std::string> scenes;
-  for (const auto& s : d.tables().scene) scenes.push_back(s.name);
-  TinyMasks out;
-  for (const auto& k : sot::cues::cue_keyframes(d, scenes)) {
-    out.frames.push_back(sot::nuscenes::make_frame(d, k.frame));
-    out.files.push_back(sot::cues::load_masks(out.frames.back(), sot::cues::MaskSource{}));
-  }
-  return out;
-}
-}  // namespace nuscenes_free
 
 const std::string kCues = std::string(SOTBENCH_BINARY) + " cues --dataroot " + SOTBENCH_TINY_ROOT +
                           " --version v1.0-synth-tiny --split all";
@@ -153,9 +133,9 @@ TEST(CliCues, CacheAndCocoSourceGiveTheSameSummary) {
   r = sot::testing::run_command(kCues + cache + " --lambda 60 --json " + warm);  // another configuration: new entries
   EXPECT_NE(r.output.find("0 keyframes read, 20 generated"), std::string::npos) << r.output;
 
-  const nuscenes_free::TinyMasks tiny = nuscenes_free::tiny_masks();
+  const auto& tiny = sot::testing::tiny_keyframes();
   const std::string coco = dir.str() + "/results.json";
-  sot::write_file_atomically(coco, sot::testing::coco_dict_of(tiny.frames, tiny.files).dump());
+  sot::write_file_atomically(coco, sot::testing::coco_dict_of(tiny.frames, tiny.mask_files).dump());
   const std::string from_coco = dir.str() + "/coco.json";
   r = sot::testing::run_command(kCues + " --masks coco:" + coco + " --json " + from_coco);
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -10,15 +10,14 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/coco_masks.hpp"
-#include "src/cues/keyframes.hpp"
 #include "src/cues/mask_source.hpp"
 #include "src/cues/png_masks.hpp"
 #include "tests/cues/mask_export.hpp"
 #include "tests/support/scratch_dir.hpp"
+#include "tests/support/tiny_keyframes.hpp"
 
 namespace {
 
@@ -26,24 +25,19 @@ using namespace sot;
 namespace fs = std::filesystem;
 
 struct Tiny {
-  std::vector<contracts::Frame> frames;
+  const std::vector<contracts::Frame>& frames;
   std::vector<std::vector<masks::MaskFile>> files;
 };
 
 const Tiny& tiny() {
   static const Tiny t = [] {
-    const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
-    std::vector<std::string> scenes;
-    for (const auto& s : d.tables().scene) scenes.push_back(s.name);
-    Tiny out;
-    for (const auto& k : cues::cue_keyframes(d, scenes)) {
-      out.frames.push_back(nuscenes::make_frame(d, k.frame));
-      out.files.push_back(cues::load_masks(out.frames.back(), cues::MaskSource{}));
-      // COCO results and PNG instance images carry no sample_annotation token (a real segmentor
-      // knows none): compare with the mask files without theirs.
-      for (auto& file : out.files.back())
+    const auto& k = sot::testing::tiny_keyframes();
+    Tiny out{k.frames, k.mask_files};
+    // COCO results and PNG instance images carry no sample_annotation token (a real segmentor
+    // knows none): compare with the mask files without theirs.
+    for (auto& per_camera : out.files)
+      for (auto& file : per_camera)
         for (auto& instance : file.instances) instance.annotation.clear();
-    }
     return out;
   }();
   return t;
