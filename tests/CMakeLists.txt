@@ -101,7 +101,8 @@ if(SOTBENCH_BENCHMARKS)
   target_compile_definitions(bench_trackers PRIVATE SOTBENCH_TINY_ROOT="${SOTBENCH_TINY_ROOT}")
   sotbench_benchmark(bench_m2track sotbench_trackers sotbench_cues sotbench_nuscenes)
   target_compile_definitions(bench_m2track PRIVATE SOTBENCH_TINY_ROOT="${SOTBENCH_TINY_ROOT}")
-  # Whole-run accuracy of m2track-style per category (a plain program; `sotbench run` will replace it).
+  # m2track-style per category with its fallback share and time per frame, which `sotbench run` does
+  # not report (a plain program over tests/support/tracker_scoring.hpp).
   add_executable(score_m2track benchmarks/score_m2track.cpp)
   target_link_libraries(score_m2track PRIVATE sotbench_runner sotbench_eval sotbench_warnings)
   sotbench_benchmark(bench_external sotbench_trackers)

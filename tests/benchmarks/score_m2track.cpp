@@ -1,6 +1,9 @@
-// Whole-run accuracy of `m2track-style` until `sotbench run` exists: every tracklet of the chosen
-// categories of a dataset's val split, through the runner's inner loop (previous-result reference
-// boxes, the protocol), scored with the OPE engine's functions, beside the standing-still floor.
+// Per-category accuracy of `m2track-style` with what `sotbench run` does not report: the share of
+// fallback frames (answered by the motion prior) and the tracker's time per frame. Every tracklet of
+// the chosen categories of a dataset's val split, through the runner's inner loop (previous-result
+// reference boxes, the protocol), scored with the OPE engine's functions
+// (tests/support/tracker_scoring.hpp), beside the standing-still floor. Its Success / Precision are
+// those of `sotbench run` on the same data (configs/experiments/classical.json, m2track-style rows).
 //   score_m2track DATAROOT VERSION [--cues] [--params JSON] [--categories Car,Pedestrian,...]
 // --cues: virtual cues from the dataset's mask files (default cue config) on every frame.
 // Prints one Markdown row per category: tracklets, frames, Success / Precision, the floor's,
