@@ -18,9 +18,9 @@
 namespace {
 
 struct RunCommandOptions {
-  std::string config, dataroot, version, out, shard = "0/1", reference, cue_cache;
+  std::string config, dataroot, version, out, shard = "0/1", reference, cue_cache, track_cache;
   int threads = 0;
-  bool resume = false, strict = false;
+  bool resume = false, strict = false, track_cache_given = false;
 };
 
 void run(const RunCommandOptions& o) {
@@ -41,6 +41,10 @@ void run(const RunCommandOptions& o) {
   options.strict = o.strict;
   options.cue_cache = o.cue_cache;
   if (!o.cue_cache.empty()) (void)sot::cues::CueCache(o.cue_cache);  // a file there: the error now, not after loading
+  if (o.track_cache_given) {
+    options.track_cache = o.track_cache;
+    (void)sot::runner::TrackCache(o.track_cache);  // empty, a file, unwritable: the error now
+  }
   options.progress = sot::app::make_progress_printer();
 
   const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads));
@@ -53,6 +57,10 @@ void run(const RunCommandOptions& o) {
             << " frames, " << config.trackers.size() << " tracker(s) x " << config.variants.size() << " variant(s), "
             << outcome.files.failures.size() << " failed tracklet x run(s), " << outcome.seconds << " s; frames made "
             << outcome.cache_misses << ", reused " << outcome.cache_hits << "\n";
+  if (const auto& c = outcome.track_cache)
+    std::cerr << "track cache " << o.track_cache << ": " << c->hits << " of " << (c->hits + c->stored + c->uncacheable)
+              << " tracklet x run(s) read from the cache, " << c->stored << " computed and stored (" << c->rejected
+              << " corrupt entries replaced), " << c->uncacheable << " not cacheable (" << out << "/track_cache.json)\n";
   if (options.shard.count > 1) {
     std::cout << "shard " << options.shard.text() << ": wrote " << outcome.files.predictions << " and " << outcome.files.failures_file
               << "; combine the shards with: sotbench merge DIR... --out DIR\n";
@@ -75,6 +83,10 @@ const sot::app::RegisterCommand kRun(
           ->capture_default_str();
       sub.add_option("--cue-cache", o->cue_cache,
                      "cue cache folder (src/cues/README.md): cues stored per keyframe and cue configuration, read back by later runs (same results)");
+      sub.add_option("--track-cache", o->track_cache,
+                     "track cache folder (src/runner/README.md): each tracklet x tracker x variant stored, read back by later runs "
+                     "and other experiments with the same inputs (same results)")
+          ->each([o](const std::string&) { o->track_cache_given = true; });
       sub.add_flag("--strict", o->strict, "stop at the first failing tracklet (exit 2) instead of recording it");
       sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference in the reports");
       sub.callback([o] { run(*o); });

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <tuple>
 #include <chrono>
+#include <filesystem>
 #include <mutex>
 #include <optional>
 
@@ -12,6 +13,7 @@
 
 #include "datasets/nuscenes/frames.hpp"
 #include "src/contracts/records.hpp"
+#include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/keyframes.hpp"
 #include "src/runner/cue_variant.hpp"
@@ -37,6 +39,12 @@ std::string describe(const InputError& e) { return e.what(); }
 
 }  // namespace
 
+void write_track_cache_summary(const std::string& dir, const std::string& folder, std::size_t runs, const TrackCacheStats& stats) {
+  const nlohmann::ordered_json j = {{"folder", folder},       {"tracklet_runs", runs},         {"hits", stats.hits},
+                                    {"stored", stats.stored}, {"rejected", stats.rejected}, {"uncacheable", stats.uncacheable}};
+  write_file_atomically((std::filesystem::path(dir) / "track_cache.json").string(), j.dump(1) + "\n");
+}
+
 std::vector<std::vector<cues::OracleBox>> oracle_boxes_by_sample(const nuscenes::Dataset& dataset, const ExperimentConfig& config) {
   bool oracle = false;
   for (const CueVariant& v : config.variants) oracle |= v.cues && v.masks.kind == cues::MaskSource::Kind::oracle;
@@ -50,37 +58,125 @@ std::vector<std::vector<cues::OracleBox>> oracle_boxes_by_sample(const nuscenes:
   return out;
 }
 
+namespace {
+
+// The records of one tracker run x variant over a tracklet, from computed or cached frames.
+void append_records(std::string& text, const nuscenes::Tracklet& tracklet, const contracts::RunKey& key, const contracts::VarSet& vars,
+                    const std::vector<CachedFrame>& frames) {
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    contracts::TrackRecordOut r;
+    r.run = key;
+    r.vars = vars;
+    r.tracklet = tracklet.instance_token;
+    r.sample = tracklet.frames[k].sample_token;
+    r.box = frames[k].box;
+    r.num_points_with_cues = frames[k].num_points_with_cues;
+    text += contracts::format_record_jsonl(r);
+    text += '\n';
+  }
+}
+
+// The entry keys of every tracker x variant of a tracklet (tracker-major; nothing: not cached).
+std::vector<std::optional<cues::Hash128>> entry_keys(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
+                                                     const ExperimentConfig& config,
+                                                     const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
+                                                     TrackletCaches& caches, bool points) {
+  static const std::vector<cues::OracleBox> kNoBoxes;
+  std::vector<std::shared_ptr<const TrackCache::KeyframeHashes>> held(tracklet.frames.size());
+  std::vector<const TrackCache::KeyframeHashes*> parts(tracklet.frames.size());
+  for (std::size_t i = 0; i < tracklet.frames.size(); ++i) {
+    const nuscenes::TrackletFrame& tf = tracklet.frames[i];
+    held[i] = caches.tracks->keyframe_hashes(tf.sample, [&] {
+      try {
+        const contracts::Frame frame = nuscenes::make_frame(dataset, tf, {.load_points = false});
+        const auto sample = static_cast<std::size_t>(tf.sample);
+        return keyframe_key_parts(frame, points, config.variants, boxes_by_sample.empty() ? kNoBoxes : boxes_by_sample[sample]);
+      } catch (const InputError&) {  // the run without the cache records the problem
+        return TrackCache::KeyframeHashes(1 + config.variants.size());
+      }
+    });
+    parts[i] = held[i].get();
+  }
+  std::vector<std::optional<cues::Hash128>> keys(caches.run_keys.size());
+  for (std::size_t t = 0; t < config.trackers.size(); ++t)
+    for (std::size_t v = 0; v < config.variants.size(); ++v) {
+      const std::size_t s = t * config.variants.size() + v;
+      if (caches.run_keys[s])
+        keys[s] = tracklet_run_key(*caches.run_keys[s], tracklet, parts, config.variants[v].cues ? std::optional(v) : std::nullopt);
+    }
+  return keys;
+}
+
+}  // namespace
+
 TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
                                  const ExperimentConfig& config, const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
-                                 KeyframeCache& cache, cues::CueCache* cue_cache, bool strict) {
+                                 TrackletCaches& caches, bool strict) {
   TrackletRecords out;
   const std::size_t n_runs = config.trackers.size() * config.variants.size();
   std::vector<std::string> slots(n_runs);  // tracker-major
-  const auto slot = [&](std::size_t t, std::size_t v) -> std::string& { return slots[t * config.variants.size() + v]; };
+  const auto slot_of = [&](std::size_t t, std::size_t v) { return t * config.variants.size() + v; };
   const auto fail = [&](std::size_t t, std::size_t v, long frame, const std::string& message) {
     out.failures.push_back({index, tracklet.instance_token.str(), tracklet.category,
                             contracts::RunKey{config.trackers[t].label, config.variants[v].label}.label(), frame, message});
   };
+  const bool points = reads_points(config);
+
+  // 0. The track cache: the runs computed before with the same inputs are read (relabelled).
+  std::vector<std::optional<cues::Hash128>> keys(n_runs);
+  std::vector<std::string> paths(n_runs);
+  std::vector<bool> done(n_runs, false);
+  std::size_t n_done = 0;
+  if (caches.tracks) {
+    keys = entry_keys(dataset, tracklet, config, boxes_by_sample, caches, points);
+    for (std::size_t t = 0; t < config.trackers.size(); ++t)
+      for (std::size_t v = 0; v < config.variants.size(); ++v) {
+        const std::size_t s = slot_of(t, v);
+        if (!keys[s]) continue;
+        paths[s] = caches.tracks->entry_path(tracklet.instance_token.str(), *keys[s]);
+        if (const auto hit = caches.tracks->load(paths[s], *keys[s], tracklet.frames.size())) {
+          append_records(slots[s], tracklet, {config.trackers[t].label, config.variants[v].label},
+                         run_vars(config.trackers[t], config.variants[v], config.reference), *hit);
+          done[s] = true;
+          ++n_done;
+        }
+      }
+  }
+  const auto finish = [&] {
+    if (caches.tracks) {
+      std::size_t stored = 0;
+      for (std::size_t s = 0; s < n_runs; ++s) stored += done[s];
+      caches.tracks->count_uncacheable(n_runs - stored);
+    }
+    for (const std::string& s : slots) out.records += s;
+    // Failures in tracker-major order, as the records (the variant loop is outermost below).
+    std::stable_sort(out.failures.begin(), out.failures.end(), [&](const Failure& a, const Failure& b) { return a.run < b.run; });
+    return out;
+  };
+  if (n_done == n_runs) return finish();
 
   // 1. The raw frames (scans read once per keyframe while it stays in the cache).
-  const bool points = reads_points(config);
   const nuscenes::FrameOptions frame_options{.load_points = points};
   std::vector<std::shared_ptr<const contracts::Frame>> raw(tracklet.frames.size());
   std::size_t i = 0;
   try {
     for (; i < tracklet.frames.size(); ++i)
-      raw[i] = cache.get_or_make(tracklet.frames[i].sample, -1,
-                                 [&] { return nuscenes::make_frame(dataset, tracklet.frames[i], frame_options); });
+      raw[i] = caches.frames.get_or_make(tracklet.frames[i].sample, -1,
+                                         [&] { return nuscenes::make_frame(dataset, tracklet.frames[i], frame_options); });
   } catch (const InputError& e) {
     if (strict) throw;
     for (std::size_t t = 0; t < config.trackers.size(); ++t)
-      for (std::size_t v = 0; v < config.variants.size(); ++v) fail(t, v, static_cast<long>(i), frame_where(tracklet, i) + ": " + describe(e));
-    return out;
+      for (std::size_t v = 0; v < config.variants.size(); ++v)
+        if (!done[slot_of(t, v)]) fail(t, v, static_cast<long>(i), frame_where(tracklet, i) + ": " + describe(e));
+    return finish();
   }
 
   static const std::vector<cues::OracleBox> kNoBoxes;
   for (std::size_t v = 0; v < config.variants.size(); ++v) {
     const CueVariant& variant = config.variants[v];
+    bool needed = false;
+    for (std::size_t t = 0; t < config.trackers.size(); ++t) needed |= !done[slot_of(t, v)];
+    if (!needed) continue;  // every tracker's records came from the track cache: no cues computed
     // 2. The variant's frames: the raw ones, or with its cues (computed once per keyframe while cached).
     std::vector<std::shared_ptr<const contracts::Frame>> held = raw;
     std::size_t f = 0;
@@ -88,40 +184,37 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
       if (variant.cues && points)
         for (; f < held.size(); ++f) {
           const auto sample = static_cast<std::size_t>(tracklet.frames[f].sample);
-          held[f] = cache.get_or_make(tracklet.frames[f].sample, static_cast<int>(v), [&] {
+          held[f] = caches.frames.get_or_make(tracklet.frames[f].sample, static_cast<int>(v), [&] {
             contracts::Frame frame = *raw[f];
-            add_variant_cues(frame, variant, boxes_by_sample.empty() ? kNoBoxes : boxes_by_sample[sample], cue_cache);
+            add_variant_cues(frame, variant, boxes_by_sample.empty() ? kNoBoxes : boxes_by_sample[sample], caches.cues);
             return frame;
           });
         }
     } catch (const InputError& e) {
       if (strict) throw;
-      for (std::size_t t = 0; t < config.trackers.size(); ++t) fail(t, v, static_cast<long>(f), frame_where(tracklet, f) + ": " + describe(e));
+      for (std::size_t t = 0; t < config.trackers.size(); ++t)
+        if (!done[slot_of(t, v)]) fail(t, v, static_cast<long>(f), frame_where(tracklet, f) + ": " + describe(e));
       continue;
     }
     std::vector<const contracts::Frame*> frames(held.size());
     for (std::size_t k = 0; k < held.size(); ++k) frames[k] = held[k].get();
 
-    // 3. Every tracker on them.
+    // 3. Every tracker on them (but those read from the track cache).
     for (std::size_t t = 0; t < config.trackers.size(); ++t) {
+      const std::size_t s = slot_of(t, v);
+      if (done[s]) continue;
       const TrackerRun& run = config.trackers[t];
       const trackers::TrackerSpec& spec = trackers::registry().at(run.name);
-      const contracts::RunKey key{run.label, variant.label};
-      const contracts::VarSet vars = run_vars(run, variant, config.reference);
       try {
         const std::unique_ptr<trackers::Tracker> tracker = spec.make(run.params, "config");
         const TrackletResult result = track_frames(tracklet, frames, *tracker, config.reference, points);
-        std::string& text = slot(t, v);
-        for (std::size_t k = 0; k < result.frames.size(); ++k) {
-          contracts::TrackRecordOut r;
-          r.run = key;
-          r.vars = vars;
-          r.tracklet = tracklet.instance_token;
-          r.sample = tracklet.frames[k].sample_token;
-          r.box = result.frames[k].output.box;
-          r.num_points_with_cues = result.frames[k].points_in_gt_box;
-          text += contracts::format_record_jsonl(r);
-          text += '\n';
+        std::vector<CachedFrame> computed(result.frames.size());
+        for (std::size_t k = 0; k < result.frames.size(); ++k)
+          computed[k] = {result.frames[k].output.box, result.frames[k].points_in_gt_box};
+        append_records(slots[s], tracklet, {run.label, variant.label}, run_vars(run, variant, config.reference), computed);
+        if (keys[s]) {
+          caches.tracks->store(paths[s], *keys[s], computed);
+          done[s] = true;
         }
       } catch (const TrackletFrameError& e) {
         if (strict) throw InputError("", "", e.what());
@@ -132,10 +225,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
       }
     }
   }
-  for (const std::string& s : slots) out.records += s;
-  // Failures in tracker-major order, as the records (the variant loop is outermost above).
-  std::stable_sort(out.failures.begin(), out.failures.end(), [&](const Failure& a, const Failure& b) { return a.run < b.run; });
-  return out;
+  return finish();
 }
 
 RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, const ExperimentConfig& config,
@@ -174,6 +264,15 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
   KeyframeCache cache(options.cache_bytes);
   std::optional<cues::CueCache> cue_cache;
   if (!options.cue_cache.empty()) cue_cache.emplace(options.cue_cache);
+  std::optional<TrackCache> track_cache;
+  TrackletCaches caches{cache, cue_cache ? &*cue_cache : nullptr, nullptr, {}};
+  if (!options.track_cache.empty()) {
+    track_cache.emplace(options.track_cache);
+    caches.tracks = &*track_cache;
+    const bool points = reads_points(config);
+    for (const TrackerRun& run : config.trackers)
+      for (const CueVariant& variant : config.variants) caches.run_keys.push_back(run_key(run, variant, config, points));
+  }
   std::mutex report;
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
@@ -187,7 +286,7 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
         for (std::size_t k = next++; k < todo.size() && !stop; k = next++) {
           const std::size_t t = todo[k];
           const nuscenes::Tracklet& tracklet = set.tracklets[t];
-          const TrackletRecords r = run_one_tracklet(dataset, tracklet, t, config, boxes, cache, cue_cache ? &*cue_cache : nullptr, strict);
+          const TrackletRecords r = run_one_tracklet(dataset, tracklet, t, config, boxes, caches, strict);
           write_part(out_dir, t, tracklet.instance_token.str(), r.failures, r.records);
           std::lock_guard lock(report);
           progress.frames_done += static_cast<long>(tracklet.frames.size());
@@ -203,6 +302,11 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
   });
   outcome.cache_hits = cache.hits();
   outcome.cache_misses = cache.misses();
+  if (track_cache) {
+    outcome.track_cache = track_cache->stats();
+    write_track_cache_summary(out_dir, track_cache->folder(), todo.size() * config.trackers.size() * config.variants.size(),
+                              *outcome.track_cache);
+  }
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.files = assemble(out_dir, outcome.tracklets, std::vector<std::string>(outcome.tracklets.size(), out_dir));
   return outcome;

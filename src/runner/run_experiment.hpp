@@ -8,14 +8,17 @@
 // engine (src/app/cmd_run.cpp).
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
+#include "src/cues/cache.hpp"
 #include "src/runner/experiment_config.hpp"
 #include "src/runner/keyframe_cache.hpp"
 #include "src/runner/run_folder.hpp"
+#include "src/runner/track_cache.hpp"
 
 namespace sot::runner {
 
@@ -35,6 +38,10 @@ struct RunOptions {
   std::size_t cache_bytes = std::size_t{256} << 20;
   /// Folder of the cue cache (cues::CueCache) shared by later runs; "" = none. Changes no result.
   std::string cue_cache;
+  /// Folder of the track cache (TrackCache) shared by later runs and other experiments: a tracklet
+  /// x tracker run x variant already computed with the same inputs is read, not tracked; "" = none.
+  /// Changes no result.
+  std::string track_cache;
   /// Called after each tracklet (from worker threads, one call at a time).
   using ProgressFn = std::function<void(const Progress&)>;
   ProgressFn progress;
@@ -47,6 +54,7 @@ struct RunOutcome {
   long frames = 0;                 ///< tracklet frames of this shard
   double seconds = 0;              ///< wall time of the tracklet loop
   std::size_t cache_hits = 0, cache_misses = 0;  ///< frames (raw or with a variant's cues) reused / made
+  std::optional<TrackCacheStats> track_cache;    ///< with RunOptions::track_cache: its counts in this run
 };
 
 /// Runs the experiment into `out_dir` (prepared with run_header(to_json(config), ...)). Throws
@@ -62,9 +70,20 @@ struct TrackletRecords {
   std::string records;  ///< JSON lines, each ending in '\n'
   std::vector<Failure> failures;
 };
+/// The caches a tracklet's work goes through (`cues` and `tracks` may be null).
+struct TrackletCaches {
+  KeyframeCache& frames;
+  cues::CueCache* cues = nullptr;
+  TrackCache* tracks = nullptr;
+  std::vector<std::optional<cues::Hash128>> run_keys;  ///< with `tracks`: run_key() of each tracker x variant, tracker-major
+};
 TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
                                  const ExperimentConfig& config, const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
-                                 KeyframeCache& cache, bool strict);
+                                 TrackletCaches& caches, bool strict);
+
+/// Writes <dir>/track_cache.json: the cache folder, the tracklet x runs this run did (resumed
+/// tracklets not counted) and the cache's counts (TrackCacheStats).
+void write_track_cache_summary(const std::string& dir, const std::string& folder, std::size_t runs, const TrackCacheStats& stats);
 
 /// The oracle-mask inputs (annotated boxes) of every sample, indexed by sample; empty when no
 /// variant uses oracle masks.

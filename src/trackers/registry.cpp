@@ -7,9 +7,9 @@
 
 namespace sot::trackers {
 
-void Registry::add(TrackerSpec spec) {
+TrackerSpec& Registry::add(TrackerSpec spec) {
   if (find(spec.name)) throw std::logic_error("tracker '" + spec.name + "' registered twice");
-  specs_.push_back(std::move(spec));
+  return specs_.emplace_back(std::move(spec));
 }
 
 const TrackerSpec* Registry::find(const std::string& name) const {

@@ -24,6 +24,14 @@ struct TrackerSpec {
   std::string name;     ///< registry name, e.g. "p2p-style"
   std::string summary;  ///< one line for `sotbench trackers`
   bool uses_points = true;  ///< false: the runner need not read the scans (kalman)
+  /// false: the track cache (src/runner/track_cache.hpp) never stores or reads this tracker's
+  /// records, because its output can change while its parameters and files stay the same
+  /// (external: the client program).
+  bool cacheable = true;
+  /// Keys of the normalised parameters whose string value names a file the results depend on
+  /// (learned: `weights`; replay: `predictions`); the track cache hashes the files' bytes into its
+  /// key. An empty value names no file.
+  std::vector<std::string> file_params;
   /// Every parameter with its default, type, unit, bounds and description.
   std::function<nlohmann::ordered_json()> describe;
   /// The parameters read from `j` (a JSON object; keys not given keep their defaults) and written
@@ -35,10 +43,11 @@ struct TrackerSpec {
 
 class Registry {
  public:
-  /// Adds a tracker whose class T is constructible from its parameter struct P.
+  /// Adds a tracker whose class T is constructible from its parameter struct P; returns its spec
+  /// (valid until the next add) for `cacheable` and `file_params`.
   /// Throws std::logic_error on a duplicate name.
   template <class T, class P>
-  void add(std::string name, std::string summary, const params::Schema<P>& schema, bool uses_points = true) {
+  TrackerSpec& add(std::string name, std::string summary, const params::Schema<P>& schema, bool uses_points = true) {
     TrackerSpec s;
     s.name = std::move(name);
     s.summary = std::move(summary);
@@ -48,9 +57,9 @@ class Registry {
     s.make = [schema](const nlohmann::json& j, const std::string& file) -> std::unique_ptr<Tracker> {
       return std::make_unique<T>(schema.read(j, file));
     };
-    add(std::move(s));
+    return add(std::move(s));
   }
-  void add(TrackerSpec spec);
+  TrackerSpec& add(TrackerSpec spec);
 
   /// nullptr when unknown.
   const TrackerSpec* find(const std::string& name) const;

@@ -22,11 +22,13 @@ void register_learned_trackers(Registry& registry) {
   registry.add<P2PLiteTracker>("p2p-lite",
                                "learned (libtorch): P2P-style PointNet over both frames' crops regressing the motion; "
                                "weights file: parameter `weights`",
-                               learned_params_schema());
+                               learned_params_schema())
+      .file_params = {"weights"};
   registry.add<M2TrackLiteTracker>("m2track-lite",
                                    "learned (libtorch): M2Track-style segmentation, motion + state, box refinement; "
                                    "weights file: parameter `weights`",
-                                   learned_params_schema());
+                                   learned_params_schema())
+      .file_params = {"weights"};
 }
 
 }  // namespace sot::trackers::learned

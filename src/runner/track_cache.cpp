@@ -1,0 +1,276 @@
+// The track cache's key, entry files and folder. Entry layout (little-endian; src/runner/README.md):
+//   header  char[8] "SOTTRACK", u32 format, u8[16] key (lo, hi), u64 payload bytes, u64 checksum
+//   payload u32 frames; per frame f64 centre xyz, f64 wlh, f64 quaternion xyzw, i32 points in the GT box
+// Doubles stay 64-bit so cached boxes are written bit for bit as computed ones.
+#include "src/runner/track_cache.hpp"
+
+#include <bit>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sys/stat.h>
+
+#include "src/core/atomic_file.hpp"
+#include "src/core/error.hpp"
+#include "src/cues/mask_source.hpp"
+#include "src/trackers/registry.hpp"
+
+namespace sot::runner {
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "cache entries are written in the machine's (little-endian) order");
+constexpr char kMagic[8] = {'S', 'O', 'T', 'T', 'R', 'A', 'C', 'K'};
+constexpr std::size_t kHeaderBytes = 8 + 4 + 16 + 8 + 8;
+constexpr std::size_t kFrameBytes = 10 * 8 + 4;
+
+template <class T>
+void put(std::string& out, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  out.append(b, sizeof(T));
+}
+template <class T>
+T get(std::string_view bytes, std::size_t& at) {
+  T v;
+  std::memcpy(&v, bytes.data() + at, sizeof(T));
+  at += sizeof(T);
+  return v;
+}
+
+std::uint64_t checksum(std::string_view payload) { return cues::ContentHash().add_bytes(payload).digest().lo; }
+
+void add_box(cues::ContentHash& h, const Box& b) {
+  h.add_matrix(b.center).add_matrix(b.wlh).add_matrix(b.orientation.coeffs());
+}
+
+void add_transform(cues::ContentHash& h, const Transform& t) { h.add_matrix(t.matrix()); }
+
+// The mtime of a file in nanoseconds, and its size (for the shared libraries' identity).
+bool stat_identity(const std::string& path, std::uint64_t& size, std::uint64_t& mtime_ns) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return false;
+  size = static_cast<std::uint64_t>(st.st_size);
+  mtime_ns = static_cast<std::uint64_t>(st.st_mtim.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(st.st_mtim.tv_nsec);
+  return true;
+}
+
+}  // namespace
+
+cues::Hash128 compute_program_identity() {
+  cues::ContentHash h;
+  h.add_string("sotbench program");
+  h.add_string(read_file("/proc/self/exe"));
+  // Shared objects (libtorch, TBB, ...): path, size and mtime; hashing their bytes would cost
+  // seconds (libtorch is hundreds of MB) and a package upgrade changes all three.
+  std::set<std::string> libraries;
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);) {
+    const std::size_t slash = line.find('/');
+    if (slash == std::string::npos) continue;
+    const std::string path = line.substr(slash);
+    if (path.find(".so") != std::string::npos) libraries.insert(path);
+  }
+  for (const std::string& path : libraries) {
+    std::uint64_t size = 0, mtime = 0;
+    h.add_string(path);
+    if (stat_identity(path, size, mtime)) h.add_u64(size).add_u64(mtime);
+  }
+  return h.digest();
+}
+
+const cues::Hash128& program_identity() {
+  static const cues::Hash128 identity = compute_program_identity();
+  return identity;
+}
+
+std::optional<cues::Hash128> run_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points) {
+  const trackers::TrackerSpec& spec = trackers::registry().at(run.name);
+  if (!spec.cacheable) return std::nullopt;
+  cues::ContentHash h;
+  h.add_string("sotbench track cache").add_u64(kTrackCacheFormat);
+  h.add_hash(program_identity());
+  h.add_string(run.name).add_string(run.params.dump());  // nlohmann::json sorts keys: one spelling per parameter set
+  for (const std::string& key : spec.file_params) {
+    const auto it = run.params.find(key);
+    const std::string path = it != run.params.end() && it->is_string() ? it->get<std::string>() : "";
+    h.add_string(key).add_string(path);
+    if (path.empty()) continue;
+    try {
+      h.add_string(read_file(path));
+    } catch (const InputError&) {  // the tracker names the problem when it is made
+      return std::nullopt;
+    }
+  }
+  h.add_u64(variant.cues ? 1 : 0);
+  if (variant.cues) {
+    h.add_string(cues::to_json(variant.config).dump()).add_string(variant.masks.name());
+    h.add_u64(static_cast<std::uint64_t>(variant.masks.width)).add_u64(static_cast<std::uint64_t>(variant.masks.height));
+  }
+  h.add_string(reference_mode_name(config.reference));
+  h.add_u64(config.seed);
+  h.add_u64(points ? 1 : 0);
+  return h.digest();
+}
+
+std::vector<std::optional<cues::Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
+                                                             const std::vector<CueVariant>& variants,
+                                                             const std::vector<cues::OracleBox>& sample_boxes) {
+  std::vector<std::optional<cues::Hash128>> parts(1 + variants.size());
+  cues::ContentHash h;
+  h.add_string(frame.sample_token.str()).add_string(frame.lidar_token.str()).add_u64(static_cast<std::uint64_t>(frame.timestamp));
+  h.add_string(frame.lidar_path);
+  add_transform(h, frame.lidar2ego);
+  add_transform(h, frame.ego2global);
+  h.add_u64(frame.cameras.size());
+  for (const contracts::CameraView& cam : frame.cameras) {
+    h.add_string(cam.channel).add_string(cam.sample_data_token.str()).add_u64(static_cast<std::uint64_t>(cam.timestamp));
+    h.add_matrix(cam.intrinsic);
+    add_transform(h, cam.sensor2ego);
+    add_transform(h, cam.ego2global);
+    h.add_u64(static_cast<std::uint64_t>(cam.width)).add_u64(static_cast<std::uint64_t>(cam.height));
+    h.add_string(cam.image_path).add_string(cam.mask_path);
+  }
+  bool readable = true;
+  if (points) {
+    // The scan's bytes (measured: hashing is a small part of reading them; src/runner/README.md).
+    try {
+      h.add_string(read_file(frame.lidar_path));
+    } catch (const InputError&) {
+      readable = false;
+    }
+  }
+  if (readable) parts[0] = h.digest();
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    if (!variants[v].cues) continue;
+    try {
+      parts[1 + v] = cues::mask_fingerprint(frame, variants[v].masks, sample_boxes);
+    } catch (const InputError&) {
+    }
+  }
+  return parts;
+}
+
+std::optional<cues::Hash128> tracklet_run_key(const cues::Hash128& run, const nuscenes::Tracklet& tracklet,
+                                              const std::vector<const std::vector<std::optional<cues::Hash128>>*>& parts,
+                                              std::optional<std::size_t> variant) {
+  if (parts.size() != tracklet.frames.size()) return std::nullopt;
+  cues::ContentHash h;
+  h.add_hash(run);
+  h.add_string(tracklet.instance_token.str()).add_string(tracklet.category).add_u64(tracklet.frames.size());
+  for (std::size_t i = 0; i < tracklet.frames.size(); ++i) {
+    const nuscenes::TrackletFrame& f = tracklet.frames[i];
+    h.add_string(f.sample_token.str()).add_string(f.annotation_token.str()).add_u64(static_cast<std::uint64_t>(f.timestamp));
+    add_box(h, f.gt_box);
+    h.add_u64(static_cast<std::uint64_t>(f.num_lidar_pts)).add_double(f.ego_distance);
+    const auto& p = *parts[i];
+    if (!p[0]) return std::nullopt;
+    h.add_hash(*p[0]);
+    if (variant) {
+      if (*variant + 1 >= p.size() || !p[*variant + 1]) return std::nullopt;
+      h.add_hash(*p[*variant + 1]);
+    }
+  }
+  return h.digest();
+}
+
+std::string encode_track_entry(const cues::Hash128& key, const std::vector<CachedFrame>& frames) {
+  std::string payload;
+  put(payload, static_cast<std::uint32_t>(frames.size()));
+  for (const CachedFrame& f : frames) {
+    for (int i = 0; i < 3; ++i) put(payload, f.box.center[i]);
+    for (int i = 0; i < 3; ++i) put(payload, f.box.wlh[i]);
+    for (int i = 0; i < 4; ++i) put(payload, f.box.orientation.coeffs()[i]);
+    put(payload, static_cast<std::int32_t>(f.num_points_with_cues));
+  }
+  std::string out(kMagic, sizeof kMagic);
+  put(out, kTrackCacheFormat);
+  put(out, key.lo);
+  put(out, key.hi);
+  put(out, static_cast<std::uint64_t>(payload.size()));
+  put(out, checksum(payload));
+  return out + payload;
+}
+
+std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view bytes, const cues::Hash128& key, std::size_t frames) {
+  if (bytes.size() < kHeaderBytes + 4 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return std::nullopt;
+  std::size_t at = sizeof kMagic;
+  const auto format = get<std::uint32_t>(bytes, at);
+  cues::Hash128 stored;
+  stored.lo = get<std::uint64_t>(bytes, at);
+  stored.hi = get<std::uint64_t>(bytes, at);
+  const auto length = get<std::uint64_t>(bytes, at);
+  const auto sum = get<std::uint64_t>(bytes, at);
+  if (format != kTrackCacheFormat || stored != key || length != bytes.size() - kHeaderBytes) return std::nullopt;
+  const std::string_view payload = bytes.substr(kHeaderBytes);
+  if (checksum(payload) != sum) return std::nullopt;
+  at = 0;
+  const auto count = get<std::uint32_t>(payload, at);
+  if (count != frames || payload.size() != 4 + std::size_t{count} * kFrameBytes) return std::nullopt;
+  std::vector<CachedFrame> out(count);
+  for (CachedFrame& f : out) {
+    for (int i = 0; i < 3; ++i) f.box.center[i] = get<double>(payload, at);
+    for (int i = 0; i < 3; ++i) f.box.wlh[i] = get<double>(payload, at);
+    for (int i = 0; i < 4; ++i) f.box.orientation.coeffs()[i] = get<double>(payload, at);
+    f.num_points_with_cues = get<std::int32_t>(payload, at);
+  }
+  return out;
+}
+
+TrackCache::TrackCache(std::string folder) : folder_(std::move(folder)) {
+  if (folder_.empty()) throw InputError("", "--track-cache", "empty track cache folder name");
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(folder_, ec) && !fs::is_directory(folder_, ec)) throw InputError(folder_, "", "the track cache must be a folder");
+  fs::create_directories(folder_, ec);
+  if (ec) throw InputError(folder_, "", "cannot create the track cache folder: " + ec.message());
+  // Writable now, not after the first tracklet: a probe written atomically and removed.
+  const std::string probe = (fs::path(folder_) / ".probe").string();
+  write_file_atomically(probe, "");
+  fs::remove(probe, ec);
+  (void)program_identity();  // its cost is paid once, before the workers start
+}
+
+std::string TrackCache::entry_path(const std::string& tracklet_token, const cues::Hash128& key) const {
+  const std::string hex = key.hex();
+  return (std::filesystem::path(folder_) / hex.substr(0, 2) / (tracklet_token + "-" + hex + ".track")).string();
+}
+
+std::optional<std::vector<CachedFrame>> TrackCache::load(const std::string& path, const cues::Hash128& key, std::size_t frames) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  std::optional<std::vector<CachedFrame>> out;
+  try {
+    out = decode_track_entry(read_file(path), key, frames);
+  } catch (const InputError&) {  // vanished or unreadable: recompute (the store then names any lasting problem)
+  }
+  if (out)
+    ++hits_;
+  else
+    ++rejected_;
+  return out;
+}
+
+void TrackCache::store(const std::string& path, const cues::Hash128& key, const std::vector<CachedFrame>& frames) {
+  const std::string bytes = encode_track_entry(key, frames);
+  {
+    const std::lock_guard lock(writers_[key.lo % writers_.size()]);
+    write_file_atomically(path, bytes);
+  }
+  ++stored_;
+}
+
+std::shared_ptr<const TrackCache::KeyframeHashes> TrackCache::keyframe_hashes(std::int64_t sample,
+                                                                              const std::function<KeyframeHashes()>& make) {
+  {
+    const std::lock_guard lock(memo_mutex_);
+    if (const auto it = memo_.find(sample); it != memo_.end()) return it->second;
+  }
+  auto made = std::make_shared<const KeyframeHashes>(make());  // outside the lock: two workers may make it once each
+  const std::lock_guard lock(memo_mutex_);
+  return memo_.try_emplace(sample, std::move(made)).first->second;
+}
+
+TrackCacheStats TrackCache::stats() const { return {hits_.load(), stored_.load(), rejected_.load(), uncacheable_.load()}; }
+
+}  // namespace sot::runner

@@ -1,0 +1,128 @@
+#pragma once
+// The track cache (`sotbench run --track-cache DIR`): one file per tracklet x tracker run x cue
+// variant holding the tracker's boxes and the GT-box point counts of every frame, so a later run,
+// or another experiment that repeats the run (the paper's tables share many), reads them instead
+// of tracking again. Labels are not part of an entry: the records are written with the asking
+// run's tracker and variant labels.
+//
+// The key is a 128-bit content hash (cues::ContentHash) of everything the records depend on
+// (src/runner/README.md "Track cache"): the entry format; the running program (the bytes of
+// /proc/self/exe and the path, size and mtime of every shared library it has mapped, so a rebuild
+// or a library upgrade invalidates every entry); the tracker's name, normalised parameters and the
+// bytes of every file they name (TrackerSpec::file_params); the variant's normalised cue
+// configuration (seed included), mask source and resolution; the reference mode; the experiment
+// seed; whether the run reads the scans; the tracklet's token, category and every frame's tokens,
+// timestamp, GT box, sensor geometry and paths; the bytes of every scan (when read) and the mask
+// fingerprint of every frame (cues::mask_fingerprint: the mask files' bytes, or the oracle boxes).
+// A stale entry therefore cannot be read. Trackers whose spec says `cacheable = false` (external:
+// the client program can change behind the cache) are never looked up nor stored.
+//
+// Entries are written atomically (one writer per key stripe in this process, other processes
+// through their own temporary files); an entry that is truncated, corrupt (checksum), of another
+// format or key, or of another frame count is recomputed and rewritten, never trusted.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "datasets/nuscenes/tracklets.hpp"
+#include "src/contracts/frame.hpp"
+#include "src/core/box.hpp"
+#include "src/cues/content_hash.hpp"
+#include "src/cues/oracle_masks.hpp"
+#include "src/runner/experiment_config.hpp"
+
+namespace sot::runner {
+
+/// Version of the entry layout and of the key's recipe; bump it when either changes.
+inline constexpr std::uint32_t kTrackCacheFormat = 1;
+
+/// What a record of one frame holds apart from its labels and tokens.
+struct CachedFrame {
+  Box box;
+  int num_points_with_cues = -1;  ///< -1: not counted (the scans were not read)
+};
+
+/// The identity of the running program: a hash of /proc/self/exe's bytes and of the path, size and
+/// mtime_ns of every file-backed shared object in /proc/self/maps. program_identity() computes it
+/// once per process; compute_program_identity() every call (for the benchmark). InputError when
+/// /proc/self/exe cannot be read.
+cues::Hash128 compute_program_identity();
+const cues::Hash128& program_identity();
+
+/// An entry file's bytes (header: magic "SOTTRACK", format, key, payload bytes, checksum; payload:
+/// frame count, then per frame the box's 10 doubles and the point count), and back. decode returns
+/// nothing when the bytes are not a complete, intact entry of `key` with `frames` frames.
+std::string encode_track_entry(const cues::Hash128& key, const std::vector<CachedFrame>& frames);
+std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view bytes, const cues::Hash128& key, std::size_t frames);
+
+struct TrackCacheStats {
+  std::size_t hits = 0;        ///< tracklet x runs read from an entry
+  std::size_t stored = 0;      ///< tracklet x runs computed and stored (entries missing, stale or corrupt)
+  std::size_t rejected = 0;    ///< entries found truncated or corrupt, recomputed (counted in stored too)
+  std::size_t uncacheable = 0; ///< tracklet x runs run without the cache (a tracker never cached, an input that could not be read, a failure)
+};
+
+/// The part of the key shared by every tracklet of one tracker run x variant: format, program,
+/// tracker name, normalised parameters and the bytes of the files they name, the variant (cue
+/// configuration, mask source, resolution), reference mode, experiment seed and `points` (the run
+/// reads the scans). Nothing when the tracker is never cached or a named file cannot be read
+/// (the run then goes without the cache and the tracker reports the file itself).
+std::optional<cues::Hash128> run_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points);
+
+/// The key ingredients of one keyframe, from its frame without points: [0] its geometry, tokens and
+/// paths, with the scan's bytes when `points`; [1 + v] the mask fingerprint of variant v (for a
+/// variant with cues on; nothing for cues off). An element is nothing when its input cannot be
+/// read (a missing scan or mask file: the normal run then records the failure).
+std::vector<std::optional<cues::Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
+                                                             const std::vector<CueVariant>& variants,
+                                                             const std::vector<cues::OracleBox>& sample_boxes);
+
+/// The key of one tracklet x run: the run key, the tracklet's token and category, and per frame
+/// its sample and annotation tokens, timestamp, GT box, point count, distance and the keyframe's
+/// ingredients (`parts[i]` of frame i: [0] and, for a variant with cues, [1 + variant]).
+/// Nothing when an ingredient is missing.
+std::optional<cues::Hash128> tracklet_run_key(const cues::Hash128& run, const nuscenes::Tracklet& tracklet,
+                                              const std::vector<const std::vector<std::optional<cues::Hash128>>*>& parts,
+                                              std::optional<std::size_t> variant);
+
+class TrackCache {
+ public:
+  /// The cache folder, created now. InputError when `folder` is empty, is not a folder, or cannot
+  /// be created or written (naming it and the system's reason).
+  explicit TrackCache(std::string folder);
+
+  /// <folder>/<first two hex digits of the key>/<tracklet token>-<key hex>.track
+  std::string entry_path(const std::string& tracklet_token, const cues::Hash128& key) const;
+  /// The entry's frames; nothing when the file is missing or not an intact entry of `key` with
+  /// `frames` frames (counted as rejected when it exists but is not).
+  std::optional<std::vector<CachedFrame>> load(const std::string& path, const cues::Hash128& key, std::size_t frames);
+  /// Writes the entry atomically (InputError naming the file when it cannot be written).
+  void store(const std::string& path, const cues::Hash128& key, const std::vector<CachedFrame>& frames);
+  void count_uncacheable(std::size_t n = 1) { uncacheable_ += n; }
+
+  /// Per-keyframe key ingredients, computed once per run (the scans' and masks' bytes are read once
+  /// per keyframe, not once per tracklet): `make` is called outside the lock; nothing = an input
+  /// could not be read (the tracklets of that keyframe are run without the cache).
+  using KeyframeHashes = std::vector<std::optional<cues::Hash128>>;
+  std::shared_ptr<const KeyframeHashes> keyframe_hashes(std::int64_t sample, const std::function<KeyframeHashes()>& make);
+
+  const std::string& folder() const { return folder_; }
+  TrackCacheStats stats() const;
+
+ private:
+  std::string folder_;
+  std::array<std::mutex, 64> writers_;  ///< one writer per key stripe (atomic writes share a temporary name per process)
+  std::atomic<std::size_t> hits_{0}, stored_{0}, rejected_{0}, uncacheable_{0};
+  std::mutex memo_mutex_;
+  std::unordered_map<std::int64_t, std::shared_ptr<const KeyframeHashes>> memo_;
+};
+
+}  // namespace sot::runner
