@@ -13,6 +13,7 @@
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 #include "src/cues/mask_source.hpp"
 #include "src/trackers/registry.hpp"
 
@@ -219,6 +220,8 @@ std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view byte
 
 TrackCache::TrackCache(std::string folder) : folder_(std::move(folder)) {
   if (folder_.empty()) throw InputError("", "--track-cache", "empty track cache folder name");
+  if (folder_.size() >= 4096)  // PATH_MAX: no system call would take it
+    throw InputError("", "--track-cache", "folder name longer than 4095 bytes: " + quote_for_error(folder_));
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::exists(folder_, ec) && !fs::is_directory(folder_, ec)) throw InputError(folder_, "", "the track cache must be a folder");

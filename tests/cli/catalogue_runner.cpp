@@ -78,6 +78,35 @@ const AddCases kRunnerCases({
        w.write(w.dir / "f", "x");
      },
      kRun + " --cue-cache {dir}/f", 2, "the cue cache must be a folder"},
+    {"RunTrackCacheIsAFile", "tiny",
+     [](const Workspace& w) {
+       config("{}")(w);
+       w.write(w.dir / "f", "x");
+     },
+     kRun + " --track-cache {dir}/f", 2, "{dir}/f: the track cache must be a folder"},
+    {"RunTrackCacheUnderAFile", "tiny",
+     [](const Workspace& w) {
+       config("{}")(w);
+       w.write(w.dir / "f", "x");
+     },
+     kRun + " --track-cache {dir}/f/cache", 2, "{dir}/f/cache: cannot create the track cache folder: Not a directory"},
+    {"RunTrackCacheEmpty", "tiny", config("{}"), kRun + " --track-cache ''", 2, "--track-cache: empty track cache folder name"},
+    {"RunTrackCacheHugeName", "tiny", config("{}"), kRun + " --track-cache {dir}/" + std::string(5000, 'c'), 2,
+     "--track-cache: folder name longer than 4095 bytes: \""},
+    {"RunTrackCacheComponentTooLong", "tiny", config("{}"), kRun + " --track-cache {dir}/" + std::string(300, 'c'), 2,
+     "cannot create the track cache folder: File name too long"},
+    // A folder the user cannot write: the system's reason before any work (as an unprivileged user).
+    {"RunTrackCacheUnwritable", "tiny",
+     [](const Workspace& w) {
+       config("{}")(w);
+       fs::create_directories(w.dir / "ro");
+       fs::permissions(w.dir / "ro", fs::perms::owner_read | fs::perms::owner_exec | fs::perms::others_read | fs::perms::others_exec);
+       fs::permissions(w.dir, fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
+       fs::permissions(w.dir.parent_path(), fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
+     },
+     kRun + " --track-cache {dir}/ro", 2, "{dir}/ro/.probe: cannot create the output file: Permission denied", true, "", true},
+    {"RunTrackCacheWorks", "tiny", config("{}"), kRun + " --track-cache {dir}/cache", 0, " tracklet x run(s) read from the cache, ",
+     false},
     {"RunThreadsAbsurd", "tiny", config("{}"), kRun + " --threads 5000", 2, "--threads: Value 5000 not in range 0 to 1024"},
     {"RunThreadsNegative", "tiny", config("{}"), kRun + " --threads -3", 2, "--threads"},
     {"RunShardIndexTooLarge", "tiny", config("{}"), kRun + " --shard 3/2", 2, "--shard: expected i/N with 0 <= i < N"},
