@@ -104,6 +104,19 @@ TEST_F(CliTrackCache, ColdAndWarmOnOneAndTwoThreadsGiveTheBytesOfNoCache) {
               std::string::npos)
         << warm.output;
   }
+  // Two processes at once on one empty cache folder: both write every entry (atomically), both
+  // give the same bytes, no temporary file is left.
+  const std::string shared = dir / "shared";
+  spit(dir / "both.json", config.dump(2));
+  const std::string one = kBin + " run --config " + (dir / "both.json") + " --threads 1 --track-cache " + shared + " --out ";
+  const auto both = run_command("(" + one + (dir / "p1") + " >/dev/null 2>&1 & a=$!; " + one + (dir / "p2") +
+                                " >/dev/null 2>&1 & b=$!; wait $a && wait $b)");
+  ASSERT_EQ(both.exit_code, 0) << both.output;
+  EXPECT_EQ(slurp(dir / "p1/predictions.jsonl"), plain.predictions);
+  EXPECT_EQ(slurp(dir / "p2/predictions.jsonl"), plain.predictions);
+  EXPECT_EQ(entries(shared), all);
+  for (const auto& e : fs::recursive_directory_iterator(shared))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }
 
 TEST_F(CliTrackCache, AnotherExperimentReadsOnlyTheRunsItShares) {
