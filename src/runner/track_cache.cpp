@@ -134,7 +134,7 @@ std::vector<std::optional<cues::Hash128>> keyframe_key_parts(const contracts::Fr
   }
   bool readable = true;
   if (points) {
-    // The scan's bytes (measured: hashing is a small part of reading them; src/runner/README.md).
+    // The scan's bytes: 0.77 ms of CPU for a real 34,688-point scan (bench_track_cache), once per keyframe and run.
     try {
       h.add_string(read_file(frame.lidar_path));
     } catch (const InputError&) {
