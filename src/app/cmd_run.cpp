@@ -18,10 +18,28 @@
 namespace {
 
 struct RunCommandOptions {
-  std::string config, dataroot, version, out, shard = "0/1", reference, cue_cache;
+  std::string config, dataroot, version, out, shard = "0/1", reference, cue_cache, masks;
   int threads = 0;
-  bool resume = false, strict = false;
+  bool resume = false, strict = false, masks_given = false;
 };
+
+// `--masks SRC`: every cue variant that reads the dataset's mask files reads SRC instead (real
+// nuScenes has no mask files: a segmentor's COCO results or PNG instance images take their place);
+// its resolution stays, oracle variants stay. run.json records the source as run.
+void replace_mask_files(sot::runner::ExperimentConfig& config, const std::string& text, const std::string& file) {
+  const sot::cues::MaskSource source = sot::cues::MaskSource::parse(text, "--masks");
+  std::size_t replaced = 0;
+  for (sot::runner::CueVariant& v : config.variants) {
+    if (!v.cues || v.masks.kind != sot::cues::MaskSource::Kind::files) continue;
+    const int width = v.masks.width, height = v.masks.height;
+    v.masks = source;
+    v.masks.width = width;
+    v.masks.height = height;
+    ++replaced;
+  }
+  if (replaced == 0)
+    throw sot::InputError(file, "--masks", "no cue variant of the config reads the mask files (masks \"files\"): nothing to replace");
+}
 
 void run(const RunCommandOptions& o) {
   sot::trackers::register_builtin_trackers();
@@ -33,6 +51,7 @@ void run(const RunCommandOptions& o) {
   sot::runner::ExperimentConfig config = sot::runner::read_experiment_config(sot::params::load(o.config), o.config);
   if (!o.dataroot.empty()) config.dataroot = o.dataroot;
   if (!o.version.empty()) config.version = o.version;
+  if (o.masks_given) replace_mask_files(config, o.masks, o.config);
   if (config.dataroot.empty()) throw sot::InputError(o.config, "dataset.dataroot", "not given (set it or pass --dataroot)");
   const std::string out = o.out.empty() ? config.output : o.out;
   sot::app::check_output_path("--out", out);
@@ -75,9 +94,15 @@ const sot::app::RegisterCommand kRun(
           ->capture_default_str();
       sub.add_option("--cue-cache", o->cue_cache,
                      "cue cache folder (src/cues/README.md): cues stored per keyframe and cue configuration, read back by later runs (same results)");
+      CLI::Option* masks = sub.add_option("--masks", o->masks,
+                     "files, oracle, coco:FILE or png:DIR: the mask source of every cue variant that reads the dataset's mask files "
+                     "(e.g. a segmentor's masks on real nuScenes); resolutions and oracle variants stay");
       sub.add_flag("--strict", o->strict, "stop at the first failing tracklet (exit 2) instead of recording it");
       sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference in the reports");
-      sub.callback([o] { run(*o); });
+      sub.callback([o, masks] {
+        o->masks_given = masks->count() > 0;
+        run(*o);
+      });
     });
 
 }  // namespace

@@ -84,8 +84,9 @@ const params::Schema<VariantFields>& variant_schema() {
     params::Schema<VariantFields> v;
     v.field("label", &VariantFields::label, "", "the records' variant name (default cues-off / cues-on)")
         .field("cues", &VariantFields::cues, "", "add the virtual cues to every frame")
-        .field("masks", &VariantFields::masks, "", "mask source: the dataset's mask files or oracle masks from the GT boxes",
-               Check::one_of({"files", "oracle"}))
+        .field("masks", &VariantFields::masks, "",
+               "mask source: the dataset's mask files (files), oracle masks from the GT boxes (oracle), a COCO results file "
+               "(coco:FILE) or PNG instance images (png:DIR)")
         .field("resolution", &VariantFields::resolution, "", "masks at WIDTHxHEIGHT (empty: the images' own)");
     return v;
   }();
@@ -143,7 +144,11 @@ CueVariant read_variant(const Value& v, std::uint64_t seed) {
   c.cues = f.cues;
   c.label = f.label.empty() ? (f.cues ? "cues-on" : "cues-off") : f.label;
   if (!f.label.empty()) check_name(v.at("label"), f.label);
-  c.masks = cues::MaskSource::parse(f.masks, v.path_of("masks"));
+  try {
+    c.masks = cues::MaskSource::parse(f.masks, v.path_of("masks"));
+  } catch (const InputError& e) {
+    throw InputError(e.file().empty() ? v.file() : e.file(), e.where(), e.problem());
+  }
   c.resolution = f.resolution;
   if (!f.resolution.empty()) {
     try {
@@ -232,7 +237,7 @@ nlohmann::json to_json(const ExperimentConfig& c) {
   for (const CueVariant& v : c.variants) {
     nlohmann::json e = {{"label", v.label}, {"cues", v.cues}};
     if (v.cues) {
-      e["masks"] = v.masks.kind == cues::MaskSource::Kind::oracle ? "oracle" : "files";
+      e["masks"] = v.masks.name();
       e["resolution"] = v.resolution;
       e["config"] = cues::to_json(v.config);
     }

@@ -95,6 +95,37 @@ const AddCases kRunnerCases({
     {"RunConfigEmptyOutput", "tiny", config(R"({"output": ""})"), "run --config {dir}/e.json", 2, "output"},
     {"RunResumeNotARunFolder", "tiny", config("{}"), "run --config {dir}/e.json --out {dir} --resume", 2, "run.json: missing"},
     {"RunUnknownReferenceOption", "tiny", config("{}"), kRun + " --reference papers", 2, "--reference"},
+    // --masks SRC replaces the mask files of the cue variants; a config's masks take the same spellings.
+    {"RunConfigUnknownMasks", "tiny", config(R"({"variants": [{"cues": true, "masks": "nosuch"}]})"), kRun, 2,
+     "e.json: variants[0].masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
+    {"RunConfigMasksCocoMissing", "tiny", config(R"({"variants": [{"cues": true, "masks": "coco:nosuch.json"}]})"), kRun, 2,
+     "nosuch.json: cannot open file"},
+    {"RunConfigMasksWrongType", "tiny", config(R"({"variants": [{"cues": true, "masks": 3}]})"), kRun, 2, "variants[0].masks"},
+    {"RunMasksUnknown", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks nosuch", 2,
+     "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
+    {"RunMasksEmpty", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks ''", 2,
+     "--masks: expected files, oracle, coco:FILE or png:DIR, got \"\""},
+    {"RunMasksCocoEmptyName", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:", 2,
+     "--masks: expected a file or folder after \"coco:\""},
+    {"RunMasksCocoMissingFile", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:{dir}/nosuch.json", 2,
+     "{dir}/nosuch.json: cannot open file"},
+    {"RunMasksCocoIsADirectory", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:{dir}", 2, "is a directory"},
+    {"RunMasksCocoEmptyFile", "tiny",
+     [](const Workspace& w) {
+       config(R"({"variants": [{"cues": true}]})")(w);
+       w.write(w.dir / "r.json", "");
+     },
+     kRun + " --masks coco:{dir}/r.json", 2, "{dir}/r.json"},
+    {"RunMasksCocoHugeGarbage", "tiny",
+     [](const Workspace& w) {
+       config(R"({"variants": [{"cues": true}]})")(w);
+       w.write(w.dir / "r.json", std::string(3 << 20, '{'));
+     },
+     kRun + " --masks coco:{dir}/r.json", 2, "{dir}/r.json"},
+    {"RunMasksPngNotAFolder", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks png:{dir}/e.json", 2,
+     "{dir}/e.json: --masks: png: needs a folder of PNG instance images"},
+    {"RunMasksNoVariantReadsMaskFiles", "tiny", config(R"({"variants": [{"cues": false}, {"cues": true, "masks": "oracle"}]})"),
+     kRun + " --masks oracle", 2, "e.json: --masks: no cue variant of the config reads the mask files"},
     {"TrackersUnknownOption", "", {}, "trackers --jsn", 2, "--jsn"},
     {"TrackersLists", "", {}, "trackers", 0, "kalman: constant-velocity Kalman filter", false},
     {"TrackersListNestedParameters", "", {}, "trackers", 0, "  search_region.Car.cell_m = 0.1 [m]", false},

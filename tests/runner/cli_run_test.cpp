@@ -117,6 +117,28 @@ TEST_F(CliRun, CueCacheColdAndWarmGiveTheSameBytes) {
   EXPECT_GT(entries, 10u);
 }
 
+TEST_F(CliRun, MasksOptionReplacesTheMaskFilesOfTheCueVariants) {
+  // `--masks oracle` on the config (mask files) is the same run as the config written with oracle
+  // masks: same predictions (the records' vars and points with cues differ from the mask files'),
+  // and run.json records the source as run.
+  std::string text = config_text(SOTBENCH_TINY_ROOT);
+  const std::string from = R"("masks": "files")";
+  ASSERT_NE(text.find(from), std::string::npos);
+  const std::string oracle_config = *dir / "oracle.json";
+  spit(oracle_config, text.replace(text.find(from), from.size(), R"("masks": "oracle")"));
+  const std::string by_config = *dir / "oracle-config", by_option = *dir / "oracle-option";
+  auto r = run_command(kBin + " run --config " + oracle_config + " --out " + by_config + " --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run_command(run("--out " + by_option + " --threads 2 --masks oracle"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(same_bytes(by_option + "/predictions.jsonl", by_config + "/predictions.jsonl"));
+  EXPECT_NE(slurp(by_option + "/predictions.jsonl"), slurp(single + "/predictions.jsonl"));
+  EXPECT_NE(slurp(by_option + "/predictions.jsonl").find(R"("masks":"oracle")"), std::string::npos);
+  const auto header = nlohmann::json::parse(slurp(by_option + "/run.json"));
+  EXPECT_EQ(header["config"]["variants"][1]["masks"], "oracle");
+  EXPECT_EQ(header["config"], nlohmann::json::parse(slurp(by_config + "/run.json"))["config"]);
+}
+
 TEST_F(CliRun, ResumeAfterSigkillGivesTheSameBytes) {
   const std::string out = *dir / "killed";
   const std::size_t total = nlohmann::json::parse(slurp(single + "/run.json"))["tracklets"].get<std::size_t>();
