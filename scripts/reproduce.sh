@@ -1,0 +1,357 @@
+#!/usr/bin/env bash
+# The main command: reproduce the paper's experiments on the embedded dataset (or a real nuScenes).
+#
+#   bash scripts/reproduce.sh [--preset mini|val] [--dataroot D --version V] [--masks SRC]
+#                             [--threads N] [--only NAME...] [--out DIR]
+#
+# Steps: build sotbench (Release, build/, ccache if present) when needed; generate the preset's
+# dataset when absent (mini: data/synth-mini-seed0, val: data/synth-val-seed0); when an experiment
+# names learned-tracker weights that results/weights/ lacks, generate the `train` preset
+# (data/train, seed 1) and run those trainings (configs/train/NAME.json; about 1 h for all four);
+# the protocol fingerprint; every experiment config configs/experiments/paper/*.json in name order
+# (`sotbench run --reference paper`, a shared cue cache, run folders under runs/<preset>/), each
+# report copied to results/<preset>/<name>/; the paper's Fig. 1 (`sotbench stats`:
+# results/<preset>/fig1.{png,json,md}); the depth associations' quality (`sotbench cue-quality`,
+# generated data only); then every experiment's main table (with the paper's rows) on stdout.
+#
+# Environment: BUILD_DIR (default build), DATA_DIR (default data), PAPER_CONFIGS (default
+# configs/experiments/paper: the folder whose *.json are run).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+usage() {
+  cat <<'EOF'
+usage: bash scripts/reproduce.sh [--preset mini|val] [--dataroot D --version V] [--masks SRC]
+                                 [--threads N] [--only NAME...] [--out DIR]
+
+Reproduces the paper's tables: builds sotbench if needed, generates the dataset if absent, trains
+the learned trackers whose weights results/weights/ lacks (about 1 h for all four), runs every
+experiment config configs/experiments/paper/*.json and prints each main table beside the paper's.
+
+  --preset mini|val     the embedded dataset (default mini: data/synth-mini-seed0, about 10 min
+                        on 2 cores; val: data/synth-val-seed0, 150 scenes)
+  --dataroot D          a nuScenes dataroot instead of a preset (with --version)
+  --version V           its version folder (e.g. v1.0-trainval)
+  --masks SRC           coco:FILE or png:DIR (a segmentor's masks), files or oracle: the mask
+                        source of every cue variant that reads mask files; needed on real
+                        nuScenes, which has no mask files
+  --threads N           threads of every step (0 = all cores; results do not depend on it)
+  --only NAME...        run only these experiments (configs/experiments/paper/NAME.json)
+  --out DIR             where the reports go (default results/<preset>, or results/nuscenes
+                        with --dataroot)
+  -h, --help            this text
+
+Outputs: results/<preset>/<name>/{report.md,tables.tex,results.csv,results.json,*.png} per
+experiment, results/<preset>/fig1.{png,json,md}, fingerprint.json, generation_report.json,
+associations.json; run folders (predictions) under runs/<preset>/.
+EOF
+}
+
+fail() {  # one clear line, exit 2 (as sotbench's usage errors)
+  echo "reproduce.sh: error: $*" >&2
+  exit 2
+}
+
+# ---- options (all checked before anything is built or run) ----
+preset="" dataroot="" version="" masks="" masks_given=0 threads=0 out=""
+only=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -h|--help) usage; exit 0 ;;
+    --preset|--dataroot|--version|--masks|--threads|--out)
+      if [ $# -lt 2 ] || [ -z "$2" ]; then fail "$1 needs a value"; fi
+      case "$1" in
+        --preset) preset=$2 ;;
+        --dataroot) dataroot=$2 ;;
+        --version) version=$2 ;;
+        --masks) masks=$2; masks_given=1 ;;
+        --threads) threads=$2 ;;
+        --out) out=$2 ;;
+      esac
+      shift 2 ;;
+    --only)
+      shift
+      if [ $# -eq 0 ] || [ "${1#--}" != "$1" ]; then fail "--only needs at least one experiment name"; fi
+      while [ $# -gt 0 ] && [ "${1#--}" = "$1" ]; do only+=("${1%.json}"); shift; done ;;
+    *) fail "unknown option '${1:0:80}' (see --help)" ;;
+  esac
+done
+
+if [ -n "$dataroot" ] || [ -n "$version" ]; then
+  [ -z "$preset" ] || fail "--preset and --dataroot exclude each other"
+  [ -n "$dataroot" ] || fail "--version needs --dataroot"
+  [ -n "$version" ] || fail "--dataroot needs --version (e.g. v1.0-trainval)"
+  [ -d "$dataroot" ] || fail "--dataroot '$dataroot': no such folder"
+  [ -d "$dataroot/$version" ] || fail "--version '$version': no folder $dataroot/$version"
+  # Real nuScenes has no mask files (generated datasets have masks/): the cues need --masks.
+  if [ $masks_given -eq 0 ] && [ ! -d "$dataroot/masks" ]; then
+    fail "$dataroot has no mask files (masks/): give --masks coco:FILE or png:DIR (a segmentor's masks), or --masks oracle"
+  fi
+  label=nuscenes
+  generated=0
+else
+  preset=${preset:-mini}
+  case "$preset" in
+    mini|val) ;;
+    *) fail "--preset '${preset:0:80}': expected mini or val" ;;
+  esac
+  dataroot=${DATA_DIR:-data}/synth-${preset}-seed0
+  version=v1.0-synth-${preset}
+  label=$preset
+  generated=1
+fi
+if [ $masks_given -eq 1 ]; then
+  case "$masks" in
+    files|oracle) ;;
+    coco:?*) [ -f "${masks#coco:}" ] || fail "--masks $masks: no such file" ;;
+    png:?*) [ -d "${masks#png:}" ] || fail "--masks $masks: no such folder" ;;
+    *) fail "--masks '${masks:0:80}': expected coco:FILE, png:DIR, files or oracle" ;;
+  esac
+fi
+if ! [[ "$threads" =~ ^[0-9]{1,4}$ ]] || [ "$threads" -gt 1024 ]; then fail "--threads '${threads:0:80}': expected 0..1024"; fi
+out=${out:-results/$label}
+if [ -e "$out" ] && [ ! -d "$out" ]; then fail "--out '${out:0:80}': not a folder"; fi
+runs=runs/$label
+configs_dir=${PAPER_CONFIGS:-configs/experiments/paper}
+
+shopt -s nullglob
+all_configs=("$configs_dir"/*.json)
+shopt -u nullglob
+[ ${#all_configs[@]} -gt 0 ] || fail "no experiment configs in $configs_dir/"
+configs=()
+if [ ${#only[@]} -eq 0 ]; then
+  configs=("${all_configs[@]}")
+else
+  for name in "${only[@]}"; do
+    [ -f "$configs_dir/$name.json" ] || fail "--only $name: no $configs_dir/$name.json (have: $(basename -a "${all_configs[@]}" | sed 's/\.json$//' | tr '\n' ' '))"
+    configs+=("$configs_dir/$name.json")
+  done
+fi
+command -v python3 >/dev/null 2>&1 || fail "python3 is needed (scripts/setup.sh installs it)"
+
+# ---- helpers ----
+build=${BUILD_DIR:-build}
+sotbench=$build/src/app/sotbench
+start=$SECONDS
+hms() { printf '%dm%02ds' $(($1 / 60)) $(($1 % 60)); }
+
+# The learned-tracker weights the selected configs name that do not exist yet (one per line).
+missing_weights() {
+  python3 - "$@" <<'EOF'
+import json, os, sys
+missing = []
+for path in sys.argv[1:]:
+    try:
+        with open(path) as f:
+            trackers = json.load(f).get("trackers", [])
+        names = [t.get("params", {}).get("weights", "") for t in trackers]
+    except (OSError, ValueError, AttributeError):
+        continue  # `sotbench run` reports the bad config, naming the file and the key
+    for w in names:
+        if isinstance(w, str) and w and not os.path.exists(w) and w not in missing:
+            missing.append(w)
+print("\n".join(missing))
+EOF
+}
+
+# The work of each config in tracklet frames x runs (trackers x variants), from the fingerprint.
+config_weights() {
+  python3 - "$1" "${@:2}" <<'EOF'
+import json, sys
+with open(sys.argv[1]) as f:
+    frames = {c["category"]: c["frames"] for c in json.load(f)["categories"]}
+for path in sys.argv[2:]:
+    try:
+        with open(path) as f:
+            c = json.load(f)
+        cats = [x for x in c.get("categories", []) if x != "all"] or list(frames)
+        runs = len(c.get("trackers", [])) * max(1, len(c.get("variants", [])))
+        print(sum(frames.get(x, 0) for x in cats) * runs)
+    except (OSError, ValueError, AttributeError, TypeError):
+        print(0)
+EOF
+}
+
+# Copies a file atomically (a reader never sees half of it).
+install_file() {
+  cp "$1" "$2.tmp.$$"
+  mv "$2.tmp.$$" "$2"
+}
+
+# The main table of a report: its first section after the fingerprint and the notes.
+main_table() {
+  awk '/^## / { if (done) exit; if ($0 != "## Protocol fingerprint" && $0 != "## Notes") { show = 1; done = 1 } else show = 0 }
+       show' "$1"
+}
+
+# ---- the plan ----
+mapfile -t weights_needed < <(missing_weights "${configs[@]}")
+trainings=()
+for w in "${weights_needed[@]}"; do
+  [ -n "$w" ] || continue
+  name=$(basename "$(dirname "$w")")
+  if [ "$w" != "results/weights/$name/weights.pt" ] || [ ! -f "configs/train/$name.json" ]; then
+    fail "an experiment names the weights $w, which do not exist, and no configs/train/<name>.json makes them"
+  fi
+  trainings+=("$name")
+done
+steps=(build dataset)
+if [ ${#trainings[@]} -gt 0 ]; then
+  steps+=("training data")
+  for t in "${trainings[@]}"; do steps+=("train $t"); done
+fi
+steps+=(fingerprint)
+for c in "${configs[@]}"; do steps+=("$(basename "$c" .json)"); done
+steps+=("Fig. 1 (stats)")
+# The cue quality needs mask files that name their annotation: generated data, its own masks.
+quality=0
+if [ -d "$dataroot/masks" ] && { [ $masks_given -eq 0 ] || [ "$masks" = files ]; }; then
+  quality=1
+  steps+=("cue quality")
+fi
+total=${#steps[@]}
+step=0
+done_work=0 done_seconds=0 left_work=0
+begin_step() {
+  step=$((step + 1))
+  local eta=""
+  if [ "$done_work" -gt 0 ] && [ "$left_work" -gt 0 ] && [ "$done_seconds" -gt 0 ]; then
+    eta=", ETA of the experiments $(hms $((left_work * done_seconds / done_work)))"
+  fi
+  echo "step $step/$total: ${steps[$((step - 1))]} (elapsed $(hms $((SECONDS - start)))$eta)"
+}
+
+echo "reproduce: $label ($dataroot, $version), ${#configs[@]} experiment(s), reports into $out/, run folders in $runs/"
+
+# ---- build ----
+begin_step
+launcher=()
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+if [ ! -f "$build/build.ninja" ]; then
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" >/dev/null
+fi
+cmake --build "$build" --target sotbench -j"$(nproc)"
+
+# ---- dataset ----
+begin_step
+if [ $generated -eq 1 ]; then
+  if [ -f "$dataroot/generation_report.json" ] && [ -d "$dataroot/$version" ]; then
+    echo "$dataroot: already generated (generation is deterministic; remove it to regenerate)"
+  else
+    rm -rf "$dataroot"
+    images=()
+    if [ "$preset" = val ]; then
+      echo "generating the val preset without JPEGs (150 scenes: about 10 min on 2 cores)"
+      images=(--no-images)
+    fi
+    "$sotbench" generate --preset "$preset" --seed 0 "${images[@]}" --threads "$threads" --out "$dataroot"
+  fi
+else
+  echo "$dataroot/$version: a nuScenes dataroot (not generated)"
+fi
+
+# ---- trainings (only the missing weights) ----
+if [ ${#trainings[@]} -gt 0 ]; then
+  begin_step
+  echo "missing weights: ${trainings[*]}; training them (the four together take about 1 h on 2 cores)"
+  train_data=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["data"]["dataroot"])' "configs/train/${trainings[0]}.json")
+  if [ -f "$train_data/generation_report.json" ]; then
+    echo "$train_data: already generated"
+  else
+    rm -rf "$train_data"
+    "$sotbench" generate --preset train --seed 1 --threads "$threads" --out "$train_data"
+  fi
+  for t in "${trainings[@]}"; do
+    begin_step
+    train_out=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["out"])' "configs/train/$t.json")
+    if [ ! -f "$train_out/weights.pt" ]; then
+      resume=()
+      if [ -f "$train_out/checkpoint.pt" ]; then resume=(--resume); fi
+      mkdir -p "$train_out"
+      "$sotbench" train --config "configs/train/$t.json" "${resume[@]}" 2>&1 | tee "$train_out/train.log.partial"
+      mv "$train_out/train.log.partial" "$train_out/train.log"
+    fi
+    mkdir -p "results/weights/$t"
+    for f in loss.csv loss.png config.json train.log weights.pt; do  # weights.pt last: its presence means complete
+      if [ -f "$train_out/$f" ]; then install_file "$train_out/$f" "results/weights/$t/$f"; fi
+    done
+  done
+fi
+
+# ---- fingerprint ----
+begin_step
+mkdir -p "$out" "$runs"
+if [ -f "$dataroot/generation_report.json" ]; then install_file "$dataroot/generation_report.json" "$out/generation_report.json"; fi
+"$sotbench" tracklets --dataroot "$dataroot" --version "$version" --split val --threads "$threads" --json "$out/fingerprint.json"
+mapfile -t work < <(config_weights "$out/fingerprint.json" "${configs[@]}")
+[ ${#work[@]} -eq ${#configs[@]} ] || fail "cannot read $out/fingerprint.json"
+for w in "${work[@]}"; do left_work=$((left_work + w)); done
+
+# ---- experiments ----
+run_args=(--dataroot "$dataroot" --version "$version" --threads "$threads" --cue-cache "$runs/cue-cache" --reference paper)
+if [ $masks_given -eq 1 ]; then run_args+=(--masks "$masks"); fi
+for i in "${!configs[@]}"; do
+  config=${configs[$i]}
+  name=$(basename "$config" .json)
+  begin_step
+  t0=$SECONDS
+  folder=$runs/$name
+  resume=()
+  if [ -f "$folder/run.json" ]; then resume=(--resume); fi  # continue a killed run (same final bytes)
+  if ! "$sotbench" run --config "$config" --out "$folder" "${resume[@]}" "${run_args[@]}" > "$runs/$name.log"; then
+    if [ ${#resume[@]} -gt 0 ] && grep -q "holds another run" "$runs/$name.log" 2>/dev/null; then
+      echo "$folder holds a run of another config: running afresh"
+      rm -rf "$folder"
+      "$sotbench" run --config "$config" --out "$folder" "${run_args[@]}" > "$runs/$name.log"
+    else
+      cat "$runs/$name.log"
+      fail "step $step/$total: $name failed (log: $runs/$name.log)"
+    fi
+  fi
+  grep '^run: ' "$runs/$name.log" || true
+  staging=$out/$name.partial-$$
+  rm -rf "$staging"
+  mkdir -p "$staging"
+  for f in "$folder"/report/report.md "$folder"/report/tables.tex "$folder"/report/results.csv "$folder"/report/results.json "$folder"/report/*.png; do
+    if [ -f "$f" ]; then cp "$f" "$staging/"; fi
+  done
+  rm -rf "${out:?}/$name"
+  mv "$staging" "$out/$name"
+  done_work=$((done_work + work[i]))
+  left_work=$((left_work - work[i]))
+  done_seconds=$((done_seconds + SECONDS - t0))
+done
+
+# ---- Fig. 1 ----
+begin_step
+fig_masks=files
+if [ $masks_given -eq 1 ]; then fig_masks=$masks; fi
+staging=$out/fig1.partial-$$
+rm -rf "$staging"
+mkdir -p "$staging"
+"$sotbench" stats --dataroot "$dataroot" --version "$version" --split val --cues default --masks "$fig_masks" --threads "$threads" \
+  --png "$staging/fig1.png" --json "$staging/fig1.json" > "$staging/stats.out"
+grep -v '^wrote ' "$staging/stats.out" > "$staging/fig1.md" || true
+rm "$staging/stats.out"
+for f in png json md; do mv "$staging/fig1.$f" "$out/fig1.$f"; done
+rmdir "$staging"
+cat "$out/fig1.md"
+
+# ---- depth associations (the masks name their annotation only in generated mask files) ----
+if [ $quality -eq 1 ]; then
+  begin_step
+  "$sotbench" cue-quality --dataroot "$dataroot" --version "$version" --split val --masks files oracle --threads "$threads" \
+    --json "$out/associations.json"
+fi
+
+# ---- the tables ----
+echo
+echo "== the main tables (ours beside the paper's; every table in $out/<name>/report.md) =="
+for config in "${configs[@]}"; do
+  name=$(basename "$config" .json)
+  echo
+  echo "### $name ($out/$name/report.md)"
+  main_table "$out/$name/report.md"
+done
+echo "reproduce: done in $(hms $((SECONDS - start)))"

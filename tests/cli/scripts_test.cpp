@@ -1,0 +1,119 @@
+// scripts/reproduce.sh and scripts/bench.sh: --help, and every bad flag is one error line and exit
+// code 2 before anything is built or run; the scripts are shellcheck-clean when shellcheck is
+// installed (scripts/setup.sh installs it).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "tests/support/run_command.hpp"
+#include "tests/support/scratch_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sot::testing::run_command;
+
+// The checkout: tests/data's grandparent.
+const fs::path kSource = fs::path(SOTBENCH_TEST_DATA).parent_path().parent_path();
+
+std::string script(const std::string& name) { return "bash " + (kSource / "scripts" / name).string(); }
+
+struct BadFlag {
+  std::string name, args, message;
+};
+
+void PrintTo(const BadFlag& c, std::ostream* os) { *os << c.name; }
+
+/// A scratch folder: `configs/` with one experiment config a.json (never run: every case fails
+/// first), `empty/`, a dataroot `root/` with a version folder and no masks, and a file `f`.
+struct Scratch {
+  sot::testing::ScratchDir dir{"scripts"};
+  Scratch() {
+    const fs::path root(dir.str());
+    fs::create_directories(root / "configs");
+    fs::create_directories(root / "empty");
+    fs::create_directories(root / "root" / "v1.0-x");
+    std::ofstream(root / "configs" / "a.json") << "{}";
+    std::ofstream(root / "f") << "x";
+  }
+  std::string substitute(std::string text) const {
+    for (std::size_t at; (at = text.find("{dir}")) != std::string::npos;) text.replace(at, 5, dir.str());
+    return text;
+  }
+};
+
+class ReproduceBadFlag : public ::testing::TestWithParam<BadFlag> {};
+
+TEST_P(ReproduceBadFlag, IsOneErrorLineAndExitCode2) {
+  const Scratch s;
+  const auto r = run_command("PAPER_CONFIGS=" + s.dir.str() + "/configs " + script("reproduce.sh") + " " + s.substitute(GetParam().args));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("reproduce.sh: error: " + s.substitute(GetParam().message)), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << "one line: " << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ReproduceBadFlag,
+    ::testing::Values(BadFlag{"UnknownOption", "--bogus", "unknown option '--bogus' (see --help)"},
+                      BadFlag{"UnknownPreset", "--preset huge", "--preset 'huge': expected mini or val"},
+                      BadFlag{"PresetWithoutValue", "--preset", "--preset needs a value"},
+                      BadFlag{"EmptyOut", "--out ''", "--out needs a value"},
+                      BadFlag{"MissingDataroot", "--dataroot {dir}/nosuch --version v1.0-trainval", "--dataroot '{dir}/nosuch': no such folder"},
+                      BadFlag{"DatarootWithoutVersion", "--dataroot {dir}/root", "--dataroot needs --version"},
+                      BadFlag{"VersionWithoutDataroot", "--version v1.0-x", "--version needs --dataroot"},
+                      BadFlag{"MissingVersionFolder", "--dataroot {dir}/root --version v1.0-trainval",
+                              "--version 'v1.0-trainval': no folder {dir}/root/v1.0-trainval"},
+                      BadFlag{"RealDataWithoutMasks", "--dataroot {dir}/root --version v1.0-x", "has no mask files (masks/): give --masks"},
+                      BadFlag{"PresetAndDataroot", "--preset mini --dataroot {dir}/root --version v1.0-x", "--preset and --dataroot exclude"},
+                      BadFlag{"NegativeThreads", "--threads -1", "--threads '-1': expected 0..1024"},
+                      BadFlag{"HugeThreads", "--threads 99999999999999999999", "--threads '99999999999999999999': expected 0..1024"},
+                      BadFlag{"ThreadsNotANumber", "--threads two", "--threads 'two': expected 0..1024"},
+                      BadFlag{"OnlyWithoutNames", "--only --threads 1", "--only needs at least one experiment name"},
+                      BadFlag{"OnlyUnknownExperiment", "--only a nosuch", "--only nosuch: no {dir}/configs/nosuch.json (have: a )"},
+                      BadFlag{"UnknownMasks", "--masks weird", "--masks 'weird': expected coco:FILE, png:DIR, files or oracle"},
+                      BadFlag{"MasksCocoMissing", "--masks coco:{dir}/nosuch.json", "--masks coco:{dir}/nosuch.json: no such file"},
+                      BadFlag{"MasksPngNotAFolder", "--masks png:{dir}/f", "--masks png:{dir}/f: no such folder"},
+                      BadFlag{"OutIsAFile", "--out {dir}/f", "--out '{dir}/f': not a folder"}),
+    [](const ::testing::TestParamInfo<BadFlag>& info) { return info.param.name; });
+
+TEST(Reproduce, NoExperimentConfigsIsAnError) {
+  const Scratch s;
+  const auto r = run_command("PAPER_CONFIGS=" + s.dir.str() + "/empty " + script("reproduce.sh"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no experiment configs in " + s.dir.str() + "/empty/"), std::string::npos) << r.output;
+}
+
+TEST(Reproduce, HelpNamesEveryFlag) {
+  const auto r = run_command(script("reproduce.sh") + " --help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* flag : {"--preset mini|val", "--dataroot D", "--version V", "--masks SRC", "--threads N", "--only NAME", "--out DIR"})
+    EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
+}
+
+TEST(Bench, HelpAndBadFlags) {
+  const Scratch s;
+  auto r = run_command(script("bench.sh") + " --help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--skip-slow"), std::string::npos) << r.output;
+  const std::pair<std::string, std::string> cases[] = {
+      {"--bogus", "unknown option '--bogus' (see --help)"},
+      {"--preset huge", "--preset 'huge': expected val or mini"},
+      {"--preset", "--preset needs a value"},
+      {"--out " + s.dir.str(), "--out '" + s.dir.str() + "': is a folder"},
+  };
+  for (const auto& [args, message] : cases) {
+    r = run_command(script("bench.sh") + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find("bench.sh: error: " + message), std::string::npos) << args << ": " << r.output;
+  }
+}
+
+TEST(Scripts, ShellcheckClean) {
+  if (run_command("command -v shellcheck").exit_code != 0) GTEST_SKIP() << "shellcheck not installed";
+  const auto r = run_command("cd " + kSource.string() + " && shellcheck scripts/reproduce.sh scripts/bench.sh scripts/main.sh");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+}  // namespace
