@@ -227,7 +227,7 @@ EOF
     timed "sotbench train $model, 10 steps x 64 pairs" \
       "sotbench train --config F ($model, $preset val split, max_pairs 640, max_steps 10, threads 1)" \
       "$sotbench" train --config "$work/train-$model.json"
-    echo "    $model: $(tr '\r' '\n' < "$work/$n.log" | grep -i 'pairs/s' | tail -n 1)" >> "$work/train-lines"
+    echo "    $model: $(tr '\r' '\n' < "$work/$n.log" | grep '^trained ' | tail -n 1 || true)" >> "$work/train-lines"
   done
 else
   echo "| sotbench train | - | not built with libtorch | | |" >> "$rows"
@@ -236,12 +236,12 @@ table_end
 {
   if [ -f "$work/train-lines" ]; then
     echo
-    echo "The trainings' last progress lines:"
+    echo "The short trainings' summary lines:"
     echo
     cat "$work/train-lines"
   fi
   echo
-  echo "The shipped trainings (results/weights/NAME/train.log, last progress line; configs/train/NAME.json):"
+  echo "The shipped trainings (the summary line of results/weights/NAME/train.log; configs/train/NAME.json):"
   echo
   shopt -s nullglob
   logs=(results/weights/*/train.log)
@@ -250,7 +250,9 @@ table_end
     echo "    no results/weights/*/train.log yet"
   else
     for log in "${logs[@]}"; do
-      echo "    $(basename "$(dirname "$log")"): $(tr '\r' '\n' < "$log" | grep -v '^[[:space:]]*$' | tail -n 1)"
+      summary=$(tr '\r' '\n' < "$log" | grep '^trained ' | tail -n 1 || true)
+      if [ -z "$summary" ]; then summary=$(tr '\r' '\n' < "$log" | grep -v '^[[:space:]]*$' | tail -n 1 || true); fi
+      echo "    $(basename "$(dirname "$log")"): $summary"
     done
   fi
 } >> "$md"

@@ -2,7 +2,7 @@
 # The main command: reproduce the paper's experiments on the embedded dataset (or a real nuScenes).
 #
 #   bash scripts/reproduce.sh [--preset mini|val] [--dataroot D --version V] [--masks SRC]
-#                             [--threads N] [--only NAME...] [--out DIR]
+#                             [--threads N] [--only NAME...] [--out DIR] [--resume]
 #
 # Steps: build sotbench (Release, build/, ccache if present) when needed; generate the preset's
 # dataset when absent (mini: data/synth-mini-seed0, val: data/synth-val-seed0); when an experiment
@@ -22,7 +22,7 @@ cd "$(dirname "$0")/.."
 usage() {
   cat <<'EOF'
 usage: bash scripts/reproduce.sh [--preset mini|val] [--dataroot D --version V] [--masks SRC]
-                                 [--threads N] [--only NAME...] [--out DIR]
+                                 [--threads N] [--only NAME...] [--out DIR] [--resume]
 
 Reproduces the paper's tables: builds sotbench if needed, generates the dataset if absent, trains
 the learned trackers whose weights results/weights/ lacks (about 1 h for all four), runs every
@@ -39,6 +39,8 @@ experiment config configs/experiments/paper/*.json and prints each main table be
   --only NAME...        run only these experiments (configs/experiments/paper/NAME.json)
   --out DIR             where the reports go (default results/<preset>, or results/nuscenes
                         with --dataroot)
+  --resume              continue the run folders of a killed reproduction (same build and
+                        configs); without it every experiment runs afresh
   -h, --help            this text
 
 Outputs: results/<preset>/<name>/{report.md,tables.tex,results.csv,results.json,*.png} per
@@ -53,11 +55,12 @@ fail() {  # one clear line, exit 2 (as sotbench's usage errors)
 }
 
 # ---- options (all checked before anything is built or run) ----
-preset="" dataroot="" version="" masks="" masks_given=0 threads=0 out=""
+preset="" dataroot="" version="" masks="" masks_given=0 threads=0 out="" resume_runs=0
 only=()
 while [ $# -gt 0 ]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
+    --resume) resume_runs=1; shift ;;
     --preset|--dataroot|--version|--masks|--threads|--out)
       if [ $# -lt 2 ] || [ -z "$2" ]; then fail "$1 needs a value"; fi
       case "$1" in
@@ -297,17 +300,17 @@ for i in "${!configs[@]}"; do
   begin_step
   t0=$SECONDS
   folder=$runs/$name
+  # A fresh run folder each time (a finished one may come from an older build); --resume continues
+  # a killed run (same final bytes as an uninterrupted one).
   resume=()
-  if [ -f "$folder/run.json" ]; then resume=(--resume); fi  # continue a killed run (same final bytes)
+  if [ $resume_runs -eq 1 ] && [ -f "$folder/run.json" ]; then
+    resume=(--resume)
+  else
+    rm -rf "$folder"
+  fi
   if ! "$sotbench" run --config "$config" --out "$folder" "${resume[@]}" "${run_args[@]}" > "$runs/$name.log"; then
-    if [ ${#resume[@]} -gt 0 ] && grep -q "holds another run" "$runs/$name.log" 2>/dev/null; then
-      echo "$folder holds a run of another config: running afresh"
-      rm -rf "$folder"
-      "$sotbench" run --config "$config" --out "$folder" "${run_args[@]}" > "$runs/$name.log"
-    else
-      cat "$runs/$name.log"
-      fail "step $step/$total: $name failed (log: $runs/$name.log)"
-    fi
+    cat "$runs/$name.log"
+    fail "step $step/$total: $name failed (log: $runs/$name.log)"
   fi
   grep '^run: ' "$runs/$name.log" || true
   staging=$out/$name.partial-$$

@@ -65,7 +65,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFlag{"VersionWithoutDataroot", "--version v1.0-x", "--version needs --dataroot"},
                       BadFlag{"MissingVersionFolder", "--dataroot {dir}/root --version v1.0-trainval",
                               "--version 'v1.0-trainval': no folder {dir}/root/v1.0-trainval"},
-                      BadFlag{"RealDataWithoutMasks", "--dataroot {dir}/root --version v1.0-x", "has no mask files (masks/): give --masks"},
+                      BadFlag{"RealDataWithoutMasks", "--dataroot {dir}/root --version v1.0-x", "{dir}/root has no mask files (masks/): give --masks"},
                       BadFlag{"PresetAndDataroot", "--preset mini --dataroot {dir}/root --version v1.0-x", "--preset and --dataroot exclude"},
                       BadFlag{"NegativeThreads", "--threads -1", "--threads '-1': expected 0..1024"},
                       BadFlag{"HugeThreads", "--threads 99999999999999999999", "--threads '99999999999999999999': expected 0..1024"},
@@ -76,7 +76,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFlag{"MasksCocoMissing", "--masks coco:{dir}/nosuch.json", "--masks coco:{dir}/nosuch.json: no such file"},
                       BadFlag{"MasksPngNotAFolder", "--masks png:{dir}/f", "--masks png:{dir}/f: no such folder"},
                       BadFlag{"OutIsAFile", "--out {dir}/f", "--out '{dir}/f': not a folder"}),
-    [](const ::testing::TestParamInfo<BadFlag>& info) { return info.param.name; });
+    [](const ::testing::TestParamInfo<BadFlag>& p) { return p.param.name; });
 
 TEST(Reproduce, NoExperimentConfigsIsAnError) {
   const Scratch s;
