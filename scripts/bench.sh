@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Whole-run benchmarks and the Google Benchmark programs -> results/benchmarks.md.
 #
-#   bash scripts/bench.sh [--preset val|mini] [--skip-slow] [--out FILE]
+#   bash scripts/bench.sh [--preset val|mini] [--dataroot D] [--skip-slow] [--out FILE]
 #
 # Runs every Google Benchmark program (build/tests/bench_*, short --benchmark_min_time) and the
 # whole runs under /usr/bin/time -v (wall, CPU, peak RSS): the table reader on the trainval-meta
@@ -18,13 +18,15 @@ cd "$(dirname "$0")/.."
 
 usage() {
   cat <<'EOF'
-usage: bash scripts/bench.sh [--preset val|mini] [--skip-slow] [--out FILE]
+usage: bash scripts/bench.sh [--preset val|mini] [--dataroot D] [--skip-slow] [--out FILE]
 
 Runs the Google Benchmark programs and the whole-run measurements (wall, CPU, peak RSS) and writes
 FILE (default results/benchmarks.md) with the machine and, per number, the command that made it.
 
   --preset val|mini   dataset of the whole runs (default val: data/synth-val-seed0, generated
                       without JPEGs if absent, about 10 min; mini: data/synth-mini-seed0)
+  --dataroot D        the preset's dataset elsewhere (generated with sotbench generate --preset P
+                      --seed 0; generated there if absent)
   --skip-slow         leave out the trainval-meta reader (its tables take ~13 min to generate)
                       and bench_tables' trainval scale
   --out FILE          the Markdown file to write (default results/benchmarks.md)
@@ -36,14 +38,18 @@ fail() {
   exit 2
 }
 
-preset=val skip_slow=0 out=results/benchmarks.md
+preset=val skip_slow=0 out=results/benchmarks.md dataroot=""
 while [ $# -gt 0 ]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
     --skip-slow) skip_slow=1; shift ;;
-    --preset|--out)
+    --preset|--out|--dataroot)
       if [ $# -lt 2 ] || [ -z "$2" ]; then fail "$1 needs a value"; fi
-      if [ "$1" = --preset ]; then preset=$2; else out=$2; fi
+      case "$1" in
+        --preset) preset=$2 ;;
+        --out) out=$2 ;;
+        --dataroot) dataroot=$2 ;;
+      esac
       shift 2 ;;
     *) fail "unknown option '${1:0:80}' (see --help)" ;;
   esac
@@ -53,6 +59,7 @@ case "$preset" in
   *) fail "--preset '${preset:0:80}': expected val or mini" ;;
 esac
 if [ -d "$out" ]; then fail "--out '${out:0:80}': is a folder"; fi
+if [ -e "$dataroot" ] && [ ! -d "$dataroot" ]; then fail "--dataroot '${dataroot:0:80}': not a folder"; fi
 [ -x /usr/bin/time ] || fail "/usr/bin/time is needed (Debian package time)"
 command -v python3 >/dev/null 2>&1 || fail "python3 is needed (scripts/setup.sh installs it)"
 min_time=${MIN_TIME:-0.1}
@@ -60,7 +67,7 @@ min_time=${MIN_TIME:-0.1}
 build=${BUILD_DIR:-build}
 data=${DATA_DIR:-data}
 sotbench=$build/src/app/sotbench
-dataroot=$data/synth-$preset-seed0
+dataroot=${dataroot:-$data/synth-$preset-seed0}
 version=v1.0-synth-$preset
 meta=$data/synth-trainval-meta-seed0
 work=$(mktemp -d "${TMPDIR:-/tmp}/sotbench-bench.XXXXXX")
@@ -83,7 +90,9 @@ echo "== datasets =="
 if [ -f "$dataroot/generation_report.json" ] && [ -d "$dataroot/$version" ]; then
   echo "$dataroot: already generated"
 else
-  rm -rf "$dataroot"
+  if [ -n "$(ls -A "$dataroot" 2>/dev/null)" ]; then
+    fail "$dataroot holds no complete $preset dataset (no generation_report.json or $version/): remove it to generate it there"
+  fi
   images=()
   if [ "$preset" = val ]; then images=(--no-images); echo "generating the val preset (about 10 min on 2 cores)"; fi
   "$sotbench" generate --preset "$preset" --seed 0 "${images[@]}" --out "$dataroot" >/dev/null

@@ -102,6 +102,8 @@ TEST(Bench, HelpAndBadFlags) {
       {"--preset huge", "--preset 'huge': expected val or mini"},
       {"--preset", "--preset needs a value"},
       {"--out " + s.dir.str(), "--out '" + s.dir.str() + "': is a folder"},
+      {"--dataroot " + s.dir.str() + "/f", "--dataroot '" + s.dir.str() + "/f': not a folder"},
+      {"--dataroot", "--dataroot needs a value"},
   };
   for (const auto& [args, message] : cases) {
     r = run_command(script("bench.sh") + " " + args);
