@@ -271,27 +271,29 @@ table_end
   echo
   echo "## Google Benchmark programs"
   echo
-  echo "Each program in tests/benchmarks, run as \`$build/tests/NAME --benchmark_min_time=$min_time\` (environment and filter as shown); times per iteration."
+  echo "Each program in tests/benchmarks, run in the build folder as \`tests/NAME --benchmark_min_time=$min_time\` (environment and filter as shown); times per iteration."
   echo "The tracker programs (bench_trackers, bench_m2track, bench_learned) read the $preset preset's Car tracklets: items/s is tracker frames per second on one core."
 } >> "$md"
+abs_dataroot=$(realpath "$dataroot")
 for bench in "${benches[@]}"; do
   env_args=() filter=() shown_env=""
   case "$bench" in
     bench_tables)
       if [ $skip_slow -eq 1 ]; then filter=(--benchmark_filter=mini); fi ;;
     bench_trackers)
-      env_args=(SOTBENCH_BENCH_ROOT="$dataroot" SOTBENCH_BENCH_VERSION="$version") ;;
+      env_args=(SOTBENCH_BENCH_ROOT="$abs_dataroot" SOTBENCH_BENCH_VERSION="$version") ;;
     bench_m2track)
-      env_args=(SOTBENCH_BENCH_DATAROOT="$dataroot" SOTBENCH_BENCH_VERSION="$version") ;;
+      env_args=(SOTBENCH_BENCH_DATAROOT="$abs_dataroot" SOTBENCH_BENCH_VERSION="$version") ;;
   esac
   if [ ${#env_args[@]} -gt 0 ]; then shown_env="${env_args[*]} "; fi
   echo "-- $bench"
-  if ! env "${env_args[@]}" "$build/tests/$bench" --benchmark_min_time="$min_time" "${filter[@]}" \
-      --benchmark_out="$work/$bench.json" --benchmark_out_format=json > "$work/$bench.log" 2>&1; then
+  # From the build folder: programs find tests/data relative to their source file's (ccache) path.
+  if ! (cd "$build" && env "${env_args[@]}" "./tests/$bench" --benchmark_min_time="$min_time" "${filter[@]}" \
+      --benchmark_out="$work/$bench.json" --benchmark_out_format=json) > "$work/$bench.log" 2>&1; then
     tail -n 20 "$work/$bench.log"
     fail "$bench failed (see above)"
   fi
-  python3 - "$work/$bench.json" "$bench" "$shown_env$build/tests/$bench --benchmark_min_time=$min_time ${filter[*]}" >> "$md" <<'EOF'
+  python3 - "$work/$bench.json" "$bench" "cd $build && ${shown_env}tests/$bench --benchmark_min_time=$min_time ${filter[*]}" >> "$md" <<'EOF'
 import json, sys
 runs = json.load(open(sys.argv[1]))["benchmarks"]
 print(f"\n### {sys.argv[2]}\n\n`{sys.argv[3].strip()}`\n")

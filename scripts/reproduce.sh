@@ -157,7 +157,7 @@ print("\n".join(missing))
 EOF
 }
 
-# The work of each config in tracklet frames x runs (trackers x variants), from the fingerprint.
+# The work of each config in tracklet frames x runs (tracker x variant pairs), from the fingerprint.
 config_weights() {
   python3 - "$1" "${@:2}" <<'EOF'
 import json, sys
@@ -168,7 +168,9 @@ for path in sys.argv[2:]:
         with open(path) as f:
             c = json.load(f)
         cats = [x for x in c.get("categories", []) if x != "all"] or list(frames)
-        runs = len(c.get("trackers", [])) * max(1, len(c.get("variants", [])))
+        variants = max(1, len(c.get("variants", [])))
+        # a tracker may name the variants it runs with (else every one)
+        runs = sum(len(t["variants"]) if isinstance(t.get("variants"), list) else variants for t in c.get("trackers", []))
         print(sum(frames.get(x, 0) for x in cats) * runs)
     except (OSError, ValueError, AttributeError, TypeError):
         print(0)
