@@ -14,8 +14,9 @@
 # results/<preset>/fig1.{png,json,md}); the depth associations' quality (`sotbench cue-quality`,
 # generated data only); then every experiment's main table (with the paper's rows) on stdout.
 #
-# Environment: BUILD_DIR (default build), DATA_DIR (default data), PAPER_CONFIGS (default
-# configs/experiments/paper: the folder whose *.json are run).
+# Environment: BUILD_DIR (default build), DATA_DIR (default data), RUNS_DIR (default runs: the run
+# folders and the cue cache), PAPER_CONFIGS (default configs/experiments/paper: the folder whose
+# *.json are run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -114,7 +115,7 @@ fi
 if ! [[ "$threads" =~ ^[0-9]{1,4}$ ]] || [ "$threads" -gt 1024 ]; then fail "--threads '${threads:0:80}': expected 0..1024"; fi
 out=${out:-results/$label}
 if [ -e "$out" ] && [ ! -d "$out" ]; then fail "--out '${out:0:80}': not a folder"; fi
-runs=runs/$label
+runs=${RUNS_DIR:-runs}/$label
 configs_dir=${PAPER_CONFIGS:-configs/experiments/paper}
 
 shopt -s nullglob

@@ -112,6 +112,35 @@ TEST(Bench, HelpAndBadFlags) {
   }
 }
 
+TEST(Reproduce, RunsEveryExperimentOnTheTinyDatasetAndPrintsTheTables) {
+  // The whole command on the tiny dataset (it has mask files) with one kalman experiment and
+  // --masks oracle: the build step (nothing to do), the steps with their counters, the reports,
+  // Fig. 1 and the main table on stdout.
+  sot::testing::ScratchDir dir("reproduce");
+  const fs::path root(dir.str());
+  fs::create_directories(root / "configs");
+  std::ofstream(root / "configs" / "k.json") << R"({"dataset": {"version": "v1.0-synth-tiny"}, "split": "val",
+    "categories": ["Car", "Pedestrian"], "trackers": [{"name": "kalman"}],
+    "variants": [{"cues": false}, {"cues": true, "masks": "files"}]})";
+  const fs::path build = fs::path(SOTBENCH_BINARY).parent_path().parent_path().parent_path();
+  const std::string out = dir / "results";
+  const auto r = run_command("BUILD_DIR=" + build.string() + " RUNS_DIR=" + dir.str() + "/runs PAPER_CONFIGS=" + dir.str() +
+                             "/configs " + script("reproduce.sh") + " --dataroot " + SOTBENCH_TINY_DATASET +
+                             " --version v1.0-synth-tiny --masks oracle --threads 2 --out " + out + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* line : {"step 1/5: build", "step 2/5: dataset", "step 3/5: fingerprint", "step 4/5: k (elapsed", "step 5/5: Fig. 1",
+                           "### k (", "| kalman [cues-on] |", "reproduce: done in"})
+    EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
+  for (const char* file : {"k/report.md", "k/tables.tex", "k/results.csv", "k/results.json", "k/success_Car.png", "fig1.png", "fig1.json",
+                           "fig1.md", "fingerprint.json"})
+    EXPECT_TRUE(fs::is_regular_file(fs::path(out) / file)) << file;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "k" / "predictions.jsonl"));
+  // --masks reached the run: its records name the oracle masks.
+  std::ifstream predictions(dir / "runs/nuscenes/k/predictions.jsonl");
+  const std::string text{std::istreambuf_iterator<char>(predictions), std::istreambuf_iterator<char>()};
+  EXPECT_NE(text.find(R"("masks":"oracle")"), std::string::npos);
+}
+
 TEST(Scripts, ShellcheckClean) {
   if (run_command("command -v shellcheck").exit_code != 0) GTEST_SKIP() << "shellcheck not installed";
   const auto r = run_command("cd " + kSource.string() + " && shellcheck scripts/reproduce.sh scripts/bench.sh scripts/main.sh");
