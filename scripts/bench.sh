@@ -221,7 +221,7 @@ EOF
   echo
   echo "The run's own summary line:"
   echo
-  grep '^run: ' "$work/$n.log" | sed 's/^/    /' || true
+  grep -E '^run: [0-9]+ tracklets' "$work/$n.log" | sed 's/^/    /' || true
 } >> "$md"
 
 # ---- training ----
