@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "eval/floors.hpp"
 #include "src/core/error.hpp"
 
 namespace sot::eval {
@@ -46,13 +47,14 @@ bool value_less(const std::string& a, const std::string& b) {
   return a < b;
 }
 
-std::vector<MatchedRun> match(const GroundTruthIndex& gt, const std::vector<TrackRecordSet>& predictions,
+std::vector<MatchedRun> match(const GroundTruthIndex& gt, const std::vector<const TrackRecordSet*>& predictions,
                               const EvalConfig& config) {
   const std::size_t nf = gt.num_frames();
   const std::size_t nc = gt.gt().categories.size();
   std::vector<MatchedRun> runs;
   std::map<RunKey, int> run_of_key;
-  for (const TrackRecordSet& set : predictions) {
+  for (const TrackRecordSet* set_ptr : predictions) {
+    const TrackRecordSet& set = *set_ptr;
     std::vector<int> global(set.runs.size());
     for (std::size_t r = 0; r < set.runs.size(); ++r) {
       const auto [it, inserted] = run_of_key.try_emplace(set.runs[r], static_cast<int>(runs.size()));
@@ -194,6 +196,10 @@ ResultRow empty_row(std::string label, int run, std::string bucket, std::size_t 
   return row;
 }
 
+void mark_floor_rows(ResultTable& table, const std::vector<RunSummary>& runs) {
+  for (ResultRow& row : table.rows) row.floor = row.run >= 0 && runs[row.run].floor;
+}
+
 }  // namespace
 
 EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet>& predictions, const EvalConfig& config) {
@@ -221,7 +227,23 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
     ++res.gt_tracklets[gt.tracklet_category(static_cast<int>(t))];
   }
 
-  std::vector<MatchedRun> runs = match(gt, predictions, config);
+  // The floor rows are one more record set, built from the ground truth and matched last.
+  std::vector<const TrackRecordSet*> sets;
+  for (const TrackRecordSet& set : predictions) {
+    if (config.floors)
+      for (const RunKey& key : set.runs)
+        if (key.variant.empty() && is_floor_label(key.tracker))
+          throw InputError(set.file, "run " + key.label(), "this name is reserved for a floor row (--floors)");
+    sets.push_back(&set);
+  }
+  TrackRecordSet floor_set;
+  if (config.floors) {
+    floor_set = floor_predictions(g);
+    sets.push_back(&floor_set);
+  }
+  std::vector<MatchedRun> runs = match(gt, sets, config);
+  if (config.floors)
+    for (MatchedRun& run : runs) run.summary.floor = run.summary.key.variant.empty() && is_floor_label(run.summary.key.tracker);
 
   // Per-frame quantities, in parallel (each frame writes its own slot: thread count cannot matter).
   std::vector<PreparedBox> gt_boxes(gt.num_frames());
@@ -240,6 +262,7 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
   {
     ResultTable t{"main", "Success / Precision by category", "", {}, TableKind::main, nullptr, ""};
     for (int r = 0; r < nr; ++r) t.rows.push_back(empty_row(runs[r].summary.key.label(), r, "", nc, runs[r].summary.covered));
+    mark_floor_rows(t, res.runs);
     accumulate(t, gt, levels, [](int r, std::size_t) { return r; });
     res.tables.push_back(std::move(t));
   }
@@ -256,6 +279,7 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
       for (int k = 0; k < nb; ++k) t.rows.push_back(empty_row(runs[r].summary.key.label(), r, labels[k], nc, runs[r].summary.covered));
     }
     if (t.rows.empty()) continue;
+    mark_floor_rows(t, res.runs);
     accumulate(t, gt, levels, [&](int r, std::size_t f) {
       if (run_row[r] < 0) return -1;
       const int k = b.bucket({g.tracklets[gt.tracklet_of(f)], gt.frame(f), runs[r].slot[f]}, config);
@@ -346,10 +370,16 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
         res.tracklet_range.push_back(g.tracklets[i].initial_range);
       }
     }
+    mark_floor_rows(t, res.runs);
     accumulate(t, gt, levels, [&](int r, std::size_t f) { return row_of[r][gt.tracklet_of(f)]; });
     res.tracklets = std::move(t);
   }
 
+  if (config.floors)
+    res.notes.push_back(
+        "Floor rows (in italics, never marked best) are computed from the ground truth alone: 'floor: first box kept' "
+        "predicts the first GT box in every frame; 'oracle: constant velocity of GT boxes 0 and 1' extrapolates the first "
+        "two GT boxes (x, y, z, yaw; by timestamp) and is an oracle because it uses the second GT box");
   for (const auto& run : res.runs) {
     std::string uncovered;
     for (std::size_t c = 0; c < nc; ++c)

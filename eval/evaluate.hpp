@@ -35,6 +35,8 @@ struct EvalConfig {
   std::vector<std::string> var_breakdowns;
   /// Count a missing frame as overlap 0 / error infinity instead of failing.
   bool allow_missing = false;
+  /// Add the floor rows (eval/floors.hpp: first box kept, constant-velocity oracle) after the runs.
+  bool floors = false;
   int threads = 0;  ///< threads that score frames; 0 = all (results do not depend on it)
   /// Frames per parallel task (>= 1). Tests lower it so that a small input still runs in parallel.
   std::size_t grain = 4096;
@@ -50,6 +52,7 @@ struct RunSummary {
   long missing_frames = 0;        ///< counted as overlap 0 / error infinity (allow_missing)
   long cue_point_frames = 0;      ///< records giving num_points_with_cues
   std::optional<VarSet> vars;     ///< the run's variables when every record has the same ones
+  bool floor = false;             ///< a floor row made from the ground truth (eval/floors.hpp), not a tracker
 };
 
 struct ResultRow {
@@ -57,6 +60,7 @@ struct ResultRow {
   int run = -1;                    ///< index into EvalResult::runs; -1 for rows pooled over runs
   std::string bucket;              ///< bucket label ("" for the main table)
   std::string note;                ///< e.g. the runs pooled into a variable's row
+  bool floor = false;              ///< the row of a floor run (shown apart, never marked best)
   std::vector<OpeCounts> cells;    ///< per category
   std::vector<bool> covered;       ///< per category
 
@@ -99,7 +103,8 @@ struct EvalResult {
 
 /// Scores the predictions against the ground truth. Throws InputError naming the file and line
 /// for an unknown tracklet or sample, a duplicate frame, a degenerate box; naming the run, the
-/// tracklet and the frame for a missing frame (unless allow_missing).
+/// tracklet and the frame for a missing frame (unless allow_missing); naming the file for a run
+/// whose name is a floor row's (config.floors).
 EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet>& predictions, const EvalConfig& config);
 
 }  // namespace sot::eval

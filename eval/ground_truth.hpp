@@ -2,6 +2,7 @@
 // The ground truth the engine scores against, as plain records: it does not depend on how it was
 // read (the nuScenes adapter in tracklet_adapter.hpp builds it from a TrackletSet; tests build it
 // by hand).
+#include <cstdint>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -16,6 +17,7 @@ struct GtFrame {
   Token sample_token;
   Box box;             ///< ground-truth box, global frame
   int num_points = 0;  ///< LiDAR points in the GT box (the annotation's num_lidar_pts)
+  std::int64_t timestamp_us = 0;  ///< sample timestamp [us]; 0 = not known
 };
 
 struct GtTracklet {

@@ -72,6 +72,7 @@ PaperTables parse_paper_tables(std::string_view json, const std::string& file) {
   t.table3 = read_rows(root.at("table3_small_objects"), "tracker", {});
   t.table4 = read_rows(root.at("table4_distance"), "tracker", {"range"});
   t.table5 = read_rows(root.at("table5_resolution"), "resolution", {});
+  t.table6 = read_rows(root.at("table6_generalization"), "tracker", {"modality"});
   return t;
 }
 
@@ -98,14 +99,46 @@ bool row_matches(const std::string& row_name, const std::string& wanted) {
 }
 }  // namespace
 
+const PaperRow* find_paper_row_named(const std::vector<PaperRow>& rows, const std::string& name) {
+  const std::string wanted = normalize_name(name);
+  if (wanted.empty()) return nullptr;
+  for (const auto& row : rows)  // the whole name first: "M2Track + virtual cues" before "M2Track"
+    if (normalize_name(row.tracker) == wanted) return &row;
+  for (const auto& row : rows)
+    if (row_matches(row.tracker, wanted)) return &row;
+  return nullptr;
+}
+
 const PaperRow* find_paper_row(const PaperTables& tables, const std::string& tracker,
                                const std::map<std::string, std::string>& aliases) {
   const auto alias = aliases.find(tracker);
-  const std::string wanted = normalize_name(alias == aliases.end() ? tracker : alias->second);
-  if (wanted.empty()) return nullptr;
-  for (const auto& row : tables.table1)
-    if (row_matches(row.tracker, wanted)) return &row;
-  return nullptr;
+  return find_paper_row_named(tables.table1, alias == aliases.end() ? tracker : alias->second);
+}
+
+std::optional<PaperMainTable> parse_paper_main_table(std::string_view name) {
+  for (const PaperMainTable t : {PaperMainTable::table1, PaperMainTable::table3, PaperMainTable::table6})
+    if (name == paper_main_table_name(t)) return t;
+  return std::nullopt;
+}
+
+const char* paper_main_table_name(PaperMainTable table) {
+  switch (table) {
+    case PaperMainTable::table1: return "table1";
+    case PaperMainTable::table3: return "table3";
+    case PaperMainTable::table6: return "table6";
+  }
+  return "table1";
+}
+
+const std::vector<PaperRow>& paper_rows(const PaperTables& tables, PaperMainTable table) {
+  return table == PaperMainTable::table3 ? tables.table3 : table == PaperMainTable::table6 ? tables.table6 : tables.table1;
+}
+
+const PaperRow* find_paper_run_row(const PaperTables& tables, PaperMainTable table, const std::string& tracker,
+                                   const std::string& variant, const std::map<std::string, std::string>& aliases) {
+  auto alias = aliases.find(tracker + "/" + variant);
+  if (alias == aliases.end()) alias = aliases.find(tracker);
+  return find_paper_row_named(paper_rows(tables, table), alias == aliases.end() ? tracker : alias->second);
 }
 
 const PaperRow* find_paper_range_row(const PaperTables& tables, const std::string& paper_tracker,

@@ -26,7 +26,18 @@ struct PaperTables {
   std::vector<PaperRow> table3;               ///< Table III (small objects: Pedestrian, Bicycle)
   std::vector<PaperRow> table4;               ///< Table IV (distance)
   std::vector<PaperRow> table5;               ///< Table V (segmentor image resolution; range = "800x450", ...)
+  std::vector<PaperRow> table6;               ///< Table VI (generalisation: M2Track, M2Track + virtual cues; Car, Pedestrian)
 };
+
+/// The paper table whose rows the main table (rows = runs) is compared with.
+enum class PaperMainTable {
+  table1,  ///< Table I (the five categories and Mean; Table III's Bicycle in a Bicycle column)
+  table3,  ///< Table III (small objects: Pedestrian, Bicycle)
+  table6,  ///< Table VI (M2Track with and without virtual cues: Car, Pedestrian)
+};
+/// "table1", "table3", "table6"; nullopt for another name.
+std::optional<PaperMainTable> parse_paper_main_table(std::string_view name);
+const char* paper_main_table_name(PaperMainTable table);
 
 /// Parses the tables.json layout. Throws InputError naming `file` and the field on a bad layout.
 PaperTables parse_paper_tables(std::string_view json, const std::string& file);
@@ -40,6 +51,14 @@ std::string normalize_name(std::string_view name);
 /// "Baseline (P2P, reimplemented)"). nullptr when none.
 const PaperRow* find_paper_row(const PaperTables& tables, const std::string& tracker,
                                const std::map<std::string, std::string>& aliases);
+/// The rows of a main-table choice.
+const std::vector<PaperRow>& paper_rows(const PaperTables& tables, PaperMainTable table);
+/// The row of `rows` that `name` names (same matching as find_paper_row), or nullptr.
+const PaperRow* find_paper_row_named(const std::vector<PaperRow>& rows, const std::string& name);
+/// The row of a run (tracker + variant) in `table`: through `aliases` keyed "tracker/variant" first,
+/// then "tracker", else the tracker's own name. nullptr when none.
+const PaperRow* find_paper_run_row(const PaperTables& tables, PaperMainTable table, const std::string& tracker,
+                                   const std::string& variant, const std::map<std::string, std::string>& aliases);
 /// The Table IV row of a tracker and range bucket label ("< 30 m" matches "<30m"), or nullptr.
 const PaperRow* find_paper_range_row(const PaperTables& tables, const std::string& paper_tracker,
                                      const std::string& bucket_label);

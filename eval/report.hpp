@@ -8,13 +8,19 @@
 #include <vector>
 
 #include "eval/evaluate.hpp"
+#include "eval/paper_reference.hpp"
 #include "src/core/staged_folder.hpp"
 
 namespace sot::eval {
 
 struct ReportOptions {
+  std::string title;                              ///< the report's heading (empty: "OPE evaluation (Success / Precision)")
   bool paper_reference = false;                   ///< show the paper's numbers and the difference
-  std::map<std::string, std::string> paper_names; ///< tracker -> paper row name (else matched by name)
+  /// The paper table the main table's rows are compared with (the range table always uses Table IV).
+  PaperMainTable paper_table = PaperMainTable::table1;
+  /// Run -> paper row name, keyed "tracker/variant" (that run) or "tracker" (every variant of it);
+  /// a run without an entry is matched by its tracker's name.
+  std::map<std::string, std::string> paper_names;
   std::vector<std::string> inputs;                ///< predictions files (listed in the header)
   bool plots = true;
   /// Also plot each category (else only the pooled Mean).

@@ -34,6 +34,8 @@ void csv_header_comments(std::ostringstream& o, const EvalResult& r, const Repor
 }
 
 const char* kind_name(RowKind k) { return k == RowKind::ours ? "ours" : k == RowKind::paper ? "paper" : "difference"; }
+// A floor row (eval/floors.hpp) is "floor", not "ours".
+const char* kind_name(const DisplayRow& row) { return row.floor && row.kind == RowKind::ours ? "floor" : kind_name(row.kind); }
 
 nlohmann::ordered_json curve_json(const Curve& c) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
@@ -56,7 +58,7 @@ std::string render_csv(const EvalResult& r, const ReportOptions& options) {
     for (const DisplayRow& row : t.rows) {
       for (std::size_t c = 0; c < t.columns.size(); ++c) {
         const Value& v = row.values[c];
-        o << csv_field(t.id) << "," << kind_name(row.kind) << "," << csv_field(row.label) << "," << csv_field(row.tracker)
+        o << csv_field(t.id) << "," << kind_name(row) << "," << csv_field(row.label) << "," << csv_field(row.tracker)
           << "," << csv_field(row.variant) << "," << csv_field(row.bucket) << "," << csv_field(t.columns[c]) << ","
           << (row.kind == RowKind::ours ? std::to_string(v.frames) : "") << "," << num(v.success) << ","
           << num(v.precision);
@@ -96,7 +98,11 @@ std::string render_json(const EvalResult& r, const ReportOptions& options) {
                  {"range_edges_m", r.config.range_edges},
                  {"density_edges_points", r.config.density_edges},
                  {"allow_missing", r.config.allow_missing},
-                 {"paper_reference", options.paper_reference}};
+                 {"floors", r.config.floors},
+                 {"paper_reference", options.paper_reference},
+                 {"paper_table", paper_main_table_name(options.paper_table)},
+                 {"paper_names", options.paper_names},
+                 {"title", options.title}};
   nlohmann::ordered_json cats = nlohmann::ordered_json::array();
   for (std::size_t c = 0; c < r.categories.size(); ++c)
     cats.push_back({{"category", r.categories[c]}, {"tracklets", r.gt_tracklets[c]}, {"frames", r.gt_frames[c]}});
@@ -105,7 +111,8 @@ std::string render_json(const EvalResult& r, const ReportOptions& options) {
   for (const auto& run : r.runs) {
     nlohmann::ordered_json x = {{"tracker", run.key.tracker}, {"variant", run.key.variant}, {"files", run.files},
                                 {"records", run.records}, {"first_frame_records", run.first_frame_records},
-                                {"missing_frames", run.missing_frames}, {"cue_point_frames", run.cue_point_frames}};
+                                {"missing_frames", run.missing_frames}, {"cue_point_frames", run.cue_point_frames},
+                                {"floor", run.floor}};
     nlohmann::ordered_json covered = nlohmann::ordered_json::object();
     for (std::size_t c = 0; c < r.categories.size(); ++c) covered[r.categories[c]] = static_cast<bool>(run.covered[c]);
     x["covered"] = covered;
@@ -134,7 +141,7 @@ std::string render_json(const EvalResult& r, const ReportOptions& options) {
         }
         cells[t.columns[c]] = cell;
       }
-      rows.push_back({{"kind", kind_name(row.kind)}, {"label", row.label}, {"tracker", row.tracker},
+      rows.push_back({{"kind", kind_name(row)}, {"label", row.label}, {"tracker", row.tracker},
                       {"variant", row.variant}, {"bucket", row.bucket}, {"note", row.note}, {"cells", cells}});
     }
     tables.push_back({{"id", t.id}, {"title", t.title}, {"bucket", t.bucket_header}, {"rows", rows}});

@@ -51,17 +51,19 @@ std::optional<double> minus(const std::optional<double>& a, const std::optional<
   return std::round(*a * 100) / 100 - std::round(*b * 100) / 100;
 }
 
-// Best and second-best (of the values as shown) among the ours rows of each group.
+// Best and second-best (of the values as shown) among the ours rows of each group; floor rows are
+// references, not competitors: never marked, and not counted.
 void mark(DisplayTable& t) {
   std::vector<std::string> groups;
   for (const auto& r : t.rows)
-    if (r.kind == RowKind::ours && std::find(groups.begin(), groups.end(), r.bucket) == groups.end()) groups.push_back(r.bucket);
+    if (r.kind == RowKind::ours && !r.floor && std::find(groups.begin(), groups.end(), r.bucket) == groups.end())
+      groups.push_back(r.bucket);
   for (const auto& g : groups) {
     for (std::size_t c = 0; c < t.columns.size(); ++c) {
       for (int metric = 0; metric < 2; ++metric) {
         std::vector<double> shown;
         for (const auto& r : t.rows) {
-          if (r.kind != RowKind::ours || r.bucket != g) continue;
+          if (r.kind != RowKind::ours || r.floor || r.bucket != g) continue;
           const auto& v = metric == 0 ? r.values[c].success : r.values[c].precision;
           if (v) shown.push_back(std::round(*v * 100) / 100);
         }
@@ -69,7 +71,7 @@ void mark(DisplayTable& t) {
         shown.erase(std::unique(shown.begin(), shown.end()), shown.end());
         if (shown.size() < 2) continue;  // one row, or all tied: nothing to single out
         for (auto& r : t.rows) {
-          if (r.kind != RowKind::ours || r.bucket != g) continue;
+          if (r.kind != RowKind::ours || r.floor || r.bucket != g) continue;
           auto& val = r.values[c];
           const auto& v = metric == 0 ? val.success : val.precision;
           if (!v) continue;
@@ -135,6 +137,7 @@ std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOpt
       row.label = r.label;
       row.bucket = r.bucket;
       row.note = r.note;
+      row.floor = r.floor;
       if (r.run >= 0) {
         row.tracker = result.runs[r.run].key.tracker;
         row.variant = result.runs[r.run].key.variant;
@@ -153,12 +156,15 @@ std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOpt
           d.rows.push_back(std::move(dr));
         }
       }
-      if (!paper || r.run < 0) continue;
-      // The paper's row for this tracker (Table I; Table IV for the range buckets).
-      const PaperRow* p = find_paper_row(*paper, result.runs[r.run].key.tracker, options.paper_names);
+      if (!paper || r.run < 0 || r.floor) continue;
+      // The paper's row for this run (options.paper_table: Table I, III or VI; Table IV for the
+      // range buckets, by the matched row's tracker name).
+      const RunKey& key = result.runs[r.run].key;
+      const PaperRow* p = find_paper_run_row(*paper, options.paper_table, key.tracker, key.variant, options.paper_names);
       const PaperRow* extra = nullptr;  // Table III's Bicycle numbers beside Table I's
       const bool by_range = t.breakdown && t.breakdown->paper == PaperTable::by_initial_range;
-      if (p && t.kind == TableKind::main) extra = find_paper_small_objects_row(*paper, p->tracker);
+      if (p && t.kind == TableKind::main && options.paper_table == PaperMainTable::table1)
+        extra = find_paper_small_objects_row(*paper, p->tracker);
       if (p && by_range) p = find_paper_range_row(*paper, p->tracker, r.bucket);
       else if (p && t.kind != TableKind::main) p = nullptr;
       if (!p) continue;

@@ -27,6 +27,7 @@ struct DisplayRow {
   std::string bucket;
   std::string note;
   long frames = 0;               ///< pooled frames of the row (ours)
+  bool floor = false;            ///< a floor row (eval/floors.hpp): shown apart, never marked
   std::vector<Value> values;     ///< categories..., Mean
 };
 

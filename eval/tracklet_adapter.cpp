@@ -15,7 +15,7 @@ GroundTruth ground_truth_from(const nuscenes::TrackletSet& set, const std::vecto
     out.scene = t.scene_name;
     out.initial_range = t.frames.empty() ? 0.0 : t.frames.front().ego_distance;
     out.frames.reserve(t.frames.size());
-    for (const nuscenes::TrackletFrame& f : t.frames) out.frames.push_back({f.sample_token, f.gt_box, f.num_lidar_pts});
+    for (const nuscenes::TrackletFrame& f : t.frames) out.frames.push_back({f.sample_token, f.gt_box, f.num_lidar_pts, f.timestamp});
     gt.tracklets.push_back(std::move(out));
   }
   return gt;

@@ -14,18 +14,20 @@
 #include "src/app/dataset_options.hpp"
 #include "src/app/eval_summary.hpp"
 #include "src/app/options.hpp"
+#include "eval/paper_reference.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 
 namespace {
 
 struct EvalOptions {
   sot::app::DatasetOptions data;
   std::string out = "eval-out", overlap = "reference", error = "3d";
-  std::string reference, default_tracker;
+  std::string reference, default_tracker, paper_table = "table1";
   std::vector<std::string> predictions, by_var, paper_names;
   std::vector<double> range_edges{30.0};
   std::vector<int> density_edges{50, 300};
-  bool allow_missing = false, no_plots = false;
+  bool allow_missing = false, no_plots = false, floors = false;
 };
 
 void run(const EvalOptions& o) {
@@ -45,17 +47,25 @@ void run(const EvalOptions& o) {
   config.density_edges = o.density_edges;
   config.var_breakdowns = o.by_var;
   config.allow_missing = o.allow_missing;
+  config.floors = o.floors;
   config.threads = o.data.threads;
 
   sot::eval::ReportOptions report;
   if (!o.reference.empty() && o.reference != "paper")
     throw sot::InputError("", "--reference", "unknown reference '" + o.reference + "' (only 'paper')");
   report.paper_reference = o.reference == "paper";
+  const auto paper_table = sot::eval::parse_paper_main_table(o.paper_table);
+  if (!paper_table)
+    throw sot::InputError("", "--paper-table", "unknown table " + sot::quote_for_error(o.paper_table) + " (table1, table3 or table6)");
+  report.paper_table = *paper_table;
   for (const auto& pair : o.paper_names) {
     const auto eq = pair.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == pair.size())
-      throw sot::InputError("", "--paper-name", "expected TRACKER=PAPER_ROW, got '" + pair + "'");
-    report.paper_names[pair.substr(0, eq)] = pair.substr(eq + 1);
+      throw sot::InputError("", "--paper-name", "expected TRACKER=PAPER_ROW or TRACKER/VARIANT=PAPER_ROW, got " + sot::quote_for_error(pair));
+    const std::string row = pair.substr(eq + 1);
+    if (!sot::eval::find_paper_row_named(sot::eval::paper_rows(sot::eval::paper_tables(), report.paper_table), row))
+      throw sot::InputError("", "--paper-name", "no row " + sot::quote_for_error(row) + " in the paper's " + o.paper_table);
+    report.paper_names[pair.substr(0, eq)] = row;
   }
   report.inputs = o.predictions;
   report.plots = !o.no_plots;
@@ -99,7 +109,11 @@ const sot::app::RegisterCommand kEval(
           ->delimiter(',');
       sub.add_option("--by-var", o->by_var, "break down by this experiment variable (repeatable; default: every one)");
       sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference");
-      sub.add_option("--paper-name", o->paper_names, "TRACKER=PAPER_ROW: match a tracker to a paper row (repeatable)");
+      sub.add_option("--paper-name", o->paper_names,
+                     "TRACKER=PAPER_ROW or TRACKER/VARIANT=PAPER_ROW: match a tracker (or one run) to a paper row (repeatable)");
+      sub.add_option("--paper-table", o->paper_table, "paper table the main table is compared with: table1, table3 or table6")
+          ->capture_default_str();
+      sub.add_flag("--floors", o->floors, "add the floor rows: first box kept, constant-velocity oracle of GT boxes 0 and 1");
       sub.add_option("--tracker", o->default_tracker, "tracker name for records without one (default: the file's stem)");
       sub.add_flag("--allow-missing", o->allow_missing, "count missing frames as overlap 0 / error infinity");
       sub.add_flag("--no-plots", o->no_plots, "do not write the PNG plots");

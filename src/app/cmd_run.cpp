@@ -33,6 +33,7 @@ void run(const RunCommandOptions& o) {
   sot::runner::ExperimentConfig config = sot::runner::read_experiment_config(sot::params::load(o.config), o.config);
   if (!o.dataroot.empty()) config.dataroot = o.dataroot;
   if (!o.version.empty()) config.version = o.version;
+  (void)sot::app::report_options_of(config, o.reference == "paper", o.config);  // the paper names, before loading
   if (config.dataroot.empty()) throw sot::InputError(o.config, "dataset.dataroot", "not given (set it or pass --dataroot)");
   const std::string out = o.out.empty() ? config.output : o.out;
   sot::app::check_output_path("--out", out);

@@ -13,7 +13,9 @@
 #include "eval/report.hpp"
 #include "eval/tracklet_adapter.hpp"
 #include "src/app/eval_summary.hpp"
+#include "eval/paper_reference.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 
 namespace sot::app {
 
@@ -54,6 +56,22 @@ runner::RunOptions::ProgressFn make_progress_printer(double period_s) {
   };
 }
 
+eval::ReportOptions report_options_of(const runner::ExperimentConfig& config, bool paper_reference, const std::string& file) {
+  eval::ReportOptions report;
+  report.title = config.report.title;
+  report.paper_reference = paper_reference || config.report.reference == "paper";
+  const auto table = eval::parse_paper_main_table(config.report.paper_table);
+  if (!table) throw InputError(file, "report.paper_table", "unknown paper table " + quote_for_error(config.report.paper_table));
+  report.paper_table = *table;
+  for (const auto& [run, row] : config.report.paper_names) {
+    if (!eval::find_paper_row_named(eval::paper_rows(eval::paper_tables(), report.paper_table), row))
+      throw InputError(file, "report.paper_names." + run,
+                       "no row " + quote_for_error(row) + " in the paper's " + config.report.paper_table);
+    report.paper_names[run] = row;
+  }
+  return report;
+}
+
 void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentConfig& config, const LoadedTracklets& loaded,
                          const runner::Assembled& files, bool paper_reference, int threads) {
   const auto& fp = loaded.set.fingerprint;
@@ -67,6 +85,7 @@ void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentCon
   ec.var_breakdowns = config.breakdowns.variables;
   // A failed tracklet x run has no records: its frames count as overlap 0 / error infinity.
   ec.allow_missing = !files.failures.empty();
+  ec.floors = config.report.floors;
   ec.threads = threads;
   std::vector<contracts::TrackRecordSet> predictions;
   if (files.records > 0) predictions.push_back(contracts::read_records(files.predictions, "run"));
@@ -75,8 +94,7 @@ void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentCon
   if (!files.failures.empty())
     result.notes.push_back(std::to_string(files.failures.size()) + " tracklet x run(s) failed (" + files.failures_file +
                            "): their frames are scored as overlap 0 / error infinity");
-  eval::ReportOptions report;
-  report.paper_reference = paper_reference;
+  eval::ReportOptions report = report_options_of(config, paper_reference, files.predictions);
   report.inputs = {files.predictions};
   const std::string report_dir = (std::filesystem::path(out_dir) / "report").string();
   const auto written = eval::write_reports(result, report_dir, report);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/report.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/runner/experiment_config.hpp"
 #include "src/runner/run_experiment.hpp"
@@ -20,8 +21,14 @@ std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set);
 /// done / total, frames per second, ETA); otherwise a plain line every `period_s` seconds.
 runner::RunOptions::ProgressFn make_progress_printer(double period_s = 10.0);
 
+/// The engine's report options of an experiment's `report` block; `paper_reference` (the command
+/// line's --reference paper) turns the paper's rows on as well. Throws InputError naming `file` and
+/// report.paper_names.KEY for a paper row that the chosen paper table does not have.
+eval::ReportOptions report_options_of(const runner::ExperimentConfig& config, bool paper_reference, const std::string& file);
+
 /// Scores out_dir/predictions.jsonl (a failed tracklet x run counts as overlap 0, and the report
-/// says how many failed), writes the reports into out_dir/report and prints the main table.
+/// says how many failed), writes the reports into out_dir/report (as the config's `report` block
+/// says; `paper_reference` forces the paper's rows on) and prints the main table.
 void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentConfig& config, const LoadedTracklets& loaded,
                          const runner::Assembled& files, bool paper_reference, int threads);
 

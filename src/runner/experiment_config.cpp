@@ -1,5 +1,6 @@
 #include "src/runner/experiment_config.hpp"
 
+#include <algorithm>
 #include <set>
 
 #include "src/core/error.hpp"
@@ -53,6 +54,51 @@ const params::Schema<Breakdowns>& breakdowns_schema() {
     return b;
   }();
   return s;
+}
+
+// The plain fields of the report block (paper_names, a map, is read by read_report).
+const params::Schema<ReportSettings>& report_schema() {
+  static const params::Schema<ReportSettings> s = [] {
+    params::Schema<ReportSettings> b;
+    b.field("title", &ReportSettings::title, "", "heading of report.md (empty: the engine's default)")
+        .field("reference", &ReportSettings::reference, "", "'paper': the paper's numbers beside ours (as --reference paper)",
+               Check::one_of({"", "paper"}))
+        .field("floors", &ReportSettings::floors, "", "add the floor rows: first box kept, constant-velocity oracle of GT boxes 0 and 1")
+        .field("paper_table", &ReportSettings::paper_table, "", "paper table the main table is compared with",
+               Check::one_of({"table1", "table3", "table6"}));
+    return b;
+  }();
+  return s;
+}
+
+// The report block: plain fields, then paper_names {"tracker/variant" or "tracker": "paper row"},
+// each key naming a run of this config.
+ReportSettings read_report(const Value& v, const std::vector<TrackerRun>& trackers, const std::vector<CueVariant>& variants) {
+  v.expect_object();
+  std::vector<std::string> known = report_schema().keys();
+  known.push_back("paper_names");
+  v.allow_only(known);
+  nlohmann::json plain = v.json();
+  plain.erase("paper_names");
+  ReportSettings r = report_schema().read(Value(plain, v.file(), v.path()));
+  const auto names = v.find("paper_names");
+  if (!names) return r;
+  names->expect_object();
+  std::vector<std::string> runs;
+  for (const TrackerRun& t : trackers) {
+    runs.push_back(t.label);
+    for (const CueVariant& c : variants) runs.push_back(t.label + "/" + c.label);
+  }
+  for (const auto& [key, row] : names->members()) {
+    if (key == "about" || key == "comment") continue;
+    if (std::find(runs.begin(), runs.end(), key) == runs.end()) {
+      std::string list;
+      for (const auto& k : runs) list += (list.empty() ? "" : ", ") + k;
+      names->fail_at(key, "names no run of this config (tracker label or tracker/variant labels: " + list + ")");
+    }
+    r.paper_names[key] = row.as<std::string>(Check::non_empty());
+  }
+  return r;
 }
 
 const params::Schema<Plain>& plain_schema() {
@@ -174,10 +220,10 @@ ExperimentConfig read_experiment_config(const nlohmann::json& j, const std::stri
   const Value root(j, file);
   root.expect_object();
   std::vector<std::string> known = plain_schema().keys();
-  for (const char* k : {"dataset", "trackers", "variants"}) known.emplace_back(k);
+  for (const char* k : {"dataset", "trackers", "variants", "report"}) known.emplace_back(k);
   root.allow_only(known);
   nlohmann::json plain_json = j;
-  for (const char* k : {"dataset", "trackers", "variants"}) plain_json.erase(k);
+  for (const char* k : {"dataset", "trackers", "variants", "report"}) plain_json.erase(k);
   const Plain plain = plain_schema().read(Value(plain_json, file));
 
   ExperimentConfig c;
@@ -217,6 +263,7 @@ ExperimentConfig read_experiment_config(const nlohmann::json& j, const std::stri
     off.label = "cues-off";
     c.variants.push_back(std::move(off));
   }
+  if (const auto block = root.find("report")) c.report = read_report(*block, c.trackers, c.variants);
   return c;
 }
 
@@ -240,6 +287,8 @@ nlohmann::json to_json(const ExperimentConfig& c) {
   }
   j["reference"] = reference_mode_name(c.reference);
   j["breakdowns"] = breakdowns_schema().to_json(c.breakdowns);
+  j["report"] = report_schema().to_json(c.report);
+  j["report"]["paper_names"] = c.report.paper_names;
   j["output"] = c.output;
   j["seed"] = c.seed;
   j["on_error"] = c.on_error == OnError::fail ? "fail" : "skip";

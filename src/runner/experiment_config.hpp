@@ -4,6 +4,7 @@
 // every value is checked, and the config as run is written back whole (normalised: every default
 // spelled out), so a run folder says exactly what ran. Format in src/runner/README.md.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,17 @@ struct Breakdowns {
   std::vector<std::string> variables;        ///< experiment variables to break down by (empty: all)
 };
 
+/// How the app reports the run (the `report` block): the engine's settings, carried as plain values
+/// (the runner does not use eval; the app checks the paper names against the paper's tables).
+struct ReportSettings {
+  std::string title;                    ///< heading of report.md (empty: the engine's default)
+  std::string reference;                ///< "paper": the paper's rows beside ours; "" = none
+  bool floors = false;                  ///< the floor rows (first box kept, constant-velocity oracle)
+  std::string paper_table = "table1";   ///< the paper table of the main table: table1, table3, table6
+  /// Run -> paper row: key "tracker-label/variant-label" (one run) or "tracker-label" (every variant).
+  std::map<std::string, std::string> paper_names;
+};
+
 enum class OnError { fail, skip };
 
 struct ExperimentConfig {
@@ -50,6 +62,7 @@ struct ExperimentConfig {
   std::vector<CueVariant> variants;      ///< default: one, cues off
   ReferenceMode reference = ReferenceMode::previous_result;
   Breakdowns breakdowns;
+  ReportSettings report;
   std::string output = "runs/experiment";  ///< output folder (the command line's --out overrides it)
   std::uint64_t seed = 0;                ///< default seed of every cue variant
   OnError on_error = OnError::skip;      ///< fail: the first failing tracklet stops the run (--strict)
