@@ -61,7 +61,7 @@ sotbench_area_tests(cues sotbench_cues sotbench_nuscenes sotbench_synth TBB::tbb
 sotbench_area_tests(eval sotbench_eval FIXTURES tiny_dataset)
 sotbench_area_tests(trackers sotbench_trackers sotbench_runner sotbench_cues sotbench_nuscenes sotbench_eval TBB::tbb FIXTURES tiny_dataset)
 target_compile_definitions(trackers_tests PRIVATE SOTBENCH_SOURCE_ROOT="${SOTBENCH_ROOT}")
-sotbench_area_tests(runner sotbench_runner FIXTURES tiny_dataset)
+sotbench_area_tests(runner sotbench_runner sotbench_eval FIXTURES tiny_dataset)
 # The learned trackers (libtorch): only in builds that have it (SOTBENCH_HAVE_TORCH).
 if(SOTBENCH_HAVE_TORCH)
   sotbench_area_tests(learned sotbench_trackers sotbench_runner FIXTURES tiny_dataset)

@@ -51,7 +51,8 @@ void run(const RunCommandOptions& o) {
                                   o.resume);
   const sot::runner::RunOutcome outcome = sot::runner::run_experiment(loaded.dataset, loaded.set, config, out, options);
   std::cout << "run: " << outcome.tracklets.size() << " tracklets (" << outcome.resumed << " finished earlier), " << outcome.frames
-            << " frames, " << config.trackers.size() << " tracker(s) x " << config.variants.size() << " variant(s), "
+            << " frames, " << config.run_count() << " run(s) (" << config.trackers.size() << " tracker(s), " << config.variants.size()
+            << " variant(s)), "
             << outcome.files.failures.size() << " failed tracklet x run(s), " << outcome.seconds << " s; frames made "
             << outcome.cache_misses << ", reused " << outcome.cache_hits << "\n";
   if (options.shard.count > 1) {

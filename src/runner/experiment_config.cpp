@@ -87,7 +87,8 @@ ReportSettings read_report(const Value& v, const std::vector<TrackerRun>& tracke
   std::vector<std::string> runs;
   for (const TrackerRun& t : trackers) {
     runs.push_back(t.label);
-    for (const CueVariant& c : variants) runs.push_back(t.label + "/" + c.label);
+    for (const CueVariant& c : variants)
+      if (t.runs_with(c.label)) runs.push_back(t.label + "/" + c.label);
   }
   for (const auto& [key, row] : names->members()) {
     if (key == "about" || key == "comment") continue;
@@ -157,7 +158,7 @@ nlohmann::json normalise_params(const trackers::TrackerSpec& spec, const Value& 
 
 TrackerRun read_tracker(const Value& v) {
   v.expect_object();
-  v.allow_only({"name", "label", "params"});
+  v.allow_only({"name", "label", "params", "variants"});
   TrackerRun t;
   const Value name = v.at("name");
   t.name = name.as<std::string>();
@@ -174,6 +175,7 @@ TrackerRun read_tracker(const Value& v) {
   } else {
     t.params = normalise_params(spec, Value(empty, v.file(), v.path_of("params")));
   }
+  if (const auto list = v.find("variants")) t.variants = list->as<std::vector<std::string>>();  // empty: every variant
   return t;
 }
 
@@ -209,6 +211,17 @@ CueVariant read_variant(const Value& v, std::uint64_t seed) {
 }
 
 }  // namespace
+
+bool TrackerRun::runs_with(const std::string& variant_label) const {
+  return variants.empty() || std::find(variants.begin(), variants.end(), variant_label) != variants.end();
+}
+
+std::size_t ExperimentConfig::run_count() const {
+  std::size_t n = 0;
+  for (const TrackerRun& t : trackers)
+    for (const CueVariant& v : variants) n += t.runs_with(v.label);
+  return n;
+}
 
 bool ExperimentConfig::any_points() const {
   for (const TrackerRun& t : trackers)
@@ -263,6 +276,22 @@ ExperimentConfig read_experiment_config(const nlohmann::json& j, const std::stri
     off.label = "cues-off";
     c.variants.push_back(std::move(off));
   }
+  // Each tracker's variant labels name variants of this config, once each.
+  for (std::size_t i = 0; i < c.trackers.size(); ++i) {
+    std::set<std::string> seen;
+    for (std::size_t k = 0; k < c.trackers[i].variants.size(); ++k) {
+      const std::string& label = c.trackers[i].variants[k];
+      const Value item = list.at(i).at("variants").at(k);
+      if (!seen.insert(label).second) item.fail("variant " + quote_for_error(label) + " listed twice");
+      const bool known_label =
+          std::any_of(c.variants.begin(), c.variants.end(), [&](const CueVariant& cv) { return cv.label == label; });
+      if (!known_label) {
+        std::string names;
+        for (const CueVariant& cv : c.variants) names += (names.empty() ? "" : ", ") + cv.label;
+        item.fail("no variant " + quote_for_error(label) + " in this config (variants: " + names + ")");
+      }
+    }
+  }
   if (const auto block = root.find("report")) c.report = read_report(*block, c.trackers, c.variants);
   return c;
 }
@@ -274,7 +303,8 @@ nlohmann::json to_json(const ExperimentConfig& c) {
   j["scenes"] = c.scenes;
   j["categories"] = c.categories;
   j["trackers"] = nlohmann::json::array();
-  for (const TrackerRun& t : c.trackers) j["trackers"].push_back({{"name", t.name}, {"label", t.label}, {"params", t.params}});
+  for (const TrackerRun& t : c.trackers)
+    j["trackers"].push_back({{"name", t.name}, {"label", t.label}, {"params", t.params}, {"variants", t.variants}});
   j["variants"] = nlohmann::json::array();
   for (const CueVariant& v : c.variants) {
     nlohmann::json e = {{"label", v.label}, {"cues", v.cues}};

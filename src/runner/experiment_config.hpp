@@ -22,6 +22,11 @@ struct TrackerRun {
   std::string name;
   std::string label;
   nlohmann::json params = nlohmann::json::object();
+  /// The labels of the cue variants this tracker runs with; empty (or absent) = every variant. (A learned
+  /// tracker has one weights file for raw frames and one for frames with cues.)
+  std::vector<std::string> variants;
+
+  bool runs_with(const std::string& variant_label) const;
 };
 
 /// One cue variant: cues off, or on with a cue configuration, a mask source and a resolution.
@@ -68,6 +73,7 @@ struct ExperimentConfig {
   OnError on_error = OnError::skip;      ///< fail: the first failing tracklet stops the run (--strict)
 
   bool any_points() const;  ///< some tracker reads points (else scans are not read at all)
+  std::size_t run_count() const;  ///< (tracker, variant) runs: every tracker x the variants it runs with
 };
 
 /// Reads an experiment from a JSON document (`file` names it in errors). Tracker names must be

@@ -74,13 +74,17 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
   } catch (const InputError& e) {
     if (strict) throw;
     for (std::size_t t = 0; t < config.trackers.size(); ++t)
-      for (std::size_t v = 0; v < config.variants.size(); ++v) fail(t, v, static_cast<long>(i), frame_where(tracklet, i) + ": " + describe(e));
+      for (std::size_t v = 0; v < config.variants.size(); ++v)
+        if (config.trackers[t].runs_with(config.variants[v].label))
+          fail(t, v, static_cast<long>(i), frame_where(tracklet, i) + ": " + describe(e));
     return out;
   }
 
   static const std::vector<cues::OracleBox> kNoBoxes;
   for (std::size_t v = 0; v < config.variants.size(); ++v) {
     const CueVariant& variant = config.variants[v];
+    if (std::none_of(config.trackers.begin(), config.trackers.end(), [&](const TrackerRun& r) { return r.runs_with(variant.label); }))
+      continue;  // no tracker runs with this variant: its cues are not computed
     // 2. The variant's frames: the raw ones, or with its cues (computed once per keyframe while cached).
     std::vector<std::shared_ptr<const contracts::Frame>> held = raw;
     std::size_t f = 0;
@@ -96,7 +100,8 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
         }
     } catch (const InputError& e) {
       if (strict) throw;
-      for (std::size_t t = 0; t < config.trackers.size(); ++t) fail(t, v, static_cast<long>(f), frame_where(tracklet, f) + ": " + describe(e));
+      for (std::size_t t = 0; t < config.trackers.size(); ++t)
+        if (config.trackers[t].runs_with(variant.label)) fail(t, v, static_cast<long>(f), frame_where(tracklet, f) + ": " + describe(e));
       continue;
     }
     std::vector<const contracts::Frame*> frames(held.size());
@@ -105,6 +110,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
     // 3. Every tracker on them.
     for (std::size_t t = 0; t < config.trackers.size(); ++t) {
       const TrackerRun& run = config.trackers[t];
+      if (!run.runs_with(variant.label)) continue;
       const trackers::TrackerSpec& spec = trackers::registry().at(run.name);
       const contracts::RunKey key{run.label, variant.label};
       const contracts::VarSet vars = run_vars(run, variant, config.reference);
