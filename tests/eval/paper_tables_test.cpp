@@ -20,7 +20,8 @@ std::string error_of(const std::string& json) {
 std::string tables_with_table1_row(const std::string& row) {
   const std::string empty = R"({"rows": []})";
   return R"({"table1_main": {"frames": {"Car": 10}, "rows": [)" + row + R"(]}, "table2_sampling_strategy": )" + empty +
-         R"(, "table3_small_objects": )" + empty + R"(, "table4_distance": )" + empty + R"(, "table5_resolution": )" + empty + "}";
+         R"(, "table3_small_objects": )" + empty + R"(, "table4_distance": )" + empty + R"(, "table5_resolution": )" + empty +
+         R"(, "table6_generalization": )" + empty + "}";
 }
 
 TEST(PaperTables, EmbeddedCopyParses) {
@@ -32,6 +33,8 @@ TEST(PaperTables, EmbeddedCopyParses) {
   EXPECT_DOUBLE_EQ(t.table1[0].results.at("Car")->success, 22.31);
   EXPECT_EQ(t.table2.size(), 3u);
   EXPECT_EQ(t.table2[0].range, "1");
+  ASSERT_EQ(t.table6.size(), 2u);
+  EXPECT_EQ(t.table6[0].modality, "L+S");
 }
 
 TEST(PaperTables, BadLayoutNamesTheField) {
