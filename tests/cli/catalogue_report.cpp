@@ -1,0 +1,78 @@
+// Catalogue cases: the report settings (issue 13): `sotbench eval --floors --paper-table
+// --paper-name`, the experiment config's `report` block and a tracker's `variants`. Every bad value
+// is one error line naming the option or the key path, exit code 2, before any dataset is read.
+#include <string>
+
+#include "tests/cli/catalogue.hpp"
+
+namespace sot::catalogue {
+namespace {
+
+// Options are checked before the dataset is opened, so no dataset is needed.
+const std::string kEval = "eval --dataroot {dir}/none --version v --predictions {dir}/p.jsonl --out {dir}/out";
+const std::string kRun = "run --config {dir}/e.json --out {dir}/out";
+
+/// A kalman config over the case's dataset with `extra` merged in.
+std::function<void(const Workspace&)> config(const std::string& extra) {
+  return [extra](const Workspace& w) {
+    nlohmann::json j = {{"dataset", {{"dataroot", w.root.string()}, {"version", w.version}}},
+                        {"split", "all"},
+                        {"trackers", nlohmann::json::array({{{"name", "kalman"}}})}};
+    j.merge_patch(nlohmann::json::parse(extra));
+    w.write(w.dir / "e.json", j.dump());
+  };
+}
+
+const AddCases kReportCases({
+    {"EvalPaperTableUnknown", "", {}, kEval + " --paper-table table2", 2,
+     "--paper-table: unknown table \"table2\" (table1, table3 or table6)"},
+    {"EvalPaperTableEmpty", "", {}, kEval + " --paper-table ''", 2, "--paper-table: unknown table \"\""},
+    {"EvalPaperTableHuge", "", {}, kEval + " --paper-table " + std::string(100000, 't'), 2, "--paper-table: unknown table"},
+    {"EvalPaperNameUnknownRow", "", {}, kEval + " --paper-name mine=M3Track", 2, "--paper-name: no row \"M3Track\" in the paper's table1"},
+    {"EvalPaperNameNotInChosenTable", "", {}, kEval + " --paper-table table6 --paper-name mine=MVCTrack", 2,
+     "--paper-name: no row \"MVCTrack\" in the paper's table6"},
+    {"EvalPaperNameMalformed", "", {}, kEval + " --paper-name mine", 2, "--paper-name: expected TRACKER=PAPER_ROW"},
+    {"EvalPaperNameEmptyRow", "", {}, kEval + " --paper-name mine=", 2, "--paper-name: expected TRACKER=PAPER_ROW"},
+    {"EvalFloorsTakesNoValue", "", {}, kEval + " --floors=maybe", 2, "--floors"},
+    {"EvalFloorsReservedRunName", "handmade",
+     [](const Workspace& w) {
+       w.gt_predictions("p.jsonl");
+       w.replace_text(w.dir / "p.jsonl", "\"tracker\":\"GT\"", "\"tracker\":\"floor: first box kept\"");
+     },
+     "eval --dataroot {root} --version {version} --predictions {dir}/p.jsonl --out {dir}/out --floors", 2,
+     "this name is reserved for a floor row"},
+    {"RunReportNotAnObject", "tiny", config(R"({"report": 3})"), kRun, 2, "report"},
+    {"RunReportUnknownKey", "tiny", config(R"({"report": {"flors": true}})"), kRun, 2,
+     "report.flors: unknown key 'flors' (did you mean 'floors'?)"},
+    {"RunReportFloorsWrongType", "tiny", config(R"({"report": {"floors": "yes"}})"), kRun, 2, "report.floors"},
+    {"RunReportReferenceUnknown", "tiny", config(R"({"report": {"reference": "papers"}})"), kRun, 2, "report.reference"},
+    {"RunReportPaperTableUnknown", "tiny", config(R"({"report": {"paper_table": "table9"}})"), kRun, 2, "report.paper_table"},
+    {"RunReportTitleWrongType", "tiny", config(R"({"report": {"title": 7}})"), kRun, 2, "report.title"},
+    {"RunReportPaperNamesNotAnObject", "tiny", config(R"({"report": {"paper_names": ["kalman"]}})"), kRun, 2, "report.paper_names"},
+    {"RunReportPaperNameUnknownRun", "tiny", config(R"({"report": {"paper_names": {"kalman/cues-on": "M2Track"}}})"), kRun, 2,
+     "report.paper_names.kalman/cues-on: names no run of this config (tracker label or tracker/variant labels: kalman, "
+     "kalman/cues-off)"},
+    {"RunReportPaperNameUnknownRow", "tiny", config(R"({"report": {"paper_names": {"kalman": "M3Track"}}})"), kRun, 2,
+     "report.paper_names.kalman: no row \"M3Track\" in the paper's table1"},
+    {"RunReportPaperNameEmptyRow", "tiny", config(R"({"report": {"paper_names": {"kalman": ""}}})"), kRun, 2,
+     "report.paper_names.kalman"},
+    {"RunReportPaperNameWrongType", "tiny", config(R"({"report": {"paper_names": {"kalman": 3}}})"), kRun, 2,
+     "report.paper_names.kalman"},
+    {"RunTrackerVariantsUnknown", "tiny", config(R"({"trackers": [{"name": "kalman", "variants": ["cues-of"]}]})"), kRun, 2,
+     "trackers[0].variants[0]: no variant \"cues-of\" in this config (variants: cues-off)"},
+    {"RunTrackerVariantsTwice", "tiny", config(R"({"trackers": [{"name": "kalman", "variants": ["cues-off", "cues-off"]}]})"), kRun, 2,
+     "trackers[0].variants[1]: variant \"cues-off\" listed twice"},
+    {"RunTrackerVariantsWrongType", "tiny", config(R"({"trackers": [{"name": "kalman", "variants": "cues-off"}]})"), kRun, 2,
+     "trackers[0].variants"},
+    {"RunTrackerVariantsHugeLabel", "tiny",
+     [](const Workspace& w) {
+       config("{}")(w);
+       nlohmann::json j = {{"dataset", {{"dataroot", w.root.string()}, {"version", w.version}}},
+                           {"trackers", {{{"name", "kalman"}, {"variants", {std::string(1 << 20, 'v')}}}}}};
+       w.write(w.dir / "e.json", j.dump());
+     },
+     kRun, 2, "trackers[0].variants[0]: no variant"},
+});
+
+}  // namespace
+}  // namespace sot::catalogue
