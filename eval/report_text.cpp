@@ -179,9 +179,14 @@ std::string render_latex(const EvalResult& r, const ReportOptions& options) {
       o << " & " << t.columns[c] << (main ? " [" + thousands(t.column_frames[c]) + "]" : "");
     o << " \\\\\n\\midrule\n";
     std::string last_bucket = t.rows.empty() ? "" : t.rows.front().bucket;
-    for (const DisplayRow& row : t.rows) {
-      if (!main && !var && row.bucket != last_bucket) o << "\\midrule\n";
+    bool last_floor = false;
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      const DisplayRow& row = t.rows[i];
+      const bool new_bucket = !main && !var && row.bucket != last_bucket;
+      // The floor rows are a block of their own (after the runs of their bucket).
+      if (new_bucket || (i > 0 && row.floor && !last_floor)) o << "\\midrule\n";
       last_bucket = row.bucket;
+      last_floor = row.floor;
       if (var) {
         if (row.kind == RowKind::ours) o << latex_escape(row.bucket) << " & " << latex_escape(row.note);
         else o << " & \\quad " << latex_escape(row.label);

@@ -158,7 +158,7 @@ TEST(Floors, RowsInMainRangeAndDensityTablesNotInVariablesNeverMarked) {
   EXPECT_EQ(main.rows[1].values[0].success_mark, report::Mark::second);
   const std::string md = render_markdown(r, options);
   EXPECT_NE(md.find("| *floor: first box kept* |"), std::string::npos);
-  EXPECT_NE(render_latex(r, options).find("\\textit{floor: first box kept}"), std::string::npos);
+  EXPECT_NE(render_latex(r, options).find("\\midrule\n\\textit{floor: first box kept}"), std::string::npos);  // a block of their own
   EXPECT_NE(render_csv(r, options).find("main,floor,floor: first box kept,"), std::string::npos);
 }
 
