@@ -52,6 +52,7 @@ void run(const RunCommandOptions& o) {
   if (!o.dataroot.empty()) config.dataroot = o.dataroot;
   if (!o.version.empty()) config.version = o.version;
   if (o.masks_given) replace_mask_files(config, o.masks, o.config);
+  (void)sot::app::report_options_of(config, o.reference == "paper", o.config);  // the paper names, before loading
   if (config.dataroot.empty()) throw sot::InputError(o.config, "dataset.dataroot", "not given (set it or pass --dataroot)");
   const std::string out = o.out.empty() ? config.output : o.out;
   sot::app::check_output_path("--out", out);
@@ -73,7 +74,8 @@ void run(const RunCommandOptions& o) {
                                   o.resume);
   const sot::runner::RunOutcome outcome = sot::runner::run_experiment(loaded.dataset, loaded.set, config, out, options);
   std::cout << "run: " << outcome.tracklets.size() << " tracklets (" << outcome.resumed << " finished earlier), " << outcome.frames
-            << " frames, " << config.trackers.size() << " tracker(s) x " << config.variants.size() << " variant(s), "
+            << " frames, " << config.run_count() << " run(s) (" << config.trackers.size() << " tracker(s), " << config.variants.size()
+            << " variant(s)), "
             << outcome.files.failures.size() << " failed tracklet x run(s), " << outcome.seconds << " s; frames made "
             << outcome.cache_misses << ", reused " << outcome.cache_hits << "\n";
   if (const auto& c = outcome.track_cache)

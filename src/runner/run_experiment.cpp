@@ -127,12 +127,19 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
   std::vector<std::string> paths(n_runs);
   std::vector<bool> done(n_runs, false);
   std::size_t n_done = 0;
+  // A tracker runs only with the variants it lists: the other slots are done (no records, no failure).
+  for (std::size_t t = 0; t < config.trackers.size(); ++t)
+    for (std::size_t v = 0; v < config.variants.size(); ++v)
+      if (!config.trackers[t].runs_with(config.variants[v].label)) {
+        done[slot_of(t, v)] = true;
+        ++n_done;
+      }
   if (caches.tracks) {
     keys = entry_keys(dataset, tracklet, config, boxes_by_sample, caches, points);
     for (std::size_t t = 0; t < config.trackers.size(); ++t)
       for (std::size_t v = 0; v < config.variants.size(); ++v) {
         const std::size_t s = slot_of(t, v);
-        if (!keys[s]) continue;
+        if (done[s] || !keys[s]) continue;
         paths[s] = caches.tracks->entry_path(tracklet.instance_token.str(), *keys[s]);
         if (const auto hit = caches.tracks->load(paths[s], *keys[s], tracklet.frames.size())) {
           append_records(slots[s], tracklet, {config.trackers[t].label, config.variants[v].label},
@@ -204,6 +211,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
       const std::size_t s = slot_of(t, v);
       if (done[s]) continue;
       const TrackerRun& run = config.trackers[t];
+      if (!run.runs_with(variant.label)) continue;
       const trackers::TrackerSpec& spec = trackers::registry().at(run.name);
       try {
         const std::unique_ptr<trackers::Tracker> tracker = spec.make(run.params, "config");
