@@ -72,7 +72,7 @@ const trackers::Registry& registered() {
 
 struct TrackCacheKey : ::testing::Test {
   runner::ExperimentConfig config;
-  runner::TrackerRun kalman{"kalman", "kalman", registered().at("kalman").normalise(nlohmann::json::object(), "")};
+  runner::TrackerRun kalman{"kalman", "kalman", registered().at("kalman").normalise(nlohmann::json::object(), ""), {}};
   runner::CueVariant off, on = [] {
     runner::CueVariant v;
     v.label = "cues-on";
@@ -125,7 +125,7 @@ TEST_F(TrackCacheKey, TheBytesOfAFileATrackerNamesAreInTheKey) {
   sot::testing::ScratchDir dir("track-cache-files");
   const std::string file = dir / "p.jsonl";
   spit(file, "a");
-  runner::TrackerRun replay{"replay", "replay", trackers::registry().at("replay").normalise({{"predictions", file}}, "")};
+  runner::TrackerRun replay{"replay", "replay", trackers::registry().at("replay").normalise({{"predictions", file}}, ""), {}};
   const cues::Hash128 a = key(replay, off, false);
   spit(file, "b");
   EXPECT_NE(key(replay, off, false), a);
@@ -138,7 +138,7 @@ TEST_F(TrackCacheKey, TheBytesOfAFileATrackerNamesAreInTheKey) {
 TEST_F(TrackCacheKey, TheExternalTrackerHasNoKeyAndTheLearnedOnesDeclareTheirWeights) {
   const trackers::TrackerSpec& external = trackers::registry().at("external");
   EXPECT_FALSE(external.cacheable);
-  const runner::TrackerRun run{"external", "external", external.normalise({{"command", {"python3", "x.py"}}}, "")};
+  const runner::TrackerRun run{"external", "external", external.normalise({{"command", {"python3", "x.py"}}}, ""), {}};
   EXPECT_FALSE(runner::run_key(run, off, config, true));
   EXPECT_EQ(trackers::registry().at("replay").file_params, std::vector<std::string>{"predictions"});
   for (const char* name : {"p2p-lite", "m2track-lite"})
