@@ -42,14 +42,15 @@ struct RenderOptions {
   std::string run_dir, dataroot, version, out;
   std::vector<std::string> runs, tracklets;
   int pick = 0, frames = 5, threads = 0;
+  bool out_given = false;  ///< --out was on the command line (then "" is an error, not the default)
 };
 
 // Everything given on the command line that can be checked before loading the data.
 void check_options(const RenderOptions& o, const std::string& out) {
   if (!o.tracklets.empty() && o.pick > 0) throw InputError("", "--pick", "give either --tracklet or --pick, not both");
-  sot::app::check_output_path("--out", out);
-  if (out.size() < 5 || out.substr(out.size() - 4) != ".png") throw InputError(out, "--out", "the picture must be a .png file");
+  sot::app::check_output_path("--out", o.out_given ? o.out : out);
   if (fs::is_directory(out)) throw InputError(out, "--out", "cannot write the picture: is a directory");
+  if (out.size() < 5 || out.substr(out.size() - 4) != ".png") throw InputError(out, "--out", "the picture must be a .png file");
   const fs::path parent = fs::path(out).parent_path();
   if (!parent.empty() && !fs::is_directory(parent)) throw InputError(out, "--out", "cannot write the picture: no folder " + parent.string());
 }
@@ -186,7 +187,8 @@ std::string fixed(double v, int digits) {
 
 void run(const RenderOptions& o) {
   sot::trackers::register_builtin_trackers();
-  const std::string out = o.out.empty() ? (fs::path(o.run_dir) / "tracklets.png").string() : o.out;
+  (void)sot::runner::read_run_header(o.run_dir);  // a missing or garbled run folder first: it names the default --out
+  const std::string out = o.out_given ? o.out : (fs::path(o.run_dir) / "tracklets.png").string();
   check_options(o, out);
   const std::string run_json = (fs::path(o.run_dir) / "run.json").string();
   const RunData d = load_run(o);
@@ -312,9 +314,12 @@ const sot::app::RegisterCommand kRenderTracklets(
       sub.add_option("--frames", o->frames, "panels per tracklet: frames spread evenly from the first to the last")
           ->capture_default_str()
           ->check(CLI::Range(1, kMaxFrames));
-      sub.add_option("--out", o->out, "the picture (.png; default RUN/tracklets.png), written atomically");
+      CLI::Option* out = sub.add_option("--out", o->out, "the picture (.png; default RUN/tracklets.png), written atomically");
       sot::app::add_threads_option(sub, o->threads, "threads of the evaluation; results do not depend on it");
-      sub.callback([o] { run(*o); });
+      sub.callback([o, out] {
+        o->out_given = out->count() > 0;
+        run(*o);
+      });
     });
 
 }  // namespace
