@@ -276,7 +276,7 @@ void run(const RenderOptions& o) {
     row.title = tracklet.category + " " + tracklet.instance_token.str().substr(0, 8) + " (" + tracklet.scene_name + ", " +
                 std::to_string(n) + " frames): points in the GT box, mean per frame: raw " + fixed(raw_sum / n, 1) +
                 (cue_variant ? " / with cues " + fixed(all_sum / n, 1) : "");
-    for (std::size_t k = 0; k < runs.size(); ++k) row.run_text.push_back(picture.runs[k] + ": Success " + fixed(success[t][k], 1));
+    for (std::size_t k = 0; k < runs.size(); ++k) row.run_text.push_back(picture.runs[k] + ": Success " + fixed(success[t][k], 2));
     picture.rows.push_back(std::move(row));
   }
   // Point the panels at their frames now that no vector grows any more.
