@@ -121,7 +121,13 @@ void draw_panel(cv::Mat& panel, const TrackletPicture& p, const TrackletRow& row
       {6, y}, 0.42, kGtColour);
   for (std::size_t r = 0; r < tp.runs.size(); ++r) {
     y += 16;
-    put(panel, tp.runs[r] ? "IoU " + fixed(overlap(tp.gt, *tp.runs[r]), 2) : "no record", {6, y}, 0.42, run_colour(r));
+    std::string text = "no record";
+    if (tp.runs[r]) {
+      text = "IoU " + fixed(overlap(tp.gt, *tp.runs[r]), 2);
+      const Eigen::Vector3d l = tp.gt.to_local(tp.runs[r]->center);
+      if (std::max(std::abs(l.x()), std::abs(l.y())) > row.half_extent_m) text += ", centre off view, " + fixed(std::hypot(l.x(), l.y()), 1) + " m away";
+    }
+    put(panel, text, {6, y}, 0.42, run_colour(r));
   }
   // Scale bar, bottom left: 1 m (2 m or 5 m on wide panels).
   const double bar_m = row.half_extent_m > 20 ? 5.0 : row.half_extent_m > 8 ? 2.0 : 1.0;

@@ -6,7 +6,8 @@
 // in the GT box's height band: from 0.15 m above its bottom to 0.5 m above its top, so the ground
 // does not cover the picture), the GT box, and each run's box in the run's colour with a line to
 // its front face; the panel's text gives the frame, the points in the GT box (raw + cues) and each
-// run's overlap with the GT box (eval/overlap.hpp, the reference mode).
+// run's overlap with the GT box (eval/overlap.hpp, the reference mode; a box whose centre is off the
+// panel says so, with its distance).
 #include <array>
 #include <optional>
 #include <string>
