@@ -8,8 +8,8 @@ namespace sot::eval {
 
 double pick_difference(const PickCandidate& c) {
   if (c.success.empty()) return 0.0;
-  if (c.success.size() == 1) return 100.0 - c.success[0];
-  return std::abs(c.success[0] - c.success[1]);
+  const double d = c.success.size() == 1 ? 100.0 - c.success[0] : std::abs(c.success[0] - c.success[1]);
+  return std::isfinite(d) ? d : 0.0;  // a run without a score on it (NaN) does not differ
 }
 
 std::vector<std::size_t> pick_tracklets(const std::vector<PickCandidate>& candidates, std::size_t n) {

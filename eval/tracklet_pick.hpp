@@ -12,7 +12,7 @@ namespace sot::eval {
 struct PickCandidate {
   std::string token;            ///< instance token (ties are broken by it, ascending)
   double mean_gt_points = 0;    ///< mean over its frames of the annotations' num_lidar_pts
-  std::vector<double> success;  ///< per-tracklet Success (AUC x 100) of each compared run, >= 1 entry
+  std::vector<double> success;  ///< per-tracklet Success (AUC x 100) of each compared run, >= 1 entry (NaN: none)
 };
 
 /// Below this mean of GT-box points a tracklet is sparse (the paper's Fig. 1 first bin, < 50).
@@ -21,7 +21,8 @@ inline constexpr double kSparseMeanPoints = 50.0;
 inline constexpr double kDifferentSuccess = 1.0;
 
 /// How much the runs differ on a tracklet: |Success of run 0 - Success of run 1| with two or more
-/// runs (the first two), 100 - Success with one run (how badly it tracks).
+/// runs (the first two), 100 - Success with one run (how badly it tracks); 0 when a Success is
+/// not a number (a run without records of the tracklet's category).
 double pick_difference(const PickCandidate& c);
 
 /// The indices of the n tracklets to show, in the order shown. Three tiers: sparse tracklets

@@ -5,13 +5,17 @@
 // (eval/tracklet_pick.hpp). The per-tracklet Success comes from the OPE engine on the run's
 // predictions, so it is the number of the run's report (tracklets.csv).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 #include "datasets/nuscenes/frames.hpp"
 #include "eval/evaluate.hpp"
@@ -160,7 +164,8 @@ RunData load_run(const RenderOptions& o) {
   return {std::move(config), std::move(loaded), std::move(records), std::move(result)};
 }
 
-// Per tracklet and picture run: the engine's per-tracklet Success.
+// Per tracklet and picture run: the engine's per-tracklet Success (NaN: the run has no record of
+// the tracklet's category, its report shows "-").
 std::vector<std::vector<double>> tracklet_success(const RunData& d, const std::vector<int>& runs) {
   std::map<std::pair<int, std::string>, double> by_run_token;
   for (const auto& row : d.result.tracklets.rows) {
@@ -172,7 +177,7 @@ std::vector<std::vector<double>> tracklet_success(const RunData& d, const std::v
   for (std::size_t t = 0; t < out.size(); ++t)
     for (const int r : runs) {
       const auto it = by_run_token.find({r, d.loaded.set.tracklets[t].instance_token.str()});
-      out[t].push_back(it == by_run_token.end() ? 0.0 : it->second);
+      out[t].push_back(it == by_run_token.end() ? std::numeric_limits<double>::quiet_NaN() : it->second);
     }
   return out;
 }
@@ -223,14 +228,16 @@ void run(const RenderOptions& o) {
     oracle = sot::runner::oracle_boxes_by_sample(d.loaded.dataset, only);
   }
 
-  // The records' boxes by (run, tracklet, sample).
+  // The records' boxes of the chosen tracklets by (run, tracklet, sample).
+  std::set<sot::Token> chosen_tokens;
+  for (const std::size_t t : chosen) chosen_tokens.insert(set.tracklets[t].instance_token);
   std::map<std::tuple<int, sot::Token, sot::Token>, sot::Box> boxes;
   std::vector<int> run_of_key(d.records.runs.size(), -1);
   for (std::size_t k = 0; k < d.records.runs.size(); ++k)
     for (std::size_t r = 0; r < d.result.runs.size(); ++r)
       if (d.result.runs[r].key == d.records.runs[k]) run_of_key[k] = static_cast<int>(r);
   for (const auto& rec : d.records.records)
-    if (run_of_key[static_cast<std::size_t>(rec.run)] >= 0) boxes[{run_of_key[static_cast<std::size_t>(rec.run)], rec.tracklet, rec.sample}] = rec.box;
+    if (run_of_key[static_cast<std::size_t>(rec.run)] >= 0 && chosen_tokens.count(rec.tracklet) > 0) boxes[{run_of_key[static_cast<std::size_t>(rec.run)], rec.tracklet, rec.sample}] = rec.box;
 
   sot::eval::TrackletPicture picture;
   picture.panels_per_row = o.frames;
@@ -276,7 +283,7 @@ void run(const RenderOptions& o) {
     row.title = tracklet.category + " " + tracklet.instance_token.str().substr(0, 8) + " (" + tracklet.scene_name + ", " +
                 std::to_string(n) + " frames): points in the GT box, mean per frame: raw " + fixed(raw_sum / n, 1) +
                 (cue_variant ? " / with cues " + fixed(all_sum / n, 1) : "");
-    for (std::size_t k = 0; k < runs.size(); ++k) row.run_text.push_back(picture.runs[k] + ": Success " + fixed(success[t][k], 2));
+    for (std::size_t k = 0; k < runs.size(); ++k) row.run_text.push_back(picture.runs[k] + ": Success " + (std::isfinite(success[t][k]) ? fixed(success[t][k], 2) : "-"));
     picture.rows.push_back(std::move(row));
   }
   // Point the panels at their frames now that no vector grows any more.

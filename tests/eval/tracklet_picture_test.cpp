@@ -2,6 +2,8 @@
 // orders), and where a panel draws points and boxes (pixels at hand-computed positions).
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -40,6 +42,13 @@ TEST(PickTracklets, OneRunLowestSuccessFirst) {
   const std::vector<PickCandidate> c = {{"a", 100, {90}}, {"b", 100, {30}}, {"c", 10, {99.5}}};
   EXPECT_DOUBLE_EQ(pick_difference(c[1]), 70.0);
   EXPECT_EQ(pick_tracklets(c, 3), (std::vector<std::size_t>{1, 0, 2}));  // c: 0.5 < 1, not "differing"
+}
+
+TEST(PickTracklets, ARunWithoutAScoreDoesNotDiffer) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<PickCandidate> c = {{"a", 10, {nan, 50}}, {"b", 100, {40, 50}}, {"c", 10, {50, nan}}};
+  EXPECT_DOUBLE_EQ(pick_difference(c[0]), 0.0);
+  EXPECT_EQ(pick_tracklets(c, 3), (std::vector<std::size_t>{1, 0, 2}));
 }
 
 cv::Vec3b bgr(const Bgr& c) { return {c[0], c[1], c[2]}; }
@@ -85,7 +94,7 @@ TEST(TrackletPicture, DrawsPointsAndBoxesWhereTheyAre) {
   const auto [width, height] = picture_size(p);
   EXPECT_EQ(img.cols, width);
   EXPECT_EQ(img.rows, height);
-  const auto [ox, oy] = panel_origin(p, 0, 0);
+  const int ox = panel_origin(p, 0, 0).first, oy = panel_origin(p, 0, 0).second;  // (no structured binding: clang 14 cannot capture one)
   const auto at = [&](int x, int y) { return img.at<cv::Vec3b>(oy + y, ox + x); };
   EXPECT_EQ(at(120, 90), bgr(kRawColour));
   EXPECT_EQ(at(80, 110), bgr(kCueColour));
