@@ -9,7 +9,7 @@
 # names learned-tracker weights that results/weights/ lacks, generate the `train` preset
 # (data/train, seed 1) and run those trainings (configs/train/NAME.json; about 1 h for all four);
 # the protocol fingerprint; every experiment config configs/experiments/paper/*.json in name order
-# (`sotbench run --reference paper`, a shared cue cache, run folders under runs/<preset>/), each
+# (`sotbench run --reference paper`, shared cue and track caches, run folders under runs/<preset>/), each
 # report copied to results/<preset>/<name>/; the paper's Fig. 1 (`sotbench stats`:
 # results/<preset>/fig1.{png,json,md}); the depth associations' quality (`sotbench cue-quality`,
 # generated data only); then every experiment's main table (with the paper's rows) on stdout.
@@ -295,7 +295,7 @@ mapfile -t work < <(config_weights "$out/fingerprint.json" "${configs[@]}")
 for w in "${work[@]}"; do left_work=$((left_work + w)); done
 
 # ---- experiments ----
-run_args=(--dataroot "$dataroot" --version "$version" --threads "$threads" --cue-cache "$runs/cue-cache" --reference paper)
+run_args=(--dataroot "$dataroot" --version "$version" --threads "$threads" --cue-cache "$runs/cue-cache" --track-cache "$runs/track-cache" --reference paper)
 if [ $masks_given -eq 1 ]; then run_args+=(--masks "$masks"); fi
 for i in "${!configs[@]}"; do
   config=${configs[$i]}

@@ -87,8 +87,10 @@ const std::map<std::string, TestEntry>& test_params() {
       // beat the floor (tests/trackers/external_test.cpp tests its plumbing).
       {"external", {{{"command", {"/usr/bin/python3", std::string(SOTBENCH_SOURCE_ROOT) + "/scripts/external_client_stdlib.py"}}}, true, false}},
       {"replay", {{{"predictions", ground_truth_predictions()}}, false}},
-      {"p2p-lite", {nlohmann::json::object(), true, false}},
-      {"m2track-lite", {nlohmann::json::object(), true, false}},
+      // The shipped weights (results/weights/README.md): trained one epoch on the train preset, they
+      // do not beat standing still yet (mini val: Mean Success about 26 against 49), so no floor.
+      {"p2p-lite", {{{"weights", std::string(SOTBENCH_SOURCE_ROOT) + "/results/weights/p2p-lite/weights.pt"}}, true, false}},
+      {"m2track-lite", {{{"weights", std::string(SOTBENCH_SOURCE_ROOT) + "/results/weights/m2track-lite/weights.pt"}}, true, false}},
   };
   return table;
 }

@@ -21,12 +21,14 @@ const params::Schema<LearnedParams>& learned_params_schema() {
 void register_learned_trackers(Registry& registry) {
   registry.add<P2PLiteTracker>("p2p-lite",
                                "learned (libtorch): P2P-style PointNet over both frames' crops regressing the motion; "
-                               "weights file: parameter `weights`",
+                               "weights file: parameter `weights`; shipped: results/weights/p2p-lite/weights.pt (trained on raw points), "
+                               "results/weights/p2p-lite-cues/weights.pt (with cues)",
                                learned_params_schema())
       .file_params = {"weights"};
   registry.add<M2TrackLiteTracker>("m2track-lite",
                                    "learned (libtorch): M2Track-style segmentation, motion + state, box refinement; "
-                                   "weights file: parameter `weights`",
+                                   "weights file: parameter `weights`; shipped: results/weights/m2track-lite/weights.pt (trained on raw points), "
+                                   "results/weights/m2track-lite-cues/weights.pt (with cues)",
                                    learned_params_schema())
       .file_params = {"weights"};
 }
