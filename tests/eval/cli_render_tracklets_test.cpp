@@ -4,9 +4,10 @@
 // shows the per-tracklet Success of the run's own report, and is the same bytes on every run.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -80,6 +81,32 @@ double report_success(const std::vector<std::vector<std::string>>& rows, const s
   return -1;
 }
 
+// A row title line of the command's output: "  CATEGORY TOKEN8 ...p2p-style [cues-off]: Success A;
+// p2p-style [cues-on]: Success B" (parsed by hand: GCC 12's std::regex trips -Wmaybe-uninitialized
+// in the sanitizer build).
+struct RowTitle {
+  std::string token;
+  double success_off = 0, success_on = 0;
+};
+std::optional<RowTitle> parse_row_title(const std::string& line) {
+  if (line.size() < 3 || line.compare(0, 2, "  ") != 0) return std::nullopt;
+  std::size_t i = 2;
+  while (i < line.size() && std::isalpha(static_cast<unsigned char>(line[i]))) ++i;
+  if (i == 2 || i + 9 > line.size() || line[i] != ' ') return std::nullopt;
+  const std::string token = line.substr(i + 1, 8);
+  if (token.find_first_not_of("0123456789abcdef") != std::string::npos || (i + 9 < line.size() && line[i + 9] != ' ')) return std::nullopt;
+  const std::string off = "p2p-style [cues-off]: Success ", on = "; p2p-style [cues-on]: Success ";
+  const auto a = line.find(off), b = line.find(on);
+  if (a == std::string::npos || b == std::string::npos || b < a) return std::nullopt;
+  const auto number = [](const std::string& text) -> std::optional<double> {
+    if (text.empty() || text.find_first_not_of("0123456789.") != std::string::npos) return std::nullopt;
+    return std::stod(text);
+  };
+  const auto x = number(line.substr(a + off.size(), b - a - off.size())), y = number(line.substr(b + on.size()));
+  if (!x || !y) return std::nullopt;
+  return RowTitle{token, *x, *y};
+}
+
 TEST_F(CliRenderTracklets, DefaultRunsPickedTrackletsAndThePicture) {
   const std::string out = (dir->path() / "picked.png").string();
   const auto r = render("--pick 2 --frames 4 --out " + out);
@@ -104,16 +131,15 @@ TEST_F(CliRenderTracklets, DefaultRunsPickedTrackletsAndThePicture) {
   EXPECT_EQ(count_colour(img, panels_top, sot::eval::run_colour(2)), 0) << "a third run's colour";
 
   // Each row's Success is the run's report's per-tracklet number.
-  const std::regex row("  [A-Za-z]+ ([0-9a-f]{8}) .*p2p-style \\[cues-off\\]: Success ([0-9.]+); p2p-style \\[cues-on\\]: Success ([0-9.]+)");
   const auto report = report_rows(run_dir);
   int rows = 0;
   std::istringstream lines(r.output);
   for (std::string line; std::getline(lines, line);) {
-    std::smatch m;
-    if (!std::regex_match(line, m, row)) continue;
+    const auto row = parse_row_title(line);
+    if (!row) continue;
     ++rows;
-    EXPECT_NEAR(std::stod(m[2]), report_success(report, "p2p-style", "cues-off", m[1]), 0.005) << line;
-    EXPECT_NEAR(std::stod(m[3]), report_success(report, "p2p-style", "cues-on", m[1]), 0.005) << line;
+    EXPECT_NEAR(row->success_off, report_success(report, "p2p-style", "cues-off", row->token), 0.005) << line;
+    EXPECT_NEAR(row->success_on, report_success(report, "p2p-style", "cues-on", row->token), 0.005) << line;
   }
   EXPECT_EQ(rows, 2) << r.output;
 
