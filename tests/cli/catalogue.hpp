@@ -67,4 +67,16 @@ struct AddCases {
   explicit AddCases(std::vector<Case> list);
 };
 
+/// Setup writing `{dir}/e.json`: an experiment config over the case's dataset (kalman only, cues
+/// off: no scan is read), with `extra` members merged in (null removes a member).
+inline std::function<void(const Workspace&)> kalman_experiment(const std::string& extra) {
+  return [extra](const Workspace& w) {
+    nlohmann::json j = {{"dataset", {{"dataroot", w.root.string()}, {"version", w.version}}},
+                        {"split", "all"},
+                        {"trackers", nlohmann::json::array({{{"name", "kalman"}}})}};
+    j.merge_patch(nlohmann::json::parse(extra));
+    w.write(w.dir / "e.json", j.dump());
+  };
+}
+
 }  // namespace sot::catalogue

@@ -12,17 +12,6 @@ namespace {
 const std::string kEval = "eval --dataroot {dir}/none --version v --predictions {dir}/p.jsonl --out {dir}/out";
 const std::string kRun = "run --config {dir}/e.json --out {dir}/out";
 
-/// A kalman config over the case's dataset with `extra` merged in.
-std::function<void(const Workspace&)> config(const std::string& extra) {
-  return [extra](const Workspace& w) {
-    nlohmann::json j = {{"dataset", {{"dataroot", w.root.string()}, {"version", w.version}}},
-                        {"split", "all"},
-                        {"trackers", nlohmann::json::array({{{"name", "kalman"}}})}};
-    j.merge_patch(nlohmann::json::parse(extra));
-    w.write(w.dir / "e.json", j.dump());
-  };
-}
-
 const AddCases kReportCases({
     {"EvalPaperTableUnknown", "", {}, kEval + " --paper-table table2", 2,
      "--paper-table: unknown table \"table2\" (table1, table3 or table6)"},
@@ -41,32 +30,32 @@ const AddCases kReportCases({
      },
      "eval --dataroot {root} --version {version} --predictions {dir}/p.jsonl --out {dir}/out --floors", 2,
      "this name is reserved for a floor row"},
-    {"RunReportNotAnObject", "tiny", config(R"({"report": 3})"), kRun, 2, "report"},
-    {"RunReportUnknownKey", "tiny", config(R"({"report": {"flors": true}})"), kRun, 2,
+    {"RunReportNotAnObject", "tiny", kalman_experiment(R"({"report": 3})"), kRun, 2, "report"},
+    {"RunReportUnknownKey", "tiny", kalman_experiment(R"({"report": {"flors": true}})"), kRun, 2,
      "report.flors: unknown key 'flors' (did you mean 'floors'?)"},
-    {"RunReportFloorsWrongType", "tiny", config(R"({"report": {"floors": "yes"}})"), kRun, 2, "report.floors"},
-    {"RunReportReferenceUnknown", "tiny", config(R"({"report": {"reference": "papers"}})"), kRun, 2, "report.reference"},
-    {"RunReportPaperTableUnknown", "tiny", config(R"({"report": {"paper_table": "table9"}})"), kRun, 2, "report.paper_table"},
-    {"RunReportTitleWrongType", "tiny", config(R"({"report": {"title": 7}})"), kRun, 2, "report.title"},
-    {"RunReportPaperNamesNotAnObject", "tiny", config(R"({"report": {"paper_names": ["kalman"]}})"), kRun, 2, "report.paper_names"},
-    {"RunReportPaperNameUnknownRun", "tiny", config(R"({"report": {"paper_names": {"kalman/cues-on": "M2Track"}}})"), kRun, 2,
+    {"RunReportFloorsWrongType", "tiny", kalman_experiment(R"({"report": {"floors": "yes"}})"), kRun, 2, "report.floors"},
+    {"RunReportReferenceUnknown", "tiny", kalman_experiment(R"({"report": {"reference": "papers"}})"), kRun, 2, "report.reference"},
+    {"RunReportPaperTableUnknown", "tiny", kalman_experiment(R"({"report": {"paper_table": "table9"}})"), kRun, 2, "report.paper_table"},
+    {"RunReportTitleWrongType", "tiny", kalman_experiment(R"({"report": {"title": 7}})"), kRun, 2, "report.title"},
+    {"RunReportPaperNamesNotAnObject", "tiny", kalman_experiment(R"({"report": {"paper_names": ["kalman"]}})"), kRun, 2, "report.paper_names"},
+    {"RunReportPaperNameUnknownRun", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman/cues-on": "M2Track"}}})"), kRun, 2,
      "report.paper_names.kalman/cues-on: names no run of this config (tracker label or tracker/variant labels: kalman, "
      "kalman/cues-off)"},
-    {"RunReportPaperNameUnknownRow", "tiny", config(R"({"report": {"paper_names": {"kalman": "M3Track"}}})"), kRun, 2,
+    {"RunReportPaperNameUnknownRow", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman": "M3Track"}}})"), kRun, 2,
      "report.paper_names.kalman: no row \"M3Track\" in the paper's table1"},
-    {"RunReportPaperNameEmptyRow", "tiny", config(R"({"report": {"paper_names": {"kalman": ""}}})"), kRun, 2,
+    {"RunReportPaperNameEmptyRow", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman": ""}}})"), kRun, 2,
      "report.paper_names.kalman"},
-    {"RunReportPaperNameWrongType", "tiny", config(R"({"report": {"paper_names": {"kalman": 3}}})"), kRun, 2,
+    {"RunReportPaperNameWrongType", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman": 3}}})"), kRun, 2,
      "report.paper_names.kalman"},
-    {"RunTrackerVariantsUnknown", "tiny", config(R"({"trackers": [{"name": "kalman", "variants": ["cues-of"]}]})"), kRun, 2,
+    {"RunTrackerVariantsUnknown", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": ["cues-of"]}]})"), kRun, 2,
      "trackers[0].variants[0]: no variant \"cues-of\" in this config (variants: cues-off)"},
-    {"RunTrackerVariantsTwice", "tiny", config(R"({"trackers": [{"name": "kalman", "variants": ["cues-off", "cues-off"]}]})"), kRun, 2,
+    {"RunTrackerVariantsTwice", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": ["cues-off", "cues-off"]}]})"), kRun, 2,
      "trackers[0].variants[1]: variant \"cues-off\" listed twice"},
-    {"RunTrackerVariantsWrongType", "tiny", config(R"({"trackers": [{"name": "kalman", "variants": "cues-off"}]})"), kRun, 2,
+    {"RunTrackerVariantsWrongType", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": "cues-off"}]})"), kRun, 2,
      "trackers[0].variants"},
     {"RunTrackerVariantsHugeLabel", "tiny",
      [](const Workspace& w) {
-       config("{}")(w);
+       kalman_experiment("{}")(w);
        nlohmann::json j = {{"dataset", {{"dataroot", w.root.string()}, {"version", w.version}}},
                            {"trackers", {{{"name", "kalman"}, {"variants", {std::string(1 << 20, 'v')}}}}}};
        w.write(w.dir / "e.json", j.dump());

@@ -10,18 +10,6 @@ namespace {
 
 const std::string kRun = "run --config {dir}/e.json --out {dir}/out";
 
-/// A config over the case's dataset (kalman only, cues off: no scan is read), with `extra`
-/// members merged in (null removes a member).
-std::function<void(const Workspace&)> config(const std::string& extra) {
-  return [extra](const Workspace& w) {
-    nlohmann::json j = {{"dataset", {{"dataroot", w.root.string()}, {"version", w.version}}},
-                        {"split", "all"},
-                        {"trackers", nlohmann::json::array({{{"name", "kalman"}}})}};
-    j.merge_patch(nlohmann::json::parse(extra));
-    w.write(w.dir / "e.json", j.dump());
-  };
-}
-
 /// A run folder's run.json (a shard of a run of nothing), for merge cases.
 std::function<void(const Workspace&)> shard_folder(const std::string& name, const std::string& shard) {
   return [name, shard](const Workspace& w) {
@@ -39,27 +27,27 @@ const AddCases kRunnerCases({
     {"RunConfigMalformed", "", [](const Workspace& w) { w.write(w.dir / "e.json", "{\"trackers\": [{\"name\": \"kalman\"},"); },
      kRun, 2, "malformed JSON"},
     {"RunConfigNotAnObject", "", [](const Workspace& w) { w.write(w.dir / "e.json", "[1, 2]"); }, kRun, 2, "e.json"},
-    {"RunConfigUnknownKey", "tiny", config(R"({"trakers": []})"), kRun, 2, "unknown key 'trakers' (did you mean 'trackers'?)"},
-    {"RunConfigUnknownTrackerParameter", "tiny", config(R"({"trackers": [{"name": "kalman", "params": {"prior_sped_mps": 1}}]})"),
+    {"RunConfigUnknownKey", "tiny", kalman_experiment(R"({"trakers": []})"), kRun, 2, "unknown key 'trakers' (did you mean 'trackers'?)"},
+    {"RunConfigUnknownTrackerParameter", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "params": {"prior_sped_mps": 1}}]})"),
      kRun, 2, "trackers[0].params.prior_sped_mps: unknown key 'prior_sped_mps' (did you mean 'prior_speed_mps'?)"},
-    {"RunConfigTrackerParameterWrongType", "tiny", config(R"({"trackers": [{"name": "kalman", "params": {"prior_speed_mps": "fast"}}]})"),
+    {"RunConfigTrackerParameterWrongType", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "params": {"prior_speed_mps": "fast"}}]})"),
      kRun, 2, "trackers[0].params.prior_speed_mps"},
-    {"RunConfigTrackerParameterAbsurd", "tiny", config(R"({"trackers": [{"name": "kalman", "params": {"prior_speed_mps": 1e300}}]})"),
+    {"RunConfigTrackerParameterAbsurd", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "params": {"prior_speed_mps": 1e300}}]})"),
      kRun, 2, "out of range"},
-    {"RunConfigUnknownTracker", "tiny", config(R"({"trackers": [{"name": "kalmann"}]})"), kRun, 2,
+    {"RunConfigUnknownTracker", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalmann"}]})"), kRun, 2,
      "trackers[0].name: unknown tracker \"kalmann\" (did you mean 'kalman'?)"},
-    {"RunConfigNoTracker", "tiny", config(R"({"trackers": []})"), kRun, 2, "trackers: needs at least one tracker"},
-    {"RunConfigTrackersNotAList", "tiny", config(R"({"trackers": "kalman"})"), kRun, 2, "trackers"},
-    {"RunConfigSeedWrongType", "tiny", config(R"({"seed": "zero"})"), kRun, 2, "seed"},
-    {"RunConfigSeedNegative", "tiny", config(R"({"seed": -1})"), kRun, 2, "seed"},
-    {"RunConfigUnknownReference", "tiny", config(R"({"reference": "current_gt"})"), kRun, 2, "reference"},
-    {"RunConfigUnknownCueKey", "tiny", config(R"({"variants": [{"cues": true, "config": {"lambdaa": 5}}]})"), kRun, 2,
+    {"RunConfigNoTracker", "tiny", kalman_experiment(R"({"trackers": []})"), kRun, 2, "trackers: needs at least one tracker"},
+    {"RunConfigTrackersNotAList", "tiny", kalman_experiment(R"({"trackers": "kalman"})"), kRun, 2, "trackers"},
+    {"RunConfigSeedWrongType", "tiny", kalman_experiment(R"({"seed": "zero"})"), kRun, 2, "seed"},
+    {"RunConfigSeedNegative", "tiny", kalman_experiment(R"({"seed": -1})"), kRun, 2, "seed"},
+    {"RunConfigUnknownReference", "tiny", kalman_experiment(R"({"reference": "current_gt"})"), kRun, 2, "reference"},
+    {"RunConfigUnknownCueKey", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "config": {"lambdaa": 5}}]})"), kRun, 2,
      "variants[0].config.lambdaa: unknown key 'lambdaa' (did you mean 'lambda'?)"},
-    {"RunConfigBadResolution", "tiny", config(R"({"variants": [{"cues": true, "resolution": "99999x99999"}]})"), kRun, 2,
+    {"RunConfigBadResolution", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "resolution": "99999x99999"}]})"), kRun, 2,
      "variants[0].resolution"},
     {"RunConfigHugeLabel", "tiny",
      [](const Workspace& w) {
-       config("{}")(w);
+       kalman_experiment("{}")(w);
        const std::string label(1 << 20, 'x');
        nlohmann::json j = nlohmann::json::parse(R"({"trackers": [{"name": "kalman"}]})");
        j["trackers"][0]["label"] = label;
@@ -74,86 +62,86 @@ const AddCases kRunnerCases({
      "dataset.dataroot: not given (set it or pass --dataroot)"},
     {"RunCueCacheIsAFile", "tiny",
      [](const Workspace& w) {
-       config(R"({"variants": [{"cues": true, "masks": "files"}]})")(w);
+       kalman_experiment(R"({"variants": [{"cues": true, "masks": "files"}]})")(w);
        w.write(w.dir / "f", "x");
      },
      kRun + " --cue-cache {dir}/f", 2, "the cue cache must be a folder"},
     {"RunTrackCacheIsAFile", "tiny",
      [](const Workspace& w) {
-       config("{}")(w);
+       kalman_experiment("{}")(w);
        w.write(w.dir / "f", "x");
      },
      kRun + " --track-cache {dir}/f", 2, "{dir}/f: the track cache must be a folder"},
     {"RunTrackCacheUnderAFile", "tiny",
      [](const Workspace& w) {
-       config("{}")(w);
+       kalman_experiment("{}")(w);
        w.write(w.dir / "f", "x");
      },
      kRun + " --track-cache {dir}/f/cache", 2, "{dir}/f/cache: cannot create the track cache folder: Not a directory"},
-    {"RunTrackCacheEmpty", "tiny", config("{}"), kRun + " --track-cache ''", 2, "--track-cache: empty track cache folder name"},
-    {"RunTrackCacheHugeName", "tiny", config("{}"), kRun + " --track-cache {dir}/" + std::string(5000, 'c'), 2,
+    {"RunTrackCacheEmpty", "tiny", kalman_experiment("{}"), kRun + " --track-cache ''", 2, "--track-cache: empty track cache folder name"},
+    {"RunTrackCacheHugeName", "tiny", kalman_experiment("{}"), kRun + " --track-cache {dir}/" + std::string(5000, 'c'), 2,
      "--track-cache: folder name longer than 4095 bytes: \""},
-    {"RunTrackCacheComponentTooLong", "tiny", config("{}"), kRun + " --track-cache {dir}/" + std::string(300, 'c'), 2,
+    {"RunTrackCacheComponentTooLong", "tiny", kalman_experiment("{}"), kRun + " --track-cache {dir}/" + std::string(300, 'c'), 2,
      "cannot create the track cache folder: File name too long"},
     // A folder the user cannot write: the system's reason before any work (as an unprivileged user).
     {"RunTrackCacheUnwritable", "tiny",
      [](const Workspace& w) {
-       config("{}")(w);
+       kalman_experiment("{}")(w);
        fs::create_directories(w.dir / "ro");
        fs::permissions(w.dir / "ro", fs::perms::owner_read | fs::perms::owner_exec | fs::perms::others_read | fs::perms::others_exec);
        fs::permissions(w.dir, fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
        fs::permissions(w.dir.parent_path(), fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
      },
      kRun + " --track-cache {dir}/ro", 2, "{dir}/ro/.probe: cannot create the output file: Permission denied", true, "", true},
-    {"RunTrackCacheWorks", "tiny", config("{}"), kRun + " --track-cache {dir}/cache", 0, " tracklet x run(s) read from the cache, ",
+    {"RunTrackCacheWorks", "tiny", kalman_experiment("{}"), kRun + " --track-cache {dir}/cache", 0, " tracklet x run(s) read from the cache, ",
      false},
-    {"RunThreadsAbsurd", "tiny", config("{}"), kRun + " --threads 5000", 2, "--threads: Value 5000 not in range 0 to 1024"},
-    {"RunThreadsNegative", "tiny", config("{}"), kRun + " --threads -3", 2, "--threads"},
-    {"RunShardIndexTooLarge", "tiny", config("{}"), kRun + " --shard 3/2", 2, "--shard: expected i/N with 0 <= i < N"},
-    {"RunShardZeroOfZero", "tiny", config("{}"), kRun + " --shard 0/0", 2, "--shard: expected i/N"},
-    {"RunShardNegative", "tiny", config("{}"), kRun + " --shard -1/2", 2, "--shard"},
-    {"RunShardLetters", "tiny", config("{}"), kRun + " --shard a/b", 2, "--shard: expected i/N"},
-    {"RunShardHuge", "tiny", config("{}"), kRun + " --shard 0/99999999999", 2, "--shard: expected i/N"},
+    {"RunThreadsAbsurd", "tiny", kalman_experiment("{}"), kRun + " --threads 5000", 2, "--threads: Value 5000 not in range 0 to 1024"},
+    {"RunThreadsNegative", "tiny", kalman_experiment("{}"), kRun + " --threads -3", 2, "--threads"},
+    {"RunShardIndexTooLarge", "tiny", kalman_experiment("{}"), kRun + " --shard 3/2", 2, "--shard: expected i/N with 0 <= i < N"},
+    {"RunShardZeroOfZero", "tiny", kalman_experiment("{}"), kRun + " --shard 0/0", 2, "--shard: expected i/N"},
+    {"RunShardNegative", "tiny", kalman_experiment("{}"), kRun + " --shard -1/2", 2, "--shard"},
+    {"RunShardLetters", "tiny", kalman_experiment("{}"), kRun + " --shard a/b", 2, "--shard: expected i/N"},
+    {"RunShardHuge", "tiny", kalman_experiment("{}"), kRun + " --shard 0/99999999999", 2, "--shard: expected i/N"},
     {"RunOutIsAFile", "tiny",
      [](const Workspace& w) {
-       config("{}")(w);
+       kalman_experiment("{}")(w);
        w.write(w.dir / "file", "x");
      },
      "run --config {dir}/e.json --out {dir}/file", 2, "is not a folder"},
-    {"RunOutNotEmpty", "tiny", config("{}"), "run --config {dir}/e.json --out {dir}", 2, "is not empty (pass --resume"},
-    {"RunConfigEmptyOutput", "tiny", config(R"({"output": ""})"), "run --config {dir}/e.json", 2, "output"},
-    {"RunResumeNotARunFolder", "tiny", config("{}"), "run --config {dir}/e.json --out {dir} --resume", 2, "run.json: missing"},
-    {"RunUnknownReferenceOption", "tiny", config("{}"), kRun + " --reference papers", 2, "--reference"},
+    {"RunOutNotEmpty", "tiny", kalman_experiment("{}"), "run --config {dir}/e.json --out {dir}", 2, "is not empty (pass --resume"},
+    {"RunConfigEmptyOutput", "tiny", kalman_experiment(R"({"output": ""})"), "run --config {dir}/e.json", 2, "output"},
+    {"RunResumeNotARunFolder", "tiny", kalman_experiment("{}"), "run --config {dir}/e.json --out {dir} --resume", 2, "run.json: missing"},
+    {"RunUnknownReferenceOption", "tiny", kalman_experiment("{}"), kRun + " --reference papers", 2, "--reference"},
     // --masks SRC replaces the mask files of the cue variants; a config's masks take the same spellings.
-    {"RunConfigUnknownMasks", "tiny", config(R"({"variants": [{"cues": true, "masks": "nosuch"}]})"), kRun, 2,
+    {"RunConfigUnknownMasks", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "masks": "nosuch"}]})"), kRun, 2,
      "e.json: variants[0].masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
-    {"RunConfigMasksCocoMissing", "tiny", config(R"({"variants": [{"cues": true, "masks": "coco:nosuch.json"}]})"), kRun, 2,
+    {"RunConfigMasksCocoMissing", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "masks": "coco:nosuch.json"}]})"), kRun, 2,
      "nosuch.json: cannot open file"},
-    {"RunConfigMasksWrongType", "tiny", config(R"({"variants": [{"cues": true, "masks": 3}]})"), kRun, 2, "variants[0].masks"},
-    {"RunMasksUnknown", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks nosuch", 2,
+    {"RunConfigMasksWrongType", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "masks": 3}]})"), kRun, 2, "variants[0].masks"},
+    {"RunMasksUnknown", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks nosuch", 2,
      "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
-    {"RunMasksEmpty", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks ''", 2,
+    {"RunMasksEmpty", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks ''", 2,
      "--masks: expected files, oracle, coco:FILE or png:DIR, got \"\""},
-    {"RunMasksCocoEmptyName", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:", 2,
+    {"RunMasksCocoEmptyName", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:", 2,
      "--masks: expected a file or folder after \"coco:\""},
-    {"RunMasksCocoMissingFile", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:{dir}/nosuch.json", 2,
+    {"RunMasksCocoMissingFile", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:{dir}/nosuch.json", 2,
      "{dir}/nosuch.json: cannot open file"},
-    {"RunMasksCocoIsADirectory", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:{dir}", 2, "is a directory"},
+    {"RunMasksCocoIsADirectory", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:{dir}", 2, "is a directory"},
     {"RunMasksCocoEmptyFile", "tiny",
      [](const Workspace& w) {
-       config(R"({"variants": [{"cues": true}]})")(w);
+       kalman_experiment(R"({"variants": [{"cues": true}]})")(w);
        w.write(w.dir / "r.json", "");
      },
      kRun + " --masks coco:{dir}/r.json", 2, "{dir}/r.json"},
     {"RunMasksCocoHugeGarbage", "tiny",
      [](const Workspace& w) {
-       config(R"({"variants": [{"cues": true}]})")(w);
+       kalman_experiment(R"({"variants": [{"cues": true}]})")(w);
        w.write(w.dir / "r.json", std::string(3 << 20, '{'));
      },
      kRun + " --masks coco:{dir}/r.json", 2, "{dir}/r.json"},
-    {"RunMasksPngNotAFolder", "tiny", config(R"({"variants": [{"cues": true}]})"), kRun + " --masks png:{dir}/e.json", 2,
+    {"RunMasksPngNotAFolder", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks png:{dir}/e.json", 2,
      "{dir}/e.json: --masks: png: needs a folder of PNG instance images"},
-    {"RunMasksNoVariantReadsMaskFiles", "tiny", config(R"({"variants": [{"cues": false}, {"cues": true, "masks": "oracle"}]})"),
+    {"RunMasksNoVariantReadsMaskFiles", "tiny", kalman_experiment(R"({"variants": [{"cues": false}, {"cues": true, "masks": "oracle"}]})"),
      kRun + " --masks oracle", 2, "e.json: --masks: no cue variant of the config reads the mask files"},
     {"TrackersUnknownOption", "", {}, "trackers --jsn", 2, "--jsn"},
     {"TrackersLists", "", {}, "trackers", 0, "kalman: constant-velocity Kalman filter", false},
