@@ -124,20 +124,9 @@ if [ -n "$(git status --porcelain --untracked-files=no 2>/dev/null)" ]; then dir
   echo "| date | $(date -u '+%Y-%m-%d %H:%M:%S UTC') |"
 } > "$md"
 
-# Runs a command under /usr/bin/time -v and appends a table row: what | command | wall | CPU | RSS.
-# $1: what; $2: the command as shown; the rest: the command. Its output goes to $work/<n>.log.
-rows=$work/rows
-n=0
-timed() {
-  local what=$1 shown=$2
-  shift 2
-  n=$((n + 1))
-  echo "-- $what: $shown"
-  if ! /usr/bin/time -v -o "$work/$n.time" "$@" > "$work/$n.log" 2>&1; then
-    tail -n 20 "$work/$n.log"
-    fail "'$shown' failed (see above)"
-  fi
-  python3 - "$work/$n.time" "$what" "$shown" >> "$rows" <<'EOF'
+# Reads a /usr/bin/time -v file: prints "WALL_S CPU_S RSS_KB" (CPU = user + system).
+time_fields() {
+  python3 - "$1" <<'EOF'
 import sys
 t = {}
 for line in open(sys.argv[1]):
@@ -146,9 +135,27 @@ for line in open(sys.argv[1]):
 wall = t["Elapsed (wall clock) time (h:mm:ss or m:ss)"].split(":")
 secs = sum(float(x) * 60 ** i for i, x in enumerate(reversed(wall)))
 cpu = float(t["User time (seconds)"]) + float(t["System time (seconds)"])
-rss = int(t["Maximum resident set size (kbytes)"]) / 1024
-print(f"| {sys.argv[2]} | `{sys.argv[3]}` | {secs:.1f} s | {cpu:.1f} s | {rss:,.0f} MB |")
+print(f"{secs:.1f} {cpu:.1f} {int(t['Maximum resident set size (kbytes)'])}")
 EOF
+}
+
+# Runs a command under /usr/bin/time -v and appends a table row: what | command | wall | CPU | RSS.
+# $1: what; $2: the command as shown; the rest: the command. Its output goes to $work/<n>.log.
+rows=$work/rows
+n=0
+timed() {
+  local what=$1 shown=$2 secs cpu rss_kb
+  shift 2
+  n=$((n + 1))
+  echo "-- $what: $shown"
+  if ! /usr/bin/time -v -o "$work/$n.time" "$@" > "$work/$n.log" 2>&1; then
+    tail -n 20 "$work/$n.log"
+    fail "'$shown' failed (see above)"
+  fi
+  read -r secs cpu rss_kb < <(time_fields "$work/$n.time")
+  # shellcheck disable=SC2016  # the backquotes are Markdown
+  printf '| %s | `%s` | %s s | %s s | %s MB |\n' "$what" "$shown" "$secs" "$cpu" \
+    "$(LC_ALL=C awk -v k="$rss_kb" 'BEGIN { printf "%.0f", k / 1024 }')" >> "$rows"
   tail -n 1 "$rows"
 }
 table_head() {
@@ -203,20 +210,15 @@ timed "sotbench run + reports, m2track-style with cues" \
   "sotbench run --config configs/experiments/val-m2track-cues.json --dataroot $dataroot --version $version --out DIR --threads $(nproc)" \
   "$sotbench" run --config configs/experiments/val-m2track-cues.json --dataroot "$dataroot" --version "$version" --out "$work/run" --threads "$(nproc)"
 table_end
-python3 - "$work/$n.time" "$preset" >> "$md" <<'EOF'
-import sys
-t = {}
-for line in open(sys.argv[1]):
-    k, _, v = line.strip().rpartition(": ")
-    t[k] = v
-wall = t["Elapsed (wall clock) time (h:mm:ss or m:ss)"].split(":")
-secs = sum(float(x) * 60 ** i for i, x in enumerate(reversed(wall)))
-rss = int(t["Maximum resident set size (kbytes)"]) / 1048576
-ok = secs <= 120 and rss <= 4
-where = "meets" if ok else "misses"
-note = "" if sys.argv[2] == "val" else " (measured on the mini preset: the target is for val)"
-print(f"\nTarget (<= 2 min, <= 4 GB): {where} it{note}: {secs:.1f} s wall, {rss:.2f} GB peak RSS.")
-EOF
+read -r secs cpu rss_kb < <(time_fields "$work/$n.time")
+{
+  where=misses
+  if LC_ALL=C awk -v s="$secs" -v k="$rss_kb" 'BEGIN { exit !(s <= 120 && k <= 4 * 1048576) }'; then where=meets; fi
+  target_note=""
+  if [ "$preset" != val ]; then target_note=" (measured on the mini preset: the target is for val)"; fi
+  echo
+  echo "Target (<= 2 min, <= 4 GB): $where it$target_note: $secs s wall, $(LC_ALL=C awk -v k="$rss_kb" 'BEGIN { printf "%.2f", k / 1048576 }') GB peak RSS."
+} >> "$md"
 {
   echo
   echo "The run's own summary line:"

@@ -20,11 +20,6 @@ namespace {
 const std::string kCues = std::string(SOTBENCH_BINARY) + " cues --dataroot " + SOTBENCH_TINY_ROOT +
                           " --version v1.0-synth-tiny --split all";
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 TEST(CliCues, JsonSummaryHasTotalsAndPerAnnotationCounts) {
   sot::testing::ScratchDir dir("cli-cues");
   const std::string one = dir.str() + "/one.json", two = dir.str() + "/two.json";
@@ -33,9 +28,9 @@ TEST(CliCues, JsonSummaryHasTotalsAndPerAnnotationCounts) {
   EXPECT_NE(r1.output.find("cues inside 1.2x a box"), std::string::npos) << r1.output;
   const auto r2 = sot::testing::run_command(kCues + " --threads 2 --json " + two);
   ASSERT_EQ(r2.exit_code, 0) << r2.output;
-  EXPECT_EQ(slurp(one), slurp(two));
+  EXPECT_EQ(sot::read_file(one), sot::read_file(two));
 
-  const auto j = nlohmann::json::parse(slurp(one));
+  const auto j = nlohmann::json::parse(sot::read_file(one));
   EXPECT_EQ(j["keyframes"].get<int>(), 20);
   EXPECT_GT(j["masks_with_lidar"].get<int>(), 0);
   EXPECT_LE(j["masks_with_lidar"].get<int>(), j["masks"].get<int>());
@@ -65,7 +60,7 @@ TEST(CliCues, JsonSummaryHasTotalsAndPerAnnotationCounts) {
   // Strategy 1 gives more cues than lambda per mask (near masks get up to 2 lambda).
   const auto r3 = sot::testing::run_command(kCues + " --strategy 1 --json " + one);
   ASSERT_EQ(r3.exit_code, 0) << r3.output;
-  const auto k = nlohmann::json::parse(slurp(one));
+  const auto k = nlohmann::json::parse(sot::read_file(one));
   EXPECT_GT(k["cues"].get<int>(), 120 * k["masks_with_lidar"].get<int>());
   EXPECT_LE(k["cues"].get<int>(), 240 * k["masks_with_lidar"].get<int>());
 }
@@ -128,8 +123,8 @@ TEST(CliCues, CacheAndCocoSourceGiveTheSameSummary) {
   r = sot::testing::run_command(kCues + cache + " --threads 2 --json " + warm);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("20 keyframes read, 0 generated"), std::string::npos) << r.output;
-  EXPECT_EQ(slurp(plain), slurp(cold));
-  EXPECT_EQ(slurp(plain), slurp(warm));
+  EXPECT_EQ(sot::read_file(plain), sot::read_file(cold));
+  EXPECT_EQ(sot::read_file(plain), sot::read_file(warm));
   r = sot::testing::run_command(kCues + cache + " --lambda 60 --json " + warm);  // another configuration: new entries
   EXPECT_NE(r.output.find("0 keyframes read, 20 generated"), std::string::npos) << r.output;
 
@@ -139,7 +134,7 @@ TEST(CliCues, CacheAndCocoSourceGiveTheSameSummary) {
   const std::string from_coco = dir.str() + "/coco.json";
   r = sot::testing::run_command(kCues + " --masks coco:" + coco + " --json " + from_coco);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  auto a = nlohmann::json::parse(slurp(plain)), b = nlohmann::json::parse(slurp(from_coco));
+  auto a = nlohmann::json::parse(sot::read_file(plain)), b = nlohmann::json::parse(sot::read_file(from_coco));
   EXPECT_EQ(b["masks_source"], "coco:" + coco);
   b["masks_source"] = a["masks_source"];
   EXPECT_EQ(a, b);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "src/core/atomic_file.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/scratch_dir.hpp"
 
@@ -16,11 +17,6 @@ namespace {
 
 const std::string kData = std::string(" --dataroot ") + SOTBENCH_TINY_ROOT + " --version v1.0-synth-tiny --split all";
 const std::string kStats = std::string(SOTBENCH_BINARY) + " stats" + kData;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 TEST(CliStats, BinsAgreeWithCuesAndDoNotDependOnThreads) {
   sot::testing::ScratchDir dir("cli-stats");
@@ -30,7 +26,7 @@ TEST(CliStats, BinsAgreeWithCuesAndDoNotDependOnThreads) {
   EXPECT_NE(r1.output.find("raw + cues: <50 / 50-300 / >300"), std::string::npos) << r1.output;
   const auto r2 = sot::testing::run_command(kStats + " --cues default --threads 2 --json " + two);
   ASSERT_EQ(r2.exit_code, 0) << r2.output;
-  EXPECT_EQ(slurp(one), slurp(two));
+  EXPECT_EQ(sot::read_file(one), sot::read_file(two));
   // Written atomically: only the outputs are left in the folder.
   std::size_t files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
@@ -42,7 +38,7 @@ TEST(CliStats, BinsAgreeWithCuesAndDoNotDependOnThreads) {
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(img.cols, 1800);
 
-  const auto s = nlohmann::json::parse(slurp(one));
+  const auto s = nlohmann::json::parse(sot::read_file(one));
   EXPECT_EQ(s["keyframes"].get<int>(), 20);
   EXPECT_EQ(s["annotations_whose_recount_differs_from_the_file"].get<int>(), 0);  // the generator counts with the same rule
   EXPECT_EQ(s["num_lidar_pts_sum"], s["num_lidar_pts_file_sum"]);
@@ -62,7 +58,7 @@ TEST(CliStats, BinsAgreeWithCuesAndDoNotDependOnThreads) {
   const std::string cues_json = dir.str() + "/cues.json";
   const auto rc = sot::testing::run_command(std::string(SOTBENCH_BINARY) + " cues" + kData + " --masks files --json " + cues_json);
   ASSERT_EQ(rc.exit_code, 0) << rc.output;
-  const auto c = nlohmann::json::parse(slurp(cues_json));
+  const auto c = nlohmann::json::parse(sot::read_file(cues_json));
   ASSERT_EQ(c["categories"].size(), s["categories"].size());
   for (const auto& [name, cat] : c["categories"].items()) {
     EXPECT_EQ(cat["raw"], s["categories"][name]["raw"]) << name;
@@ -77,7 +73,7 @@ TEST(CliStats, WithoutCuesOnlyTheRawHistogram) {
   const auto r = sot::testing::run_command(kStats + " --json " + json);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output.find("raw + cues"), std::string::npos) << r.output;
-  const auto s = nlohmann::json::parse(slurp(json));
+  const auto s = nlohmann::json::parse(sot::read_file(json));
   EXPECT_FALSE(s.contains("cues"));
   EXPECT_FALSE(s["all"].contains("raw_plus_cues"));
   EXPECT_GT(s["all"]["annotations"].get<int>(), 100);
@@ -88,7 +84,7 @@ TEST(CliCueQuality, RowsPerMaskSourceAndAssociation) {
   const std::string json = dir.str() + "/q.json";
   const auto r = sot::testing::run_command(std::string(SOTBENCH_BINARY) + " cue-quality" + kData + " --associations nearest robust --json " + json);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto q = nlohmann::json::parse(slurp(json));
+  const auto q = nlohmann::json::parse(sot::read_file(json));
   ASSERT_EQ(q["rows"].size(), 4u);  // files, oracle x nearest, robust
   for (const auto& row : q["rows"]) {
     const auto cues = row["cues"].get<std::size_t>(), own = row["cues_with_own_box"].get<std::size_t>();

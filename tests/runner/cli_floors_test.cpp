@@ -12,17 +12,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/core/atomic_file.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace {
 
 using sot::testing::run_command;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 // The main table's row with this label in results.json: category -> (success, precision).
 std::map<std::string, std::pair<double, double>> main_row(const nlohmann::json& results, const std::string& label) {
@@ -55,14 +51,14 @@ TEST(CliFloors, FirstBoxFloorEqualsKalmanWithoutMotionAndVariantsLimitTheRuns) {
 
   // Only the two runs of the config were made.
   std::set<std::pair<std::string, std::string>> runs;
-  std::istringstream lines(slurp(out + "/predictions.jsonl"));
+  std::istringstream lines(sot::read_file(out + "/predictions.jsonl"));
   for (std::string line; std::getline(lines, line);) {
     const auto rec = nlohmann::json::parse(line);
     runs.insert({rec.at("tracker").get<std::string>(), rec.at("variant").get<std::string>()});
   }
   EXPECT_EQ(runs, (std::set<std::pair<std::string, std::string>>{{"kalman", "cues-off"}, {"kalman-moving", "also-off"}}));
 
-  const auto results = nlohmann::json::parse(slurp(out + "/report/results.json"));
+  const auto results = nlohmann::json::parse(sot::read_file(out + "/report/results.json"));
   const auto kalman = main_row(results, "kalman [cues-off]");
   const auto floor = main_row(results, "floor: first box kept");
   const auto oracle = main_row(results, "oracle: constant velocity of GT boxes 0 and 1");
@@ -72,7 +68,7 @@ TEST(CliFloors, FirstBoxFloorEqualsKalmanWithoutMotionAndVariantsLimitTheRuns) {
   EXPECT_NE(oracle, floor);
   EXPECT_EQ(results.at("config").at("floors"), true);
 
-  const std::string md = slurp(out + "/report/report.md");
+  const std::string md = sot::read_file(out + "/report/report.md");
   EXPECT_EQ(md.rfind("# Floors on tiny\n", 0), 0u);
   EXPECT_NE(md.find("| *floor: first box kept* |"), std::string::npos);
   EXPECT_NE(md.find("| *oracle: constant velocity of GT boxes 0 and 1* |"), std::string::npos);

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/core/atomic_file.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/scratch_dir.hpp"
 
@@ -19,14 +20,9 @@ namespace fs = std::filesystem;
 using sot::testing::run_command;
 const std::string kBin = SOTBENCH_BINARY;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 /// A report file without its "# Predictions: PATH" line (the path differs between folders).
 std::string report_without_paths(const std::string& path) {
-  std::string text = slurp(path), out;
+  std::string text = sot::read_file(path), out;
   for (std::size_t begin = 0; begin < text.size();) {
     std::size_t end = text.find('\n', begin);
     end = end == std::string::npos ? text.size() : end + 1;
@@ -38,7 +34,7 @@ std::string report_without_paths(const std::string& path) {
 
 /// Whether two files hold the same bytes (without printing megabytes on failure).
 ::testing::AssertionResult same_bytes(const std::string& a, const std::string& b) {
-  const std::string x = slurp(a), y = slurp(b);
+  const std::string x = sot::read_file(a), y = sot::read_file(b);
   if (x == y) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << a << " (" << x.size() << " bytes) and " << b << " (" << y.size() << " bytes) differ";
 }
@@ -78,19 +74,19 @@ struct CliRun : ::testing::Test {
 };
 
 TEST_F(CliRun, WritesRecordsOfEveryTrackerAndVariantAndTheReports) {
-  const std::string predictions = slurp(single + "/predictions.jsonl");
+  const std::string predictions = sot::read_file(single + "/predictions.jsonl");
   for (const char* label : {"\"tracker\":\"kalman\",\"variant\":\"cues-off\"", "\"tracker\":\"kalman\",\"variant\":\"cues-on\"",
                             "\"tracker\":\"kalman-moving\",\"variant\":\"cues-on\"", "\"cues\":\"on\"", "\"lambda\":40",
                             "\"reference\":\"previous_result\"", "\"num_points_with_cues\":"})
     EXPECT_NE(predictions.find(label), std::string::npos) << label;
-  const auto header = nlohmann::json::parse(slurp(single + "/run.json"));
+  const auto header = nlohmann::json::parse(sot::read_file(single + "/run.json"));
   EXPECT_EQ(header["shard"], "0/1");
   EXPECT_EQ(header["config"]["trackers"][1]["params"]["prior_speed_mps"], 1.0);
   EXPECT_GT(header["tracklets"].get<int>(), 8);
   // Every frame of every tracklet, four runs: the report's record count.
-  const std::string report = slurp(single + "/report/report.md");
+  const std::string report = sot::read_file(single + "/report/report.md");
   EXPECT_NE(report.find("kalman-moving [cues-on]"), std::string::npos);
-  EXPECT_EQ(nlohmann::json::parse(slurp(single + "/failures.json"))["failed"], 0);
+  EXPECT_EQ(nlohmann::json::parse(sot::read_file(single + "/failures.json"))["failed"], 0);
 }
 
 TEST_F(CliRun, TwoThreadsGiveTheSameBytes) {
@@ -132,16 +128,16 @@ TEST_F(CliRun, MasksOptionReplacesTheMaskFilesOfTheCueVariants) {
   r = run_command(run("--out " + by_option + " --threads 2 --masks oracle"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(same_bytes(by_option + "/predictions.jsonl", by_config + "/predictions.jsonl"));
-  EXPECT_NE(slurp(by_option + "/predictions.jsonl"), slurp(single + "/predictions.jsonl"));
-  EXPECT_NE(slurp(by_option + "/predictions.jsonl").find(R"("masks":"oracle")"), std::string::npos);
-  const auto header = nlohmann::json::parse(slurp(by_option + "/run.json"));
+  EXPECT_NE(sot::read_file(by_option + "/predictions.jsonl"), sot::read_file(single + "/predictions.jsonl"));
+  EXPECT_NE(sot::read_file(by_option + "/predictions.jsonl").find(R"("masks":"oracle")"), std::string::npos);
+  const auto header = nlohmann::json::parse(sot::read_file(by_option + "/run.json"));
   EXPECT_EQ(header["config"]["variants"][1]["masks"], "oracle");
-  EXPECT_EQ(header["config"], nlohmann::json::parse(slurp(by_config + "/run.json"))["config"]);
+  EXPECT_EQ(header["config"], nlohmann::json::parse(sot::read_file(by_config + "/run.json"))["config"]);
 }
 
 TEST_F(CliRun, ResumeAfterSigkillGivesTheSameBytes) {
   const std::string out = *dir / "killed";
-  const std::size_t total = nlohmann::json::parse(slurp(single + "/run.json"))["tracklets"].get<std::size_t>();
+  const std::size_t total = nlohmann::json::parse(sot::read_file(single + "/run.json"))["tracklets"].get<std::size_t>();
   // Killed once a few tracklets are finished (polling the part files), long before the end.
   run_command(std::string("(") + run("--out " + out + " --threads 1") + " >/dev/null 2>&1 & pid=$!; " + "while [ $(ls " + out +
               "/parts 2>/dev/null | grep -c 'jsonl$') -lt 3 ]; do sleep 0.02; done; kill -KILL $pid; wait $pid)");
@@ -177,8 +173,8 @@ TEST_F(CliRun, ShardsMergedAreTheSingleRun) {
     EXPECT_FALSE(fs::exists(out + "/report"));
   }
   // The shards are disjoint and cover the run.
-  const std::string all = slurp(single + "/predictions.jsonl");
-  EXPECT_EQ(slurp(a + "/predictions.jsonl").size() + slurp(b + "/predictions.jsonl").size() + slurp(c + "/predictions.jsonl").size(),
+  const std::string all = sot::read_file(single + "/predictions.jsonl");
+  EXPECT_EQ(sot::read_file(a + "/predictions.jsonl").size() + sot::read_file(b + "/predictions.jsonl").size() + sot::read_file(c + "/predictions.jsonl").size(),
             all.size());
   const auto missing = run_command(kBin + " merge " + a + " " + c + " --out " + merged);
   EXPECT_EQ(missing.exit_code, 2);
@@ -189,7 +185,7 @@ TEST_F(CliRun, ShardsMergedAreTheSingleRun) {
   EXPECT_NE(twice.output.find("given twice"), std::string::npos) << twice.output;
   const auto r = run_command(kBin + " merge " + c + " " + a + " " + b + " --out " + merged);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(slurp(merged + "/predictions.jsonl"), all);
+  EXPECT_EQ(sot::read_file(merged + "/predictions.jsonl"), all);
   EXPECT_TRUE(same_bytes(merged + "/failures.json", single + "/failures.json"));
   EXPECT_TRUE(same_bytes(merged + "/run.json", single + "/run.json"));
   EXPECT_TRUE(report_without_paths(merged + "/report/results.csv") == report_without_paths(single + "/report/results.csv"));
@@ -204,7 +200,7 @@ TEST_F(CliRun, AFailingTrackletIsRecordedAndCountedAndStrictStops) {
   ASSERT_FALSE(scans.empty());
   std::sort(scans.begin(), scans.end());
   const fs::path broken = scans.front();
-  const std::string bytes = slurp(broken.string());
+  const std::string bytes = sot::read_file(broken.string());
   fs::remove(broken);
   spit(broken.string(), bytes.substr(0, 10));
   spit(*dir / "broken.json", config_text(root.string()));
@@ -212,7 +208,7 @@ TEST_F(CliRun, AFailingTrackletIsRecordedAndCountedAndStrictStops) {
   const std::string out = *dir / "broken-out";
   const auto r = run_command(kBin + " run --config " + (*dir / "broken.json") + " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto failures = nlohmann::json::parse(slurp(out + "/failures.json"));
+  const auto failures = nlohmann::json::parse(sot::read_file(out + "/failures.json"));
   ASSERT_GT(failures["failed"].get<int>(), 0);
   // Every run of a tracklet that sees the scan fails at the frame of the scan.
   EXPECT_EQ(failures["failed"].get<int>() % 4, 0);
@@ -222,7 +218,7 @@ TEST_F(CliRun, AFailingTrackletIsRecordedAndCountedAndStrictStops) {
   EXPECT_EQ(f["tracklet"].get<std::string>().size(), 32u);
   EXPECT_NE(r.output.find(std::string("note: ").append(std::to_string(failures["failed"].get<int>())).append(" tracklet x run(s) failed")), std::string::npos)
       << r.output;
-  EXPECT_NE(slurp(out + "/report/report.md").find("failed"), std::string::npos);
+  EXPECT_NE(sot::read_file(out + "/report/report.md").find("failed"), std::string::npos);
   // Their frames count as overlap 0: the mean is lower than the intact run's.
   EXPECT_FALSE(report_without_paths(out + "/report/results.csv") == report_without_paths(single + "/report/results.csv"));
 

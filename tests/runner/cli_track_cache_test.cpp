@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/core/atomic_file.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/scratch_dir.hpp"
 
@@ -21,11 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using sot::testing::run_command;
 const std::string kBin = SOTBENCH_BINARY;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 void spit(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -64,8 +60,8 @@ struct CliTrackCache : ::testing::Test {
     std::string command = kBin + " run --config " + config_path + " --out " + out + " --threads " + std::to_string(threads);
     if (!cache.empty()) command += " --track-cache " + cache;
     const auto r = run_command(command);
-    Outcome o{r.exit_code, r.output, slurp(out + "/predictions.jsonl"), nlohmann::json::object()};
-    if (fs::exists(out + "/track_cache.json")) o.summary = nlohmann::json::parse(slurp(out + "/track_cache.json"));
+    Outcome o{r.exit_code, r.output, (fs::exists(out + "/predictions.jsonl") ? sot::read_file(out + "/predictions.jsonl") : std::string()), nlohmann::json::object()};
+    if (fs::exists(out + "/track_cache.json")) o.summary = nlohmann::json::parse(sot::read_file(out + "/track_cache.json"));
     return o;
   }
   std::size_t entries(const std::string& cache) const {
@@ -112,8 +108,8 @@ TEST_F(CliTrackCache, ColdAndWarmOnOneAndTwoThreadsGiveTheBytesOfNoCache) {
   const auto both = run_command("(" + one + (dir / "p1") + " >/dev/null 2>&1 & a=$!; " + one + (dir / "p2") +
                                 " >/dev/null 2>&1 & b=$!; wait $a && wait $b)");
   ASSERT_EQ(both.exit_code, 0) << both.output;
-  EXPECT_EQ(slurp(dir / "p1/predictions.jsonl"), plain.predictions);
-  EXPECT_EQ(slurp(dir / "p2/predictions.jsonl"), plain.predictions);
+  EXPECT_EQ(sot::read_file(dir / "p1/predictions.jsonl"), plain.predictions);
+  EXPECT_EQ(sot::read_file(dir / "p2/predictions.jsonl"), plain.predictions);
   EXPECT_EQ(entries(shared), all);
   for (const auto& e : fs::recursive_directory_iterator(shared))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
@@ -169,7 +165,7 @@ TEST_F(CliTrackCache, EachKeyIngredientChangedIsAMiss) {
   fs::path scan;
   for (const auto& e : fs::directory_iterator(root / "samples" / "LIDAR_TOP")) scan = e.path();
   ASSERT_FALSE(scan.empty());
-  std::string bytes = slurp(scan.string());
+  std::string bytes = sot::read_file(scan.string());
   ASSERT_GT(bytes.size(), 20u);
   bytes[0] = static_cast<char>(bytes[0] ^ 1);
   fs::remove(scan);  // a hard link to the fixture: replaced, not edited
@@ -227,7 +223,7 @@ TEST_F(CliTrackCache, ACorruptEntryIsRecomputed) {
     if (e.path().extension() == ".track") files.push_back(e.path());
   ASSERT_GE(files.size(), 3u);
   std::sort(files.begin(), files.end());
-  const std::string a = slurp(files[0].string()), b = slurp(files[1].string());
+  const std::string a = sot::read_file(files[0].string()), b = sot::read_file(files[1].string());
   spit(files[0].string(), a.substr(0, a.size() - 5));  // truncated
   std::string flipped = b;
   flipped[flipped.size() - 9] = static_cast<char>(flipped[flipped.size() - 9] ^ 0x10);  // a box coordinate: checksum mismatch
@@ -239,8 +235,8 @@ TEST_F(CliTrackCache, ACorruptEntryIsRecomputed) {
   EXPECT_EQ(warm.summary["rejected"], 3);
   EXPECT_EQ(warm.stored(), 3u);
   EXPECT_EQ(warm.hits(), cold.runs() - 3);
-  EXPECT_EQ(slurp(files[0].string()), a);  // rewritten whole
-  EXPECT_EQ(slurp(files[1].string()), b);
+  EXPECT_EQ(sot::read_file(files[0].string()), a);  // rewritten whole
+  EXPECT_EQ(sot::read_file(files[1].string()), b);
 }
 
 TEST_F(CliTrackCache, TheExternalTrackerIsNeverCached) {
