@@ -11,8 +11,10 @@
 # the protocol fingerprint; every experiment config configs/experiments/paper/*.json in name order
 # (`sotbench run --reference paper`, shared cue and track caches, run folders under runs/<preset>/), each
 # report copied to results/<preset>/<name>/; the paper's Fig. 1 (`sotbench stats`:
-# results/<preset>/fig1.{png,json,md}); the depth associations' quality (`sotbench cue-quality`,
-# generated data only); then every experiment's main table (with the paper's rows) on stdout.
+# results/<preset>/fig1.{png,json,md}); the paper's Fig. 3 from Table I's run (`sotbench
+# render-tracklets`: results/<preset>/table1-tracklets.png); the depth associations' quality (`sotbench cue-quality`,
+# generated data only); then every experiment's main table (with the paper's rows) on stdout, and
+# the paper's claims checked against the reports (scripts/claims.py -> results/<preset>/claims.md).
 #
 # Environment: BUILD_DIR (default build), DATA_DIR (default data), RUNS_DIR (default runs: the run
 # folders and the cue cache), PAPER_CONFIGS (default configs/experiments/paper: the folder whose
@@ -45,8 +47,8 @@ experiment config configs/experiments/paper/*.json and prints each main table be
   -h, --help            this text
 
 Outputs: results/<preset>/<name>/{report.md,tables.tex,results.csv,results.json,*.png} per
-experiment, results/<preset>/fig1.{png,json,md}, fingerprint.json, generation_report.json,
-associations.json; run folders (predictions) under runs/<preset>/.
+experiment, results/<preset>/fig1.{png,json,md}, table1-tracklets.png (with table1),
+fingerprint.json, generation_report.json, associations.json, claims.md (scripts/claims.py); run folders (predictions) under runs/<preset>/.
 EOF
 }
 
@@ -209,9 +211,16 @@ fi
 steps+=(fingerprint)
 for c in "${configs[@]}"; do steps+=("$(basename "$c" .json)"); done
 steps+=("Fig. 1 (stats)")
+# Fig. 3: the baseline without and with cues on a few tracklets of Table I's run.
+fig3=0
+for c in "${configs[@]}"; do
+  if [ "$(basename "$c")" = table1.json ]; then fig3=1; fi
+done
+if [ $fig3 -eq 1 ]; then steps+=("Fig. 3 (render-tracklets)"); fi
 # The cue quality needs mask files that name their annotation: generated data, its own masks.
 quality=0
-if [ -d "$dataroot/masks" ] && { [ $masks_given -eq 0 ] || [ "$masks" = files ]; }; then
+# (Checked before the dataset step: a preset generated below has them too.)
+if { [ $generated -eq 1 ] || [ -d "$dataroot/masks" ]; } && { [ $masks_given -eq 0 ] || [ "$masks" = files ]; }; then
   quality=1
   steps+=("cue quality")
 fi
@@ -344,6 +353,13 @@ for f in png json md; do mv "$staging/fig1.$f" "$out/fig1.$f"; done
 rmdir "$staging"
 cat "$out/fig1.md"
 
+# ---- Fig. 3 ----
+if [ $fig3 -eq 1 ]; then
+  begin_step
+  "$sotbench" render-tracklets --run "$runs/table1" --runs p2p-lite/cues-off p2p-lite-cues/cues-on --pick 3 \
+    --threads "$threads" --out "$out/table1-tracklets.png"
+fi
+
 # ---- depth associations (the masks name their annotation only in generated mask files) ----
 if [ $quality -eq 1 ]; then
   begin_step
@@ -360,4 +376,9 @@ for config in "${configs[@]}"; do
   echo "### $name ($out/$name/report.md)"
   main_table "$out/$name/report.md"
 done
+echo
+echo "== the paper's claims on this data ($out/claims.md, python3 scripts/claims.py $out) =="
+python3 scripts/claims.py "$out" > "$out/claims.md.partial-$$"
+mv "$out/claims.md.partial-$$" "$out/claims.md"
+cat "$out/claims.md"
 echo "reproduce: done in $(hms $((SECONDS - start)))"

@@ -15,6 +15,7 @@
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/cues/program_identity.hpp"
 
 namespace sot::cues {
 namespace {
@@ -139,6 +140,7 @@ Hash128 cue_cache_key(const contracts::Frame& frame, const MaskSource& source, c
                       const CueConfig& config) {
   ContentHash h;
   h.add_string("sotbench cue cache").add_u64(kCueCacheFormat);
+  h.add_hash(program_identity());  // a rebuilt program may generate different cues
   h.add_string(to_json(config).dump());  // nlohmann sorts keys: one spelling per configuration
   h.add_hash(mask_fingerprint(frame, source, boxes));
   h.add_string(frame.lidar_token.str());

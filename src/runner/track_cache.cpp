@@ -8,13 +8,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <set>
-#include <sys/stat.h>
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/cues/mask_source.hpp"
+#include "src/cues/program_identity.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace sot::runner {
@@ -47,50 +46,14 @@ void add_box(cues::ContentHash& h, const Box& b) {
 
 void add_transform(cues::ContentHash& h, const Transform& t) { h.add_matrix(t.matrix()); }
 
-// The mtime of a file in nanoseconds, and its size (for the shared libraries' identity).
-bool stat_identity(const std::string& path, std::uint64_t& size, std::uint64_t& mtime_ns) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return false;
-  size = static_cast<std::uint64_t>(st.st_size);
-  mtime_ns = static_cast<std::uint64_t>(st.st_mtim.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(st.st_mtim.tv_nsec);
-  return true;
-}
-
 }  // namespace
-
-cues::Hash128 compute_program_identity() {
-  cues::ContentHash h;
-  h.add_string("sotbench program");
-  h.add_string(read_file("/proc/self/exe"));
-  // Shared objects (libtorch, TBB, ...): path, size and mtime; hashing their bytes would cost
-  // seconds (libtorch is hundreds of MB) and a package upgrade changes all three.
-  std::set<std::string> libraries;
-  std::ifstream maps("/proc/self/maps");
-  for (std::string line; std::getline(maps, line);) {
-    const std::size_t slash = line.find('/');
-    if (slash == std::string::npos) continue;
-    const std::string path = line.substr(slash);
-    if (path.find(".so") != std::string::npos) libraries.insert(path);
-  }
-  for (const std::string& path : libraries) {
-    std::uint64_t size = 0, mtime = 0;
-    h.add_string(path);
-    if (stat_identity(path, size, mtime)) h.add_u64(size).add_u64(mtime);
-  }
-  return h.digest();
-}
-
-const cues::Hash128& program_identity() {
-  static const cues::Hash128 identity = compute_program_identity();
-  return identity;
-}
 
 std::optional<cues::Hash128> run_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points) {
   const trackers::TrackerSpec& spec = trackers::registry().at(run.name);
   if (!spec.cacheable) return std::nullopt;
   cues::ContentHash h;
   h.add_string("sotbench track cache").add_u64(kTrackCacheFormat);
-  h.add_hash(program_identity());
+  h.add_hash(cues::program_identity());
   h.add_string(run.name).add_string(run.params.dump());  // nlohmann::json sorts keys: one spelling per parameter set
   for (const std::string& key : spec.file_params) {
     const auto it = run.params.find(key);
@@ -231,7 +194,7 @@ TrackCache::TrackCache(std::string folder) : folder_(std::move(folder)) {
   const std::string probe = (fs::path(folder_) / ".probe").string();
   write_file_atomically(probe, "");
   fs::remove(probe, ec);
-  (void)program_identity();  // its cost is paid once, before the workers start
+  (void)cues::program_identity();  // its cost is paid once, before the workers start
 }
 
 std::string TrackCache::entry_path(const std::string& tracklet_token, const cues::Hash128& key) const {

@@ -50,13 +50,6 @@ struct CachedFrame {
   int num_points_with_cues = -1;  ///< -1: not counted (the scans were not read)
 };
 
-/// The identity of the running program: a hash of /proc/self/exe's bytes and of the path, size and
-/// mtime_ns of every file-backed shared object in /proc/self/maps. program_identity() computes it
-/// once per process; compute_program_identity() every call (for the benchmark). InputError when
-/// /proc/self/exe cannot be read.
-cues::Hash128 compute_program_identity();
-const cues::Hash128& program_identity();
-
 /// An entry file's bytes (header: magic "SOTTRACK", format, key, payload bytes, checksum; payload:
 /// frame count, then per frame the box's 10 doubles and the point count), and back. decode returns
 /// nothing when the bytes are not a complete, intact entry of `key` with `frames` frames.

@@ -13,6 +13,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
 #include "src/cues/keyframes.hpp"
+#include "src/cues/program_identity.hpp"
 #include "src/runner/track_cache.hpp"
 #include "tests/support/real_frame_dataset.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -39,7 +40,7 @@ const RealFrame& real_frame() {
 }
 
 void BM_ProgramIdentity(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(sot::runner::compute_program_identity());
+  for (auto _ : state) benchmark::DoNotOptimize(sot::cues::compute_program_identity());
 }
 BENCHMARK(BM_ProgramIdentity)->Unit(benchmark::kMillisecond);
 

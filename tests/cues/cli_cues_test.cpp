@@ -128,6 +128,18 @@ TEST(CliCues, CacheAndCocoSourceGiveTheSameSummary) {
   r = sot::testing::run_command(kCues + cache + " --lambda 60 --json " + warm);  // another configuration: new entries
   EXPECT_NE(r.output.find("0 keyframes read, 20 generated"), std::string::npos) << r.output;
 
+  // Another program (here the same one with a byte appended, which an ELF loader ignores) never
+  // reads the entries: a rebuild may generate different cues.
+  const std::string other = dir.str() + "/sotbench-rebuilt";
+  std::filesystem::copy_file(SOTBENCH_BINARY, other);
+  { std::ofstream(other, std::ios::app | std::ios::binary) << '\n'; }
+  std::filesystem::permissions(other, std::filesystem::perms::owner_all);
+  const std::string other_cues = other + kCues.substr(std::string(SOTBENCH_BINARY).size());
+  r = sot::testing::run_command(other_cues + cache + " --json " + warm);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("0 keyframes read, 20 generated"), std::string::npos) << r.output;
+  EXPECT_EQ(sot::read_file(plain), sot::read_file(warm));
+
   const auto& tiny = sot::testing::tiny_keyframes();
   const std::string coco = dir.str() + "/results.json";
   sot::write_file_atomically(coco, sot::testing::coco_dict_of(tiny.frames, tiny.mask_files).dump());

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "src/core/error.hpp"
+#include "src/cues/program_identity.hpp"
 #include "src/runner/track_cache.hpp"
 #include "src/trackers/registry.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -231,8 +232,8 @@ TEST(TrackCacheFolder, StoresLoadsAndCountsRejectedEntries) {
   EXPECT_EQ(s.hits, 1u);
   EXPECT_EQ(s.stored, 1u);
   EXPECT_EQ(s.rejected, 1u);
-  EXPECT_EQ(runner::program_identity(), runner::program_identity());
-  EXPECT_EQ(runner::compute_program_identity(), runner::program_identity());
+  EXPECT_EQ(cues::program_identity(), cues::program_identity());
+  EXPECT_EQ(cues::compute_program_identity(), cues::program_identity());
 }
 
 TEST(TrackCacheFolder, AnEmptyNameOrAFileIsAnInputError) {
