@@ -32,7 +32,7 @@ the learned trackers whose weights results/weights/ lacks (about 1 h for all fou
 experiment config configs/experiments/paper/*.json and prints each main table beside the paper's.
 
   --preset mini|val     the embedded dataset (default mini: data/synth-mini-seed0, about 10 min
-                        on 2 cores; val: data/synth-val-seed0, 150 scenes)
+                        on 2 cores; val: data/synth-val-seed0, 150 scenes, about 80 min)
   --dataroot D          a nuScenes dataroot instead of a preset (with --version)
   --version V           its version folder (e.g. v1.0-trainval)
   --masks SRC           coco:FILE or png:DIR (a segmentor's masks), files or oracle: the mask
@@ -257,7 +257,7 @@ if [ $generated -eq 1 ]; then
     rm -rf "$dataroot"
     images=()
     if [ "$preset" = val ]; then
-      echo "generating the val preset without JPEGs (150 scenes: about 10 min on 2 cores)"
+      echo "generating the val preset without JPEGs (150 scenes: about 3 min on 2 idle cores)"
       images=(--no-images)
     fi
     "$sotbench" generate --preset "$preset" --seed 0 "${images[@]}" --threads "$threads" --out "$dataroot"
