@@ -1,7 +1,9 @@
-// Tracker speed, data in memory: every Car tracklet of a generated dataset (default the tests'
-// tiny fixture, SOTBENCH_TINY_ROOT; or SOTBENCH_BENCH_ROOT + SOTBENCH_BENCH_VERSION), its frames
-// read once, with or without virtual cues (mask files, default cue config), then each tracker run
-// over every tracklet per iteration, its previous result as the reference (the protocol).
+// Tracker speed, data in memory: the Car tracklets of a generated dataset (default the tests'
+// tiny fixture, SOTBENCH_TINY_ROOT; or SOTBENCH_BENCH_ROOT + SOTBENCH_BENCH_VERSION), in tracklet
+// order until kMaxTrackedFrames tracked frames (every tracklet of tiny and mini; the val preset's
+// 106,751 Car frames with their scans would need more than 24 GB), their frames read once, with or
+// without virtual cues (mask files, default cue config), then each tracker run over those
+// tracklets per iteration, its previous result as the reference (the protocol).
 // items_per_second = tracked frames per second on one core (the first frame of a tracklet, its
 // init, is not counted but its time is).
 //
@@ -39,6 +41,8 @@ struct CarFrames {
   long points = 0;          ///< points of those frames (raw + cues)
 };
 
+constexpr long kMaxTrackedFrames = 10000;
+
 const CarFrames& car_frames(bool with_cues) {
   static std::map<bool, std::unique_ptr<CarFrames>> cache;
   auto& slot = cache[with_cues];
@@ -51,6 +55,7 @@ const CarFrames& car_frames(bool with_cues) {
   const auto set = nuscenes::build_tracklets(d, {}, {"Car"});
   const cues::CueConfig cue_config{};
   for (const auto& t : set.tracklets) {
+    if (slot->tracked_frames >= kMaxTrackedFrames) break;
     CarFrames::Sequence s;
     s.first = nuscenes::first_box(t);
     for (std::size_t k = 0; k < t.frames.size(); ++k) {
