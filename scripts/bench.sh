@@ -24,7 +24,7 @@ Runs the Google Benchmark programs and the whole-run measurements (wall, CPU, pe
 FILE (default results/benchmarks.md) with the machine and, per number, the command that made it.
 
   --preset val|mini   dataset of the whole runs (default val: data/synth-val-seed0, generated
-                      without JPEGs if absent, about 10 min; mini: data/synth-mini-seed0)
+                      without JPEGs if absent, about 3 min; mini: data/synth-mini-seed0)
   --dataroot D        the preset's dataset elsewhere (generated with sotbench generate --preset P
                       --seed 0; generated there if absent)
   --skip-slow         leave out the trainval-meta reader (its tables take ~13 min to generate)
@@ -94,7 +94,7 @@ else
     fail "$dataroot holds no complete $preset dataset (no generation_report.json or $version/): remove it to generate it there"
   fi
   images=()
-  if [ "$preset" = val ]; then images=(--no-images); echo "generating the val preset (about 10 min on 2 cores)"; fi
+  if [ "$preset" = val ]; then images=(--no-images); echo "generating the val preset (about 3 min on 2 idle cores)"; fi
   "$sotbench" generate --preset "$preset" --seed 0 "${images[@]}" --out "$dataroot" >/dev/null
 fi
 
@@ -274,7 +274,7 @@ table_end
   echo "## Google Benchmark programs"
   echo
   echo "Each program in tests/benchmarks, run in the build folder as \`tests/NAME --benchmark_min_time=$min_time\` (environment and filter as shown); times per iteration."
-  echo "The tracker programs (bench_trackers, bench_m2track, bench_learned) read the $preset preset's Car tracklets: items/s is tracker frames per second on one core."
+  echo "The tracker programs bench_trackers and bench_m2track read the $preset preset's Car tracklets (bench_trackers at most 10,000 tracked frames), bench_learned a keyframe-sized cloud (BM_Track/MODEL/CUES: model 0 p2p-lite, 1 m2track-lite; cues 0 off, 1 on): items/s is tracker frames per second on one core."
 } >> "$md"
 abs_dataroot=$(realpath "$dataroot")
 for bench in "${benches[@]}"; do
