@@ -41,8 +41,9 @@ class Reports:
         self.folder = folder
         self.cache = {}
 
-    def has(self, name):
-        return os.path.isfile(os.path.join(self.folder, name, "results.json"))
+    def has(self, path):
+        """Whether RESULTS/path is a file."""
+        return os.path.isfile(os.path.join(self.folder, path))
 
     def load(self, name):
         if name not in self.cache:
@@ -60,8 +61,10 @@ class Reports:
                 fail(f"{path}: not a sotbench report (expected an object whose 'tables' are objects with 'rows' and their 'cells')")
         return self.cache[name]
 
-    def cell(self, name, label, category="Mean", table="main", bucket=""):
-        """(success, precision) of the row `label` in `table` (and `bucket`) of experiment `name`."""
+    def cell(self, name, label, category="Mean", bucket=""):
+        """(success, precision) of the row `label` of experiment `name`: in the main table, or with
+        a `bucket` ("< 30 m", ">= 30 m") in the range table."""
+        table = "range" if bucket else "main"
         results = self.load(name)
         for t in results.get("tables", []):
             if t.get("id") != table:
@@ -80,7 +83,6 @@ class Reports:
                         fail(f"{self.folder}/{name}/results.json: row '{label}', {category}: no finite success and precision")
         where = f"'{table}' table" + (f" ({bucket})" if bucket else "")
         raise Missing(f"no row '{label}' in the {where} of {name}/results.json")
-
 
     def paired_se(self, name, label_a, label_b, category="Mean", bucket=""):
         """Standard error of the Success difference b - a, from the per-tracklet records.
@@ -120,8 +122,7 @@ class Reports:
         total = sum(w.values())
         diff = {k: b[k][1] - a[k][1] for k in a}
         mean = sum(w[k] * diff[k] for k in a) / total
-        cell = self.cell(name, label_b, category, "range" if bucket else "main", bucket)[0] - \
-            self.cell(name, label_a, category, "range" if bucket else "main", bucket)[0]
+        cell = self.cell(name, label_b, category, bucket)[0] - self.cell(name, label_a, category, bucket)[0]
         if abs(cell - mean) > 1e-6 * max(1.0, abs(cell)):
             return None
         n = len(a)
@@ -154,76 +155,73 @@ def claims(r):
     rows = []
 
     def add(claim, needs, fn):
+        """A row from fn() when every file of `needs` (paths in RESULTS) exists, else "not run"."""
         missing = [n for n in needs if not r.has(n)]
         if missing:
-            rows.append((claim, "not run", f"no {', '.join(m + '/results.json' for m in missing)}", ""))
+            rows.append((claim, "not run", f"no {', '.join(missing)}", ""))
             return
         try:
             rows.append((claim,) + fn())
         except Missing as e:
             rows.append((claim, "not run", str(e), ""))
 
-    def cues_raise(table, off, on, style_off, style_on, what):
-        a, b = r.cell(table, off), r.cell(table, on)
-        c, d = r.cell(table, style_off), r.cell(table, style_on)
-        up, style_up = b[0] > a[0] and b[1] > a[1], d[0] > c[0] and d[1] > c[1]
-        verdict = "yes" if up and style_up else ("in part" if up or style_up else "no")
-        se, style_se = r.paired_se(table, off, on), r.paired_se(table, style_off, style_on)
-        return (verdict, f"{what}-lite {sp(a)} -> {sp(b)} ({sd(delta(a, b))}){noise(b[0] - a[0], se)}; "
-                f"{what}-style {sp(c)} -> {sp(d)} ({sd(delta(c, d))}){noise(d[0] - c[0], style_se)}", f"{table}/report.md")
+    def change(name, label_a, label_b, category="Mean", bucket=""):
+        """Both runs' cells, b - a, and the noise note of the Success difference."""
+        a, b = r.cell(name, label_a, category, bucket), r.cell(name, label_b, category, bucket)
+        d = delta(a, b)
+        return a, b, d, noise(d[0], r.paired_se(name, label_a, label_b, category, bucket))
 
-    add("Cues raise Success and Precision of the baseline (Table I)", ["table1"],
+    def cues_raise(table, off, on, style_off, style_on, what):
+        a, b, d, n = change(table, off, on)
+        c, e, f, m = change(table, style_off, style_on)
+        up, style_up = d[0] > 0 and d[1] > 0, f[0] > 0 and f[1] > 0
+        verdict = "yes" if up and style_up else ("in part" if up or style_up else "no")
+        return (verdict, f"{what}-lite {sp(a)} -> {sp(b)} ({sd(d)}){n}; {what}-style {sp(c)} -> {sp(e)} ({sd(f)}){m}", f"{table}/report.md")
+
+    add("Cues raise Success and Precision of the baseline (Table I)", ["table1/results.json"],
         lambda: cues_raise("table1", "p2p-lite [cues-off]", "p2p-lite-cues [cues-on]", "p2p-style [cues-off]",
                            "p2p-style [cues-on]", "p2p"))
-    add("... and of an M2Track-type tracker (Table VI)", ["table6"],
+    add("... and of an M2Track-type tracker (Table VI)", ["table6/results.json"],
         lambda: cues_raise("table6", "m2track-lite [cues-off]", "m2track-lite-cues [cues-on]", "m2track-style [cues-off]",
                            "m2track-style [cues-on]", "m2track"))
 
+    off, on = "p2p-lite [cues-off]", "p2p-lite-cues [cues-on]"
+
     def small_objects():
-        off, on = "p2p-lite [cues-off]", "p2p-lite-cues [cues-on]"
-        ped = delta(r.cell("table3", off, "Pedestrian"), r.cell("table3", on, "Pedestrian"))
-        bike = delta(r.cell("table3", off, "Bicycle"), r.cell("table3", on, "Bicycle"))
-        car = delta(r.cell("table1", off, "Car"), r.cell("table1", on, "Car"))
+        *_, ped, ped_n = change("table3", off, on, "Pedestrian")
+        *_, bike, bike_n = change("table3", off, on, "Bicycle")
+        *_, car, car_n = change("table1", off, on, "Car")
         held = [g[0] > 0 and g[0] > car[0] for g in (ped, bike)]
         verdict = "yes" if all(held) else ("in part" if any(held) else "no")
-        se = {c: r.paired_se(t, off, on, c) for t, c in (("table3", "Pedestrian"), ("table3", "Bicycle"), ("table1", "Car"))}
-        return (verdict, f"p2p-lite with cues: Pedestrian {sd(ped)}{noise(ped[0], se['Pedestrian'])}, "
-                f"Bicycle {sd(bike)}{noise(bike[0], se['Bicycle'])}, against Car {sd(car)}{noise(car[0], se['Car'])}",
+        return (verdict, f"p2p-lite with cues: Pedestrian {sd(ped)}{ped_n}, Bicycle {sd(bike)}{bike_n}, against Car {sd(car)}{car_n}",
                 "table3/report.md, table1/report.md")
 
-    add("Gains largest for pedestrians and bicycles (Table III)", ["table1", "table3"], small_objects)
+    add("Gains largest for pedestrians and bicycles (Table III)", ["table1/results.json", "table3/results.json"], small_objects)
 
     def far_objects():
-        off, on = "p2p-lite [cues-off]", "p2p-lite-cues [cues-on]"
-        near = delta(r.cell("table1", off, table="range", bucket="< 30 m"), r.cell("table1", on, table="range", bucket="< 30 m"))
-        far = delta(r.cell("table1", off, table="range", bucket=">= 30 m"), r.cell("table1", on, table="range", bucket=">= 30 m"))
+        *_, near, near_n = change("table1", off, on, bucket="< 30 m")
+        *_, far, far_n = change("table1", off, on, bucket=">= 30 m")
         verdict = "yes" if far[0] > near[0] and far[0] > 0 else ("in part" if far[0] > near[0] else "no")
-        se_near, se_far = r.paired_se("table1", off, on, bucket="< 30 m"), r.paired_se("table1", off, on, bucket=">= 30 m")
-        return (verdict, f"p2p-lite with cues, Mean: < 30 m {sd(near)}{noise(near[0], se_near)}, >= 30 m {sd(far)}{noise(far[0], se_far)}",
-                "table1/report.md (range table)")
+        return (verdict, f"p2p-lite with cues, Mean: < 30 m {sd(near)}{near_n}, >= 30 m {sd(far)}{far_n}", "table1/report.md (range table)")
 
-    add("Gains largest at >= 30 m (Table IV)", ["table1"], far_objects)
+    add("Gains largest at >= 30 m (Table IV)", ["table1/results.json"], far_objects)
 
     def strategies():
         s = {k: r.cell("table2", f"p2p-lite-cues [cues-s{k}]") for k in (1, 2, 3)}
         best = max(s, key=lambda k: (s[k][0], -k))
         other = max((1, 2), key=lambda k: (s[k][0], -k))
-        margin = s[3][0] - s[other][0]
-        se = r.paired_se("table2", f"p2p-lite-cues [cues-s{other}]", "p2p-lite-cues [cues-s3]")
+        *_, d, n = change("table2", f"p2p-lite-cues [cues-s{other}]", "p2p-lite-cues [cues-s3]")
         verdict = "yes" if best == 3 else "no"
-        return (verdict, f"s1 {sp(s[1])}, s2 {sp(s[2])}, s3 {sp(s[3])} (s3 minus the best other: {margin:+.2f} Success{noise(margin, se)})",
-                "table2/report.md")
+        return (verdict, f"s1 {sp(s[1])}, s2 {sp(s[2])}, s3 {sp(s[3])} (s3 minus the best other: {d[0]:+.2f} Success{n})", "table2/report.md")
 
-    add("Strategy 3 best (Table II)", ["table2"], strategies)
+    add("Strategy 3 best (Table II)", ["table2/results.json"], strategies)
 
     def resolution():
-        low, high = r.cell("table5", "p2p-lite-cues [cues-800x450]"), r.cell("table5", "p2p-lite-cues [cues-1600x900]")
-        verdict = "yes" if low[0] < high[0] else "no"
-        se = r.paired_se("table5", "p2p-lite-cues [cues-1600x900]", "p2p-lite-cues [cues-800x450]")
-        return (verdict, f"800x450 {sp(low)} against 1600x900 {sp(high)} ({sd(delta(high, low))}){noise(low[0] - high[0], se)}",
-                "table5/report.md")
+        high, low, d, n = change("table5", "p2p-lite-cues [cues-1600x900]", "p2p-lite-cues [cues-800x450]")
+        verdict = "yes" if d[0] < 0 else "no"
+        return (verdict, f"800x450 {sp(low)} against 1600x900 {sp(high)} ({sd(d)}){n}", "table5/report.md")
 
-    add("800x450 masks cost accuracy (Table V)", ["table5"], resolution)
+    add("800x450 masks cost accuracy (Table V)", ["table5/results.json"], resolution)
 
     def fig1():
         path = os.path.join(r.folder, "fig1.json")
@@ -240,29 +238,26 @@ def claims(r):
         return (verdict, f"cars with < 50 points {c0:.1f}% -> {c1:.1f}% (paper 81% -> 55%); all annotations {a0:.1f}% -> {a1:.1f}%",
                 "fig1.md")
 
-    rows.append(("Fig. 1: cues move cars out of the < 50 points bin",) + (fig1() if os.path.isfile(os.path.join(r.folder, "fig1.json"))
-                                                                            else ("not run", "no fig1.json", "")))
+    add("Fig. 1: cues move cars out of the < 50 points bin", ["fig1.json"], fig1)
 
     def association():
         names = ["nearest", "median", "front", "robust"]
         s = {n: r.cell("ablation-association", f"p2p-lite-cues [cues-{n}]") for n in names}
         best = max(names, key=lambda n: (s[n][0], -names.index(n)))
-        verdict = "no" if best == "nearest" else f"yes ({best})"
-        se = None if best == "nearest" else r.paired_se("ablation-association", "p2p-lite-cues [cues-nearest]", f"p2p-lite-cues [cues-{best}]")
-        gain = "" if best == "nearest" else f" ({best} minus nearest: {s[best][0] - s['nearest'][0]:+.2f} Success{noise(s[best][0] - s['nearest'][0], se)})"
+        verdict, gain = "no", ""
+        if best != "nearest":
+            *_, d, n = change("ablation-association", "p2p-lite-cues [cues-nearest]", f"p2p-lite-cues [cues-{best}]")
+            verdict, gain = f"yes ({best})", f" ({best} minus nearest: {d[0]:+.2f} Success{n})"
         return (verdict, ", ".join(f"{n} {sp(s[n])}" for n in names) + gain, "ablation-association/report.md")
 
-    add("(beyond the paper) a better depth association than nearest helps", ["ablation-association"], association)
+    add("(beyond the paper) a better depth association than nearest helps", ["ablation-association/results.json"], association)
 
     def oracle():
-        files, masks = r.cell("ablation-oracle-masks", "p2p-lite-cues [cues-mask-files]"), r.cell(
-            "ablation-oracle-masks", "p2p-lite-cues [cues-oracle-masks]")
-        verdict = "yes" if masks[0] > files[0] else "no"
-        se = r.paired_se("ablation-oracle-masks", "p2p-lite-cues [cues-mask-files]", "p2p-lite-cues [cues-oracle-masks]")
-        return (verdict, f"oracle masks {sp(masks)} against mask files {sp(files)} ({sd(delta(files, masks))}){noise(masks[0] - files[0], se)}",
-                "ablation-oracle-masks/report.md")
+        files, masks, d, n = change("ablation-oracle-masks", "p2p-lite-cues [cues-mask-files]", "p2p-lite-cues [cues-oracle-masks]")
+        verdict = "yes" if d[0] > 0 else "no"
+        return (verdict, f"oracle masks {sp(masks)} against mask files {sp(files)} ({sd(d)}){n}", "ablation-oracle-masks/report.md")
 
-    add("(beyond the paper) oracle masks are an upper bound", ["ablation-oracle-masks"], oracle)
+    add("(beyond the paper) oracle masks are an upper bound", ["ablation-oracle-masks/results.json"], oracle)
     return rows
 
 
