@@ -112,6 +112,8 @@ CocoMasks parse_coco_masks(std::string_view text, const std::string& path) {
     CocoImage im;
     const auto id = v.get<std::int64_t>("id");
     im.file_name = v.get<std::string>("file_name", params::Check::non_empty());
+    if (base_name(im.file_name).empty())
+      v.fail_at("file_name", quote_for_error(im.file_name) + " ends in '/': it names a folder, not an image file");
     im.width = v.get<int>("width", kSide);
     im.height = v.get<int>("height", kSide);
     if (!image_of_id.emplace(id, i).second) v.fail_at("id", "image id " + std::to_string(id) + " is given twice");
@@ -172,10 +174,11 @@ std::shared_ptr<const CocoMasks> read_coco_masks(const std::string& path) {
 
 masks::MaskFile CocoMasks::masks_of(const contracts::CameraView& camera) const {
   const std::string token = camera.sample_data_token.str();
-  auto it = by_name.find(token);
+  // A camera view without a token (null: "") is matched by its image's base name only.
+  auto it = token.empty() ? by_name.end() : by_name.find(token);
   if (it == by_name.end()) it = by_name.find(base_name(camera.image_path));
   if (it == by_name.end())
-    throw InputError(path, "sample_data " + token,
+    throw InputError(path, token.empty() ? "camera image " + quote_for_error(camera.image_path) : "sample_data " + token,
                      "no image entry for it (file_name " + quote_for_error(base_name(camera.image_path)) + " or the token)");
   const CocoImage& im = images[it->second];
   if (im.width != camera.width || im.height != camera.height)

@@ -153,6 +153,8 @@ TEST(CocoMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
                       "categories": [], "annotations": []})")
                 .find("images[1].file_name: \"x.jpg\" also names image 1"),
             std::string::npos);
+  EXPECT_EQ(parse(R"({"images": [{"id": 1, "file_name": "samples/CAM_FRONT/", "width": 6, "height": 4}], "categories": [], "annotations": []})"),
+            "r.json: images[0].file_name: \"samples/CAM_FRONT/\" ends in '/': it names a folder, not an image file");
   EXPECT_NE(parse(R"({"images": [{"id": 1, "file_name": "x.jpg", "width": 0, "height": 4}], "categories": [], "annotations": []})")
                 .find("images[0].width: 0 is out of range"),
             std::string::npos);
@@ -171,6 +173,19 @@ TEST(CocoMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
   cam.image_path = "/d/samples/CAM_FRONT/b.jpg";
   EXPECT_EQ(error_of([&] { ok.masks_of(cam); }),
             "r.json: sample_data 0123456789abcdef0123456789abcdef: no image entry for it (file_name \"b.jpg\" or the token)");
+
+  // A view without a token (null) is matched by its base name alone; "" is never a name (the
+  // libFuzzer find: an image "c/" had the base name "", which a token-less view then matched).
+  const cues::CocoMasks two = cues::parse_coco_masks(
+      R"({"images": [{"id": 1, "file_name": "b.jpg", "width": 8, "height": 4}, {"id": 2, "file_name": "c.jpg", "width": 3, "height": 3}],
+          "categories": [], "annotations": []})",
+      "r.json");
+  cam.sample_data_token = Token::null();
+  cam.width = 8;
+  EXPECT_EQ(two.masks_of(cam).width, 8);
+  cam.image_path = "/d/samples/CAM_FRONT/";
+  EXPECT_EQ(error_of([&] { two.masks_of(cam); }),
+            "r.json: camera image \"/d/samples/CAM_FRONT/\": no image entry for it (file_name \"\" or the token)");
 }
 
 TEST(PngMasks, TinyMaskFilesAsPngGiveTheFlattenedMasksAndTheirCues) {
