@@ -112,12 +112,12 @@ CocoMasks parse_coco_masks(std::string_view text, const std::string& path) {
     CocoImage im;
     const auto id = v.get<std::int64_t>("id");
     im.file_name = v.get<std::string>("file_name", params::Check::non_empty());
-    if (base_name(im.file_name).empty())
-      v.fail_at("file_name", quote_for_error(im.file_name) + " ends in '/': it names a folder, not an image file");
+    const std::string base = base_name(im.file_name);
+    if (base.empty()) v.fail_at("file_name", quote_for_error(im.file_name) + " ends in '/': it names a folder, not an image file");
     im.width = v.get<int>("width", kSide);
     im.height = v.get<int>("height", kSide);
     if (!image_of_id.emplace(id, i).second) v.fail_at("id", "image id " + std::to_string(id) + " is given twice");
-    for (const std::string& name : {im.file_name, base_name(im.file_name)}) {
+    for (const std::string& name : {im.file_name, base}) {
       const auto [it, added] = out.by_name.emplace(name, i);
       if (!added && it->second != i)
         v.fail_at("file_name", quote_for_error(name) + " also names image " + std::to_string(image_ids[it->second]) + ": image names must be unique");
@@ -174,8 +174,9 @@ std::shared_ptr<const CocoMasks> read_coco_masks(const std::string& path) {
 
 masks::MaskFile CocoMasks::masks_of(const contracts::CameraView& camera) const {
   const std::string token = camera.sample_data_token.str();
-  // A camera view without a token (null: "") is matched by its image's base name only.
-  auto it = token.empty() ? by_name.end() : by_name.find(token);
+  // No image is named "" (parse rejects a file_name ending in '/'), so a view without a token
+  // (null: "") is matched by its image's base name only.
+  auto it = by_name.find(token);
   if (it == by_name.end()) it = by_name.find(base_name(camera.image_path));
   if (it == by_name.end())
     throw InputError(path, token.empty() ? "camera image " + quote_for_error(camera.image_path) : "sample_data " + token,
