@@ -276,20 +276,19 @@ table_end
   echo "Each program in tests/benchmarks, run in the build folder as \`tests/NAME --benchmark_min_time=$min_time\` (environment and filter as shown); times per iteration."
   echo "The tracker programs bench_trackers and bench_m2track read the $preset preset's Car tracklets (bench_trackers at most 10,000 tracked frames), bench_learned a keyframe-sized cloud (BM_Track/MODEL/CUES: model 0 p2p-lite, 1 m2track-lite; cues 0 off, 1 on): items/s is tracker frames per second on one core."
 } >> "$md"
-abs_dataroot=$(realpath "$dataroot")
-rel_dataroot=$(realpath --relative-to="$build" "$abs_dataroot")
+# The programs run in the build folder: the dataset relative to it, so the shown command works from any clone.
+build_dataroot=$(realpath --relative-to="$build" "$dataroot")
 for bench in "${benches[@]}"; do
   env_args=() filter=() shown_env=""
   case "$bench" in
     bench_tables)
       if [ $skip_slow -eq 1 ]; then filter=(--benchmark_filter=mini); fi ;;
     bench_trackers)
-      env_args=(SOTBENCH_BENCH_ROOT="$abs_dataroot" SOTBENCH_BENCH_VERSION="$version") ;;
+      env_args=(SOTBENCH_BENCH_ROOT="$build_dataroot" SOTBENCH_BENCH_VERSION="$version") ;;
     bench_m2track)
-      env_args=(SOTBENCH_BENCH_DATAROOT="$abs_dataroot" SOTBENCH_BENCH_VERSION="$version") ;;
+      env_args=(SOTBENCH_BENCH_DATAROOT="$build_dataroot" SOTBENCH_BENCH_VERSION="$version") ;;
   esac
-  # Shown with the dataset relative to the build folder, so the command works from any clone.
-  if [ ${#env_args[@]} -gt 0 ]; then shown_env="${env_args[*]} "; shown_env=${shown_env//"$abs_dataroot"/"$rel_dataroot"}; fi
+  if [ ${#env_args[@]} -gt 0 ]; then shown_env="${env_args[*]} "; fi
   echo "-- $bench"
   # From the build folder: programs find tests/data relative to their source file's (ccache) path.
   if ! (cd "$build" && env "${env_args[@]}" "./tests/$bench" --benchmark_min_time="$min_time" "${filter[@]}" \
