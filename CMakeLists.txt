@@ -62,8 +62,7 @@ endif()
 set(SOTBENCH_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 # One folder = one library, in data-flow order; each links only libraries listed before it
-# (README.md, "Architecture"). The coming src/cues, src/trackers and src/runner go between
-# datasets/synth and eval.
+# (README.md, "Architecture").
 enable_testing()
 add_subdirectory(src/core)
 add_subdirectory(src/masks)

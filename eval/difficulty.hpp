@@ -1,5 +1,5 @@
 #pragma once
-// How hard a set of tracklets is (issue 9), per category: the two trivial floors scored by the OPE
+// How hard a set of tracklets is per category: the two trivial floors scored by the OPE
 // engine, and the motion the ground truth shows.
 //   static floor:            every frame predicts the first GT box (never moved);
 //   constant-velocity floor: frame k predicts the first box moved by k times the centre step from

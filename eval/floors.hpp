@@ -1,6 +1,6 @@
 #pragma once
 // The floor rows of a report: predictions made from the ground truth alone, so a reader sees what
-// each tracker adds beyond standing still (issue 13). They are scored like any run (same matching,
+// each tracker adds beyond standing still. They are scored like any run (same matching,
 // same accumulate) and shown apart from the runs (italic labels, never marked best).
 //   floor: first box kept   every frame = the tracklet's first GT box (what `kalman` with prior
 //                            speed 0 does in the protocol mode: its own result is its reference)

@@ -8,7 +8,7 @@
 # preset (beside the nuScenes devkit's load of the same tables when it is installed), `sotbench
 # cues` over the preset, training throughput (and the shipped trainings' logs), and the full
 # `sotbench run` + evaluation of configs/experiments/val-m2track-cues.json on the preset against
-# issue 13's targets (<= 2 min, <= 4 GB). Writes FILE (default results/benchmarks.md) atomically
+# the targets (<= 2 min, <= 4 GB). Writes FILE (default results/benchmarks.md) atomically
 # with the machine it ran on. --skip-slow leaves out the trainval-meta steps (generating those
 # tables takes about 13 min) and the trainval scale of bench_tables.
 # Environment: BUILD_DIR (default build), DATA_DIR (default data), MIN_TIME (default 0.1 s per
@@ -205,7 +205,7 @@ table_end
 
 # ---- whole run: sotbench run + evaluation, one classical tracker with cues ----
 table_head "Whole run: \`sotbench run\` + evaluation of the $preset preset" \
-  "configs/experiments/val-m2track-cues.json: m2track-style with virtual cues (mask files, lambda 120, strategy 3, nearest), every val tracklet, then the OPE reports. Issue 13's target for the val preset on this 2-core machine: <= 2 min wall and <= 4 GB peak RSS once the dataset exists."
+  "configs/experiments/val-m2track-cues.json: m2track-style with virtual cues (mask files, lambda 120, strategy 3, nearest), every val tracklet, then the OPE reports. The target for the val preset on this 2-core machine: <= 2 min wall and <= 4 GB peak RSS once the dataset exists."
 timed "sotbench run + reports, m2track-style with cues" \
   "sotbench run --config configs/experiments/val-m2track-cues.json --dataroot $dataroot --version $version --out DIR --threads $(nproc)" \
   "$sotbench" run --config configs/experiments/val-m2track-cues.json --dataroot "$dataroot" --version "$version" --out "$work/run" --threads "$(nproc)"

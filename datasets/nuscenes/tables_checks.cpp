@@ -173,7 +173,7 @@ Check scene_chain(const Tables& t, std::size_t s, const std::vector<int>& owned)
 }
 
 /// Instance i: first_annotation -> next ... holds exactly the annotations that name i, one per
-/// sample, ends at last_annotation and has nbr_annotations annotations (issue 7, item 1).
+/// sample, ends at last_annotation and has nbr_annotations annotations.
 Check instance_chain(const Tables& t, std::size_t i, const std::vector<int>& owned) {
   const Instance& inst = t.instance[i];
   const auto& ann = t.sample_annotation;

@@ -1,5 +1,5 @@
 #pragma once
-// Motion models of the agents beyond "a path and a speed profile" (issue 9):
+// Motion models of the agents beyond "a path and a speed profile":
 //  - LateralProfile: a vehicle's sideways offset from its lane centre as a function of arc length
 //    (smooth wander inside the lane, lane changes, pulling out of a parking lane), so heading
 //    follows the motion and a stopped vehicle cannot move sideways;

@@ -1,8 +1,8 @@
 #pragma once
-// What a human label adds to an object's true pose (issue 9, issue 8 defect 2): per instance, a box
-// slightly larger than the object (slack: the surface lies a few centimetres inside the faces;
-// sizes stay constant per instance, as nuScenes keeps them), and per keyframe a small jitter of
-// the centre and heading, for every box, static ones too.
+// What a human label adds to an object's true pose: per instance, a box slightly larger than the
+// object (slack: the surface lies a few centimetres inside the faces; sizes stay constant per
+// instance, as nuScenes keeps them), and per keyframe a small jitter of the centre and heading,
+// for every box, static ones too.
 #include <Eigen/Core>
 
 #include "datasets/synth/motion_params.hpp"

@@ -1,10 +1,10 @@
 #pragma once
-// How an annotation box fits the LiDAR points inside it (issue 8, defect 2): the gap between the
-// extreme inside points and the box faces, and how many points change sides when every box is
-// scaled by 0.999 or 1.001. Real annotation boxes have slack (the surface lies a few centimetres
-// inside the faces); a box drawn exactly at the object's surface has points on its faces, and
-// then the order of arithmetic decides whether they count (tests/synth/box_fit_test.cpp measures
-// both on the real frame).
+// How an annotation box fits the LiDAR points inside it: the gap between the extreme inside
+// points and the box faces, and how many points change sides when every box is scaled by 0.999
+// or 1.001. Real annotation boxes have slack (the surface lies a few centimetres inside the
+// faces); a box drawn exactly at the object's surface has points on its faces, and then the order
+// of arithmetic decides whether they count (tests/synth/box_fit_test.cpp measures both on the
+// real frame).
 #include <Eigen/Core>
 
 #include "src/core/box.hpp"

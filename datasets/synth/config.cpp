@@ -118,7 +118,7 @@ const params::Schema<OutputParams>& output_schema() {
   return schema;
 }
 
-// The motion and annotation blocks (issue 9, issue 8 defect 2; datasets/synth/motion_params.hpp).
+// The motion and annotation blocks (datasets/synth/motion_params.hpp).
 const params::Schema<MotionParams>& motion_schema() {
   using P = MotionParams;
   static const params::Schema<P> schema =

@@ -1,7 +1,7 @@
 #pragma once
-// Parameters of the agents' motion and of the annotation model (issue 9, issue 8 defect 2), filled
-// from the preset blocks `motion` and `annotation` (datasets/synth/README.md). Kept apart from
-// WorldParams so each block is one plain struct with defaults and units.
+// Parameters of the agents' motion and of the annotation model, filled from the preset blocks
+// `motion` and `annotation` (datasets/synth/README.md). Kept apart from WorldParams so each block
+// is one plain struct with defaults and units.
 namespace sot::synth {
 
 /// How agents move. Moving shares: the share of a category's agents in a scene's world that move

@@ -1,10 +1,11 @@
 #pragma once
 // The stage contract between a tracker run and the evaluation engine: one TrackRecord per
 // tracklet frame a tracker predicted, in JSON lines or CSV (formats in src/contracts/README.md).
-// The coming runner writes them; `sotbench eval` reads them (eval/evaluate.hpp). A record names
-// its tracklet (instance token) and sample, carries the predicted box in the global frame
-// (nuScenes convention) and optionally the tracker / variant it belongs to (one table row each),
-// experiment variables and the number of points in the GT box with cues.
+// The runner writes them (src/runner, predictions.jsonl); `sotbench eval` reads them
+// (eval/evaluate.hpp). A record names its tracklet (instance token) and sample, carries the
+// predicted box in the global frame (nuScenes convention) and optionally the tracker / variant it
+// belongs to (one table row each), experiment variables and the number of points in the GT box
+// with cues.
 #include <string>
 #include <string_view>
 #include <utility>

@@ -1,6 +1,6 @@
 #pragma once
 // Values quoted inside error messages: one line, bounded length, no raw control bytes, so a
-// 10 MB token or a binary header never floods a terminal (issue 7, item 14).
+// 10 MB token or a binary header never floods a terminal.
 #include <cstddef>
 #include <string>
 #include <string_view>

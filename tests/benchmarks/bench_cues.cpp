@@ -1,7 +1,7 @@
 // Speed of the MVCP virtual-cue generator on one core: the real keyframe of tests/data/real-frame
 // (34,688 points, six 1600x900 cameras) with oracle masks from its boxes, lambda 120, masks decoded
 // from their COCO RLE strings inside the timed loop; and the cue cache (hit) against generation. Arguments: masks kept per camera (10: 40 masks
-// in all, the load; 100: all 79), association index (nearest, median, front, robust).
+// in all, the load of the figure in src/cues/README.md; 100: all 79), association index (nearest, median, front, robust).
 #include <algorithm>
 #include <filesystem>
 #include <memory>

@@ -1,6 +1,6 @@
 // Speed of the dataset generator per keyframe on one core: one LIDAR_TOP scan, and the six
 // cameras' masks (render without appearance + simulated segmentor, no JPEG), on a `mini` scene.
-// Run: build/tests/bench_generator (the budget: a keyframe <= 50 ms on one core).
+// Run: build/tests/bench_generator (the budget: a keyframe <= 50 ms on one core).
 #include <benchmark/benchmark.h>
 
 #include "datasets/synth/camera_view.hpp"

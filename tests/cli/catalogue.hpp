@@ -1,5 +1,5 @@
 #pragma once
-// The bad-input catalogue (issue 7): each case prepares a scratch copy of a dataset, runs the
+// The bad-input catalogue: each case prepares a scratch copy of a dataset, runs the
 // `sotbench` binary and checks the exit code and a substring of its output (and, for errors, that
 // the output is one line). Any file tests/cli/catalogue_*.cpp adds cases with one static
 // AddCases object, so a new command or a new bad input is one entry in a list.

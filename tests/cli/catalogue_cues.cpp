@@ -1,6 +1,6 @@
 // Catalogue cases: the virtual-cue commands (`cues`, `render-cues`) and `config-defaults`: absurd
-// option values and unusable paths are one error line with exit code 2 (issue 7's rule for every
-// new command).
+// option values and unusable paths are one error line with exit code 2 (the rule for every
+// command).
 #include "tests/cli/catalogue.hpp"
 
 namespace sot::catalogue {

@@ -1,5 +1,5 @@
-// Catalogue cases: files that are not what they should be (issue 7, items 6 and 14): a directory
-// where a file is expected, a pipe instead of a file, an output folder that cannot be written.
+// Catalogue cases: files that are not what they should be: a directory where a file is expected,
+// a pipe instead of a file, an output folder that cannot be written.
 #include "tests/cli/catalogue.hpp"
 
 namespace sot::catalogue {

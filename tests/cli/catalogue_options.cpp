@@ -1,5 +1,5 @@
-// Catalogue cases: the command line (issue 7, items 2, 9, 11 and 14): out-of-range numbers, bad
-// bucket edges, unknown commands and options. Every usage error is one line and exit code 2.
+// Catalogue cases: the command line: out-of-range numbers, bad bucket edges, unknown commands and
+// options. Every usage error is one line and exit code 2.
 #include "tests/cli/catalogue.hpp"
 
 namespace sot::catalogue {
@@ -9,13 +9,13 @@ namespace {
 const std::string kEval = "eval --dataroot {dir}/none --version v --predictions {dir}/p.jsonl --out {dir}/out";
 
 const AddCases kOptions({
-    // Item 2: --threads everywhere, 0 = all cores, at most 1024.
+    // --threads everywhere, 0 = all cores, at most 1024.
     {"EvalThreadsTooLarge", "", {}, kEval + " --threads 65537", 2, "--threads: Value 65537 not in range"},
     {"EvalThreadsNegative", "", {}, kEval + " --threads -1", 2, "--threads"},
     {"TrackletsThreadsTooLarge", "", {}, "tracklets --dataroot {dir} --threads 1025", 2, "--threads: Value 1025 not in range 0 to 1024"},
     {"GenerateThreadsTooLarge", "", {}, "generate --preset tiny --out {dir}/g --threads 100000", 2, "--threads"},
     {"ThreadsNotANumber", "", {}, "tracklets --dataroot {dir} --threads many", 2, "--threads"},
-    // Item 9: bucket edges.
+    // Bucket edges.
     {"RangeEdgesNan", "", {}, kEval + " --range-edges nan", 2, "--range-edges"},
     {"RangeEdgesInfinite", "", {}, kEval + " --range-edges 10,inf", 2, "--range-edges"},
     {"RangeEdgesUnsorted", "", {}, kEval + " --range-edges 30,10", 2, "--range-edges edge 2: edges must increase strictly"},
@@ -23,12 +23,12 @@ const AddCases kOptions({
     {"RangeEdgesNegative", "", {}, kEval + " --range-edges -5,10", 2, "--range-edges edge 1: negative"},
     {"DensityEdgesNegative", "", {}, kEval + " --density-edges -5,10", 2, "--density-edges edge 1: negative"},
     {"DensityEdgesUnsorted", "", {}, kEval + " --density-edges 300,50", 2, "--density-edges edge 2"},
-    // Item 11: seeds outside 0..2^64-1 are rejected instead of wrapping.
+    // Seeds outside 0..2^64-1 are rejected instead of wrapping.
     {"SeedNegative", "", {}, "generate --preset tiny --out {dir}/g --seed -1", 2, "\"-1\" is not an integer from 0 to"},
     {"SeedTooLarge", "", {}, "generate --preset tiny --out {dir}/g --seed 18446744073709551616", 2,
      "\"18446744073709551616\" is not an integer"},
     {"SeedNotANumber", "", {}, "generate --preset tiny --out {dir}/g --seed 12abc", 2, "--seed"},
-    // Item 14: unknown commands are named; usage errors exit 2.
+    // Unknown commands are named; usage errors exit 2.
     {"UnknownCommand", "", {}, "nosuch", 2, "unknown command \"nosuch\" (commands: config-defaults, "},
     {"UnknownCommandWithHelp", "", {}, "nosuch --help", 2, "unknown command \"nosuch\""},
     {"NoCommand", "", {}, "", 2, "sotbench: error: "},

@@ -1,5 +1,5 @@
-// Catalogue cases: output locations (issue 7, items 5 and 8): `generate` refuses a non-empty
-// folder unless --replace, checks before any work, and `eval` replaces only a report folder.
+// Catalogue cases: output locations: `generate` refuses a non-empty folder unless --replace,
+// checks before any work, and `eval` replaces only a report folder.
 #include "tests/cli/catalogue.hpp"
 
 namespace sot::catalogue {

@@ -1,4 +1,4 @@
-// Catalogue cases: the report settings (issue 13): `sotbench eval --floors --paper-table
+// Catalogue cases: the report settings: `sotbench eval --floors --paper-table
 // --paper-name`, the experiment config's `report` block and a tracker's `variants`. Every bad value
 // is one error line naming the option or the key path, exit code 2, before any dataset is read.
 #include <string>

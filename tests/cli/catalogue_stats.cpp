@@ -1,6 +1,6 @@
 // Catalogue cases: `sotbench stats`, `sotbench cue-quality` and render-cues' --colour: absurd option
 // values, unusable paths, empty, malformed and wrong-typed configuration files are one error line
-// with exit code 2 (issue 7's rule for every new command).
+// with exit code 2 (the rule for every command).
 #include <fstream>
 
 #include "tests/cli/catalogue.hpp"

@@ -1,6 +1,5 @@
-// Catalogue cases: inconsistent or hostile nuScenes tables (issue 7, items 1, 7, 13 and 14). Each
-// is rejected by `sotbench tracklets` before any tracklet is built, with the table file, the
-// record token and the field.
+// Catalogue cases: inconsistent or hostile nuScenes tables. Each is rejected by `sotbench
+// tracklets` before any tracklet is built, with the table file, the record token and the field.
 #include <gtest/gtest.h>
 
 #include "tests/cli/catalogue.hpp"
@@ -28,7 +27,7 @@ std::size_t annotation_index(const nlohmann::json& anns, const std::string& toke
 }
 
 const AddCases kTables({
-    // Item 1: the issue's reproduction (tiny, seed 1, one first_annotation_token swapped).
+    // Instance chains: two instances' first_annotation_token swapped (tiny, seed 1).
     {"FirstAnnotationOfAnotherInstance", "tiny",
      [](const Workspace& w) {
        auto inst = w.table("instance");
@@ -154,7 +153,7 @@ const AddCases kTables({
     {"EmptyAttributeTableWhileAnnotationsNameAttributes", "tiny",
      [](const Workspace& w) { w.set_table("attribute", nlohmann::json::array()); }, kTracklets, 2,
      "(attribute.json is missing or empty)"},
-    // Item 7: every rotation is checked at load time, naming table, token and field.
+    // Every rotation is checked at load time, naming table, token and field.
     {"EgoPoseRotationNotUnit", "tiny",
      [](const Workspace& w) { w.set_field("ego_pose", 2, "rotation", {1.01, 0, 0, 0}); }, kTracklets, 2,
      "ego_pose.json: token "},
@@ -167,7 +166,7 @@ const AddCases kTables({
     {"AnnotationRotationNotUnit", "tiny",
      [](const Workspace& w) { w.set_field("sample_annotation", 0, "rotation", {0.5, 0, 0, 0}); }, kTracklets, 2,
      "sample_annotation.json: token "},
-    // Item 14: hygiene of the messages.
+    // Hygiene of the messages.
     {"AllZeroToken", "tiny", [](const Workspace& w) { w.set_field("sample", 0, "token", std::string(32, '0')); },
      kTracklets, 2, "the all-zero token is reserved"},
     {"TenMegabyteTokenIsCut", "tiny",

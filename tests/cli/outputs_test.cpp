@@ -1,4 +1,4 @@
-// Output folders show one run only (issue 7, items 5 and 8): an eval rerun with fewer files
+// Output folders show one run only: an eval rerun with fewer files
 // leaves none of the earlier run's files; a generate that is interrupted (SIGTERM, or SIGKILL and
 // a later run) leaves the previous dataset complete and no temporary files or staging folders.
 #include <gtest/gtest.h>

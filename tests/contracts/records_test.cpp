@@ -142,7 +142,7 @@ TEST(Records, CsvWriterRoundTripsBitForBit) {
 }
 
 // An empty variable value is a value: written as a quoted empty cell, it reads back set to "",
-// while an unquoted empty cell stays "not set" (issue 13's review note).
+// while an unquoted empty cell stays "not set".
 TEST(Records, CsvEmptyVariableValueIsNotAnUnsetVariable) {
   const sot::Box box = sot::Box::from_yaw({1.0, 2.0, 0.5}, {1.9, 4.6, 1.7}, 0.3);
   const std::vector<std::string> names{"note"};
@@ -155,7 +155,7 @@ TEST(Records, CsvEmptyVariableValueIsNotAnUnsetVariable) {
   EXPECT_EQ(set.records[1].vars, 0);
 }
 
-// Issue 7 item 4: a file without records is an error naming the file, never an empty result.
+// A file without records is an error naming the file, never an empty result.
 TEST(Records, FileWithoutRecordsIsAnError) {
   EXPECT_EQ(error_jsonl(""), "p.jsonl: no records: the file is empty (a tracker that wrote nothing is not a result)");
   EXPECT_EQ(error_jsonl("\n  \n"), "p.jsonl: no records: the file has only blank lines (a tracker that wrote nothing is not a result)");
@@ -164,7 +164,7 @@ TEST(Records, FileWithoutRecordsIsAnError) {
             "p.csv: no records: the file has only a header (a tracker that wrote nothing is not a result)");
 }
 
-// Issue 7 item 3: the same bounds in both formats, compared before any conversion.
+// The cue point count has the same bounds in both formats, compared before any conversion.
 TEST(Records, CuePointCountsAreBoundedInBothFormats) {
   const std::string header = "tracklet_token,sample_token,x,y,z,w,l,h,yaw,num_points_with_cues\n";
   const std::string row = kT + "," + kS + ",1,2,3,1.9,4.5,1.6,0,";
@@ -178,7 +178,7 @@ TEST(Records, CuePointCountsAreBoundedInBothFormats) {
   EXPECT_EQ(parse_records_csv(header + row + "0\n", "p.csv", "d").records[0].num_points_with_cues, 0);
 }
 
-// Issue 7 item 10: a control character would break the Markdown row and the CSV / LaTeX comments.
+// A control character in a name would break the Markdown row and the CSV / LaTeX comments.
 TEST(Records, ControlCharactersInNamesAreRejectedWithTheLine) {
   EXPECT_EQ(error_jsonl(record() + "\n" + record(",\"tracker\":\"MVC\\nTrack\"")),
             "p.jsonl: line 2: field 'tracker' contains a control character (byte 3): \"MVC\\nTrack\"");
@@ -194,7 +194,7 @@ TEST(Records, ControlCharactersInNamesAreRejectedWithTheLine) {
             "p.csv: line 2: field 'tracker' contains a control character (byte 1): \"a\\x7f\"");
 }
 
-// Issue 7 item 12: names are bounded, and the error says the limit.
+// Names are bounded, and the error says the limit.
 TEST(Records, NamesAreAtMost256Bytes) {
   const std::string ok(256, 'n'), long_name(257, 'n');
   EXPECT_EQ(parse_records_jsonl(record(",\"tracker\":\"" + ok + "\""), "p.jsonl", "d").runs[0].tracker, ok);
@@ -209,8 +209,7 @@ TEST(Records, NamesAreAtMost256Bytes) {
   EXPECT_EQ(var.substr(0, var.find(": \"")), "p.jsonl: line 1: field 'vars.cues' is 257 bytes long, the limit is 256");
 }
 
-// Issue 7 item 14: values echoed in errors are cut and escaped (a binary header stays one
-// printable line).
+// Values echoed in errors are cut and escaped (a binary header stays one printable line).
 TEST(Records, ErrorsEscapeAndCutTheValuesTheyEcho) {
   const std::string binary = std::string("\x01\x02\xff\x1b[31m", 8) + std::string(1000, 'A');
   const std::string msg = error_csv(binary + ",tracklet_token\n");
@@ -226,8 +225,8 @@ TEST(Records, ErrorsEscapeAndCutTheValuesTheyEcho) {
   EXPECT_EQ(error_csv("\n\nnope\n"), "p.csv: line 3 (header): unknown column \"nope\"");
 }
 
-// Defect 1 of issue 8: a near-unit quaternion (|norm - 1| <= 1e-12) is kept bit for bit, another
-// one is normalised, by the one rule the ground-truth path uses (sot::box_rotation_wxyz).
+// A near-unit quaternion (|norm - 1| <= 1e-12) is kept bit for bit, another one is normalised,
+// by the one rule the ground-truth path uses (sot::box_rotation_wxyz).
 TEST(Records, RotationFollowsTheGroundTruthRule) {
   const std::array<double, 4> near{0.70710678118655, 0.0, 0.0, 0.70710678118655};  // norm 1 + 5e-15
   const std::array<double, 4> far{0.7071068, 0.0, 0.0, 0.7071068};                  // norm 1 + 3.5e-8

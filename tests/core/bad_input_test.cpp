@@ -1,5 +1,5 @@
-// Core readers and writers on bad input (issue 7, items 5, 6, 8, 14, 15): directories, pipes,
-// empty scans, long values in messages, staged output folders.
+// Core readers and writers on bad input: directories, pipes, empty scans, long values in
+// messages, staged output folders.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>

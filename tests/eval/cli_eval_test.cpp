@@ -132,8 +132,8 @@ TEST_F(CliEval, BadLinesAreOneErrorLineNamingTheLine) {
   EXPECT_NE(r.output.find("unknown overlap mode 'volume'"), std::string::npos) << r.output;
 }
 
-// Issue 7 items 3, 4, 10, 12 and 14 through the CLI: each bad records file is exit code 2 and one
-// line naming the file (and the line), never a successful empty or silently changed result.
+// The records checks through the CLI: each bad records file is exit code 2 and one line naming
+// the file (and the line), never a successful empty or silently changed result.
 TEST_F(CliEval, BadRecordFilesAreOneErrorLine) {
   const std::string header = "tracklet_token,sample_token,x,y,z,w,l,h,yaw,num_points_with_cues\n";
   auto with_tracker = lines;

@@ -1,7 +1,7 @@
-// Defect 1 of issue 8, through the CLI: the annotation table's own boxes (translation, size,
-// rotation exactly as sample_annotation.json gives them) fed to `sotbench eval` as tracker records
-// score 100.00 / 100.00 on every tracklet, in both record formats, on the generated tiny preset
-// (the CTest fixture tiny_dataset) and on the real nuScenes frame (tests/data/real-frame).
+// The ground truth as records, through the CLI: the annotation table's own boxes (translation,
+// size, rotation exactly as sample_annotation.json gives them) fed to `sotbench eval` as tracker
+// records score 100.00 / 100.00 on every tracklet, in both record formats, on the generated tiny
+// preset (the CTest fixture tiny_dataset) and on the real nuScenes frame (tests/data/real-frame).
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -159,7 +159,7 @@ const BadCase kBad[] = {
      "instances[0].score: 1.5 is out of range (must be 0..1)"},
     {"box_short", HEAD "{\"label\":\"car\",\"score\":0.5,\"box_xyxy\":[0,0,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
      "instances[0].box_xyxy: has 3 elements, expected 4"},
-    // Issue 7 item 16: a number beyond the double range is an InputError with its position.
+    // A number beyond the double range is an InputError with its position.
     {"score_overflow", HEAD "{\"label\":\"car\",\"score\":1e999,\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",
      "line 1, column 115: number 1e999 is outside the range of a double"},
     {"score_type", HEAD "{\"label\":\"car\",\"score\":\"high\",\"box_xyxy\":[0,0,1,1],\"rle\":{\"size\":[4,6],\"counts\":\"h0\"}}]}",

@@ -1,4 +1,4 @@
-// Box slack (issue 8, defect 2): the gaps between the extreme points inside an annotation box and
+// Box slack: the gaps between the extreme points inside an annotation box and
 // its faces, measured on the real nuScenes keyframe (tests/data/real-frame, CC BY-NC-SA 4.0), and
 // the 0.1%-scaling sensitivity. The numbers printed here are the ones in datasets/synth/README.md.
 #include <gtest/gtest.h>

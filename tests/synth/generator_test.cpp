@@ -159,7 +159,7 @@ TEST_F(TinyDataset, ReportMatchesTheTables) {
   EXPECT_TRUE(report.contains("fingerprint_val"));
 }
 
-// Annotation noise (issue 9): sizes are constant per instance; every box, parked ones too, jitters
+// Annotation noise: sizes are constant per instance; every box, parked ones too, jitters
 // from keyframe to keyframe by about the preset's centre / heading noise.
 TEST_F(TinyDataset, LabelsJitterAndSizesStayConstantPerInstance) {
   const auto& t = dataset_->tables();
@@ -192,8 +192,8 @@ TEST_F(TinyDataset, LabelsJitterAndSizesStayConstantPerInstance) {
   EXPECT_NEAR(rms(dyaw), std::sqrt(2.0) * noise.yaw_sd_deg * M_PI / 180.0, 0.4 * std::sqrt(2.0) * noise.yaw_sd_deg * M_PI / 180.0);
 }
 
-// Box slack (issue 8, defect 2): scaling every annotation box by 0.999 / 1.001 moves a small share
-// of the points in boxes (real scan 0.3%; boxes drawn at the object's surface moved 4.7%).
+// Box slack: scaling every annotation box by 0.999 / 1.001 moves a small share of the points in
+// boxes (real scan 0.3%; boxes drawn at the object's surface moved 4.7%).
 TEST_F(TinyDataset, AnnotationBoxesHaveSlack) {
   // The fixture's generation report carries the generator's own count (generator.cpp, box_scaling).
   const auto report = nlohmann::json::parse(sot::read_file(root_ + "/generation_report.json"));

@@ -1,4 +1,4 @@
-// Agent motion (issue 9): physical limits per category, motion that is not degenerate (speeds and
+// Agent motion: physical limits per category, motion that is not degenerate (speeds and
 // headings change), moving shares near the preset's, on worlds of the tiny preset.
 #include <cstdio>
 #include <gtest/gtest.h>

@@ -55,8 +55,8 @@ struct TinyData {
 struct TestEntry {
   nlohmann::json params = nlohmann::json::object();
   bool uses_reference = true;  ///< false: the reference box does not change its output (replay)
-  /// false only for the learned trackers while no trained weights ship with the project: their
-  /// untrained networks are not expected to beat the kalman floor (issue 12 ships the weights).
+  /// false: not expected to beat the kalman floor (the external example client, and the learned
+  /// trackers, whose shipped weights do not beat standing still yet; test_params() says why).
   bool beats_floor = true;
 };
 
