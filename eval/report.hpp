@@ -25,6 +25,10 @@ struct ReportOptions {
   bool plots = true;
   /// Also plot each category (else only the pooled Mean).
   bool plots_per_category = true;
+  /// Also put the per-tracklet scores into results.json ("tracklets": one object per run and
+  /// tracklet). Off by default: they are tracklets.csv's rows, and on the val preset they are most
+  /// of the file's size (20 of 24 MB for Table I).
+  bool json_tracklets = false;
 };
 
 /// The fingerprint lines every report starts with.
@@ -34,7 +38,8 @@ std::string render_markdown(const EvalResult& result, const ReportOptions& optio
 std::string render_latex(const EvalResult& result, const ReportOptions& options);
 /// One line per table row and column (categories, Mean): frames, AUCs, paper numbers, both curves.
 std::string render_csv(const EvalResult& result, const ReportOptions& options);
-/// One line per run and tracklet.
+/// One line per run and tracklet, grouped by tracklet (each tracklet's runs on adjacent lines, in
+/// run order), so the file compresses well.
 std::string render_tracklets_csv(const EvalResult& result, const ReportOptions& options);
 std::string render_json(const EvalResult& result, const ReportOptions& options);
 

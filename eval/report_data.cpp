@@ -1,6 +1,9 @@
 // CSV and JSON with every number.
+#include <algorithm>
 #include <cstdio>
+#include <numeric>
 #include <sstream>
+#include <unordered_map>
 
 #include <nlohmann/json.hpp>
 
@@ -43,6 +46,60 @@ nlohmann::ordered_json curve_json(const Curve& c) {
   return a;
 }
 
+// The rows of r.tracklets (run-major: every tracklet of run 0, then of run 1, ...) in tracklet-major
+// order: by the tracklet's first appearance, then by run.
+std::vector<std::size_t> tracklet_major(const EvalResult& r) {
+  std::unordered_map<std::string, std::size_t> first;
+  std::vector<std::size_t> tracklet(r.tracklets.rows.size());
+  for (std::size_t i = 0; i < r.tracklets.rows.size(); ++i)
+    tracklet[i] = first.try_emplace(r.tracklets.rows[i].bucket, first.size()).first->second;
+  std::vector<std::size_t> order(r.tracklets.rows.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return tracklet[a] < tracklet[b]; });
+  return order;
+}
+
+// Like dump(1), but an array of numbers (a curve, the thresholds) stays on one line: a quarter
+// smaller, and each curve reads as one row.
+void dump_report_json(const nlohmann::ordered_json& v, int depth, std::string& out) {
+  const auto newline = [&out](int d) {
+    out += '\n';
+    out.append(static_cast<std::size_t>(d), ' ');
+  };
+  if (v.is_object() && !v.empty()) {
+    out += '{';
+    bool first = true;
+    for (const auto& item : v.items()) {
+      if (!first) out += ',';
+      first = false;
+      newline(depth + 1);
+      out += nlohmann::ordered_json(item.key()).dump();
+      out += ": ";
+      dump_report_json(item.value(), depth + 1, out);
+    }
+    newline(depth);
+    out += '}';
+  } else if (v.is_array() && !v.empty()) {
+    const bool flat = std::none_of(v.begin(), v.end(), [](const nlohmann::ordered_json& x) { return !x.is_number() && !x.is_null(); });
+    out += '[';
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i > 0) out += flat ? ", " : ",";
+      if (!flat) newline(depth + 1);
+      dump_report_json(v[i], depth + 1, out);
+    }
+    if (!flat) newline(depth);
+    out += ']';
+  } else {
+    out += v.dump();
+  }
+}
+
+std::string dump_report_json(const nlohmann::ordered_json& j) {
+  std::string out;
+  dump_report_json(j, 0, out);
+  return out + "\n";
+}
+
 nlohmann::ordered_json opt(const std::optional<double>& v) { return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(); }
 
 }  // namespace
@@ -75,7 +132,7 @@ std::string render_tracklets_csv(const EvalResult& r, const ReportOptions& optio
   std::ostringstream o;
   csv_header_comments(o, r, options);
   o << "tracker,variant,tracklet_token,category,scene,initial_range_m,frames,success,precision\n";
-  for (std::size_t i = 0; i < r.tracklets.rows.size(); ++i) {
+  for (const std::size_t i : tracklet_major(r)) {
     const ResultRow& row = r.tracklets.rows[i];
     const RunSummary& run = r.runs[row.run];
     std::size_t c = 0;
@@ -147,6 +204,10 @@ std::string render_json(const EvalResult& r, const ReportOptions& options) {
     tables.push_back({{"id", t.id}, {"title", t.title}, {"bucket", t.bucket_header}, {"rows", rows}});
   }
   j["tables"] = tables;
+  if (!options.json_tracklets) {
+    j["notes"] = r.notes;
+    return dump_report_json(j);
+  }
   nlohmann::ordered_json tracklets = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < r.tracklets.rows.size(); ++i) {
     const ResultRow& row = r.tracklets.rows[i];
@@ -161,7 +222,7 @@ std::string render_json(const EvalResult& r, const ReportOptions& options) {
   }
   j["tracklets"] = tracklets;
   j["notes"] = r.notes;
-  return j.dump(1) + "\n";
+  return dump_report_json(j);
 }
 
 }  // namespace sot::eval

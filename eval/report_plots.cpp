@@ -101,7 +101,7 @@ std::string render_curve_png(const std::string& title, bool precision, const std
     }
   }
   std::vector<uchar> png;
-  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 1});
+  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 9, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT});
   return std::string(png.begin(), png.end());
 }
 

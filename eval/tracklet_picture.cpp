@@ -188,7 +188,7 @@ std::string render_tracklet_picture(const TrackletPicture& p) {
     }
   }
   std::vector<unsigned char> png;
-  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 3});
+  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 9, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT});
   return {png.begin(), png.end()};
 }
 

@@ -18,6 +18,7 @@ PACKAGES=(
   libtorch-dev           # learned trackers p2p-lite / m2track-lite and `sotbench train` (CPU, optional: -DSOTBENCH_TORCH=OFF)
   python3-numpy          # test: `sotbench cues --export mvp` files load with np.load
   python3-torch          # test: scripts/external_client_torch.py (18 packages, 139 MB beyond libtorch1.13; skipped without it)
+  python3-pytest         # test: scripts/claims.py over hand-made reports (tests/scripts, ctest scripts.claims)
   time                   # scripts/bench.sh: /usr/bin/time -v (wall, CPU, peak RSS of the whole runs)
   shellcheck             # test: scripts/*.sh are shellcheck-clean (tests/cli/scripts_test.cpp; skipped without it)
 )

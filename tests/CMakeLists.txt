@@ -111,3 +111,25 @@ if(SOTBENCH_BENCHMARKS)
     sotbench_benchmark(bench_learned sotbench_trackers)
   endif()
 endif()
+
+# scripts/claims.py: pytest over hand-made reports (tests/scripts). Needs a python3 with pytest
+# (Debian python3-pytest, scripts/setup.sh): the first python3 on PATH, else /usr/bin/python3 (a
+# pyenv or venv python3 may lack the Debian package); without one the test is not registered.
+find_program(SOTBENCH_PYTHON3 python3)
+set(SOTBENCH_PYTEST_PYTHON "")
+foreach(candidate ${SOTBENCH_PYTHON3} /usr/bin/python3)
+  if(NOT SOTBENCH_PYTEST_PYTHON AND EXISTS "${candidate}")
+    execute_process(COMMAND "${candidate}" -c "import pytest" RESULT_VARIABLE has_pytest OUTPUT_QUIET ERROR_QUIET)
+    if(has_pytest EQUAL 0)
+      set(SOTBENCH_PYTEST_PYTHON "${candidate}")
+    endif()
+  endif()
+endforeach()
+if(SOTBENCH_PYTEST_PYTHON)
+  add_test(NAME scripts.claims COMMAND ${SOTBENCH_PYTEST_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/scripts)
+  # No bytecode: __pycache__ would land in the source tree.
+  set_tests_properties(scripts.claims PROPERTIES LABELS scripts
+                       ENVIRONMENT "SOTBENCH_SOURCE_ROOT=${SOTBENCH_ROOT};PYTHONDONTWRITEBYTECODE=1")
+else()
+  message(STATUS "scripts.claims not registered: no python3 with pytest (apt-get install python3-pytest)")
+endif()

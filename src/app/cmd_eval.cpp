@@ -27,7 +27,7 @@ struct EvalOptions {
   std::vector<std::string> predictions, by_var, paper_names;
   std::vector<double> range_edges{30.0};
   std::vector<int> density_edges{50, 300};
-  bool allow_missing = false, no_plots = false, floors = false;
+  bool allow_missing = false, no_plots = false, floors = false, json_tracklets = false;
 };
 
 void run(const EvalOptions& o) {
@@ -69,6 +69,7 @@ void run(const EvalOptions& o) {
   }
   report.inputs = o.predictions;
   report.plots = !o.no_plots;
+  report.json_tracklets = o.json_tracklets;
 
   // Ground truth: the protocol's tracklets, through the thin adapter.
   const auto loaded = sot::app::load_tracklets(o.data);
@@ -117,6 +118,8 @@ const sot::app::RegisterCommand kEval(
       sub.add_option("--tracker", o->default_tracker, "tracker name for records without one (default: the file's stem)");
       sub.add_flag("--allow-missing", o->allow_missing, "count missing frames as overlap 0 / error infinity");
       sub.add_flag("--no-plots", o->no_plots, "do not write the PNG plots");
+      sub.add_flag("--json-tracklets", o->json_tracklets,
+                   "also put the per-tracklet scores (tracklets.csv's rows) into results.json as \"tracklets\"");
       sub.callback([o] { run(*o); });
     });
 

@@ -106,7 +106,7 @@ std::string render_points_histogram_png(const std::map<std::string, PointHistogr
     ++i;
   }
   std::vector<uchar> png;
-  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 3});
+  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 9, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT});
   return std::string(png.begin(), png.end());
 }
 

@@ -6,10 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <tuple>
-#include <vector>
-
-#include <nlohmann/json.hpp>
+#include <utility>
 
 #include "src/core/atomic_file.hpp"
 #include "tests/support/run_command.hpp"
@@ -139,7 +136,8 @@ TEST(Reproduce, RunsEveryExperimentOnTheTinyDatasetAndPrintsTheTables) {
   for (const char* line : {"step 1/6: build", "step 2/6: dataset", "step 3/6: fingerprint", "step 4/6: table1 (elapsed", "step 5/6: Fig. 1",
                            "step 6/6: Fig. 3", "### table1 (", "| p2p-lite-cues [cues-on] |", "reproduce: done in"})
     EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
-  for (const char* file : {"table1/report.md", "table1/tables.tex", "table1/results.csv", "table1/results.json", "table1/success_Car.png",
+  for (const char* file : {"table1/report.md", "table1/tables.tex", "table1/results.csv", "table1/results.json", "table1/tracklets.csv.gz",
+                           "table1/success_Car.png",
                            "fig1.png", "fig1.json", "fig1.md", "table1-tracklets.png", "fingerprint.json", "claims.md"})
     EXPECT_TRUE(fs::is_regular_file(fs::path(out) / file)) << file;
   EXPECT_FALSE(fs::exists(fs::path(out) / "table1" / "predictions.jsonl"));
@@ -152,82 +150,6 @@ TEST(Reproduce, RunsEveryExperimentOnTheTinyDatasetAndPrintsTheTables) {
   std::ifstream predictions(dir / "runs/nuscenes/table1/predictions.jsonl");
   const std::string text{std::istreambuf_iterator<char>(predictions), std::istreambuf_iterator<char>()};
   EXPECT_NE(text.find(R"("masks":"oracle")"), std::string::npos);
-}
-
-// scripts/claims.py on hand-made reports: the verdicts and the differences follow the numbers.
-nlohmann::json report(const std::vector<std::tuple<std::string, std::string, std::string, double, double>>& cells) {
-  // cells: (label, bucket, category, success, precision); a "range" table for the buckets.
-  nlohmann::json tables = nlohmann::json::array({{{"id", "main"}, {"rows", nlohmann::json::array()}},
-                                                  {{"id", "range"}, {"rows", nlohmann::json::array()}}});
-  for (const auto& [label, bucket, category, success, precision] : cells) {
-    nlohmann::json& rows = tables[bucket.empty() ? 0 : 1]["rows"];
-    nlohmann::json* row = nullptr;
-    for (auto& r : rows)
-      if (r["label"] == label && r["bucket"] == bucket) row = &r;
-    if (row == nullptr) {
-      rows.push_back({{"kind", "ours"}, {"label", label}, {"bucket", bucket}, {"cells", nlohmann::json::object()}});
-      row = &rows.back();
-    }
-    (*row)["cells"][category] = {{"success", success}, {"precision", precision}};
-  }
-  return {{"tables", tables}};
-}
-
-TEST(Claims, VerdictsFollowTheReports) {
-  sot::testing::ScratchDir dir("claims");
-  const fs::path root(dir.str());
-  const std::string off = "p2p-lite [cues-off]", on = "p2p-lite-cues [cues-on]";
-  sot::write_file_atomically(root / "table1/results.json",
-                             report({{off, "", "Mean", 20, 20}, {on, "", "Mean", 22, 21},                   // +2 / +1
-                                     {"p2p-style [cues-off]", "", "Mean", 40, 40}, {"p2p-style [cues-on]", "", "Mean", 39, 41},
-                                     {off, "", "Car", 30, 30}, {on, "", "Car", 29, 30},                     // Car -1
-                                     {off, "< 30 m", "Mean", 25, 25}, {on, "< 30 m", "Mean", 26, 25},       // +1 near
-                                     {off, ">= 30 m", "Mean", 10, 10}, {on, ">= 30 m", "Mean", 13.5, 12}})  // +3.5 far
-                                 .dump());
-  sot::write_file_atomically(root / "table3/results.json",
-                             report({{off, "", "Pedestrian", 30, 40}, {on, "", "Pedestrian", 31, 42},
-                                     {off, "", "Bicycle", 20, 20}, {on, "", "Bicycle", 19.5, 20}})
-                                 .dump());
-  sot::write_file_atomically(root / "table2/results.json",
-                             report({{"p2p-lite-cues [cues-s1]", "", "Mean", 21, 20}, {"p2p-lite-cues [cues-s2]", "", "Mean", 23, 20},
-                                     {"p2p-lite-cues [cues-s3]", "", "Mean", 22, 22}})
-                                 .dump());
-  // Table V with per-tracklet records: two Car tracklets of 10 and 30 frames; 1600x900 scores 20
-  // and 40 (pooled 35), 800x450 19 and 38 (pooled 33.25): D = -1.75, paired SE = sqrt(2 * ((10 *
-  // 0.75)^2 + (30 * 0.25)^2)) / 40 = 0.375.
-  nlohmann::json table5 = report({{"p2p-lite-cues [cues-800x450]", "", "Mean", 33.25, 0}, {"p2p-lite-cues [cues-1600x900]", "", "Mean", 35, 0}});
-  table5["categories"] = {{{"category", "Car"}}};
-  for (const auto& [variant, s1, s2] : {std::tuple{"cues-800x450", 19.0, 38.0}, std::tuple{"cues-1600x900", 20.0, 40.0}}) {
-    table5["tracklets"].push_back({{"tracker", "p2p-lite-cues"}, {"variant", variant}, {"tracklet_token", "t1"}, {"category", "Car"},
-                                   {"initial_range_m", 10.0}, {"frames", 10}, {"success", s1}, {"precision", 0}});
-    table5["tracklets"].push_back({{"tracker", "p2p-lite-cues"}, {"variant", variant}, {"tracklet_token", "t2"}, {"category", "Car"},
-                                   {"initial_range_m", 50.0}, {"frames", 30}, {"success", s2}, {"precision", 0}});
-  }
-  sot::write_file_atomically(root / "table5/results.json", table5.dump());
-  const auto r = run_command("python3 " + (kSource / "scripts/claims.py").string() + " " + root.string() + " 2>&1");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* line :
-       {"(Table I) | **in part** | p2p-lite 20.00 / 20.00 -> 22.00 / 21.00 (+2.00 / +1.00); p2p-style 40.00 / 40.00 -> 39.00 / 41.00 (-1.00 / +1.00) |",
-        "(Table III) | **in part** | p2p-lite with cues: Pedestrian +1.00 / +2.00, Bicycle -0.50 / +0.00, against Car -1.00 / +0.00 |",
-        "(Table IV) | **yes** | p2p-lite with cues, Mean: < 30 m +1.00 / +0.00, >= 30 m +3.50 / +2.00 |",
-        "(Table II) | **no** | s1 21.00 / 20.00, s2 23.00 / 20.00, s3 22.00 / 22.00 (s3 minus the best other: -1.00 Success) |",
-        "(Table V) | **yes** | 800x450 33.25 / 0.00 against 1600x900 35.00 / 0.00 (-1.75 / +0.00) [2 SE 0.75] |",
-        "(Table VI) | **not run** | no table6/results.json |", "| Fig. 1: cues move cars out of the < 50 points bin | **not run** | no fig1.json |"})
-    EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
-
-  // Bad input: one error line naming the file, exit 2.
-  sot::write_file_atomically(root / "table2/results.json", "{\"tables\": 3}");
-  auto bad = run_command("python3 " + (kSource / "scripts/claims.py").string() + " " + root.string() + " 2>&1");
-  EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_NE(bad.output.find("claims.py: error: " + (root / "table2/results.json").string() + ": not a sotbench report"), std::string::npos)
-      << bad.output;
-  sot::write_file_atomically(root / "table2/results.json", "{\"tables\": [");
-  bad = run_command("python3 " + (kSource / "scripts/claims.py").string() + " " + root.string() + " 2>&1");
-  EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_NE(bad.output.find((root / "table2/results.json").string() + ": "), std::string::npos) << bad.output;
-  bad = run_command("python3 " + (kSource / "scripts/claims.py").string() + " " + (root / "table2/results.json").string() + " 2>&1");
-  EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_NE(bad.output.find("not a folder"), std::string::npos) << bad.output;
 }
 
 TEST(Scripts, ShellcheckClean) {

@@ -3,7 +3,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -114,11 +117,30 @@ TEST_F(Reports, CsvAndJsonCarryEveryNumber) {
   EXPECT_EQ(row["cells"]["Car"]["frames"], 15);
   EXPECT_DOUBLE_EQ(row["cells"]["Car"]["success"].get<double>(), car.success);
   EXPECT_EQ(row["cells"]["Car"]["success_curve"].size(), 21u);
-  EXPECT_EQ(j["tracklets"].size(), 12u);  // 3 runs x 4 tracklets
   EXPECT_EQ(j["config"]["overlap_mode"], "reference");
+  // The per-tracklet scores are tracklets.csv's; results.json has them only when asked.
+  EXPECT_FALSE(j.contains("tracklets"));
+  auto with = options;
+  with.json_tracklets = true;
+  const auto jt = nlohmann::json::parse(render_json(result, with));
+  ASSERT_EQ(jt["tracklets"].size(), 12u);  // 3 runs x 4 tracklets
+  EXPECT_EQ(jt["tracklets"][0]["tracker"], "MVCTrack");
+  EXPECT_EQ(jt["notes"], j["notes"]);
+  EXPECT_EQ(jt["tables"], j["tables"]);
 
   const std::string tracklets = render_tracklets_csv(result, options);
   EXPECT_NE(tracklets.find("\nMVCTrack,," + sot::make_token("inst", 0).str() + ",Car,scene-1,10,5,"), std::string::npos);
+  // Grouped by tracklet: the 12 data lines are 4 blocks of the 3 runs, each block one token.
+  std::istringstream lines(tracklets);
+  std::vector<std::string> tokens;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("tracker,", 0) == 0) continue;
+    const auto a = line.find(',', line.find(',') + 1) + 1;
+    tokens.push_back(line.substr(a, line.find(',', a) - a));
+  }
+  ASSERT_EQ(tokens.size(), 12u);
+  for (std::size_t i = 0; i < tokens.size(); ++i) EXPECT_EQ(tokens[i], tokens[i - i % 3]) << i;
+  EXPECT_EQ(std::set<std::string>(tokens.begin(), tokens.end()).size(), 4u);
 }
 
 TEST_F(Reports, WritesEveryFileAndPngPlots) {
