@@ -10,6 +10,17 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Unity builds: each library and test program compiles its sources in batches of 8 per
+# translation unit, so the heavy headers (CLI11, nlohmann-json, Eigen, OpenCV, GoogleTest, libtorch)
+# are parsed once a batch: a cold build takes half the CPU time. -DCMAKE_UNITY_BUILD=OFF compiles
+# file by file (quicker rebuilds after editing one file).
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+if(NOT DEFINED CMAKE_UNITY_BUILD_BATCH_SIZE)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
 option(SOTBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SOTBENCH_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SOTBENCH_TORCH "Build the learned trackers (p2p-lite, m2track-lite) and `sotbench train` with Debian's libtorch (libtorch-dev)" ON)
@@ -54,7 +65,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_compile_options(sotbench_warnings INTERFACE -Wno-sign-conversion)
 endif()
 if(SOTBENCH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 with line tables only (-g1): about half the compile time of -O2 -g, and the sanitizers'
+  # stack traces still name file and line. These come after the build type's flags, so they win.
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -19,7 +19,7 @@ double quantile(std::vector<double> v, double q) {
 }
 
 // The two trivial trackers' predictions for every frame of every tracklet.
-TrackRecordSet floor_predictions(const GroundTruth& gt) {
+TrackRecordSet trivial_floor_predictions(const GroundTruth& gt) {
   TrackRecordSet p;
   p.file = "(trivial floors)";
   p.runs = {{"static first box", ""}, {"constant velocity from the first two boxes", ""}};
@@ -55,7 +55,7 @@ DatasetDifficulty measure_difficulty(const nuscenes::TrackletSet& set, int threa
   const GroundTruthIndex index(gt);
   EvalConfig config;
   config.threads = threads;
-  const EvalResult result = evaluate(index, {floor_predictions(gt)}, config);
+  const EvalResult result = evaluate(index, {trivial_floor_predictions(gt)}, config);
   const ResultTable& main = result.tables.front();
   for (std::size_t c = 0; c < categories.size(); ++c) {
     CategoryDifficulty d;

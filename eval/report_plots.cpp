@@ -3,10 +3,10 @@
 #include <cstdio>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "eval/report.hpp"
+#include "src/masks/png.hpp"
 
 namespace sot::eval {
 namespace {
@@ -100,9 +100,7 @@ std::string render_curve_png(const std::string& title, bool precision, const std
       text(img, labels[s], {x0 + 50, y + 7}, 0.6);
     }
   }
-  std::vector<uchar> png;
-  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 9, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT});
-  return std::string(png.begin(), png.end());
+  return encode_png(img);
 }
 
 }  // namespace sot::eval

@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "eval/overlap.hpp"
+#include "src/masks/png.hpp"
 
 namespace sot::eval {
 
@@ -17,7 +17,7 @@ namespace {
 constexpr int kMargin = 10, kGap = 6, kRowGap = 14, kTitleHeight = 46, kLegendLine = 24, kMinWidth = 720;
 constexpr double kBandBelowTopM = 0.5, kBandAboveBottomM = 0.15;  // height band of the drawn points [m]
 constexpr int kGtThickness = 3, kRunThickness = 2;
-const auto kFont = cv::FONT_HERSHEY_SIMPLEX;
+const auto kPictureFont = cv::FONT_HERSHEY_SIMPLEX;
 
 cv::Scalar scalar(const Bgr& c) { return {static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])}; }
 
@@ -36,7 +36,7 @@ std::vector<LegendItem> legend_items(const TrackletPicture& p) {
 
 int text_width(const std::string& text, double scale, int thickness) {
   int baseline = 0;
-  return cv::getTextSize(text, kFont, scale, thickness, &baseline).width;
+  return cv::getTextSize(text, kPictureFont, scale, thickness, &baseline).width;
 }
 
 int picture_width(const TrackletPicture& p) {
@@ -65,7 +65,7 @@ int legend_height(const TrackletPicture& p) {
 int row_height(const TrackletPicture& p) { return kTitleHeight + p.panel_px + kRowGap; }
 
 void put(cv::Mat& img, const std::string& text, cv::Point at, double scale, const Bgr& colour, int thickness = 1) {
-  cv::putText(img, text, at, kFont, scale, scalar(colour), thickness, cv::LINE_AA);
+  cv::putText(img, text, at, kPictureFont, scale, scalar(colour), thickness, cv::LINE_AA);
 }
 
 std::string fixed(double v, int digits) {
@@ -187,9 +187,7 @@ std::string render_tracklet_picture(const TrackletPicture& p) {
       draw_panel(panel, p, row, row.panels[c]);
     }
   }
-  std::vector<unsigned char> png;
-  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 9, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT});
-  return {png.begin(), png.end()};
+  return encode_png(img);
 }
 
 }  // namespace sot::eval

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (tests/fuzz) with clang, AddressSanitizer and
 # UndefinedBehaviorSanitizer in their own build folder, then runs each for FUZZ_SECONDS
-# (default 60) from its committed seed corpus (tests/fuzz/corpus/<target>/). Fails on the first
-# crash, leak, sanitizer report or uncaught exception; the input that caused it is kept as
-# <build>/crash-<target>-* and printed.
-#   FUZZ_SECONDS=60 FUZZ_BUILD_DIR=build-fuzz FUZZ_TARGETS="fuzz_tables fuzz_rle" bash scripts/fuzz.sh
+# (default 60) from its committed seed corpus (tests/fuzz/corpus/<target>/), FUZZ_JOBS targets at a
+# time (default: one per core). Fails when a target finds a crash, leak, sanitizer report or
+# uncaught exception; the input that caused it is kept as <build>/crash-<target>-* and printed.
+#   FUZZ_SECONDS=60 FUZZ_JOBS=2 FUZZ_BUILD_DIR=build-fuzz FUZZ_TARGETS="fuzz_tables fuzz_rle" bash scripts/fuzz.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${FUZZ_BUILD_DIR:-build-fuzz}
@@ -25,16 +25,45 @@ cmake --build "$BUILD_DIR" -j"${FUZZ_JOBS:-2}" --target $TARGETS
 if [ -z "${TMPDIR:-}" ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-status=0
-for target in $TARGETS; do
-  corpus="tests/fuzz/corpus/${target}"
-  work="$BUILD_DIR/corpus-${target}"  # new inputs found go here, never into the committed corpus
+# One fuzzer per core at a time (FUZZ_JOBS, default nproc), each for SECONDS_EACH of its own
+# process: the same fuzzing time per target as one after the other, in a fraction of the wall time.
+# Each target's output goes to $BUILD_DIR/fuzz-<target>.log and is printed when it ends.
+jobs=${FUZZ_JOBS:-$(nproc)}
+fuzz_one() {
+  local target=$1
+  local corpus="tests/fuzz/corpus/${target}"
+  local work="$BUILD_DIR/corpus-${target}"  # new inputs found go here, never into the committed corpus
   mkdir -p "$work"
-  echo "== $target: ${SECONDS_EACH} s from $corpus =="
-  if ! "$BUILD_DIR/tests/fuzz/$target" -max_total_time="$SECONDS_EACH" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
-       -print_final_stats=1 -artifact_prefix="$BUILD_DIR/crash-${target}-" "$work" "$corpus"; then
-    echo "fuzz: $target FAILED; reproducer: $(ls "$BUILD_DIR"/crash-"${target}"-* 2>/dev/null | head -1)"
-    status=1
+  "$BUILD_DIR/tests/fuzz/$target" -max_total_time="$SECONDS_EACH" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$BUILD_DIR/crash-${target}-" "$work" "$corpus" > "$BUILD_DIR/fuzz-${target}.log" 2>&1
+}
+report() {  # report TARGET STATUS: the target's log, and its reproducer when it failed
+  echo "== $1: ${SECONDS_EACH} s from tests/fuzz/corpus/$1 =="
+  cat "$BUILD_DIR/fuzz-$1.log"
+  if [ "$2" -ne 0 ]; then
+    echo "fuzz: $1 FAILED; reproducer: $(find "$BUILD_DIR" -maxdepth 1 -name "crash-$1-*" | head -1)"
   fi
+}
+status=0
+pids=()
+names=()
+for target in $TARGETS; do
+  fuzz_one "$target" &
+  pids+=($!)
+  names+=("$target")
+  if [ ${#pids[@]} -ge "$jobs" ]; then
+    rc=0
+    wait "${pids[0]}" || rc=$?
+    report "${names[0]}" $rc
+    if [ $rc -ne 0 ]; then status=1; fi
+    pids=("${pids[@]:1}")
+    names=("${names[@]:1}")
+  fi
+done
+for i in "${!pids[@]}"; do
+  rc=0
+  wait "${pids[$i]}" || rc=$?
+  report "${names[$i]}" $rc
+  if [ $rc -ne 0 ]; then status=1; fi
 done
 exit $status

@@ -11,6 +11,37 @@ add_test(NAME fixture.tiny_dataset.remove COMMAND ${CMAKE_COMMAND} -E rm -rf ${S
 set_tests_properties(fixture.tiny_dataset.generate PROPERTIES FIXTURES_SETUP tiny_dataset)
 set_tests_properties(fixture.tiny_dataset.remove PROPERTIES FIXTURES_CLEANUP tiny_dataset)
 
+# Slow tests: end-to-end tests that take seconds and only re-run, through the `sotbench` program or
+# a child process, code that unit tests already cover. Their label is `<area>-slow` (one label:
+# gtest_discover_tests flattens a list of labels), so `ctest -LE slow` skips them (-L and -LE take
+# regular expressions) and `ctest -L <area>` still runs them. The sanitizer stage of CI skips them
+# (tests/README.md lists why each is here); every other run includes them.
+set(SOTBENCH_SLOW_TESTS
+  "CliTrackCache.*"                                    # track cache via the CLI: runner/track_cache_test.cpp
+  "CliRun.ShardsMergedAreTheSingleRun"                 # whole-run byte identity: shards, resume, threads,
+  "CliRun.ResumeAfterSigkillGivesTheSameBytes"         #   caches, --masks (the runner and cache units
+  "CliRun.TwoThreadsGiveTheSameBytes"                  #   run under the sanitizers; CliRun.Writes... and
+  "CliRun.CueCacheColdAndWarmGiveTheSameBytes"         #   CliRun.AFailingTracklet... stay)
+  "CliRun.MasksOptionReplacesTheMaskFilesOfTheCueVariants"
+  "CliCues.CacheAndCocoSourceGiveTheSameSummary"       # cues/cache_test.cpp, mask_sources_test.cpp
+  "CliStats.BinsAgreeWithCuesAndDoNotDependOnThreads"  # cues/point_stats_test.cpp
+  "CliRenderTracklets.*"                               # eval/tracklet_picture_test.cpp
+  "RealFrameCues.RenderCuesWritesTheImages"            # the real frame's cues: real_frame_cues_test.cpp
+  "Outputs.GenerateInterruptedKeepsThePreviousDatasetWhole"  # a kill timed against generate: core StagedFolder
+  "Reproduce.*"                                        # scripts/reproduce.sh end to end
+  "Registry/EveryTracker.*/external"                   # a Python child per tracklet: External.*, Faults/*
+  "TorchClient.*")                                     # the PyTorch example client (python3-torch)
+list(JOIN SOTBENCH_SLOW_TESTS ":" SOTBENCH_SLOW_FILTER)
+
+# Registers a GoogleTest program's tests with ctest, labelled `label`, the slow ones `label-slow`.
+function(sotbench_discover target label)
+  cmake_parse_arguments(ARG "" "" "PROPERTIES" ${ARGN})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${SOTBENCH_SLOW_FILTER}"
+                       PROPERTIES LABELS "${label}" ${ARG_PROPERTIES})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 TEST_FILTER "${SOTBENCH_SLOW_FILTER}"
+                       PROPERTIES LABELS "${label}-slow" ${ARG_PROPERTIES})
+endfunction()
+
 # One GoogleTest program per area: tests/<area>/*_test.cpp, linked to that area's library and the
 # libraries before it. The CLI suites, tests/<area>/cli_*_test.cpp, run the `sotbench` program:
 # they are a separate program per area (<area>_cli_tests), the only tests that need the program
@@ -44,11 +75,11 @@ function(sotbench_area_tests area)
       target_compile_definitions(${target} PRIVATE SOTBENCH_BINARY="$<TARGET_FILE:sotbench>")
       add_dependencies(${target} sotbench)
     endif()
-    set(properties LABELS ${area})
+    set(properties "")
     if(ARG_FIXTURES)
       list(APPEND properties FIXTURES_REQUIRED "${ARG_FIXTURES}")
     endif()
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+    sotbench_discover(${target} ${area} PROPERTIES ${properties})
   endforeach()
 endfunction()
 
@@ -82,7 +113,7 @@ target_compile_definitions(cli_tests PRIVATE
   SOTBENCH_BINARY="$<TARGET_FILE:sotbench>")
 target_compile_definitions(cli_tests PRIVATE SOTBENCH_HAVE_TORCH=$<BOOL:${SOTBENCH_HAVE_TORCH}>)
 add_dependencies(cli_tests sotbench)
-gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli FIXTURES_REQUIRED cli_tiny_dataset)
+sotbench_discover(cli_tests cli PROPERTIES FIXTURES_REQUIRED cli_tiny_dataset)
 
 # Google Benchmark programs: tests/benchmarks/bench_*.cpp, one program each (not run by ctest).
 function(sotbench_benchmark name)

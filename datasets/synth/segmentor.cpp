@@ -64,7 +64,7 @@ struct Group {
   std::int64_t visible = 0, unoccluded = 0;
 };
 
-struct Candidate {
+struct MaskCandidate {
   std::string label;
   float score = 0.0f;
   cv::Rect box;       // the predicted box (clipped to the image)
@@ -128,7 +128,7 @@ cv::Mat1b grid_average(const cv::Mat1b& bin, int grid) {
 /// on a grid over a jittered box, noise, upsampling, a jittered threshold, erosion or dilation.
 /// Returns false when nothing is left.
 bool predict_mask(const cv::Mat1b& truth, const cv::Rect& truth_box, const cv::Size& image, const SegmentorParams& p,
-                  Stream& rng, Candidate& out) {
+                  Stream& rng, MaskCandidate& out) {
   const double w = truth_box.width, h = truth_box.height;
   const double bx0 = truth_box.x + p.box_jitter * w * rng.normal(), bx1 = truth_box.x + w + p.box_jitter * w * rng.normal();
   const double by0 = truth_box.y + p.box_jitter * h * rng.normal(), by1 = truth_box.y + h + p.box_jitter * h * rng.normal();
@@ -170,7 +170,7 @@ bool predict_mask(const cv::Mat1b& truth, const cv::Rect& truth_box, const cv::S
 
 // A false-positive blob: an ellipse around a seed pixel; on a structure it follows the
 // structure's silhouette (pixels of similar depth).
-bool false_positive(const RenderedView& view, const SegmentorParams& p, Stream& rng, Candidate& out) {
+bool false_positive(const RenderedView& view, const SegmentorParams& p, Stream& rng, MaskCandidate& out) {
   const int W = view.object.cols, H = view.object.rows;
   const bool on_structure = rng.uniform() < p.false_positive_on_structure;
   int sx = -1, sy = -1;
@@ -270,7 +270,7 @@ SegmentorOutput simulate_segmentor_with_sources(const RenderedView& view, const 
   }
 
   // 3. Masks and scores of the found groups.
-  std::vector<Candidate> candidates;
+  std::vector<MaskCandidate> candidates;
   for (const Group& g : groups) {
     cv::Mat1b truth(g.box.size(), std::uint8_t{0});
     for (int m : g.members) {
@@ -284,7 +284,7 @@ SegmentorOutput simulate_segmentor_with_sources(const RenderedView& view, const 
     const double logit = params.score_logit_bias +
                          params.score_logit_per_log_area * std::log(static_cast<double>(g.visible) / params.score_reference_pixels) -
                          params.score_logit_per_occlusion * occluded + params.score_logit_noise * rng.normal();
-    Candidate c;
+    MaskCandidate c;
     c.label = g.label;
     c.score = static_cast<float>(logistic(logit));
     for (int m : g.members)  // the member most of the mask shows (members are in increasing id)
@@ -297,16 +297,16 @@ SegmentorOutput simulate_segmentor_with_sources(const RenderedView& view, const 
   const int num_fp = params.false_positive_classes.empty() ? 0 : fp_rng.poisson(params.false_positives_per_image);
   for (int k = 0; k < num_fp; ++k) {
     Stream rng(seed, kFalsePositive, static_cast<std::uint64_t>(k) + 1);
-    Candidate c;
+    MaskCandidate c;
     if (false_positive(view, params, rng, c)) candidates.push_back(std::move(c));
   }
 
   // 5. Threshold, best first, at most max_instances.
-  std::erase_if(candidates, [&](const Candidate& c) { return c.score < params.score_threshold; });
-  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  std::erase_if(candidates, [&](const MaskCandidate& c) { return c.score < params.score_threshold; });
+  std::stable_sort(candidates.begin(), candidates.end(), [](const MaskCandidate& a, const MaskCandidate& b) { return a.score > b.score; });
   if (static_cast<int>(candidates.size()) > params.max_instances) candidates.resize(static_cast<std::size_t>(params.max_instances));
   out.instances.reserve(candidates.size());
-  for (const Candidate& c : candidates) {
+  for (const MaskCandidate& c : candidates) {
     masks::MaskInstance inst;
     inst.label = c.label;
     inst.score = c.score;

@@ -23,10 +23,11 @@
 #include "src/cues/projection.hpp"
 #include "src/cues/mask_source.hpp"
 #include "src/masks/mask_file.hpp"
+#include "src/masks/png.hpp"
 
 namespace {
 
-struct RenderOptions {
+struct RenderCuesOptions {
   std::string dataroot, version = "v1.0-trainval", scene, masks = "oracle", camera = "CAM_FRONT", association = "nearest";
   std::string out_image, out_bev, colour = "camera";
   int sample = 0, box = -1;
@@ -74,14 +75,19 @@ void legend(cv::Mat& img, const std::string& mode, const cv::Scalar& raw) {
 }
 
 void write_image(const std::string& path, const cv::Mat& img) {
-  std::vector<unsigned char> bytes;
-  const std::string ext = path.size() > 4 && path.substr(path.size() - 4) == ".jpg" ? ".jpg" : ".png";
-  if (!cv::imencode(ext, img, bytes)) throw sot::InputError(path, "", "image encoding failed");
-  sot::write_file_atomically(path, std::string(bytes.begin(), bytes.end()));
+  std::string bytes;
+  if (path.size() > 4 && path.substr(path.size() - 4) == ".jpg") {
+    std::vector<unsigned char> jpg;
+    if (!cv::imencode(".jpg", img, jpg)) throw sot::InputError(path, "", "image encoding failed");
+    bytes.assign(jpg.begin(), jpg.end());
+  } else {
+    bytes = sot::encode_png(img);
+  }
+  sot::write_file_atomically(path, bytes);
   std::cout << "wrote " << path << "\n";
 }
 
-void run(const RenderOptions& o) {
+void run(const RenderCuesOptions& o) {
   const auto d = sot::nuscenes::Dataset::open(o.dataroot, o.version);
   const auto keyframes = sot::cues::cue_keyframes(d, {o.scene});
   if (keyframes.empty()) throw sot::InputError("", "--scene", "no keyframes for scene '" + o.scene + "'");
@@ -156,7 +162,7 @@ void run(const RenderOptions& o) {
 const sot::app::RegisterCommand kRenderCues(
     "render-cues", "Draw one keyframe's raw points and virtual cues over a camera image and in a bird's-eye view",
     [](CLI::App& sub) {
-      auto o = std::make_shared<RenderOptions>();
+      auto o = std::make_shared<RenderCuesOptions>();
       sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot")->required();
       sub.add_option("--version", o->version, "version folder")->capture_default_str();
       sub.add_option("--scene", o->scene, "scene name")->required();

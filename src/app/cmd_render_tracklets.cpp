@@ -42,7 +42,7 @@ using sot::quote_for_error;
 
 constexpr int kMaxFrames = 12, kMaxPick = 50;
 
-struct RenderOptions {
+struct RenderTrackletsOptions {
   std::string run_dir, dataroot, version, out;
   std::vector<std::string> runs, tracklets;
   int pick = 0, frames = 5, threads = 0;
@@ -50,7 +50,7 @@ struct RenderOptions {
 };
 
 // Everything given on the command line that can be checked before loading the data.
-void check_options(const RenderOptions& o, const std::string& out) {
+void check_options(const RenderTrackletsOptions& o, const std::string& out) {
   if (!o.tracklets.empty() && o.pick > 0) throw InputError("", "--pick", "give either --tracklet or --pick, not both");
   sot::app::check_output_path("--out", o.out_given ? o.out : out);
   if (fs::is_directory(out)) throw InputError(out, "--out", "cannot write the picture: is a directory");
@@ -136,7 +136,7 @@ struct RunData {
   sot::eval::EvalResult result;
 };
 
-RunData load_run(const RenderOptions& o) {
+RunData load_run(const RenderTrackletsOptions& o) {
   const std::string run_json = (fs::path(o.run_dir) / "run.json").string();
   const nlohmann::json header = sot::runner::read_run_header(o.run_dir);
   if (header["shard"] != "0/1")
@@ -190,7 +190,7 @@ std::string fixed(double v, int digits) {
   return s.str();
 }
 
-void run(const RenderOptions& o) {
+void run(const RenderTrackletsOptions& o) {
   sot::trackers::register_builtin_trackers();
   (void)sot::runner::read_run_header(o.run_dir);  // a missing or garbled run folder first: it names the default --out
   const std::string out = o.out_given ? o.out : (fs::path(o.run_dir) / "tracklets.png").string();
@@ -305,7 +305,7 @@ void run(const RenderOptions& o) {
 const sot::app::RegisterCommand kRenderTracklets(
     "render-tracklets", "Draw a bird's-eye picture of tracklets of a run folder: points, cues, GT and the runs' boxes (paper Fig. 3)",
     [](CLI::App& sub) {
-      auto o = std::make_shared<RenderOptions>();
+      auto o = std::make_shared<RenderTrackletsOptions>();
       sub.add_option("--run", o->run_dir, "run folder of `sotbench run` (run.json, predictions.jsonl)")->required();
       sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (overrides the run's dataset.dataroot)");
       sub.add_option("--version", o->version, "version folder (overrides the run's dataset.version)");

@@ -1,5 +1,6 @@
 // Fig. 1 (a) drawn with OpenCV (as eval/report_plots.cpp draws the curves; no plotting library).
 #include "src/cues/point_stats_plot.hpp"
+#include "src/masks/png.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,6 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace sot::cues {
@@ -105,9 +105,7 @@ std::string render_points_histogram_png(const std::map<std::string, PointHistogr
     draw_panel(img, {(i % cols) * kPanelW, kTitleH + (i / cols) * kPanelH}, name, h, with_cues);
     ++i;
   }
-  std::vector<uchar> png;
-  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 9, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT});
-  return std::string(png.begin(), png.end());
+  return encode_png(img);
 }
 
 }  // namespace sot::cues

@@ -9,5 +9,10 @@ add_library(sotbench_trackers registry.cpp builtin.cpp
 target_link_libraries(sotbench_trackers
   PUBLIC sotbench_core sotbench_contracts
   PRIVATE ${OpenCV_LIBS} sotbench_warnings)
+# Unity batches by group: the learned trackers' libtorch sources share one translation unit (their
+# headers take most of its time), the rest another (learned/CMakeLists.txt names its groups).
+get_target_property(SOTBENCH_TRACKER_SOURCES sotbench_trackers SOURCES)
+set_source_files_properties(${SOTBENCH_TRACKER_SOURCES} PROPERTIES UNITY_GROUP trackers)
+set_target_properties(sotbench_trackers PROPERTIES UNITY_BUILD_MODE GROUP)
 # The learned trackers and their training (libtorch): sources of this library when libtorch is found.
 add_subdirectory(learned)

@@ -9,6 +9,11 @@
 //
 //   bench_tables --benchmark_filter=mini                  # seconds
 //   SOTBENCH_TABLES_DIR=/tmp/tables bench_tables --benchmark_filter=trainval   # ~2.6 GB, minutes
+//
+// BM_Tracklets is `sotbench tracklets --split val` without the process around it: open a generated
+// dataset (load_tables, then the Dataset's indexes) and build the protocol's tracklets of the val
+// split, on the dataset named by SOTBENCH_BENCH_DATAROOT and SOTBENCH_BENCH_VERSION (e.g. the
+// trainval-meta preset: data/synth-trainval-meta-seed0 v1.0-synth-trainval-meta); skipped without.
 // Without SOTBENCH_TABLES_DIR the tables go to a temporary folder that is removed at exit; with
 // it they are kept and reused by the next run.
 #include <benchmark/benchmark.h>
@@ -28,7 +33,10 @@
 #include <random>
 #include <string>
 
+#include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
+#include "datasets/nuscenes/protocol_data.hpp"
+#include "datasets/nuscenes/tracklets.hpp"
 
 namespace {
 
@@ -377,10 +385,48 @@ void BM_LoadTables(benchmark::State& state, Scale s) {
   state.counters["MB/s"] = d.bytes / 1e6 / (load_sum / static_cast<double>(state.iterations()));
 }
 
+void BM_Tracklets(benchmark::State& state) {
+  const char* root = std::getenv("SOTBENCH_BENCH_DATAROOT");
+  const char* version = std::getenv("SOTBENCH_BENCH_VERSION");
+  if (root == nullptr || version == nullptr) {
+    state.SkipWithError("set SOTBENCH_BENCH_DATAROOT and SOTBENCH_BENCH_VERSION (e.g. the trainval-meta preset)");
+    return;
+  }
+  double peak = 0, wall_sum = 0, cpu_sum = 0, load_sum = 0, frames = 0;
+  for (auto _ : state) {
+    const auto r = in_child(5, [&] {
+      LoadOptions options;
+      options.threads = 2;
+      const double cpu0 = cpu_seconds();
+      const auto t0 = std::chrono::steady_clock::now();
+      const sot::nuscenes::Dataset dataset = sot::nuscenes::Dataset::open(root, version, options);
+      const double load = seconds_since(t0);
+      SceneSelection selection;
+      selection.split = "val";
+      const TrackletSet set = build_tracklets(dataset, selection, taxonomy().tracking_categories);
+      return std::vector<double>{seconds_since(t0), load, peak_rss_bytes(), static_cast<double>(set.fingerprint.total_frames()),
+                                 cpu_seconds() - cpu0};
+    });
+    state.SetIterationTime(r[0]);
+    wall_sum += r[0];
+    load_sum += r[1];
+    peak = std::max(peak, r[2]);
+    frames = r[3];
+    cpu_sum += r[4];
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["wall_s"] = wall_sum / n;
+  state.counters["load_s"] = load_sum / n;
+  state.counters["cpu_s"] = cpu_sum / n;
+  state.counters["peak_rss_GB"] = peak / 1e9;
+  state.counters["val_frames"] = frames;
+}
+
 BENCHMARK_CAPTURE(BM_WriteTables, mini, kMini)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LoadTables, mini, kMini)->Arg(1)->Arg(2)->Iterations(5)->UseManualTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_WriteTables, trainval, kTrainval)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_LoadTables, trainval, kTrainval)->Arg(2)->Iterations(3)->UseManualTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_Tracklets)->Iterations(3)->UseManualTime()->Unit(benchmark::kSecond);
 
 }  // namespace
 

@@ -8,7 +8,7 @@ namespace {
 
 const std::string kCues = "cues --dataroot {root} --version {version} --split all --masks files";
 const std::string kCuesWith = "cues --dataroot {root} --version {version} --split all";  // + --masks
-const std::string kRender = "render-cues --dataroot {root} --version {version} --scene scene-0003 --masks oracle";
+const std::string kRenderCues = "render-cues --dataroot {root} --version {version} --scene scene-0003 --masks oracle";
 
 const AddCases kCueCases({
     {"CuesUnknownMaskSource", "tiny", {}, "cues --dataroot {root} --version {version} --split all --masks nosuch", 2,
@@ -69,11 +69,11 @@ const AddCases kCueCases({
     {"RenderCuesUnknownMaskSource", "tiny", {},
      "render-cues --dataroot {root} --version {version} --scene scene-0003 --masks nosuch --bev {dir}/b.png", 2,
      "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
-    {"RenderCuesSampleOutOfRange", "tiny", {}, kRender + " --sample 999 --bev {dir}/b.png", 2, "--sample: scene has 10 keyframes"},
-    {"RenderCuesBoxOutOfRange", "tiny", {}, kRender + " --box 99999 --bev {dir}/b.png", 2, "--box: keyframe has"},
-    {"RenderCuesBevHalfWidthZero", "tiny", {}, kRender + " --bev {dir}/b.png --bev-half-m 0", 2, "--bev-half-m"},
-    {"RenderCuesBevHalfWidthNan", "tiny", {}, kRender + " --bev {dir}/b.png --bev-half-m nan", 2, "--bev-half-m"},
-    {"RenderCuesOutputIsADirectory", "tiny", {}, kRender + " --bev {dir}", 2, "is a directory"},
+    {"RenderCuesSampleOutOfRange", "tiny", {}, kRenderCues + " --sample 999 --bev {dir}/b.png", 2, "--sample: scene has 10 keyframes"},
+    {"RenderCuesBoxOutOfRange", "tiny", {}, kRenderCues + " --box 99999 --bev {dir}/b.png", 2, "--box: keyframe has"},
+    {"RenderCuesBevHalfWidthZero", "tiny", {}, kRenderCues + " --bev {dir}/b.png --bev-half-m 0", 2, "--bev-half-m"},
+    {"RenderCuesBevHalfWidthNan", "tiny", {}, kRenderCues + " --bev {dir}/b.png --bev-half-m nan", 2, "--bev-half-m"},
+    {"RenderCuesOutputIsADirectory", "tiny", {}, kRenderCues + " --bev {dir}", 2, "is a directory"},
     {"ConfigDefaultsUnknownComponent", "", {}, "config-defaults nosuch", 2, "unknown component 'nosuch' (known: generator)"},
 });
 

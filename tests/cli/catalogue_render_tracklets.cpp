@@ -17,7 +17,7 @@
 namespace sot::catalogue {
 namespace {
 
-const std::string kRender = "render-tracklets --run {dir}/run";
+const std::string kRenderTracklets = "render-tracklets --run {dir}/run";
 
 /// Writes a finished run folder {dir}/run over the case's dataset as `sotbench run` would for a
 /// kalman run that is exactly the ground truth (cues off; `cues`: the config also has a cues-on
@@ -72,70 +72,70 @@ std::function<void(const Workspace&)> predictions_line(std::size_t n, std::strin
 
 const AddCases kRenderTrackletsCases({
     // The run folder the error cases edit renders as it is (so each error below has its own cause).
-    {"RenderTrackletsValidRunRenders", "tiny", run_folder(), kRender + " --pick 1 --frames 2 --out {dir}/t.png", 0, "wrote {dir}/t.png", false},
-    {"RenderTrackletsRunMissing", "", {}, kRender, 2, "{dir}/run: no such run folder"},
-    {"RenderTrackletsRunIsAFile", "", [](const Workspace& w) { w.write(w.dir / "run", "x"); }, kRender, 2,
+    {"RenderTrackletsValidRunRenders", "tiny", run_folder(), kRenderTracklets + " --pick 1 --frames 2 --out {dir}/t.png", 0, "wrote {dir}/t.png", false},
+    {"RenderTrackletsRunMissing", "", {}, kRenderTracklets, 2, "{dir}/run: no such run folder"},
+    {"RenderTrackletsRunIsAFile", "", [](const Workspace& w) { w.write(w.dir / "run", "x"); }, kRenderTracklets, 2,
      "{dir}/run: is not a folder (expected a run folder)"},
-    {"RenderTrackletsRunWithoutRunJson", "", [](const Workspace& w) { w.write(w.dir / "run" / "predictions.jsonl", "x"); }, kRender, 2,
+    {"RenderTrackletsRunWithoutRunJson", "", [](const Workspace& w) { w.write(w.dir / "run" / "predictions.jsonl", "x"); }, kRenderTracklets, 2,
      "{dir}/run/run.json: missing: not a run folder"},
-    {"RenderTrackletsRunJsonEmpty", "", [](const Workspace& w) { w.write(w.dir / "run" / "run.json", ""); }, kRender, 2,
+    {"RenderTrackletsRunJsonEmpty", "", [](const Workspace& w) { w.write(w.dir / "run" / "run.json", ""); }, kRenderTracklets, 2,
      "{dir}/run/run.json: line 1, column 0: malformed JSON"},
     {"RenderTrackletsRunJsonGarbled", "", [](const Workspace& w) {
        run_header()(w);
        w.replace_text(w.dir / "run" / "run.json", "\"config\"", "\"confg\"");
      },
-     kRender, 2, "{dir}/run/run.json: confg: unknown key 'confg' (did you mean 'config'?)"},
+     kRenderTracklets, 2, "{dir}/run/run.json: confg: unknown key 'confg' (did you mean 'config'?)"},
     {"RenderTrackletsRunJsonHuge", "",
      [](const Workspace& w) { w.write(w.dir / "run" / "run.json", "{\"about\": \"" + std::string(8 << 20, 'a') + "\"}"); },
-     kRender, 2, "{dir}/run/run.json"},
-    {"RenderTrackletsShard", "", run_header("0/2"), kRender, 2, "{dir}/run/run.json: shard: is shard 0/2 of a run: merge the shards first"},
+     kRenderTracklets, 2, "{dir}/run/run.json"},
+    {"RenderTrackletsShard", "", run_header("0/2"), kRenderTracklets, 2, "{dir}/run/run.json: shard: is shard 0/2 of a run: merge the shards first"},
     {"RenderTrackletsPredictionsMissing", "", run_header(),
-     kRender, 2, "{dir}/run/predictions.jsonl: missing: the run is not finished"},
+     kRenderTracklets, 2, "{dir}/run/predictions.jsonl: missing: the run is not finished"},
     {"RenderTrackletsPredictionsIsADirectory", "tiny",
      run_folder([](const Workspace& w) {
        std::filesystem::remove(w.dir / "run" / "predictions.jsonl");
        std::filesystem::create_directory(w.dir / "run" / "predictions.jsonl");
      }),
-     kRender, 2, "{dir}/run/predictions.jsonl: is a directory"},
+     kRenderTracklets, 2, "{dir}/run/predictions.jsonl: is a directory"},
     {"RenderTrackletsPredictionsEmpty", "tiny", run_folder([](const Workspace& w) { w.write(w.dir / "run" / "predictions.jsonl", ""); }),
-     kRender, 2, "{dir}/run/predictions.jsonl: no records"},
-    {"RenderTrackletsPredictionsGarbled", "tiny", run_folder(predictions_line(2, "{\"tracker\": \"kalman\", ")), kRender, 2,
+     kRenderTracklets, 2, "{dir}/run/predictions.jsonl: no records"},
+    {"RenderTrackletsPredictionsGarbled", "tiny", run_folder(predictions_line(2, "{\"tracker\": \"kalman\", ")), kRenderTracklets, 2,
      "{dir}/run/predictions.jsonl: line 3: malformed JSON"},
     {"RenderTrackletsFailuresGarbled", "tiny", run_folder([](const Workspace& w) { w.write(w.dir / "run" / "failures.json", "{\"failed\": \"x\"}"); }),
-     kRender, 2, "{dir}/run/failures.json: failed: wrong type"},
+     kRenderTracklets, 2, "{dir}/run/failures.json: failed: wrong type"},
     {"RenderTrackletsPredictionsOfAnotherDataset", "tiny",
      run_folder(predictions_line(0, R"({"tracker":"kalman","variant":"cues-off","tracklet_token":"0123456789abcdef0123456789abcdef",)"
                                     R"("sample_token":"0123456789abcdef0123456789abcdef","translation":[0,0,0],"size":[1,1,1],"rotation":[1,0,0,0]})")),
-     kRender, 2, "{dir}/run/predictions.jsonl: line 1: unknown tracklet token 0123456789abcdef0123456789abcdef"},
-    {"RenderTrackletsRunOfAnotherDataset", "tiny", run_folder(), kRender + " --dataroot {root}-other", 2, "{root}-other"},
+     kRenderTracklets, 2, "{dir}/run/predictions.jsonl: line 1: unknown tracklet token 0123456789abcdef0123456789abcdef"},
+    {"RenderTrackletsRunOfAnotherDataset", "tiny", run_folder(), kRenderTracklets + " --dataroot {root}-other", 2, "{root}-other"},
     {"RenderTrackletsFingerprintDiffers", "tiny",
      run_folder([](const Workspace& w) {
        nlohmann::json j = nlohmann::json::parse(read_file((w.dir / "run" / "run.json").string()));
        j["fingerprint"][0] = "Dataset: nuScenes v1.0-trainval, split val";
        w.write(w.dir / "run" / "run.json", j.dump(2));
      }),
-     kRender, 2, "{dir}/run/run.json: fingerprint: differs from the data at {root} (another dataset or version)"},
-    {"RenderTrackletsUnknownRun", "tiny", run_folder(), kRender + " --runs kalmann/cues-off", 2,
+     kRenderTracklets, 2, "{dir}/run/run.json: fingerprint: differs from the data at {root} (another dataset or version)"},
+    {"RenderTrackletsUnknownRun", "tiny", run_folder(), kRenderTracklets + " --runs kalmann/cues-off", 2,
      "{dir}/run/run.json: --runs: unknown run \"kalmann/cues-off\" (runs: kalman/cues-off)"},
-    {"RenderTrackletsRunNotLabelSlashVariant", "tiny", run_folder(), kRender + " --runs kalman", 2, "--runs: \"kalman\" is not LABEL/VARIANT"},
-    {"RenderTrackletsRunTwice", "tiny", run_folder(), kRender + " --runs kalman/cues-off kalman/cues-off", 2, "given twice"},
-    {"RenderTrackletsUnknownToken", "tiny", run_folder(), kRender + " --tracklet 0123456789abcdef0123456789abcdef", 2,
+    {"RenderTrackletsRunNotLabelSlashVariant", "tiny", run_folder(), kRenderTracklets + " --runs kalman", 2, "--runs: \"kalman\" is not LABEL/VARIANT"},
+    {"RenderTrackletsRunTwice", "tiny", run_folder(), kRenderTracklets + " --runs kalman/cues-off kalman/cues-off", 2, "given twice"},
+    {"RenderTrackletsUnknownToken", "tiny", run_folder(), kRenderTracklets + " --tracklet 0123456789abcdef0123456789abcdef", 2,
      "{dir}/run/run.json: --tracklet 0123456789abcdef0123456789abcdef: not a tracklet of this run"},
-    {"RenderTrackletsTokenNotHex", "tiny", run_folder(), kRender + " --tracklet xyz", 2, "--tracklet: \"xyz\" is not a token (1 to 32 hex digits)"},
-    {"RenderTrackletsTokenTooLong", "tiny", run_folder(), kRender + " --tracklet " + std::string(5000, 'a'), 2, "is not a token"},
-    {"RenderTrackletsTokenEmpty", "tiny", run_folder(), kRender + " --tracklet ''", 2, "--tracklet: \"\" is not a token"},
-    {"RenderTrackletsFramesHuge", "", {}, kRender + " --frames 1000000000000", 2, "--frames"},
-    {"RenderTrackletsFramesNotANumber", "", {}, kRender + " --frames many", 2, "--frames"},
-    {"RenderTrackletsPickNegative", "", {}, kRender + " --pick -3", 2, "--pick"},
-    {"RenderTrackletsPickHuge", "", {}, kRender + " --pick 51", 2, "--pick: Value 51 not in range 1 to 50"},
-    {"RenderTrackletsPickAndTracklet", "", run_header(), kRender + " --pick 2 --tracklet 01", 2,
+    {"RenderTrackletsTokenNotHex", "tiny", run_folder(), kRenderTracklets + " --tracklet xyz", 2, "--tracklet: \"xyz\" is not a token (1 to 32 hex digits)"},
+    {"RenderTrackletsTokenTooLong", "tiny", run_folder(), kRenderTracklets + " --tracklet " + std::string(5000, 'a'), 2, "is not a token"},
+    {"RenderTrackletsTokenEmpty", "tiny", run_folder(), kRenderTracklets + " --tracklet ''", 2, "--tracklet: \"\" is not a token"},
+    {"RenderTrackletsFramesHuge", "", {}, kRenderTracklets + " --frames 1000000000000", 2, "--frames"},
+    {"RenderTrackletsFramesNotANumber", "", {}, kRenderTracklets + " --frames many", 2, "--frames"},
+    {"RenderTrackletsPickNegative", "", {}, kRenderTracklets + " --pick -3", 2, "--pick"},
+    {"RenderTrackletsPickHuge", "", {}, kRenderTracklets + " --pick 51", 2, "--pick: Value 51 not in range 1 to 50"},
+    {"RenderTrackletsPickAndTracklet", "", run_header(), kRenderTracklets + " --pick 2 --tracklet 01", 2,
      "--pick: give either --tracklet or --pick, not both"},
-    {"RenderTrackletsOutIsADirectory", "", run_header(), kRender + " --out {dir}", 2, "{dir}: --out: cannot write the picture: is a directory"},
-    {"RenderTrackletsOutNotPng", "", run_header(), kRender + " --out {dir}/t.jpg", 2, "{dir}/t.jpg: --out: the picture must be a .png file"},
-    {"RenderTrackletsOutEmpty", "", run_header(), kRender + " --out ''", 2, "--out: empty path"},
-    {"RenderTrackletsOutFolderMissing", "", run_header(), kRender + " --out {dir}/nosuch/t.png", 2, "cannot write the picture: no folder"},
+    {"RenderTrackletsOutIsADirectory", "", run_header(), kRenderTracklets + " --out {dir}", 2, "{dir}: --out: cannot write the picture: is a directory"},
+    {"RenderTrackletsOutNotPng", "", run_header(), kRenderTracklets + " --out {dir}/t.jpg", 2, "{dir}/t.jpg: --out: the picture must be a .png file"},
+    {"RenderTrackletsOutEmpty", "", run_header(), kRenderTracklets + " --out ''", 2, "--out: empty path"},
+    {"RenderTrackletsOutFolderMissing", "", run_header(), kRenderTracklets + " --out {dir}/nosuch/t.png", 2, "cannot write the picture: no folder"},
     {"RenderTrackletsMaskFilesRemoved", "tiny",
-     run_folder([](const Workspace& w) { std::filesystem::remove_all(w.root / "masks"); }, true), kRender, 2, "{root}/masks/"},
+     run_folder([](const Workspace& w) { std::filesystem::remove_all(w.root / "masks"); }, true), kRenderTracklets, 2, "{root}/masks/"},
 });
 
 }  // namespace

@@ -9,20 +9,20 @@ namespace sot::catalogue {
 namespace {
 
 // Options are checked before the dataset is opened, so no dataset is needed.
-const std::string kEval = "eval --dataroot {dir}/none --version v --predictions {dir}/p.jsonl --out {dir}/out";
-const std::string kRun = "run --config {dir}/e.json --out {dir}/out";
+const std::string kReportEval = "eval --dataroot {dir}/none --version v --predictions {dir}/p.jsonl --out {dir}/out";
+const std::string kReportRun = "run --config {dir}/e.json --out {dir}/out";
 
 const AddCases kReportCases({
-    {"EvalPaperTableUnknown", "", {}, kEval + " --paper-table table2", 2,
+    {"EvalPaperTableUnknown", "", {}, kReportEval + " --paper-table table2", 2,
      "--paper-table: unknown table \"table2\" (table1, table3 or table6)"},
-    {"EvalPaperTableEmpty", "", {}, kEval + " --paper-table ''", 2, "--paper-table: unknown table \"\""},
-    {"EvalPaperTableHuge", "", {}, kEval + " --paper-table " + std::string(100000, 't'), 2, "--paper-table: unknown table"},
-    {"EvalPaperNameUnknownRow", "", {}, kEval + " --paper-name mine=M3Track", 2, "--paper-name: no row \"M3Track\" in the paper's table1"},
-    {"EvalPaperNameNotInChosenTable", "", {}, kEval + " --paper-table table6 --paper-name mine=MVCTrack", 2,
+    {"EvalPaperTableEmpty", "", {}, kReportEval + " --paper-table ''", 2, "--paper-table: unknown table \"\""},
+    {"EvalPaperTableHuge", "", {}, kReportEval + " --paper-table " + std::string(100000, 't'), 2, "--paper-table: unknown table"},
+    {"EvalPaperNameUnknownRow", "", {}, kReportEval + " --paper-name mine=M3Track", 2, "--paper-name: no row \"M3Track\" in the paper's table1"},
+    {"EvalPaperNameNotInChosenTable", "", {}, kReportEval + " --paper-table table6 --paper-name mine=MVCTrack", 2,
      "--paper-name: no row \"MVCTrack\" in the paper's table6"},
-    {"EvalPaperNameMalformed", "", {}, kEval + " --paper-name mine", 2, "--paper-name: expected TRACKER=PAPER_ROW"},
-    {"EvalPaperNameEmptyRow", "", {}, kEval + " --paper-name mine=", 2, "--paper-name: expected TRACKER=PAPER_ROW"},
-    {"EvalFloorsTakesNoValue", "", {}, kEval + " --floors=maybe", 2, "--floors"},
+    {"EvalPaperNameMalformed", "", {}, kReportEval + " --paper-name mine", 2, "--paper-name: expected TRACKER=PAPER_ROW"},
+    {"EvalPaperNameEmptyRow", "", {}, kReportEval + " --paper-name mine=", 2, "--paper-name: expected TRACKER=PAPER_ROW"},
+    {"EvalFloorsTakesNoValue", "", {}, kReportEval + " --floors=maybe", 2, "--floors"},
     {"EvalFloorsReservedRunName", "handmade",
      [](const Workspace& w) {
        w.gt_predictions("p.jsonl");
@@ -30,28 +30,28 @@ const AddCases kReportCases({
      },
      "eval --dataroot {root} --version {version} --predictions {dir}/p.jsonl --out {dir}/out --floors", 2,
      "this name is reserved for a floor row"},
-    {"RunReportNotAnObject", "tiny", kalman_experiment(R"({"report": 3})"), kRun, 2, "report"},
-    {"RunReportUnknownKey", "tiny", kalman_experiment(R"({"report": {"flors": true}})"), kRun, 2,
+    {"RunReportNotAnObject", "tiny", kalman_experiment(R"({"report": 3})"), kReportRun, 2, "report"},
+    {"RunReportUnknownKey", "tiny", kalman_experiment(R"({"report": {"flors": true}})"), kReportRun, 2,
      "report.flors: unknown key 'flors' (did you mean 'floors'?)"},
-    {"RunReportFloorsWrongType", "tiny", kalman_experiment(R"({"report": {"floors": "yes"}})"), kRun, 2, "report.floors"},
-    {"RunReportReferenceUnknown", "tiny", kalman_experiment(R"({"report": {"reference": "papers"}})"), kRun, 2, "report.reference"},
-    {"RunReportPaperTableUnknown", "tiny", kalman_experiment(R"({"report": {"paper_table": "table9"}})"), kRun, 2, "report.paper_table"},
-    {"RunReportTitleWrongType", "tiny", kalman_experiment(R"({"report": {"title": 7}})"), kRun, 2, "report.title"},
-    {"RunReportPaperNamesNotAnObject", "tiny", kalman_experiment(R"({"report": {"paper_names": ["kalman"]}})"), kRun, 2, "report.paper_names"},
-    {"RunReportPaperNameUnknownRun", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman/cues-on": "M2Track"}}})"), kRun, 2,
+    {"RunReportFloorsWrongType", "tiny", kalman_experiment(R"({"report": {"floors": "yes"}})"), kReportRun, 2, "report.floors"},
+    {"RunReportReferenceUnknown", "tiny", kalman_experiment(R"({"report": {"reference": "papers"}})"), kReportRun, 2, "report.reference"},
+    {"RunReportPaperTableUnknown", "tiny", kalman_experiment(R"({"report": {"paper_table": "table9"}})"), kReportRun, 2, "report.paper_table"},
+    {"RunReportTitleWrongType", "tiny", kalman_experiment(R"({"report": {"title": 7}})"), kReportRun, 2, "report.title"},
+    {"RunReportPaperNamesNotAnObject", "tiny", kalman_experiment(R"({"report": {"paper_names": ["kalman"]}})"), kReportRun, 2, "report.paper_names"},
+    {"RunReportPaperNameUnknownRun", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman/cues-on": "M2Track"}}})"), kReportRun, 2,
      "report.paper_names.kalman/cues-on: names no run of this config (tracker label or tracker/variant labels: kalman, "
      "kalman/cues-off)"},
-    {"RunReportPaperNameUnknownRow", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman": "M3Track"}}})"), kRun, 2,
+    {"RunReportPaperNameUnknownRow", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman": "M3Track"}}})"), kReportRun, 2,
      "report.paper_names.kalman: no row \"M3Track\" in the paper's table1"},
-    {"RunReportPaperNameEmptyRow", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman": ""}}})"), kRun, 2,
+    {"RunReportPaperNameEmptyRow", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman": ""}}})"), kReportRun, 2,
      "report.paper_names.kalman"},
-    {"RunReportPaperNameWrongType", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman": 3}}})"), kRun, 2,
+    {"RunReportPaperNameWrongType", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman": 3}}})"), kReportRun, 2,
      "report.paper_names.kalman"},
-    {"RunTrackerVariantsUnknown", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": ["cues-of"]}]})"), kRun, 2,
+    {"RunTrackerVariantsUnknown", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": ["cues-of"]}]})"), kReportRun, 2,
      "trackers[0].variants[0]: no variant \"cues-of\" in this config (variants: cues-off)"},
-    {"RunTrackerVariantsTwice", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": ["cues-off", "cues-off"]}]})"), kRun, 2,
+    {"RunTrackerVariantsTwice", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": ["cues-off", "cues-off"]}]})"), kReportRun, 2,
      "trackers[0].variants[1]: variant \"cues-off\" listed twice"},
-    {"RunTrackerVariantsWrongType", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": "cues-off"}]})"), kRun, 2,
+    {"RunTrackerVariantsWrongType", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": "cues-off"}]})"), kReportRun, 2,
      "trackers[0].variants"},
     {"RunTrackerVariantsHugeLabel", "tiny",
      [](const Workspace& w) {
@@ -60,7 +60,7 @@ const AddCases kReportCases({
                            {"trackers", {{{"name", "kalman"}, {"variants", {std::string(1 << 20, 'v')}}}}}};
        w.write(w.dir / "e.json", j.dump());
      },
-     kRun, 2, "trackers[0].variants[0]: no variant"},
+     kReportRun, 2, "trackers[0].variants[0]: no variant"},
 });
 
 }  // namespace

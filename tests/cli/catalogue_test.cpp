@@ -70,7 +70,7 @@ void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 namespace {
 
-const std::string kBin = SOTBENCH_BINARY;
+using sot::testing::kBin;
 
 std::string substitute(std::string text, const Workspace& w) {
   const std::pair<std::string, std::string> keys[] = {{"{root}", w.root.string()}, {"{dir}", w.dir.string()}, {"{version}", w.version}};

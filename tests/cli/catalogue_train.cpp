@@ -71,7 +71,7 @@ const AddCases kTrainCases({
 });
 #else
 const AddCases kTrainCases({
-    {"TrainWithoutTorch", "tiny", config(""), kTrain, 2, "built without libtorch"},
+    {"TrainWithoutTorch", "tiny", config(""), kTrain, 2, "train: p2p-lite and m2track-lite are not available: built with"},
 });
 #endif
 

@@ -17,7 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using sot::catalogue::Workspace;
-const std::string kBin = SOTBENCH_BINARY;
+using sot::testing::kBin;
 
 struct Outputs : ::testing::Test {
   fs::path dir = fs::temp_directory_path() / ("sotbench_outputs_" + std::to_string(::getpid()));

@@ -29,7 +29,7 @@ struct Tiny {
   std::vector<std::vector<masks::MaskFile>> files;
 };
 
-const Tiny& tiny() {
+const Tiny& tiny_sources() {
   static const Tiny t = [] {
     const auto& k = sot::testing::tiny_keyframes();
     Tiny out{k.frames, k.mask_files};
@@ -69,17 +69,17 @@ std::string error_of(F&& f) {
 TEST(CocoMasks, TinyMaskFilesAsCocoGiveTheSameMasksAndCues) {
   sot::testing::ScratchDir dir("coco-masks");
   const std::string path = dir.str() + "/results.json";
-  write_file_atomically(path, sot::testing::coco_dict_of(tiny().frames, tiny().files).dump());
+  write_file_atomically(path, sot::testing::coco_dict_of(tiny_sources().frames, tiny_sources().files).dump());
   const cues::MaskSource coco = cues::MaskSource::parse("coco:" + path);
   EXPECT_EQ(coco.name(), "coco:" + path);
   std::size_t masks = 0, cue_count = 0;
-  for (std::size_t i = 0; i < tiny().frames.size(); ++i) {
-    const auto loaded = cues::load_masks(tiny().frames[i], coco);
-    ASSERT_EQ(loaded.size(), tiny().files[i].size());
-    for (std::size_t c = 0; c < loaded.size(); ++c) expect_same_masks(loaded[c], tiny().files[i][c]);
+  for (std::size_t i = 0; i < tiny_sources().frames.size(); ++i) {
+    const auto loaded = cues::load_masks(tiny_sources().frames[i], coco);
+    ASSERT_EQ(loaded.size(), tiny_sources().files[i].size());
+    for (std::size_t c = 0; c < loaded.size(); ++c) expect_same_masks(loaded[c], tiny_sources().files[i][c]);
     const cues::CueConfig config;
-    const cues::CueSet from_coco = cues::generate_cues(tiny().frames[i], loaded, config);
-    sot::testing::expect_identical(from_coco, cues::generate_cues(tiny().frames[i], tiny().files[i], config));
+    const cues::CueSet from_coco = cues::generate_cues(tiny_sources().frames[i], loaded, config);
+    sot::testing::expect_identical(from_coco, cues::generate_cues(tiny_sources().frames[i], tiny_sources().files[i], config));
     for (const auto& f : loaded) masks += f.instances.size();
     cue_count += from_coco.cues.size();
   }
@@ -192,25 +192,25 @@ TEST(PngMasks, TinyMaskFilesAsPngGiveTheFlattenedMasksAndTheirCues) {
   sot::testing::ScratchDir dir("png-masks");
   const std::size_t frames = 6;  // of 20: PNG writing is the slow part
   for (std::size_t i = 0; i < frames; ++i)
-    for (std::size_t c = 0; c < tiny().frames[i].cameras.size(); ++c)
-      cues::write_png_masks(dir.str(), tiny().frames[i].cameras[c], tiny().files[i][c]);
+    for (std::size_t c = 0; c < tiny_sources().frames[i].cameras.size(); ++c)
+      cues::write_png_masks(dir.str(), tiny_sources().frames[i].cameras[c], tiny_sources().files[i][c]);
   const cues::MaskSource png = cues::MaskSource::parse("png:" + dir.str());
   std::size_t masks = 0, overlapping = 0;
   for (std::size_t i = 0; i < frames; ++i) {
-    const auto loaded = cues::load_masks(tiny().frames[i], png);
+    const auto loaded = cues::load_masks(tiny_sources().frames[i], png);
     std::vector<masks::MaskFile> flat;
     for (std::size_t c = 0; c < loaded.size(); ++c) {
-      flat.push_back(sot::testing::flattened(tiny().files[i][c]));
+      flat.push_back(sot::testing::flattened(tiny_sources().files[i][c]));
       expect_same_masks(loaded[c], flat.back());
       masks += loaded[c].instances.size();
       for (std::size_t m = 0; m < flat.back().instances.size(); ++m)
-        overlapping += flat.back().instances[m].rle.counts != tiny().files[i][c].instances[m].rle.counts;
+        overlapping += flat.back().instances[m].rle.counts != tiny_sources().files[i][c].instances[m].rle.counts;
     }
     const cues::CueConfig config;
-    sot::testing::expect_identical(cues::generate_cues(tiny().frames[i], loaded, config), cues::generate_cues(tiny().frames[i], flat, config));
+    sot::testing::expect_identical(cues::generate_cues(tiny_sources().frames[i], loaded, config), cues::generate_cues(tiny_sources().frames[i], flat, config));
     if (overlapping == 0)  // without overlaps the PNGs hold exactly the files' masks
-      sot::testing::expect_identical(cues::generate_cues(tiny().frames[i], loaded, config),
-                                cues::generate_cues(tiny().frames[i], tiny().files[i], config));
+      sot::testing::expect_identical(cues::generate_cues(tiny_sources().frames[i], loaded, config),
+                                cues::generate_cues(tiny_sources().frames[i], tiny_sources().files[i], config));
   }
   EXPECT_GT(masks, 30u);
   EXPECT_GT(overlapping, 0u);  // the flattening is exercised

@@ -23,7 +23,7 @@
 namespace {
 
 using sot::testing::run_command;
-const std::string kBin = SOTBENCH_BINARY;
+using sot::testing::kBin;
 
 struct CliRenderTracklets : ::testing::Test {
   static inline sot::testing::ScratchDir* dir = nullptr;

@@ -20,7 +20,7 @@ namespace {
 
 using namespace sot::eval;
 
-GroundTruth make_gt() {
+GroundTruth report_gt() {
   GroundTruth gt;
   gt.categories = {"Car", "Pedestrian"};
   gt.protocol_lines = {"Dataset: version v-test, split val, rule first annotation has >= 1 lidar point"};
@@ -55,7 +55,7 @@ TrackRecordSet shifted(const GroundTruth& gt, const std::string& tracker, double
 }
 
 struct Reports : ::testing::Test {
-  GroundTruth gt = make_gt();
+  GroundTruth gt = report_gt();
   GroundTruthIndex index{gt};
   EvalResult result = evaluate(index, {shifted(gt, "MVCTrack", 0.2), shifted(gt, "M2Track", 0.6), shifted(gt, "Mine_1", 1.0)}, {});
   ReportOptions options = [] {
@@ -162,7 +162,7 @@ TEST_F(Reports, WritesEveryFileAndPngPlots) {
 
 TEST_F(Reports, PaperRowsForVariablesAndSmallObjects) {
   // Strategy runs (Table II) and a Bicycle column (Table III next to Table I).
-  GroundTruth g2 = make_gt();
+  GroundTruth g2 = report_gt();
   g2.categories = {"Pedestrian", "Bicycle"};
   for (auto& t : g2.tracklets) t.category = t.category == "Car" ? "Bicycle" : "Pedestrian";
   const GroundTruthIndex i2(g2);

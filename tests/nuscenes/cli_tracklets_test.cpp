@@ -12,7 +12,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kBin = SOTBENCH_BINARY;
+using sot::testing::kBin;
 const std::string kRoot = std::string(SOTBENCH_TEST_DATA) + "/handmade";
 
 TEST(CliTracklets, PrintsTheFingerprintAndWritesJson) {

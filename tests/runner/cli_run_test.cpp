@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using sot::testing::run_command;
-const std::string kBin = SOTBENCH_BINARY;
+using sot::testing::kBin;
 
 /// A report file without its "# Predictions: PATH" line (the path differs between folders).
 std::string report_without_paths(const std::string& path) {
@@ -39,10 +39,7 @@ std::string report_without_paths(const std::string& path) {
   return ::testing::AssertionFailure() << a << " (" << x.size() << " bytes) and " << b << " (" << y.size() << " bytes) differ";
 }
 
-void spit(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
+using sot::testing::spit;
 
 // kalman, cues off and on (mask files): every scan and mask of the selection is read.
 std::string config_text(const std::string& dataroot) {

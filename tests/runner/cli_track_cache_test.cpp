@@ -21,12 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using sot::testing::run_command;
-const std::string kBin = SOTBENCH_BINARY;
+using sot::testing::kBin;
 
-void spit(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
+using sot::testing::spit;
 
 // kalman twice (two parameter sets), cues off and on (mask files): the scans and masks are read.
 // Two categories keep it fast (a few tracklets, four runs each).

@@ -7,10 +7,14 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "eval/paper_reference.hpp"
+#include "src/core/error.hpp"
 #include "src/core/params.hpp"
 #include "src/runner/experiment_config.hpp"
 #include "src/trackers/registry.hpp"
@@ -18,6 +22,31 @@
 namespace {
 
 namespace fs = std::filesystem;
+
+// Whether the config names p2p-lite or m2track-lite (registered only in builds with libtorch).
+bool names_learned(const fs::path& file) {
+  for (const auto& t : sot::params::load(file.string()).value("trackers", nlohmann::json::array())) {
+    const std::string name = t.value("name", "");
+    if (name == "p2p-lite" || name == "m2track-lite") return true;
+  }
+  return false;
+}
+
+// Reads a config, or (build without libtorch, config naming a learned tracker) checks that the
+// error names the learned tracker and returns nullopt.
+std::optional<sot::runner::ExperimentConfig> read_config(const fs::path& file) {
+  if (!SOTBENCH_HAVE_TORCH && names_learned(file)) {
+    try {
+      sot::runner::read_experiment_config(sot::params::load(file.string()), file.string());
+      ADD_FAILURE() << "a learned tracker is read in a build without libtorch";
+    } catch (const sot::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_TRUE(what.find("\"p2p-lite\"") != std::string::npos || what.find("\"m2track-lite\"") != std::string::npos) << what;
+    }
+    return std::nullopt;
+  }
+  return sot::runner::read_experiment_config(sot::params::load(file.string()), file.string());
+}
 
 std::vector<fs::path> experiment_configs() {
   std::vector<fs::path> out;
@@ -36,8 +65,10 @@ TEST_F(ShippedConfigs, EveryConfigReadsAndNamesRegisteredTrackers) {
   ASSERT_GE(files.size(), 11u);  // 3 at the top, 8 in paper/
   for (const fs::path& file : files) {
     SCOPED_TRACE(file.string());
-    sot::runner::ExperimentConfig c;
-    ASSERT_NO_THROW(c = sot::runner::read_experiment_config(sot::params::load(file.string()), file.string()));
+    std::optional<sot::runner::ExperimentConfig> read;
+    ASSERT_NO_THROW(read = read_config(file));
+    if (!read) continue;
+    const sot::runner::ExperimentConfig& c = *read;
     ASSERT_FALSE(c.trackers.empty());
     for (const auto& t : c.trackers) EXPECT_NE(sot::trackers::registry().find(t.name), nullptr) << t.name;
     EXPECT_GT(c.run_count(), 0u);
@@ -59,7 +90,9 @@ TEST_F(ShippedConfigs, PaperConfigsCarryFloorsPaperReferenceAndTheWeightsOfTheir
     if (file.parent_path().filename() != "paper") continue;
     ++paper;
     SCOPED_TRACE(file.string());
-    const auto c = sot::runner::read_experiment_config(sot::params::load(file.string()), file.string());
+    const auto read = read_config(file);
+    if (!read) continue;
+    const sot::runner::ExperimentConfig& c = *read;
     EXPECT_TRUE(c.report.floors);
     EXPECT_EQ(c.report.reference, "paper");
     EXPECT_FALSE(c.report.title.empty());

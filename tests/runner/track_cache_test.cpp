@@ -12,6 +12,7 @@
 #include "src/cues/program_identity.hpp"
 #include "src/runner/track_cache.hpp"
 #include "src/trackers/registry.hpp"
+#include "tests/support/run_command.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace {
@@ -20,10 +21,7 @@ namespace fs = std::filesystem;
 using namespace sot;
 using runner::CachedFrame;
 
-void spit(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
+using sot::testing::spit;
 
 std::vector<CachedFrame> some_frames() {
   std::vector<CachedFrame> frames(3);

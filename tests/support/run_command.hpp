@@ -11,6 +11,19 @@ struct CommandResult {
   std::string output;  ///< stdout and stderr
 };
 
+#ifdef SOTBENCH_BINARY
+/// The sotbench program under test (defined for the CLI test programs).
+inline const std::string kBin = SOTBENCH_BINARY;
+#endif
+
+/// Writes `text` to `path` (plain write; tests make their own scratch files).
+inline void spit(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) return;
+  std::fwrite(text.data(), 1, text.size(), f);
+  std::fclose(f);
+}
+
 inline CommandResult run_command(const std::string& command) {
   CommandResult r;
   FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");

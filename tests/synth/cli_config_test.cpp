@@ -12,7 +12,7 @@
 
 namespace {
 
-const std::string kBin = SOTBENCH_BINARY;
+using sot::testing::kBin;
 
 TEST(CliConfigDefaults, PrintedDefaultsReadBackToTheDefaults) {
   const auto r = sot::testing::run_command(kBin + " config-defaults generator");

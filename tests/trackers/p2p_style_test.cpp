@@ -140,7 +140,7 @@ TEST(BevMatch, EmptyInputsFindNothing) {
   EXPECT_FALSE(trackers::p2p::match_bev(car_blob(gen), {2.45, 1.15}, Eigen::Matrix3Xf(3, 0), extent, config).found);
 }
 
-contracts::Frame frame_of(const Eigen::Matrix3Xd& xyz) {
+contracts::Frame frame_of_points(const Eigen::Matrix3Xd& xyz) {
   contracts::Frame f;
   f.points.xyz = xyz;
   f.source.assign(static_cast<std::size_t>(xyz.cols()), contracts::PointSource::raw);
@@ -159,13 +159,13 @@ TEST(P2PStyleTracker, FollowsAMovingBlobAndFallsBackOnEmptyFrames) {
   params.stay_margin = 0;
   params.motion_damping = 0.5;
   P2PStyleTracker tracker(params);
-  tracker.init(frame_of(to_global(car_blob(gen), start)), {make_token("t", 1), "Car", make_token("s", 1), start});
+  tracker.init(frame_of_points(to_global(car_blob(gen), start)), {make_token("t", 1), "Car", make_token("s", 1), start});
   // 1.5 m per frame along the heading, two empty frames, then the blob again.
   Box truth = start, reference = start;
   for (int k = 1; k <= 8; ++k) {
     truth.center += 1.5 * Eigen::Vector3d(std::cos(0.7), std::sin(0.7), 0);
     const bool empty = k == 5 || k == 6;
-    const auto out = tracker.track(frame_of(empty ? Eigen::Matrix3Xd(3, 0) : to_global(car_blob(gen), truth)), reference);
+    const auto out = tracker.track(frame_of_points(empty ? Eigen::Matrix3Xd(3, 0) : to_global(car_blob(gen), truth)), reference);
     ASSERT_TRUE(out.box.center.allFinite()) << "frame " << k;
     EXPECT_NEAR(out.box.yaw(), 0.7, 1e-12) << "yaw is kept";
     if (k <= 4) {
@@ -185,7 +185,7 @@ TEST(P2PStyleTracker, FollowsAMovingBlobAndFallsBackOnEmptyFrames) {
 
 TEST(P2PStyleTracker, UnknownCategoryIsATrackerError) {
   P2PStyleTracker tracker(P2PStyleParams{});
-  EXPECT_THROW(tracker.init(frame_of(Eigen::Matrix3Xd(3, 0)), {make_token("t", 1), "Tram", make_token("s", 1), Box{}}),
+  EXPECT_THROW(tracker.init(frame_of_points(Eigen::Matrix3Xd(3, 0)), {make_token("t", 1), "Tram", make_token("s", 1), Box{}}),
                trackers::TrackerError);
 }
 

@@ -7,12 +7,15 @@
 #include "src/trackers/learned/nets.hpp"
 
 namespace sot::trackers::learned {
-namespace {
 
+/// A network and what its weights file says of it (a member of LearnedTracker::Impl, so not in the
+/// anonymous namespace).
 struct LoadedNet {
   std::shared_ptr<LearnedNet> net;
   WeightsInfo info;
 };
+
+namespace {
 
 std::mutex& cache_mutex() {
   static std::mutex m;

@@ -1,10 +1,10 @@
 #include "src/trackers/learned/loss_plot.hpp"
+#include "src/masks/png.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace sot::trackers::learned {
@@ -39,9 +39,7 @@ std::string loss_curve_png(const std::vector<double>& losses, const std::string&
   std::snprintf(label, sizeof label, "step %zu", losses.size());
   cv::putText(img, label, {kW - kRight - 90, kH - kBottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, axis, 1, cv::LINE_AA);
   cv::putText(img, "thin: per step; thick: moving average", {kLeft, kH - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45, axis, 1, cv::LINE_AA);
-  std::vector<unsigned char> png;
-  cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 9, cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT});
-  return std::string(png.begin(), png.end());
+  return encode_png(img);
 }
 
 }  // namespace sot::trackers::learned
