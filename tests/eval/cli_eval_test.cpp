@@ -4,6 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/contracts/records.hpp"
@@ -65,6 +69,26 @@ TEST_F(CliEval, GroundTruthScores100AndWritesEveryReport) {
             std::string::npos) << md;
   EXPECT_NE(md.find("By experiment variable 'cues'"), std::string::npos);
   EXPECT_NE(md.find("- Tracklet rule: first annotation"), std::string::npos) << md;
+}
+
+// The per-tracklet scores are tracklets.csv's rows; results.json repeats them only when asked.
+TEST_F(CliEval, JsonTrackletsOnlyWithTheOption) {
+  const std::string predictions = write("gt.jsonl", lines);
+  auto r = eval("--predictions " + predictions + " --no-plots");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto plain = nlohmann::json::parse(sot::read_file((dir / "out" / "results.json").string()));
+  EXPECT_FALSE(plain.contains("tracklets"));
+  std::size_t csv_rows = 0;
+  std::istringstream csv(sot::read_file((dir / "out" / "tracklets.csv").string()));
+  for (std::string line; std::getline(csv, line);)
+    if (!line.empty() && line[0] != '#' && line.rfind("tracker,", 0) != 0) ++csv_rows;
+  EXPECT_EQ(csv_rows, 5u);  // one run x 5 tracklets
+  r = eval("--predictions " + predictions + " --no-plots --json-tracklets");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto with = nlohmann::json::parse(sot::read_file((dir / "out" / "results.json").string()));
+  ASSERT_TRUE(with.contains("tracklets"));
+  EXPECT_EQ(with["tracklets"].size(), csv_rows);
+  EXPECT_EQ(with["tables"], plain["tables"]);
 }
 
 TEST_F(CliEval, CsvPredictionsAndFirstFramesOptional) {
