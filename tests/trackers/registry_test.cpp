@@ -58,6 +58,9 @@ struct TestEntry {
   /// false: not expected to beat the kalman floor (the external example client, and the learned
   /// trackers, whose shipped weights do not beat standing still yet; test_params() says why).
   bool beats_floor = true;
+  /// > 0: only the first this many tiny tracklets (a tracker whose every tracklet is a child
+  /// process running Python; its protocol is tested in external_test.cpp).
+  std::size_t max_tracklets = 0;
 };
 
 /// The ground-truth boxes of every tiny tracklet as a predictions file (what `replay` plays back).
@@ -85,7 +88,8 @@ const std::map<std::string, TestEntry>& test_params() {
       {"m2track-style", {}},
       // The stdlib example client is a centroid tracker showing the protocol, not a tracker meant to
       // beat the floor (tests/trackers/external_test.cpp tests its plumbing).
-      {"external", {{{"command", {"/usr/bin/python3", std::string(SOTBENCH_SOURCE_ROOT) + "/scripts/external_client_stdlib.py"}}}, true, false}},
+      {"external", {{{"command", {"/usr/bin/python3", std::string(SOTBENCH_SOURCE_ROOT) + "/scripts/external_client_stdlib.py"}}},
+                    true, false, 12}},
       {"replay", {{{"predictions", ground_truth_predictions()}}, false}},
       // The shipped weights (results/weights/README.md): trained one epoch on the train preset, they
       // do not beat standing still yet (mini val: Mean Success about 26 against 49), so no floor.
@@ -98,11 +102,12 @@ const std::map<std::string, TestEntry>& test_params() {
 /// Every tracklet's boxes, frame by frame.
 using Boxes = std::vector<std::vector<sot::Box>>;
 
-Boxes run_all(const std::string& name, const nlohmann::json& params, ReferenceMode reference) {
+Boxes run_all(const std::string& name, const nlohmann::json& params, ReferenceMode reference, std::size_t max_tracklets = 0) {
   const TinyData& d = TinyData::get();
   const auto& spec = sot::trackers::registry().at(name);
   Boxes out;
   for (const auto& tracklet : d.set.tracklets) {
+    if (max_tracklets > 0 && out.size() == max_tracklets) break;
     const auto tracker = spec.make(params, "test parameters");
     sot::runner::TrackletOptions options;
     options.reference = reference;
@@ -117,11 +122,14 @@ Boxes run_all(const std::string& name, const nlohmann::json& params, ReferenceMo
 }
 
 /// OPE Success per category of the boxes (the engine: eval::evaluate).
+/// Over the first boxes.size() tracklets (run_all may stop early).
 std::map<std::string, double> success(const Boxes& boxes) {
   const TinyData& d = TinyData::get();
   const std::vector<std::string> categories = sot::nuscenes::taxonomy().tracking_categories;
+  auto set = d.set;
+  set.tracklets.erase(set.tracklets.begin() + static_cast<std::ptrdiff_t>(boxes.size()), set.tracklets.end());
   std::string text;
-  for (std::size_t t = 0; t < d.set.tracklets.size(); ++t)
+  for (std::size_t t = 0; t < set.tracklets.size(); ++t)
     for (std::size_t f = 0; f < boxes[t].size(); ++f) {
       sot::contracts::TrackRecordOut r;
       r.run = {"t", ""};
@@ -130,7 +138,7 @@ std::map<std::string, double> success(const Boxes& boxes) {
       r.box = boxes[t][f];
       text += sot::contracts::format_record_jsonl(r) + "\n";
     }
-  const auto gt = sot::eval::ground_truth_from(d.set, categories, {});
+  const auto gt = sot::eval::ground_truth_from(set, categories, {});
   const sot::eval::GroundTruthIndex index(gt);
   const auto result = sot::eval::evaluate(index, {sot::contracts::parse_records_jsonl(text, "test", "t")}, {});
   std::map<std::string, double> out;
@@ -150,14 +158,15 @@ TEST_P(EveryTracker, FiniteDeterministicAndBetterWithGroundTruthReferences) {
   ASSERT_NE(entry, test_params().end()) << "tracker '" << name << "' has no entry in test_params() of " << __FILE__
                                         << ": add its test parameters there";
   const auto& spec = sot::trackers::registry().at(name);
-  const Boxes own = run_all(name, entry->second.params, ReferenceMode::previous_result);
+  const std::size_t n = entry->second.max_tracklets;
+  const Boxes own = run_all(name, entry->second.params, ReferenceMode::previous_result, n);
   ASSERT_GT(own.size(), 8u);
   for (const auto& boxes : own)
     for (const auto& b : boxes) {
       ASSERT_TRUE(b.center.allFinite() && b.orientation.coeffs().allFinite());
       ASSERT_TRUE(b.wlh.allFinite() && (b.wlh.array() > 0).all());
     }
-  const Boxes again = run_all(name, entry->second.params, ReferenceMode::previous_result);
+  const Boxes again = run_all(name, entry->second.params, ReferenceMode::previous_result, n);
   for (std::size_t t = 0; t < own.size(); ++t)
     for (std::size_t f = 0; f < own[t].size(); ++f) {
       ASSERT_EQ(own[t][f].center, again[t][f].center) << "tracklet " << t << " frame " << f;
@@ -166,7 +175,7 @@ TEST_P(EveryTracker, FiniteDeterministicAndBetterWithGroundTruthReferences) {
 
   const auto s_own = success(own);
   if (entry->second.uses_reference) {
-    const auto s_gt = success(run_all(name, entry->second.params, ReferenceMode::previous_gt));
+    const auto s_gt = success(run_all(name, entry->second.params, ReferenceMode::previous_gt, n));
     EXPECT_GT(s_gt.at("Mean"), s_own.at("Mean")) << name << ": previous-GT reference boxes should help";
   }
   if (spec.uses_points && entry->second.beats_floor) {
