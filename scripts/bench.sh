@@ -281,8 +281,12 @@ build_dataroot=$(realpath --relative-to="$build" "$dataroot")
 for bench in "${benches[@]}"; do
   env_args=() filter=() shown_env=""
   case "$bench" in
-    bench_tables)
-      if [ $skip_slow -eq 1 ]; then filter=(--benchmark_filter=mini); fi ;;
+    bench_tables)  # BM_Tracklets: the tracklets command's work on the trainval-meta tables
+      if [ $skip_slow -eq 1 ]; then
+        filter=(--benchmark_filter=mini)
+      else
+        env_args=(SOTBENCH_BENCH_DATAROOT="$(realpath -m --relative-to="$build" "$meta")" SOTBENCH_BENCH_VERSION=v1.0-synth-trainval-meta)
+      fi ;;
     bench_trackers)
       env_args=(SOTBENCH_BENCH_ROOT="$build_dataroot" SOTBENCH_BENCH_VERSION="$version") ;;
     bench_m2track)
