@@ -204,23 +204,21 @@ std::string render_json(const EvalResult& r, const ReportOptions& options) {
     tables.push_back({{"id", t.id}, {"title", t.title}, {"bucket", t.bucket_header}, {"rows", rows}});
   }
   j["tables"] = tables;
-  if (!options.json_tracklets) {
-    j["notes"] = r.notes;
-    return dump_report_json(j);
+  if (options.json_tracklets) {
+    nlohmann::ordered_json tracklets = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < r.tracklets.rows.size(); ++i) {
+      const ResultRow& row = r.tracklets.rows[i];
+      std::size_t c = 0;
+      while (c < row.covered.size() && !row.covered[c]) ++c;
+      const auto s = finalize(row.cells[c]);
+      tracklets.push_back({{"tracker", r.runs[row.run].key.tracker}, {"variant", r.runs[row.run].key.variant},
+                           {"tracklet_token", row.bucket}, {"category", r.categories[c]}, {"scene", r.tracklet_scene[i]},
+                           {"initial_range_m", r.tracklet_range[i]}, {"frames", row.cells[c].frames},
+                           {"success", s ? nlohmann::ordered_json(s->success) : nlohmann::ordered_json()},
+                           {"precision", s ? nlohmann::ordered_json(s->precision) : nlohmann::ordered_json()}});
+    }
+    j["tracklets"] = tracklets;
   }
-  nlohmann::ordered_json tracklets = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < r.tracklets.rows.size(); ++i) {
-    const ResultRow& row = r.tracklets.rows[i];
-    std::size_t c = 0;
-    while (c < row.covered.size() && !row.covered[c]) ++c;
-    const auto s = finalize(row.cells[c]);
-    tracklets.push_back({{"tracker", r.runs[row.run].key.tracker}, {"variant", r.runs[row.run].key.variant},
-                         {"tracklet_token", row.bucket}, {"category", r.categories[c]}, {"scene", r.tracklet_scene[i]},
-                         {"initial_range_m", r.tracklet_range[i]}, {"frames", row.cells[c].frames},
-                         {"success", s ? nlohmann::ordered_json(s->success) : nlohmann::ordered_json()},
-                         {"precision", s ? nlohmann::ordered_json(s->precision) : nlohmann::ordered_json()}});
-  }
-  j["tracklets"] = tracklets;
   j["notes"] = r.notes;
   return dump_report_json(j);
 }

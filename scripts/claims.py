@@ -37,9 +37,9 @@ and its verdict is
                             difference): by the sign of D alone, marked so that the missing SE
                             shows; "no measurable difference (no SE)" when D = 0.
 A claim that needs two differences at once (Table III's halves, Table IV) is yes when both are
-yes, no when one is no, else no measurable difference. A claim with two halves combines them: yes when both are yes, in part when exactly one is, no when
-one is no and none is yes, else no measurable difference; "(no SE)" is added when a half has no
-SE. Where the best of several runs is compared (Table II, association), it is picked on the same
+yes, no when one is no, else no measurable difference. A claim with two halves combines them:
+yes when both are yes, in part when exactly one is, no when one is no and none is yes, else no
+measurable difference; "(no SE)" is added when a half has no SE. Where the best of several runs is compared (Table II, association), it is picked on the same
 data, which favours the claim slightly. Fig. 1 counts points, it compares no runs: yes when the
 share of cars with < 50 points falls with the cues, else no.
 A claim whose experiment, or a row or score it needs, is missing from RESULTS is reported as

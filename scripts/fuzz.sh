@@ -37,33 +37,26 @@ fuzz_one() {
   "$BUILD_DIR/tests/fuzz/$target" -max_total_time="$SECONDS_EACH" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$BUILD_DIR/crash-${target}-" "$work" "$corpus" > "$BUILD_DIR/fuzz-${target}.log" 2>&1
 }
-report() {  # report TARGET STATUS: the target's log, and its reproducer when it failed
-  echo "== $1: ${SECONDS_EACH} s from tests/fuzz/corpus/$1 =="
-  cat "$BUILD_DIR/fuzz-$1.log"
-  if [ "$2" -ne 0 ]; then
-    echo "fuzz: $1 FAILED; reproducer: $(find "$BUILD_DIR" -maxdepth 1 -name "crash-$1-*" | head -1)"
-  fi
-}
 status=0
 pids=()
 names=()
+finish_oldest() {  # waits for the oldest running target, prints its log and, when it failed, its reproducer
+  local rc=0 target=${names[0]}
+  wait "${pids[0]}" || rc=$?
+  echo "== $target: ${SECONDS_EACH} s from tests/fuzz/corpus/$target =="
+  cat "$BUILD_DIR/fuzz-$target.log"
+  if [ $rc -ne 0 ]; then
+    echo "fuzz: $target FAILED; reproducer: $(find "$BUILD_DIR" -maxdepth 1 -name "crash-$target-*" | head -1)"
+    status=1
+  fi
+  pids=("${pids[@]:1}")
+  names=("${names[@]:1}")
+}
 for target in $TARGETS; do
   fuzz_one "$target" &
   pids+=($!)
   names+=("$target")
-  if [ ${#pids[@]} -ge "$jobs" ]; then
-    rc=0
-    wait "${pids[0]}" || rc=$?
-    report "${names[0]}" $rc
-    if [ $rc -ne 0 ]; then status=1; fi
-    pids=("${pids[@]:1}")
-    names=("${names[@]:1}")
-  fi
+  if [ ${#pids[@]} -ge "$jobs" ]; then finish_oldest; fi
 done
-for i in "${!pids[@]}"; do
-  rc=0
-  wait "${pids[$i]}" || rc=$?
-  report "${names[$i]}" $rc
-  if [ $rc -ne 0 ]; then status=1; fi
-done
+while [ ${#pids[@]} -gt 0 ]; do finish_oldest; done
 exit $status

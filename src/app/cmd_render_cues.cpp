@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -76,12 +77,16 @@ void legend(cv::Mat& img, const std::string& mode, const cv::Scalar& raw) {
 
 void write_image(const std::string& path, const cv::Mat& img) {
   std::string bytes;
-  if (path.size() > 4 && path.substr(path.size() - 4) == ".jpg") {
-    std::vector<unsigned char> jpg;
-    if (!cv::imencode(".jpg", img, jpg)) throw sot::InputError(path, "", "image encoding failed");
-    bytes.assign(jpg.begin(), jpg.end());
-  } else {
-    bytes = sot::encode_png(img);
+  try {
+    if (path.size() > 4 && path.substr(path.size() - 4) == ".jpg") {
+      std::vector<unsigned char> jpg;
+      if (!cv::imencode(".jpg", img, jpg)) throw std::runtime_error("JPEG encoding failed");
+      bytes.assign(jpg.begin(), jpg.end());
+    } else {
+      bytes = sot::encode_png(img);
+    }
+  } catch (const std::runtime_error&) {
+    throw sot::InputError(path, "", "image encoding failed");
   }
   sot::write_file_atomically(path, bytes);
   std::cout << "wrote " << path << "\n";

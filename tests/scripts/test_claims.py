@@ -230,18 +230,26 @@ def pairs(label_off, label_on, category, tokens, off, on, rng=20.0):
             for token, s in zip(tokens, scores)]
 
 
+def table3_and_car(tmp_path, pedestrian, bicycle, car):
+    """Table III (Pedestrian, Bicycle) and Table I (Car) with two tracklets of 10 frames per category:
+    each argument is ((off 1, off 2), (on 1, on 2)), the tracklets' Success; a cell is their mean."""
+    mean = lambda scores: sum(scores) / len(scores)
+    cells, tracklets = [], []
+    for category, (off, on), tokens in (("Pedestrian", pedestrian, ("p1", "p2")), ("Bicycle", bicycle, ("b1", "b2"))):
+        cells += [(OFF, "", category, mean(off), mean(off)), (ON, "", category, mean(on), mean(on))]
+        tracklets += pairs(OFF, ON, category, tokens, off, on)
+    experiment(tmp_path, "table3", cells, categories=("Pedestrian", "Bicycle"), tracklets=tracklets)
+    off, on = car
+    experiment(tmp_path, "table1", [(OFF, "", "Car", mean(off), mean(off)), (ON, "", "Car", mean(on), mean(on))],
+               tracklets=pairs(OFF, ON, "Car", ("c1", "c2"), off, on))
+
+
 def test_table3_compares_gains_with_the_se_of_disjoint_tracklets(tmp_path):
     # Tracklets of 10 frames. Pedestrian: off 30, 40 -> on 32, 44: d = (2, 4), gain 3, SE 1.
     # Bicycle: off 20, 30 -> on 21, 29: d = (1, -1), gain 0, SE 1. Car (Table I): off 50, 60 -> on
     # 48, 60: d = (-2, 0), gain -1, SE 1. Pedestrian minus Car: 4, SE sqrt(1^2 + 1^2) = 1.414, 2 SE
     # = 2.83 < 4: yes. Bicycle minus Car: 1 < 2.83: no measurable difference. In part.
-    experiment(tmp_path, "table3", [(OFF, "", "Pedestrian", 35, 35), (ON, "", "Pedestrian", 38, 38),
-                                    (OFF, "", "Bicycle", 25, 25), (ON, "", "Bicycle", 25, 25)],
-               categories=("Pedestrian", "Bicycle"),
-               tracklets=pairs(OFF, ON, "Pedestrian", ("p1", "p2"), (30.0, 40.0), (32.0, 44.0))
-               + pairs(OFF, ON, "Bicycle", ("b1", "b2"), (20.0, 30.0), (21.0, 29.0)))
-    experiment(tmp_path, "table1", [(OFF, "", "Car", 55, 55), (ON, "", "Car", 54, 54)],
-               tracklets=pairs(OFF, ON, "Car", ("c1", "c2"), (50.0, 60.0), (48.0, 60.0)))
+    table3_and_car(tmp_path, ((30.0, 40.0), (32.0, 44.0)), ((20.0, 30.0), (21.0, 29.0)), ((50.0, 60.0), (48.0, 60.0)))
     assert row(ok(tmp_path), "(Table III)") == (
         "| Gains largest for pedestrians and bicycles (Table III) | **in part** | p2p-lite with cues: Pedestrian +3.00 / +3.00 "
         "[2 SE 2.00], Bicycle +0.00 / +0.00 [2 SE 2.00, within noise], against Car -1.00 / -1.00 [2 SE 2.00, within noise]; "
@@ -533,13 +541,7 @@ def test_table3_needs_a_gain_not_only_a_smaller_loss(tmp_path):
     # Each category minus Car: +3.5, SE sqrt(1 + 0.25) = 1.118, 2 SE 2.24 < 3.5, but the category's
     # own gain 0 is within its 2 SE 2: the cues lose less on it, they do not gain. Both halves are
     # "no measurable difference", so is the claim.
-    experiment(tmp_path, "table3", [(OFF, "", "Pedestrian", 35, 35), (ON, "", "Pedestrian", 35, 35),
-                                    (OFF, "", "Bicycle", 35, 35), (ON, "", "Bicycle", 35, 35)],
-               categories=("Pedestrian", "Bicycle"),
-               tracklets=pairs(OFF, ON, "Pedestrian", ("p1", "p2"), (30.0, 40.0), (31.0, 39.0))
-               + pairs(OFF, ON, "Bicycle", ("b1", "b2"), (30.0, 40.0), (31.0, 39.0)))
-    experiment(tmp_path, "table1", [(OFF, "", "Car", 55, 55), (ON, "", "Car", 51.5, 51.5)],
-               tracklets=pairs(OFF, ON, "Car", ("c1", "c2"), (50.0, 60.0), (46.0, 57.0)))
+    table3_and_car(tmp_path, ((30.0, 40.0), (31.0, 39.0)), ((30.0, 40.0), (31.0, 39.0)), ((50.0, 60.0), (46.0, 57.0)))
     line = row(ok(tmp_path), "(Table III)")
     assert "| **no measurable difference** |" in line, line
     assert "Pedestrian minus Car +3.50 Success [2 SE 2.24]" in line, line
