@@ -55,6 +55,18 @@ else()
   message(STATUS "SOTBENCH_TORCH=OFF: the learned trackers p2p-lite, m2track-lite and `sotbench train` are left out")
 endif()
 
+# Modules: parts built as their own shared object and loaded when first used (src/core/modules.hpp).
+# The learned trackers are one, so that libtorch is loaded only by the commands that use it. Their
+# objects link the static libraries below, so those are position-independent code in such a build
+# (-fno-semantic-interposition keeps the inlining of a non-PIC build).
+set(SOTBENCH_MODULE_DIR ${CMAKE_BINARY_DIR}/src/app)
+set(SOTBENCH_MODULES "")
+if(SOTBENCH_HAVE_TORCH)
+  list(APPEND SOTBENCH_MODULES sotbench_learned)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 # Warnings as errors on our own targets only.
 add_library(sotbench_warnings INTERFACE)
 target_compile_options(sotbench_warnings INTERFACE

@@ -6,3 +6,6 @@ add_executable(sotbench main.cpp command.cpp dataset_options.cpp options.cpp cue
 target_link_libraries(sotbench PRIVATE
   sotbench_core sotbench_masks sotbench_contracts sotbench_nuscenes sotbench_synth sotbench_cues sotbench_trackers sotbench_runner sotbench_eval
   CLI11::CLI11 TBB::tbb sotbench_warnings)
+if(TARGET sotbench_learned)
+  add_dependencies(sotbench sotbench_learned)  # the learned trackers, loaded when used (src/core/modules.hpp)
+endif()

@@ -1,6 +1,10 @@
 # Geometry core, the one error type (and its message helpers), atomic files and staged output folders,
-# interrupt cleanup, and the one JSON parameter reader.
+# interrupt cleanup, the one JSON parameter reader, and the loader of the program's modules.
 add_library(sotbench_core error.cpp error_text.cpp token.cpp transform.cpp box.cpp point_cloud.cpp atomic_file.cpp
-  interrupt_cleanup.cpp staged_folder.cpp params.cpp)
+  interrupt_cleanup.cpp staged_folder.cpp params.cpp modules.cpp)
 target_include_directories(sotbench_core PUBLIC ${SOTBENCH_ROOT})
-target_link_libraries(sotbench_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE sotbench_warnings)
+target_link_libraries(sotbench_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS} sotbench_warnings)
+# Where the modules are built, and which (top-level CMakeLists.txt): modules.hpp.
+list(JOIN SOTBENCH_MODULES "," SOTBENCH_MODULES_TEXT)
+set_source_files_properties(modules.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SOTBENCH_MODULE_DIR=\"${SOTBENCH_MODULE_DIR}\";SOTBENCH_MODULES=\"${SOTBENCH_MODULES_TEXT}\"")

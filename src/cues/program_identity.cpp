@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include "src/core/atomic_file.hpp"
+#include "src/core/modules.hpp"
 
 namespace sot::cues {
 namespace {
@@ -26,6 +27,9 @@ Hash128 compute_program_identity() {
   ContentHash h;
   h.add_string("sotbench program");
   h.add_string(read_file("/proc/self/exe"));
+  // The program's modules (src/core/modules.hpp) are part of it: loaded first, so that they and
+  // the libraries they bring (libtorch) count whether or not this process has used them yet.
+  modules::load_all();
   // Shared objects (libtorch, TBB, ...): path, size and mtime; hashing their bytes would cost
   // seconds (libtorch is hundreds of MB) and a package upgrade changes all three.
   std::set<std::string> libraries;

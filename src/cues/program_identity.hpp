@@ -7,7 +7,8 @@
 namespace sot::cues {
 
 /// A hash of /proc/self/exe's bytes and of the path, size and mtime_ns of every file-backed shared
-/// object in /proc/self/maps. program_identity() computes it once per process (thread-safe);
+/// object in /proc/self/maps, every module of the program loaded first (src/core/modules.hpp:
+/// the learned trackers' module and libtorch count even in a run without a learned tracker). program_identity() computes it once per process (thread-safe);
 /// compute_program_identity() every call (for the benchmark). InputError when /proc/self/exe
 /// cannot be read.
 Hash128 compute_program_identity();

@@ -7,8 +7,8 @@
 //
 // The key is a 128-bit content hash (cues::ContentHash) of everything the records depend on
 // (src/runner/README.md "Track cache"): the entry format; the running program (the bytes of
-// /proc/self/exe and the path, size and mtime of every shared library it has mapped, so a rebuild
-// or a library upgrade invalidates every entry); the tracker's name, normalised parameters and the
+// /proc/self/exe and the path, size and mtime of every shared library it has mapped, its modules
+// loaded first, so a rebuild or a library upgrade invalidates every entry); the tracker's name, normalised parameters and the
 // bytes of every file they name (TrackerSpec::file_params); the variant's normalised cue
 // configuration (seed included), mask source and resolution; the reference mode; the experiment
 // seed; whether the run reads the scans; the tracklet's token, category and every frame's tokens,

@@ -46,7 +46,8 @@ void BM_Track(benchmark::State& state) {
   const contracts::Frame f = frame(cues, car);
   trackers::learned::LearnedParams params;
   params.points = 256;
-  trackers::learned::LearnedTracker tracker(kind, params);
+  const auto tracker_ptr = trackers::learned::make_learned_tracker(kind, params);
+  trackers::Tracker& tracker = *tracker_ptr;
   contracts::FirstBox first;
   first.category = "Car";
   first.box = car;

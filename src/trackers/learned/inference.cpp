@@ -1,12 +1,30 @@
-// Inference of the learned trackers: the weights cache, the tracker's steps, predict().
+// Inference of the learned trackers (in the module, module_api.hpp): the weights cache, the
+// tracker's steps, predict().
 #include <map>
 #include <mutex>
 
 #include "src/core/error.hpp"
-#include "src/trackers/learned/learned.hpp"
+#include "src/trackers/learned/module_api.hpp"
 #include "src/trackers/learned/nets.hpp"
 
 namespace sot::trackers::learned {
+
+/// One learned tracker. init() keeps the first frame's points; track() crops the previous and the
+/// current frame around the reference box, runs the network, and moves the reference box by the
+/// predicted motion (size fixed). On an empty crop it falls back to the motion prior: the
+/// reference box moved by the last motion the tracker predicted (zero at first). Never NaN: a
+/// non-finite network output also falls back. Inference runs on one torch thread.
+class LearnedTracker : public Tracker {
+ public:
+  LearnedTracker(ModelKind kind, const LearnedParams& params);
+  ~LearnedTracker() override;
+  void init(const contracts::Frame& frame, const contracts::FirstBox& first) override;
+  TrackOutput track(const contracts::Frame& frame, const Box& reference) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// A network and what its weights file says of it (a member of LearnedTracker::Impl, so not in the
 /// anonymous namespace).
@@ -50,7 +68,7 @@ torch::Tensor as_tensor(const std::vector<float>& values, std::vector<std::int64
 
 }  // namespace
 
-void clear_weights_cache() {
+void module_side::clear_weights_cache() {
   const std::lock_guard lock(cache_mutex());
   cache().clear();
 }
@@ -122,7 +140,7 @@ TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& refe
   return out;
 }
 
-Prediction predict(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
+Prediction module_side::predict(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
                    const std::vector<float>& wlh, int batch) {
   if (batch < 1 || wlh.size() != static_cast<std::size_t>(3 * batch) || rows.size() % static_cast<std::size_t>(batch * 2 * kPointChannels) != 0)
     throw std::invalid_argument("predict: rows / wlh sizes do not match the batch");
@@ -140,6 +158,10 @@ Prediction predict(ModelKind kind, const std::string& weights, std::uint64_t see
   if (o.seg_logits.defined()) p.target_probability = copy(torch::softmax(o.seg_logits, 2).select(2, 1));
   if (o.state_logits.defined()) p.moving_probability = copy(torch::softmax(o.state_logits, 1).select(1, 1));
   return p;
+}
+
+std::unique_ptr<Tracker> module_side::make_tracker(ModelKind kind, const LearnedParams& params) {
+  return std::make_unique<LearnedTracker>(kind, params);
 }
 
 }  // namespace sot::trackers::learned

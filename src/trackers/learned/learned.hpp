@@ -1,7 +1,9 @@
 #pragma once
-// The learned trackers p2p-lite and m2track-lite (README.md here): torch networks behind a pimpl,
-// so this header does not include torch. Registered by register_learned_trackers() (builtin.cpp)
-// when the build has libtorch (SOTBENCH_HAVE_TORCH).
+// The learned trackers p2p-lite and m2track-lite (README.md here): their parameters, their
+// registration and the network's raw outputs. No torch here: the networks live in the module
+// libsotbench_learned.so (module_api.hpp), loaded when a learned tracker is first made or a
+// function below first called. Registered by register_learned_trackers() (builtin.cpp) when the
+// build has libtorch (SOTBENCH_HAVE_TORCH).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -10,7 +12,6 @@
 #include "src/core/params.hpp"
 #include "src/trackers/learned/pair_input.hpp"
 #include "src/trackers/registry.hpp"
-#include "src/trackers/tracker.hpp"
 
 namespace sot::trackers::learned {
 
@@ -22,33 +23,14 @@ struct LearnedParams {
 };
 const params::Schema<LearnedParams>& learned_params_schema();
 
-/// One learned tracker. init() keeps the first frame's points; track() crops the previous and the
+/// A learned tracker. init() keeps the first frame's points; track() crops the previous and the
 /// current frame around the reference box, runs the network, and moves the reference box by the
 /// predicted motion (size fixed). On an empty crop it falls back to the motion prior: the
 /// reference box moved by the last motion the tracker predicted (zero at first). Never NaN: a
 /// non-finite network output also falls back. Inference runs on one torch thread.
-class LearnedTracker : public Tracker {
- public:
-  LearnedTracker(ModelKind kind, const LearnedParams& params);
-  ~LearnedTracker() override;
-  void init(const contracts::Frame& frame, const contracts::FirstBox& first) override;
-  TrackOutput track(const contracts::Frame& frame, const Box& reference) override;
+std::unique_ptr<Tracker> make_learned_tracker(ModelKind kind, const LearnedParams& params);
 
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
-class P2PLiteTracker final : public LearnedTracker {
- public:
-  explicit P2PLiteTracker(const LearnedParams& params) : LearnedTracker(ModelKind::p2p_lite, params) {}
-};
-class M2TrackLiteTracker final : public LearnedTracker {
- public:
-  explicit M2TrackLiteTracker(const LearnedParams& params) : LearnedTracker(ModelKind::m2track_lite, params) {}
-};
-
-/// Adds p2p-lite and m2track-lite to `registry`.
+/// Adds p2p-lite and m2track-lite to `registry` (without loading the module).
 void register_learned_trackers(Registry& registry);
 
 /// The raw outputs of a batch of pair rows (pair_input.hpp; `rows` = batch x 2N x 5, `wlh` =

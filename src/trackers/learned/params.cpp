@@ -18,19 +18,34 @@ const params::Schema<LearnedParams>& learned_params_schema() {
   return schema;
 }
 
+namespace {
+
+// A learned tracker's spec: its parameters are read here, the tracker is made in the module.
+void add_learned(Registry& registry, ModelKind kind, std::string summary) {
+  const params::Schema<LearnedParams>& schema = learned_params_schema();
+  TrackerSpec s;
+  s.name = model_name(kind);
+  s.summary = std::move(summary);
+  s.describe = [&schema] { return schema.describe(LearnedParams{}); };
+  s.normalise = [&schema](const nlohmann::json& j, const std::string& file) { return schema.to_json(schema.read(j, file)); };
+  s.make = [&schema, kind](const nlohmann::json& j, const std::string& file) {
+    return make_learned_tracker(kind, schema.read(j, file));
+  };
+  s.file_params = {"weights"};
+  registry.add(std::move(s));
+}
+
+}  // namespace
+
 void register_learned_trackers(Registry& registry) {
-  registry.add<P2PLiteTracker>("p2p-lite",
-                               "learned (libtorch): P2P-style PointNet over both frames' crops regressing the motion; "
-                               "weights file: parameter `weights`; shipped: results/weights/p2p-lite/weights.pt (trained on raw points), "
-                               "results/weights/p2p-lite-cues/weights.pt (with cues)",
-                               learned_params_schema())
-      .file_params = {"weights"};
-  registry.add<M2TrackLiteTracker>("m2track-lite",
-                                   "learned (libtorch): M2Track-style segmentation, motion + state, box refinement; "
-                                   "weights file: parameter `weights`; shipped: results/weights/m2track-lite/weights.pt (trained on raw points), "
-                                   "results/weights/m2track-lite-cues/weights.pt (with cues)",
-                                   learned_params_schema())
-      .file_params = {"weights"};
+  add_learned(registry, ModelKind::p2p_lite,
+              "learned (libtorch): P2P-style PointNet over both frames' crops regressing the motion; "
+              "weights file: parameter `weights`; shipped: results/weights/p2p-lite/weights.pt (trained on raw points), "
+              "results/weights/p2p-lite-cues/weights.pt (with cues)");
+  add_learned(registry, ModelKind::m2track_lite,
+              "learned (libtorch): M2Track-style segmentation, motion + state, box refinement; "
+              "weights file: parameter `weights`; shipped: results/weights/m2track-lite/weights.pt (trained on raw points), "
+              "results/weights/m2track-lite-cues/weights.pt (with cues)");
 }
 
 }  // namespace sot::trackers::learned

@@ -1,0 +1,41 @@
+// The tracker library's side of the learned trackers' module: loading it, and the public functions
+// of learned.hpp and train.hpp, which call into it.
+#include "src/trackers/learned/module_api.hpp"
+
+#include "src/core/error.hpp"
+#include "src/core/modules.hpp"
+
+namespace sot::trackers::learned {
+
+const ModuleApi& module_api() {
+  static const ModuleApi* api = [] {
+    using Entry = const ModuleApi* (*)();
+    const auto entry = reinterpret_cast<Entry>(modules::symbol(kModuleName, kModuleEntry));
+    const ModuleApi* a = entry();
+    if (a == nullptr || a->version != ModuleApi::kVersion) {
+      throw InputError(modules::file(kModuleName), kModuleEntry,
+                       "the module is of another sotbench build (table version " +
+                           std::to_string(a == nullptr ? 0 : a->version) + ", this program's " +
+                           std::to_string(ModuleApi::kVersion) + "): rebuild");
+    }
+    return a;
+  }();
+  return *api;
+}
+
+std::unique_ptr<Tracker> make_learned_tracker(ModelKind kind, const LearnedParams& params) {
+  return module_api().make_tracker(kind, params);
+}
+
+Prediction predict(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
+                   const std::vector<float>& wlh, int batch) {
+  return module_api().predict(kind, weights, seed, rows, wlh, batch);
+}
+
+void clear_weights_cache() { module_api().clear_weights_cache(); }
+
+TrainResult train(const TrainConfig& config, const std::string& config_file, const TrainOptions& options) {
+  return module_api().train(config, config_file, options);
+}
+
+}  // namespace sot::trackers::learned

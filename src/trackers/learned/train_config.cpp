@@ -1,0 +1,57 @@
+// The training config and its reader (no torch: `sotbench train --print-config` and the config
+// checks do not load the module).
+#include "src/trackers/learned/train.hpp"
+
+namespace sot::trackers::learned {
+
+const params::Schema<TrainConfig>& train_config_schema() {
+  using params::Check;
+  using params::Range;
+  static const params::Schema<TrainConfig> schema = [] {
+    params::Schema<TrainData> d;
+    d.required("dataroot", &TrainData::dataroot, "path", "dataset root", Check::non_empty())
+        .field("version", &TrainData::version, "", "version folder", Check::non_empty())
+        .field("split", &TrainData::split, "", "split whose tracklets give the pairs (a key of configs/nuscenes_splits.json, or all)",
+               Check::non_empty())
+        .field("categories", &TrainData::categories, "", "tracking categories; [] = all seven (one class-agnostic model)",
+               Check::one_of({"Car", "Pedestrian", "Truck", "Trailer", "Bus", "Bicycle", "Motorcycle"}))
+        .field("max_pairs", &TrainData::max_pairs, "", "0 = every pair; else a seeded subset of this size", Range::between(0, 100000000))
+        .field("min_target_points", &TrainData::min_target_points, "",
+               "a pair needs the current annotation to hold at least this many LiDAR points", Range::between(0, 1000000));
+    params::Schema<TrainCues> c;
+    c.field("enabled", &TrainCues::enabled, "", "train on raw points + virtual cues")
+        .field("masks", &TrainCues::masks, "", "mask source of the cues", Check::one_of({"files", "oracle"}))
+        .block("config", &TrainCues::config, cues::cue_config_schema());
+    params::Schema<TrainConfig> s;
+    s.field("model", &TrainConfig::model, "", "model to train", Check::one_of({"p2p-lite", "m2track-lite"}))
+        .required("out", &TrainConfig::out, "path",
+                  "output folder: weights.pt, checkpoint.pt, loss.csv, loss.png, config.json", Check::non_empty())
+        .block("data", &TrainConfig::data, d)
+        .block("cues", &TrainConfig::cues, c)
+        .field("points", &TrainConfig::points, "", "points sampled per frame", Range::between(1, 65536))
+        .field("batch", &TrainConfig::batch, "", "pairs per step", Range::between(1, 65536))
+        .field("epochs", &TrainConfig::epochs, "", "passes over the pairs", Range::between(1, 100000))
+        .field("max_steps", &TrainConfig::max_steps, "", "0 = epochs x steps per epoch; else stop after this many steps",
+               Range::between(0, 100000000))
+        .field("lr", &TrainConfig::lr, "", "AdamW learning rate (the paper: 1e-4)", Range::between(1e-9, 1.0))
+        .field("weight_decay", &TrainConfig::weight_decay, "", "AdamW weight decay (the paper: 1e-5)", Range::between(0.0, 1.0))
+        .field("jitter_xy_m", &TrainConfig::jitter_xy_m, "m", "reference offset along the box's x and y, uniform +-", Range::between(0.0, 10.0))
+        .field("jitter_z_m", &TrainConfig::jitter_z_m, "m", "reference offset along z, uniform +-", Range::between(0.0, 10.0))
+        .field("jitter_yaw_deg", &TrainConfig::jitter_yaw_deg, "deg", "reference yaw offset, uniform +-", Range::between(0.0, 180.0))
+        .field("seg_weight", &TrainConfig::seg_weight, "", "m2track-lite: weight of the segmentation loss", Range::between(0.0, 1000.0))
+        .field("state_weight", &TrainConfig::state_weight, "", "m2track-lite: weight of the static / moving loss", Range::between(0.0, 1000.0))
+        .field("moving_threshold_m", &TrainConfig::moving_threshold_m, "m",
+               "the target is moving when its centre moved more than this between the two frames", Range::between(0.0, 100.0))
+        .field("seed", &TrainConfig::seed, "", "initial weights, pair order, jitter and point draws")
+        .field("threads", &TrainConfig::threads, "", "torch threads while training (results identical for a fixed count)",
+               Range::between(1, 1024))
+        .field("checkpoint_every", &TrainConfig::checkpoint_every, "", "steps between checkpoints (one is also written at the end)",
+               Range::between(1, 100000000));
+    return s;
+  }();
+  return schema;
+}
+
+TrainConfig read_train_config(const nlohmann::json& j, const std::string& file) { return train_config_schema().read(j, file); }
+
+}  // namespace sot::trackers::learned
