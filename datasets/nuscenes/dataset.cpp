@@ -62,7 +62,7 @@ std::string Dataset::table_path(std::string_view table) const {
 }
 
 std::string Dataset::path(Index sample_data) const {
-  const std::string& f = tables_.sample_data.at(static_cast<std::size_t>(sample_data)).filename;
+  const std::string f = tables_.sample_data.at(static_cast<std::size_t>(sample_data)).filename.str();
   if (dataroot_.empty()) return f;
   return dataroot_.back() == '/' ? dataroot_ + f : dataroot_ + "/" + f;
 }

@@ -43,7 +43,7 @@ contracts::Frame make_frame(const Dataset& dataset, const TrackletFrame& frame, 
     cam.width = sd.width;
     cam.height = sd.height;
     cam.image_path = dataset.path(sd_index);
-    const std::string mask = masks::mask_path_for(sd.filename);
+    const std::string mask = masks::mask_path_for(sd.filename.str());
     const std::string& root = dataset.dataroot();
     cam.mask_path = root.empty() ? mask : root.back() == '/' ? root + mask : root + "/" + mask;
     out.cameras.push_back(std::move(cam));

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "src/core/compact_string.hpp"
 #include "src/core/token.hpp"
 
 namespace sot::nuscenes {
@@ -65,8 +66,8 @@ struct SampleData {
   Token token;
   Token sample_token, ego_pose_token, calibrated_sensor_token, prev, next;
   std::int64_t timestamp = 0;
-  std::string filename;    ///< relative to dataroot
-  std::string fileformat;  ///< "pcd", "jpg"
+  CompactString filename;    ///< relative to dataroot
+  CompactString fileformat;  ///< "pcd", "jpg"
   int width = 0, height = 0;
   bool is_key_frame = false;
   Index sample_index = kNone, ego_pose_index = kNone, calibrated_sensor_index = kNone, prev_index = kNone,
@@ -100,7 +101,7 @@ struct SampleAnnotation {
   Token token;
   Token sample_token, instance_token, prev, next;
   std::vector<Token> attribute_tokens;
-  std::string visibility_token;  ///< "1".."4", or "" when absent
+  CompactString visibility_token;  ///< "1".."4", or "" when absent
   Vec3 translation{};            ///< global box centre
   Vec3 size{};                   ///< [w, l, h]
   Quat rotation{1, 0, 0, 0};     ///< box -> global

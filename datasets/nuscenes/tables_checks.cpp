@@ -101,7 +101,7 @@ Check mirrored(const std::vector<Record>& r, std::size_t i) {
 }
 
 /// A filename relative to the dataroot that stays inside it.
-Check inside_dataroot(const std::string& filename) {
+Check inside_dataroot(std::string_view filename) {
   if (!filename.empty() && filename.front() == '/')
     return Issue{"filename", quote_for_error(filename) + " is absolute (it must be relative to the dataroot)"};
   std::size_t begin = 0;

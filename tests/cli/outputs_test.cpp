@@ -47,7 +47,7 @@ struct Outputs : ::testing::Test {
     const auto dataset = sot::nuscenes::Dataset::open(root.string(), "v1.0-synth-tiny");
     std::set<std::string> named, present;
     for (const auto& sd : dataset.tables().sample_data)
-      if (sd.filename.find("/LIDAR_TOP/") != std::string::npos) named.insert(sd.filename);
+      if (sd.filename.view().find("/LIDAR_TOP/") != std::string::npos) named.insert(sd.filename.str());
     for (const char* part : {"samples", "sweeps"})
       if (fs::exists(root / part / "LIDAR_TOP"))
         for (const auto& e : fs::directory_iterator(root / part / "LIDAR_TOP"))

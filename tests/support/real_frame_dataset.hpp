@@ -144,7 +144,7 @@ inline void copy_real_frame_files(const std::string& dataroot, const nuscenes::T
   namespace fs = std::filesystem;
   const std::string src = std::string(SOTBENCH_TEST_DATA) + "/real-frame/";
   for (const auto& sd : t.sample_data) {
-    const fs::path dst = fs::path(dataroot) / sd.filename;
+    const fs::path dst = fs::path(dataroot) / sd.filename.str();
     fs::create_directories(dst.parent_path());
     fs::copy_file(src + dst.filename().string(), dst, fs::copy_options::overwrite_existing);
   }

@@ -127,7 +127,7 @@ TEST_F(TinyDataset, MasksAndImagesDecodeToTheSizesWritten) {
   int files = 0, instances = 0;
   for (const auto& sd : t.sample_data) {
     if (sd.fileformat != "jpg") continue;
-    const sot::masks::MaskFile m = sot::masks::read_mask_file(root_ + "/" + sot::masks::mask_path_for(sd.filename));
+    const sot::masks::MaskFile m = sot::masks::read_mask_file(root_ + "/" + sot::masks::mask_path_for(sd.filename.str()));
     EXPECT_EQ(m.sample_data_token, sd.token.str());
     EXPECT_EQ(m.width, sd.width);
     EXPECT_EQ(m.height, sd.height);
