@@ -182,9 +182,11 @@ else
     timed "generate the trainval-meta tables" "sotbench generate --preset trainval-meta --out $meta" \
       "$sotbench" generate --preset trainval-meta --out "$meta"
   fi
-  timed "read + index the tables, val tracklets" \
-    "sotbench tracklets --dataroot $meta --version v1.0-synth-trainval-meta --split val" \
-    "$sotbench" tracklets --dataroot "$meta" --version v1.0-synth-trainval-meta --split val
+  for r in 1 2 3; do  # three runs: the first after other work often pays for the page cache
+    timed "read + index the tables, val tracklets (run $r of 3)" \
+      "sotbench tracklets --dataroot $meta --version v1.0-synth-trainval-meta --split val" \
+      "$sotbench" tracklets --dataroot "$meta" --version v1.0-synth-trainval-meta --split val
+  done
   if python3 -c 'import nuscenes' >/dev/null 2>&1; then
     timed "the nuScenes devkit's load of the same tables" \
       "python3 -c 'from nuscenes.nuscenes import NuScenes; NuScenes(\"v1.0-synth-trainval-meta\", \"$meta\")'" \
