@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "eval/drift.hpp"
 #include "eval/evaluate.hpp"
 
 namespace sot::eval {
@@ -43,6 +44,10 @@ std::vector<std::string> density_bucket_labels(const std::vector<int>& edges) {
   return out;
 }
 
+std::vector<std::string> motion_bucket_labels(double threshold_m) {
+  return {"static (< " + num(threshold_m) + " m)", "moving"};
+}
+
 int density_bucket(int points, const std::vector<int>& edges) {
   if (edges.empty()) return 0;
   if (points < edges[0]) return 0;
@@ -73,6 +78,10 @@ int gt_points_with_cues_bucket(const FrameContext& f, const EvalConfig& c) {
 }
 bool gives_cue_points(const RunSummary& run) { return run.cue_point_frames > 0; }
 
+// The tracklet's motion (eval/drift.hpp): static when every GT centre stays near the first.
+std::vector<std::string> motion_labels(const EvalConfig& c) { return motion_bucket_labels(c.static_threshold_m); }
+int motion_bucket(const FrameContext& f, const EvalConfig&) { return f.static_tracklet ? kStatic : kMoving; }
+
 }  // namespace
 
 const std::vector<Breakdown>& breakdowns() {
@@ -84,6 +93,8 @@ const std::vector<Breakdown>& breakdowns() {
       {"density_cues",
        "By points in the frame's ground-truth box, raw plus virtual cues (frames whose record gives num_points_with_cues)",
        "GT box points with cues", density_labels, gt_points_with_cues_bucket, gives_cue_points, PaperTable::none},
+      {"motion", "By the tracklet's motion (static: every GT centre within the threshold of the first, bird's-eye)",
+       "Motion", motion_labels, motion_bucket, nullptr, PaperTable::none},
   };
   return list;
 }

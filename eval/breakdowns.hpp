@@ -20,6 +20,7 @@ struct FrameContext {
   const GtTracklet& tracklet;
   const GtFrame& gt;
   const contracts::TrackRecord* record;  ///< nullptr for a first frame without a record or a missing frame
+  bool static_tracklet;                  ///< is_static_tracklet(tracklet, config.static_threshold_m)
 };
 
 /// Which of the paper's tables a breakdown is compared with under `--reference paper`.
@@ -39,7 +40,8 @@ struct Breakdown {
 };
 
 /// The breakdowns in report order: initial range (paper Table IV), GT-box point density (paper
-/// Fig. 1 bins), GT-box points with virtual cues (runs whose records give num_points_with_cues).
+/// Fig. 1 bins), GT-box points with virtual cues (runs whose records give num_points_with_cues),
+/// the tracklet's motion (static / moving, eval/drift.hpp).
 const std::vector<Breakdown>& breakdowns();
 
 /// Bucket labels and rules, exposed for tests and reports.
@@ -47,5 +49,6 @@ std::vector<std::string> range_bucket_labels(const std::vector<double>& edges);
 int range_bucket(double range, const std::vector<double>& edges);
 std::vector<std::string> density_bucket_labels(const std::vector<int>& edges);
 int density_bucket(int points, const std::vector<int>& edges);
+std::vector<std::string> motion_bucket_labels(double threshold_m);
 
 }  // namespace sot::eval

@@ -212,6 +212,8 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
     }
   };
   check_edges(config.range_edges, "range edges");
+  if (!std::isfinite(config.static_threshold_m) || config.static_threshold_m <= 0)
+    throw InputError("", "static threshold", "must be a finite number > 0 [m]");
   check_edges(config.density_edges, "density edges");
 
   const GroundTruth& g = gt.gt();
@@ -258,6 +260,27 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
   for (const auto& run : runs) res.runs.push_back(run.summary);
   const int nr = static_cast<int>(runs.size());
 
+  // Each tracklet's motion (eval/drift.hpp): the motion breakdown and the drift diagnostics.
+  std::vector<char> tracklet_static(g.tracklets.size());
+  for (std::size_t i = 0; i < g.tracklets.size(); ++i)
+    tracklet_static[i] = is_static_tracklet(g.tracklets[i], config.static_threshold_m) ? 1 : 0;
+  // Drift diagnostics (eval/drift.hpp): every run, tracklets split by their GT motion.
+  {
+    res.drift.threshold_m = config.static_threshold_m;
+    for (std::size_t i = 0; i < g.tracklets.size(); ++i) {
+      res.drift.tracklets[tracklet_static[i] ? kStatic : kMoving] += 1;
+      res.drift.max_frame = std::max(res.drift.max_frame, static_cast<int>(g.tracklets[i].frames.size()) - 1);
+    }
+    res.drift.runs.resize(runs.size());
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t r) {
+        res.drift.runs[r] = drift_of_run(gt, runs[r].slot, runs[r].summary.covered, tracklet_static, config.error_mode);
+        res.drift.runs[r].run = static_cast<int>(r);
+      });
+    });
+  }
+
+
   // Main table (paper Table I): rows = runs, columns = categories.
   {
     ResultTable t{"main", "Success / Precision by category", "", {}, TableKind::main, nullptr, ""};
@@ -282,7 +305,9 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
     mark_floor_rows(t, res.runs);
     accumulate(t, gt, levels, [&](int r, std::size_t f) {
       if (run_row[r] < 0) return -1;
-      const int k = b.bucket({g.tracklets[gt.tracklet_of(f)], gt.frame(f), runs[r].slot[f]}, config);
+      const int k = b.bucket({g.tracklets[gt.tracklet_of(f)], gt.frame(f), runs[r].slot[f],
+                              tracklet_static[static_cast<std::size_t>(gt.tracklet_of(f))] != 0},
+                             config);
       return k < 0 ? -1 : run_row[r] + k;
     });
     res.tables.push_back(std::move(t));

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eval/breakdowns.hpp"
+#include "eval/drift.hpp"
 #include "eval/ground_truth.hpp"
 #include "eval/ope_metrics.hpp"
 #include "eval/overlap.hpp"
@@ -31,6 +32,9 @@ struct EvalConfig {
   /// Point-density buckets of the frame's GT box [points]: < e1, e1..e2 (both inclusive),
   /// then (e2, e3], ..., > ek. Paper Fig. 1: {50, 300} -> < 50, 50-300, > 300.
   std::vector<int> density_edges{50, 300};
+  /// A tracklet is static when every GT centre stays within this of its first (bird's-eye) [m]:
+  /// the motion breakdown and the drift diagnostics (eval/drift.hpp).
+  double static_threshold_m = 0.5;
   /// Experiment variables to break down by; empty = every variable present in the predictions.
   std::vector<std::string> var_breakdowns;
   /// Count a missing frame as overlap 0 / error infinity instead of failing.
@@ -99,6 +103,7 @@ struct EvalResult {
   std::vector<std::string> tracklet_scene;   ///< per tracklet row: scene name
   std::vector<double> tracklet_range;        ///< per tracklet row: initial range [m]
   std::vector<std::string> notes;       ///< things the report must say (missing frames, ...)
+  DriftReport drift;                    ///< error by frame index, static / moving (eval/drift.hpp)
 };
 
 /// Scores the predictions against the ground truth. Throws InputError naming the file and line

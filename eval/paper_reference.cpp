@@ -14,10 +14,10 @@
 namespace sot::eval {
 namespace {
 
-using params::Value;
+using ParamValue = params::Value;  // not "Value": report_model.hpp has one (unity builds share a namespace)
 
 // A row's results: category (or "Mean") -> null or {success, precision} in 0..100.
-std::map<std::string, std::optional<PaperScore>> read_results(const Value& v) {
+std::map<std::string, std::optional<PaperScore>> read_results(const ParamValue& v) {
   std::vector<std::string> known = nuscenes::taxonomy().tracking_categories;
   known.push_back("Mean");
   v.allow_only(known);
@@ -36,15 +36,15 @@ std::map<std::string, std::optional<PaperScore>> read_results(const Value& v) {
 }
 
 // The rows of one table; `label` is the key naming a row ("tracker", or the experiment variable).
-std::vector<PaperRow> read_rows(const Value& table, const std::string& label, const std::vector<std::string>& extra_keys) {
+std::vector<PaperRow> read_rows(const ParamValue& table, const std::string& label, const std::vector<std::string>& extra_keys) {
   table.allow_only({"rows", "frames", "note"});
   std::vector<std::string> keys = {label, "results"};
   keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
   std::vector<PaperRow> rows;
-  for (const Value& row : table.at("rows").elements()) {
+  for (const ParamValue& row : table.at("rows").elements()) {
     row.allow_only(keys);
     PaperRow r;
-    const Value name = row.at(label);
+    const ParamValue name = row.at(label);
     if (label == "tracker") r.tracker = name.as<std::string>(params::Check::non_empty());
     else r.range = name.json().is_string() ? name.as<std::string>() : std::to_string(name.as<long>());
     for (const auto& key : extra_keys) {
@@ -63,9 +63,9 @@ std::vector<PaperRow> read_rows(const Value& table, const std::string& label, co
 
 PaperTables parse_paper_tables(std::string_view json, const std::string& file) {
   const nlohmann::json j = params::parse(json, file);
-  const Value root(j, file);
+  const ParamValue root(j, file);
   PaperTables t;
-  const Value t1 = root.at("table1_main");
+  const ParamValue t1 = root.at("table1_main");
   for (const auto& [cat, n] : t1.at("frames").members()) t.table1_frames[cat] = n.as<long>(params::Range::at_least(0));
   t.table1 = read_rows(t1, "tracker", {"venue", "modality"});
   t.table2 = read_rows(root.at("table2_sampling_strategy"), "strategy", {});

@@ -52,13 +52,27 @@ struct CurveSeries {
 /// Encodes the plot as PNG bytes.
 std::string render_curve_png(const std::string& title, bool precision, const std::vector<CurveSeries>& series);
 
+/// PNG of lines y(x): one line per series (the drift curves).
+struct XySeries {
+  std::string label;
+  std::vector<double> x, y;
+};
+std::string render_xy_png(const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                          const std::vector<XySeries>& series);
+
+/// The drift diagnostics (eval/drift.hpp): the Markdown section of report.md, drift.csv (every
+/// run, motion and frame index), and the median centre error by frame index of `motion` as curves.
+std::string render_drift_markdown(const EvalResult& result);
+std::string render_drift_csv(const EvalResult& result);
+std::vector<XySeries> drift_curves(const EvalResult& result, int motion);
+
 /// True for the names write_reports writes (report.md, ..., success_*.png, precision_*.png).
 bool is_report_file(const std::string& name);
 /// The report folder may be new, empty or hold only report files (it is then replaced whole).
 ReplacePolicy report_folder_policy();
 
 /// Writes every report file and returns their paths: report.md, tables.tex, results.csv,
-/// tracklets.csv, results.json, success_*.png, precision_*.png. They are written into a staging
+/// tracklets.csv, drift.csv, results.json, success_*.png, precision_*.png, drift_*.png. They are written into a staging
 /// sibling of out_dir that then replaces out_dir whole (src/core/staged_folder.hpp), so out_dir
 /// shows exactly one run. Throws InputError when out_dir holds other files or cannot be written.
 std::vector<std::string> write_reports(const EvalResult& result, const std::string& out_dir, const ReportOptions& options);

@@ -219,6 +219,7 @@ std::string render_json(const EvalResult& r, const ReportOptions& options) {
     }
     j["tracklets"] = tracklets;
   }
+  j["drift"] = drift_json(r);
   j["notes"] = r.notes;
   return dump_report_json(j);
 }

@@ -11,10 +11,10 @@
 namespace sot::eval {
 
 bool is_report_file(const std::string& name) {
-  for (const char* fixed : {"report.md", "tables.tex", "results.csv", "tracklets.csv", "results.json"})
+  for (const char* fixed : {"report.md", "tables.tex", "results.csv", "tracklets.csv", "drift.csv", "results.json"})
     if (name == fixed) return true;
   const bool png = name.size() > 4 && name.compare(name.size() - 4, 4, ".png") == 0;
-  return png && (name.rfind("success_", 0) == 0 || name.rfind("precision_", 0) == 0);
+  return png && (name.rfind("success_", 0) == 0 || name.rfind("precision_", 0) == 0 || name.rfind("drift_", 0) == 0);
 }
 
 ReplacePolicy report_folder_policy() {
@@ -34,6 +34,7 @@ std::vector<std::string> write_reports(const EvalResult& result, const std::stri
   put("tables.tex", render_latex(result, options));
   put("results.csv", render_csv(result, options));
   put("tracklets.csv", render_tracklets_csv(result, options));
+  put("drift.csv", render_drift_csv(result));
   put("results.json", render_json(result, options));
   if (!options.plots) {
     staged.commit();
@@ -69,6 +70,13 @@ std::vector<std::string> write_reports(const EvalResult& result, const std::stri
     pngs[2 * k + 1] = render_curve_png("Precision" + suffix, true, precision);
   });
   for (std::size_t i = 0; i < names.size(); ++i) put(names[i], pngs[i]);
+  for (const int m : {kStatic, kMoving}) {
+    const std::string motion = motion_name(m);
+    put("drift_" + motion + ".png",
+        render_xy_png("Median centre error by frame index - " + motion + " tracklets [" +
+                          report::thousands(result.drift.tracklets[m]) + "]",
+                      "Frame index in the tracklet", "Median centre error [m]", drift_curves(result, m)));
+  }
   staged.commit();
   return written;
 }

@@ -8,6 +8,8 @@
 #include "eval/evaluate.hpp"
 #include "eval/report.hpp"
 
+#include <nlohmann/json.hpp>
+
 namespace sot::eval::report {
 
 enum class RowKind { ours, paper, diff };
@@ -40,6 +42,9 @@ struct DisplayTable {
 };
 
 std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOptions& options);
+
+/// The "drift" object of results.json (report_drift.cpp).
+nlohmann::ordered_json drift_json(const EvalResult& result);
 
 /// "64,159"
 std::string thousands(long n);

@@ -156,6 +156,7 @@ std::string render_markdown(const EvalResult& r, const ReportOptions& options) {
   o << "\nBold: best, underlined: second best (per column, among our rows" << " of the same bucket)";
   if (r.config.floors) o << "; rows in italics are the floor rows (from the ground truth, never marked)";
   o << ".\n";
+  o << render_drift_markdown(r);
   return o.str();
 }
 

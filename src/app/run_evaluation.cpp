@@ -82,6 +82,7 @@ void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentCon
   eval::EvalConfig ec;
   ec.range_edges = config.breakdowns.range_edges;
   ec.density_edges = config.breakdowns.density_edges;
+  ec.static_threshold_m = config.breakdowns.static_threshold_m;
   ec.var_breakdowns = config.breakdowns.variables;
   // A failed tracklet x run has no records: its frames count as overlap 0 / error infinity.
   ec.allow_missing = !files.failures.empty();

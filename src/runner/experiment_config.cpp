@@ -45,6 +45,10 @@ const params::Schema<Breakdowns>& breakdowns_schema() {
     b.field("range_edges", &Breakdowns::range_edges, "m", "initial-range bucket edges (increasing)", Range::between(0, 1e6))
         .field("density_edges", &Breakdowns::density_edges, "points", "GT-box point bucket edges (increasing)", Range::between(0, 1e8))
         .field("variables", &Breakdowns::variables, "", "experiment variables to break down by (empty: every one)")
+        .field("static_threshold_m", &Breakdowns::static_threshold_m, "m",
+               "a tracklet is static when every GT centre stays this close to its first (bird's-eye): the motion "
+               "breakdown and the drift diagnostics",
+               Range::between(1e-6, 1e6))
         .rule([](const Breakdowns& d, const Value& v) {
           for (std::size_t i = 1; i < d.range_edges.size(); ++i)
             if (!(d.range_edges[i] > d.range_edges[i - 1])) v.fail_at("range_edges", "edges must increase");

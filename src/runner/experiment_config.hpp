@@ -43,6 +43,7 @@ struct Breakdowns {
   std::vector<double> range_edges{30.0};     ///< [m] initial-range bucket edges
   std::vector<int> density_edges{50, 300};   ///< [points] GT-box density bucket edges
   std::vector<std::string> variables;        ///< experiment variables to break down by (empty: all)
+  double static_threshold_m = 0.5;           ///< [m] static tracklet: every GT centre this close to the first
 };
 
 /// How the app reports the run (the `report` block): the engine's settings, carried as plain values

@@ -23,6 +23,11 @@ const AddCases kOptions({
     {"RangeEdgesNegative", "", {}, kEval + " --range-edges -5,10", 2, "--range-edges edge 1: negative"},
     {"DensityEdgesNegative", "", {}, kEval + " --density-edges -5,10", 2, "--density-edges edge 1: negative"},
     {"DensityEdgesUnsorted", "", {}, kEval + " --density-edges 300,50", 2, "--density-edges edge 2"},
+    // The static threshold of the motion breakdown and the drift diagnostics.
+    {"StaticThresholdZero", "", {}, kEval + " --static-threshold 0", 2, "--static-threshold: Value 0 not in range"},
+    {"StaticThresholdNan", "", {}, kEval + " --static-threshold nan", 2, "--static-threshold"},
+    {"StaticThresholdHuge", "", {}, kEval + " --static-threshold 1e300", 2, "--static-threshold"},
+    {"StaticThresholdNotANumber", "", {}, kEval + " --static-threshold half", 2, "--static-threshold"},
     // Seeds outside 0..2^64-1 are rejected instead of wrapping.
     {"SeedNegative", "", {}, "generate --preset tiny --out {dir}/g --seed -1", 2, "\"-1\" is not an integer from 0 to"},
     {"SeedTooLarge", "", {}, "generate --preset tiny --out {dir}/g --seed 18446744073709551616", 2,

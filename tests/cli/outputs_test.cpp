@@ -69,7 +69,7 @@ TEST_F(Outputs, EvalRerunWithoutPlotsLeavesNoEarlierFile) {
   EXPECT_TRUE(names(dir / "out").count("success_Mean.png"));
   const auto r = sot::testing::run_command(eval + " --no-plots");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(names(dir / "out"), (std::set<std::string>{"report.md", "results.csv", "results.json", "tables.tex", "tracklets.csv"}));
+  EXPECT_EQ(names(dir / "out"), (std::set<std::string>{"drift.csv", "report.md", "results.csv", "results.json", "tables.tex", "tracklets.csv"}));
   EXPECT_TRUE(leftovers().empty());
 }
 

@@ -119,7 +119,7 @@ TEST(Evaluate, BreakdownsSumToTheMainTable) {
     }
   }
   // The bucketed tables are the entries of breakdowns(), in list order, after the main table.
-  ASSERT_EQ(breakdowns().size(), 3u);
+  ASSERT_EQ(breakdowns().size(), 4u);
   for (std::size_t k = 0; k < breakdowns().size(); ++k) {
     const ResultTable& t = r.tables.at(1 + k);
     EXPECT_EQ(t.kind, TableKind::breakdown);
@@ -159,11 +159,11 @@ TEST(Evaluate, BreakdownsSwitchOffByConfigAndRunsWithoutCueCounts) {
   const EvalResult r = evaluate(index, {predictions_from(gt, "a", 0.1), no_cues}, config);
   std::vector<std::string> ids;
   for (const auto& t : r.tables) ids.push_back(t.id);
-  EXPECT_EQ(ids, (std::vector<std::string>{"main", "density", "density_cues"}));
+  EXPECT_EQ(ids, (std::vector<std::string>{"main", "density", "density_cues", "motion"}));
   // Only run "a" gives cue counts: the with-cues table has its rows only.
   for (const auto& row : table(r, "density_cues").rows) EXPECT_EQ(row.run, 0);
   const EvalResult none = evaluate(index, {no_cues}, config);
-  EXPECT_EQ(none.tables.size(), 2u);  // main, density: no run gives cue counts
+  EXPECT_EQ(none.tables.size(), 3u);  // main, density, motion: no run gives cue counts
 }
 
 TEST(Evaluate, BucketRules) {

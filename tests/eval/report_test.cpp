@@ -148,7 +148,8 @@ TEST_F(Reports, WritesEveryFileAndPngPlots) {
   if (std::getenv("SOTBENCH_KEEP_REPORT")) scratch.keep();
   const std::string dir = scratch / "out";
   const auto files = write_reports(result, dir, options);
-  EXPECT_EQ(files.size(), 5u + 2u * 3u);  // 5 text files + success/precision for Mean, Car, Pedestrian
+  // 6 text files + success/precision for Mean, Car, Pedestrian + the two drift curves
+  EXPECT_EQ(files.size(), 6u + 2u * 3u + 2u);
   const std::string png = sot::read_file(dir + "/success_Mean.png");
   ASSERT_GT(png.size(), 24u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
