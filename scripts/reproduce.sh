@@ -46,7 +46,7 @@ experiment config configs/experiments/paper/*.json and prints each main table be
                         configs); without it every experiment runs afresh
   -h, --help            this text
 
-Outputs: results/<preset>/<name>/{report.md,tables.tex,results.csv,results.json,tracklets.csv.gz,*.png} per
+Outputs: results/<preset>/<name>/{report.md,tables.tex,results.csv,drift.csv,results.json,tracklets.csv.gz,*.png} per
 experiment, results/<preset>/fig1.{png,json,md}, table1-tracklets.png (with table1),
 fingerprint.json, generation_report.json, associations.json, claims.md (scripts/claims.py); run folders (predictions) under runs/<preset>/.
 EOF
@@ -328,7 +328,7 @@ for i in "${!configs[@]}"; do
   staging=$out/$name.partial-$$
   rm -rf "$staging"
   mkdir -p "$staging"
-  for f in "$folder"/report/report.md "$folder"/report/tables.tex "$folder"/report/results.csv "$folder"/report/results.json "$folder"/report/*.png; do
+  for f in "$folder"/report/report.md "$folder"/report/tables.tex "$folder"/report/results.csv "$folder"/report/drift.csv "$folder"/report/results.json "$folder"/report/*.png; do
     if [ -f "$f" ]; then cp "$f" "$staging/"; fi
   done
   # The per-tracklet scores (scripts/claims.py's standard errors), gzipped: grouped by tracklet, they
