@@ -298,6 +298,31 @@ TEST_F(P2PStyleTiny, FiniteDeterministicAndBeatsStandingStillOnCar) {
   }
 }
 
+// cue_share: 0 gives exactly the boxes of frames without cues, 1 those of every cue (the default),
+// a share between them other boxes, the same on every run.
+TEST_F(P2PStyleTiny, CueShareSelectsTheCuesUsed) {
+  const auto same = [](const Scores& a, const Scores& b) {
+    if (a.boxes.size() != b.boxes.size()) return false;
+    for (std::size_t i = 0; i < a.boxes.size(); ++i)
+      for (std::size_t k = 0; k < a.boxes[i].size(); ++k)
+        if (a.boxes[i][k].center != b.boxes[i][k].center) return false;
+    return true;
+  };
+  P2PStyleParams none, half, all;
+  none.cue_share = 0.0;
+  half.cue_share = 0.5;
+  all.cue_share = 1.0;
+  const Scores raw = run_and_score(*dataset_, *cars_, P2PStyleParams{}, false);
+  const Scores with_all = run_and_score(*dataset_, *cars_, P2PStyleParams{}, true);
+  EXPECT_TRUE(same(run_and_score(*dataset_, *cars_, none, true), raw));
+  EXPECT_TRUE(same(run_and_score(*dataset_, *cars_, all, true), with_all));
+  ASSERT_FALSE(same(raw, with_all));  // the cues change this data's boxes at all
+  const Scores a = run_and_score(*dataset_, *cars_, half, true), b = run_and_score(*dataset_, *cars_, half, true);
+  EXPECT_TRUE(same(a, b));
+  EXPECT_FALSE(same(a, with_all));
+  EXPECT_FALSE(same(a, raw));
+}
+
 TEST_F(P2PStyleTiny, EmptyCropsGiveFiniteBoxes) {
   // A search region far smaller than any step of a moving car empties the crops on many frames.
   P2PStyleParams params;

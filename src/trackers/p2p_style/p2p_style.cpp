@@ -134,6 +134,10 @@ const params::Schema<P2PStyleParams>& p2p_style_params_schema() {
                Range::between(0, 1))
         .field("reuse_template", &P2PStyleParams::reuse_template, "",
                "when the previous frame's template has too few points, correlate the last one that had enough")
+        .field("cue_share", &P2PStyleParams::cue_share, "",
+               "share of the frame's virtual cue points the tracker uses, evenly strided in their order (1: every cue "
+               "counts like a LiDAR point; 0: cues ignored, the boxes of a run without cues)",
+               Range::between(0, 1))
         .block("search_region", &P2PStyleParams::search_region, regions)
         .rule([](const P2PStyleParams& p, const params::Value& v) {
           if (p.yaw_steps % 2 == 0) v.fail_at("yaw_steps", "must be odd, so that 0 is one of the angles");
@@ -180,10 +184,30 @@ void P2PStyleTracker::init(const contracts::Frame& frame, const contracts::First
                                      first.box.width() / 2 + params_.template_margin_m);
 }
 
+const Eigen::Matrix3Xd& P2PStyleTracker::used_points(const contracts::Frame& frame) {
+  // The contract orders a frame's raw points first, then its cues (contracts::Frame::points).
+  const auto all = static_cast<Eigen::Index>(frame.points.size());
+  const auto cues = static_cast<Eigen::Index>(frame.num_cues());
+  if (cues == 0 || params_.cue_share >= 1.0) return frame.points.xyz;
+  const Eigen::Index raw = all - cues;
+  // Cue j is kept when floor((j + 1) s) > floor(j s): floor(cues x s) of them, evenly spread.
+  const double s = params_.cue_share;
+  Eigen::Index kept = 0;
+  for (Eigen::Index j = 0; j < cues; ++j)
+    kept += std::floor(static_cast<double>(j + 1) * s) > std::floor(static_cast<double>(j) * s);
+  used_points_.resize(3, raw + kept);
+  used_points_.leftCols(raw) = frame.points.xyz.leftCols(raw);
+  Eigen::Index k = raw;
+  for (Eigen::Index j = 0; j < cues; ++j)
+    if (std::floor(static_cast<double>(j + 1) * s) > std::floor(static_cast<double>(j) * s))
+      used_points_.col(k++) = frame.points.xyz.col(raw + j);
+  return used_points_;
+}
+
 void P2PStyleTracker::keep_points(const contracts::Frame& frame, const Box& box) {
   // The next call's template is the part of this crop inside its reference box (this box, or the
   // ground truth in previous-GT mode): the search region around this box holds it.
-  const Eigen::Matrix3Xf local = crop_in_box_frame(box, frame.points.xyz, half_of(region_));
+  const Eigen::Matrix3Xf local = crop_in_box_frame(box, used_points(frame), half_of(region_));
   previous_points_ = (box.pose() * local.cast<double>());
 }
 
@@ -202,7 +226,7 @@ TrackOutput P2PStyleTracker::track(const contracts::Frame& frame, const Box& ref
   const Eigen::Vector2d centre = params_.search_at_prior ? Eigen::Vector2d(prior_local.head<2>()) : Eigen::Vector2d::Zero();
   Box search_box = reference;
   search_box.center = reference.center + R * Eigen::Vector3d(centre.x(), centre.y(), 0.0);
-  const Eigen::Matrix3Xf search = crop_in_box_frame(search_box, frame.points.xyz, half, z_floor);
+  const Eigen::Matrix3Xf search = crop_in_box_frame(search_box, used_points(frame), half, z_floor);
   const Eigen::Matrix3Xf previous = crop_in_box_frame(reference, previous_points_, half, z_floor);
   // 2. The template: the previous frame's points inside the (enlarged) reference box.
   const double tx = reference.length() / 2 + params_.template_margin_m, ty = reference.width() / 2 + params_.template_margin_m;

@@ -65,6 +65,7 @@ struct P2PStyleParams {
   bool z_from_points = false;        ///< false: z kept from the reference box
   double first_template_weight = 0.5;  ///< share of the first frame's template in the score (0: previous frame only, as P2P)
   bool reuse_template = true;        ///< a template with too few points: use the last one that had enough
+  double cue_share = 1.0;            ///< share of the frame's virtual cue points used, evenly strided (1: all, as LiDAR points; 0: none)
   P2PStyleRegions search_region;
 };
 
@@ -83,6 +84,9 @@ class P2PStyleTracker : public Tracker {
   P2PStyleParams params_;
   P2PStyleRegion region_;
   p2p::BevMatchConfig match_;
+  /// The frame's points with cue_share of its cues (the frame's own points when that is all of them).
+  const Eigen::Matrix3Xd& used_points(const contracts::Frame& frame);
+  Eigen::Matrix3Xd used_points_;      ///< used_points()'s copy when cues are left out
   Eigen::Matrix3Xd previous_points_;  ///< frame t-1's points around its box, global frame
   Eigen::Matrix3Xf first_template_;   ///< frame 0's points inside the first box (ground dropped), its frame
   Eigen::Matrix3Xf last_template_;    ///< the last template with min_points, in its reference box's frame
