@@ -75,19 +75,36 @@ std::vector<TrainingPair> make_pairs(const nuscenes::TrackletSet& set, const Tra
   return pairs;
 }
 
-/// Keeps the points within `radius` of `center` (the reference box can move by the jitter only).
-Eigen::Matrix3Xd near(const Eigen::Matrix3Xd& xyz, const Eigen::Vector3d& center, double radius) {
+/// Keeps, in their order, the points that the search region of any jittered reference box can
+/// hold: in the previous GT box's frame (the reference is that box moved by the jitter, make_batch)
+/// the region's half extents grown by the jitter, xy also by the yaw jitter's turn of the other
+/// axis, plus 1 cm. So each batch crops exactly the points it would crop from the whole scan, and
+/// a pair keeps a few hundred points instead of every point of a sphere around it.
+Eigen::Matrix3Xd keep_for_jitter(const Eigen::Matrix3Xd& xyz, const Box& previous, const SearchRegion& region,
+                                 const TrainConfig& c) {
+  const Eigen::Vector3d half = region.hi.cwiseAbs().cwiseMax(region.lo.cwiseAbs());
+  const double yaw = c.jitter_yaw_deg * std::numbers::pi / 180.0;
+  const double turn = yaw >= std::numbers::pi / 2 ? 1.0 : std::sin(yaw);
+  constexpr double kSlack = 0.01;  // [m] rounding of the batches' own transform
+  const Eigen::Vector3d bound(half.x() + turn * half.y() + c.jitter_xy_m + kSlack,
+                              half.y() + turn * half.x() + c.jitter_xy_m + kSlack,
+                              half.z() + c.jitter_z_m + kSlack);
+  const double reach2 = bound.head<2>().squaredNorm() + bound.z() * bound.z();
+  const Eigen::Matrix3d rt = previous.orientation.toRotationMatrix().transpose();
   Eigen::Matrix3Xd out(3, xyz.cols());
   Eigen::Index k = 0;
-  const double r2 = radius * radius;
-  for (Eigen::Index i = 0; i < xyz.cols(); ++i)
-    if ((xyz.col(i) - center).squaredNorm() < r2) out.col(k++) = xyz.col(i);
+  for (Eigen::Index i = 0; i < xyz.cols(); ++i) {
+    const Eigen::Vector3d d = xyz.col(i) - previous.center;
+    if (d.squaredNorm() > reach2) continue;  // cheap rejection of most of the scan
+    const Eigen::Vector3d local = rt * d;
+    if ((local.cwiseAbs().array() <= bound.array()).all()) out.col(k++) = xyz.col(i);
+  }
   out.conservativeResize(3, k);
   return out;
 }
 
 /// Loads each needed keyframe once (with its cues when enabled) and keeps, per pair, the points
-/// near the previous box in both frames.
+/// of both frames that a jittered reference box's search region can hold (keep_for_jitter).
 void load_points(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, std::vector<TrainingPair>& pairs,
                  const TrainConfig& c, ModelKind kind, const TrainOptions& options) {
   std::map<nuscenes::Index, std::vector<std::pair<std::size_t, bool>>> users;  // sample -> (pair, is current)
@@ -99,7 +116,6 @@ void load_points(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& 
   for (const nuscenes::Tracklet& t : set.tracklets)
     if (std::find(scenes.begin(), scenes.end(), t.scene_name) == scenes.end()) scenes.push_back(t.scene_name);
   const cues::MaskSource source = cues::MaskSource::parse(c.cues.masks, "cues.masks");
-  const double jitter = std::hypot(c.jitter_xy_m * std::numbers::sqrt2, c.jitter_z_m);
   long done = 0;
   for (const cues::CueKeyframe& k : cues::cue_keyframes(dataset, scenes)) {
     const auto it = users.find(k.frame.sample);
@@ -108,9 +124,8 @@ void load_points(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& 
     if (c.cues.enabled) cues::append_cues(f, cues::generate_cues(f, cues::load_masks(f, source, cues::oracle_boxes(k)), c.cues.config));
     for (const auto& [index, is_current] : it->second) {
       TrainingPair& p = pairs[index];
-      const SearchRegion region = search_region(kind, p.category, p.wlh);
-      const double radius = region.hi.cwiseAbs().cwiseMax(region.lo.cwiseAbs()).norm() + jitter + 0.5;
-      (is_current ? p.cur_points : p.prev_points) = near(f.points.xyz, p.prev_gt.center, radius);
+      (is_current ? p.cur_points : p.prev_points) =
+          keep_for_jitter(f.points.xyz, p.prev_gt, search_region(kind, p.category, p.wlh), c);
     }
     ++done;
     if (options.progress) options.progress({"loading", done, static_cast<long>(users.size()), 0, 0, 0});
