@@ -39,7 +39,7 @@ struct M2TrackParams {
   // Static / moving state.
   double static_motion_m = 0.1;      ///< a fitted motion shorter than this (and |dyaw| < static_yaw_deg) is static [m]
   double static_yaw_deg = 1.0;       ///< [deg]
-  double static_cost_margin = 0.02;  ///< static also when no motion fits within this of the fitted one (mean cost, 0..1)
+  double static_cost_margin = 0.15;  ///< static also when no motion fits within this of the fitted one (mean cost, 0..1)
   int min_moving_inliers = 15;       ///< a moving decision needs this many matched target points
   // Refinement of the moved box from the segmented frame-t points.
   bool refine = true;
