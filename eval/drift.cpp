@@ -55,9 +55,8 @@ struct Errors {
 }  // namespace
 
 DriftRun drift_of_run(const GroundTruthIndex& gt, const std::vector<const contracts::TrackRecord*>& slot,
-                      const std::vector<bool>& covered, const std::vector<char>& tracklet_static, ErrorMode mode) {
-  int max_frame = 0;
-  for (const GtTracklet& t : gt.gt().tracklets) max_frame = std::max(max_frame, static_cast<int>(t.frames.size()) - 1);
+                      const std::vector<bool>& covered, const std::vector<char>& tracklet_static, int max_frame,
+                      ErrorMode mode) {
   std::vector<Errors> by_frame[2];
   by_frame[0].resize(static_cast<std::size_t>(max_frame) + 1);
   by_frame[1].resize(static_cast<std::size_t>(max_frame) + 1);

@@ -45,9 +45,11 @@ struct DriftReport {
 };
 
 /// The drift of one run from its records (`slot`: the record of every flat GT frame, nullptr =
-/// none: first frames and missing frames are left out) over the frames of covered categories.
+/// none: first frames and missing frames are left out) over the frames of covered categories;
+/// `max_frame` is the largest frame index of any tracklet (DriftReport::max_frame).
 DriftRun drift_of_run(const GroundTruthIndex& gt, const std::vector<const contracts::TrackRecord*>& slot,
-                      const std::vector<bool>& covered, const std::vector<char>& tracklet_static, ErrorMode mode);
+                      const std::vector<bool>& covered, const std::vector<char>& tracklet_static, int max_frame,
+                      ErrorMode mode);
 
 /// Frame indices shown in the report's table (every index is in the JSON and the CSV).
 std::vector<int> drift_table_frames(int max_frame);

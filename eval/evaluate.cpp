@@ -260,26 +260,23 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
   for (const auto& run : runs) res.runs.push_back(run.summary);
   const int nr = static_cast<int>(runs.size());
 
-  // Each tracklet's motion (eval/drift.hpp): the motion breakdown and the drift diagnostics.
+  // Each tracklet's motion (eval/drift.hpp), for the motion breakdown and the drift diagnostics
+  // of every run.
   std::vector<char> tracklet_static(g.tracklets.size());
-  for (std::size_t i = 0; i < g.tracklets.size(); ++i)
+  res.drift.threshold_m = config.static_threshold_m;
+  for (std::size_t i = 0; i < g.tracklets.size(); ++i) {
     tracklet_static[i] = is_static_tracklet(g.tracklets[i], config.static_threshold_m) ? 1 : 0;
-  // Drift diagnostics (eval/drift.hpp): every run, tracklets split by their GT motion.
-  {
-    res.drift.threshold_m = config.static_threshold_m;
-    for (std::size_t i = 0; i < g.tracklets.size(); ++i) {
-      res.drift.tracklets[tracklet_static[i] ? kStatic : kMoving] += 1;
-      res.drift.max_frame = std::max(res.drift.max_frame, static_cast<int>(g.tracklets[i].frames.size()) - 1);
-    }
-    res.drift.runs.resize(runs.size());
-    arena.execute([&] {
-      tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t r) {
-        res.drift.runs[r] = drift_of_run(gt, runs[r].slot, runs[r].summary.covered, tracklet_static, config.error_mode);
-        res.drift.runs[r].run = static_cast<int>(r);
-      });
-    });
+    res.drift.tracklets[tracklet_static[i] ? kStatic : kMoving] += 1;
+    res.drift.max_frame = std::max(res.drift.max_frame, static_cast<int>(g.tracklets[i].frames.size()) - 1);
   }
-
+  res.drift.runs.resize(runs.size());
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t r) {
+      res.drift.runs[r] =
+          drift_of_run(gt, runs[r].slot, runs[r].summary.covered, tracklet_static, res.drift.max_frame, config.error_mode);
+      res.drift.runs[r].run = static_cast<int>(r);
+    });
+  });
 
   // Main table (paper Table I): rows = runs, columns = categories.
   {

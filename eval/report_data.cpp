@@ -16,19 +16,7 @@ using namespace report;
 
 namespace {
 
-std::string num(const std::optional<double>& v) {
-  if (!v) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", *v);
-  return buf;
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
+std::string num(const std::optional<double>& v) { return number10(v); }
 
 void csv_header_comments(std::ostringstream& o, const EvalResult& r, const ReportOptions& options) {
   o << "# OPE evaluation by sotbench eval; lines starting with # are the protocol fingerprint\n";

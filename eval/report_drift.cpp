@@ -1,7 +1,5 @@
 // The drift diagnostics in the reports (eval/drift.hpp): a Markdown section, drift.csv, the
 // "drift" object of results.json and two PNG curves.
-#include <cmath>
-#include <cstdio>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -15,32 +13,14 @@ using namespace report;
 
 namespace {
 
-std::string f2(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
-}
-std::string sf2(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%+.2f", v);
-  return buf;
-}
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string num(double v) { return number10(v); }
 std::string cell_pair(const DriftCell& s, const DriftCell& m, bool yaw) {
-  const auto one = [yaw](const DriftCell& c) { return c.frames == 0 ? std::string("-") : f2(yaw ? c.yaw_median_deg : c.center_median_m); };
+  const auto one = [yaw](const DriftCell& c) { return c.frames == 0 ? std::string("-") : fixed2(yaw ? c.yaw_median_deg : c.center_median_m); };
   return one(s) + " / " + one(m);
 }
 std::string md_label(const EvalResult& r, const DriftRun& d) {
   const RunSummary& run = r.runs[static_cast<std::size_t>(d.run)];
-  std::string label;
-  for (const char c : run.key.label()) {
-    if (c == '|' || c == '*' || c == '_') label += '\\';
-    label += c;
-  }
+  const std::string label = md_escape(run.key.label());
   return run.floor ? "*" + label + "*" : label;
 }
 
@@ -64,11 +44,12 @@ std::string render_drift_markdown(const EvalResult& r) {
     const DriftCell& m = x.all[kMoving];
     const auto pair = [](const DriftCell& c, bool yaw) {
       return c.frames == 0 ? std::string("-")
-                           : yaw ? f2(c.yaw_median_deg) + " / " + f2(c.yaw_mean_deg) : f2(c.center_median_m) + " / " + f2(c.center_mean_m);
+                           : yaw ? fixed2(c.yaw_median_deg) + " / " + fixed2(c.yaw_mean_deg)
+                                 : fixed2(c.center_median_m) + " / " + fixed2(c.center_mean_m);
     };
     o << "| " << md_label(r, x) << " | " << thousands(s.frames) << " | "
-      << (s.frames ? sf2(x.static_along_heading_mean_m) : "-") << " | "
-      << (s.frames ? sf2(x.static_yaw_signed_mean_deg) : "-") << " | " << pair(s, false) << " | " << pair(s, true)
+      << (s.frames ? signed2(x.static_along_heading_mean_m) : "-") << " | "
+      << (s.frames ? signed2(x.static_yaw_signed_mean_deg) : "-") << " | " << pair(s, false) << " | " << pair(s, true)
       << " | " << thousands(m.frames) << " | " << pair(m, false) << " | " << pair(m, true) << " |\n";
   }
   const std::vector<int> ks = drift_table_frames(d.max_frame);
@@ -98,17 +79,11 @@ std::string render_drift_csv(const EvalResult& r) {
   o << "tracker,variant,floor,motion,frame,frames,center_median_m,center_mean_m,yaw_median_deg,yaw_mean_deg\n";
   for (const DriftRun& x : r.drift.runs) {
     const RunSummary& run = r.runs[static_cast<std::size_t>(x.run)];
-    const auto field = [](const std::string& s) {
-      if (s.find_first_of(",\"\n") == std::string::npos) return s;
-      std::string out = "\"";
-      for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-      return out + "\"";
-    };
     for (int m = 0; m < 2; ++m) {
       for (std::size_t k = 1; k < x.by_frame[m].size(); ++k) {
         const DriftCell& c = x.by_frame[m][k];
         if (c.frames == 0) continue;
-        o << field(run.key.tracker) << "," << field(run.key.variant) << "," << (run.floor ? 1 : 0) << ","
+        o << csv_field(run.key.tracker) << "," << csv_field(run.key.variant) << "," << (run.floor ? 1 : 0) << ","
           << motion_name(m) << "," << k << "," << c.frames << "," << num(c.center_median_m) << "," << num(c.center_mean_m)
           << "," << num(c.yaw_median_deg) << "," << num(c.yaw_mean_deg) << "\n";
       }

@@ -1,6 +1,7 @@
 #include "eval/report_model.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -29,6 +30,32 @@ std::string signed2(const std::optional<double>& v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%+.2f", *v);
   return buf;
+}
+
+std::string number10(const std::optional<double>& v) {
+  if (!v) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", *v);
+  return buf;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string md_escape(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    // '<' only starts an HTML tag before a letter or '/'; "< 30 m" stays readable.
+    const bool tag = c == '<' && i + 1 < s.size() && (std::isalpha(static_cast<unsigned char>(s[i + 1])) || s[i + 1] == '/');
+    if (c == '|' || c == '*' || c == '_' || tag) out += '\\';
+    out += c;
+  }
+  return out;
 }
 
 namespace {

@@ -52,5 +52,11 @@ std::string thousands(long n);
 std::string fixed2(const std::optional<double>& v);
 /// "+0.73" / "-1.20"
 std::string signed2(const std::optional<double>& v);
+/// Every digit a CSV or JSON reader needs ("%.10g"), or "" when absent.
+std::string number10(const std::optional<double>& v);
+/// A CSV field, quoted when it holds a comma, a quote or a newline.
+std::string csv_field(const std::string& s);
+/// Markdown text with its table and emphasis characters escaped ("< 30 m" stays as it is).
+std::string md_escape(const std::string& s);
 
 }  // namespace sot::eval::report

@@ -30,81 +30,37 @@ cv::Size text_size(const std::string& s, double scale, int thickness = 1) {
   return cv::getTextSize(s, kFont, scale, thickness, &base);
 }
 
-std::string tick(double v) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%.1f", v);
-  return buf;
-}
-
-}  // namespace
-
-std::string render_curve_png(const std::string& title, bool precision, const std::vector<CurveSeries>& series) {
-  cv::Mat img(kHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+// The x label centred under the plot, the y label turned along its left side.
+void axis_labels(cv::Mat& img, const std::string& xlabel, const std::string& ylabel) {
   const int pw = kWidth - kLeft - kRight, ph = kHeight - kTop - kBottom;
-  const double xmax = precision ? 2.0 : 1.0;
-  auto px = [&](double x, double y) {
-    return cv::Point(kLeft + static_cast<int>(std::lround(x / xmax * pw)), kTop + static_cast<int>(std::lround((1.0 - y) * ph)));
-  };
-  // Grid, axes and ticks.
-  for (int i = 0; i <= 10; ++i) {
-    const double x = xmax * i / 10.0, y = i / 10.0;
-    cv::line(img, px(x, 0), px(x, 1), {225, 225, 225}, 1);
-    cv::line(img, px(0, y), px(xmax, y), {225, 225, 225}, 1);
-    const std::string xs = tick(x), ys = tick(y);
-    const cv::Size sx = text_size(xs, 0.6), sy = text_size(ys, 0.6);
-    text(img, xs, px(x, 0) + cv::Point(-sx.width / 2, 28), 0.6);
-    text(img, ys, px(0, y) + cv::Point(-sy.width - 10, sy.height / 2), 0.6);
-  }
-  cv::rectangle(img, px(0, 1), px(xmax, 0), {60, 60, 60}, 2);
-  const cv::Size st = text_size(title, 0.9, 2);
-  text(img, title, {kWidth / 2 - st.width / 2, 42}, 0.9, 2);
-  const std::string xlabel = precision ? "Center error threshold [m]" : "Overlap (3D IoU) threshold";
   const cv::Size sxl = text_size(xlabel, 0.75);
   text(img, xlabel, {kLeft + pw / 2 - sxl.width / 2, kHeight - 25}, 0.75);
-  {  // the y label, drawn horizontally then turned
-    const std::string ylabel = precision ? "Precision (fraction of frames)" : "Success (fraction of frames)";
-    const cv::Size s = text_size(ylabel, 0.75);
-    cv::Mat label(s.height + 12, s.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
-    text(label, ylabel, {2, s.height + 4}, 0.75);
-    cv::Mat turned;
-    cv::rotate(label, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int y0 = std::max(0, kTop + ph / 2 - turned.rows / 2);
-    if (y0 + turned.rows <= kHeight && turned.cols <= kLeft)
-      turned.copyTo(img(cv::Rect(8, y0, turned.cols, turned.rows)));
-  }
-  // Curves.
-  const Curve& xs = precision ? error_thresholds() : overlap_thresholds();
-  for (std::size_t s = 0; s < series.size(); ++s) {
-    const cv::Scalar color = kColors[s % 10];
-    for (int i = 0; i + 1 < kNumThresholds; ++i)
-      cv::line(img, px(xs[i], series[s].curve[i]), px(xs[i + 1], series[s].curve[i + 1]), color, 2, cv::LINE_AA);
-    for (int i = 0; i < kNumThresholds; ++i) cv::circle(img, px(xs[i], series[s].curve[i]), 3, color, cv::FILLED, cv::LINE_AA);
-  }
-  // Legend: label [AUC], top right for success (curves fall), bottom right for precision (they rise).
-  if (!series.empty()) {
-    std::vector<std::string> labels;
-    int wmax = 0;
-    for (const auto& s : series) {
-      char auc[32];
-      std::snprintf(auc, sizeof auc, " [%.2f]", s.auc);
-      labels.push_back(s.label + auc);
-      wmax = std::max(wmax, text_size(labels.back(), 0.6).width);
-    }
-    const int row_h = 26, lw = wmax + 60, lh = row_h * static_cast<int>(series.size()) + 12;
-    const int x0 = kLeft + pw - lw - 12;
-    const int y0 = precision ? kTop + ph - lh - 12 : kTop + 12;
-    cv::rectangle(img, {x0, y0}, {x0 + lw, y0 + lh}, {255, 255, 255}, cv::FILLED);
-    cv::rectangle(img, {x0, y0}, {x0 + lw, y0 + lh}, {150, 150, 150}, 1);
-    for (std::size_t s = 0; s < series.size(); ++s) {
-      const int y = y0 + 6 + row_h * static_cast<int>(s) + row_h / 2;
-      cv::line(img, {x0 + 10, y}, {x0 + 42, y}, kColors[s % 10], 3, cv::LINE_AA);
-      text(img, labels[s], {x0 + 50, y + 7}, 0.6);
-    }
-  }
-  return encode_png(img);
+  const cv::Size s = text_size(ylabel, 0.75);  // drawn horizontally, then turned
+  cv::Mat label(s.height + 12, s.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+  text(label, ylabel, {2, s.height + 4}, 0.75);
+  cv::Mat turned;
+  cv::rotate(label, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const int y0 = std::max(0, kTop + ph / 2 - turned.rows / 2);
+  if (y0 + turned.rows <= kHeight && turned.cols <= kLeft) turned.copyTo(img(cv::Rect(8, y0, turned.cols, turned.rows)));
 }
 
-namespace {
+constexpr int kLegendRow = 26;
+// The legend box of `labels` (one line of colour k each): its size, and the box drawn at (x0, y0).
+cv::Size legend_size(const std::vector<std::string>& labels) {
+  int wmax = 0;
+  for (const auto& l : labels) wmax = std::max(wmax, text_size(l, 0.6).width);
+  return {wmax + 60, kLegendRow * static_cast<int>(labels.size()) + 12};
+}
+void legend(cv::Mat& img, const std::vector<std::string>& labels, int x0, int y0) {
+  const cv::Size size = legend_size(labels);
+  cv::rectangle(img, {x0, y0}, {x0 + size.width, y0 + size.height}, {255, 255, 255}, cv::FILLED);
+  cv::rectangle(img, {x0, y0}, {x0 + size.width, y0 + size.height}, {150, 150, 150}, 1);
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    const int y = y0 + 6 + kLegendRow * static_cast<int>(k) + kLegendRow / 2;
+    cv::line(img, {x0 + 10, y}, {x0 + 42, y}, kColors[k % 10], 3, cv::LINE_AA);
+    text(img, labels[k], {x0 + 50, y + 7}, 0.6);
+  }
+}
 
 // A round upper bound for an axis: 1, 2 or 5 times a power of ten, at least `v`.
 double nice_ceiling(double v) {
@@ -121,7 +77,57 @@ std::string tick_of(double v, double step) {
   return buf;
 }
 
+// Ten grid lines and ticks on each axis over [0, xmax] x [0, ymax], and the plot's frame; `px`
+// maps a data point to its pixel.
+template <class Px>
+void grid(cv::Mat& img, const Px& px, double xmax, double ymax) {
+  for (int i = 0; i <= 10; ++i) {
+    const double x = xmax * i / 10.0, y = ymax * i / 10.0;
+    cv::line(img, px(x, 0), px(x, ymax), {225, 225, 225}, 1);
+    cv::line(img, px(0, y), px(xmax, y), {225, 225, 225}, 1);
+    const std::string xs = tick_of(x, xmax / 10), ys = tick_of(y, ymax / 10);
+    const cv::Size sx = text_size(xs, 0.6), sy = text_size(ys, 0.6);
+    text(img, xs, px(x, 0) + cv::Point(-sx.width / 2, 28), 0.6);
+    text(img, ys, px(0, y) + cv::Point(-sy.width - 10, sy.height / 2), 0.6);
+  }
+  cv::rectangle(img, px(0, ymax), px(xmax, 0), {60, 60, 60}, 2);
+}
+
 }  // namespace
+
+std::string render_curve_png(const std::string& title, bool precision, const std::vector<CurveSeries>& series) {
+  cv::Mat img(kHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int pw = kWidth - kLeft - kRight, ph = kHeight - kTop - kBottom;
+  const double xmax = precision ? 2.0 : 1.0;
+  auto px = [&](double x, double y) {
+    return cv::Point(kLeft + static_cast<int>(std::lround(x / xmax * pw)), kTop + static_cast<int>(std::lround((1.0 - y) * ph)));
+  };
+  grid(img, px, xmax, 1.0);
+  const cv::Size st = text_size(title, 0.9, 2);
+  text(img, title, {kWidth / 2 - st.width / 2, 42}, 0.9, 2);
+  axis_labels(img, precision ? "Center error threshold [m]" : "Overlap (3D IoU) threshold",
+              precision ? "Precision (fraction of frames)" : "Success (fraction of frames)");
+  // Curves.
+  const Curve& xs = precision ? error_thresholds() : overlap_thresholds();
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    const cv::Scalar color = kColors[s % 10];
+    for (int i = 0; i + 1 < kNumThresholds; ++i)
+      cv::line(img, px(xs[i], series[s].curve[i]), px(xs[i + 1], series[s].curve[i + 1]), color, 2, cv::LINE_AA);
+    for (int i = 0; i < kNumThresholds; ++i) cv::circle(img, px(xs[i], series[s].curve[i]), 3, color, cv::FILLED, cv::LINE_AA);
+  }
+  // Legend: label [AUC], top right for success (curves fall), bottom right for precision (they rise).
+  if (!series.empty()) {
+    std::vector<std::string> labels;
+    for (const auto& s : series) {
+      char auc[32];
+      std::snprintf(auc, sizeof auc, " [%.2f]", s.auc);
+      labels.push_back(s.label + auc);
+    }
+    const cv::Size size = legend_size(labels);
+    legend(img, labels, kLeft + pw - size.width - 12, precision ? kTop + ph - size.height - 12 : kTop + 12);
+  }
+  return encode_png(img);
+}
 
 std::string render_xy_png(const std::string& title, const std::string& xlabel, const std::string& ylabel,
                           const std::vector<XySeries>& series) {
@@ -139,29 +145,10 @@ std::string render_xy_png(const std::string& title, const std::string& xlabel, c
     const double yc = std::clamp(std::isfinite(y) ? y : ymax, 0.0, ymax);
     return cv::Point(kLeft + static_cast<int>(std::lround(x / xmax * pw)), kTop + static_cast<int>(std::lround((1.0 - yc / ymax) * ph)));
   };
-  for (int i = 0; i <= 10; ++i) {
-    const double x = xmax * i / 10.0, y = ymax * i / 10.0;
-    cv::line(img, px(x, 0), px(x, ymax), {225, 225, 225}, 1);
-    cv::line(img, px(0, y), px(xmax, y), {225, 225, 225}, 1);
-    const std::string xs = tick_of(x, xmax / 10), ys = tick_of(y, ymax / 10);
-    const cv::Size sx = text_size(xs, 0.6), sy = text_size(ys, 0.6);
-    text(img, xs, px(x, 0) + cv::Point(-sx.width / 2, 28), 0.6);
-    text(img, ys, px(0, y) + cv::Point(-sy.width - 10, sy.height / 2), 0.6);
-  }
-  cv::rectangle(img, px(0, ymax), px(xmax, 0), {60, 60, 60}, 2);
+  grid(img, px, xmax, ymax);
   const cv::Size st = text_size(title, 0.8, 2);
   text(img, title, {std::max(4, kWidth / 2 - st.width / 2), 42}, 0.8, 2);
-  const cv::Size sxl = text_size(xlabel, 0.75);
-  text(img, xlabel, {kLeft + pw / 2 - sxl.width / 2, kHeight - 25}, 0.75);
-  {
-    const cv::Size s = text_size(ylabel, 0.75);
-    cv::Mat label(s.height + 12, s.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
-    text(label, ylabel, {2, s.height + 4}, 0.75);
-    cv::Mat turned;
-    cv::rotate(label, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int y0 = std::max(0, kTop + ph / 2 - turned.rows / 2);
-    if (y0 + turned.rows <= kHeight && turned.cols <= kLeft) turned.copyTo(img(cv::Rect(8, y0, turned.cols, turned.rows)));
-  }
+  axis_labels(img, xlabel, ylabel);
   for (std::size_t s = 0; s < series.size(); ++s) {
     const cv::Scalar color = kColors[s % 10];
     const XySeries& xy = series[s];
@@ -170,17 +157,9 @@ std::string render_xy_png(const std::string& title, const std::string& xlabel, c
     for (std::size_t i = 0; i < n; ++i) cv::circle(img, px(xy.x[i], xy.y[i]), 3, color, cv::FILLED, cv::LINE_AA);
   }
   if (!series.empty()) {  // legend, top left (the curves rise)
-    int wmax = 0;
-    for (const auto& s : series) wmax = std::max(wmax, text_size(s.label, 0.6).width);
-    const int row_h = 26, lw = wmax + 60, lh = row_h * static_cast<int>(series.size()) + 12;
-    const int x0 = kLeft + 12, y0 = kTop + 12;
-    cv::rectangle(img, {x0, y0}, {x0 + lw, y0 + lh}, {255, 255, 255}, cv::FILLED);
-    cv::rectangle(img, {x0, y0}, {x0 + lw, y0 + lh}, {150, 150, 150}, 1);
-    for (std::size_t s = 0; s < series.size(); ++s) {
-      const int y = y0 + 6 + row_h * static_cast<int>(s) + row_h / 2;
-      cv::line(img, {x0 + 10, y}, {x0 + 42, y}, kColors[s % 10], 3, cv::LINE_AA);
-      text(img, series[s].label, {x0 + 50, y + 7}, 0.6);
-    }
+    std::vector<std::string> labels;
+    for (const auto& x : series) labels.push_back(x.label);
+    legend(img, labels, kLeft + 12, kTop + 12);
   }
   return encode_png(img);
 }

@@ -1,5 +1,4 @@
 // Markdown and LaTeX tables (paper Table I layout) and the fingerprint header.
-#include <cctype>
 #include <sstream>
 
 #include "eval/paper_reference.hpp"
@@ -76,18 +75,6 @@ std::string md_cell_number(const std::optional<double>& v, Mark m) {
 std::string md_value(const DisplayRow& row, const Value& v) {
   if (row.kind == RowKind::diff) return signed2(v.success) + " / " + signed2(v.precision);
   return md_cell_number(v.success, v.success_mark) + " / " + md_cell_number(v.precision, v.precision_mark);
-}
-
-std::string md_escape(const std::string& s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const char c = s[i];
-    // '<' only starts an HTML tag before a letter or '/'; "< 30 m" stays readable.
-    const bool tag = c == '<' && i + 1 < s.size() && (std::isalpha(static_cast<unsigned char>(s[i + 1])) || s[i + 1] == '/');
-    if (c == '|' || c == '*' || c == '_' || tag) out += '\\';
-    out += c;
-  }
-  return out;
 }
 
 std::string latex_escape(const std::string& s) {

@@ -1,6 +1,5 @@
 // `sotbench eval`: scores saved predictions against the nuScenes ground truth (OPE Success /
 // Precision, PROTOCOL section 3) and writes the reports (eval/README.md).
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -37,8 +36,6 @@ void run(const EvalOptions& o) {
   sot::app::check_output_path("--out", o.out);
   sot::app::check_bucket_edges("--range-edges", o.range_edges);
   sot::app::check_bucket_edges("--density-edges", std::vector<double>(o.density_edges.begin(), o.density_edges.end()));
-  if (!std::isfinite(o.static_threshold_m))  // CLI::Range lets NaN through
-    throw sot::InputError("", "--static-threshold", "not a finite number");
   sot::check_output_folder(o.out, sot::eval::report_folder_policy());
   sot::eval::EvalConfig config;
   try {
@@ -113,10 +110,11 @@ const sot::app::RegisterCommand kEval(
       sub.add_option("--density-edges", o->density_edges, "GT-box point bucket edges: < e1, e1-e2, > e2 ...")
           ->capture_default_str()
           ->delimiter(',');
-      sub.add_option("--static-threshold", o->static_threshold_m,
-                     "[m] a tracklet is static when every GT centre stays this close to its first (motion breakdown, drift)")
-          ->capture_default_str()
-          ->check(CLI::Range(1e-6, 1e6));
+      sot::app::check_finite_range(
+          sub.add_option("--static-threshold", o->static_threshold_m,
+                         "[m] a tracklet is static when every GT centre stays this close to its first (motion breakdown, drift)")
+              ->capture_default_str(),
+          1e-6, 1e6);
       sub.add_option("--by-var", o->by_var, "break down by this experiment variable (repeatable; default: every one)");
       sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference");
       sub.add_option("--paper-name", o->paper_names,

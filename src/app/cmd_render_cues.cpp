@@ -1,10 +1,8 @@
 // `sotbench render-cues`: one keyframe's raw points and virtual cues over a camera image and in a
 // bird's-eye view around a chosen box, as images; cues coloured by the camera they came from, by
 // how they fit their own object's box (src/cues/association_quality.hpp), or all alike (raw vs cue).
-#include <cstdlib>
-#include <cmath>
-#include <filesystem>
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -16,6 +14,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/app/command.hpp"
+#include "src/app/options.hpp"
 #include "src/cues/keyframes.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
@@ -183,12 +182,8 @@ const sot::app::RegisterCommand kRenderCues(
       sub.add_option("--image", o->out_image, "write the camera image with raw points (grey) and cues (coloured as --colour says)");
       sub.add_option("--bev", o->out_bev, "write a bird's-eye view around --box (default: the box with most cues)");
       sub.add_option("--box", o->box, "annotation index in the keyframe for --bev");
-      sub.add_option("--bev-half-m", o->bev_half_m, "half width of the bird's-eye view [m]")->capture_default_str()->check(CLI::Range(1.0, 200.0))
-          ->check(CLI::Validator([](std::string& v) {
-            char* end = nullptr;
-            const double x = std::strtod(v.c_str(), &end);
-            return end != v.c_str() && *end == 0 && std::isfinite(x) ? std::string() : std::string("not a finite number");
-          }, "FINITE"));
+      sot::app::check_finite_range(
+          sub.add_option("--bev-half-m", o->bev_half_m, "half width of the bird's-eye view [m]")->capture_default_str(), 1.0, 200.0);
       sub.callback([o] { run(*o); });
     });
 

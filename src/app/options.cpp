@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
@@ -29,6 +30,16 @@ CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed, const std::stri
       help + " (0 to 2^64-1)");
   option->default_str(std::to_string(seed));
   return option;
+}
+
+CLI::Option* check_finite_range(CLI::Option* option, double lo, double hi) {
+  return option->check(CLI::Range(lo, hi))->check(CLI::Validator(
+      [](std::string& text) {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        return end != text.c_str() && *end == 0 && std::isfinite(x) ? std::string() : std::string("not a finite number");
+      },
+      "FINITE"));
 }
 
 void check_bucket_edges(const std::string& option, const std::vector<double>& edges) {

@@ -20,6 +20,10 @@ CLI::Option* add_threads_option(CLI::App& sub, int& threads, const std::string& 
 /// (the plain integer parse would wrap "-1" to 2^64-1).
 CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed, const std::string& help);
 
+/// Checks a number option: lo..hi (CLI::Range), then a finite number and nothing after it
+/// (CLI::Range lets "nan" through, every comparison with NaN being false). Returns `option`.
+CLI::Option* check_finite_range(CLI::Option* option, double lo, double hi);
+
 /// Throws InputError naming `option` unless every edge is finite, >= 0 and the list strictly
 /// increases (bucket edges such as --range-edges, --density-edges).
 void check_bucket_edges(const std::string& option, const std::vector<double>& edges);

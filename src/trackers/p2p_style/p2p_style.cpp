@@ -190,11 +190,10 @@ const Eigen::Matrix3Xd& P2PStyleTracker::used_points(const contracts::Frame& fra
   const auto cues = static_cast<Eigen::Index>(frame.num_cues());
   if (cues == 0 || params_.cue_share >= 1.0) return frame.points.xyz;
   const Eigen::Index raw = all - cues;
-  // Cue j is kept when floor((j + 1) s) > floor(j s): floor(cues x s) of them, evenly spread.
+  // Cue j is kept when floor((j + 1) s) > floor(j s): floor(cues x s) of them (the terms
+  // telescope), evenly spread.
   const double s = params_.cue_share;
-  Eigen::Index kept = 0;
-  for (Eigen::Index j = 0; j < cues; ++j)
-    kept += std::floor(static_cast<double>(j + 1) * s) > std::floor(static_cast<double>(j) * s);
+  const auto kept = static_cast<Eigen::Index>(std::floor(static_cast<double>(cues) * s));
   used_points_.resize(3, raw + kept);
   used_points_.leftCols(raw) = frame.points.xyz.leftCols(raw);
   Eigen::Index k = raw;
