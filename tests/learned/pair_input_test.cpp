@@ -19,10 +19,30 @@ TEST(SearchRegion, P2PRegionsOfProtocolSection4) {
   EXPECT_DOUBLE_EQ(p2p_search_region("Bicycle").hi.x(), 4.8);  // our choice: the Car region
 }
 
-TEST(SearchRegion, M2TrackEnlargesTheBox) {
+TEST(SearchRegion, M2TrackEnlargesTheBoxPerAxis) {
   const SearchRegion r = m2track_search_region({2.0, 4.0, 1.5});
-  EXPECT_DOUBLE_EQ(r.hi.x(), 4.0 * 1.25 / 2 + 2.0);
+  EXPECT_DOUBLE_EQ(r.hi.x(), 4.0 * 1.25 / 2 + 2.0);  // x: the length
+  EXPECT_DOUBLE_EQ(r.hi.y(), 2.0 * 1.25 / 2 + 2.0);  // y: the width
+  EXPECT_DOUBLE_EQ(r.hi.z(), 1.5 * 1.25 / 2 + 2.0);
   EXPECT_DOUBLE_EQ(r.lo.z(), -r.hi.z());
+}
+
+TEST(SearchRegion, BothModelsCropAboveTheGround) {
+  const Eigen::Vector3d wlh(2.0, 4.0, 1.5);
+  EXPECT_DOUBLE_EQ(search_region(ModelKind::p2p_lite, "Car", wlh).lo.z(), -0.75 + kGroundClearance);
+  EXPECT_DOUBLE_EQ(search_region(ModelKind::m2track_lite, "Car", wlh).lo.z(), -0.75 + kGroundClearance);
+  EXPECT_DOUBLE_EQ(search_region(ModelKind::p2p_lite, "Car", wlh).hi.z(), 1.5);
+}
+
+TEST(Context, SizeThenCategoryOneHot) {
+  const std::vector<float> c = pair_context("Bus", {2.5, 11.0, 3.5});
+  ASSERT_EQ(c.size(), static_cast<std::size_t>(kContextChannels));
+  EXPECT_EQ(c[1], 11.0f);
+  for (int i = 0; i < kCategories; ++i) EXPECT_EQ(c[static_cast<std::size_t>(3 + i)], i == 4 ? 1.0f : 0.0f) << i;
+  const std::vector<float> u = pair_context("Tram", {1, 1, 1});
+  EXPECT_TRUE(std::all_of(u.begin() + 3, u.end(), [](float v) { return v == 0.0f; }));
+  EXPECT_EQ(category_index("Motorcycle"), 6);
+  EXPECT_EQ(category_index("car"), -1);
 }
 
 TEST(Crop, StrictInequalitiesInTheBoxFrame) {
@@ -32,10 +52,14 @@ TEST(Crop, StrictInequalitiesInTheBoxFrame) {
   xyz.col(1) << 10, 4.8, 0;   // on the boundary: out (strict)
   xyz.col(2) << 14.7, 0, 0;   // box y = -4.7: inside
   xyz.col(3) << 10, 0, 1.6;   // above 1.5: out
-  const Eigen::Matrix3Xd local = crop_to_box_frame(ref, xyz, p2p_search_region("Car"));
-  ASSERT_EQ(local.cols(), 2);
-  EXPECT_NEAR(local(0, 0), 4.7, 1e-12);
-  EXPECT_NEAR(local(1, 1), -4.7, 1e-12);
+  const std::vector<contracts::PointSource> source{contracts::PointSource::raw, contracts::PointSource::raw,
+                                                   contracts::PointSource::cue, contracts::PointSource::raw};
+  const LocalCloud local = crop_to_box_frame(ref, xyz, source, p2p_search_region("Car"));
+  ASSERT_EQ(local.size(), 2);
+  EXPECT_NEAR(local.xyz(0, 0), 4.7, 1e-12);
+  EXPECT_NEAR(local.xyz(1, 1), -4.7, 1e-12);
+  EXPECT_EQ(local.cue, (std::vector<std::uint8_t>{0, 1}));
+  EXPECT_EQ(crop_to_box_frame(ref, xyz, {}, p2p_search_region("Car")).cue, (std::vector<std::uint8_t>{0, 0}));  // no sources: raw
 }
 
 TEST(Sampling, WithoutRepetitionWhenEnoughPoints) {
@@ -54,18 +78,48 @@ TEST(Sampling, EveryPointOnceThenRepeatsWhenTooFew) {
   EXPECT_TRUE(sample_indices(0, 12, 7).empty());
 }
 
-TEST(Rows, PaddingForAnEmptyFrameAndTimeChannel) {
+TEST(Rows, PaddingForAnEmptyFrameTimeMaskAndCueChannels) {
+  const Eigen::Vector3d wlh(2, 4, 1.5);
   std::vector<float> rows;
-  Eigen::Matrix3Xd one(3, 1);
-  one << 1, 2, 3;
-  append_frame_rows(rows, Eigen::Matrix3Xd(3, 0), 4, 0.0f, 1);
-  const std::vector<int> used = append_frame_rows(rows, one, 4, 1.0f, 1);
+  LocalCloud one;
+  one.xyz.resize(3, 1);
+  one.xyz << 1, 2, 3;
+  one.cue = {1};
+  append_frame_rows(rows, LocalCloud{Eigen::Matrix3Xd(3, 0), {}}, 4, true, wlh, 1);
+  const std::vector<int> used = append_frame_rows(rows, one, 4, false, wlh, 1);
   ASSERT_EQ(rows.size(), 8u * kPointChannels);
   EXPECT_TRUE(std::all_of(rows.begin(), rows.begin() + 4 * kPointChannels, [](float v) { return v == 0.0f; }));
   EXPECT_EQ(used, std::vector<int>(4, 0));
-  EXPECT_EQ(rows[4 * kPointChannels + 0], 1.0f);
-  EXPECT_EQ(rows[4 * kPointChannels + 3], 1.0f);  // t
-  EXPECT_EQ(rows[4 * kPointChannels + 4], 1.0f);  // valid
+  const float* r = &rows[4 * kPointChannels];
+  EXPECT_EQ(r[0], 1.0f);
+  EXPECT_EQ(r[3], 1.0f);  // t: current
+  EXPECT_EQ(r[4], 1.0f);  // valid
+  EXPECT_EQ(r[5], 0.5f);  // mask: unknown in the current frame
+  EXPECT_EQ(r[6], 1.0f);  // cue
+  // The previous frame's mask: 1 inside the box (x along the length 4, y along the width 2).
+  LocalCloud two;
+  two.xyz.resize(3, 2);
+  two.xyz.col(0) << 1.9, 0.9, 0.7;   // inside
+  two.xyz.col(1) << 0.0, 1.1, 0.0;   // beyond the half width
+  two.cue = {0, 0};
+  std::vector<float> prev;
+  const std::vector<int> u = append_frame_rows(prev, two, 2, true, wlh, 3);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(prev[static_cast<std::size_t>(k * kPointChannels + 3)], 0.0f);
+    EXPECT_EQ(prev[static_cast<std::size_t>(k * kPointChannels + 5)], u[static_cast<std::size_t>(k)] == 0 ? 1.0f : 0.0f);
+  }
+}
+
+TEST(Compose, RecentreAlwaysMotionAndYawOnlyWhenMoving) {
+  ModelOutput o;
+  o.recentre = {-0.3, 0.1};
+  o.motion = {1.0, 0.0, 0.2};
+  o.moving = false;
+  EXPECT_TRUE(compose_motion(o).isApprox(Eigen::Vector4d(-0.3, 0.1, 0, 0)));
+  o.moving = true;
+  EXPECT_TRUE(compose_motion(o).isApprox(Eigen::Vector4d(0.7, 0.1, 0, 0.2)));
+  o.refine = {1.0, 0.0};  // in the stage-1 box frame, turned by 0.2 rad
+  EXPECT_TRUE(compose_motion(o).isApprox(Eigen::Vector4d(0.7 + std::cos(0.2), 0.1 + std::sin(0.2), 0, 0.2)));
 }
 
 TEST(Motion, ApplyAndRecoverAreInverse) {

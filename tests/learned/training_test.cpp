@@ -34,8 +34,7 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-/// A few steps on a fixed subset of tiny's pairs, learning rate raised so that the loss drops in
-/// tens of steps (the shipped configs use the paper's 1e-4).
+/// A few steps on a fixed subset of tiny's pairs.
 TrainConfig tiny_config(const std::string& model, const std::string& out) {
   TrainConfig c;
   c.model = model;
@@ -48,6 +47,7 @@ TrainConfig tiny_config(const std::string& model, const std::string& out) {
   c.batch = 8;
   c.max_steps = 45;
   c.lr = 2e-3;
+  c.lr_final = 2e-3;
   c.seed = 5;
   c.threads = 1;
   c.checkpoint_every = 1000;
@@ -80,19 +80,19 @@ TEST_P(Training, LossGoesDownAndSaveThenLoadGivesIdenticalPredictions) {
   const TrainResult& r = trained(GetParam()).result;
   ASSERT_EQ(r.steps, 45);
   ASSERT_EQ(r.losses.size(), 45u);
-  // m2track-lite's loss holds two cross-entropies whose floor is far above 0: a smaller drop.
+  // Both losses hold cross-entropies whose floor is far above 0 (m2track-lite two): a smaller drop.
   const double first = mean(r.losses, 0, 9), last = mean(r.losses, 36, 45);
-  EXPECT_LT(last, (GetParam() == "p2p-lite" ? 0.7 : 0.85) * first) << "first 9 steps " << first << ", last 9 " << last;
+  EXPECT_LT(last, (GetParam() == "p2p-lite" ? 0.8 : 0.9) * first) << "first 9 steps " << first << ", last 9 " << last;
   for (const char* f : {"weights.pt", "checkpoint.pt", "loss.csv", "loss.png", "config.json"})
     EXPECT_TRUE(fs::is_regular_file(fs::path(trained(GetParam()).config.out) / f)) << f;
 
   // save -> load: the weights file gives the trained network's predictions bit for bit
   clear_weights_cache();
-  const Prediction p = predict(parse_model_kind(GetParam(), "", ""), r.weights, 0, r.probe_rows, r.probe_wlh, r.probe_batch);
+  const Prediction p = predict(parse_model_kind(GetParam(), "", ""), r.weights, 0, r.probe_rows, r.probe_context, r.probe_batch);
   ASSERT_EQ(p.motion.size(), r.probe_motion.size());
   EXPECT_EQ(p.motion, r.probe_motion);
   // and the trained weights are not the untrained ones
-  const Prediction untrained = predict(parse_model_kind(GetParam(), "", ""), "", 5, r.probe_rows, r.probe_wlh, r.probe_batch);
+  const Prediction untrained = predict(parse_model_kind(GetParam(), "", ""), "", 5, r.probe_rows, r.probe_context, r.probe_batch);
   EXPECT_NE(untrained.motion, r.probe_motion);
 }
 
@@ -167,20 +167,31 @@ TEST_P(Inference, RunsUnderTheRunnerDeterministicallyOnAnyThread) {
   EXPECT_TRUE(same(a, c));
 }
 
-TEST_P(Inference, EmptyCropFallsBackToTheMotionPrior) {
+TEST_P(Inference, GroundPointsAreNotTheObjectAndMinPointsHoldsStill) {
   register_builtin_trackers();
-  auto tracker = registry().at(GetParam()).make(nlohmann::json::object(), "params");
   contracts::Frame f0, f1;
   f0.points.xyz = Eigen::Matrix3Xd::Zero(3, 10);
   f1.points.xyz = Eigen::Matrix3Xd::Constant(3, 10, 500.0);  // far away: nothing in the crop
+  f1.points.xyz.leftCols(5).setZero();
+  f1.points.xyz.leftCols(5).row(2).setConstant(-0.7);  // on the ground under the box: not cropped
   contracts::FirstBox first;
   first.category = "Car";
   first.box = Box::from_yaw({0, 0, 0}, {2, 4, 1.5}, 0.3);
-  tracker->init(f0, first);
-  const TrackOutput out = tracker->track(f1, first.box);
+  // min_points 1: no point above the ground holds the box still, without the network.
+  auto strict = registry().at(GetParam()).make(nlohmann::json{{"min_points", 1}}, "params");
+  strict->init(f0, first);
+  const TrackOutput out = strict->track(f1, first.box);
   EXPECT_TRUE(out.fallback);
   EXPECT_EQ(out.points_used, 0);
   EXPECT_TRUE(out.box.center.isApprox(first.box.center));
+  EXPECT_TRUE(out.box.orientation.isApprox(first.box.orientation));
+  // min_points 0 (the default): the network answers, z and the size never change.
+  auto tracker = registry().at(GetParam()).make(nlohmann::json::object(), "params");
+  tracker->init(f0, first);
+  const TrackOutput net = tracker->track(f1, first.box);
+  EXPECT_FALSE(net.fallback);
+  EXPECT_EQ(net.box.center.z(), first.box.center.z());
+  EXPECT_EQ(net.box.wlh, first.box.wlh);
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, Inference, ::testing::Values("p2p-lite", "m2track-lite"),

@@ -108,6 +108,38 @@ TEST(BevMatch, PriorPicksTheNearerOfTwoEqualTargets) {
   EXPECT_LT((trackers::p2p::match_bev(blob, {2.45, 1.15}, two, extent, config, {-1.0, -2.0}).offset - Eigen::Vector2d(-1.5, -2.5)).norm(), 0.15);
 }
 
+TEST(BevMatch, StaticMarginKeepsStandingStillUnlessThePeakIsClearlyBetter) {
+  std::mt19937 gen(9);
+  const Eigen::Matrix3Xf blob = car_blob(gen);
+  // Two copies of the target: one where it stood (0, 0), one 2 m ahead, equally good matches.
+  Eigen::Matrix3Xf two(3, 2 * blob.cols());
+  two << moved(blob, 0, {0.0, 0.0}), moved(car_blob(gen), 0, {2.0, 0.0});
+  P2PStyleParams params;
+  params.prior_weight = 0;
+  params.stay_margin = 0;
+  const trackers::p2p::SearchExtent extent{4.8, 4.8, -1.5, 1.5};
+  const Eigen::Vector2d standing(0.0, 0.0), prior(2.0, 0.0);
+  params.static_margin = 0.2;
+  const auto with = trackers::p2p::match_bev(blob, {2.45, 1.15}, two, extent, trackers::match_config(params, params.search_region.car),
+                                             prior, &standing);
+  ASSERT_TRUE(with.found);
+  EXPECT_EQ(with.offset, standing);  // no peak beats standing still by 0.2
+  // Only the moved copy: standing still scores low, the peak wins.
+  const Eigen::Matrix3Xf ahead = moved(car_blob(gen), 0, {2.0, 0.0});
+  const auto moves = trackers::p2p::match_bev(blob, {2.45, 1.15}, ahead, extent, trackers::match_config(params, params.search_region.car),
+                                              prior, &standing);
+  ASSERT_TRUE(moves.found);
+  EXPECT_LT((moves.offset - prior).norm(), 0.15);
+  // Margin 0: no static decision, the same match as without a standing position.
+  params.static_margin = 0;
+  params.prior_weight = 0.3;  // the prior's pull picks the copy ahead
+  const auto config = trackers::match_config(params, params.search_region.car);
+  const auto off = trackers::p2p::match_bev(blob, {2.45, 1.15}, two, extent, config, prior, &standing);
+  const auto none = trackers::p2p::match_bev(blob, {2.45, 1.15}, two, extent, config, prior);
+  EXPECT_EQ(off.offset, none.offset);
+  EXPECT_LT((off.offset - prior).norm(), 0.15);
+}
+
 TEST(BevMatch, YawSearchFindsAKnownRotation) {
   std::mt19937 gen(7);
   const Eigen::Matrix3Xf templ = car_blob(gen, 600);

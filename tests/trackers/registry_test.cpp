@@ -91,8 +91,8 @@ const std::map<std::string, TestEntry>& test_params() {
       {"external", {{{"command", {"/usr/bin/python3", std::string(SOTBENCH_SOURCE_ROOT) + "/scripts/external_client_stdlib.py"}}},
                     true, false, 12}},
       {"replay", {{{"predictions", ground_truth_predictions()}}, false}},
-      // The shipped weights (results/weights/README.md): trained one epoch on the train preset, they
-      // do not beat standing still yet (mini val: Mean Success about 26 against 49), so no floor.
+      // The shipped weights (results/weights/README.md): level with standing still in the closed
+      // loop on mini (within 2 paired SE on seed 0), so no floor here.
       {"p2p-lite", {{{"weights", std::string(SOTBENCH_SOURCE_ROOT) + "/results/weights/p2p-lite/weights.pt"}}, true, false}},
       {"m2track-lite", {{{"weights", std::string(SOTBENCH_SOURCE_ROOT) + "/results/weights/m2track-lite/weights.pt"}}, true, false}},
   };

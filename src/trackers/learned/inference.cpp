@@ -9,11 +9,7 @@
 
 namespace sot::trackers::learned {
 
-/// One learned tracker. init() keeps the first frame's points; track() crops the previous and the
-/// current frame around the reference box, runs the network, and moves the reference box by the
-/// predicted motion (size fixed). On an empty crop it falls back to the motion prior: the
-/// reference box moved by the last motion the tracker predicted (zero at first). Never NaN: a
-/// non-finite network output also falls back. Inference runs on one torch thread.
+/// One learned tracker (learned.hpp says what it does).
 class LearnedTracker : public Tracker {
  public:
   LearnedTracker(ModelKind kind, const LearnedParams& params);
@@ -82,7 +78,7 @@ struct LearnedTracker::Impl {
   std::string category;
   Eigen::Vector3d wlh = Eigen::Vector3d::Ones();
   Eigen::Matrix3Xd previous;  ///< the previous frame's points, global frame
-  Eigen::Vector4d last_motion = Eigen::Vector4d::Zero();
+  std::vector<contracts::PointSource> previous_source;
 };
 
 LearnedTracker::LearnedTracker(ModelKind kind, const LearnedParams& params) : impl_(std::make_unique<Impl>()) {
@@ -100,63 +96,76 @@ void LearnedTracker::init(const contracts::Frame& frame, const contracts::FirstB
   impl_->category = first.category;
   impl_->wlh = first.box.wlh;
   impl_->previous = frame.points.xyz;
-  impl_->last_motion.setZero();
+  impl_->previous_source = frame.source;
 }
 
 TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& reference) {
   Impl& s = *impl_;
   const SearchRegion region = search_region(s.kind, s.category, s.wlh);
-  const Eigen::Matrix3Xd prev_local = crop_to_box_frame(reference, s.previous, region);
-  const Eigen::Matrix3Xd cur_local = crop_to_box_frame(reference, frame.points.xyz, region);
+  const LocalCloud prev_local = crop_to_box_frame(reference, s.previous, s.previous_source, region);
+  const LocalCloud cur_local = crop_to_box_frame(reference, frame.points.xyz, frame.source, region);
   s.previous = frame.points.xyz;
+  s.previous_source = frame.source;
 
   TrackOutput out;
-  out.points_used = static_cast<int>(cur_local.cols());
-  const auto fallback = [&] {
-    out.box = apply_motion(reference, s.last_motion);
+  out.points_used = static_cast<int>(cur_local.size());
+  const auto hold_still = [&] {
+    out.box = reference;
     out.fallback = true;
     return out;
   };
-  if (cur_local.cols() < s.params.min_points) return fallback();
+  if (cur_local.size() < s.params.min_points) return hold_still();
+  if (s.params.min_template_points > 0) {
+    const Eigen::Array3d half(s.wlh.y() / 2.0, s.wlh.x() / 2.0, s.wlh.z() / 2.0);  // box frame: x length, y width
+    int inside = 0;
+    for (Eigen::Index i = 0; i < prev_local.size(); ++i) inside += (prev_local.xyz.col(i).array().abs() <= half).all() ? 1 : 0;
+    if (inside < s.params.min_template_points) return hold_still();
+  }
 
   std::vector<float> rows;
   rows.reserve(static_cast<std::size_t>(2 * s.points * kPointChannels));
   const std::uint64_t seed = frame_seed(s.params.seed, s.tracklet, frame.sample_token);
-  append_frame_rows(rows, prev_local, s.points, 0.0f, seed);
-  append_frame_rows(rows, cur_local, s.points, 1.0f, seed ^ 1u);
-  const std::vector<float> wlh{static_cast<float>(s.wlh.x()), static_cast<float>(s.wlh.y()), static_cast<float>(s.wlh.z())};
+  append_frame_rows(rows, prev_local, s.points, true, s.wlh, seed);
+  append_frame_rows(rows, cur_local, s.points, false, s.wlh, seed ^ 1u);
+  const std::vector<float> context = pair_context(s.category, s.wlh);
 
   Eigen::Vector4d motion;
   {
     c10::InferenceMode guard;
-    const NetOutput o = s.loaded.net->forward(as_tensor(rows, {1, 2 * s.points, kPointChannels}), as_tensor(wlh, {1, 3}), true);
-    const torch::Tensor m = o.motion.contiguous();
-    const float* p = m.data_ptr<float>();
-    motion = Eigen::Vector4d(p[0], p[1], p[2], p[3]);
+    const NetOutput o =
+        s.loaded.net->forward(as_tensor(rows, {1, 2 * s.points, kPointChannels}), as_tensor(context, {1, kContextChannels}),
+                              Gate::decision(s.params.moving_threshold));
+    ModelOutput m = model_output(o, 0, s.params.moving_threshold);
+    if (m.recentre.norm() < s.params.recentre_min_m) m.recentre.setZero();
+    if (m.refine.norm() < s.params.recentre_min_m) m.refine.setZero();
+    motion = compose_motion(m);
   }
-  if (!motion.allFinite()) return fallback();
-  s.last_motion = motion;
+  if (!motion.allFinite()) return hold_still();
   out.box = apply_motion(reference, motion);
   return out;
 }
 
 Prediction module_side::predict(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
-                   const std::vector<float>& wlh, int batch) {
-  if (batch < 1 || wlh.size() != static_cast<std::size_t>(3 * batch) || rows.size() % static_cast<std::size_t>(batch * 2 * kPointChannels) != 0)
-    throw std::invalid_argument("predict: rows / wlh sizes do not match the batch");
+                   const std::vector<float>& context, int batch) {
+  if (batch < 1 || context.size() != static_cast<std::size_t>(kContextChannels * batch) ||
+      rows.size() % static_cast<std::size_t>(batch * 2 * kPointChannels) != 0)
+    throw std::invalid_argument("predict: rows / context sizes do not match the batch");
   const auto n2 = static_cast<std::int64_t>(rows.size() / static_cast<std::size_t>(batch * kPointChannels));
   const LoadedNet l = loaded_net(kind, weights, seed);
   set_torch_threads(1);
   c10::InferenceMode guard;
-  const NetOutput o = l.net->forward(as_tensor(rows, {batch, n2, kPointChannels}), as_tensor(wlh, {batch, 3}), true);
+  const NetOutput o = l.net->forward(as_tensor(rows, {batch, n2, kPointChannels}), as_tensor(context, {batch, kContextChannels}), Gate::decision());
   const auto copy = [](const torch::Tensor& t) {
     const torch::Tensor c = t.contiguous();
     return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
   };
   Prediction p;
-  p.motion = copy(o.motion);
+  for (int i = 0; i < batch; ++i) {
+    const Eigen::Vector4d m = compose_motion(model_output(o, i));
+    for (int k = 0; k < 4; ++k) p.motion.push_back(static_cast<float>(m[k]));
+  }
   if (o.seg_logits.defined()) p.target_probability = copy(torch::softmax(o.seg_logits, 2).select(2, 1));
-  if (o.state_logits.defined()) p.moving_probability = copy(torch::softmax(o.state_logits, 1).select(1, 1));
+  p.moving_probability = copy(torch::sigmoid(o.moving_logit));
   return p;
 }
 

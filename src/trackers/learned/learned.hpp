@@ -19,29 +19,35 @@ struct LearnedParams {
   std::string weights;         ///< weights file (README.md here); "" = the untrained network of `seed` (tests only)
   int points = 0;              ///< points sampled per frame; 0 = the number the weights were trained with (256 untrained)
   std::uint64_t seed = 0;      ///< with the tracklet and sample tokens, seeds the point draws (and the untrained weights)
-  int min_points = 1;          ///< fewer current-frame points in the search region: the motion prior is used
+  int min_points = 0;          ///< fewer current-frame points above the ground in the search region: the box holds still
+  double moving_threshold = 0.85;  ///< the target moves when the network's moving probability is above this
+  double recentre_min_m = 0.5;     ///< [m] a shorter recentre (and refine) is not applied (the box is already on the object)
+  int min_template_points = 3;     ///< fewer previous-frame points inside the reference box (no target evidence): the box holds still
 };
 const params::Schema<LearnedParams>& learned_params_schema();
 
 /// A learned tracker. init() keeps the first frame's points; track() crops the previous and the
-/// current frame around the reference box, runs the network, and moves the reference box by the
-/// predicted motion (size fixed). On an empty crop it falls back to the motion prior: the
-/// reference box moved by the last motion the tracker predicted (zero at first). Never NaN: a
-/// non-finite network output also falls back. Inference runs on one torch thread.
+/// current frame around the reference box (above the ground), runs the network, and moves the
+/// reference box as pair_input.hpp's compose_motion says: onto the previous frame's object
+/// (recentre), then by the motion when the network calls the target moving (yaw turns only then;
+/// z and the size never change). A region without points is an input the network is trained on
+/// (its learned answer); with `min_points` > 0, fewer points hold the box still without the
+/// network. Never NaN: a non-finite output holds the box still too. One torch thread.
 std::unique_ptr<Tracker> make_learned_tracker(ModelKind kind, const LearnedParams& params);
 
 /// Adds p2p-lite and m2track-lite to `registry` (without loading the module).
 void register_learned_trackers(Registry& registry);
 
-/// The raw outputs of a batch of pair rows (pair_input.hpp; `rows` = batch x 2N x 5, `wlh` =
-/// batch x 3) through the network of a weights file ("" = untrained of `seed`), on one torch
-/// thread: motion (batch x 4) and, for m2track-lite, the target probability per row (batch x 2N)
-/// and the moving probability (batch). For tests and benchmarks.
+/// The outputs of a batch of pairs (pair_input.hpp; `rows` = batch x 2N x kPointChannels,
+/// `context` = batch x kContextChannels) through the network of a weights file ("" = untrained
+/// of `seed`), on one torch thread: the composed motion the tracker applies (batch x 4: dx, dy,
+/// dz, dyaw), the moving probability (batch) and, for m2track-lite, the target probability per
+/// row (batch x 2N). For tests and benchmarks.
 struct Prediction {
   std::vector<float> motion, target_probability, moving_probability;
 };
 Prediction predict(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
-                   const std::vector<float>& wlh, int batch);
+                   const std::vector<float>& context, int batch);
 
 /// Deletes the process-wide cache of loaded weights (tests that rewrite a weights file).
 void clear_weights_cache();

@@ -28,8 +28,8 @@ std::unique_ptr<Tracker> make_learned_tracker(ModelKind kind, const LearnedParam
 }
 
 Prediction predict(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
-                   const std::vector<float>& wlh, int batch) {
-  return module_api().predict(kind, weights, seed, rows, wlh, batch);
+                   const std::vector<float>& context, int batch) {
+  return module_api().predict(kind, weights, seed, rows, context, batch);
 }
 
 void clear_weights_cache() { module_api().clear_weights_cache(); }

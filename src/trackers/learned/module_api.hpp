@@ -15,11 +15,11 @@ namespace sot::trackers::learned {
 
 struct ModuleApi {
   /// Changed with any change of this table, so a module of an older build is refused.
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;
   int version = kVersion;
   std::unique_ptr<Tracker> (*make_tracker)(ModelKind kind, const LearnedParams& params) = nullptr;
   Prediction (*predict)(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
-                        const std::vector<float>& wlh, int batch) = nullptr;
+                        const std::vector<float>& context, int batch) = nullptr;
   void (*clear_weights_cache)() = nullptr;
   TrainResult (*train)(const TrainConfig& config, const std::string& config_file, const TrainOptions& options) = nullptr;
 };
@@ -36,7 +36,7 @@ const ModuleApi& module_api();
 namespace module_side {
 std::unique_ptr<Tracker> make_tracker(ModelKind kind, const LearnedParams& params);
 Prediction predict(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
-                   const std::vector<float>& wlh, int batch);
+                   const std::vector<float>& context, int batch);
 void clear_weights_cache();
 TrainResult train(const TrainConfig& config, const std::string& config_file, const TrainOptions& options);
 }  // namespace module_side

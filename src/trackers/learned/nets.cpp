@@ -29,20 +29,21 @@ torch::Tensor centroid(const torch::Tensor& xyz, const torch::Tensor& w) {
   return (xyz * w).sum(1) / w.sum(1).clamp_min(1e-3);
 }
 
-/// p2p-lite: P2P-point's idea. One shared MLP (5 -> 16 -> 32 -> 64 -> 128, the paper's backbone
+/// p2p-lite: P2P-point's idea. One shared MLP (7 -> 16 -> 32 -> 64 -> 128, the paper's backbone
 /// channels, tables.json "training") over the rows of both frames; max-pooled features per frame
-/// (previous, current, their difference), each frame's centroid and the box size go to a head
-/// regressing (dx, dy, dz, dyaw).
+/// (previous, current, their difference), each frame's centroid and the context go to a head
+/// giving the recentre (x, y), the motion (x, y; P2P's nuScenes configs never rotate the box) and
+/// the moving logit.
 class P2PLiteNet final : public LearnedNet {
  public:
   P2PLiteNet() {
     backbone_ = register_module("backbone", shared_mlp({kPointChannels, 16, 32, 64, 128}));
-    head_ = register_module("head", nn::Sequential(nn::Linear(3 * 128 + 3 + 3 + 3, 256), nn::ReLU(), nn::Linear(256, 128),
-                                                   nn::ReLU(), nn::Linear(128, 4)));
+    head_ = register_module("head", nn::Sequential(nn::Linear(3 * 128 + 3 + 3 + kContextChannels, 256), nn::ReLU(),
+                                                   nn::Linear(256, 128), nn::ReLU(), nn::Linear(128, 5)));
   }
   ModelKind kind() const override { return ModelKind::p2p_lite; }
 
-  NetOutput forward(const torch::Tensor& rows, const torch::Tensor& wlh, bool) override {
+  NetOutput forward(const torch::Tensor& rows, const torch::Tensor& context, Gate) override {
     const std::int64_t n = rows.size(1) / 2;
     const torch::Tensor valid = rows.narrow(2, 4, 1);
     const torch::Tensor xyz = rows.narrow(2, 0, 3);
@@ -50,9 +51,11 @@ class P2PLiteNet final : public LearnedNet {
     const torch::Tensor prev = max_pool(f.narrow(1, 0, n)), cur = max_pool(f.narrow(1, n, n));
     const torch::Tensor c_prev = centroid(xyz.narrow(1, 0, n), valid.narrow(1, 0, n));
     const torch::Tensor c_cur = centroid(xyz.narrow(1, n, n), valid.narrow(1, n, n));
+    const torch::Tensor h = head_->forward(torch::cat({prev, cur, cur - prev, c_prev, c_cur, context}, 1));
     NetOutput out;
-    out.motion = head_->forward(torch::cat({prev, cur, cur - prev, c_prev, c_cur, wlh}, 1));
-    out.coarse = out.motion;
+    out.recentre = h.narrow(1, 0, 2);
+    out.motion = torch::cat({h.narrow(1, 2, 2), torch::zeros_like(h.narrow(1, 0, 1))}, 1);
+    out.moving_logit = h.select(1, 4);
     return out;
   }
 
@@ -61,64 +64,61 @@ class P2PLiteNet final : public LearnedNet {
 };
 
 /// m2track-lite: M2Track's motion-centric idea in two stages.
-/// Stage 1: per-row features of the merged two-frame cloud (5 -> 16 -> 32 -> 64) with the cloud's
-/// pooled feature give a target / background segmentation; features weighted by the target
-/// probability and pooled per frame give the relative motion and a static / moving state.
-/// Stage 2: the current frame's points, moved into the box the motion predicts and weighted by
-/// their target probability, give a residual (dx, dy, dz, dyaw) refining that box.
+/// Stage 1: per-row features of the merged two-frame cloud (7 -> 16 -> 32 -> 64, the previous
+/// frame's rows carrying the targetness mask of the reference box) with the cloud's pooled feature
+/// give a target / background segmentation; features weighted by the target probability and
+/// pooled per frame, with the context, give three heads: the previous box in the reference frame
+/// (recentre, ungated), the previous-to-current motion (x, y, yaw) and the moving logit.
+/// Stage 2: the current frame's points in the stage-1 box frame, weighted by their target
+/// probability, give a correction (x, y) of that box's centre.
 class M2TrackLiteNet final : public LearnedNet {
  public:
   M2TrackLiteNet() {
     point_ = register_module("point", shared_mlp({kPointChannels, 16, 32, 64}));
     seg_ = register_module("seg", nn::Sequential(nn::Linear(128, 64), nn::ReLU(), nn::Linear(64, 2)));
     motion_feat_ = register_module("motion_feat", shared_mlp({64 + kPointChannels, 128}));
-    motion_head_ = register_module("motion_head", nn::Sequential(nn::Linear(2 * 128 + 3, 128), nn::ReLU(), nn::Linear(128, 4)));
-    state_head_ = register_module("state_head", nn::Sequential(nn::Linear(2 * 128 + 3, 64), nn::ReLU(), nn::Linear(64, 2)));
+    const std::int64_t z = 2 * 128 + kContextChannels;
+    recentre_head_ = register_module("recentre_head", nn::Sequential(nn::Linear(z, 128), nn::ReLU(), nn::Linear(128, 2)));
+    motion_head_ = register_module("motion_head", nn::Sequential(nn::Linear(z, 128), nn::ReLU(), nn::Linear(128, 3)));
+    state_head_ = register_module("state_head", nn::Sequential(nn::Linear(z, 64), nn::ReLU(), nn::Linear(64, 1)));
     refine_feat_ = register_module("refine_feat", shared_mlp({4, 32, 64, 128}));
-    refine_head_ = register_module("refine_head", nn::Sequential(nn::Linear(128 + 3 + 3, 128), nn::ReLU(), nn::Linear(128, 4)));
+    refine_head_ = register_module("refine_head", nn::Sequential(nn::Linear(128 + 3 + kContextChannels, 128), nn::ReLU(), nn::Linear(128, 2)));
   }
   ModelKind kind() const override { return ModelKind::m2track_lite; }
 
-  NetOutput forward(const torch::Tensor& rows, const torch::Tensor& wlh, bool zero_static) override {
+  NetOutput forward(const torch::Tensor& rows, const torch::Tensor& context, Gate gate) override {
     const std::int64_t n = rows.size(1) / 2;
     const torch::Tensor valid = rows.narrow(2, 4, 1);
     NetOutput out;
-    // Stage 1: segmentation, motion and state.
+    // Stage 1: segmentation, then recentre, motion and state.
     const torch::Tensor f = point_->forward(rows) * valid;
     const torch::Tensor g = max_pool(f).unsqueeze(1).expand_as(f);
     out.seg_logits = seg_->forward(torch::cat({f, g}, 2));
     const torch::Tensor p = torch::softmax(out.seg_logits, 2).narrow(2, 1, 1) * valid;
     const torch::Tensor h = motion_feat_->forward(torch::cat({rows, f}, 2)) * p;
-    const torch::Tensor z = torch::cat({max_pool(h.narrow(1, 0, n)), max_pool(h.narrow(1, n, n)), wlh}, 1);
-    out.coarse = motion_head_->forward(z);
-    out.state_logits = state_head_->forward(z);
-    torch::Tensor m = out.coarse;
-    if (zero_static) m = m * out.state_logits.argmax(1).unsqueeze(1).to(torch::kFloat);
-    // Stage 2: the current points in the predicted box frame (motion detached: the refinement
-    // learns from where stage 1 puts the box).
-    const torch::Tensor d = m.narrow(1, 0, 3).detach(), yaw = m.narrow(1, 3, 1).detach();
-    const torch::Tensor q = rows.narrow(1, n, n).narrow(2, 0, 3) - d.unsqueeze(1);
-    const torch::Tensor c = torch::cos(yaw).unsqueeze(1), s = torch::sin(yaw).unsqueeze(1);
+    const torch::Tensor z = torch::cat({max_pool(h.narrow(1, 0, n)), max_pool(h.narrow(1, n, n)), context}, 1);
+    out.recentre = recentre_head_->forward(z);
+    out.motion = motion_head_->forward(z);
+    out.moving_logit = state_head_->forward(z).squeeze(1);
+    // Stage 2: the current points in the stage-1 box frame (detached: the correction learns from
+    // where stage 1 puts the box).
+    const torch::Tensor box = stage1_box(out, gate).detach();
+    const torch::Tensor q = rows.narrow(1, n, n).narrow(2, 0, 2) - box.narrow(1, 0, 2).unsqueeze(1);
+    const torch::Tensor c = torch::cos(box.narrow(1, 2, 1)).unsqueeze(1), s = torch::sin(box.narrow(1, 2, 1)).unsqueeze(1);
     const torch::Tensor qx = q.narrow(2, 0, 1), qy = q.narrow(2, 1, 1);
-    const torch::Tensor local = torch::cat({c * qx + s * qy, -s * qx + c * qy, q.narrow(2, 2, 1)}, 2);
+    const torch::Tensor local = torch::cat({c * qx + s * qy, -s * qx + c * qy, rows.narrow(1, n, n).narrow(2, 2, 1)}, 2);
     const torch::Tensor pc = p.narrow(1, n, n);
     const torch::Tensor r = max_pool(refine_feat_->forward(torch::cat({local, pc}, 2)) * pc);
-    const torch::Tensor residual = refine_head_->forward(torch::cat({r, centroid(local, pc), wlh}, 1));
-    // Compose: the residual is expressed in the predicted box frame.
-    const torch::Tensor cm = torch::cos(m.narrow(1, 3, 1)), sm = torch::sin(m.narrow(1, 3, 1));
-    const torch::Tensor rx = residual.narrow(1, 0, 1), ry = residual.narrow(1, 1, 1);
-    out.motion = torch::cat({m.narrow(1, 0, 1) + cm * rx - sm * ry, m.narrow(1, 1, 1) + sm * rx + cm * ry,
-                             m.narrow(1, 2, 1) + residual.narrow(1, 2, 1), m.narrow(1, 3, 1) + residual.narrow(1, 3, 1)},
-                            1);
+    out.refine = refine_head_->forward(torch::cat({r, centroid(local, pc), context}, 1));
     return out;
   }
 
  private:
-  nn::Sequential point_{nullptr}, seg_{nullptr}, motion_feat_{nullptr}, motion_head_{nullptr}, state_head_{nullptr},
-      refine_feat_{nullptr}, refine_head_{nullptr};
+  nn::Sequential point_{nullptr}, seg_{nullptr}, motion_feat_{nullptr}, recentre_head_{nullptr}, motion_head_{nullptr},
+      state_head_{nullptr}, refine_feat_{nullptr}, refine_head_{nullptr};
 };
 
-constexpr std::int64_t kFormat = 1;
+constexpr std::int64_t kFormat = 2;
 
 /// Archive keys cannot hold '.', so "backbone.0.weight" is stored as "model/backbone/0/weight"
 /// with '/' replaced by "__".
@@ -129,6 +129,30 @@ std::string archive_key(const std::string& name) {
 }
 
 }  // namespace
+
+torch::Tensor stage1_box(const NetOutput& o, Gate gate) {
+  const torch::Tensor p = torch::sigmoid(o.moving_logit).unsqueeze(1);
+  const torch::Tensor g = gate.soft ? p : (p > gate.threshold).to(torch::kFloat);
+  return torch::cat({o.recentre + g * o.motion.narrow(1, 0, 2), g * o.motion.narrow(1, 2, 1)}, 1);
+}
+
+torch::Tensor final_centre(const NetOutput& o, Gate gate) {
+  const torch::Tensor box = stage1_box(o, gate);
+  if (!o.refine.defined()) return box.narrow(1, 0, 2);
+  const torch::Tensor c = torch::cos(box.narrow(1, 2, 1)), s = torch::sin(box.narrow(1, 2, 1));
+  const torch::Tensor rx = o.refine.narrow(1, 0, 1), ry = o.refine.narrow(1, 1, 1);
+  return box.narrow(1, 0, 2) + torch::cat({c * rx - s * ry, s * rx + c * ry}, 1);
+}
+
+ModelOutput model_output(const NetOutput& o, std::int64_t i, double moving_threshold) {
+  const auto at = [i](const torch::Tensor& t, std::int64_t k) { return static_cast<double>(t[i][k].item<float>()); };
+  ModelOutput m;
+  m.recentre = {at(o.recentre, 0), at(o.recentre, 1)};
+  m.motion = {at(o.motion, 0), at(o.motion, 1), at(o.motion, 2)};
+  m.moving = 1.0 / (1.0 + std::exp(-static_cast<double>(o.moving_logit[i].item<float>()))) > moving_threshold;
+  if (o.refine.defined()) m.refine = {at(o.refine, 0), at(o.refine, 1)};
+  return m;
+}
 
 std::shared_ptr<LearnedNet> make_net(ModelKind kind, std::uint64_t seed) {
   torch::manual_seed(seed);
@@ -163,7 +187,8 @@ std::shared_ptr<LearnedNet> read_weights(torch::serialize::InputArchive& archive
   };
   const c10::IValue format = read_value("sotbench__format");
   if (!format.isInt() || format.toInt() != kFormat)
-    throw InputError(file, "sotbench__format", "unsupported weights format (expected " + std::to_string(kFormat) + ")");
+    throw InputError(file, "sotbench__format", "unsupported weights format (expected " + std::to_string(kFormat) +
+                                                   "; format 1 is the networks before the recentre / motion split: retrain)");
   const c10::IValue model = read_value("sotbench__model");
   if (!model.isString() || model.toStringRef() != model_name(expected))
     throw InputError(file, "sotbench__model",

@@ -3,9 +3,9 @@
 // it includes torch, so only nets.cpp, inference.cpp and train.cpp include it (the public headers
 // learned.hpp and train.hpp do not).
 //
-// Both take the pair rows of pair_input.hpp, [B, 2N, 5] (x, y, z, t, valid), and the box size
-// [B, 3] (w, l, h), and give the motion (dx, dy, dz, dyaw) of the target from the reference box,
-// in the reference box frame.
+// Both take the pair rows of pair_input.hpp, [B, 2N, kPointChannels], and the pair context
+// [B, kContextChannels] (box size, category one-hot), and give the parts of pair_input.hpp's
+// ModelOutput as tensors; the gate (moving or not) is applied by whoever composes them.
 #include <memory>
 #include <string>
 
@@ -17,19 +17,38 @@
 namespace sot::trackers::learned {
 
 struct NetOutput {
-  torch::Tensor motion;        ///< [B, 4] final motion (m2track-lite: after the refinement stage)
-  torch::Tensor coarse;        ///< [B, 4] m2track-lite: the first-stage motion (p2p-lite: = motion)
+  torch::Tensor recentre;      ///< [B, 2] the previous frame's object in the reference box frame (x, y)
+  torch::Tensor motion;        ///< [B, 3] its motion to the current frame (x, y, yaw); p2p-lite's yaw is 0
+  torch::Tensor moving_logit;  ///< [B] > 0: moving
+  torch::Tensor refine;        ///< [B, 2] m2track-lite: stage 2's correction in the stage-1 box frame (undefined for p2p-lite)
   torch::Tensor seg_logits;    ///< [B, 2N, 2] m2track-lite: background / target per row (undefined for p2p-lite)
-  torch::Tensor state_logits;  ///< [B, 2] m2track-lite: static / moving (undefined for p2p-lite)
+};
+
+/// How the moving decision enters m2track-lite's second stage (which works in the first-stage
+/// box): training uses the moving probability (soft), test time the decision (hard, as M2Track:
+/// moving when the probability is above `threshold`).
+struct Gate {
+  bool soft = false;
+  double threshold = 0.5;
+  static Gate probability() { return {true, 0.5}; }
+  static Gate decision(double threshold = 0.5) { return {false, threshold}; }
 };
 
 class LearnedNet : public torch::nn::Module {
  public:
-  /// `zero_static`: m2track-lite replaces the first-stage motion by zero when the state head says
-  /// static (test time, as M2Track); training keeps the regressed motion.
-  virtual NetOutput forward(const torch::Tensor& rows, const torch::Tensor& wlh, bool zero_static) = 0;
+  virtual NetOutput forward(const torch::Tensor& rows, const torch::Tensor& context, Gate gate) = 0;
   virtual ModelKind kind() const = 0;
 };
+
+/// The stage-1 box (x, y, yaw in the reference frame, [B, 3]) of an output under `gate`:
+/// recentre + g * motion, yaw g * motion yaw, g the moving probability (soft) or decision (hard).
+torch::Tensor stage1_box(const NetOutput& o, Gate gate);
+/// The final centre (x, y, [B, 2]): the stage-1 box plus its frame's `refine` (when defined).
+torch::Tensor final_centre(const NetOutput& o, Gate gate);
+
+/// Pair `i` of a batch's output as the tracker uses it: moving when the moving probability is
+/// above `moving_threshold`.
+ModelOutput model_output(const NetOutput& o, std::int64_t i, double moving_threshold = 0.5);
 
 /// A new network with initial weights drawn from `seed` (torch's generator, seeded here).
 std::shared_ptr<LearnedNet> make_net(ModelKind kind, std::uint64_t seed);
@@ -42,7 +61,8 @@ struct WeightsInfo {
 };
 
 /// The weights file format (README.md here): a torch archive (zip) with the module's parameters
-/// under their names, plus "sotbench.format" (1), "sotbench.model", "sotbench.points" and
+/// under their names, plus "sotbench.format" (2; 1 was the networks before the recentre / motion
+/// split), "sotbench.model", "sotbench.points" and
 /// "sotbench.about" (JSON text). Written atomically.
 void save_weights(const std::string& path, LearnedNet& net, const WeightsInfo& info);
 /// Serialises into an archive (for checkpoints, which add the optimiser state).

@@ -28,23 +28,46 @@ SearchRegion p2p_search_region(const std::string& category) {
 }
 
 SearchRegion m2track_search_region(const Eigen::Vector3d& wlh) {
-  const double half = wlh.maxCoeff() * 1.25 / 2.0 + 2.0;
-  return {Eigen::Vector3d::Constant(-half), Eigen::Vector3d::Constant(half)};
+  // Box frame axes: x along the length, y along the width, z up.
+  const Eigen::Vector3d half(wlh.y() * 1.25 / 2.0 + 2.0, wlh.x() * 1.25 / 2.0 + 2.0, wlh.z() * 1.25 / 2.0 + 2.0);
+  return {-half, half};
 }
 
 SearchRegion search_region(ModelKind kind, const std::string& category, const Eigen::Vector3d& wlh) {
-  return kind == ModelKind::p2p_lite ? p2p_search_region(category) : m2track_search_region(wlh);
+  SearchRegion r = kind == ModelKind::p2p_lite ? p2p_search_region(category) : m2track_search_region(wlh);
+  r.lo.z() = std::max(r.lo.z(), -wlh.z() / 2.0 + kGroundClearance);
+  return r;
 }
 
-Eigen::Matrix3Xd crop_to_box_frame(const Box& reference, const Eigen::Matrix3Xd& xyz, const SearchRegion& region) {
+int category_index(const std::string& category) {
+  static const char* const names[kCategories] = {"Car", "Pedestrian", "Truck", "Trailer", "Bus", "Bicycle", "Motorcycle"};
+  for (int i = 0; i < kCategories; ++i)
+    if (category == names[i]) return i;
+  return -1;
+}
+
+std::vector<float> pair_context(const std::string& category, const Eigen::Vector3d& wlh) {
+  std::vector<float> c(kContextChannels, 0.0f);
+  for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] = static_cast<float>(wlh[k]);
+  if (const int i = category_index(category); i >= 0) c[static_cast<std::size_t>(3 + i)] = 1.0f;
+  return c;
+}
+
+LocalCloud crop_to_box_frame(const Box& reference, const Eigen::Matrix3Xd& xyz, const std::vector<contracts::PointSource>& source,
+                             const SearchRegion& region) {
   const Eigen::Matrix3d rt = reference.orientation.toRotationMatrix().transpose();
-  Eigen::Matrix3Xd out(3, xyz.cols());
+  const bool marked = source.size() == static_cast<std::size_t>(xyz.cols());
+  LocalCloud out;
+  out.xyz.resize(3, xyz.cols());
   Eigen::Index kept = 0;
   for (Eigen::Index i = 0; i < xyz.cols(); ++i) {
     const Eigen::Vector3d p = rt * (xyz.col(i) - reference.center);
-    if ((p.array() > region.lo.array()).all() && (p.array() < region.hi.array()).all()) out.col(kept++) = p;
+    if ((p.array() > region.lo.array()).all() && (p.array() < region.hi.array()).all()) {
+      out.xyz.col(kept++) = p;
+      out.cue.push_back(marked && source[static_cast<std::size_t>(i)] == contracts::PointSource::cue ? 1 : 0);
+    }
   }
-  out.conservativeResize(3, kept);
+  out.xyz.conservativeResize(3, kept);
   return out;
 }
 
@@ -74,17 +97,33 @@ std::uint64_t frame_seed(std::uint64_t seed, const Token& tracklet, const Token&
   return x;
 }
 
-std::vector<int> append_frame_rows(std::vector<float>& rows, const Eigen::Matrix3Xd& local, int n, float t, std::uint64_t seed) {
-  std::vector<int> used = sample_indices(static_cast<int>(local.cols()), n, seed);
+std::vector<int> append_frame_rows(std::vector<float>& rows, const LocalCloud& local, int n, bool previous, const Eigen::Vector3d& wlh,
+                                   std::uint64_t seed) {
+  std::vector<int> used = sample_indices(static_cast<int>(local.size()), n, seed);
   if (used.empty()) {
     rows.insert(rows.end(), static_cast<std::size_t>(n) * kPointChannels, 0.0f);
     return std::vector<int>(static_cast<std::size_t>(n), -1);
   }
+  const Eigen::Array3d half(wlh.y() / 2.0, wlh.x() / 2.0, wlh.z() / 2.0);  // box frame: x length, y width
   for (const int i : used) {
-    const auto p = local.col(i);
-    rows.insert(rows.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), t, 1.0f});
+    const auto p = local.xyz.col(i);
+    const float mask = previous ? ((p.array().abs() <= half).all() ? 1.0f : 0.0f) : 0.5f;
+    rows.insert(rows.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), previous ? 0.0f : 1.0f,
+                             1.0f, mask, static_cast<float>(local.cue[static_cast<std::size_t>(i)])});
   }
   return used;
+}
+
+Eigen::Vector4d compose_motion(const ModelOutput& out) {
+  Eigen::Vector2d centre = out.recentre;
+  double yaw = 0.0;
+  if (out.moving) {
+    centre += out.motion.head<2>();
+    yaw = out.motion.z();
+  }
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  centre += Eigen::Vector2d(c * out.refine.x() - s * out.refine.y(), s * out.refine.x() + c * out.refine.y());
+  return {centre.x(), centre.y(), 0.0, yaw};
 }
 
 Box apply_motion(const Box& reference, const Eigen::Vector4d& motion) {

@@ -12,7 +12,17 @@ const params::Schema<LearnedParams>& learned_params_schema() {
                Range::between(0, 65536))
         .field("seed", &LearnedParams::seed, "", "with the tracklet and sample tokens, seeds the point draws (and the untrained weights)")
         .field("min_points", &LearnedParams::min_points, "",
-               "fewer current-frame points in the search region: the box moves by the motion prior", Range::between(1, 65536));
+               "fewer current-frame points above the ground in the search region: the box holds still without the network (0: always run it)",
+               Range::between(0, 65536))
+        .field("moving_threshold", &LearnedParams::moving_threshold, "",
+               "the target moves (the motion and its yaw are applied) when the network's moving probability is above this",
+               Range::between(0.0, 1.0))
+        .field("recentre_min_m", &LearnedParams::recentre_min_m, "m",
+               "a recentre (and an m2track-lite refine) shorter than this is not applied: the box is taken to be on the object already", Range::between(0.0, 100.0))
+        .field("min_template_points", &LearnedParams::min_template_points, "",
+               "fewer previous-frame points above the ground inside the reference box (no evidence of the target): the box holds "
+               "still without the network",
+               Range::between(0, 65536));
     return s;
   }();
   return schema;
@@ -39,11 +49,11 @@ void add_learned(Registry& registry, ModelKind kind, std::string summary) {
 
 void register_learned_trackers(Registry& registry) {
   add_learned(registry, ModelKind::p2p_lite,
-              "learned (libtorch): P2P-style PointNet over both frames' crops regressing the motion; "
+              "learned (libtorch): P2P-style PointNet over both frames' crops giving the recentre, the motion and a moving / static decision; "
               "weights file: parameter `weights`; shipped: results/weights/p2p-lite/weights.pt (trained on raw points), "
               "results/weights/p2p-lite-cues/weights.pt (with cues)");
   add_learned(registry, ModelKind::m2track_lite,
-              "learned (libtorch): M2Track-style segmentation, motion + state, box refinement; "
+              "learned (libtorch): M2Track-style segmentation, recentre, motion + state, second-stage refinement; "
               "weights file: parameter `weights`; shipped: results/weights/m2track-lite/weights.pt (trained on raw points), "
               "results/weights/m2track-lite-cues/weights.pt (with cues)");
 }

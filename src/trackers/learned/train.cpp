@@ -16,6 +16,7 @@
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/splitmix.hpp"
+#include "src/core/transform.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframes.hpp"
 #include "src/cues/mask_source.hpp"
@@ -36,16 +37,21 @@ struct TrainingPair {
   Eigen::Vector3d wlh;    ///< the tracklet's first box size (what a tracker keeps)
   Box prev_gt, cur_gt;
   nuscenes::Index prev_sample = nuscenes::kNone, cur_sample = nuscenes::kNone;
-  Eigen::Matrix3Xd prev_points, cur_points;
+  Eigen::Matrix3Xf prev_points, cur_points;  ///< float: half the memory (cast back per batch)
+  std::vector<contracts::PointSource> prev_source, cur_source;
 };
 
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) { return splitmix64(a ^ splitmix64(b)); }
 
-/// Uniform in [-1, 1) from a splitmix state (advanced).
-double uniform_pm1(std::uint64_t& state) {
+/// Uniform in [0, 1) from a splitmix state (advanced).
+double uniform01(std::uint64_t& state) {
   state = splitmix64(state);
-  return static_cast<double>(state >> 11) * 0x1.0p-52 - 1.0;
+  return static_cast<double>(state >> 11) * 0x1.0p-53;
 }
+
+/// Triangular on (-1, 1), mode 0: the mean of two uniforms on (-1, 1). A tracker's errors are
+/// mostly small, sometimes large.
+double triangular_pm1(std::uint64_t& state) { return uniform01(state) + uniform01(state) - 1.0; }
 
 /// The pairs of consecutive frames of the split's tracklets, points not yet loaded.
 std::vector<TrainingPair> make_pairs(const nuscenes::TrackletSet& set, const TrainConfig& c) {
@@ -80,8 +86,9 @@ std::vector<TrainingPair> make_pairs(const nuscenes::TrackletSet& set, const Tra
 /// the region's half extents grown by the jitter, xy also by the yaw jitter's turn of the other
 /// axis, plus 1 cm. So each batch crops exactly the points it would crop from the whole scan, and
 /// a pair keeps a few hundred points instead of every point of a sphere around it.
-Eigen::Matrix3Xd keep_for_jitter(const Eigen::Matrix3Xd& xyz, const Box& previous, const SearchRegion& region,
-                                 const TrainConfig& c) {
+void keep_for_jitter(const contracts::Frame& frame, const Box& previous, const SearchRegion& region, const TrainConfig& c,
+                     Eigen::Matrix3Xf& kept, std::vector<contracts::PointSource>& source) {
+  const Eigen::Matrix3Xd& xyz = frame.points.xyz;
   const Eigen::Vector3d half = region.hi.cwiseAbs().cwiseMax(region.lo.cwiseAbs());
   const double yaw = c.jitter_yaw_deg * std::numbers::pi / 180.0;
   const double turn = yaw >= std::numbers::pi / 2 ? 1.0 : std::sin(yaw);
@@ -89,18 +96,24 @@ Eigen::Matrix3Xd keep_for_jitter(const Eigen::Matrix3Xd& xyz, const Box& previou
   const Eigen::Vector3d bound(half.x() + turn * half.y() + c.jitter_xy_m + kSlack,
                               half.y() + turn * half.x() + c.jitter_xy_m + kSlack,
                               half.z() + c.jitter_z_m + kSlack);
+  // z: the yaw jitter turns about z, so the region's floor (above the ground) holds as it is.
+  const double z_lo = region.lo.z() - c.jitter_z_m - kSlack, z_hi = region.hi.z() + c.jitter_z_m + kSlack;
   const double reach2 = bound.head<2>().squaredNorm() + bound.z() * bound.z();
   const Eigen::Matrix3d rt = previous.orientation.toRotationMatrix().transpose();
-  Eigen::Matrix3Xd out(3, xyz.cols());
+  kept.resize(3, xyz.cols());
+  source.clear();
   Eigen::Index k = 0;
   for (Eigen::Index i = 0; i < xyz.cols(); ++i) {
     const Eigen::Vector3d d = xyz.col(i) - previous.center;
     if (d.squaredNorm() > reach2) continue;  // cheap rejection of most of the scan
     const Eigen::Vector3d local = rt * d;
-    if ((local.cwiseAbs().array() <= bound.array()).all()) out.col(k++) = xyz.col(i);
+    if (std::abs(local.x()) <= bound.x() && std::abs(local.y()) <= bound.y() && local.z() >= z_lo && local.z() <= z_hi) {
+      kept.col(k++) = xyz.col(i).cast<float>();
+      source.push_back(frame.source.size() == static_cast<std::size_t>(xyz.cols()) ? frame.source[static_cast<std::size_t>(i)]
+                                                                                   : contracts::PointSource::raw);
+    }
   }
-  out.conservativeResize(3, k);
-  return out;
+  kept.conservativeResize(3, k);
 }
 
 /// Loads each needed keyframe once (with its cues when enabled) and keeps, per pair, the points
@@ -124,17 +137,19 @@ void load_points(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& 
     if (c.cues.enabled) cues::append_cues(f, cues::generate_cues(f, cues::load_masks(f, source, cues::oracle_boxes(k)), c.cues.config));
     for (const auto& [index, is_current] : it->second) {
       TrainingPair& p = pairs[index];
-      (is_current ? p.cur_points : p.prev_points) =
-          keep_for_jitter(f.points.xyz, p.prev_gt, search_region(kind, p.category, p.wlh), c);
+      keep_for_jitter(f, p.prev_gt, search_region(kind, p.category, p.wlh), c, is_current ? p.cur_points : p.prev_points,
+                      is_current ? p.cur_source : p.prev_source);
     }
     ++done;
     if (options.progress) options.progress({"loading", done, static_cast<long>(users.size()), 0, 0, 0});
   }
 }
 
-/// The tensors of one batch.
+/// The tensors of one batch. Targets in the reference box frame: `recentre` the previous GT
+/// centre (x, y), `motion` the previous-to-current GT motion (x, y, yaw), `final` the current GT
+/// centre (x, y).
 struct Batch {
-  std::vector<float> rows, wlh, target, valid, moving;
+  std::vector<float> rows, context, recentre, motion, final, valid, moving;
   std::vector<std::int64_t> seg;  ///< per row: 1 inside the frame's ground-truth box
   int size = 0;
 };
@@ -147,33 +162,55 @@ Batch make_batch(const std::vector<TrainingPair>& pairs, const std::vector<int>&
   for (int j = 0; j < count; ++j) {
     const int index = order[static_cast<std::size_t>(first + j)];
     const TrainingPair& p = pairs[static_cast<std::size_t>(index)];
-    // Open3DSOT's getOffsetBB: the reference is the previous GT box moved by a random offset.
+    // Open3DSOT's getOffsetBB: the reference is the previous GT box, moved by a random offset
+    // unless the pair is one of the exact ones.
     std::uint64_t state = mix(mix(c.seed, static_cast<std::uint64_t>(epoch)), static_cast<std::uint64_t>(index));
-    const Eigen::Vector4d offset(c.jitter_xy_m * uniform_pm1(state), c.jitter_xy_m * uniform_pm1(state),
-                                 c.jitter_z_m * uniform_pm1(state), yaw_range * uniform_pm1(state));
+    Eigen::Vector4d offset = Eigen::Vector4d::Zero();
+    if (uniform01(state) >= c.exact_fraction)
+      offset = {c.jitter_xy_m * triangular_pm1(state), c.jitter_xy_m * triangular_pm1(state), c.jitter_z_m * triangular_pm1(state),
+                yaw_range * triangular_pm1(state)};
+    const bool flip = c.flip && uniform01(state) < 0.5;
     Box reference = apply_motion(p.prev_gt, offset);
     reference.wlh = p.wlh;
     const SearchRegion region = search_region(kind, p.category, p.wlh);
-    const Eigen::Matrix3Xd prev_local = crop_to_box_frame(reference, p.prev_points, region);
-    const Eigen::Matrix3Xd cur_local = crop_to_box_frame(reference, p.cur_points, region);
+    LocalCloud prev_local = crop_to_box_frame(reference, p.prev_points.cast<double>(), p.prev_source, region);
+    LocalCloud cur_local = crop_to_box_frame(reference, p.cur_points.cast<double>(), p.cur_source, region);
+    const auto local_box = [&](const Box& gt) {
+      Box l;
+      l.center = reference.orientation.conjugate() * (gt.center - reference.center);
+      l.orientation = reference.orientation.conjugate() * gt.orientation;
+      l.wlh = gt.wlh;
+      return l;
+    };
+    const Box prev_box = local_box(p.prev_gt), cur_box = local_box(p.cur_gt);
+    // Segmentation labels from the unmirrored points, then the mirror (the crop and the mask are
+    // symmetric in y, so a mirrored pair is a pair of the mirrored world).
+    std::vector<std::uint8_t> prev_in(static_cast<std::size_t>(prev_local.size())), cur_in(static_cast<std::size_t>(cur_local.size()));
+    for (Eigen::Index i = 0; i < prev_local.size(); ++i) prev_in[static_cast<std::size_t>(i)] = prev_box.contains(prev_local.xyz.col(i));
+    for (Eigen::Index i = 0; i < cur_local.size(); ++i) cur_in[static_cast<std::size_t>(i)] = cur_box.contains(cur_local.xyz.col(i));
+    const double sign = flip ? -1.0 : 1.0;
+    if (flip) {
+      prev_local.xyz.row(1) *= -1.0;
+      cur_local.xyz.row(1) *= -1.0;
+    }
     const std::uint64_t seed = frame_seed(state, p.tracklet, p.sample);
-    const std::vector<int> used_prev = append_frame_rows(b.rows, prev_local, c.points, 0.0f, seed);
-    const std::vector<int> used_cur = append_frame_rows(b.rows, cur_local, c.points, 1.0f, seed ^ 1u);
-    const auto label = [&](const std::vector<int>& used, const Eigen::Matrix3Xd& local, const Box& gt) {
-      Box gt_local;
-      gt_local.center = reference.orientation.conjugate() * (gt.center - reference.center);
-      gt_local.orientation = reference.orientation.conjugate() * gt.orientation;
-      gt_local.wlh = gt.wlh;
+    const std::vector<int> used_prev = append_frame_rows(b.rows, prev_local, c.points, true, p.wlh, seed);
+    const std::vector<int> used_cur = append_frame_rows(b.rows, cur_local, c.points, false, p.wlh, seed ^ 1u);
+    const auto label = [&](const std::vector<int>& used, const std::vector<std::uint8_t>& inside) {
       for (const int u : used) {
         b.valid.push_back(u < 0 ? 0.0f : 1.0f);
-        b.seg.push_back(u >= 0 && gt_local.contains(local.col(u)) ? 1 : 0);
+        b.seg.push_back(u >= 0 && inside[static_cast<std::size_t>(u)] ? 1 : 0);
       }
     };
-    label(used_prev, prev_local, p.prev_gt);
-    label(used_cur, cur_local, p.cur_gt);
-    const Eigen::Vector4d target = motion_between(reference, p.cur_gt);
-    for (int k = 0; k < 4; ++k) b.target.push_back(static_cast<float>(target[k]));
-    for (int k = 0; k < 3; ++k) b.wlh.push_back(static_cast<float>(p.wlh[k]));
+    label(used_prev, prev_in);
+    label(used_cur, cur_in);
+    const Eigen::Vector3d step = cur_box.center - prev_box.center;
+    const double dyaw = wrap_angle(p.cur_gt.yaw() - p.prev_gt.yaw());
+    b.recentre.insert(b.recentre.end(), {static_cast<float>(prev_box.center.x()), static_cast<float>(sign * prev_box.center.y())});
+    b.motion.insert(b.motion.end(), {static_cast<float>(step.x()), static_cast<float>(sign * step.y()), static_cast<float>(sign * dyaw)});
+    b.final.insert(b.final.end(), {static_cast<float>(cur_box.center.x()), static_cast<float>(sign * cur_box.center.y())});
+    const std::vector<float> context = pair_context(p.category, p.wlh);
+    b.context.insert(b.context.end(), context.begin(), context.end());
     b.moving.push_back((p.cur_gt.center - p.prev_gt.center).norm() > c.moving_threshold_m ? 1.0f : 0.0f);
   }
   return b;
@@ -183,35 +220,65 @@ torch::Tensor tensor_of(std::vector<float>& v, std::vector<std::int64_t> shape) 
 
 struct Losses {
   torch::Tensor total;
-  double motion = 0, seg = 0, state = 0;
+  double recentre = 0, motion = 0, box = 0, seg = 0, state = 0;
 };
 
+/// Smooth-L1 per pair summed over the last axis ([B, K] -> [B]).
+torch::Tensor smooth_l1_rows(const torch::Tensor& a, const torch::Tensor& b) {
+  return torch::smooth_l1_loss(a, b, torch::Reduction::None).sum(1);
+}
+
 Losses losses(LearnedNet& net, Batch& b, const TrainConfig& c) {
+  namespace F = torch::nn::functional;
   const std::int64_t n2 = 2 * c.points;
   const torch::Tensor rows = tensor_of(b.rows, {b.size, n2, kPointChannels});
-  const torch::Tensor wlh = tensor_of(b.wlh, {b.size, 3});
-  const torch::Tensor target = tensor_of(b.target, {b.size, 4});
-  const NetOutput o = net.forward(rows, wlh, false);
+  const torch::Tensor context = tensor_of(b.context, {b.size, kContextChannels});
+  const torch::Tensor recentre = tensor_of(b.recentre, {b.size, 2}), motion = tensor_of(b.motion, {b.size, 3});
+  const torch::Tensor final_xy = tensor_of(b.final, {b.size, 2}), moving = tensor_of(b.moving, {b.size});
+  const NetOutput o = net.forward(rows, context, Gate::probability());
+  const bool m2 = net.kind() == ModelKind::m2track_lite;
   Losses l;
-  torch::Tensor motion = torch::smooth_l1_loss(o.motion, target);
-  l.total = motion;
-  if (net.kind() == ModelKind::m2track_lite) {
-    motion = motion + torch::smooth_l1_loss(o.coarse, target);
+  // The recentre: every pair (never gated).
+  const torch::Tensor rec = smooth_l1_rows(o.recentre, recentre).mean();
+  // The motion: moving targets only (as M2Track); yaw for m2track-lite only.
+  torch::Tensor per = smooth_l1_rows(o.motion.narrow(1, 0, 2), motion.narrow(1, 0, 2));
+  if (m2) per = per + c.yaw_weight * smooth_l1_rows(o.motion.narrow(1, 2, 1), motion.narrow(1, 2, 1));
+  const torch::Tensor mot = (per * moving).sum() / moving.sum().clamp_min(1.0);
+  // The gated path: the stage-1 box (and m2track-lite's final centre) under the moving
+  // probability, so that the decision is trained where it acts.
+  const torch::Tensor stage1 = stage1_box(o, Gate::probability());
+  torch::Tensor box = smooth_l1_rows(stage1.narrow(1, 0, 2), final_xy);
+  if (m2) {
+    box = box + c.yaw_weight * smooth_l1_rows(stage1.narrow(1, 2, 1), motion.narrow(1, 2, 1)) +
+          smooth_l1_rows(final_centre(o, Gate::probability()), final_xy);
+  }
+  const torch::Tensor box_mean = box.mean();
+  const torch::Tensor state = F::binary_cross_entropy_with_logits(o.moving_logit, moving);
+  l.total = rec + mot + box_mean + c.state_weight * state;
+  if (m2) {
     const torch::Tensor seg_labels = torch::from_blob(b.seg.data(), {b.size * n2}, torch::kLong);
     const torch::Tensor valid = tensor_of(b.valid, {b.size * n2});
-    const torch::Tensor ce = torch::nn::functional::cross_entropy(
-        o.seg_logits.reshape({b.size * n2, 2}), seg_labels, torch::nn::functional::CrossEntropyFuncOptions().reduction(torch::kNone));
+    const torch::Tensor ce =
+        F::cross_entropy(o.seg_logits.reshape({b.size * n2, 2}), seg_labels, F::CrossEntropyFuncOptions().reduction(torch::kNone));
     const torch::Tensor seg = (ce * valid).sum() / valid.sum().clamp_min(1.0);
-    const torch::Tensor state = torch::nn::functional::cross_entropy(o.state_logits, tensor_of(b.moving, {b.size}).to(torch::kLong));
-    l.total = motion + c.seg_weight * seg + c.state_weight * state;
+    l.total = l.total + c.seg_weight * seg;
     l.seg = seg.item<double>();
-    l.state = state.item<double>();
   }
-  l.motion = motion.item<double>();
+  l.recentre = rec.item<double>();
+  l.motion = mot.item<double>();
+  l.box = box_mean.item<double>();
+  l.state = state.item<double>();
   return l;
 }
 
-constexpr const char* kLogHeader = "step,epoch,loss,motion_loss,seg_loss,state_loss\n";
+/// Cosine decay from lr at step 1 to lr_final at the last step.
+double learning_rate(const TrainConfig& c, int step, int total) {
+  if (total <= 1) return c.lr;
+  const double t = static_cast<double>(step) / static_cast<double>(total - 1);
+  return c.lr_final + 0.5 * (c.lr - c.lr_final) * (1.0 + std::cos(std::numbers::pi * t));
+}
+
+constexpr const char* kLogHeader = "step,epoch,loss,recentre_loss,motion_loss,box_loss,seg_loss,state_loss,lr\n";
 
 std::string checkpoint_path(const TrainConfig& c) { return (std::filesystem::path(c.out) / "checkpoint.pt").string(); }
 
@@ -305,7 +372,8 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
   set_torch_threads(c.threads);
   std::shared_ptr<LearnedNet> net = make_net(kind, c.seed);
   net->train();
-  torch::optim::AdamW optimizer(net->parameters(), torch::optim::AdamWOptions(c.lr).weight_decay(c.weight_decay));
+  torch::optim::AdamW optimizer(net->parameters(),
+                                torch::optim::AdamWOptions(c.lr).betas({c.beta1, 0.999}).weight_decay(c.weight_decay));
   WeightsInfo info;
   info.kind = kind;
   info.points = c.points;
@@ -339,6 +407,8 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
     const int epoch = step / per_epoch, first = (step % per_epoch) * c.batch;
     if (epoch != order_epoch) order = order_of(order_epoch = epoch);
     Batch b = make_batch(pairs, order, first, std::min(c.batch, n - first), c, kind, epoch);
+    const double lr = learning_rate(c, step, total);
+    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
     const Losses l = losses(*net, b, c);
     optimizer.zero_grad();
     l.total.backward();
@@ -348,8 +418,9 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
     const double loss = l.total.item<double>();
     if (!std::isfinite(loss))
       throw InputError(config_file, "lr", "the loss is not finite at step " + std::to_string(step) + " (lower lr?)");
-    char line[160];
-    std::snprintf(line, sizeof line, "%d,%d,%.7g,%.7g,%.7g,%.7g\n", step, epoch, loss, l.motion, l.seg, l.state);
+    char line[256];
+    std::snprintf(line, sizeof line, "%d,%d,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g\n", step, epoch, loss, l.recentre, l.motion, l.box, l.seg,
+                  l.state, lr);
     log += line;
     const double secs = std::chrono::duration<double>(clock::now() - t_train).count();
     if (options.progress) options.progress({"training", step, total, epoch, loss, secs > 0 ? static_cast<double>(pairs_done) / secs : 0});
@@ -378,12 +449,15 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
   Batch probe = make_batch(pairs, order_of(0), 0, std::min(c.batch, n), c, kind, 0);
   {
     c10::InferenceMode guard;
-    const NetOutput o = net->forward(tensor_of(probe.rows, {probe.size, 2 * c.points, kPointChannels}), tensor_of(probe.wlh, {probe.size, 3}), true);
-    const torch::Tensor m = o.motion.contiguous();
-    result.probe_motion.assign(m.data_ptr<float>(), m.data_ptr<float>() + m.numel());
+    const NetOutput o = net->forward(tensor_of(probe.rows, {probe.size, 2 * c.points, kPointChannels}),
+                                     tensor_of(probe.context, {probe.size, kContextChannels}), Gate::decision());
+    for (int i = 0; i < probe.size; ++i) {
+      const Eigen::Vector4d m = compose_motion(model_output(o, i));
+      for (int k = 0; k < 4; ++k) result.probe_motion.push_back(static_cast<float>(m[k]));
+    }
   }
   result.probe_rows = std::move(probe.rows);
-  result.probe_wlh = std::move(probe.wlh);
+  result.probe_context = std::move(probe.context);
   result.probe_batch = probe.size;
   return result;
 }

@@ -1,9 +1,11 @@
 #pragma once
 // Training of the learned trackers (`sotbench train`, README.md here): pairs of consecutive frames
-// of a split's tracklets, the previous ground-truth box jittered as the reference (after
-// Open3DSOT's getOffsetBB), AdamW, smooth-L1 motion loss (+ cross-entropy segmentation and state
-// losses for m2track-lite), seeded, with a loss log, a loss-curve PNG and atomic checkpoints that
-// `--resume` continues. No torch in this header.
+// of a split's tracklets, the reference the previous ground-truth box, exact for some pairs and
+// jittered like a tracker's own errors for the rest (after Open3DSOT's getOffsetBB), mirrored
+// left-right at random; Adam with a cosine learning-rate decay; smooth-L1 losses on the recentre,
+// the motion of moving targets and the gated box, a moving / static cross-entropy (+ the
+// segmentation for m2track-lite); seeded, with a loss log, a loss-curve PNG and atomic checkpoints
+// that `--resume` continues. No torch in this header.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -22,7 +24,7 @@ struct TrainData {
   std::string split = "train_track";     ///< split whose tracklets give the pairs ("all" for every scene)
   std::vector<std::string> categories;   ///< tracking categories; empty = all seven (class-agnostic model)
   int max_pairs = 0;                     ///< 0 = every pair; else a seeded subset of this size
-  int min_target_points = 1;             ///< a pair needs the current annotation to have at least this many LiDAR points
+  int min_target_points = 0;             ///< a pair needs the current annotation to have at least this many LiDAR points
 };
 
 struct TrainCues {
@@ -37,16 +39,21 @@ struct TrainConfig {
   TrainData data;
   TrainCues cues;
   int points = 256;                ///< points sampled per frame
-  int batch = 64;                  ///< pairs per step
+  int batch = 100;                 ///< pairs per step (M2Track's nuScenes config)
   int epochs = 1;                  ///< passes over the pairs
   int max_steps = 0;               ///< 0 = epochs x steps per epoch; else stop after this many steps
-  double lr = 1e-4;                ///< AdamW learning rate (the paper's)
-  double weight_decay = 1e-5;      ///< AdamW weight decay (the paper's)
-  double jitter_xy_m = 0.3;        ///< [m] reference offset along the box's x and y, uniform +-
-  double jitter_z_m = 0.0;         ///< [m] reference offset along z, uniform +-
-  double jitter_yaw_deg = 5.0;     ///< [deg] reference yaw offset, uniform +-
+  double lr = 1e-3;                ///< Adam learning rate at step 1 (M2Track's nuScenes config)
+  double lr_final = 1e-5;          ///< the learning rate at the last step (cosine decay from lr)
+  double beta1 = 0.5;              ///< Adam's first-moment decay (M2Track's nuScenes config: 0.5, 0.999)
+  double weight_decay = 0.0;       ///< decoupled weight decay (AdamW)
+  double exact_fraction = 0.25;    ///< share of pairs whose reference is the previous GT box itself
+  double jitter_xy_m = 1.0;        ///< [m] the others: offset along the box's x and y, triangular on +-
+  double jitter_z_m = 0.0;         ///< [m] offset along z, triangular on +-
+  double jitter_yaw_deg = 10.0;    ///< [deg] yaw offset, triangular on +-
+  bool flip = true;                ///< mirror half of the pairs left-right (the box's y axis)
+  double yaw_weight = 5.0;         ///< m2track-lite: weight of the yaw terms [per rad] against metres
   double seg_weight = 1.0;         ///< m2track-lite: weight of the segmentation loss
-  double state_weight = 1.0;       ///< m2track-lite: weight of the static / moving loss
+  double state_weight = 1.0;       ///< weight of the static / moving loss
   double moving_threshold_m = 0.15;  ///< [m] the target is "moving" when its centre moved more between the frames
   std::uint64_t seed = 0;          ///< initial weights, pair order, jitter, point draws
   int threads = 2;                 ///< torch intra-op threads during training (results are identical for a fixed count)
@@ -80,9 +87,9 @@ struct TrainResult {
   double pairs_per_second = 0;  ///< training throughput of this run (wall time)
   double cpu_seconds_training = 0;  ///< process CPU time of the training steps of this run (all threads)
   std::string weights;        ///< the weights file written (out/weights.pt)
-  /// The trained network's motion (batch x 4) on the first batch of epoch 0 (probe_rows x
-  /// probe_wlh, on one torch thread): what a save -> load must reproduce.
-  std::vector<float> probe_rows, probe_wlh, probe_motion;
+  /// The trained network's composed motion (batch x 4) on the first batch of epoch 0 (probe_rows x
+  /// probe_context, on one torch thread): what a save -> load must reproduce.
+  std::vector<float> probe_rows, probe_context, probe_motion;
   int probe_batch = 0;
 };
 

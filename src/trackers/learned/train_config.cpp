@@ -33,13 +33,21 @@ const params::Schema<TrainConfig>& train_config_schema() {
         .field("epochs", &TrainConfig::epochs, "", "passes over the pairs", Range::between(1, 100000))
         .field("max_steps", &TrainConfig::max_steps, "", "0 = epochs x steps per epoch; else stop after this many steps",
                Range::between(0, 100000000))
-        .field("lr", &TrainConfig::lr, "", "AdamW learning rate (the paper: 1e-4)", Range::between(1e-9, 1.0))
-        .field("weight_decay", &TrainConfig::weight_decay, "", "AdamW weight decay (the paper: 1e-5)", Range::between(0.0, 1.0))
-        .field("jitter_xy_m", &TrainConfig::jitter_xy_m, "m", "reference offset along the box's x and y, uniform +-", Range::between(0.0, 10.0))
-        .field("jitter_z_m", &TrainConfig::jitter_z_m, "m", "reference offset along z, uniform +-", Range::between(0.0, 10.0))
-        .field("jitter_yaw_deg", &TrainConfig::jitter_yaw_deg, "deg", "reference yaw offset, uniform +-", Range::between(0.0, 180.0))
+        .field("lr", &TrainConfig::lr, "", "Adam learning rate at step 1 (M2Track's nuScenes config: 1e-3)", Range::between(1e-9, 1.0))
+        .field("lr_final", &TrainConfig::lr_final, "", "learning rate at the last step (cosine decay from lr)", Range::between(0.0, 1.0))
+        .field("beta1", &TrainConfig::beta1, "", "Adam's first-moment decay (M2Track: 0.5; the second is 0.999)", Range::between(0.0, 0.999))
+        .field("weight_decay", &TrainConfig::weight_decay, "", "decoupled weight decay (AdamW)", Range::between(0.0, 1.0))
+        .field("exact_fraction", &TrainConfig::exact_fraction, "", "share of pairs whose reference is the previous GT box itself",
+               Range::between(0.0, 1.0))
+        .field("jitter_xy_m", &TrainConfig::jitter_xy_m, "m", "the others: reference offset along the box's x and y, triangular on +-",
+               Range::between(0.0, 10.0))
+        .field("jitter_z_m", &TrainConfig::jitter_z_m, "m", "reference offset along z, triangular on +-", Range::between(0.0, 10.0))
+        .field("jitter_yaw_deg", &TrainConfig::jitter_yaw_deg, "deg", "reference yaw offset, triangular on +-", Range::between(0.0, 180.0))
+        .field("flip", &TrainConfig::flip, "", "mirror half of the pairs left-right (the box's y axis)")
+        .field("yaw_weight", &TrainConfig::yaw_weight, "", "m2track-lite: weight of the yaw terms (per radian, against metres)",
+               Range::between(0.0, 1000.0))
         .field("seg_weight", &TrainConfig::seg_weight, "", "m2track-lite: weight of the segmentation loss", Range::between(0.0, 1000.0))
-        .field("state_weight", &TrainConfig::state_weight, "", "m2track-lite: weight of the static / moving loss", Range::between(0.0, 1000.0))
+        .field("state_weight", &TrainConfig::state_weight, "", "weight of the static / moving loss", Range::between(0.0, 1000.0))
         .field("moving_threshold_m", &TrainConfig::moving_threshold_m, "m",
                "the target is moving when its centre moved more than this between the two frames", Range::between(0.0, 100.0))
         .field("seed", &TrainConfig::seed, "", "initial weights, pair order, jitter and point draws")

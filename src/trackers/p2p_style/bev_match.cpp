@@ -58,13 +58,13 @@ double parabola_vertex(double l, double c, double r) {
 
 BevMatch match_bev(const Eigen::Matrix3Xf& template_points, const Eigen::Vector2d& template_half,
                    const Eigen::Matrix3Xf& search_points, const SearchExtent& extent,
-                   const BevMatchConfig& config, const Eigen::Vector2d& prior_offset) {
-  return match_bev({WeightedTemplate{&template_points, 1.0}}, template_half, search_points, extent, config, prior_offset);
+                   const BevMatchConfig& config, const Eigen::Vector2d& prior_offset, const Eigen::Vector2d* static_offset) {
+  return match_bev({WeightedTemplate{&template_points, 1.0}}, template_half, search_points, extent, config, prior_offset, static_offset);
 }
 
 BevMatch match_bev(const std::vector<WeightedTemplate>& all_templates, const Eigen::Vector2d& template_half,
                    const Eigen::Matrix3Xf& search_points, const SearchExtent& extent,
-                   const BevMatchConfig& config, const Eigen::Vector2d& prior_offset) {
+                   const BevMatchConfig& config, const Eigen::Vector2d& prior_offset, const Eigen::Vector2d* static_offset) {
   BevMatch best;
   std::vector<WeightedTemplate> templates;
   for (const WeightedTemplate& t : all_templates)
@@ -120,20 +120,22 @@ BevMatch match_bev(const std::vector<WeightedTemplate>& all_templates, const Eig
     if (yaw == 0.0 || prior_map.empty()) prior_map = result;
   }
   if (best_result.empty() || best.score <= 0.0) return best;
-  if (config.stay_margin > 0) {
-    // Hysteresis: a peak hardly better than the prior's own cell (unrotated template) keeps the prior.
-    const int pu = static_cast<int>(std::lround(prior_offset.x() / cell)) + u0, pv = static_cast<int>(std::lround(prior_offset.y() / cell)) + v0;
-    if (pu >= 0 && pv >= 0 && pu < prior_map.cols && pv < prior_map.rows) {
-      const double at_prior = prior_map.at<float>(pv, pu);
-      if (best.score - at_prior < config.stay_margin) {
-        best.offset = prior_offset;
-        best.yaw = 0.0;
-        best.score = at_prior;
-        best.found = true;
-        return best;
-      }
-    }
-  }
+  // Hysteresis: a peak hardly better than a kept position's own cell (unrotated template) keeps
+  // that position: first standing still (the static decision), then the motion prior.
+  const auto keep = [&](const Eigen::Vector2d& offset, double margin) {
+    if (margin <= 0) return false;
+    const int pu = static_cast<int>(std::lround(offset.x() / cell)) + u0, pv = static_cast<int>(std::lround(offset.y() / cell)) + v0;
+    if (pu < 0 || pv < 0 || pu >= prior_map.cols || pv >= prior_map.rows) return false;
+    const double score_there = prior_map.at<float>(pv, pu);
+    if (best.score - score_there >= margin) return false;
+    best.offset = offset;
+    best.yaw = 0.0;
+    best.score = score_there;
+    best.found = true;
+    return true;
+  };
+  if (static_offset && keep(*static_offset, config.static_margin)) return best;
+  if (keep(prior_offset, config.stay_margin)) return best;
   const auto at = [&](int u, int v) { return static_cast<double>(best_result.at<float>(v, u)); };
   double du = 0, dv = 0;
   if (best_u > 0 && best_u + 1 < best_result.cols) du = parabola_vertex(at(best_u - 1, best_v), at(best_u, best_v), at(best_u + 1, best_v));

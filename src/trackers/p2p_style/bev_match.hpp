@@ -34,6 +34,7 @@ struct BevMatchConfig {
   double blur_cells = 1.0;        ///< [cells] Gaussian sigma applied to both maps (0: none)
   double prior_weight = 0.0;      ///< score lost per metre between a candidate and prior_offset
   double stay_margin = 0.0;       ///< the peak must beat the score at prior_offset by this, else prior_offset is kept
+  double static_margin = 0.0;     ///< the peak must beat the score at static_offset by this, else static_offset is kept (checked first)
   std::vector<double> yaw_offsets{0.0};  ///< [rad] template rotations tried (about the box centre)
 };
 
@@ -60,15 +61,18 @@ struct WeightedTemplate {
 /// (weights summing to 1 keep the score in -1..1). Templates without points are skipped.
 BevMatch match_bev(const std::vector<WeightedTemplate>& templates, const Eigen::Vector2d& template_half,
                    const Eigen::Matrix3Xf& search_points, const SearchExtent& extent,
-                   const BevMatchConfig& config, const Eigen::Vector2d& prior_offset = Eigen::Vector2d::Zero());
+                   const BevMatchConfig& config, const Eigen::Vector2d& prior_offset = Eigen::Vector2d::Zero(),
+                   const Eigen::Vector2d* static_offset = nullptr);
 
 /// Matches `template_points` (3 x N, the target in the previous frame, reference box frame; the
 /// template window is the rectangle of half sizes `template_half` [m], grown to hold every
 /// rotation) against `search_points` (3 x M, the current frame's crop, same frame).
-/// `prior_offset` is where the motion prior expects the target [m]. The template window is
-/// clipped to leave at least one cell of play on each side of the search map.
+/// `prior_offset` is where the motion prior expects the target, `static_offset` (optional) where a
+/// standing target is [m]. The template window is clipped to leave at least one cell of play on
+/// each side of the search map.
 BevMatch match_bev(const Eigen::Matrix3Xf& template_points, const Eigen::Vector2d& template_half,
                    const Eigen::Matrix3Xf& search_points, const SearchExtent& extent,
-                   const BevMatchConfig& config, const Eigen::Vector2d& prior_offset = Eigen::Vector2d::Zero());
+                   const BevMatchConfig& config, const Eigen::Vector2d& prior_offset = Eigen::Vector2d::Zero(),
+                   const Eigen::Vector2d* static_offset = nullptr);
 
 }  // namespace sot::trackers::p2p

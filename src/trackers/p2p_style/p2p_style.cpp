@@ -117,6 +117,10 @@ const params::Schema<P2PStyleParams>& p2p_style_params_schema() {
         .field("stay_margin", &P2PStyleParams::stay_margin, "",
                "a correlation peak must beat the score at the motion prior's position by this, else that position is kept",
                Range::between(0, 2))
+        .field("static_margin", &P2PStyleParams::static_margin, "",
+               "a correlation peak must beat the score of standing still (the reference box's position) by this, else the target "
+               "stands still (checked before stay_margin; 0: no static decision)",
+               Range::between(0, 2))
         .field("search_at_prior", &P2PStyleParams::search_at_prior, "",
                "centre the search crop at the motion prior's position (false: at the reference box, as P2P)")
         .field("motion_damping", &P2PStyleParams::motion_damping, "",
@@ -156,6 +160,7 @@ p2p::BevMatchConfig match_config(const P2PStyleParams& params, const P2PStyleReg
   m.blur_cells = params.blur_cells;
   m.prior_weight = params.prior_weight;
   m.stay_margin = params.stay_margin;
+  m.static_margin = params.static_margin;
   m.yaw_offsets = {0.0};
   if (params.yaw_search && params.yaw_steps > 1) {
     m.yaw_offsets.clear();
@@ -244,8 +249,9 @@ TrackOutput P2PStyleTracker::track(const contracts::Frame& frame, const Box& ref
     // 3. Correlation of the template (and the first frame's) over the search map.
     const p2p::SearchExtent extent{half.x(), half.y(), -half.z(), half.z()};
     const double w_first = first_template_.cols() >= params_.min_points ? params_.first_template_weight : 0.0;
+    const Eigen::Vector2d standing = -centre;  // the reference box's own position in the search map
     const p2p::BevMatch m = p2p::match_bev({{&templ, 1.0 - w_first}, {&first_template_, w_first}}, Eigen::Vector2d(tx, ty),
-                                           search, extent, match_, prior_local.head<2>() - centre);
+                                           search, extent, match_, prior_local.head<2>() - centre, &standing);
     if (m.found && m.score >= params_.min_score) {
       local_step = Eigen::Vector3d(centre.x() + m.offset.x(), centre.y() + m.offset.y(), 0.0);
       yaw = m.yaw;

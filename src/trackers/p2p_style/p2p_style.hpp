@@ -57,6 +57,7 @@ struct P2PStyleParams {
   double min_score = 0.2;            ///< weaker correlation peaks give the motion prior
   double prior_weight = 0.2;         ///< [1/m] correlation lost per metre away from the motion prior
   double stay_margin = 0.1;          ///< a peak must beat the motion prior's position by this much correlation, else that position is kept
+  double static_margin = 0.0;        ///< a peak must beat standing still (the reference box) by this much, else the target stands still
   bool search_at_prior = true;       ///< centre the search crop at the motion prior's position (false: at the reference box, as P2P)
   double motion_damping = 1.0;       ///< share of the tracker's own last step the motion prior repeats
   bool yaw_search = false;           ///< rotate the template over yaw_steps angles in +-yaw_range_deg
