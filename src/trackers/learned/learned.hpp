@@ -40,9 +40,10 @@ void register_learned_trackers(Registry& registry);
 
 /// The outputs of a batch of pairs (pair_input.hpp; `rows` = batch x 2N x kPointChannels,
 /// `context` = batch x kContextChannels) through the network of a weights file ("" = untrained
-/// of `seed`), on one torch thread: the composed motion the tracker applies (batch x 4: dx, dy,
-/// dz, dyaw), the moving probability (batch) and, for m2track-lite, the target probability per
-/// row (batch x 2N). For tests and benchmarks.
+/// of `seed`), on one torch thread: the composed motion (batch x 4: dx, dy, dz, dyaw; pair_input.hpp's
+/// compose_motion with the moving decision at probability 0.5 and no recentre_min_m: the network's
+/// own answer, not the tracker's defaults), the moving probability (batch) and, for m2track-lite,
+/// the target probability per row (batch x 2N). For tests and benchmarks.
 struct Prediction {
   std::vector<float> motion, target_probability, moving_probability;
 };
