@@ -7,7 +7,7 @@
 # Steps: build sotbench (Release, build/, ccache if present) when needed; generate the preset's
 # dataset when absent (mini: data/synth-mini-seed0, val: data/synth-val-seed0); when an experiment
 # names learned-tracker weights that results/weights/ lacks, generate the `train` preset
-# (data/train, seed 1) and run those trainings (configs/train/NAME.json; about 1 h for all four);
+# (data/train, seed 1) and run those trainings (configs/train/NAME.json; about 1 h 40 min for all four, one after another);
 # the protocol fingerprint; every experiment config configs/experiments/paper/*.json in name order
 # (`sotbench run --reference paper`, shared cue and track caches, run folders under runs/<preset>/), each
 # report copied to results/<preset>/<name>/; the paper's Fig. 1 (`sotbench stats`:
@@ -28,7 +28,7 @@ usage: bash scripts/reproduce.sh [--preset mini|val] [--dataroot D --version V] 
                                  [--threads N] [--only NAME...] [--out DIR] [--resume]
 
 Reproduces the paper's tables: builds sotbench if needed, generates the dataset if absent, trains
-the learned trackers whose weights results/weights/ lacks (about 1 h for all four), runs every
+the learned trackers whose weights results/weights/ lacks (about 1 h 40 min for all four), runs every
 experiment config configs/experiments/paper/*.json and prints each main table beside the paper's.
 
   --preset mini|val     the embedded dataset (default mini: data/synth-mini-seed0, about 10 min
@@ -269,7 +269,7 @@ fi
 # ---- trainings (only the missing weights) ----
 if [ ${#trainings[@]} -gt 0 ]; then
   begin_step
-  echo "missing weights: ${trainings[*]}; training them (the four together take about 1 h on 2 cores)"
+  echo "missing weights: ${trainings[*]}; training them (one after another, one torch thread each: about 25 min each)"
   train_data=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["data"]["dataroot"])' "configs/train/${trainings[0]}.json")
   if [ -f "$train_data/generation_report.json" ]; then
     echo "$train_data: already generated"

@@ -22,7 +22,7 @@ struct TrainData {
   std::string dataroot;                  ///< dataset root (required)
   std::string version = "v1.0-trainval"; ///< version folder
   std::string split = "train_track";     ///< split whose tracklets give the pairs ("all" for every scene)
-  std::vector<std::string> categories;   ///< tracking categories; empty = all seven (class-agnostic model)
+  std::vector<std::string> categories;   ///< tracking categories; empty = all seven (one model, the category an input)
   int max_pairs = 0;                     ///< 0 = every pair; else a seeded subset of this size
   int min_target_points = 0;             ///< a pair needs the current annotation to have at least this many LiDAR points
 };

@@ -13,7 +13,7 @@ const params::Schema<TrainConfig>& train_config_schema() {
         .field("version", &TrainData::version, "", "version folder", Check::non_empty())
         .field("split", &TrainData::split, "", "split whose tracklets give the pairs (a key of configs/nuscenes_splits.json, or all)",
                Check::non_empty())
-        .field("categories", &TrainData::categories, "", "tracking categories; [] = all seven (one class-agnostic model)",
+        .field("categories", &TrainData::categories, "", "tracking categories; [] = all seven (one model, the category an input)",
                Check::one_of({"Car", "Pedestrian", "Truck", "Trailer", "Bus", "Bicycle", "Motorcycle"}))
         .field("max_pairs", &TrainData::max_pairs, "", "0 = every pair; else a seeded subset of this size", Range::between(0, 100000000))
         .field("min_target_points", &TrainData::min_target_points, "",
