@@ -115,12 +115,9 @@ TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& refe
     return out;
   };
   if (cur_local.size() < s.params.min_points) return hold_still();
-  if (s.params.min_template_points > 0) {
-    const Eigen::Array3d half(s.wlh.y() / 2.0, s.wlh.x() / 2.0, s.wlh.z() / 2.0);  // box frame: x length, y width
-    int inside = 0;
-    for (Eigen::Index i = 0; i < prev_local.size(); ++i) inside += (prev_local.xyz.col(i).array().abs() <= half).all() ? 1 : 0;
-    if (inside < s.params.min_template_points) return hold_still();
-  }
+  if (s.params.min_template_points > 0 &&
+      count_points_in_box(reference_box_in_own_frame(s.wlh), prev_local.xyz) < s.params.min_template_points)
+    return hold_still();
 
   std::vector<float> rows;
   rows.reserve(static_cast<std::size_t>(2 * s.points * kPointChannels));
@@ -132,10 +129,9 @@ TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& refe
   Eigen::Vector4d motion;
   {
     c10::InferenceMode guard;
-    const NetOutput o =
-        s.loaded.net->forward(as_tensor(rows, {1, 2 * s.points, kPointChannels}), as_tensor(context, {1, kContextChannels}),
-                              Gate::decision(s.params.moving_threshold));
-    ModelOutput m = model_output(o, 0, s.params.moving_threshold);
+    const Gate gate = Gate::decision(s.params.moving_threshold);
+    const NetOutput o = s.loaded.net->forward(as_tensor(rows, {1, 2 * s.points, kPointChannels}), as_tensor(context, {1, kContextChannels}), gate);
+    ModelOutput m = model_output(o, 0, gate);
     if (m.recentre.norm() < s.params.recentre_min_m) m.recentre.setZero();
     if (m.refine.norm() < s.params.recentre_min_m) m.refine.setZero();
     motion = compose_motion(m);

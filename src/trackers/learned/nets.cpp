@@ -130,9 +130,13 @@ std::string archive_key(const std::string& name) {
 
 }  // namespace
 
-torch::Tensor stage1_box(const NetOutput& o, Gate gate) {
+torch::Tensor moving_gate(const NetOutput& o, Gate gate) {
   const torch::Tensor p = torch::sigmoid(o.moving_logit).unsqueeze(1);
-  const torch::Tensor g = gate.soft ? p : (p > gate.threshold).to(torch::kFloat);
+  return gate.soft ? p : (p > gate.threshold).to(torch::kFloat);
+}
+
+torch::Tensor stage1_box(const NetOutput& o, Gate gate) {
+  const torch::Tensor g = moving_gate(o, gate);
   return torch::cat({o.recentre + g * o.motion.narrow(1, 0, 2), g * o.motion.narrow(1, 2, 1)}, 1);
 }
 
@@ -144,12 +148,12 @@ torch::Tensor final_centre(const NetOutput& o, Gate gate) {
   return box.narrow(1, 0, 2) + torch::cat({c * rx - s * ry, s * rx + c * ry}, 1);
 }
 
-ModelOutput model_output(const NetOutput& o, std::int64_t i, double moving_threshold) {
+ModelOutput model_output(const NetOutput& o, std::int64_t i, Gate gate) {
   const auto at = [i](const torch::Tensor& t, std::int64_t k) { return static_cast<double>(t[i][k].item<float>()); };
   ModelOutput m;
   m.recentre = {at(o.recentre, 0), at(o.recentre, 1)};
   m.motion = {at(o.motion, 0), at(o.motion, 1), at(o.motion, 2)};
-  m.moving = 1.0 / (1.0 + std::exp(-static_cast<double>(o.moving_logit[i].item<float>()))) > moving_threshold;
+  m.moving = moving_gate(o, gate)[i][0].item<float>() > 0.5f;  // the decision stage 2 was given
   if (o.refine.defined()) m.refine = {at(o.refine, 0), at(o.refine, 1)};
   return m;
 }

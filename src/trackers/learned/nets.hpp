@@ -46,9 +46,11 @@ torch::Tensor stage1_box(const NetOutput& o, Gate gate);
 /// The final centre (x, y, [B, 2]): the stage-1 box plus its frame's `refine` (when defined).
 torch::Tensor final_centre(const NetOutput& o, Gate gate);
 
-/// Pair `i` of a batch's output as the tracker uses it: moving when the moving probability is
-/// above `moving_threshold`.
-ModelOutput model_output(const NetOutput& o, std::int64_t i, double moving_threshold = 0.5);
+/// The moving gate [B, 1]: the moving probability (soft) or the decision, 1 when it is above the
+/// threshold (hard). stage1_box and model_output both use it, so they never disagree.
+torch::Tensor moving_gate(const NetOutput& o, Gate gate);
+/// Pair `i` of a batch's output as the tracker uses it, moving as `gate` (a decision) decides.
+ModelOutput model_output(const NetOutput& o, std::int64_t i, Gate gate = Gate::decision());
 
 /// A new network with initial weights drawn from `seed` (torch's generator, seeded here).
 std::shared_ptr<LearnedNet> make_net(ModelKind kind, std::uint64_t seed);

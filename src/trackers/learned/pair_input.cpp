@@ -97,6 +97,14 @@ std::uint64_t frame_seed(std::uint64_t seed, const Token& tracklet, const Token&
   return x;
 }
 
+Box reference_box_in_own_frame(const Eigen::Vector3d& wlh) {
+  Box b;
+  b.center.setZero();
+  b.orientation.setIdentity();
+  b.wlh = wlh;
+  return b;
+}
+
 std::vector<int> append_frame_rows(std::vector<float>& rows, const LocalCloud& local, int n, bool previous, const Eigen::Vector3d& wlh,
                                    std::uint64_t seed) {
   std::vector<int> used = sample_indices(static_cast<int>(local.size()), n, seed);
@@ -104,10 +112,10 @@ std::vector<int> append_frame_rows(std::vector<float>& rows, const LocalCloud& l
     rows.insert(rows.end(), static_cast<std::size_t>(n) * kPointChannels, 0.0f);
     return std::vector<int>(static_cast<std::size_t>(n), -1);
   }
-  const Eigen::Array3d half(wlh.y() / 2.0, wlh.x() / 2.0, wlh.z() / 2.0);  // box frame: x length, y width
+  const Box box = reference_box_in_own_frame(wlh);
   for (const int i : used) {
     const auto p = local.xyz.col(i);
-    const float mask = previous ? ((p.array().abs() <= half).all() ? 1.0f : 0.0f) : 0.5f;
+    const float mask = previous ? (box.contains(p) ? 1.0f : 0.0f) : 0.5f;
     rows.insert(rows.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), previous ? 0.0f : 1.0f,
                              1.0f, mask, static_cast<float>(local.cue[static_cast<std::size_t>(i)])});
   }

@@ -79,6 +79,10 @@ std::vector<int> sample_indices(int available, int n, std::uint64_t seed);
 /// of thread and call order).
 std::uint64_t frame_seed(std::uint64_t seed, const Token& tracklet, const Token& sample, std::uint64_t salt = 0);
 
+/// The reference box of size `wlh` in its own frame (centre 0, no turn): what the previous frame's
+/// mask channel and the tracker's target evidence count points inside.
+Box reference_box_in_own_frame(const Eigen::Vector3d& wlh);
+
 /// Appends the N rows of one frame to `rows`: sampled points of `local` (reference box frame).
 /// `previous` = the previous frame (t 0, mask 1 inside the box of size `wlh` at the origin, else
 /// 0); otherwise the current frame (t 1, mask 0.5). Returns the indices of `local` used per row
