@@ -9,7 +9,9 @@
 #include <exception>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <vector>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/info.h>
@@ -60,15 +62,40 @@ void load_table(const std::filesystem::path& dir, std::vector<Record>& out, bool
   advise_huge_pages(out.data(), out.capacity() * sizeof(Record));
   Record* const storage = out.data();
 
-  using WorkPtr = std::shared_ptr<Work<Record>>;
+  // The pipeline passes raw pointers into a pool owned here: when a filter throws, oneTBB
+  // cancels the pipeline without destroying the items still in flight between filters (seen as
+  // an intermittent leak under AddressSanitizer with shared_ptr items), so nothing in flight
+  // may own memory. At most in_flight items are live, so the pool stays that small.
+  using WorkPtr = Work<Record>*;
+  std::vector<std::unique_ptr<Work<Record>>> owned;
+  std::vector<WorkPtr> free_list;
+  std::mutex pool_mutex;
+  const auto release = [&](WorkPtr work) {
+    work->out = nullptr;
+    work->overflow.clear();
+    work->error.reset();
+    std::lock_guard<std::mutex> lock(pool_mutex);
+    free_list.push_back(work);
+  };
   bool finished = false;
   tbb::parallel_pipeline(
       in_flight,
       tbb::make_filter<void, WorkPtr>(
           tbb::filter_mode::serial_in_order,
           [&](tbb::flow_control& control) -> WorkPtr {
-            auto work = std::make_shared<Work<Record>>();
+            WorkPtr work = nullptr;
+            {
+              std::lock_guard<std::mutex> lock(pool_mutex);
+              if (!free_list.empty()) {
+                work = free_list.back();
+                free_list.pop_back();
+              } else {
+                owned.push_back(std::make_unique<Work<Record>>());
+                work = owned.back().get();
+              }
+            }
             if (finished || !chunker.next(work->chunk)) {
+              release(work);
               control.stop();
               return nullptr;
             }
@@ -95,6 +122,7 @@ void load_table(const std::filesystem::path& dir, std::vector<Record>& out, bool
             if (work->error) throw InputError(file, work->error->where(), work->error->problem);
             for (Record& r : work->overflow) out.push_back(std::move(r));  // every earlier chunk is done
             if (work->chunk.trailing_error) throw *work->chunk.trailing_error;
+            release(work);
           }));
 }
 
