@@ -194,6 +194,41 @@ TEST_P(Inference, GroundPointsAreNotTheObjectAndMinPointsHoldsStill) {
   EXPECT_EQ(net.box.wlh, first.box.wlh);
 }
 
+// The moving call's hysteresis, with thresholds that make the untrained network's call certain:
+// 0 = always above, 1 = never. Starting at 0 and keeping at 1 alternates moving / static, so each
+// frame must equal that of an always-moving or a never-moving tracker given the same inputs.
+TEST_P(Inference, MovingCallStartsAtOneThresholdAndStaysAtTheOther) {
+  register_builtin_trackers();
+  const auto frame = [](int index, double shift) {
+    contracts::Frame f;
+    f.sample_token = make_token("sample", index);
+    f.points.xyz.resize(3, 60);
+    for (int i = 0; i < 60; ++i)  // inside the box, above the ground clearance
+      f.points.xyz.col(i) = Eigen::Vector3d(-0.8 + 0.027 * i + shift, -1.5 + 0.05 * i, -0.4 + 0.018 * i);
+    return f;
+  };
+  contracts::FirstBox first;
+  first.tracklet = make_token("instance", 1);
+  first.category = "Car";
+  first.box = Box::from_yaw({0, 0, 0}, {2, 4, 1.5}, 0.3);
+  const auto make = [&](double start, double keep) {
+    auto t = registry().at(GetParam()).make(
+        nlohmann::json{{"moving_threshold", start}, {"keep_moving_threshold", keep}, {"recentre_min_m", 0.0}}, "params");
+    t->init(frame(0, 0.0), first);
+    return t;
+  };
+  auto always = make(0.0, 0.0), never = make(1.0, 1.0), alternating = make(0.0, 1.0);
+  for (int k = 1; k <= 3; ++k) {
+    const contracts::Frame f = frame(k, 0.3 * k);
+    const Box a = always->track(f, first.box).box, n = never->track(f, first.box).box;
+    const Box h = alternating->track(f, first.box).box;
+    ASSERT_GT((a.center - n.center).norm(), 1e-6) << "the motion must move the box for the test to say anything";
+    const Box& expected = k % 2 == 1 ? a : n;  // frame 1 starts moving, 2 is not kept, 3 starts again
+    EXPECT_TRUE(h.center.isApprox(expected.center)) << "frame " << k;
+    EXPECT_TRUE(h.orientation.isApprox(expected.orientation)) << "frame " << k;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Models, Inference, ::testing::Values("p2p-lite", "m2track-lite"),
                          model_test_name);
 

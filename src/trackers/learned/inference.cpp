@@ -79,6 +79,7 @@ struct LearnedTracker::Impl {
   Eigen::Vector3d wlh = Eigen::Vector3d::Ones();
   Eigen::Matrix3Xd previous;  ///< the previous frame's points, global frame
   std::vector<contracts::PointSource> previous_source;
+  bool was_moving = false;  ///< the network called the target moving in the last frame
 };
 
 LearnedTracker::LearnedTracker(ModelKind kind, const LearnedParams& params) : impl_(std::make_unique<Impl>()) {
@@ -97,6 +98,7 @@ void LearnedTracker::init(const contracts::Frame& frame, const contracts::FirstB
   impl_->wlh = first.box.wlh;
   impl_->previous = frame.points.xyz;
   impl_->previous_source = frame.source;
+  impl_->was_moving = false;
 }
 
 TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& reference) {
@@ -110,6 +112,7 @@ TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& refe
   TrackOutput out;
   out.points_used = static_cast<int>(cur_local.size());
   const auto hold_still = [&] {
+    s.was_moving = false;  // a frame the network did not call moving
     out.box = reference;
     out.fallback = true;
     return out;
@@ -129,11 +132,15 @@ TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& refe
   Eigen::Vector4d motion;
   {
     c10::InferenceMode guard;
-    const Gate gate = Gate::decision(s.params.moving_threshold);
+    // Hysteresis: a target called moving in the frame before needs less evidence to stay moving
+    // than a standing one needs to start.
+    const Gate gate = Gate::decision(s.was_moving ? s.params.keep_moving_threshold : s.params.moving_threshold);
     const NetOutput o = s.loaded.net->forward(as_tensor(rows, {1, 2 * s.points, kPointChannels}), as_tensor(context, {1, kContextChannels}), gate);
     ModelOutput m = model_output(o, 0, gate);
-    if (m.recentre.norm() < s.params.recentre_min_m) m.recentre.setZero();
-    if (m.refine.norm() < s.params.recentre_min_m) m.refine.setZero();
+    s.was_moving = m.moving;
+    const double min_recentre = m.moving ? s.params.recentre_min_moving_m : s.params.recentre_min_m;
+    if (m.recentre.norm() < min_recentre) m.recentre.setZero();
+    if (m.refine.norm() < min_recentre) m.refine.setZero();
     motion = compose_motion(m);
   }
   if (!motion.allFinite()) return hold_still();

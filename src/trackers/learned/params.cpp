@@ -15,14 +15,21 @@ const params::Schema<LearnedParams>& learned_params_schema() {
                "fewer current-frame points above the ground in the search region: the box holds still without the network (0: always run it)",
                Range::between(0, 65536))
         .field("moving_threshold", &LearnedParams::moving_threshold, "",
-               "the target moves (the motion and its yaw are applied) when the network's moving probability is above this",
+               "a target not called moving in the frame before moves (the motion and its yaw are applied) when the network's moving probability is above this",
                Range::between(0.0, 1.0))
         .field("recentre_min_m", &LearnedParams::recentre_min_m, "m",
                "a recentre (and an m2track-lite refine) shorter than this is not applied: the box is taken to be on the object already", Range::between(0.0, 100.0))
+        .field("recentre_min_moving_m", &LearnedParams::recentre_min_moving_m, "m",
+               "recentre_min_m in a frame whose motion is applied (a moving box lags behind its object, so shorter recentres are real)",
+               Range::between(0.0, 100.0))
         .field("min_template_points", &LearnedParams::min_template_points, "",
                "fewer previous-frame points above the ground inside the reference box (no evidence of the target): the box holds "
                "still without the network",
-               Range::between(0, 65536));
+               Range::between(0, 65536))
+        .field("keep_moving_threshold", &LearnedParams::keep_moving_threshold, "",
+               "moving_threshold in a frame right after one called moving (hysteresis): a moving target stays moving through frames of "
+               "weaker evidence, a standing one still needs moving_threshold to start",
+               Range::between(0.0, 1.0));
     return s;
   }();
   return schema;
