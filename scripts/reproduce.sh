@@ -32,7 +32,7 @@ the learned trackers whose weights results/weights/ lacks (about 1 h 40 min for 
 experiment config configs/experiments/paper/*.json and prints each main table beside the paper's.
 
   --preset mini|val     the embedded dataset (default mini: data/synth-mini-seed0, about 10 min
-                        on 2 cores; val: data/synth-val-seed0, 150 scenes, about 80 min)
+                        on 2 cores; val: data/synth-val-seed0, 150 scenes, about 30 min)
   --dataroot D          a nuScenes dataroot instead of a preset (with --version)
   --version V           its version folder (e.g. v1.0-trainval)
   --masks SRC           coco:FILE or png:DIR (a segmentor's masks), files or oracle: the mask
