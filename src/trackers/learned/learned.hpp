@@ -21,7 +21,7 @@ struct LearnedParams {
   std::uint64_t seed = 0;      ///< with the tracklet and sample tokens, seeds the point draws (and the untrained weights)
   int min_points = 0;          ///< fewer current-frame points above the ground in the search region: the box holds still
   double moving_threshold = 0.95;  ///< a target not moving in the last frame moves when the network's moving probability is above this
-  double recentre_min_m = 0.5;     ///< [m] a shorter recentre (and refine) is not applied (the box is already on the object)
+  double recentre_min_m = 0.5;     ///< [m] in a frame called static, a shorter recentre (and refine) is not applied (the box is already on the object)
   double recentre_min_moving_m = 0.0;  ///< [m] the same in a frame whose motion is applied (a moving box lags: small recentres count)
   int min_template_points = 3;     ///< fewer previous-frame points inside the reference box (no target evidence): the box holds still
   double keep_moving_threshold = 0.5;   ///< the threshold instead right after a frame called moving (hysteresis)

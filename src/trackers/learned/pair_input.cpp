@@ -143,7 +143,7 @@ Box apply_motion(const Box& reference, const Eigen::Vector4d& motion) {
 
 Eigen::Vector4d motion_between(const Box& reference, const Box& target) {
   Eigen::Vector4d m;
-  m.head<3>() = reference.orientation.conjugate() * (target.center - reference.center);
+  m.head<3>() = reference.to_local(target.center);
   m[3] = wrap_angle(target.yaw() - reference.yaw());
   return m;
 }

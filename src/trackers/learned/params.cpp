@@ -18,7 +18,7 @@ const params::Schema<LearnedParams>& learned_params_schema() {
                "a target not called moving in the frame before moves (the motion and its yaw are applied) when the network's moving probability is above this",
                Range::between(0.0, 1.0))
         .field("recentre_min_m", &LearnedParams::recentre_min_m, "m",
-               "a recentre (and an m2track-lite refine) shorter than this is not applied: the box is taken to be on the object already", Range::between(0.0, 100.0))
+               "in a frame called static, a recentre (and an m2track-lite refine) shorter than this is not applied: the box is taken to be on the object already", Range::between(0.0, 100.0))
         .field("recentre_min_moving_m", &LearnedParams::recentre_min_moving_m, "m",
                "recentre_min_m in a frame whose motion is applied (a moving box lags behind its object, so shorter recentres are real)",
                Range::between(0.0, 100.0))

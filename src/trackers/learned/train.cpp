@@ -177,7 +177,7 @@ Batch make_batch(const std::vector<TrainingPair>& pairs, const std::vector<int>&
     LocalCloud cur_local = crop_to_box_frame(reference, p.cur_points.cast<double>(), p.cur_source, region);
     const auto local_box = [&](const Box& gt) {
       Box l;
-      l.center = reference.orientation.conjugate() * (gt.center - reference.center);
+      l.center = reference.to_local(gt.center);
       l.orientation = reference.orientation.conjugate() * gt.orientation;
       l.wlh = gt.wlh;
       return l;
