@@ -1,7 +1,6 @@
 #include "src/core/modules.hpp"
 
 #include <dlfcn.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -60,11 +59,6 @@ void* handle(std::string_view name) {
     throw InputError(places, "", "module " + std::string(name) + " not found (it is built with the program: rebuild, or copy it beside the executable)");
   }
   void* h = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-  // libtorch's OpenBLAS runs one thread per call: the runner already runs one tracklet per
-  // thread, and OpenBLAS's own thread count (the machine's cores) would change the results.
-  using SetThreads = void (*)(int);
-  if (h != nullptr)
-    if (auto set = reinterpret_cast<SetThreads>(::dlsym(h, "openblas_set_num_threads"))) set(1);
   if (h == nullptr) {
     const char* why = ::dlerror();
     throw InputError(path, "", std::string("cannot load the module: ") + (why != nullptr ? why : "unknown dlopen error"));
