@@ -16,7 +16,7 @@ PACKAGES=(
   libbenchmark-dev
   clang libclang-rt-14-dev   # libFuzzer targets (scripts/fuzz.sh)
   libtorch-dev           # learned trackers p2p-lite / m2track-lite and `sotbench train` (CPU, optional: -DSOTBENCH_TORCH=OFF)
-  libopenblas0-serial    # libtorch's BLAS: without it libblas.so.3 is the reference BLAS, 6x slower; serial, as the runner parallelises over tracklets
+  libopenblas0-pthread   # libtorch's BLAS: without it libblas.so.3 is the reference BLAS, 6x slower; the threaded build, asked for one thread per call, as it takes concurrent callers (src/trackers/learned/nets.cpp)
   python3-numpy          # test: `sotbench cues --export mvp` files load with np.load
   python3-torch          # test: scripts/external_client_torch.py (18 packages, 139 MB beyond libtorch1.13; skipped without it)
   python3-pytest         # test: scripts/claims.py over hand-made reports (tests/scripts, ctest scripts.claims)

@@ -1,8 +1,11 @@
 // sotbench: evaluation and benchmarking harness for 3D single-object tracking on nuScenes.
+#include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <exception>
 #include <iostream>
 #include <string_view>
@@ -15,23 +18,44 @@
 
 namespace {
 
-// SIGINT, SIGTERM and SIGHUP are blocked in every thread and taken by one thread that removes the
-// temporary files and staging folders of unfinished outputs, then dies of the same signal.
+// SIGINT, SIGTERM and SIGHUP end the program after one thread has removed the temporary files and
+// staging folders of unfinished outputs; the program then dies of the same signal. The signals are
+// blocked in every thread this program starts (the mask is inherited, so worker system calls are
+// never interrupted) and caught by a handler in the one thread that leaves them unblocked. Threads
+// that libraries start before main (a threaded OpenBLAS does) have them unblocked too: the handler
+// runs wherever the signal lands, so it never meets the default action, which would kill the
+// process before the cleanup. The handler only writes the signal number to a pipe.
+int interrupt_pipe[2] = {-1, -1};
+
+extern "C" void on_interrupt(int sig) {
+  const int saved = errno;
+  const unsigned char byte = static_cast<unsigned char>(sig);
+  [[maybe_unused]] const ssize_t n = ::write(interrupt_pipe[1], &byte, 1);
+  errno = saved;
+}
+
 void handle_interrupts_in_a_thread() {
+  if (::pipe2(interrupt_pipe, O_CLOEXEC) != 0) return;  // no cleanup on interrupt, as without this
   sigset_t set;
   sigemptyset(&set);
   for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, s);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);  // inherited by every thread started later (TBB's)
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;
+  action.sa_flags = SA_RESTART;
+  sigfillset(&action.sa_mask);
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &action, nullptr);
   std::thread([set] {
-    int sig = 0;
-    if (sigwait(&set, &sig) != 0) return;
+    pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+    unsigned char byte = 0;
+    ssize_t n = 0;
+    do n = ::read(interrupt_pipe[0], &byte, 1);
+    while (n < 0 && errno == EINTR);
+    if (n != 1) return;
+    const int sig = byte;
     sot::remove_registered_paths();
     signal(sig, SIG_DFL);
-    sigset_t one;
-    sigemptyset(&one);
-    sigaddset(&one, sig);
-    pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
-    raise(sig);
+    raise(sig);  // this thread has it unblocked: the program dies of it
   }).detach();
 }
 

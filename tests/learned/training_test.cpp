@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <random>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -165,6 +166,34 @@ TEST_P(Inference, RunsUnderTheRunnerDeterministicallyOnAnyThread) {
   t2.join();
   EXPECT_TRUE(same(a, b));
   EXPECT_TRUE(same(a, c));
+}
+
+// Forward passes on two threads at once give the one-thread answers bit for bit, whichever BLAS is
+// under libtorch (the serial OpenBLAS shares buffers between callers: its calls are serialised).
+TEST_P(Inference, ConcurrentForwardPassesEqualSerialOnes) {
+  const ModelKind kind = parse_model_kind(GetParam(), "", "");
+  constexpr int kPoints = 256, kCalls = 60;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0F, 1.0F);
+  std::vector<std::vector<float>> rows(kCalls);
+  for (auto& r : rows) {
+    r.resize(static_cast<std::size_t>(2 * kPoints * kPointChannels));
+    for (float& x : r) x = u(rng);
+  }
+  std::vector<float> context(kContextChannels, 0.0F);
+  context[0] = 1.9F, context[1] = 4.6F, context[2] = 1.7F, context[3] = 1.0F;
+  const auto run = [&](int from, int step, std::vector<std::vector<float>>& out) {
+    for (int i = from; i < kCalls; i += step) out[static_cast<std::size_t>(i)] = predict(kind, "", 3, rows[static_cast<std::size_t>(i)], context, 1).motion;
+  };
+  std::vector<std::vector<float>> serial(kCalls), parallel(kCalls);
+  run(0, 1, serial);
+  for (int repeat = 0; repeat < 3; ++repeat) {
+    std::thread a([&] { run(0, 2, parallel); });
+    std::thread b([&] { run(1, 2, parallel); });
+    a.join();
+    b.join();
+    for (int i = 0; i < kCalls; ++i) ASSERT_EQ(parallel[static_cast<std::size_t>(i)], serial[static_cast<std::size_t>(i)]) << "call " << i << ", repeat " << repeat;
+  }
 }
 
 TEST_P(Inference, GroundPointsAreNotTheObjectAndMinPointsHoldsStill) {

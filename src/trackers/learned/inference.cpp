@@ -135,6 +135,7 @@ TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& refe
     // Hysteresis: a target called moving in the frame before needs less evidence to stay moving
     // than a standing one needs to start.
     const Gate gate = Gate::decision(s.was_moving ? s.params.keep_moving_threshold : s.params.moving_threshold);
+    const auto blas = blas_guard();
     const NetOutput o = s.loaded.net->forward(as_tensor(rows, {1, 2 * s.points, kPointChannels}), as_tensor(context, {1, kContextChannels}), gate);
     ModelOutput m = model_output(o, 0, gate);
     s.was_moving = m.moving;
@@ -157,6 +158,7 @@ Prediction module_side::predict(ModelKind kind, const std::string& weights, std:
   const LoadedNet l = loaded_net(kind, weights, seed);
   set_torch_threads(1);
   c10::InferenceMode guard;
+  const auto blas = blas_guard();
   const NetOutput o = l.net->forward(as_tensor(rows, {batch, n2, kPointChannels}), as_tensor(context, {batch, kContextChannels}), Gate::decision());
   const auto copy = [](const torch::Tensor& t) {
     const torch::Tensor c = t.contiguous();

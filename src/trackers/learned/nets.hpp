@@ -7,6 +7,7 @@
 // [B, kContextChannels] (box size, category one-hot), and give the parts of pair_input.hpp's
 // ModelOutput as tensors; the gate (moving or not) is applied by whoever composes them.
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -79,5 +80,9 @@ std::shared_ptr<LearnedNet> read_weights(torch::serialize::InputArchive& archive
 /// Torch's intra-op threads: set once per process before the first forward (results depend on
 /// the thread count only through torch; the trackers use 1).
 void set_torch_threads(int threads);
+
+/// Held around a forward pass that may run beside others: locked when the BLAS under libtorch is
+/// the serial OpenBLAS, which is not safe for concurrent calls; empty otherwise.
+[[nodiscard]] std::unique_lock<std::mutex> blas_guard();
 
 }  // namespace sot::trackers::learned
