@@ -8,6 +8,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
@@ -36,7 +37,8 @@ struct CuesOptions {
   std::vector<std::string> scenes;
   std::string masks = "files";
   std::string config_file, resolution, json_out, cache_dir;
-  int lambda = -1, strategy = -1, threads = 0;  // -1: not given (the configuration's value)
+  std::optional<int> lambda, strategy;  // absent: the configuration's value
+  int threads = 0;
   std::string association, export_format;
   bool print_config = false, cache_given = false;
 };
@@ -71,8 +73,8 @@ void run(const CuesOptions& o) {
   sot::cues::CueConfig config;
   if (!o.config_file.empty()) config = sot::cues::read_cue_config(sot::params::load(o.config_file), o.config_file);
   nlohmann::json overrides = sot::cues::to_json(config);
-  if (o.lambda != -1) overrides["lambda"] = o.lambda;
-  if (o.strategy != -1) overrides["strategy"] = o.strategy;
+  if (o.lambda) overrides["lambda"] = *o.lambda;
+  if (o.strategy) overrides["strategy"] = *o.strategy;
   if (!o.association.empty()) overrides["association"] = o.association;
   config = sot::cues::read_cue_config(overrides, "command line");
   if (o.print_config) {

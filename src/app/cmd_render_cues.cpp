@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -30,7 +31,8 @@ namespace {
 struct RenderCuesOptions {
   std::string dataroot, version = "v1.0-trainval", scene, masks = "oracle", camera = "CAM_FRONT", association = "nearest";
   std::string out_image, out_bev, colour = "camera";
-  int sample = 0, box = -1;
+  int sample = 0;
+  std::optional<int> box;  // absent: the box with most cues inside
   double bev_half_m = 6.0;
 };
 
@@ -100,8 +102,8 @@ void run(const RenderCuesOptions& o) {
   const auto& k = keyframes[static_cast<std::size_t>(o.sample)];
   // Everything the command line asks for is checked before any work.
   if (!o.out_bev.empty() && k.boxes.empty()) throw sot::InputError("", "--box", "the keyframe has no annotations");
-  if (o.box >= static_cast<int>(k.boxes.size()))
-    throw sot::InputError("", "--box", "keyframe has " + std::to_string(k.boxes.size()) + " boxes");
+  if (o.box && (*o.box < 0 || *o.box >= static_cast<int>(k.boxes.size())))
+    throw sot::InputError("", "--box", std::to_string(*o.box) + " is not an index of the keyframe's " + std::to_string(k.boxes.size()) + " boxes");
   for (const std::string* out : {&o.out_image, &o.out_bev})
     if (!out->empty() && std::filesystem::is_directory(*out))
       throw sot::InputError(*out, "", "cannot write the output file: is a directory");
@@ -133,9 +135,8 @@ void run(const RenderCuesOptions& o) {
     if (k.boxes.empty()) throw sot::InputError("", "--box", "the keyframe has no annotations");
     // Default box: the one with most cues inside (1.2x).
     std::size_t b = 0;
-    if (o.box >= 0) {
-      if (o.box >= static_cast<int>(k.boxes.size())) throw sot::InputError("", "--box", "keyframe has " + std::to_string(k.boxes.size()) + " boxes");
-      b = static_cast<std::size_t>(o.box);
+    if (o.box) {
+      b = static_cast<std::size_t>(*o.box);  // checked above
     } else {
       const Eigen::Matrix3Xd xyz = set.global_xyz();
       int best = -1;

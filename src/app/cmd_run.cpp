@@ -41,6 +41,21 @@ void replace_mask_files(sot::runner::ExperimentConfig& config, const std::string
     throw sot::InputError(file, "--masks", "no cue variant of the config reads the mask files (masks \"files\"): nothing to replace");
 }
 
+// A mask resolution beyond the dataset's smallest camera image is refused before any tracking (the
+// cue generator refuses it per frame, which would make every cue tracklet a failure).
+void check_resolutions(const sot::runner::ExperimentConfig& config, const sot::nuscenes::Dataset& d, const std::string& file) {
+  int width = 0, height = 0;
+  for (const auto& sd : d.tables().sample_data)
+    if (sd.width > 0 && (width == 0 || sd.width * sd.height < width * height)) width = sd.width, height = sd.height;
+  for (std::size_t i = 0; i < config.variants.size(); ++i) {
+    const auto& m = config.variants[i].masks;
+    if (width > 0 && (m.width > width || m.height > height))
+      throw sot::InputError(file, "variants[" + std::to_string(i) + "].resolution",
+                            config.variants[i].resolution + " is larger than the dataset's smallest camera image, " +
+                                std::to_string(width) + "x" + std::to_string(height) + " (masks are scaled down, never up)");
+  }
+}
+
 void run(const RunCommandOptions& o) {
   sot::trackers::register_builtin_trackers();
   // Everything given is checked before the (long) loading.
@@ -68,6 +83,7 @@ void run(const RunCommandOptions& o) {
   options.progress = sot::app::make_progress_printer();
 
   const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads));
+  check_resolutions(config, loaded.dataset, o.config);
   const auto fingerprint = sot::app::fingerprint_lines_of(loaded.set);
   sot::runner::prepare_run_folder(out, sot::runner::run_header(sot::runner::to_json(config), fingerprint,
                                                                 loaded.set.tracklets.size(), options.shard),

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "src/app/command.hpp"
+#include "src/app/options.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/interrupt_cleanup.hpp"
@@ -97,6 +98,7 @@ int main(int argc, char** argv) {
     for (const auto& c : cmds) {
       CLI::App* sub = app.add_subcommand(c.name, c.help);
       c.setup(*sub);
+      sot::app::reject_empty_values(*sub);
     }
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

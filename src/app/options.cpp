@@ -52,6 +52,14 @@ void check_bucket_edges(const std::string& option, const std::vector<double>& ed
   }
 }
 
+void reject_empty_values(CLI::App& sub) {
+  const CLI::Validator non_empty(
+      [](std::string& text) { return text.empty() ? std::string("empty value (leave the option out for its default)") : std::string(); },
+      "NON-EMPTY");
+  for (CLI::Option* option : sub.get_options())
+    if (option->get_type_size_max() > 0) option->check(non_empty);
+}
+
 void check_output_path(const std::string& option, const std::string& path) {
   if (path.empty()) throw InputError("", option, "empty path (give a folder or file name)");
 }

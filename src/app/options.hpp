@@ -28,6 +28,12 @@ CLI::Option* check_finite_range(CLI::Option* option, double lo, double hi);
 /// increases (bucket edges such as --range-edges, --density-edges).
 void check_bucket_edges(const std::string& option, const std::vector<double>& edges);
 
+/// Gives every option of `sub` that takes a value (and every positional argument) a check that
+/// refuses an empty value: an option left out keeps its default, an option given must say
+/// something (`--out ''` is not the config's output folder, `--resolution ''` not the native size).
+/// main() applies it to every command, so no command treats "" as "not given".
+void reject_empty_values(CLI::App& sub);
+
 /// Throws InputError naming `option` when an output path is empty ("" is not the current folder).
 void check_output_path(const std::string& option, const std::string& path);
 

@@ -65,7 +65,7 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
   }
 }
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, std::size_t max_streamed) {
   if (path.empty()) throw InputError("", "", "empty file name");
   FileDescriptor in{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
   if (in.fd < 0) throw InputError(path, "", "cannot open file: " + system_reason(errno));
@@ -91,6 +91,9 @@ std::string read_file(const std::string& path) {
       data.resize(got);
       data.append(block, static_cast<std::size_t>(n));
       got = data.size();
+      if (!S_ISREG(st.st_mode) && got > max_streamed)
+        throw InputError(path, "", "not a regular file, and it streams more than " + std::to_string(max_streamed >> 20) +
+                                       " MiB (a device such as /dev/zero?)");
     }
   }
   data.resize(got);

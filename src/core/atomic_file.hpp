@@ -2,6 +2,7 @@
 // Atomic output: every file the project writes goes to `<path>.tmp.<pid>` first and is renamed
 // into place, so a killed run never leaves a half-written result (an interrupted run removes the
 // temporary file too, see interrupt_cleanup.hpp).
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -11,9 +12,13 @@ namespace sot {
 /// the system's reason (e.g. "Permission denied") on failure.
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
+/// What read_file streams at most from a file that is not a regular one (a pipe, a device).
+inline constexpr std::size_t kMaxStreamedBytes = std::size_t{4} << 30;
+
 /// Reads a whole file: a regular file by its size, anything else that can be read (a pipe such as
-/// /dev/stdin, a character device) by streaming to its end. Throws InputError naming the file when
-/// it is a directory ("is a directory"), cannot be opened (the system's reason) or fails to read.
-std::string read_file(const std::string& path);
+/// /dev/stdin, a character device) by streaming to its end, at most `max_streamed` bytes
+/// (/dev/zero has no end). Throws InputError naming the file when it is a directory ("is a
+/// directory"), cannot be opened (the system's reason), fails to read or streams past the limit.
+std::string read_file(const std::string& path, std::size_t max_streamed = kMaxStreamedBytes);
 
 }  // namespace sot

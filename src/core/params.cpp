@@ -157,7 +157,10 @@ json parse(std::string_view text, const std::string& file) {
   throw InputError(file, where, problem);
 }
 
-json load(const std::string& path) { return parse(read_file(path), path); }
+json load(const std::string& path) {
+  constexpr std::size_t kMaxStreamedConfig = std::size_t{64} << 20;  // configs are kilobytes
+  return parse(read_file(path, kMaxStreamedConfig), path);
+}
 
 // ---------------------------------------------------------------------------------------------
 

@@ -28,7 +28,7 @@ namespace sot::params {
 /// InputErrors naming `file` and "line L, column C"; a key given twice in one object is one
 /// naming the key's path.
 nlohmann::json parse(std::string_view text, const std::string& file);
-/// Reads a file (sot::read_file's errors) and parses it.
+/// Reads a file (sot::read_file's errors; from a pipe or device at most 64 MiB) and parses it.
 nlohmann::json load(const std::string& path);
 
 /// An interval of allowed numbers, closed unless an end is open.

@@ -1,5 +1,6 @@
 #include "src/cues/mask_source.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <filesystem>
 #include <stdexcept>
@@ -49,7 +50,10 @@ std::string MaskSource::name() const {
 // No std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized under the sanitizer build.
 void parse_resolution(const std::string& text, int& width, int& height, const std::string& option) {
   const auto number = [](std::string_view part, int& out) {
-    if (part.empty() || part.size() > 4 || part[0] == '0') return false;
+    // Digits only: from_chars would take a sign ("-800x450" is no size).
+    if (part.empty() || part.size() > 4 || part[0] == '0' ||
+        !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      return false;
     const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), out);
     return ec == std::errc() && end == part.data() + part.size();
   };
@@ -61,6 +65,13 @@ void parse_resolution(const std::string& text, int& width, int& height, const st
 
 std::vector<masks::MaskFile> load_masks(const contracts::Frame& frame, const MaskSource& source,
                                         const std::vector<OracleBox>& boxes) {
+  // Masks are scaled down to a resolution, never up (an upscaled mask adds no pixel of evidence).
+  for (const auto& cam : frame.cameras)
+    if (source.width > cam.width || source.height > cam.height)
+      throw InputError(cam.image_path, "sample_data " + cam.sample_data_token.str(),
+                       "resolution " + std::to_string(source.width) + "x" + std::to_string(source.height) +
+                           " is larger than the camera image, " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                           " (masks are scaled down, never up)");
   if (source.kind == MaskSource::Kind::oracle) return oracle_masks(frame, boxes, source.width, source.height);
   std::vector<masks::MaskFile> files;
   files.reserve(frame.cameras.size());

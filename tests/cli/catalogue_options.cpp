@@ -40,8 +40,8 @@ const AddCases kOptions({
     {"MissingRequiredOption", "", {}, "tracklets", 2, "--dataroot is required"},
     {"UnknownOption", "", {}, "tracklets --dataroot {dir} --bogus", 2, "--bogus"},
     {"LongUnknownOptionIsCut", "", {}, "tracklets --dataroot {dir} --" + std::string(5000, 'x'), 2, "bytes)"},
-    {"EvalOutEmpty", "", {}, "eval --dataroot {dir} --predictions {dir}/p.jsonl --out ''", 2, "--out: empty path"},
-    {"GenerateOutEmpty", "", {}, "generate --preset tiny --out ''", 2, "--out: empty path"},
+    {"EvalOutEmpty", "", {}, "eval --dataroot {dir} --predictions {dir}/p.jsonl --out ''", 2, "--out: empty value"},
+    {"GenerateOutEmpty", "", {}, "generate --preset tiny --out ''", 2, "--out: empty value"},
     {"HelpStillWorks", "", {}, "eval --help", 0, "--predictions", false},
 });
 

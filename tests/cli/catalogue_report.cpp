@@ -15,7 +15,7 @@ const std::string kReportRun = "run --config {dir}/e.json --out {dir}/out";
 const AddCases kReportCases({
     {"EvalPaperTableUnknown", "", {}, kReportEval + " --paper-table table2", 2,
      "--paper-table: unknown table \"table2\" (table1, table3 or table6)"},
-    {"EvalPaperTableEmpty", "", {}, kReportEval + " --paper-table ''", 2, "--paper-table: unknown table \"\""},
+    {"EvalPaperTableEmpty", "", {}, kReportEval + " --paper-table ''", 2, "--paper-table: empty value"},
     {"EvalPaperTableHuge", "", {}, kReportEval + " --paper-table " + std::string(100000, 't'), 2, "--paper-table: unknown table"},
     {"EvalPaperNameUnknownRow", "", {}, kReportEval + " --paper-name mine=M3Track", 2, "--paper-name: no row \"M3Track\" in the paper's table1"},
     {"EvalPaperNameNotInChosenTable", "", {}, kReportEval + " --paper-table table6 --paper-name mine=MVCTrack", 2,

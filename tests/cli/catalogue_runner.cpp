@@ -45,6 +45,13 @@ const AddCases kRunnerCases({
      "variants[0].config.lambdaa: unknown key 'lambdaa' (did you mean 'lambda'?)"},
     {"RunConfigBadResolution", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "resolution": "99999x99999"}]})"), kRun, 2,
      "variants[0].resolution"},
+    {"RunConfigNegativeResolution", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "resolution": "-800x450"}]})"), kRun, 2,
+     "variants[0].resolution: expected WIDTHxHEIGHT, e.g. 800x450, got \"-800x450\""},
+    {"RunConfigResolutionLargerThanTheImages", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "resolution": "4000x3000"}]})"), kRun, 2,
+     "variants[0].resolution: 4000x3000 is larger than the dataset's smallest camera image"},
+    {"RunConfigDevZero", "", {}, "run --config /dev/zero --out {dir}/out", 2, "/dev/zero: not a regular file, and it streams more than 64 MiB"},
+    // --out '' wrote into the config's output folder
+    {"RunOutEmpty", "tiny", kalman_experiment("{}"), "run --config {dir}/e.json --out ''", 2, "--out: empty value"},
     {"RunConfigHugeLabel", "tiny",
      [](const Workspace& w) {
        kalman_experiment("{}")(w);
@@ -78,7 +85,7 @@ const AddCases kRunnerCases({
        w.write(w.dir / "f", "x");
      },
      kRun + " --track-cache {dir}/f/cache", 2, "{dir}/f/cache: cannot create the track cache folder: Not a directory"},
-    {"RunTrackCacheEmpty", "tiny", kalman_experiment("{}"), kRun + " --track-cache ''", 2, "--track-cache: empty track cache folder name"},
+    {"RunTrackCacheEmpty", "tiny", kalman_experiment("{}"), kRun + " --track-cache ''", 2, "--track-cache: empty value"},
     {"RunTrackCacheHugeName", "tiny", kalman_experiment("{}"), kRun + " --track-cache {dir}/" + std::string(5000, 'c'), 2,
      "--track-cache: folder name longer than 4095 bytes: \""},
     {"RunTrackCacheComponentTooLong", "tiny", kalman_experiment("{}"), kRun + " --track-cache {dir}/" + std::string(300, 'c'), 2,
@@ -121,7 +128,7 @@ const AddCases kRunnerCases({
     {"RunMasksUnknown", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks nosuch", 2,
      "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
     {"RunMasksEmpty", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks ''", 2,
-     "--masks: expected files, oracle, coco:FILE or png:DIR, got \"\""},
+     "--masks: empty value"},
     {"RunMasksCocoEmptyName", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:", 2,
      "--masks: expected a file or folder after \"coco:\""},
     {"RunMasksCocoMissingFile", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks coco:{dir}/nosuch.json", 2,

@@ -35,9 +35,9 @@ const AddCases kStatsCases({
     {"StatsCuesConfigLambdaAbsurd", "tiny", [](const Workspace& w) { w.write(w.dir / "c.json", "{\"lambda\": 1e300}"); },
      kStats + " --cues {dir}/c.json", 2, "lambda"},
     {"StatsPngIsADirectory", "tiny", {}, kStats + " --png {dir}", 2, "cannot write the output file: is a directory"},
-    {"StatsPngEmpty", "tiny", {}, kStats + " --png ''", 2, "--png: empty path"},
+    {"StatsPngEmpty", "tiny", {}, kStats + " --png ''", 2, "--png: empty value"},
     {"StatsJsonIsADirectory", "tiny", {}, kStats + " --json {dir}", 2, "cannot write the output file: is a directory"},
-    {"StatsJsonEmpty", "tiny", {}, kStats + " --json ''", 2, "--json: empty path"},
+    {"StatsJsonEmpty", "tiny", {}, kStats + " --json ''", 2, "--json: empty value"},
     {"StatsMaskFileTruncated", "tiny",
      [](const Workspace& w) {
        for (const auto& e : fs::directory_iterator(w.root / "masks" / "CAM_FRONT")) {
@@ -61,7 +61,7 @@ const AddCases kStatsCases({
      "association: \"nope\" is not one of: nearest, median, front, robust"},
     {"CueQualityUnknownMaskSource", "tiny", {}, kQuality + " --masks files nosuch", 2, "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
     {"CueQualityJsonIsADirectory", "tiny", {}, kQuality + " --json {dir}", 2, "cannot write the output file: is a directory"},
-    {"CueQualityJsonEmpty", "tiny", {}, kQuality + " --json ''", 2, "--json: empty path"},
+    {"CueQualityJsonEmpty", "tiny", {}, kQuality + " --json ''", 2, "--json: empty value"},
     {"CueQualityThreadsNegative", "tiny", {}, kQuality + " --threads -1", 2, "--threads"},
     {"CueQualityConfigIsADirectory", "tiny", {}, kQuality + " --config {dir}", 2, "is a directory"},
     {"RenderCuesUnknownColour", "tiny", {},
