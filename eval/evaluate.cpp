@@ -103,21 +103,33 @@ std::vector<MatchedRun> match(const GroundTruthIndex& gt, const std::vector<cons
     for (std::size_t c = 0; c < nc; ++c)
       if (!has_frames[c]) run.summary.covered[c] = true;
   // Missing frames: every later frame of every tracklet of a covered category needs a record.
+  // Only the frames of a recorded failure (or any, with allow_missing) may be missing.
   for (MatchedRun& run : runs) {
-    long missing = 0;
-    long first_missing = -1;
+    long missing = 0, unexcused = 0;
+    long first_unexcused = -1;
+    const std::string label = run.summary.key.label();
+    int excused_tracklet = -1, checked_tracklet = -1;
     for (std::size_t f = 0; f < nf; ++f) {
       if (run.slot[f] || gt.frame_in_tracklet(f) == 0 || !run.summary.covered[gt.category_of(f)]) continue;
-      if (first_missing < 0) first_missing = static_cast<long>(f);
       ++missing;
+      if (config.allow_missing) continue;
+      const int t = gt.tracklet_of(f);
+      if (t != checked_tracklet) {
+        checked_tracklet = t;
+        excused_tracklet = config.failed.count({label, gt.gt().tracklets[static_cast<std::size_t>(t)].token.str()}) ? t : -1;
+      }
+      if (t == excused_tracklet) continue;
+      if (first_unexcused < 0) first_unexcused = static_cast<long>(f);
+      ++unexcused;
     }
-    if (missing > 0 && !config.allow_missing) {
+    if (unexcused > 0) {
       std::string files;
       for (const auto& file : run.summary.files) files += (files.empty() ? "" : ", ") + file;
-      throw InputError(files, run.summary.key.label(),
-                       std::to_string(missing) + " frame(s) missing, the first: " +
-                           gt.describe_frame(static_cast<std::size_t>(first_missing)) +
-                           " (use --allow-missing to count them as overlap 0 / error infinity)");
+      throw InputError(files, label,
+                       std::to_string(unexcused) + " frame(s) missing" +
+                           (config.failed.empty() ? std::string() : " outside the recorded failures") + ", the first: " +
+                           gt.describe_frame(static_cast<std::size_t>(first_unexcused)) +
+                           (config.failed.empty() ? " (use --allow-missing to count them as overlap 0 / error infinity)" : ""));
     }
     run.summary.missing_frames = missing;
     // The run's variables, when constant.
@@ -409,8 +421,8 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
     if (!uncovered.empty())
       res.notes.push_back(run.key.label() + ": no predictions for " + uncovered + " (shown as -; its Mean is -)");
     if (run.missing_frames > 0)
-      res.notes.push_back(run.key.label() + ": " + std::to_string(run.missing_frames) +
-                          " missing frame(s) counted as overlap 0 / error infinity (--allow-missing)");
+      res.notes.push_back(run.key.label() + ": " + std::to_string(run.missing_frames) + " missing frame(s) counted as overlap 0 / error infinity" +
+                          (config.allow_missing ? " (--allow-missing)" : " (the frames of its failed tracklets)"));
   }
   return res;
 }

@@ -5,7 +5,9 @@
 // accumulate (each frame adds to the OpeCounts of its row and category) -> combine (sums) ->
 // finalize (curves, AUCs), see ope_metrics.hpp.
 #include <optional>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "eval/breakdowns.hpp"
@@ -37,8 +39,12 @@ struct EvalConfig {
   double static_threshold_m = 0.5;
   /// Experiment variables to break down by; empty = every variable present in the predictions.
   std::vector<std::string> var_breakdowns;
-  /// Count a missing frame as overlap 0 / error infinity instead of failing.
+  /// Count every missing frame as overlap 0 / error infinity instead of failing (eval --allow-missing).
   bool allow_missing = false;
+  /// The tracklet x runs that failed (run label "tracker [variant]", tracklet token): only their
+  /// frames may be missing, counted as overlap 0 / error infinity; any other missing frame is an
+  /// error, however many tracklets failed (`sotbench run` passes its failures.json).
+  std::set<std::pair<std::string, std::string>> failed;
   /// Add the floor rows (eval/floors.hpp: first box kept, constant-velocity oracle) after the runs.
   bool floors = false;
   int threads = 0;  ///< threads that score frames; 0 = all (results do not depend on it)
@@ -53,7 +59,7 @@ struct RunSummary {
   std::vector<bool> covered;      ///< per category: the run predicted it (else its cells are "-")
   long records = 0;               ///< prediction records used
   long first_frame_records = 0;   ///< of which first frames (scored 1 / 0 by the protocol anyway)
-  long missing_frames = 0;        ///< counted as overlap 0 / error infinity (allow_missing)
+  long missing_frames = 0;        ///< counted as overlap 0 / error infinity (allow_missing, or failed)
   long cue_point_frames = 0;      ///< records giving num_points_with_cues
   std::optional<VarSet> vars;     ///< the run's variables when every record has the same ones
   bool floor = false;             ///< a floor row made from the ground truth (eval/floors.hpp), not a tracker

@@ -84,8 +84,9 @@ void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentCon
   ec.density_edges = config.breakdowns.density_edges;
   ec.static_threshold_m = config.breakdowns.static_threshold_m;
   ec.var_breakdowns = config.breakdowns.variables;
-  // A failed tracklet x run has no records: its frames count as overlap 0 / error infinity.
-  ec.allow_missing = !files.failures.empty();
+  // A failed tracklet x run has no records: its frames, and only those, count as overlap 0 /
+  // error infinity (a frame missing anywhere else is an error).
+  for (const runner::Failure& f : files.failures) ec.failed.emplace(f.run, f.tracklet);
   ec.floors = config.report.floors;
   ec.threads = threads;
   std::vector<contracts::TrackRecordSet> predictions;

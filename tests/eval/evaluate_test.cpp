@@ -263,6 +263,36 @@ TEST(Evaluate, BadPredictionsAreErrorsNamingTheLine) {
   }
 }
 
+// A run's recorded failures excuse their own tracklets' frames, and nothing else: once one tracklet
+// failed, a frame missing from another one is still an error.
+TEST(Evaluate, OnlyTheFramesOfRecordedFailuresMayBeMissing) {
+  const GroundTruth gt = make_gt(3);
+  const GroundTruthIndex index(gt);
+  const auto t0 = gt.tracklets[0].token.str(), t1 = gt.tracklets[1].token.str();
+  auto p = predictions_from(gt, "x");
+  // tracklet 0 failed: none of its records; tracklet 1 lost one frame without a failure
+  std::erase_if(p.records, [&](const TrackRecord& r) { return r.tracklet.str() == t0; });
+  const auto it = std::find_if(p.records.begin(), p.records.end(), [&](const TrackRecord& r) {
+    return r.tracklet.str() == t1 && r.sample == gt.tracklets[1].frames[3].sample_token;
+  });
+  ASSERT_NE(it, p.records.end());
+  auto lost = p;
+  lost.records.erase(lost.records.begin() + (it - p.records.begin()));
+  EvalConfig failed;
+  failed.failed = {{"x", t0}};
+  EXPECT_EQ(error_of(index, {lost}, failed), "x.jsonl: x: 1 frame(s) missing outside the recorded failures, the first: tracklet " + t1 +
+                                               " frame 3 (sample " + gt.tracklets[1].frames[3].sample_token.str() + ")");
+  // a failure of another run excuses nothing of this one
+  EvalConfig other;
+  other.failed = {{"y", t0}};
+  EXPECT_NE(error_of(index, {p}, other).find("frame(s) missing outside the recorded failures, the first: tracklet " + t0), std::string::npos);
+  // the failed tracklet alone: its later frames count as overlap 0 / error infinity
+  const EvalResult r = evaluate(index, {p}, failed);
+  EXPECT_EQ(r.runs[0].missing_frames, static_cast<long>(gt.tracklets[0].frames.size()) - 1);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes.back().find("(the frames of its failed tracklets)"), std::string::npos) << r.notes.back();
+}
+
 TEST(Evaluate, UnpredictedCategoryIsNotCovered) {
   const GroundTruth gt = make_gt(6);
   const GroundTruthIndex index(gt);
