@@ -12,6 +12,11 @@ namespace sot {
 /// the system's reason (e.g. "Permission denied") on failure.
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
+/// Removes the temporary files `<name>.tmp.<pid>` in `folder` (not below it) whose process is no
+/// longer alive: what a killed writer leaves. A live process's file, and every other file, stays.
+/// Returns how many were removed; a folder that cannot be listed removes none.
+int remove_dead_temporaries(const std::string& folder);
+
 /// What read_file streams at most from a file that is not a regular one (a pipe, a device).
 inline constexpr std::size_t kMaxStreamedBytes = std::size_t{4} << 30;
 

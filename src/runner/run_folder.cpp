@@ -94,8 +94,7 @@ void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bo
     if (existing != header)
       throw InputError(header_path(dir), "", "holds another run (its config, data, fingerprint or shard differ): cannot resume it with this one");
     // A part being written when the run was killed (SIGKILL leaves its temporary file).
-    for (const auto& e : fs::directory_iterator(p / "parts", ec))
-      if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
+    remove_dead_temporaries((p / "parts").string());
     fs::create_directories(p / "parts", ec);
     return;
   }

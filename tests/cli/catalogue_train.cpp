@@ -32,6 +32,9 @@ const AddCases kTrainCases({
     {"TrainUnknownKey", "tiny", config(R"({"modle": "p2p-lite"})"), kTrain, 2, "unknown key 'modle' (did you mean 'model'?)"},
     {"TrainUnknownModel", "tiny", config(R"({"model": "p3p-lite"})"), kTrain, 2, "model: \"p3p-lite\" is not one of: p2p-lite, m2track-lite"},
     {"TrainMissingOut", "tiny", config(R"({"out": null})"), kTrain, 2, "missing field \"out\""},
+    // a folder the program did not fill (shipped weights, a user's files) is never trained over
+    {"TrainOutNotEmpty", "tiny", [](const Workspace& w) { config("")(w); w.write(w.dir / "run" / "weights.pt", "shipped"); }, kTrain, 2,
+     "/run\" is not empty (a new training needs a new or empty folder; choose another out)"},
     {"TrainMissingDataroot", "tiny", config(R"({"data": {"dataroot": null}})"), kTrain, 2, "missing field \"dataroot\""},
     {"TrainBatchZero", "tiny", config(R"({"batch": 0})"), kTrain, 2, "batch: 0 is out of range (must be 1..65536)"},
     {"TrainPointsHuge", "tiny", config(R"({"points": 1000000000})"), kTrain, 2, "points: 1000000000 is out of range"},

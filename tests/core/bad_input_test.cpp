@@ -2,11 +2,13 @@
 // messages, staged output folders.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
@@ -75,6 +77,35 @@ TEST_F(BadInput, ReadFileStreamsAPipe) {
   const std::string got = sot::read_file(fifo);
   writer.join();
   EXPECT_EQ(got, payload);
+}
+
+TEST_F(BadInput, ReadFileStopsAStreamAtItsLimit) {
+  EXPECT_EQ(message_of([&] { sot::read_file("/dev/zero", 1 << 20); }),
+            "/dev/zero: not a regular file, and it streams more than 1 MiB (a device such as /dev/zero?)");
+  // a regular file is read whole whatever the limit (its size is known)
+  const std::string big = (dir / "big").string();
+  sot::write_file_atomically(big, std::string(3 << 20, 'b'));
+  EXPECT_EQ(sot::read_file(big, 1 << 20).size(), std::size_t{3} << 20);
+}
+
+TEST_F(BadInput, OnlyDeadWritersTemporariesAreRemoved) {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);  // reaped: its pid names no process now
+  const std::string dead = std::to_string(child), live = std::to_string(::getpid()), parent = std::to_string(::getppid());
+  for (const std::string& name : std::vector<std::string>{"weights.pt.tmp." + dead, "checkpoint.pt.tmp." + live,
+                                                          "loss.csv.tmp." + parent, "notes.tmp.x", "plain.txt", "a.tmp."})
+    sot::write_file_atomically((dir / name).string(), "x");
+  fs::create_directories(dir / ("folder.tmp." + dead) / "inside");
+  EXPECT_EQ(sot::remove_dead_temporaries(dir.string()), 2);
+  EXPECT_FALSE(fs::exists(dir / ("weights.pt.tmp." + dead)));
+  EXPECT_FALSE(fs::exists(dir / ("folder.tmp." + dead)));
+  for (const std::string& name : std::vector<std::string>{"checkpoint.pt.tmp." + live, "loss.csv.tmp." + parent, "notes.tmp.x",
+                                                          "plain.txt", "a.tmp."})
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  EXPECT_EQ(sot::remove_dead_temporaries((dir / "none").string()), 0);
 }
 
 TEST_F(BadInput, PointCloudFileEmptyOrADirectory) {

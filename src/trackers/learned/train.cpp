@@ -361,10 +361,15 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
   std::error_code ec;
   if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
     throw InputError(config_file, "out", quote_for_error(c.out) + " exists and is not a folder");
+  // A new training writes into a new or empty folder only: a folder with anything in it (shipped
+  // weights, another training, a user's files) is never overwritten.
   if (!options.resume && std::filesystem::exists(out / "checkpoint.pt", ec))
     throw InputError(config_file, "out", quote_for_error(c.out) + " already holds a training (checkpoint.pt): pass --resume to continue it, or remove the folder");
+  if (!options.resume && std::filesystem::exists(out, ec) && !std::filesystem::is_empty(out, ec))
+    throw InputError(config_file, "out", quote_for_error(c.out) + " is not empty (a new training needs a new or empty folder; choose another out)");
   if (options.resume && !std::filesystem::exists(out / "checkpoint.pt", ec))
     throw InputError(config_file, "out", "--resume: " + quote_for_error(c.out) + " holds no checkpoint.pt");
+  if (options.resume) remove_dead_temporaries(c.out);  // a killed training's checkpoint.pt.tmp.PID, weights.pt.tmp.PID
 
   TrainResult result;
   // The network, the optimiser and (with --resume) the checkpoint first: a bad checkpoint fails
