@@ -170,8 +170,8 @@ void run(const CuesOptions& o) {
   }
   if (cache) {
     const sot::cues::CueCacheStats st = cache->stats();
-    std::printf("cache %s: %zu keyframes read, %zu generated (%zu of them replaced a truncated or corrupt entry)\n", o.cache_dir.c_str(),
-                st.hits, st.generated, st.rejected);
+    std::printf("cache %s: %zu keyframes read, %zu generated (%zu of them replaced a truncated or corrupt entry, %zu could not be stored)\n",
+                o.cache_dir.c_str(), st.hits, st.generated, st.rejected, st.store_failures);
   }
   std::printf("time %.2f s (%.2f ms per keyframe)\n", seconds, keyframes.empty() ? 0.0 : 1e3 * seconds / static_cast<double>(keyframes.size()));
   if (!o.json_out.empty()) {

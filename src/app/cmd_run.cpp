@@ -1,8 +1,10 @@
 // `sotbench run`: an experiment config (configs/experiments/NAME.json) run into an output folder:
 // every tracker x cue variant over the selection's tracklets (src/runner), then scored by the OPE
 // engine with the reports written beside the predictions (src/runner/README.md).
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <utility>
 
 #include "src/app/command.hpp"
 #include "src/app/options.hpp"
@@ -41,6 +43,15 @@ void replace_mask_files(sot::runner::ExperimentConfig& config, const std::string
     throw sot::InputError(file, "--masks", "no cue variant of the config reads the mask files (masks \"files\"): nothing to replace");
 }
 
+// Whether `path` is `folder` or below it (lexically, after making both absolute).
+bool inside(const std::string& path, const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p = fs::absolute(path, ec).lexically_normal(), f = fs::absolute(folder, ec).lexically_normal();
+  const fs::path rel = p.lexically_relative(f);  // "" when unrelated, starting with ".." when outside
+  return !rel.empty() && *rel.begin() != "..";
+}
+
 // A mask resolution beyond the dataset's smallest camera image is refused before any tracking (the
 // cue generator refuses it per frame, which would make every cue tracklet a failure).
 void check_resolutions(const sot::runner::ExperimentConfig& config, const sot::nuscenes::Dataset& d, const std::string& file) {
@@ -74,6 +85,11 @@ void run(const RunCommandOptions& o) {
   options.threads = o.threads;
   options.resume = o.resume;
   options.strict = o.strict;
+  // A cache outlives runs; the run folder holds one run only (and must be new or empty).
+  for (const auto& [option, folder] : {std::pair<const char*, const std::string*>{"--cue-cache", &o.cue_cache}, {"--track-cache", &o.track_cache}})
+    if (!folder->empty() && inside(*folder, out))
+      throw sot::InputError("", option, sot::quote_for_error(*folder) + " is inside --out " + sot::quote_for_error(out) +
+                                            ": a cache outlives the run, so keep it beside the run folder");
   options.cue_cache = o.cue_cache;
   if (!o.cue_cache.empty()) (void)sot::cues::CueCache(o.cue_cache);  // a file there: the error now, not after loading
   if (o.track_cache_given) {
@@ -97,7 +113,8 @@ void run(const RunCommandOptions& o) {
   if (const auto& c = outcome.track_cache)
     std::cerr << "track cache " << o.track_cache << ": " << c->hits << " of " << (c->hits + c->stored + c->uncacheable)
               << " tracklet x run(s) read from the cache, " << c->stored << " computed and stored (" << c->rejected
-              << " corrupt entries replaced), " << c->uncacheable << " not cacheable (" << out << "/track_cache.json)\n";
+              << " corrupt entries replaced), " << c->uncacheable << " not cacheable, " << c->store_failures
+              << " could not be stored (" << out << "/track_cache.json)\n";
   if (options.shard.count > 1) {
     std::cout << "shard " << options.shard.text() << ": wrote " << outcome.files.predictions << " and " << outcome.files.failures_file
               << "; combine the shards with: sotbench merge DIR... --out DIR\n";

@@ -1,7 +1,8 @@
 # Geometry core, the one error type (and its message helpers), atomic files and staged output folders,
-# interrupt cleanup, the one JSON parameter reader, and the loader of the program's modules.
+# interrupt cleanup, the one JSON parameter reader, the loader of the program's modules, and the
+# caches' folder probe and write-fault count.
 add_library(sotbench_core error.cpp error_text.cpp token.cpp transform.cpp box.cpp point_cloud.cpp atomic_file.cpp
-  interrupt_cleanup.cpp staged_folder.cpp params.cpp modules.cpp)
+  interrupt_cleanup.cpp staged_folder.cpp params.cpp modules.cpp cache_folder.cpp)
 target_include_directories(sotbench_core PUBLIC ${SOTBENCH_ROOT})
 target_link_libraries(sotbench_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS} sotbench_warnings)
 # Where the modules are built, and which (top-level CMakeLists.txt): modules.hpp.

@@ -184,11 +184,9 @@ std::optional<CueSet> decode_cue_entry(std::string_view bytes, const Hash128& ke
   return decode_payload(payload);
 }
 
-CueCache::CueCache(std::string folder) : folder_(std::move(folder)) {
+CueCache::CueCache(std::string folder) : folder_(std::move(folder)), faults_("cue cache " + folder_) {
   if (folder_.empty()) throw InputError("", "--cache", "empty cache folder name");
-  std::error_code ec;
-  if (std::filesystem::exists(folder_, ec) && !std::filesystem::is_directory(folder_, ec))
-    throw InputError(folder_, "", "the cue cache must be a folder");
+  probe_cache_folder(folder_, "cue cache");
 }
 
 std::string CueCache::entry_path(const contracts::Frame& frame, const Hash128& key) const {
@@ -214,7 +212,11 @@ std::optional<CueSet> CueCache::load(const std::string& path, const Hash128& key
 void CueCache::store(const std::string& path, const Hash128& key, const CueSet& cues) {
   const std::string bytes = encode_cue_entry(key, cues);
   const std::lock_guard lock(writers_[key.lo % writers_.size()]);
-  write_file_atomically(path, bytes);
+  try {
+    write_file_atomically(path, bytes);
+  } catch (const InputError& e) {
+    faults_.record(e.what());
+  }
 }
 
 CueSet CueCache::get_or_generate(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,
@@ -233,6 +235,6 @@ CueSet CueCache::get_or_generate(const contracts::Frame& frame, const MaskSource
   return set;
 }
 
-CueCacheStats CueCache::stats() const { return {hits_.load(), generated_.load(), rejected_.load()}; }
+CueCacheStats CueCache::stats() const { return {hits_.load(), generated_.load(), rejected_.load(), faults_.count()}; }
 
 }  // namespace sot::cues

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "src/contracts/frame.hpp"
+#include "src/core/cache_folder.hpp"
 #include "src/cues/config.hpp"
 #include "src/cues/content_hash.hpp"
 #include "src/cues/generator.hpp"
@@ -43,17 +44,18 @@ struct CueCacheStats {
   std::size_t hits = 0;       ///< entries read
   std::size_t generated = 0;  ///< cue sets generated and stored (missing entries)
   std::size_t rejected = 0;   ///< entries found truncated or corrupt, regenerated (counted in generated too)
+  std::size_t store_failures = 0;  ///< generated cue sets that could not be stored (a full or read-only disk)
 };
 
 class CueCache {
  public:
-  /// The cache folder (created on the first store). InputError when `folder` is empty or names
-  /// something that is not a folder.
+  /// The cache folder, created and probed now (sot::probe_cache_folder): InputError when
+  /// `folder` is empty, is not a folder, or cannot be created or written.
   explicit CueCache(std::string folder);
 
   /// The keyframe's cues from its entry, or generated (load_masks + generate_cues) and stored.
-  /// Errors of the inputs (mask files, ...) are load_masks' InputErrors; a cache file that cannot
-  /// be written is an InputError naming it.
+  /// Errors of the inputs (mask files, ...) are load_masks' InputErrors; an entry that cannot be
+  /// written is a miss (CacheWriteFaults: counted, the first one warned about), never an error.
   CueSet get_or_generate(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,
                          const CueConfig& config);
 
@@ -62,7 +64,7 @@ class CueCache {
   /// The entry's cues; nothing when the file is missing or not an intact entry of `key`
   /// (`rejected` then tells which).
   std::optional<CueSet> load(const std::string& path, const Hash128& key, bool* rejected = nullptr) const;
-  /// Writes the entry atomically.
+  /// Writes the entry atomically; a write that fails is counted (stats().store_failures).
   void store(const std::string& path, const Hash128& key, const CueSet& cues);
 
   const std::string& folder() const { return folder_; }
@@ -72,6 +74,7 @@ class CueCache {
   std::string folder_;
   std::array<std::mutex, 64> writers_;  ///< one writer per key stripe (atomic writes share a temporary name per process)
   std::atomic<std::size_t> hits_{0}, generated_{0}, rejected_{0};
+  CacheWriteFaults faults_;
 };
 
 }  // namespace sot::cues

@@ -41,7 +41,8 @@ std::string describe(const InputError& e) { return e.what(); }
 
 void write_track_cache_summary(const std::string& dir, const std::string& folder, std::size_t runs, const TrackCacheStats& stats) {
   const nlohmann::ordered_json j = {{"folder", folder},       {"tracklet_runs", runs},         {"hits", stats.hits},
-                                    {"stored", stats.stored}, {"rejected", stats.rejected}, {"uncacheable", stats.uncacheable}};
+                                    {"stored", stats.stored}, {"rejected", stats.rejected}, {"uncacheable", stats.uncacheable},
+                                    {"store_failures", stats.store_failures}};
   write_file_atomically((std::filesystem::path(dir) / "track_cache.json").string(), j.dump(1) + "\n");
 }
 

@@ -181,19 +181,11 @@ std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view byte
   return out;
 }
 
-TrackCache::TrackCache(std::string folder) : folder_(std::move(folder)) {
+TrackCache::TrackCache(std::string folder) : folder_(std::move(folder)), faults_("track cache " + folder_) {
   if (folder_.empty()) throw InputError("", "--track-cache", "empty track cache folder name");
   if (folder_.size() >= 4096)  // PATH_MAX: no system call would take it
     throw InputError("", "--track-cache", "folder name longer than 4095 bytes: " + quote_for_error(folder_));
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(folder_, ec) && !fs::is_directory(folder_, ec)) throw InputError(folder_, "", "the track cache must be a folder");
-  fs::create_directories(folder_, ec);
-  if (ec) throw InputError(folder_, "", "cannot create the track cache folder: " + ec.message());
-  // Writable now, not after the first tracklet: a probe written atomically and removed.
-  const std::string probe = (fs::path(folder_) / ".probe").string();
-  write_file_atomically(probe, "");
-  fs::remove(probe, ec);
+  probe_cache_folder(folder_, "track cache");
   (void)cues::program_identity();  // its cost is paid once, before the workers start
 }
 
@@ -221,7 +213,12 @@ void TrackCache::store(const std::string& path, const cues::Hash128& key, const 
   const std::string bytes = encode_track_entry(key, frames);
   {
     const std::lock_guard lock(writers_[key.lo % writers_.size()]);
-    write_file_atomically(path, bytes);
+    try {
+      write_file_atomically(path, bytes);
+    } catch (const InputError& e) {
+      faults_.record(e.what());
+      return;
+    }
   }
   ++stored_;
 }
@@ -237,6 +234,8 @@ std::shared_ptr<const TrackCache::KeyframeHashes> TrackCache::keyframe_hashes(st
   return memo_.try_emplace(sample, std::move(made)).first->second;
 }
 
-TrackCacheStats TrackCache::stats() const { return {hits_.load(), stored_.load(), rejected_.load(), uncacheable_.load()}; }
+TrackCacheStats TrackCache::stats() const {
+  return {hits_.load(), stored_.load(), rejected_.load(), uncacheable_.load(), faults_.count()};
+}
 
 }  // namespace sot::runner

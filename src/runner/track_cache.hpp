@@ -35,6 +35,7 @@
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/contracts/frame.hpp"
 #include "src/core/box.hpp"
+#include "src/core/cache_folder.hpp"
 #include "src/cues/content_hash.hpp"
 #include "src/cues/oracle_masks.hpp"
 #include "src/runner/experiment_config.hpp"
@@ -61,6 +62,7 @@ struct TrackCacheStats {
   std::size_t stored = 0;      ///< tracklet x runs computed and stored (entries missing, stale or corrupt)
   std::size_t rejected = 0;    ///< entries found truncated or corrupt, recomputed (counted in stored too)
   std::size_t uncacheable = 0; ///< tracklet x runs run without the cache (a tracker never cached, an input that could not be read, a failure)
+  std::size_t store_failures = 0; ///< computed tracklet x runs whose entry could not be written (a full or read-only disk)
 };
 
 /// The part of the key shared by every tracklet of one tracker run x variant: format, program,
@@ -88,8 +90,8 @@ std::optional<cues::Hash128> tracklet_run_key(const cues::Hash128& run, const nu
 
 class TrackCache {
  public:
-  /// The cache folder, created now. InputError when `folder` is empty, is not a folder, or cannot
-  /// be created or written (naming it and the system's reason).
+  /// The cache folder, created and probed now (sot::probe_cache_folder). InputError when `folder`
+  /// is empty, is not a folder, or cannot be created or written (naming it and the system's reason).
   explicit TrackCache(std::string folder);
 
   /// <folder>/<first two hex digits of the key>/<tracklet token>-<key hex>.track
@@ -97,7 +99,8 @@ class TrackCache {
   /// The entry's frames; nothing when the file is missing or not an intact entry of `key` with
   /// `frames` frames (counted as rejected when it exists but is not).
   std::optional<std::vector<CachedFrame>> load(const std::string& path, const cues::Hash128& key, std::size_t frames);
-  /// Writes the entry atomically (InputError naming the file when it cannot be written).
+  /// Writes the entry atomically; a write that fails is a miss, counted (stats().store_failures),
+  /// the first one warned about, never an error.
   void store(const std::string& path, const cues::Hash128& key, const std::vector<CachedFrame>& frames);
   void count_uncacheable(std::size_t n = 1) { uncacheable_ += n; }
 
@@ -114,6 +117,7 @@ class TrackCache {
   std::string folder_;
   std::array<std::mutex, 64> writers_;  ///< one writer per key stripe (atomic writes share a temporary name per process)
   std::atomic<std::size_t> hits_{0}, stored_{0}, rejected_{0}, uncacheable_{0};
+  CacheWriteFaults faults_;
   std::mutex memo_mutex_;
   std::unordered_map<std::int64_t, std::shared_ptr<const KeyframeHashes>> memo_;
 };

@@ -50,6 +50,13 @@ const AddCases kRunnerCases({
     {"RunConfigResolutionLargerThanTheImages", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "resolution": "4000x3000"}]})"), kRun, 2,
      "variants[0].resolution: 4000x3000 is larger than the dataset's smallest camera image"},
     {"RunConfigDevZero", "", {}, "run --config /dev/zero --out {dir}/out", 2, "/dev/zero: not a regular file, and it streams more than 64 MiB"},
+    // a cache inside the run folder made the run refuse its own --out as not empty
+    {"RunTrackCacheInsideOut", "tiny", kalman_experiment("{}"), kRun + " --track-cache {dir}/out/tc", 2,
+     "--track-cache: \"{dir}/out/tc\" is inside --out \"{dir}/out\": a cache outlives the run"},
+    {"RunCueCacheInsideOut", "tiny", kalman_experiment("{}"), kRun + " --cue-cache {dir}/out", 2, "--cue-cache: \"{dir}/out\" is inside --out"},
+    // probed before any work: a cue cache that cannot be made was 36 scored tracker failures
+    {"RunCueCacheUnderAFile", "tiny", [](const Workspace& w) { kalman_experiment(R"({"variants": [{"cues": true}]})")(w); w.write(w.dir / "f", "x"); },
+     kRun + " --cue-cache {dir}/f/cues", 2, "{dir}/f/cues: cannot create the cue cache folder"},
     // --out '' wrote into the config's output folder
     {"RunOutEmpty", "tiny", kalman_experiment("{}"), "run --config {dir}/e.json --out ''", 2, "--out: empty value"},
     {"RunConfigHugeLabel", "tiny",
@@ -99,7 +106,17 @@ const AddCases kRunnerCases({
        fs::permissions(w.dir, fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
        fs::permissions(w.dir.parent_path(), fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
      },
-     kRun + " --track-cache {dir}/ro", 2, "{dir}/ro/.probe: cannot create the output file: Permission denied", true, "", true},
+     kRun + " --track-cache {dir}/ro", 2, "{dir}/ro: the track cache folder cannot be written ({dir}/ro/.probe-", true, "", true},
+    // a cue cache that cannot be written was one scored failure per tracklet and no cues-on row (exit 0)
+    {"RunCueCacheUnwritable", "tiny",
+     [](const Workspace& w) {
+       kalman_experiment(R"({"variants": [{"cues": true}]})")(w);
+       fs::create_directories(w.dir / "ro");
+       fs::permissions(w.dir / "ro", fs::perms::owner_read | fs::perms::owner_exec | fs::perms::others_read | fs::perms::others_exec);
+       fs::permissions(w.dir, fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
+       fs::permissions(w.dir.parent_path(), fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
+     },
+     kRun + " --cue-cache {dir}/ro", 2, "{dir}/ro: the cue cache folder cannot be written ({dir}/ro/.probe-", true, "", true},
     {"RunTrackCacheWorks", "tiny", kalman_experiment("{}"), kRun + " --track-cache {dir}/cache", 0, " tracklet x run(s) read from the cache, ",
      false},
     {"RunThreadsAbsurd", "tiny", kalman_experiment("{}"), kRun + " --threads 5000", 2, "--threads: Value 5000 not in range 0 to 1024"},

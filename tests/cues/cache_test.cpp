@@ -224,6 +224,19 @@ TEST(CueCache, AFileWhereTheFolderShouldBeIsAnInputError) {
   std::ofstream(file) << "x";
   EXPECT_THROW(cues::CueCache{file}, InputError);
   EXPECT_THROW(cues::CueCache{""}, InputError);
+  // probed when made, not at the first store: a folder that cannot be created is an error now
+  EXPECT_THROW(cues::CueCache{file + "/sub"}, InputError);
+}
+
+TEST(CueCache, AWriteThatFailsIsCountedNotThrown) {
+  sot::testing::ScratchDir dir("cue-cache-fault");
+  cues::CueCache cache(dir.str() + "/c");
+  const cues::Hash128 key{7, 9};
+  const std::string path = dir.str() + "/c/plain/entry.cues";
+  std::ofstream(dir.str() + "/c/plain") << "x";  // a file where a folder of the path should be
+  EXPECT_NO_THROW(cache.store(path, key, cues::CueSet{}));
+  EXPECT_EQ(cache.stats().store_failures, 1u);
+  EXPECT_FALSE(cache.load(path, key));
 }
 
 }  // namespace

@@ -234,6 +234,21 @@ TEST(TrackCacheFolder, StoresLoadsAndCountsRejectedEntries) {
   EXPECT_EQ(cues::compute_program_identity(), cues::program_identity());
 }
 
+// A write that fails during a run (a full or read-only disk, here a file where the entry's folder
+// should be) is a miss that is counted, never an exception that would end the run.
+TEST(TrackCacheFolder, AWriteThatFailsIsCountedNotThrown) {
+  sot::testing::ScratchDir dir("track-cache-fault");
+  runner::TrackCache cache(dir / "c");
+  const cues::Hash128 key{0x1234, 0xabcd};
+  const std::string path = cache.entry_path("tok", key);
+  spit(fs::path(path).parent_path(), "not a folder");
+  EXPECT_NO_THROW(cache.store(path, key, some_frames()));
+  EXPECT_NO_THROW(cache.store(path, key, some_frames()));
+  EXPECT_FALSE(cache.load(path, key, 3));
+  EXPECT_EQ(cache.stats().store_failures, 2u);
+  EXPECT_EQ(cache.stats().stored, 0u);
+}
+
 TEST(TrackCacheFolder, AnEmptyNameOrAFileIsAnInputError) {
   sot::testing::ScratchDir dir("track-cache-bad");
   EXPECT_THROW(runner::TrackCache(""), InputError);
