@@ -57,6 +57,10 @@ const AddCases kRunnerCases({
     // probed before any work: a cue cache that cannot be made was 36 scored tracker failures
     {"RunCueCacheUnderAFile", "tiny", [](const Workspace& w) { kalman_experiment(R"({"variants": [{"cues": true}]})")(w); w.write(w.dir / "f", "x"); },
      kRun + " --cue-cache {dir}/f/cues", 2, "{dir}/f/cues: cannot create the cue cache folder"},
+    // a problem of every tracklet is one error before tracking, not a failure per tracklet with exit 0 under on_error skip
+    {"RunExternalStderrLogFolderMissing", "tiny",
+     kalman_experiment(R"({"on_error": "skip", "trackers": [{"name": "external", "params": {"command": ["sh"], "stderr_log": "/no/such/folder/log.txt"}}]})"),
+     kRun, 2, "trackers[0].params.stderr_log: its folder \"/no/such/folder\" does not exist"},
     // --out '' wrote into the config's output folder
     {"RunOutEmpty", "tiny", kalman_experiment("{}"), "run --config {dir}/e.json --out ''", 2, "--out: empty value"},
     {"RunConfigHugeLabel", "tiny",

@@ -304,6 +304,10 @@ TEST(ExternalParams, BadValuesAreInputErrorsNamingTheKey) {
   EXPECT_NE(param_error({{"command", {"sh"}}, {"working_directory", "/no/such/folder"}}).find("working_directory: not a folder"),
             std::string::npos);
   EXPECT_NE(param_error({{"command", {"sh"}}, {"stderr_log", "/tmp"}}).find("stderr_log: is a folder"), std::string::npos);
+  // a log whose folder is missing made every tracklet fail with "cannot start the program"
+  EXPECT_NE(param_error({{"command", {"sh"}}, {"stderr_log", "/no/such/folder/client.log"}}).find("stderr_log: its folder \"/no/such/folder\" does not exist"),
+            std::string::npos);
+  EXPECT_EQ(param_error({{"command", {"sh"}}, {"stderr_log", "client.log"}}), "");  // the current folder
   EXPECT_NE(param_error({{"command", {"sh"}}, {"crop_radius_m", -1}}).find("crop_radius_m"), std::string::npos);
   EXPECT_NE(param_error({{"command", {"sh"}}, {"timeout", 1}}).find("unknown key 'timeout' (did you mean 'timeout_s'?)"),
             std::string::npos);
