@@ -102,7 +102,8 @@ void run(const RunCommandOptions& o) {
   check_resolutions(config, loaded.dataset, o.config);
   const auto fingerprint = sot::app::fingerprint_lines_of(loaded.set);
   sot::runner::prepare_run_folder(out, sot::runner::run_header(sot::runner::to_json(config), fingerprint,
-                                                                loaded.set.tracklets.size(), options.shard),
+                                                                loaded.set.tracklets.size(), options.shard,
+                                                                sot::runner::input_hashes(config)),
                                   o.resume);
   const sot::runner::RunOutcome outcome = sot::runner::run_experiment(loaded.dataset, loaded.set, config, out, options);
   std::cout << "run: " << outcome.tracklets.size() << " tracklets (" << outcome.resumed << " finished earlier), " << outcome.frames

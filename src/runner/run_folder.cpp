@@ -8,7 +8,9 @@
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
+#include "src/cues/content_hash.hpp"
 #include "src/runner/experiment_config.hpp"
+#include "src/trackers/registry.hpp"
 
 namespace sot::runner {
 
@@ -51,16 +53,52 @@ Failure failure_from_json(const nlohmann::json& j, const std::string& file) {
   return f;
 }
 
+nlohmann::json input_hashes(const ExperimentConfig& config) {
+  nlohmann::json out = nlohmann::json::object();
+  for (std::size_t i = 0; i < config.trackers.size(); ++i) {
+    const TrackerRun& run = config.trackers[i];
+    for (const std::string& key : trackers::registry().at(run.name).file_params) {
+      const auto it = run.params.find(key);
+      if (it == run.params.end() || !it->is_string() || it->get<std::string>().empty()) continue;
+      const std::string path = it->get<std::string>();
+      cues::ContentHash h;
+      h.add_string(read_file(path));
+      out["trackers[" + std::to_string(i) + "].params." + key] = {{"file", path}, {"hash", h.digest().hex()}};
+    }
+  }
+  return out;
+}
+
 nlohmann::json run_header(const nlohmann::json& config, const std::vector<std::string>& fingerprint, std::size_t tracklets,
-                          const Shard& shard) {
+                          const Shard& shard, const nlohmann::json& inputs) {
   nlohmann::json c = config;
   c.erase("output");
-  return {{"sotbench_run", 1}, {"config", c}, {"fingerprint", fingerprint}, {"tracklets", tracklets}, {"shard", shard.text()}};
+  return {{"sotbench_run", 1}, {"config", c},         {"fingerprint", fingerprint},
+          {"tracklets", tracklets}, {"shard", shard.text()}, {"inputs", inputs}};
 }
 
 namespace {
 
 std::string header_path(const std::string& dir) { return (fs::path(dir) / "run.json").string(); }
+
+/// When two run headers differ in an input file's bytes only, the error naming that file.
+void throw_if_an_input_changed(const nlohmann::json& recorded, const nlohmann::json& now, const std::string& recorded_in,
+                               const std::string& doing) {
+  nlohmann::json a = recorded, b = now;
+  const nlohmann::json ia = a.value("inputs", nlohmann::json::object()), ib = b.value("inputs", nlohmann::json::object());
+  a.erase("inputs");
+  b.erase("inputs");
+  if (a != b || ia == ib) return;
+  for (const auto& [key, value] : ib.items()) {
+    if (ia.contains(key) && ia[key] == value) continue;
+    const std::string file = value.value("file", "");
+    throw InputError(file, key,
+                     "its bytes differ from those " + recorded_in + " records (hash " +
+                         (ia.contains(key) ? ia[key].value("hash", "?") : std::string("none")) + ", now " + value.value("hash", "?") +
+                         "): " + doing + " would mix predictions of two different inputs");
+  }
+  throw InputError(recorded_in, "inputs", "records an input file the config no longer names: " + doing + " would mix two runs");
+}
 
 }  // namespace
 
@@ -71,7 +109,7 @@ nlohmann::json read_run_header(const std::string& dir) {
   if (!fs::exists(path)) throw InputError(path, "", "missing: not a run folder of `sotbench run`");
   nlohmann::json j = params::load(path);
   const params::Value v(j, path);
-  v.allow_only({"sotbench_run", "config", "fingerprint", "tracklets", "shard"});
+  v.allow_only({"sotbench_run", "config", "fingerprint", "tracklets", "shard", "inputs"});
   if (v.get<int>("sotbench_run") != 1) v.fail_at("sotbench_run", "unknown run folder format");
   // The config as run must read back (a hand-edited run.json is caught here, not half-way).
   (void)read_experiment_config(v.at("config").json(), path + " (config)");
@@ -91,6 +129,7 @@ void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bo
     if (!resume)
       throw InputError(dir, "", "is not empty (pass --resume to continue the run it holds, or choose another --out)");
     const nlohmann::json existing = read_run_header(dir);
+    throw_if_an_input_changed(existing, header, header_path(dir), "resuming");
     if (existing != header)
       throw InputError(header_path(dir), "", "holds another run (its config, data, fingerprint or shard differ): cannot resume it with this one");
     // A part being written when the run was killed (SIGKILL leaves its temporary file).
@@ -164,6 +203,7 @@ Assembled merge_shards(const std::vector<std::string>& dirs, const std::string& 
   const int count = Shard::parse(headers[0]["shard"].get<std::string>()).count;
   std::vector<int> dir_of_shard(static_cast<std::size_t>(count), -1);
   for (std::size_t i = 0; i < dirs.size(); ++i) {
+    throw_if_an_input_changed(comparable(headers[0]), comparable(headers[i]), header_path(dirs[0]), "merging " + header_path(dirs[i]));
     if (comparable(headers[i]) != comparable(headers[0]))
       throw InputError(header_path(dirs[i]), "", "belongs to another run than " + header_path(dirs[0]) + " (config, data or fingerprint differ)");
     const Shard s = Shard::parse(headers[i]["shard"].get<std::string>());

@@ -15,6 +15,8 @@
 
 namespace sot::runner {
 
+struct ExperimentConfig;
+
 /// One of N disjoint parts of a run: tracklet i belongs to shard i mod N.
 struct Shard {
   int index = 0, count = 1;
@@ -37,14 +39,21 @@ struct Failure {
 nlohmann::json to_json(const Failure& f);
 Failure failure_from_json(const nlohmann::json& j, const std::string& file);
 
+/// The files the config's trackers name (weights, replayed predictions: TrackerSpec::file_params)
+/// with their content hashes: {"trackers[i].params.KEY": {"file": PATH, "hash": HEX}}. A run's
+/// identity is its inputs as well as its config text: the same path with new bytes is another
+/// run. InputError naming a file that cannot be read.
+nlohmann::json input_hashes(const ExperimentConfig& config);
+
 /// What run.json holds: the config (without the output folder), the fingerprint lines, the
-/// tracklet count and the shard.
+/// tracklet count, the shard and the input hashes (input_hashes).
 nlohmann::json run_header(const nlohmann::json& config, const std::vector<std::string>& fingerprint, std::size_t tracklets,
-                          const Shard& shard);
+                          const Shard& shard, const nlohmann::json& inputs = nlohmann::json::object());
 
 /// Makes `dir` ready for a run with this header: a new or empty folder gets run.json; with
 /// `resume`, a folder whose run.json equals the header is reused (its parts are kept). Throws
-/// InputError naming the folder otherwise (not empty without --resume, a different run.json).
+/// InputError naming the folder otherwise (not empty without --resume, a different run.json), or
+/// naming the input file whose bytes changed since the run began.
 void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bool resume);
 /// Reads run.json of a run folder.
 nlohmann::json read_run_header(const std::string& dir);

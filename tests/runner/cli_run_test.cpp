@@ -188,6 +188,33 @@ TEST_F(CliRun, ShardsMergedAreTheSingleRun) {
   EXPECT_TRUE(report_without_paths(merged + "/report/results.csv") == report_without_paths(single + "/report/results.csv"));
 }
 
+// A run's identity is its inputs too: a file the config names (here replayed predictions) whose
+// bytes change under the same path makes --resume and merge one error naming it.
+TEST_F(CliRun, AnInputFileChangedSinceTheRunBeganIsNamedOnResumeAndMerge) {
+  const std::string replayed = *dir / "replayed.jsonl", cfg = *dir / "replay.json";
+  spit(replayed, sot::read_file(single + "/predictions.jsonl"));
+  nlohmann::json j = nlohmann::json::parse(config_text(SOTBENCH_TINY_ROOT));
+  j["trackers"] = {{{"name", "replay"}, {"params", {{"predictions", replayed}, {"tracker", "kalman"}, {"variant", "cues-off"}}}}};
+  j["variants"] = {{{"cues", false}}};
+  spit(cfg, j.dump());
+  const std::string a = *dir / "replay0", b = *dir / "replay1", merged = *dir / "replay-merged";
+  const auto first = run_command(kBin + " run --config " + cfg + " --out " + a + " --shard 0/2");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_TRUE(nlohmann::json::parse(sot::read_file(a + "/run.json"))["inputs"].contains("trackers[0].params.predictions"));
+  spit(replayed, sot::read_file(single + "/predictions.jsonl") + "\n");  // the same records, other bytes
+  const auto second = run_command(kBin + " run --config " + cfg + " --out " + b + " --shard 1/2");
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  const auto merge = run_command(kBin + " merge " + a + " " + b + " --out " + merged);
+  EXPECT_EQ(merge.exit_code, 2);
+  EXPECT_NE(merge.output.find(replayed + ": trackers[0].params.predictions: its bytes differ from those " + a + "/run.json records"),
+            std::string::npos) << merge.output;
+  EXPECT_FALSE(fs::exists(merged));
+  const auto resume = run_command(kBin + " run --config " + cfg + " --out " + a + " --shard 0/2 --resume");
+  EXPECT_EQ(resume.exit_code, 2);
+  EXPECT_NE(resume.output.find(replayed + ": trackers[0].params.predictions: its bytes differ"), std::string::npos) << resume.output;
+  EXPECT_NE(resume.output.find("resuming would mix predictions of two different inputs"), std::string::npos) << resume.output;
+}
+
 TEST_F(CliRun, AFailingTrackletIsRecordedAndCountedAndStrictStops) {
   // A copy of the dataset (hard links) whose first LIDAR_TOP scan is truncated.
   const fs::path root = dir->path() / "broken-root";
