@@ -231,8 +231,11 @@ Assembled merge_shards(const std::vector<std::string>& dirs, const std::string& 
     const std::string from = part_path(part_dirs[t], t);
     if (!fs::is_regular_file(from))
       throw InputError(from, "", "missing: shard " + std::to_string(t % static_cast<std::size_t>(count)) + "/" + std::to_string(count) +
-                                     " did not finish tracklet " + std::to_string(t) + " (run it again with --resume)");
+                                     " did not finish tracklet " + std::to_string(t) + " (finish that shard: `sotbench run` with its --shard and --resume)");
   }
+  // merge has no --resume: prepare_run_folder's advice to pass one is not for it
+  std::error_code ec;
+  if (fs::is_directory(out, ec) && !fs::is_empty(out, ec)) throw InputError(out, "", "is not empty (merge writes into a new or empty --out)");
   prepare_run_folder(out, single, false);
   for (std::size_t t = 0; t < tracklets; ++t) write_file_atomically(part_path(out, t), read_file(part_path(part_dirs[t], t)));
   return assemble(out, all, std::vector<std::string>(tracklets, out));

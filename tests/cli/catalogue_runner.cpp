@@ -188,6 +188,9 @@ const AddCases kRunnerCases({
      "merge {dir}/a --out {dir}/m", 2, "run.json (config): trackers[0].name: unknown tracker"},
     {"MergeRunJsonUnknownKey", "", [](const Workspace& w) { w.write(w.dir / "a" / "run.json", R"({"sotbench_run": 1, "extra": 2})"); },
      "merge {dir}/a --out {dir}/m", 2, "unknown key 'extra'"},
+    // merge has no --resume: its message said to pass one
+    {"MergeOutNotEmpty", "", [](const Workspace& w) { shard_folder("a", "0/1")(w); w.write(w.dir / "m" / "x", "x"); },
+     "merge {dir}/a --out {dir}/m", 2, "{dir}/m: is not empty (merge writes into a new or empty --out)"},
     {"MergeMissingShard", "", shard_folder("a", "0/2"), "merge {dir}/a --out {dir}/m", 2, "shards missing: 1/2"},
     {"MergeShardTwice", "",
      [](const Workspace& w) {
