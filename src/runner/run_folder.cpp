@@ -57,10 +57,8 @@ nlohmann::json input_hashes(const ExperimentConfig& config) {
   nlohmann::json out = nlohmann::json::object();
   for (std::size_t i = 0; i < config.trackers.size(); ++i) {
     const TrackerRun& run = config.trackers[i];
-    for (const std::string& key : trackers::registry().at(run.name).file_params) {
-      const auto it = run.params.find(key);
-      if (it == run.params.end() || !it->is_string() || it->get<std::string>().empty()) continue;
-      const std::string path = it->get<std::string>();
+    for (const auto& [key, path] : trackers::registry().at(run.name).named_files(run.params)) {
+      if (path.empty()) continue;
       cues::ContentHash h;
       h.add_string(read_file(path));
       out["trackers[" + std::to_string(i) + "].params." + key] = {{"file", path}, {"hash", h.digest().hex()}};
@@ -119,7 +117,7 @@ nlohmann::json read_run_header(const std::string& dir) {
   return j;
 }
 
-void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bool resume) {
+void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bool resume, std::string_view when_not_empty) {
   if (dir.empty()) throw InputError("", "--out", "must not be empty");
   const fs::path p(dir);
   std::error_code ec;
@@ -127,7 +125,7 @@ void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bo
   const bool empty = !fs::exists(p, ec) || fs::is_empty(p, ec);
   if (!empty) {
     if (!resume)
-      throw InputError(dir, "", "is not empty (pass --resume to continue the run it holds, or choose another --out)");
+      throw InputError(dir, "", "is not empty (" + std::string(when_not_empty) + ")");
     const nlohmann::json existing = read_run_header(dir);
     throw_if_an_input_changed(existing, header, header_path(dir), "resuming");
     if (existing != header)
@@ -233,10 +231,7 @@ Assembled merge_shards(const std::vector<std::string>& dirs, const std::string& 
       throw InputError(from, "", "missing: shard " + std::to_string(t % static_cast<std::size_t>(count)) + "/" + std::to_string(count) +
                                      " did not finish tracklet " + std::to_string(t) + " (finish that shard: `sotbench run` with its --shard and --resume)");
   }
-  // merge has no --resume: prepare_run_folder's advice to pass one is not for it
-  std::error_code ec;
-  if (fs::is_directory(out, ec) && !fs::is_empty(out, ec)) throw InputError(out, "", "is not empty (merge writes into a new or empty --out)");
-  prepare_run_folder(out, single, false);
+  prepare_run_folder(out, single, false, "merge writes into a new or empty --out");  // merge has no --resume
   for (std::size_t t = 0; t < tracklets; ++t) write_file_atomically(part_path(out, t), read_file(part_path(part_dirs[t], t)));
   return assemble(out, all, std::vector<std::string>(tracklets, out));
 }

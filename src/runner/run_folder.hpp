@@ -9,6 +9,7 @@
 // (the app adds the engine's reports under report/).
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -54,7 +55,9 @@ nlohmann::json run_header(const nlohmann::json& config, const std::vector<std::s
 /// `resume`, a folder whose run.json equals the header is reused (its parts are kept). Throws
 /// InputError naming the folder otherwise (not empty without --resume, a different run.json), or
 /// naming the input file whose bytes changed since the run began.
-void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bool resume);
+/// `when_not_empty` is the advice of the not-empty error (a command without --resume says its own).
+void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bool resume,
+                        std::string_view when_not_empty = "pass --resume to continue the run it holds, or choose another --out");
 /// Reads run.json of a run folder.
 nlohmann::json read_run_header(const std::string& dir);
 

@@ -55,9 +55,7 @@ std::optional<cues::Hash128> run_key(const TrackerRun& run, const CueVariant& va
   h.add_string("sotbench track cache").add_u64(kTrackCacheFormat);
   h.add_hash(cues::program_identity());
   h.add_string(run.name).add_string(run.params.dump());  // nlohmann::json sorts keys: one spelling per parameter set
-  for (const std::string& key : spec.file_params) {
-    const auto it = run.params.find(key);
-    const std::string path = it != run.params.end() && it->is_string() ? it->get<std::string>() : "";
+  for (const auto& [key, path] : spec.named_files(run.params)) {
     h.add_string(key).add_string(path);
     if (path.empty()) continue;
     try {

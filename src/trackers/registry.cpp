@@ -12,6 +12,15 @@ TrackerSpec& Registry::add(TrackerSpec spec) {
   return specs_.emplace_back(std::move(spec));
 }
 
+std::vector<std::pair<std::string, std::string>> TrackerSpec::named_files(const nlohmann::json& params) const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& key : file_params) {
+    const auto it = params.find(key);
+    out.emplace_back(key, it != params.end() && it->is_string() ? it->get<std::string>() : "");
+  }
+  return out;
+}
+
 const TrackerSpec* Registry::find(const std::string& name) const {
   for (const TrackerSpec& s : specs_)
     if (s.name == name) return &s;

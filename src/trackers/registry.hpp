@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -30,7 +31,7 @@ struct TrackerSpec {
   bool cacheable = true;
   /// Keys of the normalised parameters whose string value names a file the results depend on
   /// (learned: `weights`; replay: `predictions`); the track cache hashes the files' bytes into its
-  /// key. An empty value names no file.
+  /// key and run.json records their hashes (src/runner/run_folder.hpp). An empty value names no file.
   std::vector<std::string> file_params;
   /// Every parameter with its default, type, unit, bounds and description.
   std::function<nlohmann::ordered_json()> describe;
@@ -39,6 +40,10 @@ struct TrackerSpec {
   std::function<nlohmann::json(const nlohmann::json& j, const std::string& file)> normalise;
   /// A new tracker with the parameters of `j` (already normalised or not).
   std::function<std::unique_ptr<Tracker>(const nlohmann::json& j, const std::string& file)> make;
+
+  /// (key, path) for every key of file_params, in order; the path is "" when `params` gives no
+  /// string there (no file).
+  std::vector<std::pair<std::string, std::string>> named_files(const nlohmann::json& params) const;
 };
 
 class Registry {
