@@ -247,22 +247,19 @@ namespace {
 // What the BLAS under libtorch allows. OpenBLAS is asked for one thread per call: the runner
 // already runs one tracklet per thread. Its serial build (`openblas_get_parallel() == 0`) shares
 // buffers between callers, so concurrent calls give different results run after run; its threaded
-// builds and other BLAS libraries take concurrent callers.
-struct BlasFacts {
-  bool serialise_calls = false;
-};
-
-const BlasFacts& blas_facts() {
-  static const BlasFacts facts = [] {
-    BlasFacts f;
+// builds and other BLAS libraries take concurrent callers. Whether forward passes must take turns
+// is found once, on the first call, which also asks OpenBLAS for one thread per call.
+bool blas_serialises_calls() {
+  static const bool serial = [] {
     void* h = ::dlopen("libopenblas.so.0", RTLD_NOW | RTLD_NOLOAD);  // only if already loaded
-    if (h == nullptr) return f;
+    if (h == nullptr) return false;
     if (auto set = reinterpret_cast<void (*)(int)>(::dlsym(h, "openblas_set_num_threads"))) set(1);
-    if (auto parallel = reinterpret_cast<int (*)()>(::dlsym(h, "openblas_get_parallel"))) f.serialise_calls = parallel() == 0;
+    const auto parallel = reinterpret_cast<int (*)()>(::dlsym(h, "openblas_get_parallel"));
+    const bool serial_build = parallel != nullptr && parallel() == 0;
     ::dlclose(h);  // drops the reference taken above; the library stays loaded
-    return f;
+    return serial_build;
   }();
-  return facts;
+  return serial;
 }
 
 }  // namespace
@@ -270,13 +267,13 @@ const BlasFacts& blas_facts() {
 void set_torch_threads(int threads) {
   static std::mutex mutex;
   const std::lock_guard lock(mutex);
-  (void)blas_facts();
+  (void)blas_serialises_calls();
   if (torch::get_num_threads() != threads) torch::set_num_threads(threads);
 }
 
 std::unique_lock<std::mutex> blas_guard() {
   static std::mutex mutex;
-  return blas_facts().serialise_calls ? std::unique_lock(mutex) : std::unique_lock<std::mutex>();
+  return blas_serialises_calls() ? std::unique_lock(mutex) : std::unique_lock<std::mutex>();
 }
 
 }  // namespace sot::trackers::learned
