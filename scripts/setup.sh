@@ -14,6 +14,7 @@ PACKAGES=(
   libtbb-dev             # deterministic parallel loops
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  zlib1g-dev             # inflate and CRC-32: the integrity check of torch's weights and checkpoints (src/core/zip_checksums.hpp)
   clang libclang-rt-14-dev   # libFuzzer targets (scripts/fuzz.sh)
   libtorch-dev           # learned trackers p2p-lite / m2track-lite and `sotbench train` (CPU, optional: -DSOTBENCH_TORCH=OFF)
   libopenblas0-pthread   # libtorch's BLAS: without it libblas.so.3 is the reference BLAS, 6x slower; the threaded build, asked for one thread per call, as it takes concurrent callers (src/trackers/learned/nets.cpp)

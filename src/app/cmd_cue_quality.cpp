@@ -30,10 +30,7 @@ struct QualityOptions {
 
 void run(const QualityOptions& o) {
   if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
-  if (o.json_given) {
-    sot::app::check_output_path("--json", o.json);
-    if (std::filesystem::is_directory(o.json)) throw sot::InputError(o.json, "--json", "cannot write the output file: is a directory");
-  }
+  if (o.json_given) sot::app::check_output_file("--json", o.json, {{"the dataset", o.dataroot}, {"--config", o.config_file}});
   sot::cues::CueConfig base;
   if (!o.config_file.empty()) base = sot::cues::read_cue_config(sot::params::load(o.config_file), o.config_file);
   std::vector<sot::cues::MaskSource> sources;

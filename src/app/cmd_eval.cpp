@@ -33,7 +33,9 @@ struct EvalOptions {
 
 void run(const EvalOptions& o) {
   // Options and the output folder are checked before the (long) loading and scoring.
-  sot::app::check_output_path("--out", o.out);
+  std::vector<sot::app::ReadInput> inputs{{"the dataset", o.data.dataroot}};
+  for (const std::string& p : o.predictions) inputs.push_back({"--predictions", p});
+  sot::app::check_output_path("--out", o.out, inputs);
   sot::app::check_bucket_edges("--range-edges", o.range_edges);
   sot::app::check_bucket_edges("--density-edges", std::vector<double>(o.density_edges.begin(), o.density_edges.end()));
   sot::check_output_folder(o.out, sot::eval::report_folder_policy());

@@ -8,6 +8,7 @@
 #include "src/app/run_evaluation.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
+#include "src/core/staged_folder.hpp"
 #include "src/runner/run_folder.hpp"
 #include "src/trackers/registry.hpp"
 
@@ -21,22 +22,32 @@ struct MergeOptions {
 
 void run(const MergeOptions& o) {
   sot::trackers::register_builtin_trackers();
-  sot::app::check_output_path("--out", o.out);
+  std::vector<sot::app::ReadInput> inputs{{"the dataset", o.dataroot}};
+  for (const std::string& d : o.dirs) inputs.push_back({"the shard folder", d});
+  sot::app::check_output_path("--out", o.out, inputs);
   if (!o.reference.empty() && o.reference != "paper")
     throw sot::InputError("", "--reference", "unknown reference " + sot::quote_for_error(o.reference) + " (only 'paper')");
-  // The shards are checked (one run, every shard once, every tracklet finished) before the merge.
-  const sot::runner::Assembled files = sot::runner::merge_shards(o.dirs, o.out);
-  const nlohmann::json header = sot::runner::read_run_header(o.out);
-  const std::string run_json = o.out + "/run.json";
+  // Written whole into a sibling of --out and moved into place at the end: a merge that fails
+  // or is killed leaves --out as it was (src/core/staged_folder.hpp).
+  sot::ReplacePolicy policy;
+  policy.hint = "merge writes into a new or empty --out";
+  sot::StagedFolder staged(o.out, policy);
+  const std::string& dir = staged.staging();
+  // The shards are checked (one run, every shard once, every tracklet's part sound) before the merge.
+  const sot::runner::Assembled files = sot::runner::merge_shards(o.dirs, dir);
+  const nlohmann::json header = sot::runner::read_run_header(dir);
+  const std::string run_json = dir + "/run.json";
   sot::runner::ExperimentConfig config = sot::runner::read_experiment_config(header["config"], run_json);
   if (!o.dataroot.empty()) config.dataroot = o.dataroot;
   if (!o.version.empty()) config.version = o.version;
+  sot::app::check_output_path("--out", o.out, {{"the dataset", config.dataroot}});  // the shards' dataroot, now known
   const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads));
   if (sot::app::fingerprint_lines_of(loaded.set) != header["fingerprint"].get<std::vector<std::string>>())
-    throw sot::InputError(run_json, "fingerprint", "differs from the data at " + config.dataroot + " (another dataset or version)");
+    throw sot::InputError(o.dirs.front() + "/run.json", "fingerprint", "differs from the data at " + config.dataroot + " (another dataset or version)");
   std::cout << "merge: " << o.dirs.size() << " shard folder(s), " << files.records << " records, " << files.failures.size()
             << " failed tracklet x run(s)\n";
-  sot::app::evaluate_run_folder(o.out, config, loaded, files, o.reference == "paper", o.threads);
+  sot::app::evaluate_run_folder(dir, config, loaded, files, o.reference == "paper", o.threads, o.out);
+  staged.commit();
 }
 
 const sot::app::RegisterCommand kMerge(

@@ -104,9 +104,8 @@ void run(const RenderCuesOptions& o) {
   if (!o.out_bev.empty() && k.boxes.empty()) throw sot::InputError("", "--box", "the keyframe has no annotations");
   if (o.box && (*o.box < 0 || *o.box >= static_cast<int>(k.boxes.size())))
     throw sot::InputError("", "--box", std::to_string(*o.box) + " is not an index of the keyframe's " + std::to_string(k.boxes.size()) + " boxes");
-  for (const std::string* out : {&o.out_image, &o.out_bev})
-    if (!out->empty() && std::filesystem::is_directory(*out))
-      throw sot::InputError(*out, "", "cannot write the output file: is a directory");
+  for (const auto& [option, out] : {std::pair{"--image", &o.out_image}, std::pair{"--bev", &o.out_bev}})
+    if (!out->empty()) sot::app::check_output_file(option, *out, {{"the dataset", o.dataroot}});
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
   const std::vector<sot::masks::MaskFile> files =
       sot::cues::load_masks(f, sot::cues::MaskSource::parse(o.masks), sot::cues::oracle_boxes(k));

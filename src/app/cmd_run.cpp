@@ -43,15 +43,6 @@ void replace_mask_files(sot::runner::ExperimentConfig& config, const std::string
     throw sot::InputError(file, "--masks", "no cue variant of the config reads the mask files (masks \"files\"): nothing to replace");
 }
 
-// Whether `path` is `folder` or below it (lexically, after making both absolute).
-bool inside(const std::string& path, const std::string& folder) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path p = fs::absolute(path, ec).lexically_normal(), f = fs::absolute(folder, ec).lexically_normal();
-  const fs::path rel = p.lexically_relative(f);  // "" when unrelated, starting with ".." when outside
-  return !rel.empty() && *rel.begin() != "..";
-}
-
 // A mask resolution beyond the dataset's smallest camera image is refused before any tracking (the
 // cue generator refuses it per frame, which would make every cue tracklet a failure).
 void check_resolutions(const sot::runner::ExperimentConfig& config, const sot::nuscenes::Dataset& d, const std::string& file) {
@@ -81,13 +72,20 @@ void run(const RunCommandOptions& o) {
   (void)sot::app::report_options_of(config, o.reference == "paper", o.config);  // the paper names, before loading
   if (config.dataroot.empty()) throw sot::InputError(o.config, "dataset.dataroot", "not given (set it or pass --dataroot)");
   const std::string out = o.out.empty() ? config.output : o.out;
-  sot::app::check_output_path("--out", out);
+  // No output (the run folder, the caches) inside what the run reads.
+  std::vector<sot::app::ReadInput> inputs{{"the dataset", config.dataroot}, {"--config", o.config}};
+  for (std::size_t i = 0; i < config.trackers.size(); ++i)
+    for (const auto& [key, path] : sot::trackers::registry().at(config.trackers[i].name).named_files(config.trackers[i].params))
+      inputs.push_back({"trackers[" + std::to_string(i) + "].params." + key, path});
+  sot::app::check_output_path("--out", out, inputs);
+  for (const auto& [option, folder] : {std::pair<const char*, const std::string*>{"--cue-cache", &o.cue_cache}, {"--track-cache", &o.track_cache}})
+    if (!folder->empty()) sot::app::check_output_path(option, *folder, inputs);
   options.threads = o.threads;
   options.resume = o.resume;
   options.strict = o.strict;
   // A cache outlives runs; the run folder holds one run only (and must be new or empty).
   for (const auto& [option, folder] : {std::pair<const char*, const std::string*>{"--cue-cache", &o.cue_cache}, {"--track-cache", &o.track_cache}})
-    if (!folder->empty() && inside(*folder, out))
+    if (!folder->empty() && sot::app::is_inside(*folder, out))
       throw sot::InputError("", option, sot::quote_for_error(*folder) + " is inside --out " + sot::quote_for_error(out) +
                                             ": a cache outlives the run, so keep it beside the run folder");
   options.cue_cache = o.cue_cache;

@@ -26,13 +26,6 @@ struct StatsOptions {
   bool png_given = false, json_given = false;
 };
 
-// Output files are checked before any work: an empty name or a directory is a usage error.
-void check_output_file(const std::string& option, const std::string& path, bool given) {
-  if (!given) return;
-  sot::app::check_output_path(option, path);
-  if (std::filesystem::is_directory(path)) throw sot::InputError(path, option, "cannot write the output file: is a directory");
-}
-
 nlohmann::json bins_json(const sot::cues::PointHistogram& h, bool with_cues) {
   nlohmann::json j = {{"annotations", h.annotations}, {"raw", h.raw}, {"raw_fine", h.raw_fine}};
   if (with_cues) {
@@ -44,8 +37,10 @@ nlohmann::json bins_json(const sot::cues::PointHistogram& h, bool with_cues) {
 
 void run(const StatsOptions& o) {
   if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
-  check_output_file("--png", o.png, o.png_given);
-  check_output_file("--json", o.json, o.json_given);
+  // Output files are checked before any work (src/app/options.hpp).
+  const std::vector<sot::app::ReadInput> inputs{{"the dataset", o.dataroot}, {"--cues", o.cues == "default" ? "" : o.cues}};
+  if (o.png_given) sot::app::check_output_file("--png", o.png, inputs);
+  if (o.json_given) sot::app::check_output_file("--json", o.json, inputs);
   std::optional<sot::cues::CueConfig> config;
   if (!o.cues.empty())
     config = o.cues == "default" ? sot::cues::CueConfig{} : sot::cues::read_cue_config(sot::params::load(o.cues), o.cues);

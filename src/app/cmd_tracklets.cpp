@@ -6,6 +6,7 @@
 
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/app/command.hpp"
+#include "src/app/options.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/core/atomic_file.hpp"
 
@@ -31,6 +32,7 @@ nlohmann::json fingerprint_json(const sot::nuscenes::ProtocolFingerprint& fp) {
 }
 
 void run(const TrackletsOptions& o) {
+  if (!o.json_out.empty()) sot::app::check_output_file("--json", o.json_out, {{"the dataset", o.data.dataroot}});
   const auto loaded = sot::app::load_tracklets(o.data);
   const auto& set = loaded.set;
   std::cout << set.fingerprint.to_text();

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "src/app/command.hpp"
+#include "src/app/options.hpp"
 #include "src/core/error.hpp"
 #include "src/core/params.hpp"
 #include "src/trackers/registry.hpp"
@@ -28,6 +29,7 @@ void run(const TrainCommandOptions& o) {
     std::cout << learned::train_config_schema().to_json(config).dump(2) << "\n";
     return;
   }
+  sot::app::check_output_path(o.config + ": out", config.out, {{"the dataset", config.data.dataroot}, {"--config", o.config}});
   learned::TrainOptions options;
   options.resume = o.resume;
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);

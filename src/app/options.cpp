@@ -1,6 +1,7 @@
 #include "src/app/options.hpp"
 
 #include <charconv>
+#include <filesystem>
 #include <cmath>
 #include <cstdlib>
 
@@ -60,8 +61,27 @@ void reject_empty_values(CLI::App& sub) {
     if (option->get_type_size_max() > 0) option->check(non_empty);
 }
 
-void check_output_path(const std::string& option, const std::string& path) {
+void check_output_file(const std::string& option, const std::string& path, const std::vector<ReadInput>& inputs) {
+  check_output_path(option, path, inputs);
+  if (std::filesystem::is_directory(path)) throw InputError(path, option, "cannot write the output file: is a directory");
+}
+
+bool is_inside(const std::string& path, const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec), f = fs::weakly_canonical(fs::absolute(folder, ec), ec);
+  const fs::path rel = p.lexically_relative(f);  // "" when unrelated, starting with ".." when outside
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+void check_output_path(const std::string& option, const std::string& path, const std::vector<ReadInput>& inputs) {
   if (path.empty()) throw InputError("", option, "empty path (give a folder or file name)");
+  for (const ReadInput& input : inputs) {
+    if (input.path.empty() || !is_inside(path, input.path)) continue;
+    throw InputError("", option,
+                     quote_for_error(path) + (is_inside(input.path, path) ? " is " : " is inside ") + input.what + " " +
+                         quote_for_error(input.path) + ": sotbench never writes into what it reads");
+  }
 }
 
 }  // namespace sot::app

@@ -34,7 +34,25 @@ void check_bucket_edges(const std::string& option, const std::vector<double>& ed
 /// main() applies it to every command, so no command treats "" as "not given".
 void reject_empty_values(CLI::App& sub);
 
-/// Throws InputError naming `option` when an output path is empty ("" is not the current folder).
-void check_output_path(const std::string& option, const std::string& path);
+/// Something a command reads, which none of its outputs may be or lie inside.
+struct ReadInput {
+  std::string what;  ///< as the error names it: "the dataset", "--config", "--predictions"
+  std::string path;  ///< a file or folder ("" = not given, nothing to guard)
+};
+
+/// The one check of an output path that every command applies before it writes (folders are then
+/// staged or refused when not empty, files replaced atomically: src/core): throws InputError
+/// naming `option` when the path is empty ("" is not the current folder), or is, or lies inside,
+/// one of the command's inputs (symbolic links followed): a command never writes into its
+/// dataset, its config or the files it reads.
+void check_output_path(const std::string& option, const std::string& path, const std::vector<ReadInput>& inputs = {});
+
+/// check_output_path for an output file: also refuses a directory (and with it an existing
+/// directory's name given for a file).
+void check_output_file(const std::string& option, const std::string& path, const std::vector<ReadInput>& inputs = {});
+
+/// Whether `path` is `folder` or below it, after making both absolute and following the
+/// symbolic links of the parts that exist.
+bool is_inside(const std::string& path, const std::string& folder);
 
 }  // namespace sot::app

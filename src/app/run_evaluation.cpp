@@ -73,7 +73,7 @@ eval::ReportOptions report_options_of(const runner::ExperimentConfig& config, bo
 }
 
 void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentConfig& config, const LoadedTracklets& loaded,
-                         const runner::Assembled& files, bool paper_reference, int threads) {
+                         const runner::Assembled& files, bool paper_reference, int threads, const std::string& shown_dir) {
   const auto& fp = loaded.set.fingerprint;
   const eval::GroundTruth gt = eval::ground_truth_from(
       loaded.set, loaded.categories,
@@ -91,18 +91,21 @@ void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentCon
   ec.threads = threads;
   std::vector<contracts::TrackRecordSet> predictions;
   if (files.records > 0) predictions.push_back(contracts::read_records(files.predictions, "run"));
-  if (predictions.empty()) throw InputError(files.predictions, "", "no records: every tracklet failed (see " + files.failures_file + ")");
+  // Where the files are once the run folder is in place (merge writes into a staging folder).
+  const std::filesystem::path shown = shown_dir.empty() ? std::filesystem::path(out_dir) : std::filesystem::path(shown_dir);
+  const std::string predictions_file = (shown / "predictions.jsonl").string(), failures_file = (shown / "failures.json").string();
+  if (predictions.empty()) throw InputError(predictions_file, "", "no records: every tracklet failed (see " + failures_file + ")");
   eval::EvalResult result = eval::evaluate(index, predictions, ec);
   if (!files.failures.empty())
-    result.notes.push_back(std::to_string(files.failures.size()) + " tracklet x run(s) failed (" + files.failures_file +
+    result.notes.push_back(std::to_string(files.failures.size()) + " tracklet x run(s) failed (" + failures_file +
                            "): their frames are scored as overlap 0 / error infinity");
-  eval::ReportOptions report = report_options_of(config, paper_reference, files.predictions);
-  report.inputs = {files.predictions};
+  eval::ReportOptions report = report_options_of(config, paper_reference, predictions_file);
+  report.inputs = {predictions_file};
   const std::string report_dir = (std::filesystem::path(out_dir) / "report").string();
   const auto written = eval::write_reports(result, report_dir, report);
   print_eval_summary(std::cout, result, report);
-  std::cout << "wrote " << files.predictions << ", " << files.failures_file << " and " << written.size() << " report files in "
-            << report_dir << "\n";
+  std::cout << "wrote " << predictions_file << ", " << failures_file << " and " << written.size() << " report files in "
+            << (shown / "report").string() << "\n";
 }
 
 }  // namespace sot::app

@@ -28,8 +28,9 @@ eval::ReportOptions report_options_of(const runner::ExperimentConfig& config, bo
 
 /// Scores out_dir/predictions.jsonl (a failed tracklet x run counts as overlap 0, and the report
 /// says how many failed), writes the reports into out_dir/report (as the config's `report` block
-/// says; `paper_reference` forces the paper's rows on) and prints the main table.
+/// says; `paper_reference` forces the paper's rows on) and prints the main table. `shown_dir`:
+/// the folder the reports and messages name when out_dir is a staging folder moved there later.
 void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentConfig& config, const LoadedTracklets& loaded,
-                         const runner::Assembled& files, bool paper_reference, int threads);
+                         const runner::Assembled& files, bool paper_reference, int threads, const std::string& shown_dir = "");
 
 }  // namespace sot::app

@@ -1,10 +1,11 @@
 # Geometry core, the one error type (and its message helpers), atomic files and staged output folders,
 # interrupt cleanup, the one JSON parameter reader, the loader of the program's modules, and the
-# caches' folder probe and write-fault count.
+# caches' folder probe and write-fault count; the zip integrity check of the files torch writes.
+find_package(ZLIB REQUIRED)  # inflate and CRC-32 of the zip check (zip_checksums.hpp)
 add_library(sotbench_core error.cpp error_text.cpp token.cpp transform.cpp box.cpp point_cloud.cpp atomic_file.cpp
-  interrupt_cleanup.cpp staged_folder.cpp params.cpp modules.cpp cache_folder.cpp)
+  interrupt_cleanup.cpp staged_folder.cpp params.cpp modules.cpp cache_folder.cpp zip_checksums.cpp)
 target_include_directories(sotbench_core PUBLIC ${SOTBENCH_ROOT})
-target_link_libraries(sotbench_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS} sotbench_warnings)
+target_link_libraries(sotbench_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB sotbench_warnings)
 # Where the modules are built, and which (top-level CMakeLists.txt): modules.hpp.
 list(JOIN SOTBENCH_MODULES "," SOTBENCH_MODULES_TEXT)
 set_source_files_properties(modules.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -53,6 +53,13 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
     }
     done += static_cast<std::size_t>(n);
   }
+  // Synced before the rename: ext4 and others may otherwise commit the rename before the data,
+  // and a power loss then leaves an empty file under the final name.
+  if (::fsync(out.fd) != 0 && errno != EINVAL) {  // EINVAL: a file system that cannot sync (none to wait for)
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw InputError(path, "", "write failed (sync): " + system_reason(err));
+  }
   const int closed = ::close(out.fd);
   out.fd = -1;
   if (closed != 0) {
@@ -65,6 +72,10 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
     ::unlink(tmp.c_str());
     throw InputError(path, "", "cannot move the output into place: " + system_reason(err));
   }
+  // The rename itself reaches the disk with its folder (best effort: the file is whole either way).
+  const std::string folder = target.has_parent_path() ? target.parent_path().string() : std::string(".");
+  const FileDescriptor dir{::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)};
+  if (dir.fd >= 0) (void)::fsync(dir.fd);
 }
 
 int remove_dead_temporaries(const std::string& folder) {

@@ -1,14 +1,15 @@
 #pragma once
-// Atomic output: every file the project writes goes to `<path>.tmp.<pid>` first and is renamed
-// into place, so a killed run never leaves a half-written result (an interrupted run removes the
-// temporary file too, see interrupt_cleanup.hpp).
+// Atomic output: every file the project writes goes to `<path>.tmp.<pid>` first, is synced to
+// the disk and renamed into place (the folder synced after), so a killed run never leaves a
+// half-written result and a power loss leaves the old file or the whole new one, never an empty
+// one (an interrupted run removes the temporary file too, see interrupt_cleanup.hpp).
 #include <cstddef>
 #include <string>
 #include <string_view>
 
 namespace sot {
 
-/// Writes bytes to path atomically, creating parent folders. Throws InputError naming the path and
+/// Writes bytes to path atomically and durably (above), creating parent folders. Throws InputError naming the path and
 /// the system's reason (e.g. "Permission denied") on failure.
 void write_file_atomically(const std::string& path, std::string_view bytes);
 

@@ -5,6 +5,7 @@
 #include <tuple>
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <mutex>
 #include <optional>
 
@@ -249,6 +250,16 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
     const long frames = static_cast<long>(set.tracklets[t].frames.size());
     progress.frames_total += frames;
     if (options.resume && has_part(out_dir, t)) {
+      // A part that does not check out (edited, cut short, empty after a power loss) is computed
+      // again, said once, instead of being used or failing every later resume.
+      if (const std::string problem = part_problem(out_dir, t); !problem.empty()) {
+        std::cerr << "sotbench: warning: " << problem << ": computing tracklet " << t << " again\n";
+        std::error_code ec;
+        std::filesystem::remove(part_path(out_dir, t), ec);
+        ++outcome.recomputed;
+        todo.push_back(t);
+        continue;
+      }
       ++outcome.resumed;
       progress.frames_resumed += frames;
     } else {

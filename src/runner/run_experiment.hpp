@@ -51,6 +51,7 @@ struct RunOutcome {
   Assembled files;                 ///< predictions.jsonl, failures.json
   std::vector<std::size_t> tracklets;  ///< the tracklet indices of this shard
   std::size_t resumed = 0;         ///< tracklets finished by an earlier run
+  std::size_t recomputed = 0;      ///< tracklets whose part from an earlier run was unsound (read_part)
   long frames = 0;                 ///< tracklet frames of this shard
   double seconds = 0;              ///< wall time of the tracklet loop
   std::size_t cache_hits = 0, cache_misses = 0;  ///< frames (raw or with a variant's cues) reused / made

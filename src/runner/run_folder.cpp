@@ -1,5 +1,6 @@
 #include "src/runner/run_folder.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -148,11 +149,57 @@ std::string part_path(const std::string& dir, std::size_t tracklet) {
 
 bool has_part(const std::string& dir, std::size_t tracklet) { return fs::is_regular_file(part_path(dir, tracklet)); }
 
+namespace {
+
+std::string records_checksum(std::string_view records) {
+  cues::ContentHash h;
+  h.add_bytes(records);
+  return h.digest().hex();
+}
+
+}  // namespace
+
 void write_part(const std::string& dir, std::size_t tracklet, const std::string& token, const std::vector<Failure>& failures,
                 const std::string& records) {
   nlohmann::json head = {{"tracklet", token}, {"index", tracklet}, {"failures", nlohmann::json::array()}};
   for (const Failure& f : failures) head["failures"].push_back(to_json(f));
+  head["records"] = std::count(records.begin(), records.end(), '\n');
+  head["checksum"] = records_checksum(records);
   write_file_atomically(part_path(dir, tracklet), head.dump() + "\n" + records);
+}
+
+Part read_part(const std::string& dir, std::size_t tracklet) {
+  const std::string path = part_path(dir, tracklet);
+  if (!fs::exists(path)) throw InputError(path, "", "missing: tracklet " + std::to_string(tracklet) + " did not finish");
+  std::string text = read_file(path);
+  if (text.empty()) throw InputError(path, "", "is empty (a write that did not reach the disk?)");
+  const auto eol = text.find('\n');
+  if (eol == std::string::npos) throw InputError(path, "line 1", "no header line");
+  const nlohmann::json head = params::parse(std::string_view(text).substr(0, eol), path);
+  const params::Value v(head, path);
+  v.allow_only({"tracklet", "index", "failures", "records", "checksum"});
+  if (v.get<std::size_t>("index") != tracklet) v.fail_at("index", "does not match the file name");
+  (void)v.get<std::string>("tracklet");
+  Part part;
+  for (const params::Value& f : v.at("failures").elements()) part.failures.push_back(failure_from_json(f.json(), path));
+  part.records = text.substr(eol + 1);
+  part.count = static_cast<long>(std::count(part.records.begin(), part.records.end(), '\n'));
+  if (!part.records.empty() && part.records.back() != '\n') throw InputError(path, "", "its last record line is cut short");
+  const long expected = v.get<long>("records");
+  if (part.count != expected)
+    throw InputError(path, "records", "the header says " + std::to_string(expected) + " records, the file holds " + std::to_string(part.count));
+  if (records_checksum(part.records) != v.get<std::string>("checksum"))
+    throw InputError(path, "checksum", "the records differ from the header's checksum (the file was changed after it was written)");
+  return part;
+}
+
+std::string part_problem(const std::string& dir, std::size_t tracklet) {
+  try {
+    (void)read_part(dir, tracklet);
+    return "";
+  } catch (const InputError& e) {
+    return e.what();
+  }
 }
 
 Assembled assemble(const std::string& dir, const std::vector<std::size_t>& tracklets, const std::vector<std::string>& part_dir_of) {
@@ -160,22 +207,13 @@ Assembled assemble(const std::string& dir, const std::vector<std::size_t>& track
   std::string predictions;
   nlohmann::json failures = nlohmann::json::array();
   for (std::size_t k = 0; k < tracklets.size(); ++k) {
-    const std::string path = part_path(part_dir_of[k], tracklets[k]);
-    if (!fs::is_regular_file(path)) throw InputError(path, "", "missing: tracklet " + std::to_string(tracklets[k]) + " did not finish (run again with --resume)");
-    const std::string text = read_file(path);
-    const auto eol = text.find('\n');
-    if (eol == std::string::npos) throw InputError(path, "line 1", "no header line");
-    const nlohmann::json head = params::parse(std::string_view(text).substr(0, eol), path);
-    const params::Value v(head, path);
-    v.allow_only({"tracklet", "index", "failures"});
-    if (v.get<std::size_t>("index") != tracklets[k]) v.fail_at("index", "does not match the file name");
-    for (const params::Value& f : v.at("failures").elements()) {
-      out.failures.push_back(failure_from_json(f.json(), path));
-      failures.push_back(f.json());
+    const Part part = read_part(part_dir_of[k], tracklets[k]);
+    for (const Failure& f : part.failures) {
+      out.failures.push_back(f);
+      failures.push_back(to_json(f));
     }
-    const std::string_view records = std::string_view(text).substr(eol + 1);
-    for (const char c : records) out.records += c == '\n';
-    predictions.append(records);
+    out.records += part.count;
+    predictions.append(part.records);
   }
   out.predictions = (fs::path(dir) / "predictions.jsonl").string();
   out.failures_file = (fs::path(dir) / "failures.json").string();
@@ -226,10 +264,11 @@ Assembled merge_shards(const std::vector<std::string>& dirs, const std::string& 
     part_dirs[t] = dirs[static_cast<std::size_t>(dir_of_shard[t % static_cast<std::size_t>(count)])];
   }
   for (std::size_t t = 0; t < tracklets; ++t) {
-    const std::string from = part_path(part_dirs[t], t);
-    if (!fs::is_regular_file(from))
-      throw InputError(from, "", "missing: shard " + std::to_string(t % static_cast<std::size_t>(count)) + "/" + std::to_string(count) +
-                                     " did not finish tracklet " + std::to_string(t) + " (finish that shard: `sotbench run` with its --shard and --resume)");
+    const std::string problem = part_problem(part_dirs[t], t);
+    if (!problem.empty())
+      throw InputError("", "", problem + ": shard " + std::to_string(t % static_cast<std::size_t>(count)) + "/" + std::to_string(count) +
+                                   " has no sound part for tracklet " + std::to_string(t) +
+                                   " (finish that shard: `sotbench run` with its --shard and --resume recomputes it)");
   }
   prepare_run_folder(out, single, false, "merge writes into a new or empty --out");  // merge has no --resume
   for (std::size_t t = 0; t < tracklets; ++t) write_file_atomically(part_path(out, t), read_file(part_path(part_dirs[t], t)));

@@ -1,9 +1,10 @@
 #pragma once
 // The output folder of a run (src/runner/README.md):
 //   run.json           the config as run (normalised), the protocol fingerprint, the shard
-//   parts/NNNNNN.jsonl one file per finished tracklet, written atomically: a header line (the
-//                      tracklet and its failures) then its records; --resume skips tracklets that
-//                      have one, so an interrupted run finishes with the same bytes
+//   parts/NNNNNN.jsonl one file per finished tracklet, written atomically and synced: a header
+//                      line (the tracklet, its failures, its record count and their checksum)
+//                      then its records; --resume skips tracklets whose part checks out and
+//                      recomputes the others, so an interrupted run finishes with the same bytes
 //   predictions.jsonl  every record (engine format), parts in tracklet order
 //   failures.json      every failed tracklet x run: tracklet, category, run, frame, message
 // (the app adds the engine's reports under report/).
@@ -63,9 +64,23 @@ nlohmann::json read_run_header(const std::string& dir);
 
 std::string part_path(const std::string& dir, std::size_t tracklet);
 bool has_part(const std::string& dir, std::size_t tracklet);
-/// Writes a part atomically: the header line (tracklet, failures), then the record lines.
+/// Writes a part (write_file_atomically: whole and synced): the header line (tracklet, index, failures, record count, checksum of the
+/// record bytes), then the record lines.
 void write_part(const std::string& dir, std::size_t tracklet, const std::string& token, const std::vector<Failure>& failures,
                 const std::string& records);
+
+/// A part read back and checked against its header.
+struct Part {
+  std::vector<Failure> failures;
+  std::string records;  ///< the record lines
+  long count = 0;       ///< how many
+};
+/// Reads tracklet `tracklet`'s part in `dir` and checks it: a header line that parses, the index
+/// of its file name, and records whose count and checksum equal the header's. Throws InputError
+/// naming the part file and what is wrong with it (a missing file says the tracklet did not finish).
+Part read_part(const std::string& dir, std::size_t tracklet);
+/// The problem read_part finds with an existing part ("" when it is sound).
+std::string part_problem(const std::string& dir, std::size_t tracklet);
 
 struct Assembled {
   std::string predictions;      ///< path of predictions.jsonl
@@ -82,7 +97,7 @@ Assembled assemble(const std::string& dir, const std::vector<std::size_t>& track
 /// output and the dataroot) into `out` (new or empty): run.json as an unsharded run's, every
 /// part, predictions.jsonl and failures.json, byte for byte what one unsharded run writes.
 /// Throws InputError naming the folder for a missing, repeated or unfinished shard or a
-/// different run.
+/// different run, and naming the part for one that does not check out (read_part).
 Assembled merge_shards(const std::vector<std::string>& dirs, const std::string& out);
 
 }  // namespace sot::runner

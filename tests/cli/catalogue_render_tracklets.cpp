@@ -130,7 +130,7 @@ const AddCases kRenderTrackletsCases({
     {"RenderTrackletsPickHuge", "", {}, kRenderTracklets + " --pick 51", 2, "--pick: Value 51 not in range 1 to 50"},
     {"RenderTrackletsPickAndTracklet", "", run_header(), kRenderTracklets + " --pick 2 --tracklet 01", 2,
      "--pick: give either --tracklet or --pick, not both"},
-    {"RenderTrackletsOutIsADirectory", "", run_header(), kRenderTracklets + " --out {dir}", 2, "{dir}: --out: cannot write the picture: is a directory"},
+    {"RenderTrackletsOutIsADirectory", "", run_header(), kRenderTracklets + " --out {dir}", 2, "{dir}: --out: cannot write the output file: is a directory"},
     {"RenderTrackletsOutNotPng", "", run_header(), kRenderTracklets + " --out {dir}/t.jpg", 2, "{dir}/t.jpg: --out: the picture must be a .png file"},
     {"RenderTrackletsOutEmpty", "", run_header(), kRenderTracklets + " --out ''", 2, "--out: empty value"},
     {"RenderTrackletsOutFolderMissing", "", run_header(), kRenderTracklets + " --out {dir}/nosuch/t.png", 2, "cannot write the picture: no folder"},

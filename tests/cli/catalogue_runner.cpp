@@ -174,7 +174,8 @@ const AddCases kRunnerCases({
     {"TrackersUnknownOption", "", {}, "trackers --jsn", 2, "--jsn"},
     {"TrackersLists", "", {}, "trackers", 0, "kalman: constant-velocity Kalman filter", false},
     {"TrackersListNestedParameters", "", {}, "trackers", 0, "  search_region.Car.cell_m = 0.1 [m]", false},
-    {"MergeNotARunFolder", "", {}, "merge {dir} --out {dir}/m", 2, "run.json: missing: not a run folder"},
+    {"MergeNotARunFolder", "", [](const Workspace& w) { w.write(w.dir / "s" / "notes.txt", "x"); }, "merge {dir}/s --out {dir}/m", 2,
+     "{dir}/s/run.json: missing: not a run folder"},
     {"MergeNoSuchFolder", "", {}, "merge {dir}/nosuch --out {dir}/m", 2, "no such run folder"},
     {"MergeFolderIsAFile", "", [](const Workspace& w) { w.write(w.dir / "f", "x"); }, "merge {dir}/f --out {dir}/m", 2,
      "is not a folder"},
@@ -190,7 +191,7 @@ const AddCases kRunnerCases({
      "merge {dir}/a --out {dir}/m", 2, "unknown key 'extra'"},
     // merge has no --resume: its message said to pass one
     {"MergeOutNotEmpty", "", [](const Workspace& w) { shard_folder("a", "0/1")(w); w.write(w.dir / "m" / "x", "x"); },
-     "merge {dir}/a --out {dir}/m", 2, "{dir}/m: is not empty (merge writes into a new or empty --out)"},
+     "merge {dir}/a --out {dir}/m", 2, "{dir}/m: folder is not empty (it holds \"x\"); merge writes into a new or empty --out"},
     {"MergeMissingShard", "", shard_folder("a", "0/2"), "merge {dir}/a --out {dir}/m", 2, "shards missing: 1/2"},
     {"MergeShardTwice", "",
      [](const Workspace& w) {

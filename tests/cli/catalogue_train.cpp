@@ -35,6 +35,12 @@ const AddCases kTrainCases({
     // a folder the program did not fill (shipped weights, a user's files) is never trained over
     {"TrainOutNotEmpty", "tiny", [](const Workspace& w) { config("")(w); w.write(w.dir / "run" / "weights.pt", "shipped"); }, kTrain, 2,
      "/run\" is not empty (a new training needs a new or empty folder; choose another out)"},
+    {"TrainOutInsideTheDataset", "tiny",
+     [](const Workspace& w) {
+       config("")(w);
+       w.replace_text(w.dir / "t.json", (w.dir / "run").string(), (w.root / "weights").string());
+     },
+     kTrain, 2, "t.json: out: \"{root}/weights\" is inside the dataset \"{root}\""},
     {"TrainMissingDataroot", "tiny", config(R"({"data": {"dataroot": null}})"), kTrain, 2, "missing field \"dataroot\""},
     {"TrainBatchZero", "tiny", config(R"({"batch": 0})"), kTrain, 2, "batch: 0 is out of range (must be 1..65536)"},
     {"TrainPointsHuge", "tiny", config(R"({"points": 1000000000})"), kTrain, 2, "points: 1000000000 is out of range"},

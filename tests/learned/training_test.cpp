@@ -13,6 +13,7 @@
 
 #include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
+#include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/runner/track_tracklet.hpp"
 #include "src/trackers/learned/learned.hpp"
@@ -111,6 +112,21 @@ TEST_P(Training, KilledAndResumedEqualsUninterrupted) {
   EXPECT_THROW(train(pieces, "c"), InputError);  // a training is there: --resume needed
   TrainOptions resume;
   resume.resume = true;
+  {  // A checkpoint changed on disk does not resume; the sound one does.
+    const fs::path checkpoint = fs::path(pieces.out) / "checkpoint.pt";
+    const std::string sound = read_file(checkpoint.string());
+    std::string damaged = sound;
+    damaged[damaged.size() / 2] = static_cast<char>(damaged[damaged.size() / 2] ^ 0x01);
+    write_file_atomically(checkpoint.string(), damaged);
+    try {
+      train(pieces, "c", resume);
+      ADD_FAILURE() << "resumed from a damaged checkpoint";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("checkpoint.pt: entry"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("CRC-32 differs"), std::string::npos) << e.what();
+    }
+    write_file_atomically(checkpoint.string(), sound);
+  }
   const TrainResult b = train(pieces, "c", resume);
   EXPECT_EQ(b.start_step, 3);
   EXPECT_EQ(b.steps, 6);
@@ -292,6 +308,11 @@ TEST(BadWeights, MissingDirectoryGarbageTruncatedAndOtherModel) {
   std::ofstream(dir / "truncated.pt", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   expect_weights_error("p2p-lite", (dir / "truncated.pt").string(), "not a torch weights archive");
   expect_weights_error("m2track-lite", good, "weights of \"p2p-lite\", expected 'm2track-lite'");
+  // One byte changed inside a tensor's data: the archive still opens, its entry's CRC-32 differs.
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x10);
+  std::ofstream(dir / "flipped.pt", std::ios::binary) << flipped;
+  expect_weights_error("p2p-lite", (dir / "flipped.pt").string(), "CRC-32 differs from the recorded one");
 }
 
 TEST(Registry, BothLearnedTrackersAreRegistered) {

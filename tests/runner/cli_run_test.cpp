@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -186,6 +187,57 @@ TEST_F(CliRun, ShardsMergedAreTheSingleRun) {
   EXPECT_TRUE(same_bytes(merged + "/failures.json", single + "/failures.json"));
   EXPECT_TRUE(same_bytes(merged + "/run.json", single + "/run.json"));
   EXPECT_TRUE(report_without_paths(merged + "/report/results.csv") == report_without_paths(single + "/report/results.csv"));
+}
+
+// Stored parts are checked on --resume and merge: a part edited in place, one cut at a line
+// boundary, an empty one (a rename that reached the disk before the data) are computed again
+// with one warning each, and the run ends with the uninterrupted bytes; merge names a bad part.
+TEST_F(CliRun, UnsoundPartsAreRecomputedOnResumeAndNamedByMerge) {
+  const std::string out = *dir / "unsound";
+  fs::copy(single, out, fs::copy_options::recursive);
+  fs::remove(out + "/predictions.jsonl");
+  const auto part = [&](int t) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/parts/%06d.jsonl", t);
+    return out + name;
+  };
+  std::string edited = sot::read_file(part(0));
+  const auto digit = edited.find_first_of("123456789", edited.find('\n'));
+  ASSERT_NE(digit, std::string::npos);
+  edited[digit] = edited[digit] == '9' ? '8' : static_cast<char>(edited[digit] + 1);
+  spit(part(0), edited);
+  std::string cut = sot::read_file(part(1));
+  cut.erase(cut.rfind('\n', cut.size() - 2) + 1);
+  spit(part(1), cut);
+  spit(part(2), "");
+  const auto r = run_command(run("--out " + out + " --threads 2 --resume"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(part(0) + ": checksum: the records differ from the header's checksum"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(part(1) + ": records: the header says"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(part(2) + ": is empty"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("computing tracklet 2 again"), std::string::npos) << r.output;
+  EXPECT_TRUE(same_bytes(out + "/predictions.jsonl", single + "/predictions.jsonl"));
+  EXPECT_TRUE(same_bytes(part(0), single + "/parts/000000.jsonl"));
+
+  // merge: one error naming the part, and no --out left behind; the shard's --resume repairs it.
+  const std::string a = *dir / "unsound-shard0", b = *dir / "unsound-shard1", merged = *dir / "unsound-merged";
+  for (const auto& [folder, shard] : {std::pair{a, "0/2"}, std::pair{b, "1/2"}}) {
+    const auto s = run_command(run("--out " + folder + " --shard " + shard));
+    ASSERT_EQ(s.exit_code, 0) << s.output;
+  }
+  const std::string bad = b + "/parts/000001.jsonl";
+  spit(bad, sot::read_file(bad) + "{\"extra\":1}\n");
+  auto m = run_command(kBin + " merge " + a + " " + b + " --out " + merged);
+  EXPECT_EQ(m.exit_code, 2) << m.output;
+  EXPECT_NE(m.output.find(bad + ": records: the header says"), std::string::npos) << m.output;
+  EXPECT_NE(m.output.find("--shard and --resume recomputes it"), std::string::npos) << m.output;
+  EXPECT_FALSE(fs::exists(merged));
+  ASSERT_EQ(run_command(run("--out " + b + " --shard 1/2 --resume")).exit_code, 0);
+  m = run_command(kBin + " merge " + a + " " + b + " --out " + merged);
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  EXPECT_TRUE(same_bytes(merged + "/predictions.jsonl", single + "/predictions.jsonl"));
+  EXPECT_EQ(m.output.find(".partial-"), std::string::npos) << "messages name the final folder: " << m.output;
+  for (const auto& e : fs::directory_iterator(dir->path())) EXPECT_EQ(e.path().string().find(".partial-"), std::string::npos) << e.path();
 }
 
 // A run's identity is its inputs too: a file the config names (here replayed predictions) whose

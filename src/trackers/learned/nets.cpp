@@ -7,6 +7,7 @@
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
+#include "src/core/zip_checksums.hpp"
 
 namespace sot::trackers::learned {
 namespace {
@@ -235,6 +236,7 @@ std::shared_ptr<LearnedNet> load_weights(const std::string& path, ModelKind expe
   } catch (const c10::Error&) {
     throw InputError(path, "", "not a torch weights archive (unreadable or truncated)");
   }
+  verify_zip_checksums(bytes, path);  // libtorch's reader does not compare the entries' CRC-32
   try {
     return read_weights(archive, path, expected, info);
   } catch (const c10::Error& e) {

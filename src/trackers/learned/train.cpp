@@ -17,6 +17,7 @@
 #include "src/core/error_text.hpp"
 #include "src/core/splitmix.hpp"
 #include "src/core/transform.hpp"
+#include "src/core/zip_checksums.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframes.hpp"
 #include "src/cues/mask_source.hpp"
@@ -308,6 +309,7 @@ int read_checkpoint(const TrainConfig& c, std::shared_ptr<LearnedNet>& net, torc
   } catch (const c10::Error&) {
     throw InputError(path, "", "not a torch checkpoint (unreadable or truncated)");
   }
+  verify_zip_checksums(bytes, path);  // a damaged checkpoint must not resume (libtorch does not check)
   try {
     c10::IValue config, step, text;
     if (!archive.try_read("train__config", config) || !config.isString() || !archive.try_read("train__step", step) ||
