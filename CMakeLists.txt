@@ -33,6 +33,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(ZLIB REQUIRED)  # inflate and CRC-32: zip checks of torch files, PNG masks checked before libpng
 find_package(GTest REQUIRED)
 if(SOTBENCH_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -36,14 +36,14 @@ void run(const MergeOptions& o) {
   // The shards are checked (one run, every shard once, every tracklet's part sound) before the merge.
   const sot::runner::Assembled files = sot::runner::merge_shards(o.dirs, dir);
   const nlohmann::json header = sot::runner::read_run_header(dir);
-  const std::string run_json = dir + "/run.json";
+  const std::string run_json = o.dirs.front() + "/run.json";  // what errors name (the staging folder goes away)
   sot::runner::ExperimentConfig config = sot::runner::read_experiment_config(header["config"], run_json);
   if (!o.dataroot.empty()) config.dataroot = o.dataroot;
   if (!o.version.empty()) config.version = o.version;
   sot::app::check_output_path("--out", o.out, {{"the dataset", config.dataroot}});  // the shards' dataroot, now known
-  const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads));
+  const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads, run_json));
   if (sot::app::fingerprint_lines_of(loaded.set) != header["fingerprint"].get<std::vector<std::string>>())
-    throw sot::InputError(o.dirs.front() + "/run.json", "fingerprint", "differs from the data at " + config.dataroot + " (another dataset or version)");
+    throw sot::InputError(run_json, "fingerprint", "differs from the data at " + config.dataroot + " (another dataset or version)");
   std::cout << "merge: " << o.dirs.size() << " shard folder(s), " << files.records << " records, " << files.failures.size()
             << " failed tracklet x run(s)\n";
   sot::app::evaluate_run_folder(dir, config, loaded, files, o.reference == "paper", o.threads, o.out);

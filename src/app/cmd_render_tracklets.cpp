@@ -150,7 +150,7 @@ RunData load_run(const RenderTrackletsOptions& o) {
   const nlohmann::json failed = sot::params::load(failures);
   const std::size_t n_failed = sot::params::Value(failed, failures).get<std::size_t>("failed");
 
-  sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads));
+  sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads, run_json));
   if (sot::app::fingerprint_lines_of(loaded.set) != header["fingerprint"].get<std::vector<std::string>>())
     throw InputError(run_json, "fingerprint", "differs from the data at " + config.dataroot + " (another dataset or version)");
   sot::contracts::TrackRecordSet records = sot::contracts::read_records(predictions, "run");

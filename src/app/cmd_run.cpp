@@ -96,8 +96,13 @@ void run(const RunCommandOptions& o) {
   }
   options.progress = sot::app::make_progress_printer();
 
-  const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads));
+  const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads, o.config));
   check_resolutions(config, loaded.dataset, o.config);
+  if (loaded.set.tracklets.empty())  // before the run folder: nothing to run leaves nothing behind
+    throw sot::InputError(o.config, config.scenes.empty() ? "split" : "scenes",
+                          "the selection (split " + sot::quote_for_error(config.scenes.empty() ? config.split : "custom") +
+                              ", categories " + (config.categories.empty() ? std::string("all") : sot::quote_for_error(config.categories.front()) +
+                              (config.categories.size() > 1 ? " ..." : "")) + ") has no tracklet in " + config.dataroot);
   const auto fingerprint = sot::app::fingerprint_lines_of(loaded.set);
   sot::runner::prepare_run_folder(out, sot::runner::run_header(sot::runner::to_json(config), fingerprint,
                                                                 loaded.set.tracklets.size(), options.shard,

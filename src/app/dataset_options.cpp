@@ -2,6 +2,8 @@
 
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/app/options.hpp"
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 
 namespace sot::app {
 
@@ -15,9 +17,23 @@ void add_dataset_options(CLI::App& sub, DatasetOptions& o) {
 }
 
 LoadedTracklets load_tracklets(const DatasetOptions& o) {
+  const bool cli = o.source.empty();
+  const auto key = [&](const std::string& name, std::size_t i) { return cli ? "--" + name : name + "[" + std::to_string(i) + "]"; };
+  // Names checked before the (long) loading where they do not depend on the data.
+  if (o.scenes.empty())
+    if (const std::string problem = nuscenes::split_name_problem(o.split); !problem.empty())
+      throw InputError(o.source, cli ? "--split" : "split", problem);
+  for (std::size_t i = 0; i < o.categories.size(); ++i)
+    if (!(o.categories[i] == "all" && o.categories.size() == 1))
+      if (const std::string problem = nuscenes::category_name_problem(o.categories[i]); !problem.empty())
+        throw InputError(o.source, key("categories", i), problem);
   nuscenes::LoadOptions load;
   load.threads = o.threads;
   nuscenes::Dataset dataset = nuscenes::Dataset::open(o.dataroot, o.version, load);
+  for (std::size_t i = 0; i < o.scenes.size(); ++i)
+    if (dataset.scene_by_name(o.scenes[i]) == nuscenes::kNone)
+      throw InputError(o.source, key("scenes", i),
+                       "scene " + quote_for_error(o.scenes[i]) + " is not in the dataset " + quote_for_error(dataset.table_path("scene")));
   nuscenes::SceneSelection selection;
   selection.split = o.scenes.empty() ? o.split : "custom";
   selection.scene_names = o.scenes;

@@ -17,6 +17,9 @@ struct DatasetOptions {
   std::vector<std::string> scenes;      ///< explicit scene names (override split)
   std::vector<std::string> categories;  ///< tracking categories; "all" = the seven
   int threads = 0;                      ///< 0 = all hardware threads; results do not depend on it
+  /// Where the selection was given: "" = the command line (errors name --split, --categories,
+  /// --scenes), else the config file (errors name FILE: split, categories[i], scenes[i]).
+  std::string source;
 };
 
 /// Adds the options to `sub`; `o.categories` holds the command's default categories.
@@ -28,7 +31,8 @@ struct LoadedTracklets {
   std::vector<std::string> categories;  ///< the categories asked for, "all" expanded
 };
 
-/// Opens the dataset and builds the protocol's tracklets of the selection.
+/// Opens the dataset and builds the protocol's tracklets of the selection. A split, category or
+/// scene name the data does not have is an InputError naming where it was given (`source`).
 LoadedTracklets load_tracklets(const DatasetOptions& o);
 
 }  // namespace sot::app

@@ -19,8 +19,9 @@
 
 namespace sot::app {
 
-DatasetOptions dataset_options_of(const runner::ExperimentConfig& config, int threads) {
+DatasetOptions dataset_options_of(const runner::ExperimentConfig& config, int threads, const std::string& file) {
   DatasetOptions o;
+  o.source = file;
   o.dataroot = config.dataroot;
   o.version = config.version;
   o.split = config.split;

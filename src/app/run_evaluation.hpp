@@ -12,8 +12,8 @@
 
 namespace sot::app {
 
-/// The experiment's selection as DatasetOptions (threads as given).
-DatasetOptions dataset_options_of(const runner::ExperimentConfig& config, int threads);
+/// The experiment's selection as DatasetOptions (threads as given; errors name `file`, the config).
+DatasetOptions dataset_options_of(const runner::ExperimentConfig& config, int threads, const std::string& file);
 /// The fingerprint's lines (ProtocolFingerprint::to_text, one entry per line).
 std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set);
 

@@ -1,7 +1,6 @@
 # Geometry core, the one error type (and its message helpers), atomic files and staged output folders,
 # interrupt cleanup, the one JSON parameter reader, the loader of the program's modules, and the
 # caches' folder probe and write-fault count; the zip integrity check of the files torch writes.
-find_package(ZLIB REQUIRED)  # inflate and CRC-32 of the zip check (zip_checksums.hpp)
 add_library(sotbench_core error.cpp error_text.cpp token.cpp transform.cpp box.cpp point_cloud.cpp atomic_file.cpp
   interrupt_cleanup.cpp staged_folder.cpp params.cpp modules.cpp cache_folder.cpp zip_checksums.cpp)
 target_include_directories(sotbench_core PUBLIC ${SOTBENCH_ROOT})

@@ -5,4 +5,4 @@ add_library(sotbench_cues config.cpp projection.cpp mask_runs.cpp pixel_index.cp
   point_stats.cpp point_stats_plot.cpp association_quality.cpp)
 target_link_libraries(sotbench_cues
   PUBLIC sotbench_core sotbench_masks sotbench_contracts sotbench_nuscenes
-  PRIVATE ${OpenCV_LIBS} sotbench_warnings)
+  PRIVATE ${OpenCV_LIBS} ZLIB::ZLIB sotbench_warnings)  # zlib: the PNG masks checked before libpng (png_masks.cpp)

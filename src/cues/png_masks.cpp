@@ -9,12 +9,14 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <zlib.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
+#include "src/core/zip_checksums.hpp"
 #include "src/cues/coco_masks.hpp"
 
 namespace sot::cues {
@@ -22,39 +24,117 @@ namespace {
 
 constexpr std::string_view kPngSignature("\x89PNG\r\n\x1a\n", 8);
 
-std::uint32_t crc32(std::string_view bytes) {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t n = 0; n < 256; ++n) {
-      std::uint32_t c = n;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[n] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (const char ch : bytes) c = table[(c ^ static_cast<unsigned char>(ch)) & 0xFF] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
-
 std::uint32_t big_endian(std::string_view b) {
   return static_cast<std::uint32_t>(static_cast<unsigned char>(b[0])) << 24 | static_cast<std::uint32_t>(static_cast<unsigned char>(b[1])) << 16 |
          static_cast<std::uint32_t>(static_cast<unsigned char>(b[2])) << 8 | static_cast<std::uint32_t>(static_cast<unsigned char>(b[3]));
 }
 
-/// The PNG's chunk structure (lengths, CRCs, IEND last) before libpng sees it, so a truncated or
-/// damaged file is one error of ours rather than libpng's messages on stderr. "" when intact.
-std::string png_structure_problem(std::string_view png) {
+/// The image rows a PNG's IDAT data must inflate to: each row a filter byte (0..4) and its
+/// packed samples, for every Adam7 pass when interlaced.
+struct RowLayout {
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> passes;  ///< (rows, bytes per row with the filter byte)
+};
+
+RowLayout row_layout(std::uint64_t width, std::uint64_t height, std::uint64_t bits_per_pixel, bool interlaced) {
+  RowLayout l;
+  const auto add = [&](std::uint64_t w, std::uint64_t h) {
+    if (w > 0 && h > 0) l.passes.push_back({h, 1 + (w * bits_per_pixel + 7) / 8});
+  };
+  if (!interlaced) {
+    add(width, height);
+    return l;
+  }
+  // Adam7: (x0, y0, dx, dy) of the seven passes.
+  constexpr int kPass[7][4] = {{0, 0, 8, 8}, {4, 0, 8, 8}, {0, 4, 4, 8}, {2, 0, 4, 4}, {0, 2, 2, 4}, {1, 0, 2, 2}, {0, 1, 1, 2}};
+  for (const auto& p : kPass) {
+    const auto count = [](std::uint64_t n, int first, int step) { return n > static_cast<std::uint64_t>(first) ? (n - static_cast<std::uint64_t>(first) + static_cast<std::uint64_t>(step) - 1) / static_cast<std::uint64_t>(step) : 0; };
+    add(count(width, p[0], p[2]), count(height, p[1], p[3]));
+  }
+  return l;
+}
+
+/// Whether the zlib stream `idat` inflates to exactly the layout's rows with valid filter bytes.
+std::string idat_problem(const std::string& idat, const RowLayout& layout) {
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) return "damaged (cannot start inflating its image data)";
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(idat.data()));
+  z.avail_in = static_cast<uInt>(idat.size());
+  std::string problem;
+  std::string row;
+  int rc = Z_OK;
+  for (const auto& [rows, bytes] : layout.passes) {
+    row.resize(bytes);
+    for (std::uint64_t r = 0; r < rows && problem.empty(); ++r) {
+      z.next_out = reinterpret_cast<Bytef*>(row.data());
+      z.avail_out = static_cast<uInt>(row.size());
+      while (z.avail_out > 0 && rc == Z_OK) rc = inflate(&z, Z_NO_FLUSH);
+      if (z.avail_out > 0) problem = rc == Z_STREAM_END || rc == Z_BUF_ERROR ? "truncated (its image data ends before the last row)"
+                                                                            : "damaged (its image data does not inflate)";
+      else if (static_cast<unsigned char>(row[0]) > 4) problem = "damaged (row filter " + std::to_string(static_cast<unsigned char>(row[0])) + ")";
+    }
+    if (!problem.empty()) break;
+  }
+  if (problem.empty()) {
+    char extra = 0;
+    z.next_out = reinterpret_cast<Bytef*>(&extra);
+    z.avail_out = 1;
+    if (rc == Z_OK) rc = inflate(&z, Z_FINISH);
+    if (z.avail_out == 0) problem = "damaged (its image data holds more than the image's rows)";
+    else if (rc != Z_STREAM_END) problem = "damaged (its image data does not inflate)";
+  }
+  inflateEnd(&z);
+  return problem;
+}
+
+/// Everything libpng would complain about, found before it sees the file, so a damaged file is one
+/// error of ours instead of libpng's lines on stderr: the chunk structure (lengths, CRCs, IHDR
+/// first, IEND last), the size against the camera's image and the format of an instance-id
+/// image (grey, 1-16 bits; a camera's size first, as that is the likelier mistake), and IDAT data
+/// that inflates to exactly the image's rows. "" when sound.
+std::string png_problem(std::string_view png, int camera_width, int camera_height) {
   std::size_t at = kPngSignature.size();
+  std::string idat;
+  bool header = false;
+  std::uint64_t width = 0, height = 0, depth = 0, colour = 0;
+  bool interlaced = false;
   while (at + 12 <= png.size()) {
     const std::uint32_t length = big_endian(png.substr(at, 4));
-    if (length > png.size() - at - 12) return "truncated (a chunk runs past the end of the file)";
+    if (length > png.size() - at - 12) return "unreadable PNG: truncated (a chunk runs past the end of the file)";
     const std::string_view typed = png.substr(at + 4, 4 + length);
-    if (crc32(typed) != big_endian(png.substr(at + 8 + length, 4))) return "damaged (chunk " + std::to_string(at) + ": CRC mismatch)";
+    if (sot::crc32(typed) != big_endian(png.substr(at + 8 + length, 4)))
+      return "unreadable PNG: damaged (chunk " + std::to_string(at) + ": CRC mismatch)";
+    const std::string_view type = typed.substr(0, 4), data = typed.substr(4);
+    if (!header) {
+      if (type != "IHDR" || length != 13) return "unreadable PNG: damaged (the first chunk is not a 13-byte IHDR)";
+      header = true;
+      width = big_endian(data.substr(0, 4));
+      height = big_endian(data.substr(4, 4));
+      depth = static_cast<unsigned char>(data[8]);
+      colour = static_cast<unsigned char>(data[9]);
+      interlaced = data[12] != 0;
+      if (width != static_cast<std::uint64_t>(camera_width) || height != static_cast<std::uint64_t>(camera_height))
+        return "image is " + std::to_string(width) + "x" + std::to_string(height) + ", the camera image is " + std::to_string(camera_width) +
+               "x" + std::to_string(camera_height);
+      if (colour != 0) {
+        const int channels = colour == 2 || colour == 3 ? 3 : colour == 4 ? 2 : colour == 6 ? 4 : 0;
+        return "expected a single-channel 8- or 16-bit instance-id PNG, got " + std::to_string(channels) + " channel(s) of " +
+               std::to_string(colour == 3 ? 8 : depth) + " bits";
+      }
+      if (depth != 1 && depth != 2 && depth != 4 && depth != 8 && depth != 16)
+        return "unreadable PNG: damaged (grey bit depth " + std::to_string(depth) + ")";
+      if (data[10] != 0 || data[11] != 0 || static_cast<unsigned char>(data[12]) > 1)
+        return "unreadable PNG: damaged (unknown compression, filter or interlace method)";
+    }
+    if (type == "IDAT") idat.append(data);
     at += 12 + length;
-    if (typed.substr(0, 4) == "IEND") return at == png.size() ? "" : "data after the IEND chunk";
+    if (type == "IEND") {
+      if (at != png.size()) return "unreadable PNG: data after the IEND chunk";
+      if (const std::string problem = idat_problem(idat, row_layout(width, height, depth, interlaced)); !problem.empty())
+        return "unreadable PNG: " + problem;
+      return "";
+    }
   }
-  return "truncated (no IEND chunk)";
+  return "unreadable PNG: truncated (no IEND chunk)";
 }
 
 struct SidecarInstance {
@@ -152,8 +232,8 @@ masks::MaskFile parse_png_masks(std::string_view png, std::string_view sidecar, 
                                 const contracts::CameraView& camera) {
   const std::string where = "sample_data " + camera.sample_data_token.str();
   if (png.substr(0, kPngSignature.size()) != kPngSignature) throw InputError(paths.png, where, "not a PNG file (no PNG signature)");
-  if (const std::string problem = png_structure_problem(png); !problem.empty())
-    throw InputError(paths.png, where, "unreadable PNG: " + problem);
+  if (const std::string problem = png_problem(png, camera.width, camera.height); !problem.empty())
+    throw InputError(paths.png, where, problem);
   const std::vector<std::uint8_t> buffer(png.begin(), png.end());
   cv::Mat image;
   try {

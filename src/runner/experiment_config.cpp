@@ -253,6 +253,14 @@ ExperimentConfig read_experiment_config(const nlohmann::json& j, const std::stri
   if (const auto block = root.find("dataset")) dataset_schema().read(*block, data);
   c.dataroot = data.dataroot;
   c.version = data.version;
+  // The selection's names are checked here, so the error names the config and its key.
+  const Value plain_value(plain_json, file);
+  if (const std::string problem = nuscenes::split_name_problem(plain.split); !problem.empty()) plain_value.fail_at("split", problem);
+  for (std::size_t i = 0; i < plain.categories.size(); ++i) {
+    if (plain.categories[i] == "all" && plain.categories.size() == 1) break;
+    if (const std::string problem = nuscenes::category_name_problem(plain.categories[i]); !problem.empty())
+      plain_value.fail_at("categories[" + std::to_string(i) + "]", problem);
+  }
   c.split = plain.split;
   c.scenes = plain.scenes;
   c.categories = plain.categories;

@@ -280,6 +280,18 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
     const std::int64_t sb = tb.frames.empty() ? 0 : tb.frames.front().timestamp;
     return std::tie(ta.scene_name, sa) < std::tie(tb.scene_name, sb);
   });
+  // Every tracker is built once before any tracking: a problem of every tracklet (parameters
+  // that build no tracker, weights that do not load) is one error here, whatever on_error says,
+  // never a failure per tracklet that `skip` would turn into a damaged report.
+  if (!todo.empty())
+    for (std::size_t i = 0; i < config.trackers.size(); ++i) {
+      const TrackerRun& run = config.trackers[i];
+      try {
+        (void)trackers::registry().at(run.name).make(run.params, "config");
+      } catch (const trackers::TrackerError& e) {
+        throw InputError("", "trackers[" + std::to_string(i) + "]", std::string("cannot be built: ") + e.what());
+      }
+    }
   const auto boxes = oracle_boxes_by_sample(dataset, config);
   KeyframeCache cache(options.cache_bytes);
   std::optional<cues::CueCache> cue_cache;

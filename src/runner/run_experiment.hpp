@@ -59,9 +59,10 @@ struct RunOutcome {
 };
 
 /// Runs the experiment into `out_dir` (prepared with run_header(to_json(config), ...)). Throws
-/// InputError for a folder that cannot be used, and, when strict, for the first failure (a bad
-/// scan or mask file, a tracker that throws or returns a non-finite box) naming the tracklet, the
-/// frame and the problem.
+/// InputError for a folder that cannot be used, for a tracker that cannot be built (each is built
+/// once before any tracking, whatever on_error says), and, when strict, for the first failure (a
+/// bad scan or mask file, a tracker that throws or returns a non-finite box) naming the tracklet,
+/// the frame and the problem. A part of an earlier run that does not check out is computed again.
 RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, const ExperimentConfig& config,
                           const std::string& out_dir, const RunOptions& options);
 

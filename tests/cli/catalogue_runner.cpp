@@ -49,6 +49,21 @@ const AddCases kRunnerCases({
      "variants[0].resolution: expected WIDTHxHEIGHT, e.g. 800x450, got \"-800x450\""},
     {"RunConfigResolutionLargerThanTheImages", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "resolution": "4000x3000"}]})"), kRun, 2,
      "variants[0].resolution: 4000x3000 is larger than the dataset's smallest camera image"},
+    // the selection's errors name the config and its key (they named neither, or blamed scene.json)
+    {"RunConfigUnknownCategory", "tiny", kalman_experiment(R"({"categories": ["Car", "Carr"]})"), kRun, 2,
+     "e.json: categories[1]: unknown tracking category \"Carr\" (Car, Pedestrian"},
+    {"RunConfigUnknownSplit", "tiny", kalman_experiment(R"({"split": "vall"})"), kRun, 2, "e.json: split: unknown split \"vall\" (known: all, custom"},
+    {"RunConfigUnknownScene", "tiny", kalman_experiment(R"({"scenes": ["scene-0003", "scene-9999"]})"), kRun, 2,
+     "e.json: scenes[1]: scene \"scene-9999\" is not in the dataset \"{root}/{version}/scene.json\""},
+    // a selection without tracklets said "every tracklet failed" (failed: 0) and left a run folder
+    {"RunSelectsNoTracklet", "tiny", kalman_experiment(R"({"split": "mini_train"})"), kRun, 2,
+     "e.json: split: the selection (split \"mini_train\", categories all) has no tracklet in {root}"},
+    {"RunSelectsNoTrackletLeavesNoFolder", "tiny", kalman_experiment(R"({"split": "mini_train"})"),
+     kRun + " 2>/dev/null; test -e {dir}/out || echo NOTHING-LEFT", 0, "NOTHING-LEFT"},
+    {"TrackletsUnknownCategory", "tiny", {}, "tracklets --dataroot {root} --version {version} --categories Carr", 2,
+     "--categories: unknown tracking category \"Carr\""},
+    {"TrackletsUnknownScene", "tiny", {}, "tracklets --dataroot {root} --version {version} --scenes scene-9999", 2,
+     "--scenes: scene \"scene-9999\" is not in the dataset"},
     {"RunConfigDevZero", "", {}, "run --config /dev/zero --out {dir}/out", 2, "/dev/zero: not a regular file, and it streams more than 64 MiB"},
     // a cache inside the run folder made the run refuse its own --out as not empty
     {"RunTrackCacheInsideOut", "tiny", kalman_experiment("{}"), kRun + " --track-cache {dir}/out/tc", 2,

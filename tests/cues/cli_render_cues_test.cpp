@@ -23,18 +23,19 @@ class RealFrameCues : public ::testing::Test {
   static void SetUpTestSuite() {
     scratch_ = new sot::testing::ScratchDir("real-frame-render-cues");
     const nuscenes::Tables t = sot::testing::real_frame_tables();
-    nuscenes::write_tables(t, scratch_->str(), "v1.0-real-frame");
-    sot::testing::copy_real_frame_files(scratch_->str(), t);
+    nuscenes::write_tables(t, root(), "v1.0-real-frame");  // the dataset beside the pictures: no command writes into its dataset
+    sot::testing::copy_real_frame_files(root(), t);
   }
   static void TearDownTestSuite() { delete scratch_; }
   static inline sot::testing::ScratchDir* scratch_ = nullptr;
+  static std::string root() { return *scratch_ / "data"; }
 };
 
 // render-cues on the real frame: both images written, a bad camera is one error line with exit 2.
 // SOTBENCH_KEEP_RENDER=1 keeps the scratch folder (the README's pictures come from it).
 TEST_F(RealFrameCues, RenderCuesWritesTheImages) {
   const std::string img = scratch_->str() + "/cues_front.jpg", bev = scratch_->str() + "/cues_bev.png";
-  const std::string cmd = std::string(SOTBENCH_BINARY) + " render-cues --dataroot " + scratch_->str() +
+  const std::string cmd = std::string(SOTBENCH_BINARY) + " render-cues --dataroot " + root() +
                           " --version v1.0-real-frame --scene scene-0061 --masks oracle";
   const auto r = sot::testing::run_command(cmd + " --image " + img + " --bev " + bev);
   ASSERT_EQ(r.exit_code, 0) << r.output;

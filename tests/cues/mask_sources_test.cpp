@@ -2,9 +2,14 @@
 // out in both forms give the same masks and bit-identical cues as the files themselves (PNG: as
 // flattened, a PNG holds one instance per pixel); polygons rasterise as documented; every bad
 // input is one InputError naming the file and the image.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+#include <zlib.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 
@@ -12,6 +17,7 @@
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/core/zip_checksums.hpp"
 #include "src/cues/coco_masks.hpp"
 #include "src/cues/mask_source.hpp"
 #include "src/cues/png_masks.hpp"
@@ -293,6 +299,65 @@ TEST(PngMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
   }
   write_file_atomically(paths.png, "GIF89a");
   EXPECT_EQ(read(), paths.png + where + "not a PNG file (no PNG signature)");
+  {  // Chunks whose CRCs are right but whose contents libpng would reject: found before it, silently.
+    std::vector<std::uint8_t> bytes;
+    cv::imencode(".png", ids, bytes);
+    const std::string png(bytes.begin(), bytes.end());
+    // Rewrites chunk `type`'s data with `edit` and gives it a matching CRC.
+    const auto with_chunk = [&](const std::string& type, const std::function<void(std::string&)>& edit) {
+      std::string out = png;
+      const std::size_t at = out.find(type) - 4;
+      const auto be = [&](std::size_t i) {
+        return static_cast<std::uint32_t>(static_cast<unsigned char>(out[i])) << 24 | static_cast<std::uint32_t>(static_cast<unsigned char>(out[i + 1])) << 16 |
+               static_cast<std::uint32_t>(static_cast<unsigned char>(out[i + 2])) << 8 | static_cast<unsigned char>(out[i + 3]);
+      };
+      const std::uint32_t length = be(at);
+      std::string data = out.substr(at + 8, length);
+      edit(data);
+      EXPECT_EQ(data.size(), length);
+      out.replace(at + 8, length, data);
+      const std::uint32_t crc = sot::crc32(std::string_view(out).substr(at + 4, 4 + length));
+      for (int k = 0; k < 4; ++k) out[at + 8 + length + static_cast<std::size_t>(k)] = static_cast<char>(crc >> (24 - 8 * k));
+      return out;
+    };
+    const auto stderr_of = [&](const std::string& bytes_on_disk, std::string& error) {
+      write_file_atomically(paths.png, bytes_on_disk);
+      const std::string capture = dir / "stderr.txt";
+      std::fflush(stderr);
+      const int saved = ::dup(2), sink = ::open(capture.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(sink, 2);
+      error = read();
+      std::fflush(stderr);
+      ::dup2(saved, 2);
+      ::close(saved), ::close(sink);
+      return read_file(capture);
+    };
+    std::string error;
+    const std::string huge = with_chunk("IHDR", [](std::string& d) { d.replace(0, 8, std::string("\0\x01\x86\xa0\0\x01\x86\xa0", 8)); });
+    EXPECT_EQ(stderr_of(huge, error), "");
+    EXPECT_EQ(error, paths.png + where + "image is 100000x100000, the camera image is 6x4");
+    const std::string bad_data = with_chunk("IDAT", [](std::string& d) { d[d.size() / 2] = static_cast<char>(d[d.size() / 2] ^ 0x5a); });
+    EXPECT_EQ(stderr_of(bad_data, error), "");
+    EXPECT_NE(error.find(paths.png + where + "unreadable PNG: "), std::string::npos) << error;
+    EXPECT_NE(error.find("image data"), std::string::npos) << error;
+    const std::string bad_filter = with_chunk("IDAT", [](std::string& d) {
+      // The same rows with filter byte 9 on the first: valid zlib data of a bad image.
+      std::string rows(static_cast<std::size_t>(4 * (1 + 6)), '\0');
+      rows[0] = 9;
+      uLongf n = compressBound(static_cast<uLong>(rows.size()));
+      std::string z(n, '\0');
+      compress(reinterpret_cast<Bytef*>(z.data()), &n, reinterpret_cast<const Bytef*>(rows.data()), static_cast<uLong>(rows.size()));
+      z.resize(n);
+      EXPECT_LE(z.size(), d.size());
+      z.resize(d.size(), '\0');  // padding after the zlib stream's end: also caught, after the filter
+      d = z;
+    });
+    EXPECT_EQ(stderr_of(bad_filter, error), "");
+    EXPECT_EQ(error, paths.png + where + "unreadable PNG: damaged (row filter 9)");
+    write_file_atomically(paths.sidecar, R"({"instances": [{"id": 1, "label": "car", "score": 0.4}, {"id": 2, "label": "truck", "score": 0.8}]})");
+    EXPECT_EQ(stderr_of(png, error), "");
+    EXPECT_EQ(error, "") << "the unedited file reads";
+  }
   EXPECT_NE(error_of([&] { cues::MaskSource::parse("png:" + dir.str() + "/nosuch"); }).find("not found or not a folder"), std::string::npos);
 }
 

@@ -36,7 +36,7 @@ TEST(CliTracklets, HelpListsTheSubcommands) {
 TEST(CliTracklets, UnknownSplitIsOneErrorLine) {
   const auto r = sot::testing::run_command(kBin + " tracklets --dataroot " + kRoot + " --version v1.0-handmade --split vall");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("sotbench: error: split \"vall\": unknown split"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sotbench: error: --split: unknown split \"vall\" (known: all, custom, "), std::string::npos) << r.output;
 }
 
 TEST(CliTracklets, DanglingTokenNamesTableTokenAndField) {
