@@ -28,6 +28,7 @@ set(SOTBENCH_SLOW_TESTS
   "CliRenderTracklets.*"                               # eval/tracklet_picture_test.cpp
   "RealFrameCues.RenderCuesWritesTheImages"            # the real frame's cues: real_frame_cues_test.cpp
   "Outputs.GenerateInterruptedKeepsThePreviousDatasetWhole"  # a kill timed against generate: core StagedFolder
+  "RunFaults.*KilledAtRandomPoints*"                   # SIGKILLs of run, merge, train + resume: atomic files, parts
   "Reproduce.*"                                        # scripts/reproduce.sh end to end
   "Registry/EveryTracker.*/external"                   # a Python child per tracklet: External.*, Faults/*
   "TorchClient.*")                                     # the PyTorch example client (python3-torch)

@@ -34,7 +34,10 @@ void run(const QualityOptions& o) {
   sot::cues::CueConfig base;
   if (!o.config_file.empty()) base = sot::cues::read_cue_config(sot::params::load(o.config_file), o.config_file);
   std::vector<sot::cues::MaskSource> sources;
-  for (const std::string& m : o.masks) sources.push_back(sot::cues::MaskSource::parse(m));
+  for (const std::string& m : o.masks) {
+    sources.push_back(sot::cues::MaskSource::parse(m));
+    if (const std::string problem = sot::cues::own_box_problem(sources.back()); !problem.empty()) throw sot::InputError("", "--masks", problem);
+  }
   const std::vector<std::string> associations = o.associations.empty() ? sot::cues::association_names() : o.associations;
   std::vector<sot::cues::CueConfig> configs;
   for (const std::string& a : associations) {
@@ -56,6 +59,9 @@ void run(const QualityOptions& o) {
       const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, o.threads, "");
       const sot::cues::AssociationQuality& q = pass.quality;
       const std::size_t own = q.with_own_box();
+      if (own == 0 && q.cues > 0)  // mask files written by a segmentor that names no annotation
+        std::fprintf(stderr, "cue-quality: warning: masks %s: none of the %zu cues comes from a mask naming an annotation of its keyframe: "
+                             "the own-box columns measure nothing\n", source.name().c_str(), q.cues);
       using sot::cues::CueFit;
       const double behind_median = sot::cues::median_of(q.behind_m), front_median = sot::cues::median_of(q.in_front_m);
       std::printf("%-7s %-8s %9zu %8.1f%% %11.1f%% %10.1f%% %8.1f%% %8.1f%% %8.1f%% %10.2f m %10.2f m\n", source.name().c_str(),

@@ -106,13 +106,23 @@ void run(const RenderCuesOptions& o) {
     throw sot::InputError("", "--box", std::to_string(*o.box) + " is not an index of the keyframe's " + std::to_string(k.boxes.size()) + " boxes");
   for (const auto& [option, out] : {std::pair{"--image", &o.out_image}, std::pair{"--bev", &o.out_bev}})
     if (!out->empty()) sot::app::check_output_file(option, *out, {{"the dataset", o.dataroot}});
+  const sot::cues::MaskSource source = sot::cues::MaskSource::parse(o.masks);
+  if (o.colour == "association")
+    if (const std::string problem = sot::cues::own_box_problem(source); !problem.empty())
+      throw sot::InputError("", "--colour association", problem);
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
   const std::vector<sot::masks::MaskFile> files =
-      sot::cues::load_masks(f, sot::cues::MaskSource::parse(o.masks), sot::cues::oracle_boxes(k));
+      sot::cues::load_masks(f, source, sot::cues::oracle_boxes(k));
   const sot::cues::CueConfig config = sot::cues::read_cue_config(nlohmann::json{{"association", o.association}}, "command line");
   const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
   std::cout << "keyframe " << k.frame.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";
   const std::vector<cv::Scalar> colours = cue_colours(o.colour, f, k, set);
+  if (o.colour == "association" && !set.cues.empty()) {
+    const sot::cues::CueFits fits = sot::cues::fit_cues(f, k, set);
+    if (std::all_of(fits.own.begin(), fits.own.end(), [](const sot::cues::CueFitResult& r) { return r.fit == sot::cues::CueFit::unknown; }))
+      std::cerr << "render-cues: warning: none of the " << set.cues.size()
+                << " cues comes from a mask naming an annotation of the keyframe: all are drawn as 'cue elsewhere'\n";
+  }
 
   if (!o.out_image.empty()) {
     const auto it = std::find_if(f.cameras.begin(), f.cameras.end(), [&](const auto& c) { return c.channel == o.camera; });

@@ -99,4 +99,9 @@ double median_of(std::vector<double> values) {
   return *mid;
 }
 
+std::string own_box_problem(const MaskSource& source) {
+  if (source.kind != MaskSource::Kind::coco && source.kind != MaskSource::Kind::png) return "";
+  return source.name() + " masks name no annotation, so no cue has an own box to be measured against (use files or oracle masks)";
+}
+
 }  // namespace sot::cues

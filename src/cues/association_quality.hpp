@@ -17,6 +17,7 @@
 #include "src/core/box.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframes.hpp"
+#include "src/cues/mask_source.hpp"
 
 namespace sot::cues {
 
@@ -42,6 +43,10 @@ struct CueFits {
   std::vector<char> in_any_box;
 };
 CueFits fit_cues(const contracts::Frame& frame, const CueKeyframe& keyframe, const CueSet& set, double factor = 1.2);
+
+/// What keeps a mask source from being measured here ("" when it can be): COCO results and PNG
+/// masks name no annotation, so none of their cues has an own box and every fit would be unknown.
+std::string own_box_problem(const MaskSource& source);
 
 /// Totals over many keyframes: counts per fit, cues inside any box, and the depth errors of the
 /// cues behind (for their median).

@@ -13,6 +13,13 @@ const std::string kRenderCues = "render-cues --dataroot {root} --version {versio
 const AddCases kCueCases({
     {"CuesUnknownMaskSource", "tiny", {}, "cues --dataroot {root} --version {version} --split all --masks nosuch", 2,
      "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
+    // measured against an own box that COCO results and PNG masks never name: 0.0% without a word
+    {"CueQualityCocoMasks", "tiny", [](const Workspace& w) { w.write(w.dir / "r.json", R"({"images": [], "annotations": [], "categories": []})"); },
+     "cue-quality --dataroot {root} --version {version} --split all --masks files --masks coco:{dir}/r.json", 2,
+     "--masks: coco:{dir}/r.json masks name no annotation, so no cue has an own box to be measured against (use files or oracle masks)"},
+    {"RenderCuesAssociationColourOfPngMasks", "tiny", [](const Workspace& w) { w.write(w.dir / "png" / "x", ""); },
+     "render-cues --dataroot {root} --version {version} --scene scene-0003 --masks png:{dir}/png --colour association --image {dir}/a.png", 2,
+     "--colour association: png:{dir}/png masks name no annotation"},
     {"CuesCocoEmptyName", "tiny", {}, kCuesWith + " --masks coco:", 2, "--masks: expected a file or folder after \"coco:\""},
     {"CuesCocoMissingFile", "tiny", {}, kCuesWith + " --masks coco:{dir}/nosuch.json", 2, "{dir}/nosuch.json: cannot open file"},
     {"CuesCocoIsADirectory", "tiny", {}, kCuesWith + " --masks coco:{dir}", 2, "is a directory"},

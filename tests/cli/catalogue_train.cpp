@@ -69,7 +69,13 @@ const AddCases kTrainCases({
        w.write(w.dir / "run", "x");
      },
      kTrain, 2, "exists and is not a folder"},
-    {"TrainResumeWithoutCheckpoint", "tiny", config(""), kTrain + " --resume", 2, "holds no checkpoint.pt"},
+    {"TrainResumeWithoutCheckpoint", "tiny", [](const Workspace& w) { config("")(w); w.write(w.dir / "run" / "notes.txt", "mine"); },
+     kTrain + " --resume", 2, "holds no checkpoint.pt but is not empty (not a training's folder)"},
+    // killed before its first checkpoint: --resume starts the training (its dead temporary file goes)
+    {"TrainResumeOfATrainingKilledBeforeItsFirstCheckpoint", "tiny",
+     [](const Workspace& w) { config("")(w); w.write(w.dir / "run" / "checkpoint.pt.tmp.999999999", "half"); },
+     kTrain + " --resume >/dev/null 2>&1 && test -f {dir}/run/weights.pt && test ! -e {dir}/run/checkpoint.pt.tmp.999999999 && echo STARTED", 0,
+     "STARTED"},
     {"TrainCorruptCheckpoint", "tiny", [](const Workspace& w) {
        config("")(w);
        w.write(w.dir / "run" / "checkpoint.pt", "garbage");

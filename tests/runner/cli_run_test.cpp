@@ -13,6 +13,7 @@
 
 #include "src/core/atomic_file.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/same_files.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace {
@@ -21,25 +22,8 @@ namespace fs = std::filesystem;
 using sot::testing::run_command;
 using sot::testing::kBin;
 
-/// A report file without its "# Predictions: PATH" line (the path differs between folders).
-std::string report_without_paths(const std::string& path) {
-  std::string text = sot::read_file(path), out;
-  for (std::size_t begin = 0; begin < text.size();) {
-    std::size_t end = text.find('\n', begin);
-    end = end == std::string::npos ? text.size() : end + 1;
-    if (text.compare(begin, 14, "# Predictions:") != 0) out.append(text, begin, end - begin);
-    begin = end;
-  }
-  return out;
-}
-
-/// Whether two files hold the same bytes (without printing megabytes on failure).
-::testing::AssertionResult same_bytes(const std::string& a, const std::string& b) {
-  const std::string x = sot::read_file(a), y = sot::read_file(b);
-  if (x == y) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << a << " (" << x.size() << " bytes) and " << b << " (" << y.size() << " bytes) differ";
-}
-
+using sot::testing::report_without_paths;
+using sot::testing::same_bytes;
 using sot::testing::spit;
 
 // kalman, cues off and on (mask files): every scan and mask of the selection is read.

@@ -363,15 +363,20 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
   std::error_code ec;
   if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
     throw InputError(config_file, "out", quote_for_error(c.out) + " exists and is not a folder");
+  // A killed training's checkpoint.pt.tmp.PID, weights.pt.tmp.PID (and nothing else) go first.
+  remove_dead_temporaries(c.out);
   // A new training writes into a new or empty folder only: a folder with anything in it (shipped
   // weights, another training, a user's files) is never overwritten.
-  if (!options.resume && std::filesystem::exists(out / "checkpoint.pt", ec))
+  const bool has_checkpoint = std::filesystem::exists(out / "checkpoint.pt", ec);
+  const bool empty = !std::filesystem::exists(out, ec) || std::filesystem::is_empty(out, ec);
+  if (!options.resume && has_checkpoint)
     throw InputError(config_file, "out", quote_for_error(c.out) + " already holds a training (checkpoint.pt): pass --resume to continue it, or remove the folder");
-  if (!options.resume && std::filesystem::exists(out, ec) && !std::filesystem::is_empty(out, ec))
+  if (!options.resume && !empty)
     throw InputError(config_file, "out", quote_for_error(c.out) + " is not empty (a new training needs a new or empty folder; choose another out)");
-  if (options.resume && !std::filesystem::exists(out / "checkpoint.pt", ec))
-    throw InputError(config_file, "out", "--resume: " + quote_for_error(c.out) + " holds no checkpoint.pt");
-  if (options.resume) remove_dead_temporaries(c.out);  // a killed training's checkpoint.pt.tmp.PID, weights.pt.tmp.PID
+  if (options.resume && !has_checkpoint && !empty)
+    throw InputError(config_file, "out", "--resume: " + quote_for_error(c.out) + " holds no checkpoint.pt but is not empty (not a training's folder)");
+  // --resume on a new or empty folder (a training killed before its first checkpoint) starts it.
+  const bool resuming = options.resume && has_checkpoint;
 
   TrainResult result;
   // The network, the optimiser and (with --resume) the checkpoint first: a bad checkpoint fails
@@ -386,7 +391,7 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
   info.points = c.points;
   std::string log = kLogHeader;
   int step = 0;
-  if (options.resume) step = read_checkpoint(c, net, optimizer, config_json, kind, log);
+  if (resuming) step = read_checkpoint(c, net, optimizer, config_json, kind, log);
   result.start_step = step;
 
   const auto t_load = clock::now();

@@ -73,7 +73,7 @@ struct TrainProgress {
 };
 
 struct TrainOptions {
-  bool resume = false;        ///< continue from out/checkpoint.pt (its config must be the same)
+  bool resume = false;        ///< continue from out/checkpoint.pt (its config must be the same); a new or empty out starts
   int stop_after_step = 0;    ///< > 0: stop (as if killed) after this step's checkpoint; tests
   std::function<void(const TrainProgress&)> progress;
 };
