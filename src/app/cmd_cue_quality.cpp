@@ -30,7 +30,8 @@ struct QualityOptions {
 
 void run(const QualityOptions& o) {
   if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
-  if (o.json_given) sot::app::check_output_file("--json", o.json, {{"the dataset", o.dataroot}, {"--config", o.config_file}});
+  if (o.json_given) sot::app::check_output_file("--json", o.json, {{"the dataset", o.dataroot}, {"--config", o.config_file}},
+                                                 {sot::app::OutputKind::json, "definitions"});
   sot::cues::CueConfig base;
   if (!o.config_file.empty()) base = sot::cues::read_cue_config(sot::params::load(o.config_file), o.config_file);
   std::vector<sot::cues::MaskSource> sources;

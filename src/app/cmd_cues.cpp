@@ -86,7 +86,7 @@ void run(const CuesOptions& o) {
     throw sot::InputError("", "--export", "expected mvp, got '" + o.export_format + "'");
   if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
   const std::vector<sot::app::ReadInput> inputs{{"the dataset", o.dataroot}, {"--config", o.config_file}};
-  if (!o.json_out.empty()) sot::app::check_output_file("--json", o.json_out, inputs);
+  if (!o.json_out.empty()) sot::app::check_output_file("--json", o.json_out, inputs, {sot::app::OutputKind::json, "points_per_annotation_bins"});
   if (o.cache_given) sot::app::check_output_path("--cache", o.cache_dir, inputs);
   if (!o.resolution.empty()) sot::cues::parse_resolution(o.resolution, source.width, source.height);
   std::unique_ptr<sot::cues::CueCache> cache;

@@ -105,7 +105,7 @@ void run(const RenderCuesOptions& o) {
   if (o.box && (*o.box < 0 || *o.box >= static_cast<int>(k.boxes.size())))
     throw sot::InputError("", "--box", std::to_string(*o.box) + " is not an index of the keyframe's " + std::to_string(k.boxes.size()) + " boxes");
   for (const auto& [option, out] : {std::pair{"--image", &o.out_image}, std::pair{"--bev", &o.out_bev}})
-    if (!out->empty()) sot::app::check_output_file(option, *out, {{"the dataset", o.dataroot}});
+    if (!out->empty()) sot::app::check_output_file(option, *out, {{"the dataset", o.dataroot}}, sot::app::OutputKind::image_of(*out));
   const sot::cues::MaskSource source = sot::cues::MaskSource::parse(o.masks);
   if (o.colour == "association")
     if (const std::string problem = sot::cues::own_box_problem(source); !problem.empty())

@@ -52,7 +52,7 @@ struct RenderTrackletsOptions {
 // Everything given on the command line that can be checked before loading the data.
 void check_options(const RenderTrackletsOptions& o, const std::string& out) {
   if (!o.tracklets.empty() && o.pick > 0) throw InputError("", "--pick", "give either --tracklet or --pick, not both");
-  sot::app::check_output_file("--out", o.out_given ? o.out : out, {{"the dataset", o.dataroot}});
+  sot::app::check_output_file("--out", o.out_given ? o.out : out, {{"the dataset", o.dataroot}}, {sot::app::OutputKind::png, ""});
   if (out.size() < 5 || out.substr(out.size() - 4) != ".png") throw InputError(out, "--out", "the picture must be a .png file");
   const fs::path parent = fs::path(out).parent_path();
   if (!parent.empty() && !fs::is_directory(parent)) throw InputError(out, "--out", "cannot write the picture: no folder " + parent.string());

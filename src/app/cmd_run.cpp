@@ -80,6 +80,9 @@ void run(const RunCommandOptions& o) {
   sot::app::check_output_path("--out", out, inputs);
   for (const auto& [option, folder] : {std::pair<const char*, const std::string*>{"--cue-cache", &o.cue_cache}, {"--track-cache", &o.track_cache}})
     if (!folder->empty()) sot::app::check_output_path(option, *folder, inputs);
+  for (std::size_t i = 0; i < config.trackers.size(); ++i)  // files the trackers write (external's stderr_log)
+    for (const auto& [key, path] : sot::trackers::registry().at(config.trackers[i].name).named_outputs(config.trackers[i].params))
+      if (!path.empty()) sot::app::check_output_file("trackers[" + std::to_string(i) + "].params." + key, path, inputs);
   options.threads = o.threads;
   options.resume = o.resume;
   options.strict = o.strict;

@@ -39,8 +39,8 @@ void run(const StatsOptions& o) {
   if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
   // Output files are checked before any work (src/app/options.hpp).
   const std::vector<sot::app::ReadInput> inputs{{"the dataset", o.dataroot}, {"--cues", o.cues == "default" ? "" : o.cues}};
-  if (o.png_given) sot::app::check_output_file("--png", o.png, inputs);
-  if (o.json_given) sot::app::check_output_file("--json", o.json, inputs);
+  if (o.png_given) sot::app::check_output_file("--png", o.png, inputs, {sot::app::OutputKind::png, ""});
+  if (o.json_given) sot::app::check_output_file("--json", o.json, inputs, {sot::app::OutputKind::json, "count_rule"});
   std::optional<sot::cues::CueConfig> config;
   if (!o.cues.empty())
     config = o.cues == "default" ? sot::cues::CueConfig{} : sot::cues::read_cue_config(sot::params::load(o.cues), o.cues);

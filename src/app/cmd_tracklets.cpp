@@ -32,7 +32,7 @@ nlohmann::json fingerprint_json(const sot::nuscenes::ProtocolFingerprint& fp) {
 }
 
 void run(const TrackletsOptions& o) {
-  if (!o.json_out.empty()) sot::app::check_output_file("--json", o.json_out, {{"the dataset", o.data.dataroot}});
+  if (!o.json_out.empty()) sot::app::check_output_file("--json", o.json_out, {{"the dataset", o.data.dataroot}}, {sot::app::OutputKind::json, "rule"});
   const auto loaded = sot::app::load_tracklets(o.data);
   const auto& set = loaded.set;
   std::cout << set.fingerprint.to_text();

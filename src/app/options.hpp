@@ -47,9 +47,21 @@ struct ReadInput {
 /// dataset, its config or the files it reads.
 void check_output_path(const std::string& option, const std::string& path, const std::vector<ReadInput>& inputs = {});
 
+/// What an output file holds, so that an existing file is written over only when it is an earlier
+/// output of the same kind: a PNG over a PNG, a JPEG over a JPEG, a JSON summary over a JSON
+/// object holding the same command's `json_key`; an empty file too. `any`: appended to or
+/// replaced whatever it holds (a log).
+struct OutputKind {
+  enum Format { any, png, jpeg, json } format = any;
+  std::string json_key;  ///< for json: a top-level key only this command's summary has
+  static OutputKind image_of(const std::string& path);  ///< jpeg for *.jpg / *.jpeg, else png
+};
+
 /// check_output_path for an output file: also refuses a directory (and with it an existing
-/// directory's name given for a file).
-void check_output_file(const std::string& option, const std::string& path, const std::vector<ReadInput>& inputs = {});
+/// directory's name given for a file), and an existing file that is not of `kind` (one the
+/// program did not write: a config, a user's notes).
+void check_output_file(const std::string& option, const std::string& path, const std::vector<ReadInput>& inputs = {},
+                       const OutputKind& kind = {});
 
 /// Whether `path` is `folder` or below it, after making both absolute and following the
 /// symbolic links of the parts that exist.

@@ -131,8 +131,9 @@ void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bo
     throw_if_an_input_changed(existing, header, header_path(dir), "resuming");
     if (existing != header)
       throw InputError(header_path(dir), "", "holds another run (its config, data, fingerprint or shard differ): cannot resume it with this one");
-    // A part being written when the run was killed (SIGKILL leaves its temporary file).
+    // What a SIGKILL left half-written: a part, or predictions.jsonl / failures.json being assembled.
     remove_dead_temporaries((p / "parts").string());
+    remove_dead_temporaries(dir);
     fs::create_directories(p / "parts", ec);
     return;
   }

@@ -20,8 +20,10 @@ void register_builtin_trackers() {
     registry.add<P2PStyleTracker>("p2p-style", "P2P re-created without learning: bird's-eye template correlation between frames (not the trained P2P)", p2p_style_params_schema());
     registry.add<M2TrackStyleTracker>("m2track-style", "motion-centric, learning-free M2Track re-creation: robust 4-DOF registration of the target between frames, static/moving state, box refinement", m2track_params_schema());
     // Never in the track cache: the client program can change behind it.
-    registry.add<ExternalTracker>("external", "a separate program over stdin/stdout (src/trackers/external/PROTOCOL-external.md)",
-                                  external_params_schema()).cacheable = false;
+    TrackerSpec& external = registry.add<ExternalTracker>(
+        "external", "a separate program over stdin/stdout (src/trackers/external/PROTOCOL-external.md)", external_params_schema());
+    external.cacheable = false;
+    external.output_params = {"stderr_log"};
     registry.add<ReplayTracker>("replay", "plays back a predictions file (records, JSONL or CSV)", replay_params_schema(),
                                 /*uses_points=*/false).file_params = {"predictions"};
 #if SOTBENCH_HAVE_TORCH

@@ -12,13 +12,25 @@ TrackerSpec& Registry::add(TrackerSpec spec) {
   return specs_.emplace_back(std::move(spec));
 }
 
-std::vector<std::pair<std::string, std::string>> TrackerSpec::named_files(const nlohmann::json& params) const {
+namespace {
+
+std::vector<std::pair<std::string, std::string>> strings_at(const std::vector<std::string>& keys, const nlohmann::json& params) {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const std::string& key : file_params) {
+  for (const std::string& key : keys) {
     const auto it = params.find(key);
     out.emplace_back(key, it != params.end() && it->is_string() ? it->get<std::string>() : "");
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> TrackerSpec::named_files(const nlohmann::json& params) const {
+  return strings_at(file_params, params);
+}
+
+std::vector<std::pair<std::string, std::string>> TrackerSpec::named_outputs(const nlohmann::json& params) const {
+  return strings_at(output_params, params);
 }
 
 const TrackerSpec* Registry::find(const std::string& name) const {

@@ -33,6 +33,10 @@ struct TrackerSpec {
   /// (learned: `weights`; replay: `predictions`); the track cache hashes the files' bytes into its
   /// key and run.json records their hashes (src/runner/run_folder.hpp). An empty value names no file.
   std::vector<std::string> file_params;
+  /// Keys of the normalised parameters whose string value names a file the tracker writes
+  /// (external: `stderr_log`): `sotbench run` refuses one inside the dataset or over a file the run
+  /// reads, as it does its own outputs (src/app/options.hpp).
+  std::vector<std::string> output_params;
   /// Every parameter with its default, type, unit, bounds and description.
   std::function<nlohmann::ordered_json()> describe;
   /// The parameters read from `j` (a JSON object; keys not given keep their defaults) and written
@@ -44,6 +48,8 @@ struct TrackerSpec {
   /// (key, path) for every key of file_params, in order; the path is "" when `params` gives no
   /// string there (no file).
   std::vector<std::pair<std::string, std::string>> named_files(const nlohmann::json& params) const;
+  /// The same for output_params.
+  std::vector<std::pair<std::string, std::string>> named_outputs(const nlohmann::json& params) const;
 };
 
 class Registry {

@@ -1,7 +1,10 @@
 // Catalogue cases: output locations: `generate` refuses a non-empty folder unless --replace,
 // checks before any work, and `eval` replaces only a report folder; the one output guard
 // (src/app/options.hpp) keeps every command's outputs out of its dataset and the files it reads.
+#include <gtest/gtest.h>
+
 #include "tests/cli/catalogue.hpp"
+#include "tests/support/run_command.hpp"
 
 namespace sot::catalogue {
 namespace {
@@ -41,6 +44,28 @@ const AddCases kOutputs({
        kalman_experiment(R"({"trackers": [{"name": "replay", "params": {"predictions": ")" + (w.dir / "gt.jsonl").string() + R"("}}]})")(w);
      },
      "run --config {dir}/e.json --out {dir}/gt.jsonl", 2, "--out: \"{dir}/gt.jsonl\" is trackers[0].params.predictions"},
+    {"RunExternalStderrLogOverADatasetTable", "tiny",
+     [](const Workspace& w) {
+       kalman_experiment(R"({"trackers": [{"name": "external", "params": {"command": ["sh"], "stderr_log": ")" +
+                         w.table_path("scene").string() + R"("}}]})")(w);
+     },
+     "run --config {dir}/e.json --out {dir}/out", 2, "trackers[0].params.stderr_log: \"{root}/v1.0-synth-tiny/scene.json\" is inside the dataset"},
+    // an existing file is written over only when it is an earlier output of the same kind
+    {"StatsJsonOverAConfig", "tiny", [](const Workspace& w) { w.write(w.dir / "e.json", R"({"trackers": [{"name": "kalman"}]})"); },
+     "stats --dataroot {root} --version {version} --split all --json {dir}/e.json", 2,
+     "{dir}/e.json: --json: exists and is not this command's JSON summary written earlier: sotbench writes over its own outputs only"},
+    {"StatsPngOverAUsersFile", "tiny", [](const Workspace& w) { w.write(w.dir / "notes.png", "my notes"); },
+     "stats --dataroot {root} --version {version} --split all --png {dir}/notes.png", 2, "{dir}/notes.png: --png: exists and is not a PNG"},
+    {"StatsJsonAndPngOverTheirEarlierOutputs", "tiny",
+     [](const Workspace& w) {
+       const auto r = sot::testing::run_command(sot::testing::kBin + " stats --dataroot " + w.root.string() + " --version " + w.version +
+                                                " --split all --json " + (w.dir / "s.json").string() + " --png " + (w.dir / "s.png").string());
+       ASSERT_EQ(r.exit_code, 0) << r.output;
+     },
+     "stats --dataroot {root} --version {version} --split all --json {dir}/s.json --png {dir}/s.png", 0, "wrote {dir}/s.json", false},
+    {"TrackletsJsonOverAnotherCommandsSummary", "tiny",
+     [](const Workspace& w) { w.write(w.dir / "q.json", R"({"definitions": "cue-quality's", "rows": []})"); },
+     "tracklets --dataroot {root} --version {version} --split all --json {dir}/q.json", 2, "exists and is not this command's JSON summary"},
     {"EvalOutInsideTheDataset", "tiny", [](const Workspace& w) { w.gt_predictions("gt.jsonl"); },
      "eval --dataroot {root} --version {version} --split all --predictions {dir}/gt.jsonl --out {root}/{version}", 2,
      "--out: \"{root}/{version}\" is inside the dataset"},

@@ -1,7 +1,8 @@
 // The fault suite: `sotbench run`, `merge` and `train` on a full file system and a read-only one
 // (small tmpfs mounts: the suite needs root, which CI has; otherwise each test is skipped and says
 // so), and killed (SIGKILL) at random points, then resumed: every outcome is compared byte for
-// byte with an uninterrupted run. The kill points come from a fixed seed, so a failure repeats.
+// byte with an uninterrupted run. The kill points (a number of finished tracklets or training
+// steps, then a few milliseconds) are drawn from a fixed seed and named in any failure.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
