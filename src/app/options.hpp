@@ -44,7 +44,8 @@ struct ReadInput {
 /// staged or refused when not empty, files replaced atomically: src/core): throws InputError
 /// naming `option` when the path is empty ("" is not the current folder), or is, or lies inside,
 /// one of the command's inputs (symbolic links followed): a command never writes into its
-/// dataset, its config or the files it reads.
+/// dataset, its config or the files it reads (the one exception, `cues --export mvp`, writes the
+/// released code's files into the dataroot by design and does not call this for them).
 void check_output_path(const std::string& option, const std::string& path, const std::vector<ReadInput>& inputs = {});
 
 /// What an output file holds, so that an existing file is written over only when it is an earlier
