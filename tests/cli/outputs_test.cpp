@@ -12,6 +12,7 @@
 #include "src/core/atomic_file.hpp"
 #include "tests/cli/catalogue.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -20,12 +21,8 @@ using sot::catalogue::Workspace;
 using sot::testing::kBin;
 
 struct Outputs : ::testing::Test {
-  fs::path dir = fs::temp_directory_path() / ("sotbench_outputs_" + std::to_string(::getpid()));
-  void SetUp() override {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
+  const sot::testing::ScratchDir scratch{"outputs"};  // a fresh folder per test, removed after it
+  const fs::path dir = scratch.path();
 
   std::set<std::string> names(const fs::path& folder) const {
     std::set<std::string> out;

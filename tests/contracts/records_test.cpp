@@ -8,6 +8,7 @@
 
 #include "src/core/error.hpp"
 #include "src/core/transform.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace {
 
@@ -22,21 +23,11 @@ std::string record(const std::string& extra = "", const std::string& size = "[1.
 }
 
 std::string error_jsonl(const std::string& text) {
-  try {
-    parse_records_jsonl(text, "p.jsonl", "default");
-  } catch (const sot::InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return sot::testing::input_error_of([&] { parse_records_jsonl(text, "p.jsonl", "default"); });
 }
 
 std::string error_csv(const std::string& text) {
-  try {
-    parse_records_csv(text, "p.csv", "default");
-  } catch (const sot::InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return sot::testing::input_error_of([&] { parse_records_csv(text, "p.csv", "default"); });
 }
 
 TEST(Records, ParsesJsonLinesWithRunsAndVariables) {
@@ -106,7 +97,7 @@ TEST(Records, ParsesCsv) {
 TEST(Records, BadCsvNamesTheLine) {
   const std::string header = "tracklet_token,sample_token,x,y,z,w,l,h,qw,qx,qy,qz\n";
   const std::string good = kT + "," + kS + ",1,2,3,1.9,4.5,1.6,1,0,0,0\n";
-  EXPECT_EQ(error_csv(header + good), "no error");
+  EXPECT_EQ(error_csv(header + good), sot::testing::kNoError);
   EXPECT_EQ(error_csv("tracklet_token,sample_token,x,y,z,w,l,h,qw,qx,qy,qz,score\n"),
             "p.csv: line 1 (header): unknown column \"score\"");
   EXPECT_EQ(error_csv(header + good + kT + "," + kS + ",1,2,nan,1.9,4.5,1.6,1,0,0,0\n"),

@@ -15,28 +15,19 @@
 #include "src/core/error_text.hpp"
 #include "src/core/point_cloud.hpp"
 #include "src/core/staged_folder.hpp"
+#include "tests/support/input_error.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
 struct BadInput : ::testing::Test {
-  fs::path dir = fs::temp_directory_path() / ("sotbench_core_bad_" + std::to_string(::getpid()));
-  void SetUp() override {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
+  const sot::testing::ScratchDir scratch{"core-bad-input"};  // a fresh folder per test, removed after it
+  const fs::path dir = scratch.path();
 };
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const sot::InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
+std::string message_of(const std::function<void()>& f) { return sot::testing::input_error_of(f); }
 
 TEST(QuoteForError, EscapesControlBytesAndCutsLongValues) {
   EXPECT_EQ(sot::quote_for_error("abc"), "\"abc\"");

@@ -4,20 +4,14 @@
 
 #include "src/core/error.hpp"
 #include "src/core/params.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace sot::params {
 namespace {
 
 using nlohmann::json;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string error_of(const std::function<void()>& f) { return sot::testing::input_error_of(f); }
 
 struct Lens {
   double focal_mm = 35.0;

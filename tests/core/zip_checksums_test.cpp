@@ -10,6 +10,7 @@
 
 #include "src/core/error.hpp"
 #include "src/core/zip_checksums.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace {
 
@@ -61,12 +62,7 @@ std::string zip_of(const std::vector<std::pair<std::string, std::string>>& entri
 }
 
 std::string error_of(const std::string& bytes) {
-  try {
-    sot::verify_zip_checksums(bytes, "w.pt");
-  } catch (const sot::InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return sot::testing::input_error_of([&] { sot::verify_zip_checksums(bytes, "w.pt"); });
 }
 
 const std::vector<std::pair<std::string, std::string>> kEntries = {{"archive/data.pkl", "pickle bytes"},

@@ -24,6 +24,7 @@
 #include "tests/cues/mask_export.hpp"
 #include "tests/support/scratch_dir.hpp"
 #include "tests/support/tiny_keyframes.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace {
 
@@ -61,15 +62,9 @@ void expect_same_masks(const masks::MaskFile& a, const masks::MaskFile& b) {
   }
 }
 
-/// The message of the InputError `f` throws ("" when it throws none).
 template <class F>
 std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return sot::testing::input_error_of(std::forward<F>(f));
 }
 
 TEST(CocoMasks, TinyMaskFilesAsCocoGiveTheSameMasksAndCues) {
@@ -124,8 +119,8 @@ TEST(CocoMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
   const auto ann = [&](const std::string& a) { return head + a + "]}"; };
   const auto parse = [](const std::string& text) { return error_of([&] { cues::parse_coco_masks(text, "r.json"); }); };
   // "5220;" is a 2 x 2 square of the 4 x 6 image (src/masks/README.md).
-  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": "5220;"}})")), "");
-  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": [5, 2, 2, 2, 13]}})")), "");
+  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": "5220;"}})")), sot::testing::kNoError);
+  EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": [5, 2, 2, 2, 13]}})")), sot::testing::kNoError);
   EXPECT_EQ(parse(ann(R"({"image_id": 8, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": "5220;"}})")),
             "r.json: annotations[0].image_id: unknown image id 8 (not in \"images\")");
   EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 2, "score": 0.5, "segmentation": {"size": [4, 6], "counts": "5220;"}})")),
@@ -356,7 +351,7 @@ TEST(PngMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
     EXPECT_EQ(error, paths.png + where + "unreadable PNG: damaged (row filter 9)");
     write_file_atomically(paths.sidecar, R"({"instances": [{"id": 1, "label": "car", "score": 0.4}, {"id": 2, "label": "truck", "score": 0.8}]})");
     EXPECT_EQ(stderr_of(png, error), "");
-    EXPECT_EQ(error, "") << "the unedited file reads";
+    EXPECT_EQ(error, sot::testing::kNoError) << "the unedited file reads";
   }
   EXPECT_NE(error_of([&] { cues::MaskSource::parse("png:" + dir.str() + "/nosuch"); }).find("not found or not a folder"), std::string::npos);
 }

@@ -13,6 +13,7 @@
 #include "eval/report.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -167,15 +168,14 @@ TEST(Drift, EveryReportShowsIt) {
   EXPECT_NEAR(j["drift"]["runs"][0]["static_along_heading_mean_m"].get<double>(), 0.2, 1e-9);
   EXPECT_TRUE(j["drift"]["runs"][0]["static"]["by_frame"]["center_median_m"][0].is_null());
   EXPECT_NEAR(j["drift"]["runs"][0]["static"]["by_frame"]["center_median_m"][2].get<double>(), 0.2, 1e-9);
-  const fs::path out = fs::temp_directory_path() / ("sotbench-drift-test-" + std::to_string(::getpid()));
-  fs::remove_all(out);
+  const sot::testing::ScratchDir scratch("drift-test");
+  const fs::path out = scratch.path() / "report";
   const auto files = write_reports(r, out.string(), {});
   for (const char* name : {"drift.csv", "drift_static.png", "drift_moving.png"}) {
     EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
     EXPECT_TRUE(is_report_file(name)) << name;
   }
   EXPECT_EQ(sot::read_file((out / "drift.csv").string()), csv);
-  fs::remove_all(out);
 }
 
 }  // namespace

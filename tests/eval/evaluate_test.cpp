@@ -6,6 +6,7 @@
 
 #include "eval/evaluate.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace {
 
@@ -209,12 +210,7 @@ TEST(Evaluate, SameNumbersOnOneAndManyThreads) {
 }
 
 std::string error_of(const GroundTruthIndex& index, const std::vector<TrackRecordSet>& sets, EvalConfig config = {}) {
-  try {
-    evaluate(index, sets, config);
-  } catch (const sot::InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return sot::testing::input_error_of([&] { evaluate(index, sets, config); });
 }
 
 TEST(Evaluate, BadPredictionsAreErrorsNamingTheLine) {

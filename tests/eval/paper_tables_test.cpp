@@ -4,17 +4,13 @@
 
 #include "eval/paper_reference.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace sot::eval {
 namespace {
 
 std::string error_of(const std::string& json) {
-  try {
-    parse_paper_tables(json, "t.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return sot::testing::input_error_of([&] { parse_paper_tables(json, "t.json"); });
 }
 
 std::string tables_with_table1_row(const std::string& row) {

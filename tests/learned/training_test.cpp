@@ -19,6 +19,7 @@
 #include "src/trackers/learned/learned.hpp"
 #include "src/trackers/learned/train.hpp"
 #include "src/trackers/registry.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace sot::trackers::learned {
 namespace {
@@ -29,10 +30,11 @@ std::string model_test_name(const ::testing::TestParamInfo<std::string>& p) {
   return p.param == "p2p-lite" ? "P2PLite" : "M2TrackLite";
 }
 
+/// A fresh path `name` in the program's scratch folder (removed when the program ends).
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("sotbench-learned-test-" + std::to_string(::getpid())) / name;
+  static const sot::testing::ScratchDir root("learned-test");
+  const fs::path p = root.path() / name;
   fs::remove_all(p);
-  fs::create_directories(p.parent_path());
   return p;
 }
 

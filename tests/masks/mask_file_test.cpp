@@ -7,6 +7,7 @@
 #include "src/core/error.hpp"
 #include "src/masks/mask_file.hpp"
 #include "tests/support/scratch_dir.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace sot::masks {
 namespace {
@@ -33,12 +34,7 @@ MaskFile sample() {
 }
 
 std::string error_of(const std::string& path) {
-  try {
-    read_mask_file(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return sot::testing::input_error_of([&] { read_mask_file(path); });
 }
 
 TEST(MaskFile, PathForImage) {

@@ -6,6 +6,7 @@
 #include "datasets/nuscenes/tables_io.hpp"
 #include "src/core/error.hpp"
 #include "tests/nuscenes/tables_fixture.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace sot::nuscenes {
 namespace {
@@ -13,14 +14,9 @@ namespace {
 using testing::ScratchDir;
 
 std::string load_error(const std::string& root, int threads) {
-  try {
-    LoadOptions options;
-    options.threads = threads;
-    load_tables(root, "v", options);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  LoadOptions options;
+  options.threads = threads;
+  return sot::testing::input_error_of([&] { load_tables(root, "v", options); });
 }
 
 TEST(TablesChecks, FirstInconsistencyInFileOrderForAnyThreadCount) {

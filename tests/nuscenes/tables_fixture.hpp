@@ -16,6 +16,7 @@
 #include "datasets/nuscenes/tables_io.hpp"
 #include "src/core/error.hpp"
 #include "tests/support/scratch_dir.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace sot::nuscenes::testing {
 
@@ -286,15 +287,9 @@ inline void expect_same_tables(const Tables& a, const Tables& b) {
   EXPECT_TRUE(same_table("sample_annotation", a.sample_annotation, b.sample_annotation));
 }
 
-/// The message of the InputError that fn throws ("" if it throws none).
 template <class Fn>
 std::string error_of(Fn&& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return sot::testing::input_error_of(std::forward<Fn>(fn));
 }
 
 }  // namespace sot::nuscenes::testing

@@ -5,6 +5,7 @@
 
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace sot::nuscenes {
 namespace {
@@ -36,14 +37,7 @@ TEST(Taxonomy, CategoriesAndSegmentorClasses) {
 
 TEST(Taxonomy, BadFileNamesTheKey) {
   nlohmann::json j = nlohmann::json::parse(embedded_taxonomy_json());
-  auto error = [](const nlohmann::json& bad) -> std::string {
-    try {
-      parse_taxonomy(bad.dump(), "tax.json");
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "(no error)";
-  };
+  auto error = [](const nlohmann::json& bad) { return sot::testing::input_error_of([&] { parse_taxonomy(bad.dump(), "tax.json"); }); };
   EXPECT_EQ(error(j), "(no error)");
   nlohmann::json bad = j;
   bad["segmentor_class_of_category"]["vehicle.car"] = "sedan";

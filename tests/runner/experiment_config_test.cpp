@@ -11,6 +11,7 @@
 #include "src/runner/experiment_config.hpp"
 #include "src/runner/run_folder.hpp"
 #include "src/trackers/registry.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace {
 
@@ -22,12 +23,7 @@ nlohmann::json minimal() {
 
 /// The error message of reading `j` ("" when it reads).
 std::string error_of(const nlohmann::json& j) {
-  try {
-    (void)read_experiment_config(j, "e.json");
-  } catch (const sot::InputError& e) {
-    return e.what();
-  }
-  return "";
+  return sot::testing::input_error_of([&] { (void)read_experiment_config(j, "e.json"); });
 }
 
 struct ExperimentConfig : ::testing::Test {

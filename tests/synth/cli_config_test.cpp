@@ -9,6 +9,7 @@
 
 #include "datasets/synth/config.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -36,8 +37,8 @@ TEST(CliConfigDefaults, UnknownComponentAndBadPresetFileExitTwo) {
   auto r = sot::testing::run_command(kBin + " config-defaults tracker");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("unknown component 'tracker' (known: generator)"), std::string::npos) << r.output;
-  const auto dir = std::filesystem::temp_directory_path() / ("sotbench_cli_config_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const sot::testing::ScratchDir scratch("cli-config");
+  const std::filesystem::path dir = scratch.path();
   const std::string preset = (dir / "p.json").string();
   std::ofstream(preset) << "{\"preset\": \"x\",\n \"world\": {\"lane_widht_m\": 3}}";
   r = sot::testing::run_command(kBin + " generate --preset-file " + preset + " --out " + (dir / "out").string());
@@ -49,7 +50,6 @@ TEST(CliConfigDefaults, UnknownComponentAndBadPresetFileExitTwo) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(preset + ": line 2, column 32: number 1e999 is outside the range of a double"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

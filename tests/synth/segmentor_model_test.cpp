@@ -5,6 +5,7 @@
 
 #include "datasets/synth/segmentor.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace sot::synth {
 namespace {
@@ -301,14 +302,7 @@ TEST(SegmentorParams, JsonRoundTripAndErrors) {
   EXPECT_EQ(schema.read(schema.to_json(SegmentorParams{}), "s.json"), SegmentorParams{});
   EXPECT_EQ(schema.read(nlohmann::json::object(), "s.json").score_threshold, 0.05);
   EXPECT_EQ(schema.read(nlohmann::json{{"score_threshold", 0.2}}, "s.json").score_threshold, 0.2);
-  auto error = [&](const nlohmann::json& j) -> std::string {
-    try {
-      schema.read(sot::params::Value(j, "s.json", "segmentor"));
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "(no error)";
-  };
+  auto error = [&](const nlohmann::json& j) { return sot::testing::input_error_of([&] { schema.read(sot::params::Value(j, "s.json", "segmentor")); }); };
   EXPECT_EQ(error({{"miss_bass", 0.1}}), "s.json: segmentor.miss_bass: unknown key 'miss_bass' (did you mean 'miss_base'?)");
   EXPECT_EQ(error({{"miss_base", "high"}}), "s.json: segmentor.miss_base: wrong type: expected a number, got a string");
   EXPECT_EQ(error({{"miss_base", 1.5}}), "s.json: segmentor.miss_base: 1.5 is out of range (must be 0..1)");

@@ -15,6 +15,7 @@
 #include "src/trackers/registry.hpp"
 #include "tests/support/scratch_dir.hpp"
 #include "tests/trackers/external_support.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace {
 
@@ -280,12 +281,7 @@ TEST(External, AClientThatCannotStartIsATrackerError) {
 // ---- parameters ---------------------------------------------------------------------------
 
 std::string param_error(const nlohmann::json& j) {
-  try {
-    trackers::external_params_schema().read(j, "exp.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return sot::testing::input_error_of([&] { trackers::external_params_schema().read(j, "exp.json"); });
 }
 
 TEST(ExternalParams, BadValuesAreInputErrorsNamingTheKey) {
@@ -307,11 +303,11 @@ TEST(ExternalParams, BadValuesAreInputErrorsNamingTheKey) {
   // a log whose folder is missing made every tracklet fail with "cannot start the program"
   EXPECT_NE(param_error({{"command", {"sh"}}, {"stderr_log", "/no/such/folder/client.log"}}).find("stderr_log: its folder \"/no/such/folder\" does not exist"),
             std::string::npos);
-  EXPECT_EQ(param_error({{"command", {"sh"}}, {"stderr_log", "client.log"}}), "");  // the current folder
+  EXPECT_EQ(param_error({{"command", {"sh"}}, {"stderr_log", "client.log"}}), sot::testing::kNoError);  // the current folder
   EXPECT_NE(param_error({{"command", {"sh"}}, {"crop_radius_m", -1}}).find("crop_radius_m"), std::string::npos);
   EXPECT_NE(param_error({{"command", {"sh"}}, {"timeout", 1}}).find("unknown key 'timeout' (did you mean 'timeout_s'?)"),
             std::string::npos);
-  EXPECT_EQ(param_error({{"command", {"sh", "-c", "true"}}, {"environment", {"A_1=x=y"}}}), "");
+  EXPECT_EQ(param_error({{"command", {"sh", "-c", "true"}}, {"environment", {"A_1=x=y"}}}), sot::testing::kNoError);
 }
 
 TEST(ExternalParams, RegisteredWithDefaults) {

@@ -29,6 +29,7 @@
 #include "src/trackers/p2p_style/bev_match.hpp"
 #include "src/trackers/p2p_style/p2p_style.hpp"
 #include "src/trackers/registry.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace {
 
@@ -226,12 +227,8 @@ TEST(P2PStyleParams, ReadWithTheSchemaAndRegistered) {
   const P2PStyleParams d{};
   EXPECT_EQ(schema.to_json(schema.read(schema.to_json(d), "p.json")), schema.to_json(d));
   const auto fails = [&](const char* text, const std::string& part) {
-    try {
-      schema.read(nlohmann::json::parse(text), "p.json");
-      ADD_FAILURE() << text;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    }
+    const std::string error = sot::testing::input_error_of([&] { schema.read(nlohmann::json::parse(text), "p.json"); });
+    EXPECT_NE(error.find(part), std::string::npos) << text << ": " << error;
   };
   fails(R"({"min_scor": 0.1})", "did you mean 'min_score'");
   fails(R"({"yaw_steps": 4})", "must be odd");

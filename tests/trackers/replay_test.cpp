@@ -14,6 +14,7 @@
 #include "src/trackers/registry.hpp"
 #include "src/trackers/replay/replay_tracker.hpp"
 #include "tests/support/scratch_dir.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace {
 
@@ -96,12 +97,7 @@ double replayed_x(const ReplayParams& p) {
 }
 
 std::string input_error(const ReplayParams& p) {
-  try {
-    ReplayTracker tracker(p);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return sot::testing::input_error_of([&] { ReplayTracker tracker(p); });
 }
 
 TEST(Replay, PicksOneRunOfAMultiRunFile) {
