@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "eval/evaluate.hpp"
+#include "eval/floors.hpp"
 #include "eval/tracklet_adapter.hpp"
 
 namespace sot::eval {
@@ -16,29 +17,6 @@ double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size()) - 1.0, std::floor(q * static_cast<double>(v.size()))));
   return v[i];
-}
-
-// The two trivial trackers' predictions for every frame of every tracklet.
-TrackRecordSet trivial_floor_predictions(const GroundTruth& gt) {
-  TrackRecordSet p;
-  p.file = "(trivial floors)";
-  p.runs = {{"static first box", ""}, {"constant velocity from the first two boxes", ""}};
-  for (const GtTracklet& t : gt.tracklets) {
-    const Box& first = t.frames.front().box;
-    const Eigen::Vector3d step = t.frames.size() > 1 ? Eigen::Vector3d(t.frames[1].box.center - first.center) : Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k < t.frames.size(); ++k) {
-      TrackRecord r;
-      r.tracklet = t.token;
-      r.sample = t.frames[k].sample_token;
-      r.run = 0;
-      r.box = first;
-      p.records.push_back(r);
-      r.run = 1;
-      r.box.center = first.center + static_cast<double>(k) * step;
-      p.records.push_back(r);
-    }
-  }
-  return p;
 }
 
 }  // namespace
@@ -55,7 +33,8 @@ DatasetDifficulty measure_difficulty(const nuscenes::TrackletSet& set, int threa
   const GroundTruthIndex index(gt);
   EvalConfig config;
   config.threads = threads;
-  const EvalResult result = evaluate(index, {trivial_floor_predictions(gt)}, config);
+  // The report's floor rows (eval/floors.hpp), so the generation report and report.md agree.
+  const EvalResult result = evaluate(index, {floor_predictions(gt)}, config);
   const ResultTable& main = result.tables.front();
   for (std::size_t c = 0; c < categories.size(); ++c) {
     CategoryDifficulty d;
@@ -65,7 +44,7 @@ DatasetDifficulty measure_difficulty(const nuscenes::TrackletSet& set, int threa
     for (const ResultRow& row : main.rows) {
       const auto s = finalize(row.cells[c]);
       if (!s) continue;
-      (row.run == 0 ? d.static_floor : d.constant_velocity_floor) = *s;
+      (floors()[static_cast<std::size_t>(row.run)].kind == FloorKind::first_box ? d.static_floor : d.constant_velocity_floor) = *s;
     }
     std::vector<double> speeds, turn_rates;
     for (const nuscenes::Tracklet& t : set.tracklets) {

@@ -1,9 +1,8 @@
 #pragma once
-// How hard a set of tracklets is per category: the two trivial floors scored by the OPE
-// engine, and the motion the ground truth shows.
-//   static floor:            every frame predicts the first GT box (never moved);
-//   constant-velocity floor: frame k predicts the first box moved by k times the centre step from
-//                            the first to the second GT box (size and heading of the first box).
+// How hard a set of tracklets is per category: the floor rows of every report (eval/floors.hpp:
+// the first box kept, and the constant-velocity oracle of GT boxes 0 and 1) scored by the OPE
+// engine, and the motion the ground truth shows. static_floor / constant_velocity_floor are those
+// two rows, so a generation report and a run's report.md give the same floors.
 // Motion figures over every step between consecutive frames (dt from the sample timestamps):
 // the share of steps faster than 0.5 m/s (horizontal centre speed), speed quantiles [m/s] and
 // turn-rate quantiles [deg/s] (|heading change| / dt). They are measured on the boxes as written,

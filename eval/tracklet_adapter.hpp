@@ -14,5 +14,7 @@ namespace sot::eval {
 /// `protocol_lines` are the dataset fingerprint lines printed at the top of every report.
 GroundTruth ground_truth_from(const nuscenes::TrackletSet& set, const std::vector<std::string>& categories,
                               std::vector<std::string> protocol_lines);
+/// One tracklet, as ground_truth_from copies it.
+GtTracklet gt_tracklet_of(const nuscenes::Tracklet& t);
 
 }  // namespace sot::eval

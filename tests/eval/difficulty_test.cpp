@@ -1,5 +1,5 @@
-// The difficulty figures of a tracklet set (eval/difficulty.hpp) on hand-built tracklets: the two
-// trivial floors are scored by the engine and the motion quantiles come from the GT steps.
+// The difficulty figures of a tracklet set (eval/difficulty.hpp) on hand-built tracklets: the
+// reports' two floor rows are scored by the engine and the motion quantiles come from the GT steps.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,8 +67,11 @@ TEST(Difficulty, FloorsAndMotionOfHandBuiltTracklets) {
   EXPECT_NEAR(ped.speed_q50, 1.2, 1e-9);
   EXPECT_NEAR(ped.turn_rate_q50, 20.0, 1e-6);  // 10 deg per 0.5 s
   EXPECT_NEAR(ped.moving_share, 1.0, 1e-12);
-  // Turning: the constant-velocity box keeps the first heading, so it falls below 100.
-  EXPECT_LT(ped.constant_velocity_floor.success, 100.0);
+  // Turning at a steady rate: the report's constant-velocity oracle (eval/floors.hpp) turns the
+  // heading at the first step's rate too, so it is exact up to rounding (an overlap of 0.99999...
+  // or an error of 1e-16 m misses only the curves' end thresholds, overlap 1 and error 0).
+  EXPECT_GT(ped.constant_velocity_floor.success, 98.0);
+  EXPECT_GT(ped.constant_velocity_floor.precision, 98.0);
   // The same numbers on more threads; the JSON and the table carry them.
   const auto d2 = sot::eval::measure_difficulty(make_set(), 4);
   EXPECT_EQ(d2.to_json(), d.to_json());

@@ -1,8 +1,8 @@
 #pragma once
 // Scores a tracker on the tracklets of a dataset with the OPE engine's functions (eval/overlap,
 // eval/ope_metrics), through the runner's inner loop (src/runner/track_tracklet.hpp), with or
-// without virtual cues from the dataset's mask files; and the standing-still floor (the first box
-// kept for every frame). Used by the tracker tests and bench_m2track.
+// without virtual cues from the dataset's mask files; and the reports' first-box floor. Used by the
+// tracker tests and bench_m2track.
 #include <functional>
 #include <memory>
 #include <string>
@@ -10,7 +10,9 @@
 
 #include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
+#include "eval/floors.hpp"
 #include "eval/ope_metrics.hpp"
+#include "eval/tracklet_adapter.hpp"
 #include "eval/overlap.hpp"
 #include "src/cues/config.hpp"
 #include "src/cues/generator.hpp"
@@ -56,11 +58,16 @@ inline TrackerRun run_tracker(const nuscenes::Dataset& dataset, const std::vecto
   return run;
 }
 
-/// The standing-still floor: the first box for every frame.
+/// The reports' first-box floor (eval/floors.hpp), scored over the tracklets.
 inline eval::OpeCounts standing_still(const std::vector<nuscenes::Tracklet>& tracklets) {
   eval::OpeCounts c;
-  for (const auto& t : tracklets)
-    for (const auto& f : t.frames) c.add(eval::overlap(t.frames[0].gt_box, f.gt_box), eval::center_error(t.frames[0].gt_box, f.gt_box));
+  for (const auto& t : tracklets) {
+    const eval::GtTracklet gt = eval::gt_tracklet_of(t);
+    for (std::size_t k = 0; k < t.frames.size(); ++k) {
+      const Box b = eval::floor_box(eval::FloorKind::first_box, gt, k);
+      c.add(eval::overlap(b, t.frames[k].gt_box), eval::center_error(b, t.frames[k].gt_box));
+    }
+  }
   return c;
 }
 

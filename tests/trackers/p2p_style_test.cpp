@@ -269,6 +269,7 @@ Scores run_and_score(const nuscenes::Dataset& d, const std::vector<nuscenes::Tra
   Scores s;
   for (std::size_t i = 0; i < tracklets.size(); ++i) {
     const auto& t = tracklets[i];
+    const eval::GtTracklet floor_of = eval::gt_tracklet_of(t);  // the reports' first-box floor (eval/floors.hpp)
     s.boxes.emplace_back();
     for (std::size_t k = 0; k < t.frames.size(); ++k) {
       const Box& box = results[i].frames[k].output.box;
@@ -281,7 +282,8 @@ Scores run_and_score(const nuscenes::Dataset& d, const std::vector<nuscenes::Tra
         continue;
       }
       s.tracker.add(eval::overlap(box, gt), eval::center_error(box, gt));
-      s.standing_still.add(eval::overlap(t.frames[0].gt_box, gt), eval::center_error(t.frames[0].gt_box, gt));
+      const Box still = eval::floor_box(eval::FloorKind::first_box, floor_of, k);
+      s.standing_still.add(eval::overlap(still, gt), eval::center_error(still, gt));
     }
   }
   return s;
