@@ -17,6 +17,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/app/command.hpp"
+#include "src/app/cue_pass.hpp"
 #include "src/cues/keyframes.hpp"
 #include "src/app/options.hpp"
 #include "src/core/atomic_file.hpp"
@@ -95,10 +96,7 @@ void run(const CuesOptions& o) {
   sot::nuscenes::LoadOptions load;
   load.threads = o.threads;
   const auto d = sot::nuscenes::Dataset::open(o.dataroot, o.version, load);
-  sot::nuscenes::SceneSelection selection;
-  selection.split = o.scenes.empty() ? o.split : "custom";
-  selection.scene_names = o.scenes;
-  const auto keyframes = sot::cues::cue_keyframes(d, sot::nuscenes::selected_scene_names(selection, d));
+  const auto keyframes = sot::app::selected_keyframes(d, o.split, o.scenes);
 
   std::vector<KeyframeResult> results(keyframes.size());
   std::atomic<std::size_t> done{0};

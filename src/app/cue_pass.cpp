@@ -10,16 +10,17 @@
 
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
+#include "src/app/dataset_options.hpp"
 #include "src/cues/generator.hpp"
 
 namespace sot::app {
 
 std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const std::string& split,
                                                   const std::vector<std::string>& scenes) {
-  nuscenes::SceneSelection selection;
-  selection.split = scenes.empty() ? split : "custom";
-  selection.scene_names = scenes;
-  return cues::cue_keyframes(dataset, nuscenes::selected_scene_names(selection, dataset));
+  DatasetOptions selection;  // the command line's --split / --scenes
+  selection.split = split;
+  selection.scenes = scenes;
+  return cues::cue_keyframes(dataset, selected_scenes(selection, dataset));
 }
 
 CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<cues::CueKeyframe>& keyframes,

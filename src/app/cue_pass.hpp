@@ -29,7 +29,7 @@ CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<c
                            const std::optional<cues::CueConfig>& config, const cues::MaskSource& source, int threads,
                            const std::string& progress);
 
-/// The keyframes of --split / --scenes.
+/// The keyframes of --split / --scenes (selected_scenes: errors name the option).
 std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const std::string& split,
                                                   const std::vector<std::string>& scenes);
 

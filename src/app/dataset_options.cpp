@@ -16,25 +16,44 @@ void add_dataset_options(CLI::App& sub, DatasetOptions& o) {
   add_threads_option(sub, o.threads, "threads; results do not depend on it");
 }
 
+namespace {
+
+std::string key_of(const DatasetOptions& o, const std::string& name, std::size_t i) {
+  return o.source.empty() ? "--" + name : name + "[" + std::to_string(i) + "]";
+}
+
+void check_split(const DatasetOptions& o) {
+  if (!o.scenes.empty()) return;
+  if (const std::string problem = nuscenes::split_name_problem(o.split); !problem.empty())
+    throw InputError(o.source, o.source.empty() ? "--split" : "split", problem);
+}
+
+}  // namespace
+
+std::vector<std::string> selected_scenes(const DatasetOptions& o, const nuscenes::Dataset& dataset) {
+  check_split(o);
+  for (std::size_t i = 0; i < o.scenes.size(); ++i)
+    if (dataset.scene_by_name(o.scenes[i]) == nuscenes::kNone)
+      throw InputError(o.source, key_of(o, "scenes", i),
+                       "scene " + quote_for_error(o.scenes[i]) + " is not in the dataset " + quote_for_error(dataset.table_path("scene")));
+  nuscenes::SceneSelection selection;
+  selection.split = o.scenes.empty() ? o.split : "custom";
+  selection.scene_names = o.scenes;
+  return nuscenes::selected_scene_names(selection, dataset);
+}
+
 LoadedTracklets load_tracklets(const DatasetOptions& o) {
-  const bool cli = o.source.empty();
-  const auto key = [&](const std::string& name, std::size_t i) { return cli ? "--" + name : name + "[" + std::to_string(i) + "]"; };
   // Names checked before the (long) loading where they do not depend on the data.
-  if (o.scenes.empty())
-    if (const std::string problem = nuscenes::split_name_problem(o.split); !problem.empty())
-      throw InputError(o.source, cli ? "--split" : "split", problem);
+  check_split(o);
   for (std::size_t i = 0; i < o.categories.size(); ++i)
     if (!(o.categories[i] == "all" && o.categories.size() == 1))
       if (const std::string problem = nuscenes::category_name_problem(o.categories[i]); !problem.empty())
-        throw InputError(o.source, key("categories", i), problem);
+        throw InputError(o.source, key_of(o, "categories", i), problem);
   nuscenes::LoadOptions load;
   load.threads = o.threads;
   nuscenes::Dataset dataset = nuscenes::Dataset::open(o.dataroot, o.version, load);
-  for (std::size_t i = 0; i < o.scenes.size(); ++i)
-    if (dataset.scene_by_name(o.scenes[i]) == nuscenes::kNone)
-      throw InputError(o.source, key("scenes", i),
-                       "scene " + quote_for_error(o.scenes[i]) + " is not in the dataset " + quote_for_error(dataset.table_path("scene")));
-  nuscenes::SceneSelection selection;
+  (void)selected_scenes(o, dataset);  // the names checked, where they were given
+  nuscenes::SceneSelection selection;  // as given: the fingerprint records the split's name
   selection.split = o.scenes.empty() ? o.split : "custom";
   selection.scene_names = o.scenes;
   std::vector<std::string> categories = o.categories;

@@ -31,6 +31,11 @@ struct LoadedTracklets {
   std::vector<std::string> categories;  ///< the categories asked for, "all" expanded
 };
 
+/// The scene names the selection stands for (its split's, or --scenes / scenes), checked: an
+/// unknown split, or a scene the dataset does not have, is an InputError naming where it was
+/// given (`source`). The one scene selection of every command.
+std::vector<std::string> selected_scenes(const DatasetOptions& o, const nuscenes::Dataset& dataset);
+
 /// Opens the dataset and builds the protocol's tracklets of the selection. A split, category or
 /// scene name the data does not have is an InputError naming where it was given (`source`).
 LoadedTracklets load_tracklets(const DatasetOptions& o);

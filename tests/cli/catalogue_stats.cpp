@@ -14,7 +14,13 @@ const std::string kQuality = "cue-quality --dataroot {root} --version {version} 
 const AddCases kStatsCases({
     {"StatsNoDataroot", "", {}, "stats --version v1.0-synth-tiny", 2, "--dataroot: required"},
     {"StatsUnknownMaskSource", "tiny", {}, kStats + " --cues default --masks nosuch", 2, "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
-    {"StatsUnknownSplit", "tiny", {}, "stats --dataroot {root} --version {version} --split nosuch", 2, "unknown split"},
+    {"StatsUnknownSplit", "tiny", {}, "stats --dataroot {root} --version {version} --split nosuch", 2, "--split: unknown split \"nosuch\""},
+    // the one scene selection of every command: the option is named, not the dataset's scene.json
+    {"StatsUnknownScene", "tiny", {}, "stats --dataroot {root} --version {version} --scenes scene-0003 --scenes scene-9999", 2,
+     "--scenes: scene \"scene-9999\" is not in the dataset \"{root}/{version}/scene.json\""},
+    {"CuesUnknownScene", "tiny", {}, "cues --dataroot {root} --version {version} --scenes scene-9999", 2, "--scenes: scene \"scene-9999\" is not in"},
+    {"CueQualityUnknownSplit", "tiny", {}, "cue-quality --dataroot {root} --version {version} --split vall --masks oracle", 2,
+     "--split: unknown split \"vall\""},
     {"StatsThreadsTooLarge", "tiny", {}, kStats + " --threads 5000", 2, "--threads: Value 5000 not in range 0 to 1024"},
     {"StatsThreadsText", "tiny", {}, kStats + " --threads many", 2, "--threads"},
     {"StatsCuesConfigMissing", "tiny", {}, kStats + " --cues {dir}/none.json", 2, "{dir}/none.json"},

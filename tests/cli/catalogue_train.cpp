@@ -63,7 +63,7 @@ const AddCases kTrainCases({
     {"TrainUnknownMaskSource", "tiny", config(R"({"cues": {"masks": "magic"}})"), kTrain, 2, "is not one of: files, oracle"},
     {"TrainDatarootMissing", "tiny", config(R"({"data": {"dataroot": "/nonexistent-sotbench"}})"), kTrain, 2, "/nonexistent-sotbench"},
     {"TrainSplitWithoutPairs", "tiny", config(R"({"data": {"split": "mini_train"}})"), kTrain, 2, "no training pairs"},
-    {"TrainUnknownSplit", "tiny", config(R"({"data": {"split": "nosuch"}})"), kTrain, 2, "nosuch"},
+    {"TrainUnknownSplit", "tiny", config(R"({"data": {"split": "nosuch"}})"), kTrain, 2, "t.json: data.split: unknown split \"nosuch\""},
     {"TrainOutIsAFile", "tiny", [](const Workspace& w) {
        config("")(w);
        w.write(w.dir / "run", "x");

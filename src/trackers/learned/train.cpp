@@ -450,6 +450,9 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
 
   info.about = {{"config", config_json}, {"steps", step}, {"pairs", result.pairs}};
   result.weights = (out / "weights.pt").string();
+  // Written again at the end: a training killed between its last checkpoint and this file's
+  // rewrite resumes with no step left to run, and must still end with the whole log.
+  write_file_atomically((out / "loss.csv").string(), log);
   write_file_atomically((out / "config.json").string(), config_json.dump(2) + "\n");
   write_file_atomically((out / "loss.png").string(), loss_curve_png(result.losses, model_name(kind)));
   if (step < total) return result;  // stopped early (tests): no weights file

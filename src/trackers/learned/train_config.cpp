@@ -2,6 +2,9 @@
 // checks do not load the module).
 #include "src/trackers/learned/train.hpp"
 
+#include "datasets/nuscenes/tracklets.hpp"
+#include "src/core/error.hpp"
+
 namespace sot::trackers::learned {
 
 const params::Schema<TrainConfig>& train_config_schema() {
@@ -60,6 +63,11 @@ const params::Schema<TrainConfig>& train_config_schema() {
   return schema;
 }
 
-TrainConfig read_train_config(const nlohmann::json& j, const std::string& file) { return train_config_schema().read(j, file); }
+TrainConfig read_train_config(const nlohmann::json& j, const std::string& file) {
+  TrainConfig c = train_config_schema().read(j, file);
+  // The split's name is checked here, so the error names the config and its key.
+  if (const std::string problem = nuscenes::split_name_problem(c.data.split); !problem.empty()) throw InputError(file, "data.split", problem);
+  return c;
+}
 
 }  // namespace sot::trackers::learned
