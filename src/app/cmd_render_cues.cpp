@@ -46,8 +46,14 @@ std::vector<cv::Scalar> cue_colours(const std::string& mode, const sot::contract
   std::vector<cv::Scalar> out;
   if (mode == "association") {
     const sot::cues::CueFits fits = sot::cues::fit_cues(f, k, set);
-    for (const auto& fit : fits.own)
+    bool any_own_box = false;
+    for (const auto& fit : fits.own) {
       out.push_back(fit.fit == sot::cues::CueFit::inside ? kInside : fit.fit == sot::cues::CueFit::behind ? kBehind : kElsewhere);
+      any_own_box |= fit.fit != sot::cues::CueFit::unknown;
+    }
+    if (!set.cues.empty() && !any_own_box)  // mask files written by a segmentor that names no annotation
+      std::cerr << "render-cues: warning: none of the " << set.cues.size()
+                << " cues comes from a mask naming an annotation of the keyframe: all are drawn as 'cue elsewhere'\n";
   } else {
     for (const auto& c : set.cues) out.push_back(mode == "source" ? kCue : kCameraColours[c.camera % 6]);
   }
@@ -117,12 +123,6 @@ void run(const RenderCuesOptions& o) {
   const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
   std::cout << "keyframe " << k.frame.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";
   const std::vector<cv::Scalar> colours = cue_colours(o.colour, f, k, set);
-  if (o.colour == "association" && !set.cues.empty()) {
-    const sot::cues::CueFits fits = sot::cues::fit_cues(f, k, set);
-    if (std::all_of(fits.own.begin(), fits.own.end(), [](const sot::cues::CueFitResult& r) { return r.fit == sot::cues::CueFit::unknown; }))
-      std::cerr << "render-cues: warning: none of the " << set.cues.size()
-                << " cues comes from a mask naming an annotation of the keyframe: all are drawn as 'cue elsewhere'\n";
-  }
 
   if (!o.out_image.empty()) {
     const auto it = std::find_if(f.cameras.begin(), f.cameras.end(), [&](const auto& c) { return c.channel == o.camera; });

@@ -78,19 +78,20 @@ void run(const RunCommandOptions& o) {
     for (const auto& [key, path] : sot::trackers::registry().at(config.trackers[i].name).named_files(config.trackers[i].params))
       inputs.push_back({"trackers[" + std::to_string(i) + "].params." + key, path});
   sot::app::check_output_path("--out", out, inputs);
-  for (const auto& [option, folder] : {std::pair<const char*, const std::string*>{"--cue-cache", &o.cue_cache}, {"--track-cache", &o.track_cache}})
-    if (!folder->empty()) sot::app::check_output_path(option, *folder, inputs);
+  // A cache outlives runs; the run folder holds one run only (and must be new or empty).
+  for (const auto& [option, folder] : {std::pair<const char*, const std::string*>{"--cue-cache", &o.cue_cache}, {"--track-cache", &o.track_cache}}) {
+    if (folder->empty()) continue;
+    sot::app::check_output_path(option, *folder, inputs);
+    if (sot::app::is_inside(*folder, out))
+      throw sot::InputError("", option, sot::quote_for_error(*folder) + " is inside --out " + sot::quote_for_error(out) +
+                                            ": a cache outlives the run, so keep it beside the run folder");
+  }
   for (std::size_t i = 0; i < config.trackers.size(); ++i)  // files the trackers write (external's stderr_log)
     for (const auto& [key, path] : sot::trackers::registry().at(config.trackers[i].name).named_outputs(config.trackers[i].params))
       if (!path.empty()) sot::app::check_output_file("trackers[" + std::to_string(i) + "].params." + key, path, inputs);
   options.threads = o.threads;
   options.resume = o.resume;
   options.strict = o.strict;
-  // A cache outlives runs; the run folder holds one run only (and must be new or empty).
-  for (const auto& [option, folder] : {std::pair<const char*, const std::string*>{"--cue-cache", &o.cue_cache}, {"--track-cache", &o.track_cache}})
-    if (!folder->empty() && sot::app::is_inside(*folder, out))
-      throw sot::InputError("", option, sot::quote_for_error(*folder) + " is inside --out " + sot::quote_for_error(out) +
-                                            ": a cache outlives the run, so keep it beside the run folder");
   options.cue_cache = o.cue_cache;
   if (!o.cue_cache.empty()) (void)sot::cues::CueCache(o.cue_cache);  // a file there: the error now, not after loading
   if (o.track_cache_given) {

@@ -73,7 +73,7 @@ namespace {
 
 /// Whether the existing file's bytes are an output of `kind`.
 bool holds(const std::string& bytes, const OutputKind& kind) {
-  if (bytes.empty() || kind.format == OutputKind::any) return true;
+  if (bytes.empty()) return true;
   switch (kind.format) {
     case OutputKind::png: return bytes.rfind("\x89PNG\r\n\x1a\n", 0) == 0;
     case OutputKind::jpeg: return bytes.rfind("\xff\xd8\xff", 0) == 0;
@@ -81,7 +81,7 @@ bool holds(const std::string& bytes, const OutputKind& kind) {
       const nlohmann::json j = nlohmann::json::parse(bytes, nullptr, false);
       return j.is_object() && j.contains(kind.json_key);
     }
-    case OutputKind::any: break;
+    case OutputKind::any: break;  // anything (check_output_file does not read the file then)
   }
   return true;
 }
