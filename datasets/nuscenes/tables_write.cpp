@@ -8,6 +8,7 @@
 #include "datasets/nuscenes/tables_io.hpp"
 #include "datasets/nuscenes/tables_parse.hpp"
 #include "src/core/error.hpp"
+#include "src/core/interrupt_cleanup.hpp"
 
 namespace sot::nuscenes {
 namespace {
@@ -164,7 +165,12 @@ void write_table(const std::vector<Record>& records, const std::filesystem::path
 void write_tables(const Tables& t, const std::string& dataroot, const std::string& version) {
   const std::filesystem::path dir = std::filesystem::path(dataroot) / version;
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
+  {
+    // As a write (interrupt_cleanup.hpp): an interrupt's cleanup never races a folder back into
+    // a staging folder it has just removed.
+    const WriteInProgress writing;
+    std::filesystem::create_directories(dir, ec);
+  }
   if (ec) throw InputError(dir.string(), "", "cannot create the table folder: " + ec.message());
   constexpr int kTables = 12;
   std::exception_ptr errors[kTables];

@@ -90,8 +90,14 @@ StagedFolder::StagedFolder(const std::string& target, ReplacePolicy policy) : po
   remove_stale_staging(t);
   staging_ = (t.parent_path() / (staging_prefix(t) + std::to_string(::getpid()))).string();
   cleanup_ = std::make_unique<CleanupOnInterrupt>(staging_);
-  if (::mkdir(staging_.c_str(), 0755) != 0) {
-    throw InputError(target, "", "cannot create the staging folder " + staging_ + ": " + std::strerror(errno));
+  int made = 0, err = 0;
+  {
+    const WriteInProgress writing;  // an interrupt's cleanup runs before or after, never between
+    made = ::mkdir(staging_.c_str(), 0755);
+    err = errno;
+  }
+  if (made != 0) {
+    throw InputError(target, "", "cannot create the staging folder " + staging_ + ": " + std::strerror(err));
   }
 }
 
