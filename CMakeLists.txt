@@ -24,6 +24,7 @@ endif()
 option(SOTBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SOTBENCH_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SOTBENCH_TORCH "Build the learned trackers (p2p-lite, m2track-lite) and `sotbench train` with Debian's libtorch (libtorch-dev)" ON)
+option(SOTBENCH_PYTHON "Build the Python module sotbench (pybind11-dev, python3-dev; src/python)" ON)
 option(SOTBENCH_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang: CXX=clang++; see scripts/fuzz.sh)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -56,6 +57,25 @@ else()
   message(STATUS "SOTBENCH_TORCH=OFF: the learned trackers p2p-lite, m2track-lite and `sotbench train` are left out")
 endif()
 
+# The Python module (src/python): optional but on by default; left out, with the reason, when
+# pybind11 or Python's headers are missing.
+set(SOTBENCH_HAVE_PYTHON OFF)
+if(SOTBENCH_PYTHON)
+  # Debian's interpreter, whose numpy, pytest and torch are the packages scripts/setup.sh installs
+  # (a python3 of pyenv or a venv earlier on PATH has none of them); -DPython3_EXECUTABLE=... picks another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(SOTBENCH_HAVE_PYTHON ON)
+    message(STATUS "pybind11 ${pybind11_VERSION} and Python ${Python3_VERSION} found: building the Python module sotbench (build/python)")
+  else()
+    message(STATUS "pybind11 or Python's headers NOT found: the Python module sotbench is left out (install pybind11-dev python3-dev: bash scripts/setup.sh)")
+  endif()
+endif()
+
 # Modules: parts built as their own shared object and loaded when first used (src/core/modules.hpp).
 # The learned trackers are one, so that libtorch is loaded only by the commands that use it. Their
 # objects link the static libraries below, so those are position-independent code in such a build
@@ -64,6 +84,8 @@ set(SOTBENCH_MODULE_DIR ${CMAKE_BINARY_DIR}/src/app)
 set(SOTBENCH_MODULES "")
 if(SOTBENCH_HAVE_TORCH)
   list(APPEND SOTBENCH_MODULES sotbench_learned)
+endif()
+if(SOTBENCH_HAVE_TORCH OR SOTBENCH_HAVE_PYTHON)  # the module and the Python extension link the static libraries
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
   add_compile_options(-fno-semantic-interposition)
 endif()
@@ -100,6 +122,9 @@ add_subdirectory(src/trackers)
 add_subdirectory(src/runner)
 add_subdirectory(eval)
 add_subdirectory(src/app)
+if(SOTBENCH_HAVE_PYTHON)
+  add_subdirectory(src/python)
+endif()
 add_subdirectory(tests)
 if(SOTBENCH_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -2,8 +2,6 @@
 #include <iostream>
 #include <memory>
 
-#include <nlohmann/json.hpp>
-
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/app/command.hpp"
 #include "src/app/options.hpp"
@@ -17,27 +15,13 @@ struct TrackletsOptions {
   std::string json_out;
 };
 
-nlohmann::json fingerprint_json(const sot::nuscenes::ProtocolFingerprint& fp) {
-  nlohmann::json j;
-  j["dataset_version"] = fp.version;
-  j["split"] = fp.split;
-  j["rule"] = fp.rule;
-  j["categories"] = nlohmann::json::array();
-  for (const auto& name : fp.category_order) {
-    const auto& c = fp.per_category.at(name);
-    j["categories"].push_back({{"category", name}, {"tracklets", c.tracklets}, {"frames", c.frames}});
-  }
-  j["total"] = {{"tracklets", fp.total_tracklets()}, {"frames", fp.total_frames()}};
-  return j;
-}
-
 void run(const TrackletsOptions& o) {
   if (!o.json_out.empty()) sot::app::check_output_file("--json", o.json_out, {{"the dataset", o.data.dataroot}}, {sot::app::OutputKind::json, "rule"});
   const auto loaded = sot::app::load_tracklets(o.data);
   const auto& set = loaded.set;
   std::cout << set.fingerprint.to_text();
   if (!o.json_out.empty()) {
-    sot::write_file_atomically(o.json_out, fingerprint_json(set.fingerprint).dump(2) + "\n");
+    sot::write_file_atomically(o.json_out, sot::app::fingerprint_json(set.fingerprint).dump(2) + "\n");
     std::cout << "wrote " << o.json_out << "\n";
   }
 }

@@ -42,16 +42,19 @@ std::vector<std::string> selected_scenes(const DatasetOptions& o, const nuscenes
   return nuscenes::selected_scene_names(selection, dataset);
 }
 
-LoadedTracklets load_tracklets(const DatasetOptions& o) {
-  // Names checked before the (long) loading where they do not depend on the data.
-  check_split(o);
+namespace {
+
+void check_categories(const DatasetOptions& o) {
   for (std::size_t i = 0; i < o.categories.size(); ++i)
     if (!(o.categories[i] == "all" && o.categories.size() == 1))
       if (const std::string problem = nuscenes::category_name_problem(o.categories[i]); !problem.empty())
         throw InputError(o.source, key_of(o, "categories", i), problem);
-  nuscenes::LoadOptions load;
-  load.threads = o.threads;
-  nuscenes::Dataset dataset = nuscenes::Dataset::open(o.dataroot, o.version, load);
+}
+
+}  // namespace
+
+SelectedTracklets select_tracklets(const DatasetOptions& o, const nuscenes::Dataset& dataset) {
+  check_categories(o);
   (void)selected_scenes(o, dataset);  // the names checked, where they were given
   nuscenes::SceneSelection selection;  // as given: the fingerprint records the split's name
   selection.split = o.scenes.empty() ? o.split : "custom";
@@ -61,7 +64,32 @@ LoadedTracklets load_tracklets(const DatasetOptions& o) {
     categories = nuscenes::taxonomy().tracking_categories;
   }
   nuscenes::TrackletSet set = nuscenes::build_tracklets(dataset, selection, categories);
-  return {std::move(dataset), std::move(set), std::move(categories)};
+  return {std::move(set), std::move(categories)};
+}
+
+nlohmann::json fingerprint_json(const nuscenes::ProtocolFingerprint& fp) {
+  nlohmann::json j;
+  j["dataset_version"] = fp.version;
+  j["split"] = fp.split;
+  j["rule"] = fp.rule;
+  j["categories"] = nlohmann::json::array();
+  for (const auto& name : fp.category_order) {
+    const auto& c = fp.per_category.at(name);
+    j["categories"].push_back({{"category", name}, {"tracklets", c.tracklets}, {"frames", c.frames}});
+  }
+  j["total"] = {{"tracklets", fp.total_tracklets()}, {"frames", fp.total_frames()}};
+  return j;
+}
+
+LoadedTracklets load_tracklets(const DatasetOptions& o) {
+  // Names checked before the (long) loading where they do not depend on the data.
+  check_split(o);
+  check_categories(o);
+  nuscenes::LoadOptions load;
+  load.threads = o.threads;
+  nuscenes::Dataset dataset = nuscenes::Dataset::open(o.dataroot, o.version, load);
+  SelectedTracklets selected = select_tracklets(o, dataset);
+  return {std::move(dataset), std::move(selected.set), std::move(selected.categories)};
 }
 
 }  // namespace sot::app

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "datasets/nuscenes/tracklets.hpp"
 
@@ -36,8 +37,21 @@ struct LoadedTracklets {
 /// given (`source`). The one scene selection of every command.
 std::vector<std::string> selected_scenes(const DatasetOptions& o, const nuscenes::Dataset& dataset);
 
-/// Opens the dataset and builds the protocol's tracklets of the selection. A split, category or
-/// scene name the data does not have is an InputError naming where it was given (`source`).
+/// The protocol's tracklets of the selection in an open dataset (o.dataroot, o.version and
+/// o.threads unused). A split, category or scene name the data does not have is an InputError
+/// naming where it was given (`source`).
+struct SelectedTracklets {
+  nuscenes::TrackletSet set;
+  std::vector<std::string> categories;  ///< the categories asked for, "all" expanded
+};
+SelectedTracklets select_tracklets(const DatasetOptions& o, const nuscenes::Dataset& dataset);
+
+/// The fingerprint as `sotbench tracklets --json` writes it (dataset_version, split, rule, the
+/// tracklets and frames of each category, the total).
+nlohmann::json fingerprint_json(const nuscenes::ProtocolFingerprint& fp);
+
+/// Opens the dataset and builds the protocol's tracklets of the selection (select_tracklets; the
+/// names that do not depend on the data are checked before the loading).
 LoadedTracklets load_tracklets(const DatasetOptions& o);
 
 }  // namespace sot::app

@@ -28,14 +28,29 @@ std::string executable_dir() {
   return ec ? std::string() : exe.parent_path().string();
 }
 
+// The folder of the shared object holding this code, when it is not the executable (the Python
+// extension module, src/python: its interpreter lives elsewhere).
+std::string library_dir() {
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&library_dir), &info) == 0 || info.dli_fname == nullptr) return {};
+  std::error_code ec;
+  const fs::path lib = fs::canonical(info.dli_fname, ec);
+  return ec ? std::string() : lib.parent_path().string();
+}
+
 std::vector<std::string> candidates(std::string_view name) {
   const std::string leaf = "lib" + std::string(name) + ".so";
   std::vector<std::string> out;
-  if (const std::string dir = executable_dir(); !dir.empty()) out.push_back((fs::path(dir) / leaf).string());
-  if (const std::string build = SOTBENCH_MODULE_DIR; !build.empty()) {
-    const std::string p = (fs::path(build) / leaf).string();
-    if (out.empty() || out.front() != p) out.push_back(p);
-  }
+  const auto add = [&](const std::string& dir) {
+    if (dir.empty()) return;
+    const std::string p = (fs::path(dir) / leaf).string();
+    for (const std::string& c : out)
+      if (c == p) return;
+    out.push_back(p);
+  };
+  add(executable_dir());
+  add(library_dir());
+  add(SOTBENCH_MODULE_DIR);
   return out;
 }
 

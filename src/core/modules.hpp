@@ -5,8 +5,9 @@
 // only `run` with a learned tracker and `train` use them.
 //
 // A module's file is lib<name>.so, looked up beside the running executable first (a program copied
-// together with its modules), then in the build tree that built this program (the test programs,
-// which live in other folders of it). Modules are never unloaded.
+// together with its modules), then beside the shared object holding this code (the Python module
+// of src/python, installed with its modules), then in the build tree that built this program (the
+// test programs, which live in other folders of it). Modules are never unloaded.
 #include <string>
 #include <string_view>
 #include <vector>

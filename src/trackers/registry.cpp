@@ -1,5 +1,6 @@
 #include "src/trackers/registry.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "src/core/error.hpp"
@@ -10,6 +11,13 @@ namespace sot::trackers {
 TrackerSpec& Registry::add(TrackerSpec spec) {
   if (find(spec.name)) throw std::logic_error("tracker '" + spec.name + "' registered twice");
   return specs_.emplace_back(std::move(spec));
+}
+
+bool Registry::remove(const std::string& name) {
+  const auto it = std::find_if(specs_.begin(), specs_.end(), [&](const TrackerSpec& s) { return s.name == name; });
+  if (it == specs_.end()) return false;
+  specs_.erase(it);
+  return true;
 }
 
 namespace {

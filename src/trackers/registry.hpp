@@ -71,6 +71,9 @@ class Registry {
     return add(std::move(s));
   }
   TrackerSpec& add(TrackerSpec spec);
+  /// Removes the tracker `name` (false when unknown). For trackers registered for one run only
+  /// (the Python module's in-process trackers, src/python); never while a run uses the registry.
+  bool remove(const std::string& name);
 
   /// nullptr when unknown.
   const TrackerSpec* find(const std::string& name) const;

@@ -1,0 +1,33 @@
+#pragma once
+// `sotbench run` as a function: an experiment config run into its output folder (every tracker x
+// cue variant over the selection's tracklets, src/runner), then scored by the OPE engine with the
+// reports written beside the predictions. The command line (cmd_run.cpp) and the Python module
+// (src/python) both call it, so a run from Python is the command's run.
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace sot::app {
+
+struct RunRequest {
+  std::string config;                        ///< the config file (named in errors; "" with config_json only)
+  std::optional<nlohmann::json> config_json; ///< the config document itself (else read from `config`)
+  std::string dataroot, version, out;        ///< overrides of the config's dataset and output ("" = the config's)
+  std::string shard = "0/1", reference, cue_cache, track_cache, masks;
+  int threads = 0;
+  bool resume = false, strict = false, track_cache_given = false, masks_given = false;
+  bool progress = true;                      ///< the progress line on stderr
+};
+
+struct RunResult {
+  std::string out;          ///< the run folder
+  bool evaluated = false;   ///< false for one shard of several (no reports yet)
+  std::size_t tracklets = 0, failures = 0;
+};
+
+/// Runs the experiment as `sotbench run` does, printing what the command prints. Throws InputError
+/// for everything the command refuses (before any tracking where it can).
+RunResult run_command(const RunRequest& request);
+
+}  // namespace sot::app

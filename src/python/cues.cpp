@@ -1,0 +1,132 @@
+// sotbench.cues(frame, ...) and sotbench.Cues: the MVCP virtual cues of one keyframe, the same
+// generator, configuration reader and mask sources as `sotbench cues`.
+#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/core/error.hpp"
+#include "src/cues/config.hpp"
+#include "src/cues/generator.hpp"
+#include "src/cues/keyframes.hpp"
+#include "src/cues/mask_source.hpp"
+#include "src/cues/mvp_export.hpp"
+#include "src/python/bindings.hpp"
+
+namespace sot::python {
+namespace {
+
+struct CuesHolder {
+  cues::CueSet set;
+  FrameRef frame;  ///< the frame they were made for (raw points)
+};
+using CuesRef = std::shared_ptr<CuesHolder>;
+
+// The annotated boxes of the frame's sample (oracle masks), as `sotbench cues --masks oracle` has them.
+std::vector<cues::OracleBox> sample_boxes(const FrameHolder& h) {
+  if (!h.dataset) throw py::value_error("cues: masks='oracle' needs a Frame read from a Dataset");
+  const nuscenes::Dataset& d = h.dataset->get();
+  const auto& t = d.tables();
+  for (const auto& s : t.sample) {
+    if (s.token != h.frame().sample_token) continue;
+    const std::string& scene = t.scene[static_cast<std::size_t>(s.scene_index)].name;
+    for (const cues::CueKeyframe& k : cues::cue_keyframes(d, {scene}))
+      if (k.frame.sample_token == s.token) return cues::oracle_boxes(k);
+  }
+  throw InputError(d.table_path("sample"), h.frame().sample_token.str(), "the frame's sample is not in the dataset");
+}
+
+template <class F>
+py::array_t<std::int32_t> ints(const cues::CueSet& s, F f) {
+  py::array_t<std::int32_t> a(static_cast<py::ssize_t>(s.cues.size()));
+  auto v = a.mutable_unchecked<1>();
+  for (std::size_t i = 0; i < s.cues.size(); ++i) v(static_cast<py::ssize_t>(i)) = f(s.cues[i]);
+  return a;
+}
+
+}  // namespace
+
+void bind_cues(py::module_& m) {
+  py::class_<CuesHolder, CuesRef>(m, "Cues", "The virtual cues of one keyframe (sotbench.cues), in the generator's order: camera by "
+                                             "camera, mask by mask, in draw order.")
+      .def("__len__", [](const CuesHolder& c) { return c.set.cues.size(); })
+      .def_property_readonly("points", [](const CuesHolder& c) { return xyz_array(c.set.global_xyz()); }, "float64 (M, 3), global frame [m]")
+      .def_property_readonly("lidar_points", [](const CuesHolder& c) { return xyz_array(c.set.lidar_xyz()); }, "float64 (M, 3), LiDAR frame [m]")
+      .def_property_readonly("camera", [](const CuesHolder& c) { return ints(c.set, [](const cues::Cue& q) { return q.camera; }); },
+                             "int32 (M,): index into Frame.cameras")
+      .def_property_readonly("mask", [](const CuesHolder& c) { return ints(c.set, [](const cues::Cue& q) { return q.mask; }); },
+                             "int32 (M,): instance index in the camera's mask file")
+      .def_property_readonly("source_point", [](const CuesHolder& c) { return ints(c.set, [](const cues::Cue& q) { return q.source_point; }); },
+                             "int32 (M,): scan column whose depth the cue took")
+      .def_property_readonly("pixels", [](const CuesHolder& c) {
+             py::array_t<std::int32_t> a({static_cast<py::ssize_t>(c.set.cues.size()), py::ssize_t{2}});
+             auto v = a.mutable_unchecked<2>();
+             for (std::size_t i = 0; i < c.set.cues.size(); ++i) {
+               v(static_cast<py::ssize_t>(i), 0) = c.set.cues[i].px;
+               v(static_cast<py::ssize_t>(i), 1) = c.set.cues[i].py;
+             }
+             return a;
+           }, "int32 (M, 2): the drawn pixel (x, y) at the masks' resolution")
+      .def_property_readonly("depth", [](const CuesHolder& c) {
+             py::array_t<float> a(static_cast<py::ssize_t>(c.set.cues.size()));
+             auto v = a.mutable_unchecked<1>();
+             for (std::size_t i = 0; i < c.set.cues.size(); ++i) v(static_cast<py::ssize_t>(i)) = c.set.cues[i].depth;
+             return a;
+           }, "float32 (M,): camera depth [m]")
+      .def_property_readonly("masks", [](const CuesHolder& c) {
+             py::list out;
+             for (const cues::MaskSummary& s : c.set.masks) {
+               py::dict d;
+               d["camera"] = s.camera, d["mask"] = s.mask, d["label"] = s.label, d["score"] = s.score;
+               d["lidar_points"] = s.lidar_points, d["range_m"] = s.range_m, d["cues"] = s.cues, d["annotation"] = s.annotation;
+               out.append(d);
+             }
+             return out;
+           }, "one dict per mask that passed the filters: camera, mask, label, score, lidar_points, range_m, cues, annotation")
+      .def_property_readonly("masks_with_lidar", [](const CuesHolder& c) { return c.set.masks_with_lidar(); })
+      .def_property_readonly("frame", [](const CuesHolder& c) {
+             auto h = std::make_shared<FrameHolder>();
+             h->owned = c.frame->frame();
+             h->dataset = c.frame->dataset;
+             cues::append_cues(h->owned, c.set);
+             return h;
+           }, "a new Frame: the raw points followed by these cues (source 1), what a tracker sees with cues on")
+      .def("mvp_npy", [](const CuesHolder& c) {
+             const std::string bytes = cues::mvp_npy_bytes(c.frame->frame(), c.set, nuscenes::taxonomy().segmentor_classes);
+             return py::bytes(bytes);
+           }, "the bytes of the MVCTrack release's .pcd.bin.pkl.npy file, as `sotbench cues --export mvp` writes them")
+      .def("__repr__", [](const CuesHolder& c) {
+        return "Cues(" + std::to_string(c.set.cues.size()) + " cues from " + std::to_string(c.set.masks.size()) + " masks)";
+      });
+
+  m.def(
+      "cues",
+      [](const FrameRef& frame, const std::string& masks, std::optional<int> lambda, std::optional<int> strategy,
+         std::optional<std::string> association, std::optional<std::string> resolution, std::optional<std::uint64_t> seed,
+         const py::object& config) {
+        if (!frame) throw py::type_error("cues: frame must be a sotbench.Frame, not None");
+        if (frame->frame().num_cues() > 0) throw py::value_error("cues: the frame already holds cues (give a frame with raw points only)");
+        // The configuration as `sotbench cues` builds it: the file (here a dict), then the overrides.
+        cues::CueConfig cfg;
+        if (!config.is_none()) cfg = cues::read_cue_config(to_json(config, "cues: config"), "config");
+        nlohmann::json overrides = cues::to_json(cfg);
+        if (lambda) overrides["lambda"] = *lambda;
+        if (strategy) overrides["strategy"] = *strategy;
+        if (association) overrides["association"] = *association;
+        if (seed) overrides["seed"] = *seed;
+        cfg = cues::read_cue_config(overrides, "cues()");
+        cues::MaskSource source = cues::MaskSource::parse(masks, "masks");
+        if (resolution && !resolution->empty()) cues::parse_resolution(*resolution, source.width, source.height, "resolution");
+        const std::vector<cues::OracleBox> boxes = source.kind == cues::MaskSource::Kind::oracle ? sample_boxes(*frame) : std::vector<cues::OracleBox>{};
+        auto out = std::make_shared<CuesHolder>();
+        out->frame = frame;
+        py::gil_scoped_release release;
+        out->set = cues::generate_cues(frame->frame(), cues::load_masks(frame->frame(), source, boxes), cfg);
+        return out;
+      },
+      py::arg("frame"), py::kw_only(), py::arg("masks") = "files", py::arg("lambda_") = py::none(), py::arg("strategy") = py::none(),
+      py::arg("association") = py::none(), py::arg("resolution") = py::none(), py::arg("seed") = py::none(),
+      py::arg("config") = py::none(),
+      "MVCP virtual cues of a frame, identical to `sotbench cues` with the same options. masks: 'files' (the dataset's mask "
+      "files), 'oracle' (from the annotated boxes), 'coco:FILE' or 'png:DIR'; lambda_ (cues per mask), strategy (1, 2, 3), "
+      "association ('nearest', 'median', 'front', 'robust'), resolution ('800x450'), seed: override config (a dict of the "
+      "cue configuration's keys, `sotbench cues --print-config`). InputError for a missing or malformed mask file.");
+}
+
+}  // namespace sot::python
