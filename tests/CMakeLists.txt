@@ -171,3 +171,24 @@ if(SOTBENCH_PYTEST_PYTHON)
 else()
   message(STATUS "scripts.claims not registered: no python3 with pytest (apt-get install python3-pytest)")
 endif()
+
+# The Python module (src/python): pytest over tests/python, one ctest per file, each comparing the
+# module with the matching command on the tiny fixture. Registered when the module is built and
+# its interpreter has pytest and numpy (Debian python3-pytest, python3-numpy: scripts/setup.sh).
+if(SOTBENCH_HAVE_PYTHON)
+  execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import pytest, numpy" RESULT_VARIABLE has_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(has_pytest EQUAL 0)
+    file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python-tmp)  # pytest's --basetemp needs its parent
+    foreach(file ${python_tests})
+      get_filename_component(name ${file} NAME_WE)
+      add_test(NAME python.${name}
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-tmp/${name} ${file})
+      # No bytecode: __pycache__ would land in the source tree.
+      set_tests_properties(python.${name} PROPERTIES LABELS python FIXTURES_REQUIRED tiny_dataset
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python;SOTBENCH_BINARY=$<TARGET_FILE:sotbench>;SOTBENCH_TINY_ROOT=${SOTBENCH_TINY_ROOT};PYTHONDONTWRITEBYTECODE=1")
+    endforeach()
+  else()
+    message(STATUS "the Python module's tests are not registered: ${Python3_EXECUTABLE} lacks pytest or numpy (bash scripts/setup.sh)")
+  endif()
+endif()

@@ -103,6 +103,7 @@ RunResult run_command(const RunRequest& o) {
                           "the selection (split " + quote_for_error(config.scenes.empty() ? config.split : "custom") +
                               ", categories " + (config.categories.empty() ? std::string("all") : quote_for_error(config.categories.front()) +
                               (config.categories.size() > 1 ? " ..." : "")) + ") has no tracklet in " + config.dataroot);
+  runner::check_trackers_build(config);  // before the run folder: a tracker that cannot be built leaves nothing behind
   const auto fingerprint = fingerprint_lines_of(loaded.set);
   runner::prepare_run_folder(out, runner::run_header(runner::to_json(config), fingerprint,
                                                                 loaded.set.tracklets.size(), options.shard,
@@ -122,10 +123,10 @@ RunResult run_command(const RunRequest& o) {
   if (options.shard.count > 1) {
     std::cout << "shard " << options.shard.text() << ": wrote " << outcome.files.predictions << " and " << outcome.files.failures_file
               << "; combine the shards with: sotbench merge DIR... --out DIR\n";
-    return {out, false, outcome.tracklets.size(), outcome.files.failures.size()};
+    return {out, false, outcome.tracklets.size(), outcome.files.failures.size(), outcome.frames, outcome.seconds};
   }
   evaluate_run_folder(out, config, loaded, outcome.files, o.reference == "paper", o.threads);
-  return {out, true, outcome.tracklets.size(), outcome.files.failures.size()};
+  return {out, true, outcome.tracklets.size(), outcome.files.failures.size(), outcome.frames, outcome.seconds};
 }
 
 }  // namespace sot::app

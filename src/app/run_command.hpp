@@ -24,6 +24,8 @@ struct RunResult {
   std::string out;          ///< the run folder
   bool evaluated = false;   ///< false for one shard of several (no reports yet)
   std::size_t tracklets = 0, failures = 0;
+  long frames = 0;          ///< tracklet frames of the run (its shard)
+  double seconds = 0;       ///< wall time of the tracking loop
 };
 
 /// Runs the experiment as `sotbench run` does, printing what the command prints. Throws InputError

@@ -339,6 +339,8 @@ py::object run(const py::object& config, const py::object& trackers, const py::o
   d["evaluated"] = result.evaluated;
   d["tracklets"] = result.tracklets;
   d["failures"] = result.failures;
+  d["frames"] = result.frames;
+  d["seconds"] = result.seconds;
   py::object results = py::none();
   if (result.evaluated) {
     std::ifstream in(std::filesystem::path(result.out) / "report" / "results.json");
@@ -391,7 +393,7 @@ void bind_eval_run(py::module_& m) {
         "class's keyword arguments); a fresh instance per tracklet and cue variant gets init(frame, first_box) then "
         "track(frame, reference_box) -> Box or dict(center=..., yaw=... | rotation=..., fallback=..., points_used=...). They "
         "run in process one at a time under the GIL, the C++ trackers in parallel. Returns a dict: out, predictions, report, "
-        "evaluated, tracklets, failures, results (results.json as a dict).");
+        "evaluated, tracklets, failures, frames, seconds (of the tracking loop), results (results.json as a dict).");
 }
 
 }  // namespace sot::python

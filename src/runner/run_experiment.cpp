@@ -238,6 +238,17 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
   return finish();
 }
 
+void check_trackers_build(const ExperimentConfig& config) {
+  for (std::size_t i = 0; i < config.trackers.size(); ++i) {
+    const TrackerRun& run = config.trackers[i];
+    try {
+      (void)trackers::registry().at(run.name).make(run.params, "config");
+    } catch (const trackers::TrackerError& e) {
+      throw InputError("", "trackers[" + std::to_string(i) + "]", std::string("cannot be built: ") + e.what());
+    }
+  }
+}
+
 RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, const ExperimentConfig& config,
                           const std::string& out_dir, const RunOptions& options) {
   RunOutcome outcome;
@@ -283,15 +294,7 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
   // Every tracker is built once before any tracking: a problem of every tracklet (parameters
   // that build no tracker, weights that do not load) is one error here, whatever on_error says,
   // never a failure per tracklet that `skip` would turn into a damaged report.
-  if (!todo.empty())
-    for (std::size_t i = 0; i < config.trackers.size(); ++i) {
-      const TrackerRun& run = config.trackers[i];
-      try {
-        (void)trackers::registry().at(run.name).make(run.params, "config");
-      } catch (const trackers::TrackerError& e) {
-        throw InputError("", "trackers[" + std::to_string(i) + "]", std::string("cannot be built: ") + e.what());
-      }
-    }
+  if (!todo.empty()) check_trackers_build(config);
   const auto boxes = oracle_boxes_by_sample(dataset, config);
   KeyframeCache cache(options.cache_bytes);
   std::optional<cues::CueCache> cue_cache;

@@ -58,6 +58,11 @@ struct RunOutcome {
   std::optional<TrackCacheStats> track_cache;    ///< with RunOptions::track_cache: its counts in this run
 };
 
+/// Builds each tracker of the config once and drops it: InputError "trackers[i]: cannot be built:
+/// ..." for one that cannot be (parameters that build no tracker, weights that do not load). The
+/// app calls it before it makes the run folder, so such a config leaves nothing behind.
+void check_trackers_build(const ExperimentConfig& config);
+
 /// Runs the experiment into `out_dir` (prepared with run_header(to_json(config), ...)). Throws
 /// InputError for a folder that cannot be used, for a tracker that cannot be built (each is built
 /// once before any tracking, whatever on_error says), and, when strict, for the first failure (a

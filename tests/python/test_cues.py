@@ -1,0 +1,109 @@
+"""sotbench.cues against `sotbench cues --export mvp` (the same bytes per keyframe)."""
+import os
+
+import numpy as np
+import pytest
+
+import sotbench
+from conftest import TINY_VERSION, run_cli, write_json
+
+
+def exported(binary, root, *options):
+    """{sample token: .npy bytes} of `sotbench cues --export mvp` over every keyframe."""
+    run_cli(binary, "cues", "--dataroot", root, "--version", TINY_VERSION, "--split", "all", "--export", "mvp", *options)
+    folder = os.path.join(root, "samples", "LIDAR_TOP_VIRTUAL")
+    files = {name: open(os.path.join(folder, name), "rb").read() for name in os.listdir(folder)}
+    assert files, "the command exported nothing"
+    return files
+
+
+def frames_of(ds):
+    seen = {}
+    for t in ds.tracklets(split="all"):
+        for token in t.sample_tokens:
+            seen.setdefault(token, None)
+    return [ds.frame(token) for token in list(seen)[:12]]
+
+
+@pytest.mark.parametrize("options, kwargs", [
+    ((), {}),
+    (("--lambda", "30", "--strategy", "1", "--association", "robust", "--resolution", "800x450"),
+     {"lambda_": 30, "strategy": 1, "association": "robust", "resolution": "800x450"}),
+    (("--masks", "oracle", "--strategy", "2"), {"masks": "oracle", "strategy": 2}),
+])
+def test_cues_are_the_command_s_export(binary, tiny_copy, options, kwargs):
+    files = exported(binary, tiny_copy, *options)
+    with sotbench.Dataset(tiny_copy, TINY_VERSION) as ds:
+        frames = frames_of(ds)
+        assert frames
+        for f in frames:
+            c = sotbench.cues(f, **kwargs)
+            name = os.path.basename(f.lidar_path) + ".pkl.npy"
+            assert c.mvp_npy() == files[name], name
+            virtual = np.load(os.path.join(tiny_copy, "samples", "LIDAR_TOP_VIRTUAL", name), allow_pickle=True).item()["virtual_points"]
+            assert np.array_equal(virtual[:, :3], c.lidar_points.astype(np.float32))
+
+
+def test_config_and_seed(binary, tiny_copy, tmp_path):
+    config = {"lambda": 50, "seed": 7, "association": "median", "k": 3}
+    files = exported(binary, tiny_copy, "--config", write_json(tmp_path / "cue.json", config))
+    with sotbench.Dataset(tiny_copy, TINY_VERSION) as ds:
+        f = frames_of(ds)[0]
+        c = sotbench.cues(f, config=config)
+        assert c.mvp_npy() == files[os.path.basename(f.lidar_path) + ".pkl.npy"]
+        same = sotbench.cues(f, config={"lambda": 50, "association": "median", "k": 3}, seed=7)
+        assert np.array_equal(same.points, c.points)
+        other = sotbench.cues(f, config=config, seed=8)
+        assert len(c) > 0 and not np.array_equal(other.points, c.points)
+
+
+def test_cue_frame_and_provenance(tiny):
+    f = frames_of(tiny)[0]
+    c = sotbench.cues(f, lambda_=40)
+    g = c.frame
+    assert g.num_cues == len(c) > 0 and len(g) == len(f) + len(c)
+    assert np.array_equal(g.source, np.r_[np.zeros(len(f), np.uint8), np.ones(len(c), np.uint8)])
+    assert np.array_equal(g.points[len(f):], c.points.astype(np.float32))
+    assert np.array_equal(g.points[:len(f)], f.points)
+    assert c.camera.max() < len(f.cameras) and (c.depth > 0).all() and c.pixels.shape == (len(c), 2)
+    per_mask = {}
+    for cam, mask in zip(c.camera, c.mask):
+        per_mask[(cam, mask)] = per_mask.get((cam, mask), 0) + 1
+    assert sum(m["cues"] for m in c.masks) == len(c)
+    for m in c.masks:
+        assert per_mask.get((m["camera"], m["mask"]), 0) == m["cues"]
+    with pytest.raises(ValueError, match="already holds cues"):
+        sotbench.cues(g)
+
+
+def test_bad_cue_arguments(tiny, tmp_path):
+    f = frames_of(tiny)[0]
+    for kwargs, text in (({"masks": "bogus"}, "masks"), ({"strategy": 7}, "strategy"), ({"lambda_": -1}, "lambda"),
+                         ({"association": "closest"}, "association"), ({"resolution": "0x0"}, "resolution"),
+                         ({"resolution": "wide"}, "resolution"), ({"config": {"lamda": 3}}, "lamda"),
+                         ({"masks": "coco:" + str(tmp_path / "missing.json")}, "missing.json"),
+                         ({"masks": "png:" + str(tmp_path / "nothing")}, "nothing")):
+        with pytest.raises(sotbench.InputError, match=text):
+            sotbench.cues(f, **kwargs)
+    with pytest.raises(TypeError):
+        sotbench.cues(None)
+    with pytest.raises(TypeError):
+        sotbench.cues(f, strategy="3")
+    with pytest.raises(TypeError):
+        sotbench.cues(f, config={"lambda": float("nan")})
+    with pytest.raises(TypeError):
+        sotbench.cues("frame")
+
+
+def test_a_mask_of_the_wrong_size_names_the_file(tiny_copy):
+    with sotbench.Dataset(tiny_copy, TINY_VERSION) as ds:
+        f = frames_of(ds)[0]
+        path = f.cameras[0].mask_path
+        with open(path) as fh:
+            text = fh.read()
+        w, h = f.cameras[0].width, f.cameras[0].height
+        assert ('"width": %d' % w) in text or ('"width":%d' % w) in text
+        with open(path, "w") as fh:
+            fh.write(text.replace('"width": %d' % w, '"width": %d' % (w + 1)).replace('"width":%d' % w, '"width":%d' % (w + 1)))
+        with pytest.raises(sotbench.InputError, match=os.path.basename(path)):
+            sotbench.cues(f)
