@@ -19,6 +19,7 @@ PACKAGES=(
   libtorch-dev           # learned trackers p2p-lite / m2track-lite and `sotbench train` (CPU, optional: -DSOTBENCH_TORCH=OFF)
   libopenblas0-pthread   # libtorch's BLAS: without it libblas.so.3 is the reference BLAS, 6x slower; the threaded build, asked for one thread per call, as it takes concurrent callers (src/trackers/learned/nets.cpp)
   pybind11-dev python3-dev   # the Python module `sotbench` (src/python; optional: -DSOTBENCH_PYTHON=OFF)
+  python3-venv python3-pip python3-setuptools python3-wheel   # test: `pip install ./src/python` into a venv, offline
   python3-numpy          # the Python module's arrays; test: `sotbench cues --export mvp` files load with np.load
   python3-torch          # test: scripts/external_client_torch.py (18 packages, 139 MB beyond libtorch1.13; skipped without it)
   python3-pytest         # test: scripts/claims.py over hand-made reports (tests/scripts, ctest scripts.claims)

@@ -186,7 +186,7 @@ if(SOTBENCH_HAVE_PYTHON)
                COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-tmp/${name} ${file})
       # No bytecode: __pycache__ would land in the source tree.
       set_tests_properties(python.${name} PROPERTIES LABELS python FIXTURES_REQUIRED tiny_dataset
-        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python;SOTBENCH_BINARY=$<TARGET_FILE:sotbench>;SOTBENCH_TINY_ROOT=${SOTBENCH_TINY_ROOT};PYTHONDONTWRITEBYTECODE=1")
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/python;SOTBENCH_BINARY=$<TARGET_FILE:sotbench>;SOTBENCH_TINY_ROOT=${SOTBENCH_TINY_ROOT};SOTBENCH_SOURCE_ROOT=${SOTBENCH_ROOT};SOTBENCH_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
     endforeach()
   else()
     message(STATUS "the Python module's tests are not registered: ${Python3_EXECUTABLE} lacks pytest or numpy (bash scripts/setup.sh)")
