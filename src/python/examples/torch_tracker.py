@@ -3,12 +3,12 @@
 
     PYTHONPATH=build/python python3 src/python/examples/torch_tracker.py        # mini preset
 
-The tracker is the smallest thing that tracks: in the reference box's frame it takes the points
-around the box (above its lowest 30 %, so the ground stays out), moves the box to their centroid
-minus the offset the first frame's centroid had from the first box, and stands still when that
-move is shorter than STILL_M (most objects are parked). Everything per frame is torch tensors, as
-in a learned tracker's data path; replace `estimate` with a model's forward pass and the rest
-stays. It sees cue points like LiDAR points when the variant has cues on.
+The tracker is plumbing, not a method (it scores below keeping the first box: src/python/README.md,
+"Speed"): it takes the points around the reference box (in the box's frame, above its lowest 30 %,
+so the ground stays out), moves the box by the shift of their centroid since the last frame, and
+stands still when that shift is shorter than STILL_M (most objects are parked). Everything per
+frame is torch tensors, as in a learned tracker's data path; replace `estimate` with a model's
+forward pass and the rest stays. It sees cue points like LiDAR points when the variant has cues on.
 
 The run: Table I's categories on the mini preset's val split, cues off and on, with p2p-lite (its
 cues-off and cues-on weights, results/weights/) in the same config; the C++ trackers run in
@@ -23,7 +23,7 @@ import torch
 import sotbench
 
 MIN_POINTS = 5
-STILL_M = 0.25
+STILL_M = 0.5
 
 
 def to_box_frame(points, center, yaw):
@@ -34,40 +34,42 @@ def to_box_frame(points, center, yaw):
 
 
 class TorchCentroid:
-    """Centroid of the points around the reference box, with a stand-still gate."""
+    """The shift of the centroid of the points around the box, with a stand-still gate."""
 
-    def __init__(self, margin_m=0.6):
+    def __init__(self, margin_m=0.6, still_m=STILL_M):
         self.margin = margin_m
-        self.offset = torch.zeros(2)
+        self.still = still_m
+        self.previous = None  # centroid (x, y, global) of the region around the last box, last frame
 
-    def region(self, local, wlh):
+    def centroid(self, points, center, yaw, wlh):
+        """Mean (x, y) of the points in the box grown by the margin, above its lowest fifth, or None."""
+        local = to_box_frame(points, center, yaw)
         w, l, h = (float(v) for v in wlh)
         keep = ((local[:, 0].abs() <= l / 2 + self.margin) & (local[:, 1].abs() <= w / 2 + self.margin)
-                & (local[:, 2] >= -0.2 * h) & (local[:, 2] <= h / 2))
-        return local[keep]
+                & (local[:, 2] >= -0.3 * h) & (local[:, 2] <= h / 2))
+        if int(keep.sum()) < MIN_POINTS:
+            return None
+        return points[keep, :2].double().mean(dim=0)
 
     def init(self, frame, first_box):
-        local = to_box_frame(torch.from_numpy(frame.points), first_box.center, first_box.yaw)
-        inside = self.region(local, first_box.wlh)
-        if len(inside) >= MIN_POINTS:
-            self.offset = inside[:, :2].mean(dim=0)
+        self.previous = self.centroid(torch.from_numpy(frame.points), first_box.center, first_box.yaw, first_box.wlh)
 
-    def estimate(self, local):
-        """The box's move in its own frame (x, y) [m]."""
-        return local[:, :2].mean(dim=0) - self.offset
+    def estimate(self, points, reference):
+        """The box's move (x, y, global) [m] from the last frame to this one, or None."""
+        now = self.centroid(points, reference.center, reference.yaw, reference.wlh)
+        if now is None or self.previous is None:
+            return None, now
+        return now - self.previous, now
 
     def track(self, frame, reference):
-        local = to_box_frame(torch.from_numpy(frame.points), reference.center, reference.yaw)
-        near = self.region(local, reference.wlh)
-        if len(near) < MIN_POINTS:
-            return {"center": reference.center.tolist(), "yaw": reference.yaw, "fallback": True}
-        move = self.estimate(near)
-        if float(move.norm()) < STILL_M:
-            return {"center": reference.center.tolist(), "yaw": reference.yaw, "points_used": len(near)}
-        c, s = math.cos(reference.yaw), math.sin(reference.yaw)
-        dx, dy = float(move[0]), float(move[1])
-        center = reference.center + [c * dx - s * dy, s * dx + c * dy, 0.0]
-        return {"center": center.tolist(), "yaw": reference.yaw, "points_used": len(near)}
+        points = torch.from_numpy(frame.points)
+        move, now = self.estimate(points, reference)
+        center = reference.center.copy()
+        if move is not None and float(move.norm()) >= self.still:
+            center[:2] += move.numpy()
+            now = self.centroid(points, center, reference.yaw, reference.wlh)
+        self.previous = now
+        return {"center": center.tolist(), "yaw": reference.yaw, "fallback": move is None}
 
 
 def main(argv):
