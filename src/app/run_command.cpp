@@ -94,7 +94,13 @@ RunResult run_command(const RunRequest& o) {
     options.track_cache = o.track_cache;
     (void)runner::TrackCache(o.track_cache);  // empty, a file, unwritable: the error now
   }
-  if (o.progress) options.progress = make_progress_printer();
+  if (o.progress || o.after_tracklet) {
+    runner::RunOptions::ProgressFn print = o.progress ? make_progress_printer() : runner::RunOptions::ProgressFn();
+    options.progress = [print, after = o.after_tracklet](const runner::Progress& p) {
+      if (print) print(p);
+      if (after) after();
+    };
+  }
 
   const LoadedTracklets loaded = load_tracklets(dataset_options_of(config, o.threads, o.config));
   check_resolutions(config, loaded.dataset, o.config);

@@ -3,6 +3,7 @@
 // cue variant over the selection's tracklets, src/runner), then scored by the OPE engine with the
 // reports written beside the predictions. The command line (cmd_run.cpp) and the Python module
 // (src/python) both call it, so a run from Python is the command's run.
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -18,6 +19,10 @@ struct RunRequest {
   int threads = 0;
   bool resume = false, strict = false, track_cache_given = false, masks_given = false;
   bool progress = true;                      ///< the progress line on stderr
+  /// Called after each finished tracklet (from worker threads, one call at a time); an exception
+  /// it throws stops the run, with the finished tracklets kept for --resume (the Python module
+  /// stops a run on Ctrl-C this way).
+  std::function<void()> after_tracklet;
 };
 
 struct RunResult {

@@ -1,5 +1,8 @@
 // sotbench.evaluate / Evaluation (the engine of `sotbench eval`) and sotbench.run (the runner of
 // `sotbench run`, with trackers written in Python run in process).
+#include <signal.h>
+
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -109,6 +112,13 @@ py::object evaluate(const py::object& predictions, const DatasetRef& dataset, co
 
 // ---- in-process Python trackers ------------------------------------------------------------------
 
+// Stops a run from inside: Ctrl-C during run(), or a Python tracker raising an exception that is
+// not an Exception (KeyboardInterrupt, SystemExit). Not a TrackerError, so the runner does not
+// record it as a failure of the tracklet: it ends the run, with the finished tracklets kept.
+struct RunStopped : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // A Python object whose last reference may be dropped by any thread: the GIL is taken for it.
 struct PyObjectRef {
   py::object object;
@@ -187,6 +197,7 @@ class PythonTracker : public trackers::Tracker {
       result = f(py_frame);
     } catch (py::error_already_set& e) {
       holder->detach();
+      if (!e.matches(PyExc_Exception)) throw RunStopped(exception_line(e));
       throw trackers::TrackerError("Python tracker '" + name_ + "': " + method + "(): " + exception_line(e));
     }
     if (py_frame.ref_count() > 1) holder->detach();  // the tracker kept it: it must outlive the runner's frame
@@ -293,6 +304,36 @@ class PythonTrackers {
   std::vector<std::string> names_;
 };
 
+std::atomic<bool> g_run_in_progress{false};
+volatile sig_atomic_t g_interrupted = 0;
+extern "C" void on_sigint(int) { g_interrupted = 1; }
+
+// For the duration of a run: one run at a time in the process (the tracker registry is shared), and
+// Ctrl-C noted by our own handler (Python's runs only between bytecodes of the main thread, which
+// waits in C++ during the run), turned into KeyboardInterrupt after the run has stopped.
+class RunScope {
+ public:
+  RunScope() {
+    if (g_run_in_progress.exchange(true))
+      throw py::value_error("run: another sotbench.run is in progress in this process (a tracker or a thread cannot start one)");
+    g_interrupted = 0;
+    struct sigaction action {};
+    action.sa_handler = on_sigint;
+    sigemptyset(&action.sa_mask);
+    installed_ = ::sigaction(SIGINT, &action, &previous_) == 0;
+  }
+  ~RunScope() {
+    if (installed_) ::sigaction(SIGINT, &previous_, nullptr);
+    g_run_in_progress = false;
+  }
+  RunScope(const RunScope&) = delete;
+  RunScope& operator=(const RunScope&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+  bool installed_ = false;
+};
+
 py::object run(const py::object& config, const py::object& trackers, const py::object& out, const py::object& dataroot,
                const std::optional<std::string>& version, int threads, bool resume, bool strict, const std::optional<std::string>& reference,
                const py::object& cue_cache, const py::object& track_cache, const std::optional<std::string>& masks,
@@ -326,11 +367,20 @@ py::object run(const py::object& config, const py::object& trackers, const py::o
     if (!py::isinstance<py::dict>(trackers)) throw py::type_error("run: trackers must be a dict {name: class}");
     given = trackers.cast<py::dict>();
   }
+  const RunScope scope;
   const PythonTrackers registered(given);
+  r.after_tracklet = [] {
+    if (g_interrupted) throw RunStopped("KeyboardInterrupt: Ctrl-C");
+  };
   app::RunResult result;
-  {
+  try {
     py::gil_scoped_release release;
     result = app::run_command(r);
+  } catch (const RunStopped& e) {
+    const std::string text = std::string(e.what()) + " (the run stopped; its finished tracklets are kept: run again with resume=True)";
+    if (std::string(e.what()).rfind("KeyboardInterrupt", 0) != 0) throw std::runtime_error(text);
+    PyErr_SetString(PyExc_KeyboardInterrupt, text.c_str());
+    throw py::error_already_set();
   }
   py::dict d;
   d["out"] = result.out;

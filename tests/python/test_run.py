@@ -166,3 +166,45 @@ def test_bad_run_arguments(tiny_root, tmp_path):
     with pytest.raises(sotbench.InputError, match="full"):
         sotbench.run(config, out=tmp_path / "full", progress=False)
     assert os.listdir(tmp_path / "full") == ["other.txt"]
+
+
+def test_keyboard_interrupt_stops_the_run_and_resume_finishes_it(tiny_root, tmp_path):
+    config = tiny_config(tiny_root, [{"name": "centroid"}])
+    whole = sotbench.run(config, trackers={"centroid": tiny_trackers.Centroid}, out=tmp_path / "whole", progress=False)
+    tiny_trackers.InterruptsOnce.calls = 0
+    with pytest.raises(KeyboardInterrupt, match="resume=True"):
+        sotbench.run(config, trackers={"centroid": tiny_trackers.InterruptsOnce}, out=tmp_path / "cut", threads=2, progress=False)
+    assert not os.path.exists(tmp_path / "cut" / "predictions.jsonl")
+    assert "centroid" not in sotbench.trackers()
+    resumed = sotbench.run(config, trackers={"centroid": tiny_trackers.InterruptsOnce}, out=tmp_path / "cut", resume=True,
+                           progress=False)
+    assert read(resumed["predictions"]) == read(whole["predictions"])
+
+
+def test_ctrl_c_stops_a_run_with_keyboard_interrupt(tiny_root, tmp_path):
+    import signal
+    import subprocess
+    import time
+    config = write_json(tmp_path / "config.json", tiny_config(tiny_root, [{"name": "centroid"}]))
+    script = ("import sotbench, tiny_trackers\n"
+              "sotbench.run(%r, trackers={'centroid': tiny_trackers.SlowCentroid}, out=%r, threads=1, progress=False)\n"
+              % (config, str(tmp_path / "cut")))
+    child = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    parts = tmp_path / "cut" / "parts"
+    while time.time() < deadline and not (parts.is_dir() and len(os.listdir(parts)) >= 2):
+        time.sleep(0.05)
+    child.send_signal(signal.SIGINT)
+    _, err = child.communicate(timeout=60)
+    assert child.returncode != 0 and "KeyboardInterrupt" in err and "resume=True" in err, err
+    assert not os.path.exists(tmp_path / "cut" / "predictions.jsonl") and len(os.listdir(parts)) < 60  # stopped midway
+    whole = sotbench.run(config, trackers={"centroid": tiny_trackers.Centroid}, out=tmp_path / "whole", progress=False)
+    resumed = sotbench.run(config, trackers={"centroid": tiny_trackers.Centroid}, out=tmp_path / "cut", resume=True, progress=False)
+    assert read(resumed["predictions"]) == read(whole["predictions"])
+
+
+def test_one_run_at_a_time(tiny_root, tmp_path):
+    r = sotbench.run(tiny_config(tiny_root, [{"name": "nested"}], categories=["Car"]), trackers={"nested": tiny_trackers.StartsARun},
+                     out=tmp_path / "n", progress=False)
+    assert r["failures"] > 0
+    assert "another sotbench.run is in progress" in json.dumps(failures_of(r["out"]))

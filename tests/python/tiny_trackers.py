@@ -72,3 +72,33 @@ class ReturnsNonsense:
                 "short": {"center": [0.0, 0.0], "yaw": 0.0},
                 "quat": {"center": [0.0, 0.0, 0.0], "rotation": [2, 0, 0, 0]},
                 "none": None}[self.kind]
+
+
+class InterruptsOnce(Centroid):
+    """Centroid, but the `after`-th track() call of the process raises KeyboardInterrupt once."""
+
+    calls = 0
+    after = 40
+
+    def track(self, frame, reference):
+        InterruptsOnce.calls += 1
+        if InterruptsOnce.calls == InterruptsOnce.after:
+            raise KeyboardInterrupt("stop here")
+        return super().track(frame, reference)
+
+
+class SlowCentroid(Centroid):
+    """Centroid, 20 ms per frame (for Ctrl-C during a run)."""
+
+    def track(self, frame, reference):
+        import time
+        time.sleep(0.02)
+        return super().track(frame, reference)
+
+
+class StartsARun(StandStill):
+    """Starts a run from inside track() (refused: one run at a time)."""
+
+    def track(self, frame, reference):
+        sotbench.run({"trackers": []})
+        return reference
