@@ -35,7 +35,9 @@ def test_results_and_report_files_are_the_command_s(binary, tiny_root, tiny, pre
         with open(cli / name, "rb") as a, open(tmp_path / "py" / name, "rb") as b:
             assert a.read() == b.read(), name
     # Written again over its own reports: replaced whole, as the command does.
-    assert len(ev.write_reports(tmp_path / "py", plots=False)) < len(written)
+    assert len(sotbench.write_reports(ev, tmp_path / "py", plots=False)) < len(written)
+    with pytest.raises(TypeError):
+        sotbench.write_reports(ev.results, tmp_path / "py")
 
 
 def test_records_in_memory_score_like_the_file(tiny, predictions):

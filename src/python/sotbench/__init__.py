@@ -33,8 +33,17 @@ from ._sotbench import (  # noqa: F401
 
 __all__ = [
     "Box", "Camera", "Cues", "Dataset", "Evaluation", "FirstBox", "Frame", "InputError", "TrackerError",
-    "Tracklet", "Tracklets", "cues", "evaluate", "learned_trackers_status", "run", "trackers", "rows", "dataframe",
+    "Tracklet", "Tracklets", "cues", "evaluate", "learned_trackers_status", "run", "trackers", "rows", "dataframe", "write_reports",
 ]
+
+
+def write_reports(evaluation, out, plots=True):
+    """The report files of an Evaluation into out, as `sotbench eval --out` writes them (report.md,
+    tables.tex, results.csv, tracklets.csv, drift.csv, results.json, the PNG curves; the folder is
+    replaced whole and must be new, empty or hold earlier reports). Returns the paths."""
+    if not isinstance(evaluation, Evaluation):
+        raise TypeError("write_reports: expected a sotbench.Evaluation (from sotbench.evaluate)")
+    return evaluation.write_reports(out, plots=plots)
 
 
 def rows(evaluation_or_results, table="main"):
