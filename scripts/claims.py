@@ -169,7 +169,7 @@ class Reports:
 
     def cell(self, name, label, category="Mean", bucket=""):
         """(success, precision) of the row `label` of experiment `name`: in the main table, or with
-        a `bucket` ("< 30 m", ">= 30 m") in the range table. load() checked the numbers."""
+        a `bucket` (one of range_buckets(name)) in the range table. load() checked the numbers."""
         table = "range" if bucket else "main"
         results = self.load(name)
         for t in results.get("tables", []):
@@ -185,6 +185,30 @@ class Reports:
                     return float(c["success"]), float(c["precision"])
         where = f"'{table}' table" + (f" ({bucket})" if bucket else "")
         raise Missing(f"no row '{label}' in the {where} of {name}/results.json")
+
+    def run_key(self, name, label):
+        """(tracker, variant) of the run whose rows are labelled `label`, as results.json names them."""
+        for t in self.load(name).get("tables", []):
+            for row in t.get("rows", []):
+                if row.get("kind") == "ours" and row.get("label") == label and "tracker" in row:
+                    return row["tracker"], row.get("variant", "")
+        raise Missing(f"no row '{label}' naming its tracker in {name}/results.json")
+
+    def range_buckets(self, name):
+        """The range table's buckets in order, each (label, low, high) [m] of the tracklets' initial
+        range, from the report's own edges (config.range_edges_m): low <= range < high."""
+        results = self.load(name)
+        edges = results.get("config", {}).get("range_edges_m")
+        labels = []
+        for t in results.get("tables", []):
+            if t.get("id") == "range":
+                for row in t.get("rows", []):
+                    if row.get("bucket") and row["bucket"] not in labels:
+                        labels.append(row["bucket"])
+        if not isinstance(edges, list) or len(labels) != len(edges) + 1:
+            raise Missing(f"no range table with its edges (config.range_edges_m) in {name}/results.json")
+        bounds = [float("-inf")] + [float(e) for e in edges] + [float("inf")]
+        return [(labels[i], bounds[i], bounds[i + 1]) for i in range(len(labels))]
 
     def tracklets(self, name):
         """The per-tracklet scores of experiment `name`: a list of (tracker, variant, token,
@@ -219,19 +243,17 @@ class Reports:
         categories = [c.get("category") for c in results.get("categories", []) if isinstance(c, dict)]
         wanted = set(categories) if category == "Mean" else {category}
 
-        def run_of(label):
-            tracker, _, variant = label.rpartition(" [")
-            return tracker, variant.rstrip("]")
-
-        runs = {run_of(label_a): {}, run_of(label_b): {}}
+        key_a, key_b = self.run_key(name, label_a), self.run_key(name, label_b)
+        low, high = float("-inf"), float("inf")
+        if bucket:
+            low, high = next((lo, hi) for b, lo, hi in self.range_buckets(name) + [(bucket, low, high)] if b == bucket)
+        runs = {key_a: {}, key_b: {}}
         for tracker, variant, token, cat, initial_range, frames, success in records:
             key = (tracker, variant)
-            if key not in runs or cat not in wanted:
-                continue
-            if bucket == "< 30 m" and not initial_range < 30 or bucket == ">= 30 m" and not initial_range >= 30:
+            if key not in runs or cat not in wanted or not low <= initial_range < high:
                 continue
             runs[key][token] = (frames, success)
-        a, b = runs[run_of(label_a)], runs[run_of(label_b)]
+        a, b = runs[key_a], runs[key_b]
         if not a or a.keys() != b.keys():
             return None
         if any(a[k][0] != b[k][0] for k in a):
@@ -469,14 +491,20 @@ def claims(r):
     add("Gains largest for pedestrians and bicycles (Table III)", ["table1/results.json", "table3/results.json"], small_objects)
 
     def far_objects():
-        *_, near, near_se = change("table1", off, on, bucket="< 30 m")
-        *_, far, far_se = change("table1", off, on, bucket=">= 30 m")
+        # Table IV's buckets: below and from 30 m, the edge the report must have used.
+        buckets = r.range_buckets("table1")
+        if [(lo, hi) for _, lo, hi in buckets] != [(float("-inf"), 30.0), (30.0, float("inf"))]:
+            raise Missing("table1's range table is not Table IV's (< 30 m, >= 30 m): its edges are "
+                          + ", ".join(f"{hi:g}" for _, _, hi in buckets[:-1]) + " m")
+        (near_label, *_), (far_label, *_) = buckets
+        *_, near, near_se = change("table1", off, on, bucket=near_label)
+        *_, far, far_se = change("table1", off, on, bucket=far_label)
         # The two buckets are different tracklets: the SEs of the gains add in squares.
         d, d_se = far[0] - near[0], sum_se(far_se, near_se)
         # It holds when cues raise Success at >= 30 m and raise it more there than below 30 m.
         return (say(both([outcome(far[0], far_se, +1), outcome(d, d_se, +1)])),
-                f"p2p-lite with cues, Mean: < 30 m {sd(near)}{noise(near[0], near_se)}, >= 30 m {sd(far)}{noise(far[0], far_se)}; "
-                f">= 30 m minus < 30 m {d:+.2f} Success{noise(d, d_se)}", "table1/report.md (range table)")
+                f"p2p-lite with cues, Mean: {near_label} {sd(near)}{noise(near[0], near_se)}, {far_label} {sd(far)}{noise(far[0], far_se)}; "
+                f"{far_label} minus {near_label} {d:+.2f} Success{noise(d, d_se)}", "table1/report.md (range table)")
 
     add("Gains largest at >= 30 m (Table IV)", ["table1/results.json"], far_objects)
 

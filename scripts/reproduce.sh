@@ -141,45 +141,6 @@ sotbench=$build/src/app/sotbench
 start=$SECONDS
 hms() { printf '%dm%02ds' $(($1 / 60)) $(($1 % 60)); }
 
-# The learned-tracker weights the selected configs name that do not exist yet (one per line).
-missing_weights() {
-  python3 - "$@" <<'EOF'
-import json, os, sys
-missing = []
-for path in sys.argv[1:]:
-    try:
-        with open(path) as f:
-            trackers = json.load(f).get("trackers", [])
-        names = [t.get("params", {}).get("weights", "") for t in trackers]
-    except (OSError, ValueError, AttributeError):
-        continue  # `sotbench run` reports the bad config, naming the file and the key
-    for w in names:
-        if isinstance(w, str) and w and not os.path.exists(w) and w not in missing:
-            missing.append(w)
-print("\n".join(missing))
-EOF
-}
-
-# The work of each config in tracklet frames x runs (tracker x variant pairs), from the fingerprint.
-config_weights() {
-  python3 - "$1" "${@:2}" <<'EOF'
-import json, sys
-with open(sys.argv[1]) as f:
-    frames = {c["category"]: c["frames"] for c in json.load(f)["categories"]}
-for path in sys.argv[2:]:
-    try:
-        with open(path) as f:
-            c = json.load(f)
-        cats = [x for x in c.get("categories", []) if x != "all"] or list(frames)
-        variants = max(1, len(c.get("variants", [])))
-        # a tracker may name the variants it runs with (else every one)
-        runs = sum(len(t["variants"]) if isinstance(t.get("variants"), list) else variants for t in c.get("trackers", []))
-        print(sum(frames.get(x, 0) for x in cats) * runs)
-    except (OSError, ValueError, AttributeError, TypeError):
-        print(0)
-EOF
-}
-
 # Copies a file atomically (a reader never sees half of it).
 install_file() {
   cp "$1" "$2.tmp.$$"
@@ -192,8 +153,19 @@ main_table() {
        show' "$1"
 }
 
-# ---- the plan ----
-mapfile -t weights_needed < <(missing_weights "${configs[@]}")
+# ---- build (first: the plan below is the program's) ----
+echo "build: $build (sotbench)"
+launcher=()
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+if [ ! -f "$build/build.ninja" ]; then
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" >/dev/null
+fi
+cmake --build "$build" --target sotbench -j"$(nproc)"
+
+# ---- the plan: the configs read by the runner's own reader (a bad config stops here, named) ----
+plan_out=$("$sotbench" plan --config "${configs[@]}" --lines missing_files) || fail "a config of the reproduction is not valid (above)"
+mapfile -t weights_needed <<< "$plan_out"
 trainings=()
 for w in "${weights_needed[@]}"; do
   [ -n "$w" ] || continue
@@ -203,7 +175,7 @@ for w in "${weights_needed[@]}"; do
   fi
   trainings+=("$name")
 done
-steps=(build dataset)
+steps=(dataset)
 if [ ${#trainings[@]} -gt 0 ]; then
   steps+=("training data")
   for t in "${trainings[@]}"; do steps+=("train $t"); done
@@ -237,16 +209,6 @@ begin_step() {
 }
 
 echo "reproduce: $label ($dataroot, $version), ${#configs[@]} experiment(s), reports into $out/, run folders in $runs/"
-
-# ---- build ----
-begin_step
-launcher=()
-export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
-if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-if [ ! -f "$build/build.ninja" ]; then
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" >/dev/null
-fi
-cmake --build "$build" --target sotbench -j"$(nproc)"
 
 # ---- dataset ----
 begin_step
@@ -299,8 +261,10 @@ begin_step
 mkdir -p "$out" "$runs"
 if [ -f "$dataroot/generation_report.json" ]; then install_file "$dataroot/generation_report.json" "$out/generation_report.json"; fi
 "$sotbench" tracklets --dataroot "$dataroot" --version "$version" --split val --threads "$threads" --json "$out/fingerprint.json"
-mapfile -t work < <(config_weights "$out/fingerprint.json" "${configs[@]}")
-[ ${#work[@]} -eq ${#configs[@]} ] || fail "cannot read $out/fingerprint.json"
+work_out=$("$sotbench" plan --config "${configs[@]}" --dataroot "$dataroot" --version "$version" --threads "$threads" --frames --lines work) ||
+  fail "cannot plan the experiments on $dataroot"
+mapfile -t work <<< "$work_out"
+[ ${#work[@]} -eq ${#configs[@]} ] || fail "sotbench plan gave ${#work[@]} work counts for ${#configs[@]} configs"
 for w in "${work[@]}"; do left_work=$((left_work + w)); done
 
 # ---- experiments ----

@@ -87,6 +87,22 @@ TEST(Reproduce, NoExperimentConfigsIsAnError) {
   EXPECT_NE(r.output.find("no experiment configs in " + s.dir.str() + "/empty/"), std::string::npos) << r.output;
 }
 
+TEST(Reproduce, ABadConfigStopsItBeforeAnyStepNamingTheKey) {
+  // The configs are read by `sotbench plan`, the runner's own reader (the script's inline Python
+  // before it counted such a config as 0 frames of work and went on).
+  sot::testing::ScratchDir dir("reproduce-bad");
+  const fs::path root(dir.str());
+  fs::create_directories(root / "configs");
+  std::ofstream(root / "configs" / "table1.json") << R"({"dataset": {"version": "v1.0-synth-tiny"}, "trackers": [{"name": "kalman"}], "catgories": []})";
+  const fs::path build = fs::path(SOTBENCH_BINARY).parent_path().parent_path().parent_path();
+  const auto r = run_command("BUILD_DIR=" + build.string() + " RUNS_DIR=" + dir.str() + "/runs PAPER_CONFIGS=" + dir.str() +
+                             "/configs " + script("reproduce.sh") + " --dataroot " + SOTBENCH_TINY_DATASET +
+                             " --version v1.0-synth-tiny --threads 2 --out " + dir.str() + "/results 2>&1");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("table1.json: catgories: unknown key 'catgories' (did you mean 'categories'?)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("step 1/"), std::string::npos) << r.output;
+}
+
 TEST(Reproduce, HelpNamesEveryFlag) {
   const auto r = run_command(script("reproduce.sh") + " --help");
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -133,8 +149,8 @@ TEST(Reproduce, RunsEveryExperimentOnTheTinyDatasetAndPrintsTheTables) {
                              "/configs " + script("reproduce.sh") + " --dataroot " + SOTBENCH_TINY_DATASET +
                              " --version v1.0-synth-tiny --masks oracle --threads 2 --out " + out + " 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* line : {"step 1/6: build", "step 2/6: dataset", "step 3/6: fingerprint", "step 4/6: table1 (elapsed", "step 5/6: Fig. 1",
-                           "step 6/6: Fig. 3", "### table1 (", "| p2p-lite-cues [cues-on] |", "reproduce: done in"})
+  for (const char* line : {"build: ", "step 1/5: dataset", "step 2/5: fingerprint", "step 3/5: table1 (elapsed", "step 4/5: Fig. 1",
+                           "step 5/5: Fig. 3", "### table1 (", "| p2p-lite-cues [cues-on] |", "reproduce: done in"})
     EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
   for (const char* file : {"table1/report.md", "table1/tables.tex", "table1/results.csv", "table1/results.json", "table1/tracklets.csv.gz",
                            "table1/success_Car.png",

@@ -42,18 +42,20 @@ def run_of(label):
     return tracker, variant.rstrip("]")
 
 
-def results_json(cells, categories=("Car",), tracklets=None):
-    """A results.json object. cells: (label, bucket, category, success, precision); a bucket puts
-    the row in the "range" table. tracklets: (label, token, category, initial range, frames,
+def results_json(cells, categories=("Car",), tracklets=None, range_edges=(30.0,)):
+    """A results.json object as the engine writes it (each row names its tracker and variant; the
+    config names the range edges). cells: (label, bucket, category, success, precision); a bucket
+    puts the row in the "range" table. tracklets: (label, token, category, initial range, frames,
     success, precision), the old "tracklets" list."""
     tables = {"main": [], "range": []}
     rows = {}
     for label, bucket, category, success, precision in cells:
         if (label, bucket) not in rows:
-            rows[label, bucket] = {"kind": "ours", "label": label, "bucket": bucket, "cells": {}}
+            tracker, variant = run_of(label)
+            rows[label, bucket] = {"kind": "ours", "label": label, "tracker": tracker, "variant": variant, "bucket": bucket, "cells": {}}
             tables["range" if bucket else "main"].append(rows[label, bucket])
         rows[label, bucket]["cells"][category] = {"success": success, "precision": precision}
-    doc = {"categories": [{"category": c} for c in categories],
+    doc = {"config": {"range_edges_m": list(range_edges)}, "categories": [{"category": c} for c in categories],
            "tables": [{"id": t, "rows": r} for t, r in tables.items()]}
     if tracklets is not None:
         doc["tracklets"] = [{"tracker": run_of(label)[0], "variant": run_of(label)[1], "tracklet_token": token,
@@ -76,12 +78,12 @@ def tracklets_csv(tracklets):
     return out.getvalue()
 
 
-def experiment(root, name, cells, categories=("Car",), tracklets=None, form="gz"):
+def experiment(root, name, cells, categories=("Car",), tracklets=None, form="gz", range_edges=(30.0,)):
     """Writes root/name/results.json and the per-tracklet scores in `form`: "gz"
     (tracklets.csv.gz), "csv" (tracklets.csv) or "json" (results.json's list)."""
     folder = root / name
     folder.mkdir(parents=True, exist_ok=True)
-    doc = results_json(cells, categories, tracklets if form == "json" else None)
+    doc = results_json(cells, categories, tracklets if form == "json" else None, range_edges)
     (folder / "results.json").write_text(json.dumps(doc))
     if tracklets is not None and form == "gz":
         (folder / "tracklets.csv.gz").write_bytes(gzip.compress(tracklets_csv(tracklets).encode()))
@@ -279,6 +281,16 @@ def test_table4_compares_the_gains_of_the_two_buckets(tmp_path, far_first):
     else:
         assert "| **no** | p2p-lite with cues, Mean: < 30 m +4.00 / +0.00 [2 SE 2.00], >= 30 m +1.00 / +0.00 " \
                "[2 SE 2.00, within noise]; >= 30 m minus < 30 m -3.00 Success [2 SE 2.83] |" in line
+
+
+def test_table4_needs_the_30_m_edge_and_reads_the_buckets_from_the_report(tmp_path):
+    # The buckets and their bounds come from the report (config.range_edges_m and the range
+    # table), not from the labels: with the edge at 20 m the claim is not Table IV's.
+    cells = [(OFF, "< 20 m", "Mean", 20.0, 0), (ON, "< 20 m", "Mean", 21.0, 0),
+             (OFF, ">= 20 m", "Mean", 15.0, 0), (ON, ">= 20 m", "Mean", 19.0, 0)]
+    experiment(tmp_path, "table1", cells, range_edges=(20.0,))
+    assert ("| Gains largest at >= 30 m (Table IV) | **not run** | table1's range table is not Table IV's (< 30 m, >= 30 m): "
+            "its edges are 20 m |") in row(ok(tmp_path), "(Table IV)")
 
 
 ASSOCIATIONS = {"nearest": (20.0, 30.0), "median": (20.0, 29.0), "front": (19.0, 30.0), "robust": (23.0, 32.0)}

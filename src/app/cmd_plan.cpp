@@ -1,0 +1,127 @@
+// `sotbench plan`: what experiment configs would run, read by the runner's own config reader (so a
+// config `sotbench run` refuses is refused here with the same message): the selection, the runs
+// (tracker x the variants it runs with), the files the trackers read and which are missing, and
+// with --frames the tracklet frames of the selection and the work (frames x runs). Scripts read it
+// instead of re-deriving a config (scripts/reproduce.sh).
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
+
+#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/app/command.hpp"
+#include "src/app/options.hpp"
+#include "src/app/run_evaluation.hpp"
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
+#include "src/core/params.hpp"
+#include "src/runner/experiment_config.hpp"
+#include "src/trackers/registry.hpp"
+
+namespace {
+
+struct PlanOptions {
+  std::vector<std::string> configs;
+  std::string dataroot, version, lines;
+  int threads = 0;
+  bool frames = false;
+};
+
+const std::set<std::string> kLineKeys = {"run_count", "tracklets", "frames", "work", "files", "missing_files"};
+
+nlohmann::json plan_of(const std::string& file, const PlanOptions& o,
+                       std::map<std::tuple<std::string, std::string, std::string, std::vector<std::string>, std::vector<std::string>>,
+                                std::pair<long, long>>& counted) {
+  sot::runner::ExperimentConfig config = sot::runner::read_experiment_config(sot::params::load(file), file);
+  if (!o.dataroot.empty()) config.dataroot = o.dataroot;
+  if (!o.version.empty()) config.version = o.version;
+  nlohmann::json j;
+  j["config"] = file;
+  j["dataset"] = {{"dataroot", config.dataroot}, {"version", config.version}};
+  j["split"] = config.scenes.empty() ? config.split : "custom";
+  j["scenes"] = config.scenes;
+  std::vector<std::string> categories = config.categories;
+  if (categories.empty() || (categories.size() == 1 && categories[0] == "all")) categories = sot::nuscenes::taxonomy().tracking_categories;
+  j["categories"] = categories;
+  nlohmann::json runs = nlohmann::json::array(), files = nlohmann::json::array(), missing = nlohmann::json::array();
+  for (const sot::runner::TrackerRun& t : config.trackers) {
+    for (const sot::runner::CueVariant& v : config.variants)
+      if (t.runs_with(v.label)) runs.push_back({{"tracker", t.label}, {"name", t.name}, {"variant", v.label}});
+    for (const auto& [key, path] : sot::trackers::registry().at(t.name).named_files(t.params)) {
+      if (path.empty()) continue;
+      std::error_code ec;
+      const bool exists = std::filesystem::exists(path, ec);
+      files.push_back({{"tracker", t.label}, {"key", key}, {"path", path}, {"exists", exists}});
+      if (!exists && std::find(missing.begin(), missing.end(), path) == missing.end()) missing.push_back(path);
+    }
+  }
+  j["runs"] = std::move(runs);
+  j["run_count"] = config.run_count();
+  j["files"] = std::move(files);
+  j["missing_files"] = std::move(missing);
+  if (o.frames) {
+    if (config.dataroot.empty()) throw sot::InputError(file, "dataset.dataroot", "not given (set it or pass --dataroot)");
+    const auto key = std::make_tuple(config.dataroot, config.version, config.split, config.scenes, categories);
+    auto it = counted.find(key);
+    if (it == counted.end()) {
+      const sot::app::LoadedTracklets loaded = sot::app::load_tracklets(sot::app::dataset_options_of(config, o.threads, file));
+      it = counted.emplace(key, std::make_pair(static_cast<long>(loaded.set.tracklets.size()), loaded.set.fingerprint.total_frames())).first;
+    }
+    j["tracklets"] = it->second.first;
+    j["frames"] = it->second.second;
+    j["work"] = it->second.second * static_cast<long>(config.run_count());
+  }
+  return j;
+}
+
+void run(const PlanOptions& o) {
+  sot::trackers::register_builtin_trackers();
+  if (!o.lines.empty()) {
+    if (!kLineKeys.count(o.lines))
+      throw sot::InputError("", "--lines", "unknown key " + sot::quote_for_error(o.lines) +
+                                               " (run_count, tracklets, frames, work, files, missing_files)");
+    if ((o.lines == "tracklets" || o.lines == "frames" || o.lines == "work") && !o.frames)
+      throw sot::InputError("", "--lines", o.lines + " needs --frames (the dataset is read for it)");
+  }
+  std::map<std::tuple<std::string, std::string, std::string, std::vector<std::string>, std::vector<std::string>>, std::pair<long, long>> counted;
+  nlohmann::json plans = nlohmann::json::array();
+  for (const std::string& file : o.configs) plans.push_back(plan_of(file, o, counted));
+  if (o.lines.empty()) {
+    std::cout << nlohmann::json{{"configs", plans}}.dump(2) << "\n";
+    return;
+  }
+  // One value per line: a number per config, or each file (missing_files: each once).
+  std::set<std::string> seen;
+  for (const nlohmann::json& p : plans) {
+    const nlohmann::json& v = p.at(o.lines);
+    if (o.lines == "files") {
+      for (const auto& f : v) std::cout << f.at("path").get<std::string>() << "\n";
+    } else if (v.is_array()) {
+      for (const auto& f : v)
+        if (seen.insert(f.get<std::string>()).second) std::cout << f.get<std::string>() << "\n";
+    } else {
+      std::cout << v.dump() << "\n";
+    }
+  }
+}
+
+const sot::app::RegisterCommand kPlan(
+    "plan", "What experiment configs would run: selection, runs, the files the trackers read (missing ones), with --frames the work",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<PlanOptions>();
+      sub.add_option("--config", o->configs, "experiment configs (configs/experiments/NAME.json; several allowed)")->required();
+      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (overrides each config's dataset.dataroot)");
+      sub.add_option("--version", o->version, "version folder (overrides each config's dataset.version)");
+      sub.add_flag("--frames", o->frames, "also read the dataset: tracklets, tracklet frames and work (frames x runs) of each config");
+      sub.add_option("--lines", o->lines,
+                     "print one value per line instead of the JSON: run_count, tracklets, frames or work (one per config), files or "
+                     "missing_files (each file)");
+      sot::app::add_threads_option(sub, o->threads, "threads of the dataset's loading");
+      sub.callback([o] { run(*o); });
+    });
+
+}  // namespace
