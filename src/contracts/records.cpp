@@ -15,6 +15,20 @@
 
 namespace sot::contracts {
 
+std::string label_problem(std::string_view label) {
+  if (label.empty()) return "must not be empty";
+  if (label.size() > kMaxLabelBytes)
+    return "is " + std::to_string(label.size()) + " bytes long, the limit is " + std::to_string(kMaxLabelBytes) + ": " + quote_for_error(label);
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    const auto c = static_cast<unsigned char>(label[i]);
+    if (c < 0x20 || c == 0x7f) return "contains a control character (byte " + std::to_string(i) + "): " + quote_for_error(label);
+    if (c == '"' || c == '\\' || c == '/' || c == '[' || c == ']')
+      return "may not hold quotes, backslashes, '/', '[' or ']': " + quote_for_error(label);
+  }
+  if (label.front() == ' ' || label.back() == ' ') return "may not start or end with a space: " + quote_for_error(label);
+  return "";
+}
+
 namespace detail {
 
 std::string line_name(int line) { return "line " + std::to_string(line); }
@@ -79,6 +93,12 @@ Token parse_token(std::string_view text, const std::string& file, int line, std:
   if (!t || t->is_null())
     throw InputError(file, line_name(line), "field '" + std::string(field) + "' is not a 32-hex token: " + quote_for_error(text));
   return *t;
+}
+
+void check_label(std::string_view value, const std::string& file, int line, std::string_view field) {
+  if (value.empty()) return;  // an empty tracker takes the default, an empty variant is none
+  if (const std::string problem = label_problem(value); !problem.empty())
+    throw InputError(file, line_name(line), "field '" + std::string(field) + "' " + problem);
 }
 
 void check_name(std::string_view value, const std::string& file, int line, std::string_view field) {

@@ -27,8 +27,17 @@ struct RunKey {
   friend auto operator<=>(const RunKey&, const RunKey&) = default;
 };
 
-/// Longest tracker / variant name, variable name or variable value [bytes].
+/// Longest variable name or variable value of a record [bytes].
 inline constexpr std::size_t kMaxNameBytes = 256;
+/// Longest run label [bytes].
+inline constexpr std::size_t kMaxLabelBytes = 64;
+
+/// The one rule for run labels, the names of a table row: a record's `tracker` and `variant`, an
+/// experiment config's tracker and variant labels. 1 to kMaxLabelBytes bytes, no control byte, none
+/// of `" \ / [ ]` (a row prints as "tracker [variant]", a run is named "tracker/variant" in
+/// paper_names and render-tracklets --runs), no space at either end. Returns "" for a label that
+/// follows it, else what is wrong (for the caller's error, which names where the label was given).
+std::string label_problem(std::string_view label);
 /// Largest num_points_with_cues accepted (both formats).
 inline constexpr long kMaxCuePoints = 100000000;
 

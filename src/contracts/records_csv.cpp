@@ -147,8 +147,8 @@ TrackRecordSet parse_records_csv(std::string_view text, const std::string& file,
       const Column c = header.columns[i];
       const std::string col = c == kVar ? "var." + header.var_names[i] : kColumnNames[c];
       switch (c) {
-        case kTracker: check_name(f, file, line, col); tracker = f; break;
-        case kVariant: check_name(f, file, line, col); variant = f; break;
+        case kTracker: check_label(f, file, line, col); tracker = f; break;
+        case kVariant: check_label(f, file, line, col); variant = f; break;
         case kTracklet: rec.tracklet = parse_token(trim(f), file, line, col); break;
         case kSample: rec.sample = parse_token(trim(f), file, line, col); break;
         case kX: case kY: case kZ: box.t[c - kX] = parse_double(f, file, line, col); box.has_t = true; break;

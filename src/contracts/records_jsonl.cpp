@@ -24,9 +24,9 @@ void read_numbers(simdjson::ondemand::value v, double (&out)[N], const std::stri
     throw InputError(file, line_name(line), "field '" + std::string(field) + "' must be an array of " + std::to_string(N) + " numbers");
 }
 
-std::string_view name_field(simdjson::ondemand::value v, const std::string& file, int line, std::string_view field) {
+std::string_view label_field(simdjson::ondemand::value v, const std::string& file, int line, std::string_view field) {
   const std::string_view s = v.get_string();
-  check_name(s, file, line, field);
+  check_label(s, file, line, field);
   return s;
 }
 
@@ -75,10 +75,10 @@ void parse_line(simdjson::ondemand::parser& parser, const char* data, std::size_
       box.has_yaw = true;
     } else if (key == "tracker") {
       once(1u << 6);
-      tracker = name_field(value, file, line, key);
+      tracker = label_field(value, file, line, key);
     } else if (key == "variant") {
       once(1u << 7);
-      variant = name_field(value, file, line, key);
+      variant = label_field(value, file, line, key);
     } else if (key == "num_points_with_cues") {
       once(1u << 8);
       rec.num_points_with_cues = cue_points(value.get_double(), file, line);

@@ -39,6 +39,8 @@ Token parse_token(std::string_view text, const std::string& file, int line, std:
 
 /// A tracker / variant name, variable name or value: at most kMaxNameBytes, no control character.
 void check_name(std::string_view value, const std::string& file, int line, std::string_view field);
+/// A record's tracker or variant: label_problem's rule (an empty value passes: the default tracker, no variant).
+void check_label(std::string_view value, const std::string& file, int line, std::string_view field);
 
 /// num_points_with_cues given as a number: an integer in 0..kMaxCuePoints.
 int cue_points(double value, const std::string& file, int line);

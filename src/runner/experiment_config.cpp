@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "src/contracts/records.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
@@ -144,12 +145,9 @@ const params::Schema<VariantFields>& variant_schema() {
   return s;
 }
 
+// A run label: the one rule of the records (contracts::label_problem).
 void check_name(const Value& v, const std::string& name) {
-  if (name.empty()) v.fail("must not be empty");
-  if (name.size() > 64) v.fail("longer than 64 bytes: " + quote_for_error(name));
-  for (const char c : name)
-    if (static_cast<unsigned char>(c) < 0x21 || c == 0x7f || c == '"' || c == '\\' || c == '/' || c == '[' || c == ']')
-      v.fail("may not hold spaces, control bytes, quotes, '/', '[' or ']': " + quote_for_error(name));
+  if (const std::string problem = contracts::label_problem(name); !problem.empty()) v.fail(problem);
 }
 
 // Parameters of a tracker, read by its own schema; errors get the key path inside the config.

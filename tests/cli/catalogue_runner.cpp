@@ -106,7 +106,7 @@ const AddCases kRunnerCases({
        j["dataset"] = {{"dataroot", w.root.string()}, {"version", w.version}};
        w.write(w.dir / "e.json", j.dump());
      },
-     kRun, 2, "longer than 64 bytes"},
+     kRun, 2, "trackers[0].label: is 1048576 bytes long, the limit is 64"},
     {"RunConfigHugeFile", "",
      [](const Workspace& w) { w.write(w.dir / "e.json", "{\"about\": \"" + std::string(8 << 20, 'a') + "\", \"trackers\": 3}"); }, kRun, 2,
      "trackers"},

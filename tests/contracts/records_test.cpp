@@ -112,8 +112,9 @@ TEST(Records, BadCsvNamesTheLine) {
 
 TEST(Records, CsvWriterRoundTripsBitForBit) {
   const sot::Box box = sot::Box::from_yaw({1203.123456789012, -877.000001, 0.987654321}, {1.93, 4.61, 1.72}, -2.7182818);
-  const std::vector<std::string> names{"cues", "lambda"};
-  TrackRecordOut out{{"M2Track, \"+VC\"", "s1"}, {{"cues", "on"}, {"lambda", "120"}}, *sot::Token::parse(kT), *sot::Token::parse(kS), box, 7};
+  const std::vector<std::string> names{"cues", "lambda", "masks"};  // a value that needs CSV quoting
+  TrackRecordOut out{{"M2Track, +VC", "s1"}, {{"cues", "on"}, {"lambda", "120"}, {"masks", "coco:/data/a \"b\", c.json"}}, *sot::Token::parse(kT),
+                     *sot::Token::parse(kS), box, 7};
   TrackRecordOut plain{{"P2P", ""}, {}, *sot::Token::parse(kT), *sot::Token::parse(kS), box, -1};
   const std::string text = csv_header(names) + "\n" + format_record_csv(out, names) + "\n" + format_record_csv(plain, names) + "\n";
   const TrackRecordSet set = parse_records_csv(text, "p.csv", "d");
@@ -185,19 +186,34 @@ TEST(Records, ControlCharactersInNamesAreRejectedWithTheLine) {
             "p.csv: line 2: field 'tracker' contains a control character (byte 1): \"a\\x7f\"");
 }
 
-// Names are bounded, and the error says the limit.
-TEST(Records, NamesAreAtMost256Bytes) {
-  const std::string ok(256, 'n'), long_name(257, 'n');
+// Run labels follow the one label rule (contracts::label_problem, as the experiment configs'):
+// at most 64 bytes; variable names and values at most 256. The error says the limit.
+TEST(Records, LabelsAreAtMost64BytesAndVariablesAtMost256) {
+  const std::string ok(64, 'n'), long_label(65, 'n'), ok_var(256, 'n'), long_var(257, 'n');
   EXPECT_EQ(parse_records_jsonl(record(",\"tracker\":\"" + ok + "\""), "p.jsonl", "d").runs[0].tracker, ok);
-  const std::string msg = error_jsonl(record(",\"tracker\":\"" + long_name + "\""));
-  EXPECT_EQ(msg.substr(0, msg.find(": \"")), "p.jsonl: line 1: field 'tracker' is 257 bytes long, the limit is 256");
-  EXPECT_NE(msg.find("...\" (257 bytes)"), std::string::npos) << msg;
+  const std::string msg = error_jsonl(record(",\"tracker\":\"" + long_label + "\""));
+  EXPECT_EQ(msg.substr(0, msg.find(": \"")), "p.jsonl: line 1: field 'tracker' is 65 bytes long, the limit is 64");
   EXPECT_LT(msg.size(), 200u);
-  const std::string csv = error_csv("variant,tracklet_token,sample_token,x,y,z,w,l,h,yaw\n" + long_name + "," + kT + "," + kS +
+  const std::string csv = error_csv("variant,tracklet_token,sample_token,x,y,z,w,l,h,yaw\n" + long_label + "," + kT + "," + kS +
                                     ",1,2,3,1.9,4.5,1.6,0\n");
-  EXPECT_EQ(csv.substr(0, csv.find(": \"")), "p.csv: line 2: field 'variant' is 257 bytes long, the limit is 256");
-  const std::string var = error_jsonl(record(",\"vars\":{\"cues\":\"" + long_name + "\"}"));
+  EXPECT_EQ(csv.substr(0, csv.find(": \"")), "p.csv: line 2: field 'variant' is 65 bytes long, the limit is 64");
+  EXPECT_EQ(parse_records_jsonl(record(",\"vars\":{\"cues\":\"" + ok_var + "\"}"), "p.jsonl", "d").var_sets.size(), 2u);
+  const std::string var = error_jsonl(record(",\"vars\":{\"cues\":\"" + long_var + "\"}"));
   EXPECT_EQ(var.substr(0, var.find(": \"")), "p.jsonl: line 1: field 'vars.cues' is 257 bytes long, the limit is 256");
+  EXPECT_NE(var.find("...\" (257 bytes)"), std::string::npos) << var;
+}
+
+TEST(Records, LabelsHoldNoRowSyntax) {
+  // {as written in the JSON line, the label}
+  const std::pair<std::string, std::string> bad[] = {{"a/b", "a/b"}, {"a [b]", "a [b]"}, {"a]", "a]"}, {"say \\\"hi\\\"", "say \"hi\""},
+                                                     {"back\\\\slash", "back\\slash"}, {" lead", " lead"}, {"trail ", "trail "}};
+  for (const auto& [written, label] : bad) {
+    const std::string msg = error_jsonl(record(",\"tracker\":\"" + written + "\""));
+    EXPECT_EQ(msg.rfind("p.jsonl: line 1: field 'tracker' ", 0), 0u) << label << ": " << msg;
+    EXPECT_FALSE(sot::contracts::label_problem(label).empty()) << label;
+  }
+  EXPECT_EQ(sot::contracts::label_problem("M2Track, +VC (ours)"), "");
+  EXPECT_EQ(parse_records_jsonl(record(",\"tracker\":\"my tracker\""), "p.jsonl", "d").runs[0].tracker, "my tracker");
 }
 
 // Values echoed in errors are cut and escaped (a binary header stays one printable line).

@@ -176,7 +176,7 @@ TEST_F(CliEval, BadRecordFilesAreOneErrorLine) {
       {"control.jsonl", [&] { std::string t; for (const auto& l : with_tracker) t += l + "\n"; return t; }(),
        "control.jsonl: line 3: field 'tracker' contains a control character (byte 1): \"G\\nT\""},
       {"long.jsonl", [&] { std::string t; for (const auto& l : long_name) t += l + "\n"; return t; }(),
-       "long.jsonl: line 2: field 'tracker' is 300 bytes long, the limit is 256"},
+       "long.jsonl: line 2: field 'tracker' is 300 bytes long, the limit is 64"},
       {"binary.csv", std::string("\x01\x02\x7f\xfe", 4) + ",x\n", "binary.csv: line 1 (header): unknown column \"\\x01\\x02\\x7f\\xfe\""},
   };
   for (const auto& c : cases) {

@@ -114,10 +114,13 @@ TEST_F(ExperimentConfig, ErrorsNameTheKeyPath) {
   expect(j, "breakdowns.range_edges: edges must increase");
   j = minimal();
   j["trackers"][0]["label"] = std::string(100, 'x');
-  expect(j, "longer than 64 bytes");
+  expect(j, "trackers[0].label: is 100 bytes long, the limit is 64");
   j = minimal();
-  j["trackers"][0]["label"] = "a b";
-  expect(j, "trackers[0].label");
+  j["trackers"][0]["label"] = "a/b";  // the one label rule of the records (contracts::label_problem)
+  expect(j, "trackers[0].label: may not hold quotes, backslashes, '/', '[' or ']'");
+  j = minimal();
+  j["trackers"][0]["label"] = "a ";
+  expect(j, "trackers[0].label: may not start or end with a space");
   expect(nlohmann::json::array(), "expected an object");
 }
 
