@@ -11,6 +11,7 @@
 #include "src/app/eval_command.hpp"
 #include "src/app/options.hpp"
 #include "src/app/run_command.hpp"
+#include "src/contracts/records.hpp"
 #include "src/core/error.hpp"
 #include "src/python/bindings.hpp"
 #include "src/trackers/registry.hpp"
@@ -271,7 +272,8 @@ class PythonTrackers {
     for (const auto& [k, v] : trackers) {
       if (!py::isinstance<py::str>(k)) throw py::type_error("run: trackers must map names (str) to classes");
       const std::string name = py::str(k);
-      if (name.empty()) throw py::value_error("run: a tracker name is empty");
+      if (const std::string problem = contracts::label_problem(name); !problem.empty())
+        throw py::value_error("run: trackers['" + name + "']: the name is the records' default label, which " + problem);
       if (trackers::registry().find(name))
         throw py::value_error("run: trackers['" + name + "']: the name of a tracker sotbench already has; choose another");
       if (!PyCallable_Check(v.ptr())) throw py::type_error("run: trackers['" + name + "'] must be a class (callable), got " +

@@ -125,6 +125,9 @@ def test_bad_tracker_arguments(tiny_root, tmp_path):
         sotbench.run(config, trackers=[tiny_trackers.StandStill], out=tmp_path / "x")
     with pytest.raises(TypeError):
         sotbench.run(config, trackers={1: tiny_trackers.StandStill}, out=tmp_path / "x")
+    for bad in ("", "a/b", "x [y]", " mine"):
+        with pytest.raises(ValueError, match="default label"):
+            sotbench.run(config, trackers={bad: tiny_trackers.StandStill}, out=tmp_path / "x")
     with pytest.raises(sotbench.InputError, match="cannot be built.*no method init"):
         sotbench.run(config, trackers={"mine": object}, out=tmp_path / "x")
     assert not os.path.exists(tmp_path / "x")  # refused before the run folder is made
