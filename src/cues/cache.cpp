@@ -1,5 +1,5 @@
 // The cue cache's entry files and its get-or-generate. Layout (little-endian; src/cues/README.md):
-//   header  char[8] "SOTCUES\0", u32 format, u8[16] key (lo, hi), u64 payload bytes, u64 checksum
+//   header  the one cache entry header (src/core/cache.hpp), magic "SOTCUES\0"
 //   payload u32 masks, u32 cues, u32 foreground points;
 //           per mask  i32 camera, i32 mask, f32 score, i32 lidar_points, f64 range_m, i32 cues, u32 label bytes, label,
 //                     u32 annotation bytes, annotation
@@ -14,15 +14,15 @@
 #include <type_traits>
 
 #include "src/core/atomic_file.hpp"
+#include "src/core/cache.hpp"
 #include "src/core/error.hpp"
-#include "src/cues/program_identity.hpp"
+#include "src/core/program_identity.hpp"
 
 namespace sot::cues {
 namespace {
 
 static_assert(std::endian::native == std::endian::little, "cache entries are written in the machine's (little-endian) order");
-constexpr char kMagic[8] = {'S', 'O', 'T', 'C', 'U', 'E', 'S', '\0'};
-constexpr std::size_t kHeaderBytes = 8 + 4 + 16 + 8 + 8;
+constexpr CacheMagic kMagic = {'S', 'O', 'T', 'C', 'U', 'E', 'S', '\0'};
 constexpr std::size_t kMaskBytes = 4 * 4 + 8 + 4 + 4 + 4;  // without the label and annotation bytes
 constexpr std::size_t kCueBytes = 6 * 8 + 5 * 4 + 4;
 constexpr std::size_t kForegroundBytes = 3 * 4;
@@ -66,7 +66,6 @@ class Reader {
   std::size_t at_ = 0;
 };
 
-std::uint64_t checksum(std::string_view payload) { return ContentHash().add_bytes(payload).digest().lo; }
 
 std::string encode_payload(const CueSet& set) {
   Writer w;
@@ -156,32 +155,13 @@ Hash128 cue_cache_key(const contracts::Frame& frame, const MaskSource& source, c
 }
 
 std::string encode_cue_entry(const Hash128& key, const CueSet& cues) {
-  const std::string payload = encode_payload(cues);
-  Writer w;
-  w.bytes.append(kMagic, sizeof kMagic);
-  w.put(kCueCacheFormat);
-  w.put(key.lo);
-  w.put(key.hi);
-  w.put(static_cast<std::uint64_t>(payload.size()));
-  w.put(checksum(payload));
-  return w.bytes + payload;
+  return encode_cache_entry(kMagic, kCueCacheFormat, key, encode_payload(cues));
 }
 
 std::optional<CueSet> decode_cue_entry(std::string_view bytes, const Hash128& key) {
-  if (bytes.size() < kHeaderBytes || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return std::nullopt;
-  Reader r(bytes.substr(sizeof kMagic));
-  std::uint32_t format = 0;
-  Hash128 stored;
-  std::uint64_t length = 0, sum = 0;
-  r.get(format);
-  r.get(stored.lo);
-  r.get(stored.hi);
-  r.get(length);
-  r.get(sum);
-  if (format != kCueCacheFormat || stored != key || length != bytes.size() - kHeaderBytes) return std::nullopt;
-  const std::string_view payload = bytes.substr(kHeaderBytes);
-  if (checksum(payload) != sum) return std::nullopt;
-  return decode_payload(payload);
+  const std::optional<std::string_view> payload = decode_cache_entry(bytes, kMagic, kCueCacheFormat, key);
+  if (!payload) return std::nullopt;
+  return decode_payload(*payload);
 }
 
 CueCache::CueCache(std::string folder) : folder_(std::move(folder)), faults_("cue cache " + folder_) {

@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "src/contracts/frame.hpp"
-#include "src/core/cache_folder.hpp"
+#include "src/core/cache.hpp"
 #include "src/cues/config.hpp"
-#include "src/cues/content_hash.hpp"
+#include "src/core/content_hash.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/mask_source.hpp"
 

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "src/contracts/frame.hpp"
-#include "src/cues/content_hash.hpp"
+#include "src/core/content_hash.hpp"
 #include "src/masks/mask_file.hpp"
 
 namespace sot::cues {

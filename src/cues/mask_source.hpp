@@ -11,7 +11,7 @@
 
 #include "src/contracts/frame.hpp"
 #include "src/cues/coco_masks.hpp"
-#include "src/cues/content_hash.hpp"
+#include "src/core/content_hash.hpp"
 #include "src/cues/oracle_masks.hpp"
 #include "src/masks/mask_file.hpp"
 

@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "src/contracts/frame.hpp"
-#include "src/cues/content_hash.hpp"
+#include "src/core/content_hash.hpp"
 #include "src/masks/mask_file.hpp"
 
 namespace sot::cues {

@@ -79,7 +79,7 @@ void append_records(std::string& text, const nuscenes::Tracklet& tracklet, const
 }
 
 // The entry keys of every tracker x variant of a tracklet (tracker-major; nothing: not cached).
-std::vector<std::optional<cues::Hash128>> entry_keys(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
+std::vector<std::optional<Hash128>> entry_keys(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
                                                      const ExperimentConfig& config,
                                                      const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
                                                      TrackletCaches& caches, bool points) {
@@ -99,7 +99,7 @@ std::vector<std::optional<cues::Hash128>> entry_keys(const nuscenes::Dataset& da
     });
     parts[i] = held[i].get();
   }
-  std::vector<std::optional<cues::Hash128>> keys(caches.run_keys.size());
+  std::vector<std::optional<Hash128>> keys(caches.run_keys.size());
   for (std::size_t t = 0; t < config.trackers.size(); ++t)
     for (std::size_t v = 0; v < config.variants.size(); ++v) {
       const std::size_t s = t * config.variants.size() + v;
@@ -125,7 +125,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
   const bool points = reads_points(config);
 
   // 0. The track cache: the runs computed before with the same inputs are read (relabelled).
-  std::vector<std::optional<cues::Hash128>> keys(n_runs);
+  std::vector<std::optional<Hash128>> keys(n_runs);
   std::vector<std::string> paths(n_runs);
   std::vector<bool> done(n_runs, false);
   std::size_t n_done = 0;

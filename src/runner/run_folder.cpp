@@ -9,7 +9,7 @@
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
-#include "src/cues/content_hash.hpp"
+#include "src/core/content_hash.hpp"
 #include "src/runner/experiment_config.hpp"
 #include "src/trackers/registry.hpp"
 
@@ -60,7 +60,7 @@ nlohmann::json input_hashes(const ExperimentConfig& config) {
     const TrackerRun& run = config.trackers[i];
     for (const auto& [key, path] : trackers::registry().at(run.name).named_files(run.params)) {
       if (path.empty()) continue;
-      cues::ContentHash h;
+      ContentHash h;
       h.add_string(read_file(path));
       out["trackers[" + std::to_string(i) + "].params." + key] = {{"file", path}, {"hash", h.digest().hex()}};
     }
@@ -153,7 +153,7 @@ bool has_part(const std::string& dir, std::size_t tracklet) { return fs::is_regu
 namespace {
 
 std::string records_checksum(std::string_view records) {
-  cues::ContentHash h;
+  ContentHash h;
   h.add_bytes(records);
   return h.digest().hex();
 }

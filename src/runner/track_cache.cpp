@@ -1,5 +1,5 @@
 // The track cache's key, entry files and folder. Entry layout (little-endian; src/runner/README.md):
-//   header  char[8] "SOTTRACK", u32 format, u8[16] key (lo, hi), u64 payload bytes, u64 checksum
+//   header  the one cache entry header (src/core/cache.hpp), magic "SOTTRACK"
 //   payload u32 frames; per frame f64 centre xyz, f64 wlh, f64 quaternion xyzw, i32 points in the GT box
 // Doubles stay 64-bit so cached boxes are written bit for bit as computed ones.
 #include "src/runner/track_cache.hpp"
@@ -10,18 +10,18 @@
 #include <fstream>
 
 #include "src/core/atomic_file.hpp"
+#include "src/core/cache.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/cues/mask_source.hpp"
-#include "src/cues/program_identity.hpp"
+#include "src/core/program_identity.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace sot::runner {
 namespace {
 
 static_assert(std::endian::native == std::endian::little, "cache entries are written in the machine's (little-endian) order");
-constexpr char kMagic[8] = {'S', 'O', 'T', 'T', 'R', 'A', 'C', 'K'};
-constexpr std::size_t kHeaderBytes = 8 + 4 + 16 + 8 + 8;
+constexpr CacheMagic kMagic = {'S', 'O', 'T', 'T', 'R', 'A', 'C', 'K'};
 constexpr std::size_t kFrameBytes = 10 * 8 + 4;
 
 template <class T>
@@ -38,22 +38,20 @@ T get(std::string_view bytes, std::size_t& at) {
   return v;
 }
 
-std::uint64_t checksum(std::string_view payload) { return cues::ContentHash().add_bytes(payload).digest().lo; }
-
-void add_box(cues::ContentHash& h, const Box& b) {
+void add_box(ContentHash& h, const Box& b) {
   h.add_matrix(b.center).add_matrix(b.wlh).add_matrix(b.orientation.coeffs());
 }
 
-void add_transform(cues::ContentHash& h, const Transform& t) { h.add_matrix(t.matrix()); }
+void add_transform(ContentHash& h, const Transform& t) { h.add_matrix(t.matrix()); }
 
 }  // namespace
 
-std::optional<cues::Hash128> run_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points) {
+std::optional<Hash128> run_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points) {
   const trackers::TrackerSpec& spec = trackers::registry().at(run.name);
   if (!spec.cacheable) return std::nullopt;
-  cues::ContentHash h;
+  ContentHash h;
   h.add_string("sotbench track cache").add_u64(kTrackCacheFormat);
-  h.add_hash(cues::program_identity());
+  h.add_hash(program_identity());
   h.add_string(run.name).add_string(run.params.dump());  // nlohmann::json sorts keys: one spelling per parameter set
   for (const auto& [key, path] : spec.named_files(run.params)) {
     h.add_string(key).add_string(path);
@@ -75,11 +73,11 @@ std::optional<cues::Hash128> run_key(const TrackerRun& run, const CueVariant& va
   return h.digest();
 }
 
-std::vector<std::optional<cues::Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
+std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
                                                              const std::vector<CueVariant>& variants,
                                                              const std::vector<cues::OracleBox>& sample_boxes) {
-  std::vector<std::optional<cues::Hash128>> parts(1 + variants.size());
-  cues::ContentHash h;
+  std::vector<std::optional<Hash128>> parts(1 + variants.size());
+  ContentHash h;
   h.add_string(frame.sample_token.str()).add_string(frame.lidar_token.str()).add_u64(static_cast<std::uint64_t>(frame.timestamp));
   h.add_string(frame.lidar_path);
   add_transform(h, frame.lidar2ego);
@@ -113,11 +111,11 @@ std::vector<std::optional<cues::Hash128>> keyframe_key_parts(const contracts::Fr
   return parts;
 }
 
-std::optional<cues::Hash128> tracklet_run_key(const cues::Hash128& run, const nuscenes::Tracklet& tracklet,
-                                              const std::vector<const std::vector<std::optional<cues::Hash128>>*>& parts,
+std::optional<Hash128> tracklet_run_key(const Hash128& run, const nuscenes::Tracklet& tracklet,
+                                              const std::vector<const std::vector<std::optional<Hash128>>*>& parts,
                                               std::optional<std::size_t> variant) {
   if (parts.size() != tracklet.frames.size()) return std::nullopt;
-  cues::ContentHash h;
+  ContentHash h;
   h.add_hash(run);
   h.add_string(tracklet.instance_token.str()).add_string(tracklet.category).add_u64(tracklet.frames.size());
   for (std::size_t i = 0; i < tracklet.frames.size(); ++i) {
@@ -136,7 +134,7 @@ std::optional<cues::Hash128> tracklet_run_key(const cues::Hash128& run, const nu
   return h.digest();
 }
 
-std::string encode_track_entry(const cues::Hash128& key, const std::vector<CachedFrame>& frames) {
+std::string encode_track_entry(const Hash128& key, const std::vector<CachedFrame>& frames) {
   std::string payload;
   put(payload, static_cast<std::uint32_t>(frames.size()));
   for (const CachedFrame& f : frames) {
@@ -145,28 +143,14 @@ std::string encode_track_entry(const cues::Hash128& key, const std::vector<Cache
     for (int i = 0; i < 4; ++i) put(payload, f.box.orientation.coeffs()[i]);
     put(payload, static_cast<std::int32_t>(f.num_points_with_cues));
   }
-  std::string out(kMagic, sizeof kMagic);
-  put(out, kTrackCacheFormat);
-  put(out, key.lo);
-  put(out, key.hi);
-  put(out, static_cast<std::uint64_t>(payload.size()));
-  put(out, checksum(payload));
-  return out + payload;
+  return encode_cache_entry(kMagic, kTrackCacheFormat, key, payload);
 }
 
-std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view bytes, const cues::Hash128& key, std::size_t frames) {
-  if (bytes.size() < kHeaderBytes + 4 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) return std::nullopt;
-  std::size_t at = sizeof kMagic;
-  const auto format = get<std::uint32_t>(bytes, at);
-  cues::Hash128 stored;
-  stored.lo = get<std::uint64_t>(bytes, at);
-  stored.hi = get<std::uint64_t>(bytes, at);
-  const auto length = get<std::uint64_t>(bytes, at);
-  const auto sum = get<std::uint64_t>(bytes, at);
-  if (format != kTrackCacheFormat || stored != key || length != bytes.size() - kHeaderBytes) return std::nullopt;
-  const std::string_view payload = bytes.substr(kHeaderBytes);
-  if (checksum(payload) != sum) return std::nullopt;
-  at = 0;
+std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view bytes, const Hash128& key, std::size_t frames) {
+  const std::optional<std::string_view> entry = decode_cache_entry(bytes, kMagic, kTrackCacheFormat, key);
+  if (!entry || entry->size() < 4) return std::nullopt;
+  const std::string_view payload = *entry;
+  std::size_t at = 0;
   const auto count = get<std::uint32_t>(payload, at);
   if (count != frames || payload.size() != 4 + std::size_t{count} * kFrameBytes) return std::nullopt;
   std::vector<CachedFrame> out(count);
@@ -184,15 +168,15 @@ TrackCache::TrackCache(std::string folder) : folder_(std::move(folder)), faults_
   if (folder_.size() >= 4096)  // PATH_MAX: no system call would take it
     throw InputError("", "--track-cache", "folder name longer than 4095 bytes: " + quote_for_error(folder_));
   probe_cache_folder(folder_, "track cache");
-  (void)cues::program_identity();  // its cost is paid once, before the workers start
+  (void)program_identity();  // its cost is paid once, before the workers start
 }
 
-std::string TrackCache::entry_path(const std::string& tracklet_token, const cues::Hash128& key) const {
+std::string TrackCache::entry_path(const std::string& tracklet_token, const Hash128& key) const {
   const std::string hex = key.hex();
   return (std::filesystem::path(folder_) / hex.substr(0, 2) / (tracklet_token + "-" + hex + ".track")).string();
 }
 
-std::optional<std::vector<CachedFrame>> TrackCache::load(const std::string& path, const cues::Hash128& key, std::size_t frames) {
+std::optional<std::vector<CachedFrame>> TrackCache::load(const std::string& path, const Hash128& key, std::size_t frames) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
   std::optional<std::vector<CachedFrame>> out;
@@ -207,7 +191,7 @@ std::optional<std::vector<CachedFrame>> TrackCache::load(const std::string& path
   return out;
 }
 
-void TrackCache::store(const std::string& path, const cues::Hash128& key, const std::vector<CachedFrame>& frames) {
+void TrackCache::store(const std::string& path, const Hash128& key, const std::vector<CachedFrame>& frames) {
   const std::string bytes = encode_track_entry(key, frames);
   {
     const std::lock_guard lock(writers_[key.lo % writers_.size()]);

@@ -5,7 +5,7 @@
 // of tracking again. Labels are not part of an entry: the records are written with the asking
 // run's tracker and variant labels.
 //
-// The key is a 128-bit content hash (cues::ContentHash) of everything the records depend on
+// The key is a 128-bit content hash (ContentHash) of everything the records depend on
 // (src/runner/README.md "Track cache"): the entry format; the running program (the bytes of
 // /proc/self/exe and the path, size and mtime of every shared library it has mapped, its modules
 // loaded first, so a rebuild or a library upgrade invalidates every entry); the tracker's name, normalised parameters and the
@@ -35,8 +35,8 @@
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/contracts/frame.hpp"
 #include "src/core/box.hpp"
-#include "src/core/cache_folder.hpp"
-#include "src/cues/content_hash.hpp"
+#include "src/core/cache.hpp"
+#include "src/core/content_hash.hpp"
 #include "src/cues/oracle_masks.hpp"
 #include "src/runner/experiment_config.hpp"
 
@@ -54,8 +54,8 @@ struct CachedFrame {
 /// An entry file's bytes (header: magic "SOTTRACK", format, key, payload bytes, checksum; payload:
 /// frame count, then per frame the box's 10 doubles and the point count), and back. decode returns
 /// nothing when the bytes are not a complete, intact entry of `key` with `frames` frames.
-std::string encode_track_entry(const cues::Hash128& key, const std::vector<CachedFrame>& frames);
-std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view bytes, const cues::Hash128& key, std::size_t frames);
+std::string encode_track_entry(const Hash128& key, const std::vector<CachedFrame>& frames);
+std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view bytes, const Hash128& key, std::size_t frames);
 
 struct TrackCacheStats {
   std::size_t hits = 0;        ///< tracklet x runs read from an entry
@@ -70,13 +70,13 @@ struct TrackCacheStats {
 /// configuration, mask source, resolution), reference mode, experiment seed and `points` (the run
 /// reads the scans). Nothing when the tracker is never cached or a named file cannot be read
 /// (the run then goes without the cache and the tracker reports the file itself).
-std::optional<cues::Hash128> run_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points);
+std::optional<Hash128> run_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points);
 
 /// The key ingredients of one keyframe, from its frame without points: [0] its geometry, tokens and
 /// paths, with the scan's bytes when `points`; [1 + v] the mask fingerprint of variant v (for a
 /// variant with cues on; nothing for cues off). An element is nothing when its input cannot be
 /// read (a missing scan or mask file: the normal run then records the failure).
-std::vector<std::optional<cues::Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
+std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
                                                              const std::vector<CueVariant>& variants,
                                                              const std::vector<cues::OracleBox>& sample_boxes);
 
@@ -84,8 +84,8 @@ std::vector<std::optional<cues::Hash128>> keyframe_key_parts(const contracts::Fr
 /// its sample and annotation tokens, timestamp, GT box, point count, distance and the keyframe's
 /// ingredients (`parts[i]` of frame i: [0] and, for a variant with cues, [1 + variant]).
 /// Nothing when an ingredient is missing.
-std::optional<cues::Hash128> tracklet_run_key(const cues::Hash128& run, const nuscenes::Tracklet& tracklet,
-                                              const std::vector<const std::vector<std::optional<cues::Hash128>>*>& parts,
+std::optional<Hash128> tracklet_run_key(const Hash128& run, const nuscenes::Tracklet& tracklet,
+                                              const std::vector<const std::vector<std::optional<Hash128>>*>& parts,
                                               std::optional<std::size_t> variant);
 
 class TrackCache {
@@ -95,19 +95,19 @@ class TrackCache {
   explicit TrackCache(std::string folder);
 
   /// <folder>/<first two hex digits of the key>/<tracklet token>-<key hex>.track
-  std::string entry_path(const std::string& tracklet_token, const cues::Hash128& key) const;
+  std::string entry_path(const std::string& tracklet_token, const Hash128& key) const;
   /// The entry's frames; nothing when the file is missing or not an intact entry of `key` with
   /// `frames` frames (counted as rejected when it exists but is not).
-  std::optional<std::vector<CachedFrame>> load(const std::string& path, const cues::Hash128& key, std::size_t frames);
+  std::optional<std::vector<CachedFrame>> load(const std::string& path, const Hash128& key, std::size_t frames);
   /// Writes the entry atomically; a write that fails is a miss, counted (stats().store_failures),
   /// the first one warned about, never an error.
-  void store(const std::string& path, const cues::Hash128& key, const std::vector<CachedFrame>& frames);
+  void store(const std::string& path, const Hash128& key, const std::vector<CachedFrame>& frames);
   void count_uncacheable(std::size_t n = 1) { uncacheable_ += n; }
 
   /// Per-keyframe key ingredients, computed once per run (the scans' and masks' bytes are read once
   /// per keyframe, not once per tracklet): `make` is called outside the lock; nothing = an input
   /// could not be read (the tracklets of that keyframe are run without the cache).
-  using KeyframeHashes = std::vector<std::optional<cues::Hash128>>;
+  using KeyframeHashes = std::vector<std::optional<Hash128>>;
   std::shared_ptr<const KeyframeHashes> keyframe_hashes(std::int64_t sample, const std::function<KeyframeHashes()>& make);
 
   const std::string& folder() const { return folder_; }

@@ -13,7 +13,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
 #include "src/cues/keyframes.hpp"
-#include "src/cues/program_identity.hpp"
+#include "src/core/program_identity.hpp"
 #include "src/runner/track_cache.hpp"
 #include "tests/support/real_frame_dataset.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -40,7 +40,7 @@ const RealFrame& real_frame() {
 }
 
 void BM_ProgramIdentity(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(sot::cues::compute_program_identity());
+  for (auto _ : state) benchmark::DoNotOptimize(sot::compute_program_identity());
 }
 BENCHMARK(BM_ProgramIdentity)->Unit(benchmark::kMillisecond);
 
@@ -64,7 +64,7 @@ BENCHMARK(BM_ScanStat)->Unit(benchmark::kMicrosecond);
 void BM_TrackCacheHit(benchmark::State& state) {
   sot::testing::ScratchDir dir("bench-track-cache-hit");
   sot::runner::TrackCache cache(dir / "cache");
-  const sot::cues::Hash128 key{1, 2};
+  const sot::Hash128 key{1, 2};
   const std::string path = cache.entry_path("0123456789abcdef0123456789abcdef", key);
   cache.store(path, key, std::vector<sot::runner::CachedFrame>(20));
   for (auto _ : state) benchmark::DoNotOptimize(cache.load(path, key, 20));

@@ -14,7 +14,7 @@
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/cache.hpp"
-#include "src/cues/content_hash.hpp"
+#include "src/core/content_hash.hpp"
 #include "src/cues/keyframes.hpp"
 #include "src/cues/mask_source.hpp"
 #include "tests/cues/mask_export.hpp"
@@ -31,27 +31,6 @@ const sot::testing::TinyKeyframes& tiny() { return sot::testing::tiny_keyframes(
 cues::CueSet generated(const contracts::Frame& f, const cues::MaskSource& s, const std::vector<cues::OracleBox>& boxes,
                        const cues::CueConfig& c) {
   return cues::generate_cues(f, cues::load_masks(f, s, boxes), c);
-}
-
-TEST(ContentHash, TellsInputsApart) {
-  const auto h = [](auto&& fill) {
-    cues::ContentHash c;
-    fill(c);
-    return c.digest();
-  };
-  const auto ab_c = h([](cues::ContentHash& c) { c.add_string("ab").add_string("c"); });
-  EXPECT_NE(ab_c, h([](cues::ContentHash& c) { c.add_string("a").add_string("bc"); }));
-  EXPECT_EQ(ab_c, h([](cues::ContentHash& c) { c.add_string("ab").add_string("c"); }));
-  // Word-aligned and unaligned feeding of the same bytes give one hash; one changed bit another.
-  const std::string bytes = "0123456789abcdefghijklmnopqrstuvwxyz";
-  const auto whole = h([&](cues::ContentHash& c) { c.add_bytes(bytes); });
-  EXPECT_EQ(whole, h([&](cues::ContentHash& c) { c.add_bytes(bytes.substr(0, 3)).add_bytes(bytes.substr(3)); }));
-  std::string flipped = bytes;
-  flipped[20] ^= 1;
-  EXPECT_NE(whole, h([&](cues::ContentHash& c) { c.add_bytes(flipped); }));
-  EXPECT_NE(h([](cues::ContentHash& c) { c.add_bytes(std::string(7, '\0')); }), h([](cues::ContentHash& c) { c.add_bytes(std::string(8, '\0')); }));
-  EXPECT_NE(h([](cues::ContentHash& c) { c.add_double(0.0); }), h([](cues::ContentHash& c) { c.add_double(-0.0); }));
-  EXPECT_EQ(whole.hex().size(), 32u);
 }
 
 TEST(CueCache, LoadedCuesAreBitIdenticalToGenerated) {
@@ -162,7 +141,7 @@ TEST(CueCache, TruncatedOrCorruptEntriesAreRegeneratedNotTrusted) {
   const cues::CueConfig config;
   const cues::CueSet fresh = cache.get_or_generate(f, files, boxes, config);
   ASSERT_GT(fresh.cues.size(), 0u);
-  const cues::Hash128 key = cues::cue_cache_key(f, files, boxes, config);
+  const Hash128 key = cues::cue_cache_key(f, files, boxes, config);
   const std::string path = cache.entry_path(f, key);
   const std::string intact = read_file(path);
   ASSERT_TRUE(cues::decode_cue_entry(intact, key).has_value());
@@ -231,7 +210,7 @@ TEST(CueCache, AFileWhereTheFolderShouldBeIsAnInputError) {
 TEST(CueCache, AWriteThatFailsIsCountedNotThrown) {
   sot::testing::ScratchDir dir("cue-cache-fault");
   cues::CueCache cache(dir.str() + "/c");
-  const cues::Hash128 key{7, 9};
+  const Hash128 key{7, 9};
   const std::string path = dir.str() + "/c/plain/entry.cues";
   std::ofstream(dir.str() + "/c/plain") << "x";  // a file where a folder of the path should be
   EXPECT_NO_THROW(cache.store(path, key, cues::CueSet{}));

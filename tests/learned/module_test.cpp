@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "src/core/modules.hpp"
-#include "src/cues/program_identity.hpp"
+#include "src/core/program_identity.hpp"
 #include "src/trackers/learned/learned.hpp"
 #include "src/trackers/learned/module_api.hpp"
 #include "src/trackers/registry.hpp"
@@ -44,11 +44,11 @@ TEST(LearnedModule, LibtorchIsLoadedOnlyWhenALearnedTrackerIsMade) {
 
 TEST(LearnedModule, TheProgramIdentityCountsTheModuleEvenUnused) {
   SKIP_IF_ALREADY_LOADED();
-  const cues::Hash128 before_use = cues::compute_program_identity();
+  const Hash128 before_use = compute_program_identity();
   EXPECT_TRUE(mapped("libsotbench_learned.so"));
   EXPECT_TRUE(mapped("libtorch_cpu"));
   (void)make_learned_tracker(ModelKind::m2track_lite, LearnedParams{});
-  EXPECT_EQ(cues::compute_program_identity(), before_use);
+  EXPECT_EQ(compute_program_identity(), before_use);
 }
 
 TEST(LearnedModule, TheBuildListsIt) {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "src/core/error.hpp"
-#include "src/cues/program_identity.hpp"
+#include "src/core/program_identity.hpp"
 #include "src/runner/track_cache.hpp"
 #include "src/trackers/registry.hpp"
 #include "tests/support/run_command.hpp"
@@ -42,7 +42,7 @@ bool same(const std::vector<CachedFrame>& a, const std::vector<CachedFrame>& b) 
 }
 
 TEST(TrackCacheEntry, RoundTripsBitForBit) {
-  const cues::Hash128 key{0x1234, 0xabcd};
+  const Hash128 key{0x1234, 0xabcd};
   const auto frames = some_frames();
   const auto back = runner::decode_track_entry(runner::encode_track_entry(key, frames), key, frames.size());
   ASSERT_TRUE(back);
@@ -50,7 +50,7 @@ TEST(TrackCacheEntry, RoundTripsBitForBit) {
 }
 
 TEST(TrackCacheEntry, EveryDamagedEntryIsRefused) {
-  const cues::Hash128 key{0x1234, 0xabcd};
+  const Hash128 key{0x1234, 0xabcd};
   const std::string bytes = runner::encode_track_entry(key, some_frames());
   for (std::size_t n = 0; n < bytes.size(); ++n) EXPECT_FALSE(runner::decode_track_entry(bytes.substr(0, n), key, 3)) << "cut at " << n;
   for (std::size_t i = 0; i < bytes.size(); ++i) {
@@ -78,15 +78,15 @@ struct TrackCacheKey : ::testing::Test {
     v.cues = true;
     return v;
   }();
-  cues::Hash128 key(const runner::TrackerRun& run, const runner::CueVariant& variant, bool points = true) const {
+  Hash128 key(const runner::TrackerRun& run, const runner::CueVariant& variant, bool points = true) const {
     const auto k = runner::run_key(run, variant, config, points);
     EXPECT_TRUE(k);
-    return k.value_or(cues::Hash128{});
+    return k.value_or(Hash128{});
   }
 };
 
 TEST_F(TrackCacheKey, RunKeyHasEveryIngredientButTheLabels) {
-  const cues::Hash128 base = key(kalman, on);
+  const Hash128 base = key(kalman, on);
   runner::TrackerRun relabelled = kalman;
   relabelled.label = "other";
   runner::CueVariant on_relabelled = on;
@@ -125,7 +125,7 @@ TEST_F(TrackCacheKey, TheBytesOfAFileATrackerNamesAreInTheKey) {
   const std::string file = dir / "p.jsonl";
   spit(file, "a");
   runner::TrackerRun replay{"replay", "replay", trackers::registry().at("replay").normalise({{"predictions", file}}, ""), {}};
-  const cues::Hash128 a = key(replay, off, false);
+  const Hash128 a = key(replay, off, false);
   spit(file, "b");
   EXPECT_NE(key(replay, off, false), a);
   spit(file, "a");
@@ -192,9 +192,9 @@ TEST(TrackCacheTracklet, TheTrackletsDataIsInTheKey) {
   t.category = "Car";
   t.frames.resize(2);
   t.frames[1].gt_box.center = {1, 2, 3};
-  const std::vector<std::optional<cues::Hash128>> p{cues::Hash128{1, 2}, cues::Hash128{3, 4}};
-  const std::vector<const std::vector<std::optional<cues::Hash128>>*> parts{&p, &p};
-  const cues::Hash128 run{5, 6};
+  const std::vector<std::optional<Hash128>> p{Hash128{1, 2}, Hash128{3, 4}};
+  const std::vector<const std::vector<std::optional<Hash128>>*> parts{&p, &p};
+  const Hash128 run{5, 6};
   const auto base = runner::tracklet_run_key(run, t, parts, std::nullopt);
   ASSERT_TRUE(base);
   EXPECT_NE(*runner::tracklet_run_key(run, t, parts, std::size_t{0}), *base) << "the variant's mask part";
@@ -205,9 +205,9 @@ TEST(TrackCacheTracklet, TheTrackletsDataIsInTheKey) {
   auto category = t;
   category.category = "Truck";
   EXPECT_NE(*runner::tracklet_run_key(run, category, parts, std::nullopt), *base);
-  const std::vector<std::optional<cues::Hash128>> other{cues::Hash128{1, 3}, cues::Hash128{3, 4}};
+  const std::vector<std::optional<Hash128>> other{Hash128{1, 3}, Hash128{3, 4}};
   EXPECT_NE(*runner::tracklet_run_key(run, t, {&p, &other}, std::nullopt), *base) << "a keyframe's scan";
-  const std::vector<std::optional<cues::Hash128>> unreadable{std::nullopt, cues::Hash128{3, 4}};
+  const std::vector<std::optional<Hash128>> unreadable{std::nullopt, Hash128{3, 4}};
   EXPECT_FALSE(runner::tracklet_run_key(run, t, {&p, &unreadable}, std::nullopt));
   EXPECT_FALSE(runner::tracklet_run_key(run, t, {&p}, std::nullopt)) << "parts of another frame count";
 }
@@ -216,7 +216,7 @@ TEST(TrackCacheFolder, StoresLoadsAndCountsRejectedEntries) {
   sot::testing::ScratchDir dir("track-cache-folder");
   runner::TrackCache cache(dir / "c");
   EXPECT_TRUE(fs::is_directory(dir / "c"));
-  const cues::Hash128 key{0x1234, 0xabcd};
+  const Hash128 key{0x1234, 0xabcd};
   const std::string path = cache.entry_path("tok", key);
   EXPECT_EQ(fs::path(path).parent_path().filename(), key.hex().substr(0, 2));
   EXPECT_FALSE(cache.load(path, key, 3));
@@ -230,8 +230,8 @@ TEST(TrackCacheFolder, StoresLoadsAndCountsRejectedEntries) {
   EXPECT_EQ(s.hits, 1u);
   EXPECT_EQ(s.stored, 1u);
   EXPECT_EQ(s.rejected, 1u);
-  EXPECT_EQ(cues::program_identity(), cues::program_identity());
-  EXPECT_EQ(cues::compute_program_identity(), cues::program_identity());
+  EXPECT_EQ(program_identity(), program_identity());
+  EXPECT_EQ(compute_program_identity(), program_identity());
 }
 
 // A write that fails during a run (a full or read-only disk, here a file where the entry's folder
@@ -239,7 +239,7 @@ TEST(TrackCacheFolder, StoresLoadsAndCountsRejectedEntries) {
 TEST(TrackCacheFolder, AWriteThatFailsIsCountedNotThrown) {
   sot::testing::ScratchDir dir("track-cache-fault");
   runner::TrackCache cache(dir / "c");
-  const cues::Hash128 key{0x1234, 0xabcd};
+  const Hash128 key{0x1234, 0xabcd};
   const std::string path = cache.entry_path("tok", key);
   spit(fs::path(path).parent_path(), "not a folder");
   EXPECT_NO_THROW(cache.store(path, key, some_frames()));

@@ -1,4 +1,4 @@
-#include "src/cues/program_identity.hpp"
+#include "src/core/program_identity.hpp"
 
 #include <cstdint>
 #include <fstream>
@@ -9,7 +9,7 @@
 #include "src/core/atomic_file.hpp"
 #include "src/core/modules.hpp"
 
-namespace sot::cues {
+namespace sot {
 namespace {
 
 // The mtime of a file in nanoseconds, and its size (for the shared libraries' identity).
@@ -53,4 +53,4 @@ const Hash128& program_identity() {
   return identity;
 }
 
-}  // namespace sot::cues
+}  // namespace sot

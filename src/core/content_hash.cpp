@@ -1,4 +1,4 @@
-#include "src/cues/content_hash.hpp"
+#include "src/core/content_hash.hpp"
 
 #include <bit>
 #include <cstdio>
@@ -6,7 +6,7 @@
 
 #include "src/core/splitmix.hpp"
 
-namespace sot::cues {
+namespace sot {
 
 std::string Hash128::hex() const {
   char text[33];
@@ -74,4 +74,4 @@ Hash128 ContentHash::digest() const {
   return {splitmix64(h.a_ ^ std::rotl(h.b_, 17)), splitmix64(h.b_ ^ h.a_)};
 }
 
-}  // namespace sot::cues
+}  // namespace sot

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-namespace sot::cues {
+namespace sot {
 
 struct Hash128 {
   std::uint64_t lo = 0, hi = 0;
@@ -37,4 +37,4 @@ class ContentHash {
   int pending_bytes_ = 0;
 };
 
-}  // namespace sot::cues
+}  // namespace sot

@@ -2,9 +2,9 @@
 // The identity of the running program, part of the cue cache's and the track cache's keys: a
 // rebuilt program (or an upgraded shared library) never reads entries an older one wrote, since
 // either may compute differently.
-#include "src/cues/content_hash.hpp"
+#include "src/core/content_hash.hpp"
 
-namespace sot::cues {
+namespace sot {
 
 /// A hash of /proc/self/exe's bytes and of the path, size and mtime_ns of every file-backed shared
 /// object in /proc/self/maps, every module of the program loaded first (src/core/modules.hpp:
@@ -14,4 +14,4 @@ namespace sot::cues {
 Hash128 compute_program_identity();
 const Hash128& program_identity();
 
-}  // namespace sot::cues
+}  // namespace sot

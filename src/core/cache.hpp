@@ -1,0 +1,53 @@
+#pragma once
+// The one cache module: what the two caches (the cue cache, src/cues/cache.hpp, and the track
+// cache, src/runner/track_cache.hpp) share. Their keys are content hashes
+// (src/core/content_hash.hpp) that include the program's identity (src/core/program_identity.hpp);
+// an entry file is one header and a payload, written atomically (src/core/atomic_file.hpp); the
+// folder is probed before any work, and a write that fails during a run is a miss, counted, with
+// one warning line, never a failure of the tracklet or an abort of the run (the result is the
+// same, only slower the next time).
+#include <array>
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "src/core/content_hash.hpp"
+
+namespace sot {
+
+/// The header of every cache entry file, little-endian:
+///   char[8] magic, u32 format, u64 key.lo, u64 key.hi, u64 payload bytes, u64 payload checksum
+/// (the low word of the payload's ContentHash), then the payload.
+inline constexpr std::size_t kCacheEntryHeaderBytes = 8 + 4 + 8 + 8 + 8 + 8;
+using CacheMagic = std::array<char, 8>;
+
+/// The entry file's bytes: the header, then `payload`.
+std::string encode_cache_entry(const CacheMagic& magic, std::uint32_t format, const Hash128& key, std::string_view payload);
+/// The payload of an entry file (a view into `bytes`), or nullopt when the file is not such an
+/// entry: another magic, format or key, a length that does not match, a payload whose checksum does
+/// not (a truncated or corrupt file is a miss, never an error).
+std::optional<std::string_view> decode_cache_entry(std::string_view bytes, const CacheMagic& magic, std::uint32_t format,
+                                                   const Hash128& key);
+
+/// Creates `folder` and writes and removes a probe file in it. InputError naming the folder and
+/// the system's reason when it is not a folder, cannot be created or cannot be written (a
+/// read-only file system, no permission). `what` names the cache in messages ("cue cache").
+void probe_cache_folder(const std::string& folder, std::string_view what);
+
+/// Counts a cache's failed writes; the first one prints one line on stderr.
+class CacheWriteFaults {
+ public:
+  explicit CacheWriteFaults(std::string what) : what_(std::move(what)) {}
+  /// Records one failed write; `reason` is the error's message (it names the file).
+  void record(const std::string& reason) noexcept;
+  std::size_t count() const { return count_.load(); }
+
+ private:
+  std::string what_;
+  std::atomic<std::size_t> count_{0};
+};
+
+}  // namespace sot
