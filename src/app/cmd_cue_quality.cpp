@@ -20,17 +20,14 @@
 namespace {
 
 struct QualityOptions {
-  std::string dataroot, version = "v1.0-trainval", split = "val";
-  std::vector<std::string> scenes;
+  sot::app::DatasetOptions data;  // --dataroot, --version, --split, --scenes, --threads
   std::string config_file, json;
   std::vector<std::string> masks = {"files", "oracle"}, associations;
-  int threads = 0;
   bool json_given = false;
 };
 
 void run(const QualityOptions& o) {
-  if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
-  if (o.json_given) sot::app::check_output_file("--json", o.json, {{"the dataset", o.dataroot}, {"--config", o.config_file}},
+  if (o.json_given) sot::app::check_output_file("--json", o.json, {{"the dataset", o.data.dataroot}, {"--config", o.config_file}},
                                                  {sot::app::OutputKind::json, "definitions"});
   sot::cues::CueConfig base;
   if (!o.config_file.empty()) base = sot::cues::read_cue_config(sot::params::load(o.config_file), o.config_file);
@@ -46,10 +43,8 @@ void run(const QualityOptions& o) {
     j["association"] = a;
     configs.push_back(sot::cues::read_cue_config(j, "--associations"));
   }
-  sot::nuscenes::LoadOptions load;
-  load.threads = o.threads;
-  const auto d = sot::nuscenes::Dataset::open(o.dataroot, o.version, load);
-  const auto keyframes = sot::app::selected_keyframes(d, o.split, o.scenes);
+  const auto d = sot::app::open_dataset(o.data);
+  const auto keyframes = sot::app::selected_keyframes(d, o.data);
 
   const auto share = [](std::size_t v, std::size_t n) { return n > 0 ? static_cast<double>(v) / static_cast<double>(n) : 0.0; };
   nlohmann::json rows = nlohmann::json::array();
@@ -57,7 +52,7 @@ void run(const QualityOptions& o) {
               "in any 1.2x", "behind", "in front", "off", "behind med", "front med");
   for (const sot::cues::MaskSource& source : sources)
     for (const sot::cues::CueConfig& config : configs) {
-      const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, o.threads, "");
+      const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, o.data.threads, "");
       const sot::cues::AssociationQuality& q = pass.quality;
       const std::size_t own = q.with_own_box();
       if (own == 0 && q.cues > 0)  // mask files written by a segmentor that names no annotation
@@ -86,7 +81,7 @@ void run(const QualityOptions& o) {
   std::printf("own box: share of cues whose mask names an annotation of the keyframe; the next four columns are shares of those\n");
   if (o.json_given) {
     nlohmann::json j;
-    j["version"] = o.version;
+    j["version"] = o.data.version;
     j["keyframes"] = keyframes.size();
     j["config"] = sot::cues::to_json(base);
     j["definitions"] = "inside: in the own object's box enlarged 1.2x (devkit points-in-box rule); behind / in_front: the camera "
@@ -103,16 +98,12 @@ const sot::app::RegisterCommand kCueQuality(
     "cue-quality", "Per mask source and depth association: the share of cues on their own object's box, behind it, off it",
     [](CLI::App& sub) {
       auto o = std::make_shared<QualityOptions>();
-      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (folder holding the version folder)");
-      sub.add_option("--version", o->version, "version folder, e.g. v1.0-synth-mini")->capture_default_str();
-      sub.add_option("--split", o->split, "official split (val, mini_val, ...) or 'all'")->capture_default_str();
-      sub.add_option("--scenes", o->scenes, "explicit scene names (overrides --split)");
+      sot::app::add_keyframe_options(sub, o->data);
       sub.add_option("--config", o->config_file, "base cue configuration JSON (its association is replaced)");
       sub.add_option("--masks", o->masks, "mask sources, each files or oracle (the files must name their annotations)")
           ->capture_default_str();
       sub.add_option("--associations", o->associations, "associations to measure (default: all: nearest median front robust)");
       sub.add_option("--json", o->json, "write the table as JSON");
-      sot::app::add_threads_option(sub, o->threads, "threads (0 = all; results do not depend on it)");
       sub.callback([o, &sub] {
         o->json_given = sub.count("--json") > 0;
         run(*o);

@@ -34,12 +34,10 @@
 namespace {
 
 struct CuesOptions {
-  std::string dataroot, version = "v1.0-trainval", split = "val";
-  std::vector<std::string> scenes;
+  sot::app::DatasetOptions data;  // --dataroot, --version, --split, --scenes, --threads
   std::string masks = "files";
   std::string config_file, resolution, json_out, cache_dir;
   std::optional<int> lambda, strategy;  // absent: the configuration's value
-  int threads = 0;
   std::string association, export_format;
   bool print_config = false, cache_given = false;
 };
@@ -55,7 +53,7 @@ KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::cues::Cu
   const std::vector<sot::cues::OracleBox> boxes = sot::cues::oracle_boxes(k);
   const sot::cues::CueSet set = cache ? cache->get_or_generate(f, source, boxes, config)
                                       : sot::cues::generate_cues(f, sot::cues::load_masks(f, source, boxes), config);
-  if (o.export_format == "mvp") sot::cues::write_mvp_file(o.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
+  if (o.export_format == "mvp") sot::cues::write_mvp_file(o.data.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
   KeyframeResult r;
   r.masks = set.masks.size();
   r.masks_with_lidar = set.masks_with_lidar();
@@ -82,28 +80,26 @@ void run(const CuesOptions& o) {
     std::cout << sot::cues::cue_config_schema().describe(config).dump(2) << "\n";
     return;
   }
+  if (o.data.dataroot.empty()) throw sot::InputError("", "--dataroot", "is required");
   sot::cues::MaskSource source = sot::cues::MaskSource::parse(o.masks);
   if (!o.export_format.empty() && o.export_format != "mvp")
     throw sot::InputError("", "--export", "expected mvp, got '" + o.export_format + "'");
-  if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
-  const std::vector<sot::app::ReadInput> inputs{{"the dataset", o.dataroot}, {"--config", o.config_file}};
+  const std::vector<sot::app::ReadInput> inputs{{"the dataset", o.data.dataroot}, {"--config", o.config_file}};
   if (!o.json_out.empty()) sot::app::check_output_file("--json", o.json_out, inputs, {sot::app::OutputKind::json, "points_per_annotation_bins"});
   if (o.cache_given) sot::app::check_output_path("--cache", o.cache_dir, inputs);
   if (!o.resolution.empty()) sot::cues::parse_resolution(o.resolution, source.width, source.height);
   std::unique_ptr<sot::cues::CueCache> cache;
   if (o.cache_given) cache = std::make_unique<sot::cues::CueCache>(o.cache_dir);
 
-  sot::nuscenes::LoadOptions load;
-  load.threads = o.threads;
-  const auto d = sot::nuscenes::Dataset::open(o.dataroot, o.version, load);
-  const auto keyframes = sot::app::selected_keyframes(d, o.split, o.scenes);
+  const auto d = sot::app::open_dataset(o.data);
+  const auto keyframes = sot::app::selected_keyframes(d, o.data);
 
   std::vector<KeyframeResult> results(keyframes.size());
   std::atomic<std::size_t> done{0};
   std::mutex print;
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
-  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(o.data.threads > 0 ? o.data.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, keyframes.size(), [&](std::size_t i) {
       results[i] = run_keyframe(d, keyframes[i], o, config, source, cache.get());
@@ -196,10 +192,7 @@ void run(const CuesOptions& o) {
 const sot::app::RegisterCommand kCues(
     "cues", "Generate MVCP virtual cues for every keyframe of a selection and print totals", [](CLI::App& sub) {
       auto o = std::make_shared<CuesOptions>();
-      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (folder holding the version folder)");
-      sub.add_option("--version", o->version, "version folder, e.g. v1.0-trainval, v1.0-synth-mini")->capture_default_str();
-      sub.add_option("--split", o->split, "official split (val, mini_val, ...) or 'all'")->capture_default_str();
-      sub.add_option("--scenes", o->scenes, "explicit scene names (overrides --split)");
+      sot::app::add_keyframe_options(sub, o->data, false);  // --print-config needs no dataset
       sub.add_option("--masks", o->masks, "mask source: files (masks/CAM_*/*.json), oracle (from the 3D boxes), coco:FILE (COCO results JSON) or png:DIR (instance-id PNGs)")->capture_default_str();
       sub.add_option("--config", o->config_file, "cue configuration JSON (keys: see --print-config)");
       sub.add_option("--lambda", o->lambda, "cues per mask (overrides the configuration)");
@@ -211,7 +204,6 @@ const sot::app::RegisterCommand kCues(
       sub.add_option("--json", o->json_out, "write a JSON summary (totals and per annotation counts) to this file");
       sub.add_option("--export", o->export_format,
                      "mvp: also write samples/LIDAR_TOP_VIRTUAL/<scan>.pcd.bin.pkl.npy per keyframe (the MVCTrack release's input)");
-      sot::app::add_threads_option(sub, o->threads, "threads (0 = all; results do not depend on it)");
       sub.add_flag("--print-config", o->print_config, "print the cue configuration with units and bounds, and exit");
       sub.callback([o] { run(*o); });
     });

@@ -19,10 +19,8 @@
 namespace {
 
 struct StatsOptions {
-  std::string dataroot, version = "v1.0-trainval", split = "val";
-  std::vector<std::string> scenes;
+  sot::app::DatasetOptions data;  // --dataroot, --version, --split, --scenes, --threads
   std::string cues, masks = "files", png, json;
-  int threads = 0;
   bool png_given = false, json_given = false;
 };
 
@@ -36,20 +34,17 @@ nlohmann::json bins_json(const sot::cues::PointHistogram& h, bool with_cues) {
 }
 
 void run(const StatsOptions& o) {
-  if (o.dataroot.empty()) throw sot::InputError("", "--dataroot", "required");
   // Output files are checked before any work (src/app/options.hpp).
-  const std::vector<sot::app::ReadInput> inputs{{"the dataset", o.dataroot}, {"--cues", o.cues == "default" ? "" : o.cues}};
+  const std::vector<sot::app::ReadInput> inputs{{"the dataset", o.data.dataroot}, {"--cues", o.cues == "default" ? "" : o.cues}};
   if (o.png_given) sot::app::check_output_file("--png", o.png, inputs, {sot::app::OutputKind::png, ""});
   if (o.json_given) sot::app::check_output_file("--json", o.json, inputs, {sot::app::OutputKind::json, "count_rule"});
   std::optional<sot::cues::CueConfig> config;
   if (!o.cues.empty())
     config = o.cues == "default" ? sot::cues::CueConfig{} : sot::cues::read_cue_config(sot::params::load(o.cues), o.cues);
   const sot::cues::MaskSource source = sot::cues::MaskSource::parse(o.masks);
-  sot::nuscenes::LoadOptions load;
-  load.threads = o.threads;
-  const auto d = sot::nuscenes::Dataset::open(o.dataroot, o.version, load);
-  const auto keyframes = sot::app::selected_keyframes(d, o.split, o.scenes);
-  const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, o.threads, "stats");
+  const auto d = sot::app::open_dataset(o.data);
+  const auto keyframes = sot::app::selected_keyframes(d, o.data);
+  const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, o.data.threads, "stats");
   const bool with_cues = config.has_value();
 
   std::map<std::string, sot::cues::PointHistogram> by_category = sot::cues::histograms_by_category(keyframes, pass.box_points);
@@ -92,13 +87,13 @@ void run(const StatsOptions& o) {
   std::printf("\n");
 
   if (!o.png.empty()) {
-    const std::string title = "points per annotation, " + o.version + (with_cues ? ", cues: " + source.name() + " masks" : "");
+    const std::string title = "points per annotation, " + o.data.version + (with_cues ? ", cues: " + source.name() + " masks" : "");
     sot::write_file_atomically(o.png, sot::cues::render_points_histogram_png(by_category, with_cues, title));
     std::cout << "wrote " << o.png << "\n";
   }
   if (!o.json.empty()) {
     nlohmann::json j;
-    j["version"] = o.version;
+    j["version"] = o.data.version;
     j["keyframes"] = keyframes.size();
     j["count_rule"] = "num_lidar_pts: scan points recounted in each box with the devkit's points-in-box rule (|x| <= l/2, "
                       "|y| <= w/2, |z| <= h/2 in the box frame); num_lidar_pts_file: the table's field";
@@ -126,15 +121,11 @@ const sot::app::RegisterCommand kStats(
     "stats", "Points per annotation per category, raw and with virtual cues (the paper's Fig. 1): table, PNG, JSON",
     [](CLI::App& sub) {
       auto o = std::make_shared<StatsOptions>();
-      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (folder holding the version folder)");
-      sub.add_option("--version", o->version, "version folder, e.g. v1.0-trainval, v1.0-synth-mini")->capture_default_str();
-      sub.add_option("--split", o->split, "official split (val, mini_val, ...) or 'all'")->capture_default_str();
-      sub.add_option("--scenes", o->scenes, "explicit scene names (overrides --split)");
+      sot::app::add_keyframe_options(sub, o->data);
       sub.add_option("--cues", o->cues, "also count raw + cues, with this cue configuration JSON ('default': the defaults)");
       sub.add_option("--masks", o->masks, "mask source of the cues: files, oracle, coco:FILE or png:DIR")->capture_default_str();
       sub.add_option("--png", o->png, "write the histograms as a PNG (Fig. 1 style)");
       sub.add_option("--json", o->json, "write the histograms as JSON");
-      sot::app::add_threads_option(sub, o->threads, "threads (0 = all; results do not depend on it)");
       sub.callback([o, &sub] {
         o->png_given = sub.count("--png") > 0;
         o->json_given = sub.count("--json") > 0;

@@ -15,11 +15,7 @@
 
 namespace sot::app {
 
-std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const std::string& split,
-                                                  const std::vector<std::string>& scenes) {
-  DatasetOptions selection;  // the command line's --split / --scenes
-  selection.split = split;
-  selection.scenes = scenes;
+std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection) {
   return cues::cue_keyframes(dataset, selected_scenes(selection, dataset));
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "datasets/nuscenes/dataset.hpp"
+#include "src/app/dataset_options.hpp"
 #include "src/cues/association_quality.hpp"
 #include "src/cues/config.hpp"
 #include "src/cues/keyframes.hpp"
@@ -30,7 +31,6 @@ CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<c
                            const std::string& progress);
 
 /// The keyframes of --split / --scenes (selected_scenes: errors name the option).
-std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const std::string& split,
-                                                  const std::vector<std::string>& scenes);
+std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection);
 
 }  // namespace sot::app

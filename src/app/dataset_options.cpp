@@ -7,13 +7,23 @@
 
 namespace sot::app {
 
-void add_dataset_options(CLI::App& sub, DatasetOptions& o) {
-  sub.add_option("--dataroot", o.dataroot, "nuScenes dataroot (folder holding the version folder)")->required();
+void add_keyframe_options(CLI::App& sub, DatasetOptions& o, bool dataroot_required) {
+  sub.add_option("--dataroot", o.dataroot, "nuScenes dataroot (folder holding the version folder)")->required(dataroot_required);
   sub.add_option("--version", o.version, "version folder, e.g. v1.0-trainval, v1.0-mini, v1.0-synth-mini")->capture_default_str();
   sub.add_option("--split", o.split, "official split (val, train_track, mini_val, ...) or 'all'")->capture_default_str();
   sub.add_option("--scenes", o.scenes, "explicit scene names (overrides --split)");
-  sub.add_option("--categories", o.categories, "tracking categories, or 'all' for the seven")->capture_default_str();
   add_threads_option(sub, o.threads, "threads; results do not depend on it");
+}
+
+void add_dataset_options(CLI::App& sub, DatasetOptions& o) {
+  add_keyframe_options(sub, o);
+  sub.add_option("--categories", o.categories, "tracking categories, or 'all' for the seven")->capture_default_str();
+}
+
+nuscenes::Dataset open_dataset(const DatasetOptions& o) {
+  nuscenes::LoadOptions load;
+  load.threads = o.threads;
+  return nuscenes::Dataset::open(o.dataroot, o.version, load);
 }
 
 namespace {
@@ -85,9 +95,7 @@ LoadedTracklets load_tracklets(const DatasetOptions& o) {
   // Names checked before the (long) loading where they do not depend on the data.
   check_split(o);
   check_categories(o);
-  nuscenes::LoadOptions load;
-  load.threads = o.threads;
-  nuscenes::Dataset dataset = nuscenes::Dataset::open(o.dataroot, o.version, load);
+  nuscenes::Dataset dataset = open_dataset(o);
   SelectedTracklets selected = select_tracklets(o, dataset);
   return {std::move(dataset), std::move(selected.set), std::move(selected.categories)};
 }

@@ -25,6 +25,10 @@ struct DatasetOptions {
 
 /// Adds the options to `sub`; `o.categories` holds the command's default categories.
 void add_dataset_options(CLI::App& sub, DatasetOptions& o);
+/// The same without --categories: the commands over every keyframe of a selection (cues, stats,
+/// cue-quality), whose annotations are all counted. `dataroot_required` false: the command checks
+/// it itself (`cues --print-config` needs no dataset).
+void add_keyframe_options(CLI::App& sub, DatasetOptions& o, bool dataroot_required = true);
 
 struct LoadedTracklets {
   nuscenes::Dataset dataset;
@@ -49,6 +53,9 @@ SelectedTracklets select_tracklets(const DatasetOptions& o, const nuscenes::Data
 /// The fingerprint as `sotbench tracklets --json` writes it (dataset_version, split, rule, the
 /// tracklets and frames of each category, the total).
 nlohmann::json fingerprint_json(const nuscenes::ProtocolFingerprint& fp);
+
+/// Opens <dataroot>/<version> with o.threads loading threads (nuscenes::Dataset::open's errors).
+nuscenes::Dataset open_dataset(const DatasetOptions& o);
 
 /// Opens the dataset and builds the protocol's tracklets of the selection (select_tracklets; the
 /// names that do not depend on the data are checked before the loading).

@@ -12,7 +12,7 @@ const std::string kStats = "stats --dataroot {root} --version {version} --split 
 const std::string kQuality = "cue-quality --dataroot {root} --version {version} --split all";
 
 const AddCases kStatsCases({
-    {"StatsNoDataroot", "", {}, "stats --version v1.0-synth-tiny", 2, "--dataroot: required"},
+    {"StatsNoDataroot", "", {}, "stats --version v1.0-synth-tiny", 2, "--dataroot is required"},
     {"StatsUnknownMaskSource", "tiny", {}, kStats + " --cues default --masks nosuch", 2, "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
     {"StatsUnknownSplit", "tiny", {}, "stats --dataroot {root} --version {version} --split nosuch", 2, "--split: unknown split \"nosuch\""},
     // the one scene selection of every command: the option is named, not the dataset's scene.json
