@@ -121,6 +121,16 @@ struct TrackletRef {
   const nuscenes::Tracklet& get() const { return set->set.tracklets[index]; }
 };
 
+// One value per frame of a tracklet as an (N,) array.
+template <class T, class F>
+py::array_t<T> per_frame(const TrackletRef& t, F value) {
+  const auto& fr = t.get().frames;
+  py::array_t<T> a(static_cast<py::ssize_t>(fr.size()));
+  auto v = a.template mutable_unchecked<1>();
+  for (std::size_t i = 0; i < fr.size(); ++i) v(static_cast<py::ssize_t>(i)) = static_cast<T>(value(fr[i]));
+  return a;
+}
+
 app::DatasetOptions selection_of(const std::string& split, const std::optional<std::vector<std::string>>& scenes,
                                  const std::optional<std::vector<std::string>>& categories) {
   app::DatasetOptions o;
@@ -143,27 +153,19 @@ FrameRef frame_of(const DatasetRef& ds, const nuscenes::TrackletFrame& tf, bool 
   return h;
 }
 
-const float* points32(FrameHolder& h) {
-  if (!h.have_points32) {
-    const auto& xyz = h.frame().points.xyz;
-    h.points32.resize(static_cast<std::size_t>(xyz.cols()) * 3);
+// A float32 copy of a 3 x N matrix as N x 3 rows, made once into `cache`.
+const float* float32_rows(const Eigen::Matrix3Xd& xyz, std::vector<float>& cache, bool& made) {
+  if (!made) {
+    cache.resize(static_cast<std::size_t>(xyz.cols()) * 3);
     for (Eigen::Index i = 0; i < xyz.cols(); ++i)
-      for (int k = 0; k < 3; ++k) h.points32[static_cast<std::size_t>(i) * 3 + static_cast<std::size_t>(k)] = static_cast<float>(xyz(k, i));
-    h.have_points32 = true;
+      for (int k = 0; k < 3; ++k) cache[static_cast<std::size_t>(i) * 3 + static_cast<std::size_t>(k)] = static_cast<float>(xyz(k, i));
+    made = true;
   }
-  return h.points32.data();
+  return cache.data();
 }
 
-const float* sensor32(FrameHolder& h) {
-  if (!h.have_sensor32) {
-    const auto& xyz = h.frame().sensor_points.xyz;
-    h.sensor32.resize(static_cast<std::size_t>(xyz.cols()) * 3);
-    for (Eigen::Index i = 0; i < xyz.cols(); ++i)
-      for (int k = 0; k < 3; ++k) h.sensor32[static_cast<std::size_t>(i) * 3 + static_cast<std::size_t>(k)] = static_cast<float>(xyz(k, i));
-    h.have_sensor32 = true;
-  }
-  return h.sensor32.data();
-}
+const float* points32(FrameHolder& h) { return float32_rows(h.frame().points.xyz, h.points32, h.have_points32); }
+const float* sensor32(FrameHolder& h) { return float32_rows(h.frame().sensor_points.xyz, h.sensor32, h.have_sensor32); }
 
 }  // namespace
 
@@ -293,25 +295,13 @@ void bind_data(py::module_& m) {
              return out;
            })
       .def_property_readonly("timestamps", [](const TrackletRef& t) {
-             const auto& fr = t.get().frames;
-             py::array_t<std::int64_t> a(static_cast<py::ssize_t>(fr.size()));
-             auto v = a.mutable_unchecked<1>();
-             for (std::size_t i = 0; i < fr.size(); ++i) v(static_cast<py::ssize_t>(i)) = fr[i].timestamp;
-             return a;
+             return per_frame<std::int64_t>(t, [](const nuscenes::TrackletFrame& f) { return f.timestamp; });
            }, "int64 (N,) [us]")
       .def_property_readonly("num_lidar_pts", [](const TrackletRef& t) {
-             const auto& fr = t.get().frames;
-             py::array_t<std::int32_t> a(static_cast<py::ssize_t>(fr.size()));
-             auto v = a.mutable_unchecked<1>();
-             for (std::size_t i = 0; i < fr.size(); ++i) v(static_cast<py::ssize_t>(i)) = fr[i].num_lidar_pts;
-             return a;
+             return per_frame<std::int32_t>(t, [](const nuscenes::TrackletFrame& f) { return f.num_lidar_pts; });
            }, "int32 (N,): each annotation's own LiDAR point count")
       .def_property_readonly("ego_distance", [](const TrackletRef& t) {
-             const auto& fr = t.get().frames;
-             py::array_t<double> a(static_cast<py::ssize_t>(fr.size()));
-             auto v = a.mutable_unchecked<1>();
-             for (std::size_t i = 0; i < fr.size(); ++i) v(static_cast<py::ssize_t>(i)) = fr[i].ego_distance;
-             return a;
+             return per_frame<double>(t, [](const nuscenes::TrackletFrame& f) { return f.ego_distance; });
            }, "float64 (N,): box centre to ego position [m]")
       .def_property_readonly("boxes", [](const TrackletRef& t) {
              const auto& fr = t.get().frames;
