@@ -1,18 +1,14 @@
 // `sotbench cues`: MVCP virtual cues for every keyframe of a selection (src/cues), in parallel,
 // with totals and an optional JSON summary (per annotation: raw points and raw plus cues inside
 // the box; per run: the share of cues inside 1.2x an annotated box, the association's quality).
-#include <atomic>
 #include <map>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <optional>
 
 #include <nlohmann/json.hpp>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
@@ -95,26 +91,9 @@ void run(const CuesOptions& o) {
   const auto keyframes = sot::app::selected_keyframes(d, o.data);
 
   std::vector<KeyframeResult> results(keyframes.size());
-  std::atomic<std::size_t> done{0};
-  std::mutex print;
   const auto start = std::chrono::steady_clock::now();
-  auto last = start;
-  tbb::task_arena arena(o.data.threads > 0 ? o.data.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, keyframes.size(), [&](std::size_t i) {
-      results[i] = run_keyframe(d, keyframes[i], o, config, source, cache.get());
-      const std::size_t n = ++done;
-      const auto now = std::chrono::steady_clock::now();
-      std::lock_guard lock(print);
-      if (n == keyframes.size() || now - last > std::chrono::milliseconds(500)) {
-        last = now;
-        const double s = std::chrono::duration<double>(now - start).count();
-        std::fprintf(stderr, "\rcues: %zu / %zu keyframes, %.1f s, ETA %.0f s   ", n, keyframes.size(), s,
-                     s / static_cast<double>(n) * static_cast<double>(keyframes.size() - n));
-        if (n == keyframes.size()) std::fprintf(stderr, "\n");
-      }
-    });
-  });
+  sot::app::parallel_keyframes(keyframes.size(), o.data.threads, "cues",
+                               [&](std::size_t i) { results[i] = run_keyframe(d, keyframes[i], o, config, source, cache.get()); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   KeyframeResult total;

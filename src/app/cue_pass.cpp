@@ -19,6 +19,30 @@ std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& datas
   return cues::cue_keyframes(dataset, selected_scenes(selection, dataset));
 }
 
+void parallel_keyframes(std::size_t count, int threads, const std::string& progress, const std::function<void(std::size_t)>& work) {
+  std::atomic<std::size_t> done{0};
+  std::mutex print;
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
+      work(i);
+      const std::size_t n = ++done;
+      if (progress.empty()) return;
+      const auto now = std::chrono::steady_clock::now();
+      std::lock_guard lock(print);
+      if (n == count || now - last > std::chrono::milliseconds(500)) {
+        last = now;
+        const double s = std::chrono::duration<double>(now - start).count();
+        std::fprintf(stderr, "\r%s: %zu / %zu keyframes, %.1f s, ETA %.0f s   ", progress.c_str(), n, count, s,
+                     s / static_cast<double>(n) * static_cast<double>(count - n));
+        if (n == count) std::fprintf(stderr, "\n");
+      }
+    });
+  });
+}
+
 CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<cues::CueKeyframe>& keyframes,
                            const std::optional<cues::CueConfig>& config, const cues::MaskSource& source, int threads,
                            const std::string& progress) {
@@ -28,37 +52,19 @@ CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<c
     std::size_t masks = 0, masks_with_lidar = 0;
   };
   std::vector<PerKeyframe> results(keyframes.size());
-  std::atomic<std::size_t> done{0};
-  std::mutex print;
-  const auto start = std::chrono::steady_clock::now();
-  auto last = start;
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, keyframes.size(), [&](std::size_t i) {
-      const cues::CueKeyframe& k = keyframes[i];
-      const contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
-      PerKeyframe& r = results[i];
-      if (config) {
-        const cues::CueSet set = cues::generate_cues(f, cues::load_masks(f, source, cues::oracle_boxes(k)), *config);
-        r.points = cues::count_box_points(k, f.points.xyz, set.global_xyz());
-        r.quality.add(cues::fit_cues(f, k, set));
-        r.masks = set.masks.size();
-        r.masks_with_lidar = set.masks_with_lidar();
-      } else {
-        r.points = cues::count_box_points(k, f.points.xyz, Eigen::Matrix3Xd(3, 0));
-      }
-      const std::size_t n = ++done;
-      if (progress.empty()) return;
-      const auto now = std::chrono::steady_clock::now();
-      std::lock_guard lock(print);
-      if (n == keyframes.size() || now - last > std::chrono::milliseconds(500)) {
-        last = now;
-        const double s = std::chrono::duration<double>(now - start).count();
-        std::fprintf(stderr, "\r%s: %zu / %zu keyframes, %.1f s, ETA %.0f s   ", progress.c_str(), n, keyframes.size(), s,
-                     s / static_cast<double>(n) * static_cast<double>(keyframes.size() - n));
-        if (n == keyframes.size()) std::fprintf(stderr, "\n");
-      }
-    });
+  parallel_keyframes(keyframes.size(), threads, progress, [&](std::size_t i) {
+    const cues::CueKeyframe& k = keyframes[i];
+    const contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
+    PerKeyframe& r = results[i];
+    if (config) {
+      const cues::CueSet set = cues::generate_cues(f, cues::load_masks(f, source, cues::oracle_boxes(k)), *config);
+      r.points = cues::count_box_points(k, f.points.xyz, set.global_xyz());
+      r.quality.add(cues::fit_cues(f, k, set));
+      r.masks = set.masks.size();
+      r.masks_with_lidar = set.masks_with_lidar();
+    } else {
+      r.points = cues::count_box_points(k, f.points.xyz, Eigen::Matrix3Xd(3, 0));
+    }
   });
   CuePassResult out;
   for (PerKeyframe& r : results) {  // keyframe order: the same totals on any thread count

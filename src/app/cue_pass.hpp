@@ -4,6 +4,7 @@
 // annotated box, raw and raw plus cues (src/cues/point_stats.hpp), and the fit of every cue
 // against its own object's box (src/cues/association_quality.hpp). Used by `sotbench stats` and
 // `sotbench cue-quality`.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,11 @@ struct CuePassResult {
   cues::AssociationQuality quality;                       ///< empty without cues
   std::size_t masks = 0, masks_with_lidar = 0;
 };
+
+/// Calls work(i) for i = 0 .. count-1 in parallel (TBB, `threads`; 0 = all), with one progress line
+/// on stderr named `progress` ("" = none): the one parallel keyframe pass of the commands over
+/// keyframes (`cues`, `stats`, `cue-quality`). Results stored by index do not depend on the threads.
+void parallel_keyframes(std::size_t count, int threads, const std::string& progress, const std::function<void(std::size_t)>& work);
 
 /// `config` empty: raw counts only (no masks are read). `progress` names the command on the
 /// stderr progress line ("" = none).
