@@ -47,8 +47,7 @@ KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::cues::Cu
                             const sot::cues::CueConfig& config, const sot::cues::MaskSource& source, sot::cues::CueCache* cache) {
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
   const std::vector<sot::cues::OracleBox> boxes = sot::cues::oracle_boxes(k);
-  const sot::cues::CueSet set = cache ? cache->get_or_generate(f, source, boxes, config)
-                                      : sot::cues::generate_cues(f, sot::cues::load_masks(f, source, boxes), config);
+  const sot::cues::CueSet set = sot::cues::cues_for(f, source, boxes, config, cache);
   if (o.export_format == "mvp") sot::cues::write_mvp_file(o.data.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
   KeyframeResult r;
   r.masks = set.masks.size();

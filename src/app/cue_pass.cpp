@@ -11,6 +11,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/app/dataset_options.hpp"
+#include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 
 namespace sot::app {
@@ -57,7 +58,7 @@ CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<c
     const contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
     PerKeyframe& r = results[i];
     if (config) {
-      const cues::CueSet set = cues::generate_cues(f, cues::load_masks(f, source, cues::oracle_boxes(k)), *config);
+      const cues::CueSet set = cues::cues_for(f, source, cues::oracle_boxes(k), *config);
       r.points = cues::count_box_points(k, f.points.xyz, set.global_xyz());
       r.quality.add(cues::fit_cues(f, k, set));
       r.masks = set.masks.size();

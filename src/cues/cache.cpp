@@ -217,4 +217,9 @@ CueSet CueCache::get_or_generate(const contracts::Frame& frame, const MaskSource
 
 CueCacheStats CueCache::stats() const { return {hits_.load(), generated_.load(), rejected_.load(), faults_.count()}; }
 
+CueSet cues_for(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes, const CueConfig& config,
+                CueCache* cache) {
+  return cache ? cache->get_or_generate(frame, source, boxes, config) : generate_cues(frame, load_masks(frame, source, boxes), config);
+}
+
 }  // namespace sot::cues

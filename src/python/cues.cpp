@@ -3,6 +3,7 @@
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/config.hpp"
+#include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframes.hpp"
 #include "src/cues/mask_source.hpp"
@@ -117,7 +118,7 @@ void bind_cues(py::module_& m) {
         auto out = std::make_shared<CuesHolder>();
         out->frame = frame;
         py::gil_scoped_release release;
-        out->set = cues::generate_cues(frame->frame(), cues::load_masks(frame->frame(), source, boxes), cfg);
+        out->set = cues::cues_for(frame->frame(), source, boxes, cfg);
         return out;
       },
       py::arg("frame"), py::kw_only(), py::arg("masks") = "files", py::arg("lambda_") = py::none(), py::arg("strategy") = py::none(),

@@ -10,8 +10,7 @@ namespace sot::runner {
 void add_variant_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<cues::OracleBox>& sample_boxes,
                       cues::CueCache* cache) {
   if (!variant.cues) return;
-  const cues::CueSet set = cache ? cache->get_or_generate(frame, variant.masks, sample_boxes, variant.config)
-                                 : cues::generate_cues(frame, cues::load_masks(frame, variant.masks, sample_boxes), variant.config);
+  const cues::CueSet set = cues::cues_for(frame, variant.masks, sample_boxes, variant.config, cache);
   cues::append_cues(frame, set);
 }
 

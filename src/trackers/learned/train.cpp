@@ -18,6 +18,7 @@
 #include "src/core/splitmix.hpp"
 #include "src/core/transform.hpp"
 #include "src/core/zip_checksums.hpp"
+#include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframes.hpp"
 #include "src/cues/mask_source.hpp"
@@ -135,7 +136,7 @@ void load_points(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& 
     const auto it = users.find(k.frame.sample);
     if (it == users.end()) continue;
     contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
-    if (c.cues.enabled) cues::append_cues(f, cues::generate_cues(f, cues::load_masks(f, source, cues::oracle_boxes(k)), c.cues.config));
+    if (c.cues.enabled) cues::append_cues(f, cues::cues_for(f, source, cues::oracle_boxes(k), c.cues.config));
     for (const auto& [index, is_current] : it->second) {
       TrainingPair& p = pairs[index];
       keep_for_jitter(f, p.prev_gt, search_region(kind, p.category, p.wlh), c, is_current ? p.cur_points : p.prev_points,
