@@ -9,12 +9,10 @@
 
 namespace {
 
-using EvalOptions = sot::app::EvalRequest;
-
 const sot::app::RegisterCommand kEval(
     "eval", "Score saved predictions (OPE Success / Precision) and write Markdown, LaTeX, CSV, JSON and PNG reports",
     [](CLI::App& sub) {
-      auto o = std::make_shared<EvalOptions>();
+      auto o = std::make_shared<sot::app::EvalRequest>();
       o->data.categories = {"Car", "Pedestrian", "Truck", "Trailer", "Bus"};  // Table I
       sot::app::add_dataset_options(sub, o->data);
       sub.add_option("--predictions", o->predictions, "predictions file (.jsonl or .csv; repeatable)")->required();

@@ -12,8 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "datasets/nuscenes/protocol_data.hpp"
 #include "src/app/command.hpp"
+#include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
 #include "src/app/run_evaluation.hpp"
 #include "src/core/error.hpp"
@@ -44,8 +44,7 @@ nlohmann::json plan_of(const std::string& file, const PlanOptions& o,
   j["dataset"] = {{"dataroot", config.dataroot}, {"version", config.version}};
   j["split"] = config.scenes.empty() ? config.split : "custom";
   j["scenes"] = config.scenes;
-  std::vector<std::string> categories = config.categories;
-  if (categories.empty() || (categories.size() == 1 && categories[0] == "all")) categories = sot::nuscenes::taxonomy().tracking_categories;
+  const std::vector<std::string> categories = sot::app::expanded_categories(config.categories);
   j["categories"] = categories;
   nlohmann::json runs = nlohmann::json::array(), files = nlohmann::json::array(), missing = nlohmann::json::array();
   for (const sot::runner::TrackerRun& t : config.trackers) {

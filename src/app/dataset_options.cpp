@@ -63,16 +63,18 @@ void check_categories(const DatasetOptions& o) {
 
 }  // namespace
 
+std::vector<std::string> expanded_categories(const std::vector<std::string>& categories) {
+  if (categories.empty() || (categories.size() == 1 && categories[0] == "all")) return nuscenes::taxonomy().tracking_categories;
+  return categories;
+}
+
 SelectedTracklets select_tracklets(const DatasetOptions& o, const nuscenes::Dataset& dataset) {
   check_categories(o);
   (void)selected_scenes(o, dataset);  // the names checked, where they were given
   nuscenes::SceneSelection selection;  // as given: the fingerprint records the split's name
   selection.split = o.scenes.empty() ? o.split : "custom";
   selection.scene_names = o.scenes;
-  std::vector<std::string> categories = o.categories;
-  if (categories.empty() || (categories.size() == 1 && categories[0] == "all")) {
-    categories = nuscenes::taxonomy().tracking_categories;
-  }
+  std::vector<std::string> categories = expanded_categories(o.categories);
   nuscenes::TrackletSet set = nuscenes::build_tracklets(dataset, selection, categories);
   return {std::move(set), std::move(categories)};
 }

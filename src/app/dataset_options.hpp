@@ -41,6 +41,9 @@ struct LoadedTracklets {
 /// given (`source`). The one scene selection of every command.
 std::vector<std::string> selected_scenes(const DatasetOptions& o, const nuscenes::Dataset& dataset);
 
+/// The categories asked for with "all" (or none) expanded to the seven tracking categories.
+std::vector<std::string> expanded_categories(const std::vector<std::string>& categories);
+
 /// The protocol's tracklets of the selection in an open dataset (o.dataroot, o.version and
 /// o.threads unused). A split, category or scene name the data does not have is an InputError
 /// naming where it was given (`source`).

@@ -65,13 +65,13 @@ std::vector<contracts::TrackRecordSet> read_predictions(const EvalRequest& o) {
   return predictions;
 }
 
-eval::EvalResult evaluate_predictions(const EvalRequest& o, const EvalSettings& settings, const nuscenes::Dataset& dataset,
+eval::EvalResult evaluate_predictions(const EvalRequest& o, const EvalSettings& settings, const nuscenes::TrackletSet& set,
+                                      const std::vector<std::string>& categories,
                                       const std::vector<contracts::TrackRecordSet>& predictions) {
   // Ground truth: the protocol's tracklets, through the thin adapter.
-  const SelectedTracklets selected = select_tracklets(o.data, dataset);
-  const auto& fp = selected.set.fingerprint;
+  const auto& fp = set.fingerprint;
   const eval::GroundTruth gt = eval::ground_truth_from(
-      selected.set, selected.categories,
+      set, categories,
       {"Dataset: nuScenes " + fp.version + " (" + o.data.dataroot + "), split " + fp.split, "Tracklet rule: " + fp.rule});
   const eval::GroundTruthIndex index(gt);
   return eval::evaluate(index, predictions, settings.config);
@@ -87,7 +87,7 @@ void eval_command(const EvalRequest& o) {
 
   const auto loaded = load_tracklets(o.data);  // the names checked before the scoring
   const std::vector<contracts::TrackRecordSet> predictions = read_predictions(o);
-  const eval::EvalResult result = evaluate_predictions(o, settings, loaded.dataset, predictions);
+  const eval::EvalResult result = evaluate_predictions(o, settings, loaded.set, loaded.categories, predictions);
   const auto files = eval::write_reports(result, o.out, settings.report);
 
   // A short summary on stdout: the fingerprint, then each run's Mean.

@@ -36,9 +36,10 @@ EvalSettings eval_settings_of(const EvalRequest& request);
 /// take --tracker, else the file's stem).
 std::vector<contracts::TrackRecordSet> read_predictions(const EvalRequest& request);
 
-/// Scores `predictions` against the selection's tracklets of `dataset` (the request's split,
-/// scenes and categories; `dataroot` is the one the report names).
-eval::EvalResult evaluate_predictions(const EvalRequest& request, const EvalSettings& settings, const nuscenes::Dataset& dataset,
+/// Scores `predictions` against the selection's tracklets (select_tracklets or load_tracklets of
+/// the request's split, scenes and categories; request.data.dataroot is the one the report names).
+eval::EvalResult evaluate_predictions(const EvalRequest& request, const EvalSettings& settings, const nuscenes::TrackletSet& set,
+                                      const std::vector<std::string>& categories,
                                       const std::vector<contracts::TrackRecordSet>& predictions);
 
 /// `sotbench eval`: checks, loads, scores, writes the reports into request.out and prints the summary.

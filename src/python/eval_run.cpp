@@ -106,7 +106,8 @@ py::object evaluate(const py::object& predictions, const DatasetRef& dataset, co
     sets.push_back(contracts::parse_records_jsonl(p.jsonl, "predictions (records)", tracker.empty() ? "python" : tracker));
   else
     sets = app::read_predictions(r);
-  h->result = app::evaluate_predictions(r, h->settings, d, sets);
+  const app::SelectedTracklets selected = app::select_tracklets(r.data, d);
+  h->result = app::evaluate_predictions(r, h->settings, selected.set, selected.categories, sets);
   py::gil_scoped_acquire acquire;
   return py::cast(h);
 }
