@@ -246,7 +246,10 @@ class Reports:
         key_a, key_b = self.run_key(name, label_a), self.run_key(name, label_b)
         low, high = float("-inf"), float("inf")
         if bucket:
-            low, high = next((lo, hi) for b, lo, hi in self.range_buckets(name) + [(bucket, low, high)] if b == bucket)
+            bounds = {b: (lo, hi) for b, lo, hi in self.range_buckets(name)}
+            if bucket not in bounds:
+                raise Missing(f"no bucket '{bucket}' in the range table of {name}/results.json")
+            low, high = bounds[bucket]
         runs = {key_a: {}, key_b: {}}
         for tracker, variant, token, cat, initial_range, frames, success in records:
             key = (tracker, variant)

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <bit>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -13,20 +14,7 @@ namespace sot {
 
 namespace {
 
-template <class T>
-void put(std::string& out, T v) {  // little-endian, as every machine this runs on
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  out.append(b, sizeof(T));
-}
-
-template <class T>
-T get(std::string_view bytes, std::size_t& at) {
-  T v{};
-  std::memcpy(&v, bytes.data() + at, sizeof(T));
-  at += sizeof(T);
-  return v;
-}
+static_assert(std::endian::native == std::endian::little, "cache entries are written in the machine's (little-endian) order");
 
 std::uint64_t checksum(std::string_view payload) { return ContentHash().add_bytes(payload).digest().lo; }
 
@@ -35,11 +23,11 @@ std::uint64_t checksum(std::string_view payload) { return ContentHash().add_byte
 std::string encode_cache_entry(const CacheMagic& magic, std::uint32_t format, const Hash128& key, std::string_view payload) {
   std::string out(magic.data(), magic.size());
   out.reserve(kCacheEntryHeaderBytes + payload.size());
-  put(out, format);
-  put(out, key.lo);
-  put(out, key.hi);
-  put(out, static_cast<std::uint64_t>(payload.size()));
-  put(out, checksum(payload));
+  append_bytes(out, format);
+  append_bytes(out, key.lo);
+  append_bytes(out, key.hi);
+  append_bytes(out, static_cast<std::uint64_t>(payload.size()));
+  append_bytes(out, checksum(payload));
   out.append(payload);
   return out;
 }
@@ -48,12 +36,12 @@ std::optional<std::string_view> decode_cache_entry(std::string_view bytes, const
                                                    const Hash128& key) {
   if (bytes.size() < kCacheEntryHeaderBytes || std::memcmp(bytes.data(), magic.data(), magic.size()) != 0) return std::nullopt;
   std::size_t at = magic.size();
-  const auto stored_format = get<std::uint32_t>(bytes, at);
+  const auto stored_format = read_bytes<std::uint32_t>(bytes, at);
   Hash128 stored;
-  stored.lo = get<std::uint64_t>(bytes, at);
-  stored.hi = get<std::uint64_t>(bytes, at);
-  const auto length = get<std::uint64_t>(bytes, at);
-  const auto sum = get<std::uint64_t>(bytes, at);
+  stored.lo = read_bytes<std::uint64_t>(bytes, at);
+  stored.hi = read_bytes<std::uint64_t>(bytes, at);
+  const auto length = read_bytes<std::uint64_t>(bytes, at);
+  const auto sum = read_bytes<std::uint64_t>(bytes, at);
   if (stored_format != format || stored != key || length != bytes.size() - kCacheEntryHeaderBytes) return std::nullopt;
   const std::string_view payload = bytes.substr(kCacheEntryHeaderBytes);
   if (checksum(payload) != sum) return std::nullopt;

@@ -10,9 +10,11 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "src/core/content_hash.hpp"
 
@@ -23,6 +25,25 @@ namespace sot {
 /// (the low word of the payload's ContentHash), then the payload.
 inline constexpr std::size_t kCacheEntryHeaderBytes = 8 + 4 + 8 + 8 + 8 + 8;
 using CacheMagic = std::array<char, 8>;
+
+/// A value's bytes appended to an entry or payload being written, and read back at `at` (which
+/// moves on; the caller has checked the length), in the machine's order, which is little-endian on
+/// every machine sotbench builds for (static_assert in cache.cpp).
+template <class T>
+void append_bytes(std::string& out, T v) {
+  static_assert(std::is_arithmetic_v<T>);
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  out.append(b, sizeof(T));
+}
+template <class T>
+T read_bytes(std::string_view bytes, std::size_t& at) {
+  static_assert(std::is_arithmetic_v<T>);
+  T v{};
+  std::memcpy(&v, bytes.data() + at, sizeof(T));
+  at += sizeof(T);
+  return v;
+}
 
 /// The entry file's bytes: the header, then `payload`.
 std::string encode_cache_entry(const CacheMagic& magic, std::uint32_t format, const Hash128& key, std::string_view payload);

@@ -8,7 +8,6 @@
 // Doubles stay 64-bit so loaded cues are bit-identical to generated ones.
 #include "src/cues/cache.hpp"
 
-#include <bit>
 #include <cstring>
 #include <filesystem>
 #include <type_traits>
@@ -21,7 +20,6 @@
 namespace sot::cues {
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "cache entries are written in the machine's (little-endian) order");
 constexpr CacheMagic kMagic = {'S', 'O', 'T', 'C', 'U', 'E', 'S', '\0'};
 constexpr std::size_t kMaskBytes = 4 * 4 + 8 + 4 + 4 + 4;  // without the label and annotation bytes
 constexpr std::size_t kCueBytes = 6 * 8 + 5 * 4 + 4;
@@ -35,10 +33,7 @@ class Writer {
  public:
   template <class T>
   void put(T v) {
-    static_assert(std::is_arithmetic_v<T>);
-    char b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    bytes.append(b, sizeof(T));
+    append_bytes(bytes, v);
   }
   std::string bytes;
 };

@@ -22,15 +22,7 @@ using CuesRef = std::shared_ptr<CuesHolder>;
 // The annotated boxes of the frame's sample (oracle masks), as `sotbench cues --masks oracle` has them.
 std::vector<cues::OracleBox> sample_boxes(const FrameHolder& h) {
   if (!h.dataset) throw py::value_error("cues: masks='oracle' needs a Frame read from a Dataset");
-  const nuscenes::Dataset& d = h.dataset->get();
-  const auto& t = d.tables();
-  for (const auto& s : t.sample) {
-    if (s.token != h.frame().sample_token) continue;
-    const std::string& scene = t.scene[static_cast<std::size_t>(s.scene_index)].name;
-    for (const cues::CueKeyframe& k : cues::cue_keyframes(d, {scene}))
-      if (k.frame.sample_token == s.token) return cues::oracle_boxes(k);
-  }
-  throw InputError(d.table_path("sample"), h.frame().sample_token.str(), "the frame's sample is not in the dataset");
+  return cues::oracle_boxes(keyframe_of(h.dataset->get(), h.frame().sample_token));
 }
 
 template <class F>

@@ -21,6 +21,17 @@ void FrameHolder::detach() {
   view = nullptr;
 }
 
+cues::CueKeyframe keyframe_of(const nuscenes::Dataset& dataset, const Token& sample) {
+  const auto& t = dataset.tables();
+  for (const auto& s : t.sample) {
+    if (s.token != sample) continue;
+    for (cues::CueKeyframe& k : cues::cue_keyframes(dataset, {t.scene[static_cast<std::size_t>(s.scene_index)].name}))
+      if (k.frame.sample_token == sample) return std::move(k);
+    throw InputError(dataset.table_path("sample_data"), sample.str(), "the sample has no LIDAR_TOP keyframe");
+  }
+  throw InputError(dataset.table_path("sample"), sample.str(), "no sample with this token");
+}
+
 py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 nlohmann::json to_json(const py::handle& value, const std::string& what) {
@@ -421,21 +432,7 @@ void bind_data(py::module_& m) {
              const nuscenes::Dataset& d = h->get();
              const auto token = Token::parse(sample_token);
              if (!token || token->is_null()) throw InputError("", "sample_token", "not a token (32 hex digits): '" + sample_token + "'");
-             const auto& samples = d.tables().sample;
-             for (std::size_t s = 0; s < samples.size(); ++s) {
-               if (samples[s].token != *token) continue;
-               nuscenes::TrackletFrame tf;
-               tf.sample = static_cast<nuscenes::Index>(s);
-               tf.sample_token = samples[s].token;
-               tf.timestamp = samples[s].timestamp;
-               tf.lidar = d.keyframe(tf.sample, nuscenes::kLidarChannel);
-               if (tf.lidar == nuscenes::kNone)
-                 throw InputError(d.table_path("sample_data"), sample_token, "the sample has no LIDAR_TOP keyframe");
-               const auto& channels = nuscenes::taxonomy().camera_channels;
-               for (std::size_t c = 0; c < channels.size(); ++c) tf.cameras[c] = d.keyframe(tf.sample, channels[c]);
-               return frame_of(h, tf, points);
-             }
-             throw InputError(d.table_path("sample"), sample_token, "no sample with this token");
+             return frame_of(h, keyframe_of(d, *token).frame, points);
            },
            py::arg("sample_token"), py::arg("points") = true, "the keyframe of a sample as a tracker sees it")
       .def("__repr__", [](const DatasetHandle& h) {

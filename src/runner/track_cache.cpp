@@ -4,8 +4,6 @@
 // Doubles stay 64-bit so cached boxes are written bit for bit as computed ones.
 #include "src/runner/track_cache.hpp"
 
-#include <bit>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -20,23 +18,8 @@
 namespace sot::runner {
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "cache entries are written in the machine's (little-endian) order");
 constexpr CacheMagic kMagic = {'S', 'O', 'T', 'T', 'R', 'A', 'C', 'K'};
 constexpr std::size_t kFrameBytes = 10 * 8 + 4;
-
-template <class T>
-void put(std::string& out, T v) {
-  char b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  out.append(b, sizeof(T));
-}
-template <class T>
-T get(std::string_view bytes, std::size_t& at) {
-  T v;
-  std::memcpy(&v, bytes.data() + at, sizeof(T));
-  at += sizeof(T);
-  return v;
-}
 
 void add_box(ContentHash& h, const Box& b) {
   h.add_matrix(b.center).add_matrix(b.wlh).add_matrix(b.orientation.coeffs());
@@ -136,12 +119,12 @@ std::optional<Hash128> tracklet_run_key(const Hash128& run, const nuscenes::Trac
 
 std::string encode_track_entry(const Hash128& key, const std::vector<CachedFrame>& frames) {
   std::string payload;
-  put(payload, static_cast<std::uint32_t>(frames.size()));
+  append_bytes(payload, static_cast<std::uint32_t>(frames.size()));
   for (const CachedFrame& f : frames) {
-    for (int i = 0; i < 3; ++i) put(payload, f.box.center[i]);
-    for (int i = 0; i < 3; ++i) put(payload, f.box.wlh[i]);
-    for (int i = 0; i < 4; ++i) put(payload, f.box.orientation.coeffs()[i]);
-    put(payload, static_cast<std::int32_t>(f.num_points_with_cues));
+    for (int i = 0; i < 3; ++i) append_bytes(payload, f.box.center[i]);
+    for (int i = 0; i < 3; ++i) append_bytes(payload, f.box.wlh[i]);
+    for (int i = 0; i < 4; ++i) append_bytes(payload, f.box.orientation.coeffs()[i]);
+    append_bytes(payload, static_cast<std::int32_t>(f.num_points_with_cues));
   }
   return encode_cache_entry(kMagic, kTrackCacheFormat, key, payload);
 }
@@ -151,14 +134,14 @@ std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view byte
   if (!entry || entry->size() < 4) return std::nullopt;
   const std::string_view payload = *entry;
   std::size_t at = 0;
-  const auto count = get<std::uint32_t>(payload, at);
+  const auto count = read_bytes<std::uint32_t>(payload, at);
   if (count != frames || payload.size() != 4 + std::size_t{count} * kFrameBytes) return std::nullopt;
   std::vector<CachedFrame> out(count);
   for (CachedFrame& f : out) {
-    for (int i = 0; i < 3; ++i) f.box.center[i] = get<double>(payload, at);
-    for (int i = 0; i < 3; ++i) f.box.wlh[i] = get<double>(payload, at);
-    for (int i = 0; i < 4; ++i) f.box.orientation.coeffs()[i] = get<double>(payload, at);
-    f.num_points_with_cues = get<std::int32_t>(payload, at);
+    for (int i = 0; i < 3; ++i) f.box.center[i] = read_bytes<double>(payload, at);
+    for (int i = 0; i < 3; ++i) f.box.wlh[i] = read_bytes<double>(payload, at);
+    for (int i = 0; i < 4; ++i) f.box.orientation.coeffs()[i] = read_bytes<double>(payload, at);
+    f.num_points_with_cues = read_bytes<std::int32_t>(payload, at);
   }
   return out;
 }
