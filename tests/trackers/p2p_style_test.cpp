@@ -216,6 +216,32 @@ TEST(P2PStyleTracker, FollowsAMovingBlobAndFallsBackOnEmptyFrames) {
   }
 }
 
+TEST(P2PStyleTracker, APeakOverAFewStrayPointsIsNotAMotion) {
+  // A parked car fades (occluded): frame 1 holds 30 points shaped like a piece of it 2 m to its side,
+  // beside a wall. The template still correlates there, but the moved box holds fewer than
+  // min_points of frame 1, so the box keeps the motion prior (standing still) instead of jumping,
+  // and it keeps standing on the next empty frames. With the car's 300 points at that place the
+  // same correlation moves the box: the rule is about the evidence, not the correlation.
+  const Box start = Box::from_yaw({500.0, 1200.0, 1.0}, {1.9, 4.5, 1.5}, 0.7);
+  for (const int n : {30, 300}) {
+    std::mt19937 gen(4);
+    P2PStyleTracker tracker(P2PStyleParams{});
+    tracker.init(frame_of_points(to_global(car_blob(gen), start)), {make_token("t", 1), "Car", make_token("s", 1), start});
+    const Eigen::Matrix3Xf piece = moved(car_blob(gen, n), 0.0, {0.0, 2.0});
+    const auto out = tracker.track(frame_of_points(to_global(with_clutter(piece, gen), start)), start);
+    const double moved_m = (out.box.center - start.center).head<2>().norm();
+    if (n == 30) {
+      EXPECT_TRUE(out.fallback);
+      EXPECT_EQ(moved_m, 0.0);
+      const auto next = tracker.track(frame_of_points(Eigen::Matrix3Xd(3, 0)), out.box);
+      EXPECT_EQ((next.box.center - start.center).head<2>().norm(), 0.0) << "no jump to repeat";
+    } else {
+      EXPECT_FALSE(out.fallback);
+      EXPECT_NEAR(moved_m, 2.0, 0.2);
+    }
+  }
+}
+
 TEST(P2PStyleTracker, UnknownCategoryIsATrackerError) {
   P2PStyleTracker tracker(P2PStyleParams{});
   EXPECT_THROW(tracker.init(frame_of_points(Eigen::Matrix3Xd(3, 0)), {make_token("t", 1), "Tram", make_token("s", 1), Box{}}),
@@ -236,6 +262,10 @@ TEST(P2PStyleParams, ReadWithTheSchemaAndRegistered) {
   fails(R"({"search_region": {"Car": {"cell_m": 2}}})", "search_region.Car.cell_m");
   fails(R"({"search_region": {"Car": {"half_extent_m": [4.8, 4.8]}}})", "half_extent_m");
   fails(R"({"search_region": {"Tram": {}}})", "Tram");
+  fails(R"({"search_region": {"Pedestrian": {"min_points": -1}}})", "search_region.Pedestrian.min_points");
+  EXPECT_EQ(schema.read(nlohmann::json::parse(R"({"search_region": {"Bus": {"min_points": 7}}})"), "p.json").search_region.bus.min_points, 7);
+  EXPECT_EQ(d.search_region.pedestrian.min_points, 10);
+  EXPECT_EQ(d.search_region.car.min_points, 0) << "Car takes the tracker's min_points";
   trackers::register_builtin_trackers();
   const auto& spec = trackers::registry().at("p2p-style");
   EXPECT_TRUE(spec.uses_points);

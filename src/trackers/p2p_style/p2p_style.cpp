@@ -81,6 +81,8 @@ const params::Schema<P2PStyleParams>& p2p_style_params_schema() {
                  "crop (-x, x) x (-y, y) x (-z, z) in the reference box frame (x along its length)",
                  Check::count(3, Range::between(0.1, 100)))
         .field("cell_m", &P2PStyleRegion::cell_m, "m", "bird's-eye cell size", Range::between(0.01, 5))
+        .field("min_points", &P2PStyleRegion::min_points, "", "this category's min_points (0: the tracker's min_points)",
+               Range::between(0, 100000))
         .rule([](const P2PStyleRegion& r, const params::Value& v) {
           if (r.cell_m * 4 > std::min(r.half_extent_m[0], r.half_extent_m[1]))
             v.fail_at("cell_m", "must be at most a quarter of the region's smaller horizontal half extent");
@@ -108,7 +110,7 @@ const params::Schema<P2PStyleParams>& p2p_style_params_schema() {
                Range::between(0, 10))
         .field("template_margin_m", &P2PStyleParams::template_margin_m, "m",
                "the template box (the reference box in the previous frame) grows by this on each side", Range::between(0, 5))
-        .field("min_points", &P2PStyleParams::min_points, "", "template and search crop need this many points to correlate",
+        .field("min_points", &P2PStyleParams::min_points, "", "template, search crop and the moved box need this many points (else the motion prior)",
                Range::between(1, 100000))
         .field("min_score", &P2PStyleParams::min_score, "", "a correlation peak below this gives the motion prior",
                Range::between(-1, 1))
@@ -177,6 +179,7 @@ void P2PStyleTracker::init(const contracts::Frame& frame, const contracts::First
   const P2PStyleRegion* region = params_.search_region.find(first.category);
   if (!region) throw TrackerError("p2p-style has no search region for category " + quote_for_error(first.category));
   region_ = *region;
+  min_points_ = region_.min_points > 0 ? region_.min_points : params_.min_points;
   match_ = match_config(params_, region_);
   last_box_ = first.box;
   last_step_.setZero();
@@ -235,7 +238,7 @@ TrackOutput P2PStyleTracker::track(const contracts::Frame& frame, const Box& ref
   // 2. The template: the previous frame's points inside the (enlarged) reference box.
   const double tx = reference.length() / 2 + params_.template_margin_m, ty = reference.width() / 2 + params_.template_margin_m;
   Eigen::Matrix3Xf templ = inside_footprint(previous, Eigen::Vector2d::Zero(), tx, ty);
-  if (templ.cols() >= params_.min_points) {
+  if (templ.cols() >= min_points_) {
     last_template_ = templ;
   } else if (params_.reuse_template) {
     templ = last_template_;
@@ -245,19 +248,23 @@ TrackOutput P2PStyleTracker::track(const contracts::Frame& frame, const Box& ref
   out.fallback = true;
   Eigen::Vector3d local_step = prior_local;
   double yaw = 0.0;
-  if (templ.cols() >= params_.min_points && search.cols() >= params_.min_points) {
+  if (templ.cols() >= min_points_ && search.cols() >= min_points_) {
     // 3. Correlation of the template (and the first frame's) over the search map.
     const p2p::SearchExtent extent{half.x(), half.y(), -half.z(), half.z()};
-    const double w_first = first_template_.cols() >= params_.min_points ? params_.first_template_weight : 0.0;
+    const double w_first = first_template_.cols() >= min_points_ ? params_.first_template_weight : 0.0;
     const Eigen::Vector2d standing = -centre;  // the reference box's own position in the search map
     const p2p::BevMatch m = p2p::match_bev({{&templ, 1.0 - w_first}, {&first_template_, w_first}}, Eigen::Vector2d(tx, ty),
                                            search, extent, match_, prior_local.head<2>() - centre, &standing);
-    if (m.found && m.score >= params_.min_score) {
+    // The peak counts only where the moved box holds min_points points of frame t too: on a
+    // fading target (occluded, leaving the field of view) a template of many points still finds
+    // a peak, over a few stray points, and the motion prior would then repeat that jump.
+    const Eigen::Matrix3Xf matched =
+        m.found ? inside_footprint(search, m.offset, reference.length() / 2, reference.width() / 2) : Eigen::Matrix3Xf(3, 0);
+    if (m.found && m.score >= params_.min_score && matched.cols() >= min_points_) {
       local_step = Eigen::Vector3d(centre.x() + m.offset.x(), centre.y() + m.offset.y(), 0.0);
       yaw = m.yaw;
-      const Eigen::Matrix3Xf matched = inside_footprint(search, m.offset, reference.length() / 2, reference.width() / 2);
       // 4. Height from the points: the matched points' median height minus the template's.
-      if (params_.z_from_points && matched.cols() >= params_.min_points) local_step.z() = median_z(matched) - median_z(templ);
+      if (params_.z_from_points && matched.cols() >= min_points_) local_step.z() = median_z(matched) - median_z(templ);
       out.fallback = false;
       out.points_used = static_cast<int>(matched.cols());
     }

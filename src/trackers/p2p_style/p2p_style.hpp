@@ -11,8 +11,9 @@
 //      refined below a cell; optionally over a few template rotations (yaw search);
 //   4. z shift = median height of frame t's points inside the moved box minus the template's;
 //      yaw kept (B's yaw: the first frame's, as P2P does on nuScenes) unless the yaw search is on;
-//   5. too few points, no peak or a weak one: the motion prior (the tracker's own last step,
-//      damped; standing still before it has one). Never NaN.
+//   5. too few points (in the template, the crop or the moved box), no peak or a weak one: the
+//      motion prior (the tracker's own last step, damped; standing still before it has one).
+//      Never NaN.
 #include <array>
 #include <string>
 
@@ -28,12 +29,14 @@ namespace sot::trackers {
 struct P2PStyleRegion {
   std::array<double, 3> half_extent_m{4.8, 4.8, 1.5};  ///< [m] crop (-x, x) x (-y, y) x (-z, z) in the reference box frame
   double cell_m = 0.15;                                ///< [m] bird's-eye cell size
+  int min_points = 0;                                  ///< this category's min_points (0: P2PStyleParams::min_points)
 };
 
 /// Search regions per tracking category (PROTOCOL section 4; Bicycle and Motorcycle: our choice).
 struct P2PStyleRegions {
   P2PStyleRegion car{{4.8, 4.8, 1.5}, 0.1};
-  P2PStyleRegion pedestrian{{1.92, 1.92, 1.5}, 0.06};
+  /// A pedestrian holds a tenth of a car's points at the same range: 10, not Car's 50.
+  P2PStyleRegion pedestrian{{1.92, 1.92, 1.5}, 0.06, 10};
   P2PStyleRegion truck{{9.6, 9.6, 3.0}, 0.3};
   P2PStyleRegion trailer{{9.6, 9.6, 3.0}, 0.3};
   P2PStyleRegion bus{{9.6, 9.6, 3.0}, 0.3};
@@ -53,7 +56,7 @@ struct P2PStyleParams {
   int occupancy_cap = 4;             ///< points counted per cell at most
   double blur_cells = 1.0;           ///< [cells] Gaussian sigma on both maps (0: none)
   double template_margin_m = 0.0;    ///< [m] the template box grows by this on each side (xy)
-  int min_points = 50;               ///< template and search crop need this many points to correlate
+  int min_points = 50;               ///< template, search crop and the moved box need this many points
   double min_score = 0.2;            ///< weaker correlation peaks give the motion prior
   double prior_weight = 0.2;         ///< [1/m] correlation lost per metre away from the motion prior
   double stay_margin = 0.1;          ///< a peak must beat the motion prior's position by this much correlation, else that position is kept
@@ -85,6 +88,7 @@ class P2PStyleTracker : public Tracker {
   P2PStyleParams params_;
   P2PStyleRegion region_;
   p2p::BevMatchConfig match_;
+  int min_points_ = 50;  ///< the category's min_points (its region's, else the parameter's)
   /// The frame's points with cue_share of its cues (the frame's own points when that is all of them).
   const Eigen::Matrix3Xd& used_points(const contracts::Frame& frame);
   Eigen::Matrix3Xd used_points_;      ///< used_points()'s copy when cues are left out
