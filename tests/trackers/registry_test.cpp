@@ -55,8 +55,8 @@ struct TinyData {
 struct TestEntry {
   nlohmann::json params = nlohmann::json::object();
   bool uses_reference = true;  ///< false: the reference box does not change its output (replay)
-  /// false: not expected to beat the kalman floor (the external example client, and the learned
-  /// trackers, whose shipped weights do not beat standing still yet; test_params() says why).
+  /// false: not expected to beat the kalman floor (the external example client; test_params()
+  /// says why).
   bool beats_floor = true;
   /// > 0: only the first this many tiny tracklets (a tracker whose every tracklet is a child
   /// process running Python; its protocol is tested in external_test.cpp).
@@ -91,10 +91,9 @@ const std::map<std::string, TestEntry>& test_params() {
       {"external", {{{"command", {"/usr/bin/python3", std::string(SOTBENCH_SOURCE_ROOT) + "/scripts/external_client_stdlib.py"}}},
                     true, false, 12}},
       {"replay", {{{"predictions", ground_truth_predictions()}}, false}},
-      // The shipped weights (results/weights/README.md): level with standing still in the closed
-      // loop on mini (within 2 paired SE on seed 0), so no floor here.
-      {"p2p-lite", {{{"weights", std::string(SOTBENCH_SOURCE_ROOT) + "/results/weights/p2p-lite/weights.pt"}}, true, false}},
-      {"m2track-lite", {{{"weights", std::string(SOTBENCH_SOURCE_ROOT) + "/results/weights/m2track-lite/weights.pt"}}, true, false}},
+      // The shipped weights (results/weights/README.md).
+      {"p2p-lite", {{{"weights", std::string(SOTBENCH_SOURCE_ROOT) + "/results/weights/p2p-lite/weights.pt"}}}},
+      {"m2track-lite", {{{"weights", std::string(SOTBENCH_SOURCE_ROOT) + "/results/weights/m2track-lite/weights.pt"}}}},
   };
   return table;
 }

@@ -70,7 +70,8 @@ class P2PLiteNet final : public LearnedNet {
 /// Stage 1: per-row features of the merged two-frame cloud (7 -> 16 -> 32 -> 64, the previous
 /// frame's rows carrying the targetness mask of the reference box) with the cloud's pooled feature
 /// give a target / background segmentation; features weighted by the target probability and
-/// pooled per frame, with the context, give three heads: the previous box in the reference frame
+/// pooled per frame (with their difference and each frame's target-weighted centroid) and the
+/// context give three heads: the previous box in the reference frame
 /// (recentre, ungated), the previous-to-current motion (x, y, yaw) and the moving logit.
 /// Stage 2: the current frame's points in the stage-1 box frame, weighted by their target
 /// probability, give a correction (x, y) of that box's centre.
@@ -80,7 +81,7 @@ class M2TrackLiteNet final : public LearnedNet {
     point_ = register_module("point", shared_mlp({kPointChannels, 16, 32, 64}));
     seg_ = register_module("seg", nn::Sequential(nn::Linear(128, 64), nn::ReLU(), nn::Linear(64, 2)));
     motion_feat_ = register_module("motion_feat", shared_mlp({64 + kPointChannels, 128}));
-    const std::int64_t z = 2 * 128 + kContextChannels;
+    const std::int64_t z = 3 * 128 + 3 + 3 + kContextChannels;
     recentre_head_ = register_module("recentre_head", nn::Sequential(nn::Linear(z, 128), nn::ReLU(), nn::Linear(128, 2)));
     motion_head_ = register_module("motion_head", nn::Sequential(nn::Linear(z, 128), nn::ReLU(), nn::Linear(128, 3)));
     state_head_ = register_module("state_head", nn::Sequential(nn::Linear(z, 64), nn::ReLU(), nn::Linear(64, 1)));
@@ -99,7 +100,13 @@ class M2TrackLiteNet final : public LearnedNet {
     out.seg_logits = seg_->forward(torch::cat({f, g}, 2));
     const torch::Tensor p = torch::softmax(out.seg_logits, 2).narrow(2, 1, 1) * valid;
     const torch::Tensor h = motion_feat_->forward(torch::cat({rows, f}, 2)) * p;
-    const torch::Tensor z = torch::cat({max_pool(h.narrow(1, 0, n)), max_pool(h.narrow(1, n, n)), context}, 1);
+    // Per frame: the pooled target features, their difference and the target-weighted centroid
+    // (where the segmented object is in each frame: the plainest evidence of its motion).
+    const torch::Tensor xyz = rows.narrow(2, 0, 3);
+    const torch::Tensor h_prev = max_pool(h.narrow(1, 0, n)), h_cur = max_pool(h.narrow(1, n, n));
+    const torch::Tensor z = torch::cat({h_prev, h_cur, h_cur - h_prev, centroid(xyz.narrow(1, 0, n), p.narrow(1, 0, n)),
+                                        centroid(xyz.narrow(1, n, n), p.narrow(1, n, n)), context},
+                                       1);
     out.recentre = recentre_head_->forward(z);
     out.motion = motion_head_->forward(z);
     out.moving_logit = state_head_->forward(z).squeeze(1);
@@ -218,7 +225,9 @@ std::shared_ptr<LearnedNet> read_weights(torch::serialize::InputArchive& archive
     if (!archive.try_read(archive_key(p.key()), t)) throw InputError(file, p.key(), "tensor missing");
     if (t.sizes() != p.value().sizes() || t.scalar_type() != torch::kFloat)
       throw InputError(file, p.key(), "tensor of shape " + c10::str(t.sizes()) + " (" + std::string(c10::toString(t.scalar_type())) +
-                                          "), expected " + c10::str(p.value().sizes()) + " (Float)");
+                                          "), expected " + c10::str(p.value().sizes()) +
+                                          " (Float): weights of another version of the network, or not written by sotbench train; "
+                                          "retrain with sotbench train");
     if (!torch::isfinite(t).all().item<bool>()) throw InputError(file, p.key(), "tensor holds values that are not finite");
     p.value().copy_(t);
   }

@@ -9,6 +9,10 @@
 #include <numbers>
 #include <sstream>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
@@ -380,6 +384,16 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
   const bool resuming = options.resume && has_checkpoint;
 
   TrainResult result;
+#if defined(__GLIBC__)
+  // A training step allocates and frees tensors of many megabytes. By default glibc maps each
+  // one afresh and unmaps it when freed, so every step paid the kernel for zeroed pages: on
+  // m2track-lite a third of the training's CPU time was system time. Keeping freed memory in the
+  // heap made the same steps 3.3x faster (150 steps: 162 -> 534 pairs/s); the numbers do not
+  // change, only where the memory comes from.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+#endif
   // The network, the optimiser and (with --resume) the checkpoint first: a bad checkpoint fails
   // before the data is loaded.
   set_torch_threads(c.threads);
