@@ -264,7 +264,7 @@ TrackOutput P2PStyleTracker::track(const contracts::Frame& frame, const Box& ref
       local_step = Eigen::Vector3d(centre.x() + m.offset.x(), centre.y() + m.offset.y(), 0.0);
       yaw = m.yaw;
       // 4. Height from the points: the matched points' median height minus the template's.
-      if (params_.z_from_points && matched.cols() >= min_points_) local_step.z() = median_z(matched) - median_z(templ);
+      if (params_.z_from_points) local_step.z() = median_z(matched) - median_z(templ);
       out.fallback = false;
       out.points_used = static_cast<int>(matched.cols());
     }
