@@ -276,6 +276,38 @@ TEST_P(Inference, MovingCallStartsAtOneThresholdAndStaysAtTheOther) {
   }
 }
 
+// The start gate (src/trackers/start_gate.hpp): three frames without points hold the box still
+// (min_points 1), so the fourth frame's step is the first of a settled box; with start_max_m 0 it
+// is refused, with the gate off the same step is taken.
+TEST_P(Inference, ASettledBoxRefusesALongFirstStep) {
+  register_builtin_trackers();
+  const auto frame = [](int index, bool points) {
+    contracts::Frame f;
+    f.sample_token = make_token("sample", index);
+    f.points.xyz.resize(3, points ? 60 : 0);
+    for (int i = 0; points && i < 60; ++i) f.points.xyz.col(i) = Eigen::Vector3d(-0.8 + 0.027 * i, -1.5 + 0.05 * i, -0.4 + 0.018 * i);
+    return f;
+  };
+  contracts::FirstBox first;
+  first.tracklet = make_token("instance", 2);
+  first.category = "Car";
+  first.box = Box::from_yaw({0, 0, 0}, {2, 4, 1.5}, 0.3);
+  const auto run = [&](int settle) {
+    auto t = registry().at(GetParam()).make(
+        nlohmann::json{{"min_points", 1}, {"min_template_points", 0}, {"moving_threshold", 0.0}, {"recentre_min_m", 0.0},
+                       {"settle_frames", settle}, {"start_max_m", 0.0}},
+        "params");
+    t->init(frame(0, true), first);
+    for (int k = 1; k <= 3; ++k) EXPECT_TRUE(t->track(frame(k, false), first.box).fallback) << "frame " << k;
+    return t->track(frame(4, true), first.box);
+  };
+  const TrackOutput gated = run(3), free = run(0);
+  ASSERT_GT((free.box.center - first.box.center).norm(), 1e-6) << "the network must move the box for the test to say anything";
+  EXPECT_FALSE(free.fallback);
+  EXPECT_TRUE(gated.fallback);
+  EXPECT_TRUE(gated.box.center.isApprox(first.box.center));
+}
+
 INSTANTIATE_TEST_SUITE_P(Models, Inference, ::testing::Values("p2p-lite", "m2track-lite"),
                          model_test_name);
 

@@ -242,6 +242,36 @@ TEST(P2PStyleTracker, APeakOverAFewStrayPointsIsNotAMotion) {
   }
 }
 
+TEST(P2PStyleTracker, ASettledBoxDoesNotFollowAPassingCar) {
+  // A parked car holds still for four frames; in the fifth it is hidden and another car passes
+  // in the next lane, 3 m to its side. The template correlates on the passing car and its box holds the points,
+  // so only the start gate (a settled box's first step is at most start_max_m) keeps the box on
+  // the parked car; with the gate off the box jumps onto the passing car.
+  const Box start = Box::from_yaw({500.0, 1200.0, 1.0}, {1.9, 4.5, 1.5}, 0.7);
+  for (const int settle : {3, 0}) {
+    std::mt19937 gen(6);
+    P2PStyleParams params;
+    params.settle_frames = settle;
+    P2PStyleTracker tracker(params);
+    tracker.init(frame_of_points(to_global(car_blob(gen), start)), {make_token("t", 1), "Car", make_token("s", 1), start});
+    Box reference = start;
+    for (int k = 1; k <= 4; ++k) {
+      reference = tracker.track(frame_of_points(to_global(car_blob(gen), start)), reference).box;
+      ASSERT_LT((reference.center - start.center).head<2>().norm(), trackers::StartGate::kStillM) << "frame " << k;
+    }
+    const Eigen::Matrix3Xf passing = moved(car_blob(gen), 0.0, {0.0, 3.0});
+    const auto out = tracker.track(frame_of_points(to_global(passing, start)), reference);
+    const double moved_m = (out.box.center - start.center).head<2>().norm();
+    if (settle > 0) {
+      EXPECT_TRUE(out.fallback);
+      EXPECT_EQ(moved_m, 0.0);
+    } else {
+      EXPECT_FALSE(out.fallback);
+      EXPECT_NEAR(moved_m, 3.0, 0.2);
+    }
+  }
+}
+
 TEST(P2PStyleTracker, UnknownCategoryIsATrackerError) {
   P2PStyleTracker tracker(P2PStyleParams{});
   EXPECT_THROW(tracker.init(frame_of_points(Eigen::Matrix3Xd(3, 0)), {make_token("t", 1), "Tram", make_token("s", 1), Box{}}),
@@ -263,6 +293,8 @@ TEST(P2PStyleParams, ReadWithTheSchemaAndRegistered) {
   fails(R"({"search_region": {"Car": {"half_extent_m": [4.8, 4.8]}}})", "half_extent_m");
   fails(R"({"search_region": {"Tram": {}}})", "Tram");
   fails(R"({"search_region": {"Pedestrian": {"min_points": -1}}})", "search_region.Pedestrian.min_points");
+  fails(R"({"settle_frames": -1})", "settle_frames");
+  fails(R"({"start_max_m": "far"})", "start_max_m");
   EXPECT_EQ(schema.read(nlohmann::json::parse(R"({"search_region": {"Bus": {"min_points": 7}}})"), "p.json").search_region.bus.min_points, 7);
   EXPECT_EQ(d.search_region.pedestrian.min_points, 10);
   EXPECT_EQ(d.search_region.car.min_points, 0) << "Car takes the tracker's min_points";

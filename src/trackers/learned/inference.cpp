@@ -6,6 +6,7 @@
 #include "src/core/error.hpp"
 #include "src/trackers/learned/module_api.hpp"
 #include "src/trackers/learned/nets.hpp"
+#include "src/trackers/start_gate.hpp"
 
 namespace sot::trackers::learned {
 
@@ -80,6 +81,7 @@ struct LearnedTracker::Impl {
   Eigen::Matrix3Xd previous;  ///< the previous frame's points, global frame
   std::vector<contracts::PointSource> previous_source;
   bool was_moving = false;  ///< the network called the target moving in the last frame
+  StartGate start;          ///< refuses a settled box's implausibly long first step
 };
 
 LearnedTracker::LearnedTracker(ModelKind kind, const LearnedParams& params) : impl_(std::make_unique<Impl>()) {
@@ -99,6 +101,7 @@ void LearnedTracker::init(const contracts::Frame& frame, const contracts::FirstB
   impl_->previous = frame.points.xyz;
   impl_->previous_source = frame.source;
   impl_->was_moving = false;
+  impl_->start = StartGate{impl_->params.settle_frames, impl_->params.start_max_m};
 }
 
 TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& reference) {
@@ -113,6 +116,7 @@ TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& refe
   out.points_used = static_cast<int>(cur_local.size());
   const auto hold_still = [&] {
     s.was_moving = false;  // a frame the network did not call moving
+    s.start.record(0.0);
     out.box = reference;
     out.fallback = true;
     return out;
@@ -145,6 +149,9 @@ TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& refe
     motion = compose_motion(m);
   }
   if (!motion.allFinite()) return hold_still();
+  const double step = motion.head<2>().norm();
+  if (!s.start.allows(step)) return hold_still();
+  s.start.record(step);
   out.box = apply_motion(reference, motion);
   return out;
 }

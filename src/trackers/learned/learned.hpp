@@ -25,6 +25,8 @@ struct LearnedParams {
   double recentre_min_moving_m = 0.0;  ///< [m] the same in a frame whose motion is applied (a moving box lags: small recentres count)
   int min_template_points = 3;     ///< fewer previous-frame points inside the reference box (no target evidence): the box holds still
   double keep_moving_threshold = 0.5;   ///< the threshold instead right after a frame called moving (hysteresis)
+  int settle_frames = 3;       ///< the start gate (src/trackers/start_gate.hpp): frames held still before it applies (0: off)
+  double start_max_m = 2.0;    ///< [m] the start gate's longest first step of a settled box
 };
 const params::Schema<LearnedParams>& learned_params_schema();
 

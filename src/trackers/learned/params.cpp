@@ -29,7 +29,13 @@ const params::Schema<LearnedParams>& learned_params_schema() {
         .field("keep_moving_threshold", &LearnedParams::keep_moving_threshold, "",
                "moving_threshold in a frame right after one called moving (hysteresis): a moving target stays moving through frames of "
                "weaker evidence, a standing one still needs moving_threshold to start",
-               Range::between(0.0, 1.0));
+               Range::between(0.0, 1.0))
+        .field("settle_frames", &LearnedParams::settle_frames, "",
+               "the start gate (src/trackers/start_gate.hpp): after this many frames in a row in which the box held still, a step longer "
+               "than start_max_m is refused and the box holds still (0: no gate)",
+               Range::between(0, 100000))
+        .field("start_max_m", &LearnedParams::start_max_m, "m", "the start gate's longest first step of a settled box",
+               Range::between(0.0, 100.0));
     return s;
   }();
   return schema;

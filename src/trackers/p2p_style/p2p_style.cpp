@@ -144,6 +144,12 @@ const params::Schema<P2PStyleParams>& p2p_style_params_schema() {
                "share of the frame's virtual cue points the tracker uses, evenly strided in their order (1: every cue "
                "counts like a LiDAR point; 0: cues ignored, the boxes of a run without cues)",
                Range::between(0, 1))
+        .field("settle_frames", &P2PStyleParams::settle_frames, "",
+               "the start gate (src/trackers/start_gate.hpp): after this many frames in a row in which the box held still, a step longer "
+               "than start_max_m is refused and the box holds still (0: no gate)",
+               Range::between(0, 100000))
+        .field("start_max_m", &P2PStyleParams::start_max_m, "m", "the start gate's longest first step of a settled box",
+               Range::between(0, 100))
         .block("search_region", &P2PStyleParams::search_region, regions)
         .rule([](const P2PStyleParams& p, const params::Value& v) {
           if (p.yaw_steps % 2 == 0) v.fail_at("yaw_steps", "must be odd, so that 0 is one of the angles");
@@ -184,6 +190,7 @@ void P2PStyleTracker::init(const contracts::Frame& frame, const contracts::First
   last_box_ = first.box;
   last_step_.setZero();
   has_step_ = false;
+  start_ = StartGate{params_.settle_frames, params_.start_max_m};
   last_template_.resize(3, 0);
   keep_points(frame, first.box);
   const Eigen::Matrix3Xf local = crop_in_box_frame(first.box, previous_points_, half_of(region_),
@@ -269,6 +276,12 @@ TrackOutput P2PStyleTracker::track(const contracts::Frame& frame, const Box& ref
       out.points_used = static_cast<int>(matched.cols());
     }
   }
+  if (!start_.allows(local_step.head<2>().norm())) {  // a settled box's implausible start: held still
+    local_step.setZero();
+    yaw = 0.0;
+    out.fallback = true;
+  }
+  start_.record(local_step.head<2>().norm());
   out.box = reference;
   out.box.center = reference.center + R * local_step;
   if (yaw != 0.0) out.box.orientation = (reference.orientation * yaw_quaternion(yaw)).normalized();

@@ -21,6 +21,7 @@
 
 #include "src/core/params.hpp"
 #include "src/trackers/p2p_style/bev_match.hpp"
+#include "src/trackers/start_gate.hpp"
 #include "src/trackers/tracker.hpp"
 
 namespace sot::trackers {
@@ -70,6 +71,8 @@ struct P2PStyleParams {
   double first_template_weight = 0.5;  ///< share of the first frame's template in the score (0: previous frame only, as P2P)
   bool reuse_template = true;        ///< a template with too few points: use the last one that had enough
   double cue_share = 1.0;            ///< share of the frame's virtual cue points used, evenly strided (1: all, as LiDAR points; 0: none)
+  int settle_frames = 3;             ///< the start gate (src/trackers/start_gate.hpp): frames held still before it applies (0: off)
+  double start_max_m = 1.0;          ///< [m] the start gate's longest first step of a settled box
   P2PStyleRegions search_region;
 };
 
@@ -98,6 +101,7 @@ class P2PStyleTracker : public Tracker {
   Box last_box_;                      ///< the tracker's box of frame t-1
   Eigen::Vector3d last_step_ = Eigen::Vector3d::Zero();  ///< its own last centre step (global)
   bool has_step_ = false;
+  StartGate start_;                   ///< refuses a settled box's implausibly long first step
 
   void keep_points(const contracts::Frame& frame, const Box& box);
 };
