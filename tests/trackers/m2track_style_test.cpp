@@ -136,6 +136,32 @@ TEST(M2TrackStyle, MovingObjectIsFollowed) {
   }
 }
 
+TEST(M2TrackStyle, ASettledBoxRefusesAnImplausibleStart) {
+  // Four frames standing still, then the points 1.5 m ahead in one frame (from rest that is
+  // 12 m/s^2): the start gate holds the box; with the gate off the registration follows.
+  for (const int settle : {3, 0}) {
+    std::mt19937 gen(5);
+    const contracts::FirstBox first = first_box_at({100, 50, 0.75}, 0.6);
+    M2TrackParams params;
+    params.settle_frames = settle;
+    M2TrackStyleTracker tracker(params);
+    tracker.init(frame_of(scene_with_car(gen, first.box)), first);
+    Box reference = first.box;
+    for (int t = 0; t < 4; ++t) reference = tracker.track(frame_of(scene_with_car(gen, first.box)), reference).box;
+    ASSERT_EQ(reference.center, first.box.center);
+    Box jumped = first.box;
+    jumped.center += first.box.orientation * Eigen::Vector3d(1.5, 0, 0);
+    const TrackOutput out = tracker.track(frame_of(scene_with_car(gen, jumped)), reference);
+    if (settle > 0) {
+      EXPECT_TRUE(out.fallback);
+      EXPECT_EQ(out.box.center, first.box.center);
+    } else {
+      EXPECT_EQ(tracker.last_state(), M2TrackState::moving);
+      EXPECT_LT((out.box.center - jumped.center).norm(), 0.2);
+    }
+  }
+}
+
 TEST(M2TrackStyle, EmptyAndTinyCropsGiveFiniteBoxesFromTheMotionPrior) {
   const contracts::FirstBox first = first_box_at({10, -5, 0.75}, -2.0);
   for (const int n : {0, 1, 5}) {

@@ -118,6 +118,7 @@ void M2TrackStyleTracker::init(const contracts::Frame& frame, const contracts::F
   template_age_ = 0;
   state_ = M2TrackState::fallback;
   motion_ = {};
+  start_ = StartGate{params_.settle_frames, params_.start_max_m};
   remember(frame, first.box);
 }
 
@@ -202,6 +203,10 @@ TrackOutput M2TrackStyleTracker::track(const contracts::Frame& frame, const Box&
       }
     }
   }
+  if (!start_.allows(m.t.head<2>().norm())) {  // a settled box's implausible start: held still
+    state_ = M2TrackState::fallback;
+    m = {};
+  }
   Box box = moved(reference, m);
   // The target's points in frame t, in the moved box's frame.
   const Eigen::Matrix3Xd own =
@@ -231,6 +236,7 @@ TrackOutput M2TrackStyleTracker::track(const contracts::Frame& frame, const Box&
     m = {};
   }
   motion_ = m;
+  start_.record((box.center - reference.center).head<2>().norm());
   out.fallback = state_ == M2TrackState::fallback;
   out.box = box;
   remember(frame, box);

@@ -10,6 +10,7 @@
 
 #include "src/trackers/m2track_style/params.hpp"
 #include "src/trackers/m2track_style/registration.hpp"
+#include "src/trackers/start_gate.hpp"
 #include "src/trackers/tracker.hpp"
 
 namespace sot::trackers {
@@ -44,6 +45,7 @@ class M2TrackStyleTracker : public Tracker {
   std::optional<Box> previous_reference_;  ///< the reference box of the last step (box t-2)
   Eigen::Matrix3Xd template_;          ///< the last segment with enough points, in its box's frame
   int template_age_ = 0;               ///< steps since template_ was taken
+  StartGate start_;                    ///< refuses a settled box's implausibly long first step
   M2TrackState state_ = M2TrackState::fallback;
   m2track::Motion motion_;
   int source_points_ = 0, candidate_points_ = 0;

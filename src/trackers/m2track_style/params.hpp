@@ -47,6 +47,9 @@ struct M2TrackParams {
   double refine_max_shift_m = 0.5;   ///< [m]
   // Motion prior: the constant velocity of the past reference boxes, damped.
   double prior_damping = 0.7;        ///< [] 0: no motion, 1: full constant velocity
+  // The start gate (src/trackers/start_gate.hpp).
+  int settle_frames = 3;             ///< frames held still before the gate applies (0: off)
+  double start_max_m = 1.0;          ///< [m] the longest first step of a settled box
 
   m2track::RegistrationSettings registration() const;
   m2track::CoarseSearch coarse_search() const;
