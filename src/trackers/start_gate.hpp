@@ -1,30 +1,41 @@
 #pragma once
-// The start gate: a target whose box has held still for `settle_frames` frames in a row cannot
-// cover more than `start_max_m` in the next frame. A car starting hard (4 m/s^2) covers 0.5 m in
-// one keyframe step (0.5 s, the protocol's 2 Hz); a longer first step of a settled box is a
-// distractor: a car passing a parked one enters the search region, the tracker calls the target
-// moving, its box follows the passing car, and the motion repeats over the following frames (the
-// static tracklets' along-heading error, src/eval's drift diagnostics, measured it). Refused
-// steps leave the box where it was. Trackers keep one gate per tracklet (made in init()).
+// The start gate: a box that has held still for `settle_frames` frames in a row may not take a
+// first step longer than `start_max_m` (why, and what it measured: README.md here, "The start
+// gate"). It follows the boxes the tracker gives, not the references it is handed, so that it
+// means the same in the protocol's loop and with the previous GT box as the reference. Trackers
+// keep one gate per tracklet, started in init().
+#include <Eigen/Core>
+
 namespace sot::trackers {
 
-struct StartGate {
-  StartGate() = default;
-  StartGate(int settle, double max_m) : settle_frames(settle), start_max_m(max_m) {}
-
-  int settle_frames = 0;     ///< frames the box must have held still for the gate to apply (0: never)
-  double start_max_m = 1.0;  ///< [m] the longest first step of a settled box
-
-  /// Whether a step of `step_m` [m] from the current box may be taken.
-  bool allows(double step_m) const { return settle_frames <= 0 || still_ < settle_frames || step_m <= start_max_m; }
-  /// Records the step the tracker took; one shorter than kStillM counts as holding still.
-  void record(double step_m) { still_ = step_m < kStillM ? still_ + 1 : 0; }
+class StartGate {
+ public:
   static constexpr double kStillM = 0.05;  ///< [m] a step this short is holding still (a correlation's sub-cell jitter)
-  void reset() { still_ = 0; }
+
+  StartGate() = default;
+  StartGate(int settle_frames, double start_max_m) : settle_frames_(settle_frames), start_max_m_(start_max_m) {}
+
+  /// A new tracklet whose first box is centred at `centre`.
+  void start(const Eigen::Vector3d& centre) {
+    last_ = centre;
+    still_ = 0;
+  }
+  /// Whether the tracker may give a box centred at `centre` (bird's-eye distance to its last box).
+  bool allows(const Eigen::Vector3d& centre) const {
+    return settle_frames_ <= 0 || still_ < settle_frames_ || (centre - last_).head<2>().norm() <= start_max_m_;
+  }
+  /// Records the box the tracker gave.
+  void record(const Eigen::Vector3d& centre) {
+    still_ = (centre - last_).head<2>().norm() < kStillM ? still_ + 1 : 0;
+    last_ = centre;
+  }
   int still_frames() const { return still_; }
 
  private:
-  int still_ = 0;  ///< frames in a row with no step
+  int settle_frames_ = 0;     ///< frames the box must have held still for the gate to apply (0: never)
+  double start_max_m_ = 1.0;  ///< [m] the longest first step of a settled box
+  int still_ = 0;             ///< frames in a row the box held still
+  Eigen::Vector3d last_ = Eigen::Vector3d::Zero();  ///< the centre of the last box given
 };
 
 }  // namespace sot::trackers

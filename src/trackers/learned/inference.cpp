@@ -102,6 +102,7 @@ void LearnedTracker::init(const contracts::Frame& frame, const contracts::FirstB
   impl_->previous_source = frame.source;
   impl_->was_moving = false;
   impl_->start = StartGate{impl_->params.settle_frames, impl_->params.start_max_m};
+  impl_->start.start(first.box.center);
 }
 
 TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& reference) {
@@ -116,7 +117,7 @@ TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& refe
   out.points_used = static_cast<int>(cur_local.size());
   const auto hold_still = [&] {
     s.was_moving = false;  // a frame the network did not call moving
-    s.start.record(0.0);
+    s.start.record(reference.center);
     out.box = reference;
     out.fallback = true;
     return out;
@@ -149,10 +150,9 @@ TrackOutput LearnedTracker::track(const contracts::Frame& frame, const Box& refe
     motion = compose_motion(m);
   }
   if (!motion.allFinite()) return hold_still();
-  const double step = motion.head<2>().norm();
-  if (!s.start.allows(step)) return hold_still();
-  s.start.record(step);
   out.box = apply_motion(reference, motion);
+  if (!s.start.allows(out.box.center)) return hold_still();
+  s.start.record(out.box.center);
   return out;
 }
 

@@ -119,6 +119,7 @@ void M2TrackStyleTracker::init(const contracts::Frame& frame, const contracts::F
   state_ = M2TrackState::fallback;
   motion_ = {};
   start_ = StartGate{params_.settle_frames, params_.start_max_m};
+  start_.start(first.box.center);
   remember(frame, first.box);
 }
 
@@ -203,7 +204,7 @@ TrackOutput M2TrackStyleTracker::track(const contracts::Frame& frame, const Box&
       }
     }
   }
-  if (!start_.allows(m.t.head<2>().norm())) {  // a settled box's implausible start: held still
+  if (!start_.allows(moved(reference, m).center)) {  // a settled box's implausible start: held still
     state_ = M2TrackState::fallback;
     m = {};
   }
@@ -236,7 +237,7 @@ TrackOutput M2TrackStyleTracker::track(const contracts::Frame& frame, const Box&
     m = {};
   }
   motion_ = m;
-  start_.record((box.center - reference.center).head<2>().norm());
+  start_.record(box.center);
   out.fallback = state_ == M2TrackState::fallback;
   out.box = box;
   remember(frame, box);

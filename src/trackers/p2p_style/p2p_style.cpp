@@ -191,6 +191,7 @@ void P2PStyleTracker::init(const contracts::Frame& frame, const contracts::First
   last_step_.setZero();
   has_step_ = false;
   start_ = StartGate{params_.settle_frames, params_.start_max_m};
+  start_.start(first.box.center);
   last_template_.resize(3, 0);
   keep_points(frame, first.box);
   const Eigen::Matrix3Xf local = crop_in_box_frame(first.box, previous_points_, half_of(region_),
@@ -276,16 +277,16 @@ TrackOutput P2PStyleTracker::track(const contracts::Frame& frame, const Box& ref
       out.points_used = static_cast<int>(matched.cols());
     }
   }
-  if (!start_.allows(local_step.head<2>().norm())) {  // a settled box's implausible start: held still
+  if (!start_.allows(reference.center + R * local_step)) {  // a settled box's implausible start: held still
     local_step.setZero();
     yaw = 0.0;
     out.fallback = true;
   }
-  start_.record(local_step.head<2>().norm());
   out.box = reference;
   out.box.center = reference.center + R * local_step;
   if (yaw != 0.0) out.box.orientation = (reference.orientation * yaw_quaternion(yaw)).normalized();
   if (!out.box.center.allFinite()) out.box.center = reference.center;  // never NaN (a corrupt input)
+  start_.record(out.box.center);
 
   last_step_ = out.box.center - last_box_.center;
   has_step_ = true;
