@@ -3,7 +3,7 @@
 // empty crops (the motion prior), its parameters, and on the generated tiny dataset: finite and
 // deterministic over every Car tracklet, with and without virtual cues, and better than a
 // standing-still box on Car Success. With SOTBENCH_MINI_ROOT set (a `generate --preset mini`
-// folder), P2PStyleMini prints Success / Precision per category (the README's numbers).
+// folder), P2PStyleMini prints Success / Precision per category, with the fallback counts.
 #include <gtest/gtest.h>
 
 #include <cmath>
