@@ -99,12 +99,12 @@ std::vector<std::optional<Hash128>> entry_keys(const nuscenes::Dataset& dataset,
     });
     parts[i] = held[i].get();
   }
-  std::vector<std::optional<Hash128>> keys(caches.run_keys.size());
+  std::vector<std::optional<Hash128>> keys(caches.run_cache_keys.size());
   for (std::size_t t = 0; t < config.trackers.size(); ++t)
     for (std::size_t v = 0; v < config.variants.size(); ++v) {
       const std::size_t s = t * config.variants.size() + v;
-      if (caches.run_keys[s])
-        keys[s] = tracklet_run_key(*caches.run_keys[s], tracklet, parts, config.variants[v].cues ? std::optional(v) : std::nullopt);
+      if (caches.run_cache_keys[s])
+        keys[s] = tracklet_cache_key(*caches.run_cache_keys[s], tracklet, parts, config.variants[v].cues ? std::optional(v) : std::nullopt);
     }
   return keys;
 }
@@ -306,7 +306,7 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
     caches.tracks = &*track_cache;
     const bool points = reads_points(config);
     for (const TrackerRun& run : config.trackers)
-      for (const CueVariant& variant : config.variants) caches.run_keys.push_back(run_key(run, variant, config, points));
+      for (const CueVariant& variant : config.variants) caches.run_cache_keys.push_back(run_cache_key(run, variant, config, points));
   }
   std::mutex report;
   std::atomic<std::size_t> next{0};

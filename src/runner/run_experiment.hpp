@@ -82,7 +82,7 @@ struct TrackletCaches {
   KeyframeCache& frames;
   cues::CueCache* cues = nullptr;
   TrackCache* tracks = nullptr;
-  std::vector<std::optional<Hash128>> run_keys;  ///< with `tracks`: run_key() of each tracker x variant, tracker-major
+  std::vector<std::optional<Hash128>> run_cache_keys;  ///< with `tracks`: run_cache_key() of each tracker x variant, tracker-major
 };
 TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
                                  const ExperimentConfig& config, const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,

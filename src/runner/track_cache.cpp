@@ -29,7 +29,7 @@ void add_transform(ContentHash& h, const Transform& t) { h.add_matrix(t.matrix()
 
 }  // namespace
 
-std::optional<Hash128> run_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points) {
+std::optional<Hash128> run_cache_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points) {
   const trackers::TrackerSpec& spec = trackers::registry().at(run.name);
   if (!spec.cacheable) return std::nullopt;
   ContentHash h;
@@ -94,7 +94,7 @@ std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& f
   return parts;
 }
 
-std::optional<Hash128> tracklet_run_key(const Hash128& run, const nuscenes::Tracklet& tracklet,
+std::optional<Hash128> tracklet_cache_key(const Hash128& run, const nuscenes::Tracklet& tracklet,
                                               const std::vector<const std::vector<std::optional<Hash128>>*>& parts,
                                               std::optional<std::size_t> variant) {
   if (parts.size() != tracklet.frames.size()) return std::nullopt;

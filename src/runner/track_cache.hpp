@@ -70,7 +70,7 @@ struct TrackCacheStats {
 /// configuration, mask source, resolution), reference mode, experiment seed and `points` (the run
 /// reads the scans). Nothing when the tracker is never cached or a named file cannot be read
 /// (the run then goes without the cache and the tracker reports the file itself).
-std::optional<Hash128> run_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points);
+std::optional<Hash128> run_cache_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points);
 
 /// The key ingredients of one keyframe, from its frame without points: [0] its geometry, tokens and
 /// paths, with the scan's bytes when `points`; [1 + v] the mask fingerprint of variant v (for a
@@ -84,7 +84,7 @@ std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& f
 /// its sample and annotation tokens, timestamp, GT box, point count, distance and the keyframe's
 /// ingredients (`parts[i]` of frame i: [0] and, for a variant with cues, [1 + variant]).
 /// Nothing when an ingredient is missing.
-std::optional<Hash128> tracklet_run_key(const Hash128& run, const nuscenes::Tracklet& tracklet,
+std::optional<Hash128> tracklet_cache_key(const Hash128& run, const nuscenes::Tracklet& tracklet,
                                               const std::vector<const std::vector<std::optional<Hash128>>*>& parts,
                                               std::optional<std::size_t> variant);
 

@@ -79,7 +79,7 @@ struct TrackCacheKey : ::testing::Test {
     return v;
   }();
   Hash128 key(const runner::TrackerRun& run, const runner::CueVariant& variant, bool points = true) const {
-    const auto k = runner::run_key(run, variant, config, points);
+    const auto k = runner::run_cache_key(run, variant, config, points);
     EXPECT_TRUE(k);
     return k.value_or(Hash128{});
   }
@@ -131,14 +131,14 @@ TEST_F(TrackCacheKey, TheBytesOfAFileATrackerNamesAreInTheKey) {
   spit(file, "a");
   EXPECT_EQ(key(replay, off, false), a);
   fs::remove(file);  // the tracker itself reports a missing file: no key, no cache
-  EXPECT_FALSE(runner::run_key(replay, off, config, false));
+  EXPECT_FALSE(runner::run_cache_key(replay, off, config, false));
 }
 
 TEST_F(TrackCacheKey, TheExternalTrackerHasNoKeyAndTheLearnedOnesDeclareTheirWeights) {
   const trackers::TrackerSpec& external = trackers::registry().at("external");
   EXPECT_FALSE(external.cacheable);
   const runner::TrackerRun run{"external", "external", external.normalise({{"command", {"python3", "x.py"}}}, ""), {}};
-  EXPECT_FALSE(runner::run_key(run, off, config, true));
+  EXPECT_FALSE(runner::run_cache_key(run, off, config, true));
   EXPECT_EQ(trackers::registry().at("replay").file_params, std::vector<std::string>{"predictions"});
   for (const char* name : {"p2p-lite", "m2track-lite"})
     if (const trackers::TrackerSpec* learned = trackers::registry().find(name)) {
@@ -195,21 +195,21 @@ TEST(TrackCacheTracklet, TheTrackletsDataIsInTheKey) {
   const std::vector<std::optional<Hash128>> p{Hash128{1, 2}, Hash128{3, 4}};
   const std::vector<const std::vector<std::optional<Hash128>>*> parts{&p, &p};
   const Hash128 run{5, 6};
-  const auto base = runner::tracklet_run_key(run, t, parts, std::nullopt);
+  const auto base = runner::tracklet_cache_key(run, t, parts, std::nullopt);
   ASSERT_TRUE(base);
-  EXPECT_NE(*runner::tracklet_run_key(run, t, parts, std::size_t{0}), *base) << "the variant's mask part";
-  EXPECT_NE(*runner::tracklet_run_key({5, 7}, t, parts, std::nullopt), *base);
+  EXPECT_NE(*runner::tracklet_cache_key(run, t, parts, std::size_t{0}), *base) << "the variant's mask part";
+  EXPECT_NE(*runner::tracklet_cache_key({5, 7}, t, parts, std::nullopt), *base);
   auto moved = t;
   moved.frames[1].gt_box.center.x() += 1e-9;
-  EXPECT_NE(*runner::tracklet_run_key(run, moved, parts, std::nullopt), *base);
+  EXPECT_NE(*runner::tracklet_cache_key(run, moved, parts, std::nullopt), *base);
   auto category = t;
   category.category = "Truck";
-  EXPECT_NE(*runner::tracklet_run_key(run, category, parts, std::nullopt), *base);
+  EXPECT_NE(*runner::tracklet_cache_key(run, category, parts, std::nullopt), *base);
   const std::vector<std::optional<Hash128>> other{Hash128{1, 3}, Hash128{3, 4}};
-  EXPECT_NE(*runner::tracklet_run_key(run, t, {&p, &other}, std::nullopt), *base) << "a keyframe's scan";
+  EXPECT_NE(*runner::tracklet_cache_key(run, t, {&p, &other}, std::nullopt), *base) << "a keyframe's scan";
   const std::vector<std::optional<Hash128>> unreadable{std::nullopt, Hash128{3, 4}};
-  EXPECT_FALSE(runner::tracklet_run_key(run, t, {&p, &unreadable}, std::nullopt));
-  EXPECT_FALSE(runner::tracklet_run_key(run, t, {&p}, std::nullopt)) << "parts of another frame count";
+  EXPECT_FALSE(runner::tracklet_cache_key(run, t, {&p, &unreadable}, std::nullopt));
+  EXPECT_FALSE(runner::tracklet_cache_key(run, t, {&p}, std::nullopt)) << "parts of another frame count";
 }
 
 TEST(TrackCacheFolder, StoresLoadsAndCountsRejectedEntries) {

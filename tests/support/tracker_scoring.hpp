@@ -30,7 +30,8 @@ inline runner::CueHook mask_file_cues(const cues::CueConfig& config = {}) {
   };
 }
 
-struct TrackerRun {
+/// A tracker run over tracklets in a test and scored (runner::TrackerRun is a config's tracker entry).
+struct ScoredRun {
   eval::OpeCounts counts;
   std::vector<std::vector<Box>> boxes;  ///< per tracklet, per frame
   long fallbacks = 0;
@@ -38,10 +39,10 @@ struct TrackerRun {
 };
 
 /// Runs a new tracker from `make` over each tracklet and scores every frame against its GT box.
-inline TrackerRun run_tracker(const nuscenes::Dataset& dataset, const std::vector<nuscenes::Tracklet>& tracklets,
+inline ScoredRun run_tracker(const nuscenes::Dataset& dataset, const std::vector<nuscenes::Tracklet>& tracklets,
                               const std::function<std::unique_ptr<trackers::Tracker>()>& make,
                               const runner::TrackletOptions& options = {}) {
-  TrackerRun run;
+  ScoredRun run;
   for (const auto& t : tracklets) {
     const auto tracker = make();
     const runner::TrackletResult r = runner::track_tracklet(dataset, t, *tracker, options);

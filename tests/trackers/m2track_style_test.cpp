@@ -204,7 +204,7 @@ class M2TrackTiny : public ::testing::Test {
     cars_ = sot::testing::tracklets_of(*dataset_, "Car");
   }
   static void TearDownTestSuite() { dataset_.reset(); }
-  static sot::testing::TrackerRun run(const runner::TrackletOptions& options = {}) {
+  static sot::testing::ScoredRun run(const runner::TrackletOptions& options = {}) {
     return sot::testing::run_tracker(*dataset_, cars_, [] { return std::make_unique<M2TrackStyleTracker>(M2TrackParams{}); }, options);
   }
   static inline std::unique_ptr<nuscenes::Dataset> dataset_;
@@ -234,10 +234,10 @@ TEST_F(M2TrackTiny, CuesAreUsedOnlyAsConfigured) {
       return std::unique_ptr<Tracker>(std::make_unique<M2TrackStyleTracker>(p));
     };
   };
-  const sot::testing::TrackerRun raw = run();
-  const sot::testing::TrackerRun never = sot::testing::run_tracker(*dataset_, cars_, make("never"), with_cues);
-  const sot::testing::TrackerRun sparse = sot::testing::run_tracker(*dataset_, cars_, make("sparse"), with_cues);
-  const sot::testing::TrackerRun again = sot::testing::run_tracker(*dataset_, cars_, make("sparse"), with_cues);
+  const sot::testing::ScoredRun raw = run();
+  const sot::testing::ScoredRun never = sot::testing::run_tracker(*dataset_, cars_, make("never"), with_cues);
+  const sot::testing::ScoredRun sparse = sot::testing::run_tracker(*dataset_, cars_, make("sparse"), with_cues);
+  const sot::testing::ScoredRun again = sot::testing::run_tracker(*dataset_, cars_, make("sparse"), with_cues);
   EXPECT_EQ(never.counts, raw.counts);
   for (std::size_t t = 0; t < raw.boxes.size(); ++t)
     for (std::size_t i = 0; i < raw.boxes[t].size(); ++i) {
@@ -250,7 +250,7 @@ TEST_F(M2TrackTiny, CuesAreUsedOnlyAsConfigured) {
 }
 
 TEST_F(M2TrackTiny, DeterministicAndFinite) {
-  const sot::testing::TrackerRun a = run(), b = run();
+  const sot::testing::ScoredRun a = run(), b = run();
   ASSERT_EQ(a.boxes.size(), b.boxes.size());
   for (std::size_t t = 0; t < a.boxes.size(); ++t) {
     ASSERT_EQ(a.boxes[t].size(), b.boxes[t].size());
