@@ -6,6 +6,8 @@
 // keep one gate per tracklet, started in init().
 #include <Eigen/Core>
 
+#include "src/core/params.hpp"
+
 namespace sot::trackers {
 
 class StartGate {
@@ -37,5 +39,18 @@ class StartGate {
   int still_ = 0;             ///< frames in a row the box held still
   Eigen::Vector3d last_ = Eigen::Vector3d::Zero();  ///< the centre of the last box given
 };
+
+/// Declares a tracker's two start-gate parameters in its schema, with the same keys, bounds and
+/// meaning in every tracker that has the gate; the defaults are the tracker's.
+template <class P>
+params::Schema<P>& start_gate_fields(params::Schema<P>& schema, int P::*settle_frames, double P::*start_max_m) {
+  using params::Range;
+  return schema
+      .field("settle_frames", settle_frames, "",
+             "the start gate (src/trackers/start_gate.hpp): after this many frames in a row in which the box held still, a step longer "
+             "than start_max_m is refused and the box holds still (0: no gate)",
+             Range::between(0, 100000))
+      .field("start_max_m", start_max_m, "m", "the start gate's longest first step of a settled box", Range::between(0, 100));
+}
 
 }  // namespace sot::trackers

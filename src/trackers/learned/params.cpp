@@ -1,4 +1,5 @@
 #include "src/trackers/learned/learned.hpp"
+#include "src/trackers/start_gate.hpp"
 
 namespace sot::trackers::learned {
 
@@ -29,13 +30,8 @@ const params::Schema<LearnedParams>& learned_params_schema() {
         .field("keep_moving_threshold", &LearnedParams::keep_moving_threshold, "",
                "moving_threshold in a frame right after one called moving (hysteresis): a moving target stays moving through frames of "
                "weaker evidence, a standing one still needs moving_threshold to start",
-               Range::between(0.0, 1.0))
-        .field("settle_frames", &LearnedParams::settle_frames, "",
-               "the start gate (src/trackers/start_gate.hpp): after this many frames in a row in which the box held still, a step longer "
-               "than start_max_m is refused and the box holds still (0: no gate)",
-               Range::between(0, 100000))
-        .field("start_max_m", &LearnedParams::start_max_m, "m", "the start gate's longest first step of a settled box",
-               Range::between(0.0, 100.0));
+               Range::between(0.0, 1.0));
+    start_gate_fields(s, &LearnedParams::settle_frames, &LearnedParams::start_max_m);
     return s;
   }();
   return schema;

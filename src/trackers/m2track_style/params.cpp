@@ -1,4 +1,5 @@
 #include "src/trackers/m2track_style/params.hpp"
+#include "src/trackers/start_gate.hpp"
 
 #include <numbers>
 
@@ -72,12 +73,8 @@ const params::Schema<M2TrackParams>& m2track_params_schema() {
         .field("refine", &P::refine, "", "shift the moved box so that it covers the segmented current points")
         .field("refine_quantile", &P::refine_quantile, "", "point extents along each box axis: the q and 1-q quantiles",
                Range::between(0, 0.49))
-        .field("refine_max_shift_m", &P::refine_max_shift_m, "m", "largest refinement shift", Range::between(0, 10))
-        .field("settle_frames", &P::settle_frames, "",
-               "the start gate (src/trackers/start_gate.hpp): after this many frames in a row in which the box held still, a step longer "
-               "than start_max_m is refused and the box holds still (0: no gate)",
-               Range::between(0, 100000))
-        .field("start_max_m", &P::start_max_m, "m", "the start gate's longest first step of a settled box", Range::between(0, 100))
+        .field("refine_max_shift_m", &P::refine_max_shift_m, "m", "largest refinement shift", Range::between(0, 10));
+    start_gate_fields(s, &P::settle_frames, &P::start_max_m)
         .field("prior_damping", &P::prior_damping, "", "motion prior: the past boxes' constant velocity times this",
                Range::between(0, 1))
         .rule([](const P& p, const params::Value& v) {

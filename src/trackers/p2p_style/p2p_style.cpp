@@ -143,13 +143,8 @@ const params::Schema<P2PStyleParams>& p2p_style_params_schema() {
         .field("cue_share", &P2PStyleParams::cue_share, "",
                "share of the frame's virtual cue points the tracker uses, evenly strided in their order (1: every cue "
                "counts like a LiDAR point; 0: cues ignored, the boxes of a run without cues)",
-               Range::between(0, 1))
-        .field("settle_frames", &P2PStyleParams::settle_frames, "",
-               "the start gate (src/trackers/start_gate.hpp): after this many frames in a row in which the box held still, a step longer "
-               "than start_max_m is refused and the box holds still (0: no gate)",
-               Range::between(0, 100000))
-        .field("start_max_m", &P2PStyleParams::start_max_m, "m", "the start gate's longest first step of a settled box",
-               Range::between(0, 100))
+               Range::between(0, 1));
+    start_gate_fields(s, &P2PStyleParams::settle_frames, &P2PStyleParams::start_max_m)
         .block("search_region", &P2PStyleParams::search_region, regions)
         .rule([](const P2PStyleParams& p, const params::Value& v) {
           if (p.yaw_steps % 2 == 0) v.fail_at("yaw_steps", "must be odd, so that 0 is one of the angles");
