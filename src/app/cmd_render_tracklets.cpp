@@ -1,6 +1,6 @@
 // `sotbench render-tracklets`: a bird's-eye picture of a few tracklets of a run folder (the
 // paper's Fig. 3): per tracklet a row of panels over its frames with the raw points, the virtual
-// cues of the cue-on variant (regenerated through the runner's own add_variant_cues), the GT box
+// cues of the cue-on variant (regenerated through the runner's own add_cues), the GT box
 // and the boxes of the chosen runs; tracklets named or picked where the runs differ most
 // (eval/tracklet_pick.hpp). The per-tracklet Success comes from the OPE engine on the run's
 // predictions, so it is the number of the run's report (tracklets.csv).
@@ -29,7 +29,7 @@
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
-#include "src/runner/cue_variant.hpp"
+#include "src/runner/steps.hpp"
 #include "src/runner/run_experiment.hpp"
 #include "src/runner/run_folder.hpp"
 #include "src/trackers/registry.hpp"
@@ -259,7 +259,7 @@ void run(const RenderTrackletsOptions& o) {
       sot::contracts::Frame f = sot::nuscenes::make_frame(d.loaded.dataset, tf);
       const int raw = sot::count_points_in_box(tf.gt_box, f.points.xyz);
       if (cue_variant)
-        sot::runner::add_variant_cues(f, *cue_variant, oracle.empty() ? kNoBoxes : oracle[static_cast<std::size_t>(tf.sample)]);
+        sot::runner::add_cues(f, *cue_variant, oracle.empty() ? kNoBoxes : oracle[static_cast<std::size_t>(tf.sample)]);
       const int all = sot::count_points_in_box(tf.gt_box, f.points.xyz);
       raw_sum += raw;
       all_sum += all;

@@ -1,7 +1,7 @@
-# The experiment runner: trackers over tracklets (track_tracklet.hpp is the inner loop), with cues,
+# The experiment runner: trackers over tracklets (steps.hpp: frames_of -> with_cues -> track), with cues,
 # in parallel, written as records into a run folder (src/runner/README.md). It does not evaluate:
 # the app composes the runner and the engine.
-add_library(sotbench_runner track_tracklet.cpp experiment_config.cpp cue_variant.cpp run_folder.cpp run_experiment.cpp keyframe_cache.cpp track_cache.cpp)
+add_library(sotbench_runner steps.cpp experiment_config.cpp run_folder.cpp run_experiment.cpp keyframe_cache.cpp track_cache.cpp)
 target_link_libraries(sotbench_runner
   PUBLIC sotbench_core sotbench_contracts sotbench_nuscenes sotbench_cues sotbench_trackers
   PRIVATE TBB::tbb sotbench_warnings)

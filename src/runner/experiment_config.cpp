@@ -236,6 +236,33 @@ bool ExperimentConfig::any_points() const {
   return false;
 }
 
+std::string reference_mode_name(ReferenceMode mode) {
+  return mode == ReferenceMode::previous_result ? "previous_result" : "previous_gt";
+}
+
+ReferenceMode parse_reference_mode(const std::string& text, const std::string& file, const std::string& where) {
+  if (text == "previous_result") return ReferenceMode::previous_result;
+  if (text == "previous_gt") return ReferenceMode::previous_gt;
+  throw InputError(file, where, "expected previous_result or previous_gt, got " + quote_for_error(text));
+}
+
+std::vector<std::pair<std::string, std::string>> run_vars(const TrackerRun& tracker, const CueVariant& variant,
+                                                          ReferenceMode reference) {
+  const bool on = variant.cues;
+  std::vector<std::pair<std::string, std::string>> vars{
+      {"association", on ? variant.config.association : "-"},
+      {"cues", on ? "on" : "off"},
+      {"lambda", on ? std::to_string(variant.config.lambda) : "-"},
+      {"masks", on ? variant.masks.name() : "-"},
+      {"reference", reference_mode_name(reference)},
+      {"resolution", on ? (variant.resolution.empty() ? "native" : variant.resolution) : "-"},
+      {"strategy", on ? std::to_string(variant.config.strategy) : "-"},
+      {"tracker", tracker.label},
+  };
+  std::sort(vars.begin(), vars.end());
+  return vars;
+}
+
 ExperimentConfig read_experiment_config(const nlohmann::json& j, const std::string& file) {
   const Value root(j, file);
   root.expect_object();

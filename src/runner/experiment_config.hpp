@@ -12,9 +12,18 @@
 
 #include "src/cues/config.hpp"
 #include "src/cues/mask_source.hpp"
-#include "src/runner/track_tracklet.hpp"
 
 namespace sot::runner {
+
+/// Where the reference (previous) box of frame t comes from (Open3DSOT's `reference_BB`).
+enum class ReferenceMode {
+  previous_result,  ///< the tracker's own box of frame t-1: the protocol (default)
+  previous_gt,      ///< the ground-truth box of frame t-1: an upper-bound diagnostic
+};
+/// "previous_result" / "previous_gt" (the records' `vars` value).
+std::string reference_mode_name(ReferenceMode mode);
+/// Parses the names above; throws InputError naming `file` and `where`.
+ReferenceMode parse_reference_mode(const std::string& text, const std::string& file, const std::string& where);
 
 /// One tracker of the run: a registered name, its parameters (normalised by TrackerSpec::normalise)
 /// and the run label its records carry (`tracker` field; default: the name).
@@ -76,6 +85,11 @@ struct ExperimentConfig {
   bool any_points() const;  ///< some tracker reads points (else scans are not read at all)
   std::size_t run_count() const;  ///< (tracker, variant) runs: every tracker x the variants it runs with
 };
+
+/// The records' experiment variables of a tracker run x cue variant (sorted by name): tracker,
+/// cues, masks, strategy, lambda, resolution, association, reference ("-" where cues are off).
+std::vector<std::pair<std::string, std::string>> run_vars(const TrackerRun& tracker, const CueVariant& variant,
+                                                          ReferenceMode reference);
 
 /// Reads an experiment from a JSON document (`file` names it in errors). Tracker names must be
 /// registered (trackers::registry()); labels must be unique.

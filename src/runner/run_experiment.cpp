@@ -17,7 +17,7 @@
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/keyframes.hpp"
-#include "src/runner/cue_variant.hpp"
+#include "src/runner/steps.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace sot::runner {
@@ -165,48 +165,32 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
   if (n_done == n_runs) return finish();
 
   // 1. The raw frames (scans read once per keyframe while it stays in the cache).
-  const nuscenes::FrameOptions frame_options{.load_points = points};
-  std::vector<std::shared_ptr<const contracts::Frame>> raw(tracklet.frames.size());
-  std::size_t i = 0;
+  Frames raw;
   try {
-    for (; i < tracklet.frames.size(); ++i)
-      raw[i] = caches.frames.get_or_make(tracklet.frames[i].sample, -1,
-                                         [&] { return nuscenes::make_frame(dataset, tracklet.frames[i], frame_options); });
-  } catch (const InputError& e) {
+    raw = frames_of(dataset, tracklet, points, &caches.frames);
+  } catch (const FrameInputError& e) {
     if (strict) throw;
     for (std::size_t t = 0; t < config.trackers.size(); ++t)
       for (std::size_t v = 0; v < config.variants.size(); ++v)
-        if (!done[slot_of(t, v)]) fail(t, v, static_cast<long>(i), frame_where(tracklet, i) + ": " + describe(e));
+        if (!done[slot_of(t, v)]) fail(t, v, static_cast<long>(e.frame()), frame_where(tracklet, e.frame()) + ": " + describe(e));
     return finish();
   }
 
-  static const std::vector<cues::OracleBox> kNoBoxes;
   for (std::size_t v = 0; v < config.variants.size(); ++v) {
     const CueVariant& variant = config.variants[v];
     bool needed = false;
     for (std::size_t t = 0; t < config.trackers.size(); ++t) needed |= !done[slot_of(t, v)];
     if (!needed) continue;  // every tracker's records came from the track cache: no cues computed
     // 2. The variant's frames: the raw ones, or with its cues (computed once per keyframe while cached).
-    std::vector<std::shared_ptr<const contracts::Frame>> held = raw;
-    std::size_t f = 0;
+    Frames frames;
     try {
-      if (variant.cues && points)
-        for (; f < held.size(); ++f) {
-          const auto sample = static_cast<std::size_t>(tracklet.frames[f].sample);
-          held[f] = caches.frames.get_or_make(tracklet.frames[f].sample, static_cast<int>(v), [&] {
-            contracts::Frame frame = *raw[f];
-            add_variant_cues(frame, variant, boxes_by_sample.empty() ? kNoBoxes : boxes_by_sample[sample], caches.cues);
-            return frame;
-          });
-        }
-    } catch (const InputError& e) {
+      frames = with_cues(raw, tracklet, variant, {&boxes_by_sample, &caches.frames, static_cast<int>(v), caches.cues});
+    } catch (const FrameInputError& e) {
       if (strict) throw;
       for (std::size_t t = 0; t < config.trackers.size(); ++t)
-        if (!done[slot_of(t, v)]) fail(t, v, static_cast<long>(f), frame_where(tracklet, f) + ": " + describe(e));
+        if (!done[slot_of(t, v)]) fail(t, v, static_cast<long>(e.frame()), frame_where(tracklet, e.frame()) + ": " + describe(e));
       continue;
     }
-    std::vector<const contracts::Frame*> frames(held.size());
-    for (std::size_t k = 0; k < held.size(); ++k) frames[k] = held[k].get();
 
     // 3. Every tracker on them (but those read from the track cache).
     for (std::size_t t = 0; t < config.trackers.size(); ++t) {
@@ -217,7 +201,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
       const trackers::TrackerSpec& spec = trackers::registry().at(run.name);
       try {
         const std::unique_ptr<trackers::Tracker> tracker = spec.make(run.params, "config");
-        const TrackletResult result = track_frames(tracklet, frames, *tracker, config.reference, points);
+        const TrackletResult result = track(tracklet, frames, *tracker, config.reference, points);
         std::vector<CachedFrame> computed(result.frames.size());
         for (std::size_t k = 0; k < result.frames.size(); ++k)
           computed[k] = {result.frames[k].output.box, result.frames[k].points_in_gt_box};

@@ -1,24 +1,13 @@
-#include "src/runner/track_tracklet.hpp"
+#include "src/runner/steps.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include "datasets/nuscenes/frames.hpp"
-#include "src/core/error.hpp"
-#include "src/core/error_text.hpp"
+#include "src/cues/generator.hpp"
 
 namespace sot::runner {
-
-std::string reference_mode_name(ReferenceMode mode) {
-  return mode == ReferenceMode::previous_result ? "previous_result" : "previous_gt";
-}
-
-ReferenceMode parse_reference_mode(const std::string& text, const std::string& file, const std::string& where) {
-  if (text == "previous_result") return ReferenceMode::previous_result;
-  if (text == "previous_gt") return ReferenceMode::previous_gt;
-  throw InputError(file, where, "expected previous_result or previous_gt, got " + quote_for_error(text));
-}
 
 namespace {
 
@@ -26,10 +15,57 @@ std::string frame_name(const nuscenes::Tracklet& t, std::size_t i) {
   return "tracklet " + t.instance_token.str() + " frame " + std::to_string(i) + " (sample " + t.frames[i].sample_token.str() + ")";
 }
 
-// The loop of both forms; `frame(i)` gives the Frame of tracklet frame i (read now or earlier).
-template <class GetFrame>
-TrackletResult run_loop(const nuscenes::Tracklet& tracklet, GetFrame&& frame, trackers::Tracker& tracker,
-                        ReferenceMode reference_mode, bool count_points) {
+}  // namespace
+
+Frames frames_of(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, bool points, KeyframeCache* cache) {
+  const nuscenes::FrameOptions options{.load_points = points};
+  Frames frames(tracklet.frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const nuscenes::TrackletFrame& tf = tracklet.frames[i];
+    try {
+      const auto make = [&] { return nuscenes::make_frame(dataset, tf, options); };
+      frames[i] = cache ? cache->get_or_make(tf.sample, -1, make) : std::make_shared<const contracts::Frame>(make());
+    } catch (const InputError& e) {
+      throw FrameInputError(e, i);
+    }
+  }
+  return frames;
+}
+
+void add_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<cues::OracleBox>& sample_boxes,
+              cues::CueCache* cache) {
+  if (!variant.cues) return;
+  cues::append_cues(frame, cues::cues_for(frame, variant.masks, sample_boxes, variant.config, cache));
+}
+
+Frames with_cues(const Frames& frames, const nuscenes::Tracklet& tracklet, const CueVariant& variant, const CueLookups& lookups) {
+  if (!variant.cues) return frames;
+  static const std::vector<cues::OracleBox> kNoBoxes;
+  Frames out(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto sample = tracklet.frames[i].sample;
+    const std::vector<cues::OracleBox>& boxes =
+        lookups.boxes_by_sample && !lookups.boxes_by_sample->empty() ? (*lookups.boxes_by_sample)[static_cast<std::size_t>(sample)] : kNoBoxes;
+    try {
+      const auto make = [&] {
+        contracts::Frame frame = *frames[i];
+        add_cues(frame, variant, boxes, lookups.cues);
+        return frame;
+      };
+      out[i] = lookups.frames ? lookups.frames->get_or_make(sample, lookups.variant_index, make)
+                              : std::make_shared<const contracts::Frame>(make());
+    } catch (const InputError& e) {
+      throw FrameInputError(e, i);
+    }
+  }
+  return out;
+}
+
+TrackletResult track(const nuscenes::Tracklet& tracklet, const Frames& frames, trackers::Tracker& tracker, ReferenceMode reference_mode,
+                     bool count_points) {
+  if (frames.size() != tracklet.frames.size())
+    throw std::invalid_argument("track: " + std::to_string(frames.size()) + " frames for a tracklet of " +
+                                std::to_string(tracklet.frames.size()));
   TrackletResult result;
   if (tracklet.frames.empty()) return result;
   const contracts::FirstBox first = nuscenes::first_box(tracklet);
@@ -43,7 +79,7 @@ TrackletResult run_loop(const nuscenes::Tracklet& tracklet, GetFrame&& frame, tr
 
   result.frames.resize(tracklet.frames.size());
   {
-    const contracts::Frame& f0 = frame(0);
+    const contracts::Frame& f0 = *frames[0];
     FrameResult& r = result.frames[0];
     r.output.box = first.box;
     count(f0, 0, r);
@@ -56,7 +92,7 @@ TrackletResult run_loop(const nuscenes::Tracklet& tracklet, GetFrame&& frame, tr
     spent += clock::now() - t0;
   }
   for (std::size_t i = 1; i < tracklet.frames.size(); ++i) {
-    const contracts::Frame& f = frame(i);
+    const contracts::Frame& f = *frames[i];
     Box reference = reference_mode == ReferenceMode::previous_result ? result.frames[i - 1].output.box
                                                                      : tracklet.frames[i - 1].gt_box;
     reference.wlh = first.box.wlh;
@@ -77,28 +113,6 @@ TrackletResult run_loop(const nuscenes::Tracklet& tracklet, GetFrame&& frame, tr
   }
   result.seconds = std::chrono::duration<double>(spent).count();
   return result;
-}
-
-}  // namespace
-
-TrackletResult track_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
-                              trackers::Tracker& tracker, const TrackletOptions& options) {
-  const nuscenes::FrameOptions frame_options{.load_points = options.load_points};
-  contracts::Frame current;
-  const auto read = [&](std::size_t i) -> const contracts::Frame& {
-    current = nuscenes::make_frame(dataset, tracklet.frames[i], frame_options);
-    if (options.load_points && options.cues) options.cues(current, tracklet.frames[i]);
-    return current;
-  };
-  return run_loop(tracklet, read, tracker, options.reference, options.load_points);
-}
-
-TrackletResult track_frames(const nuscenes::Tracklet& tracklet, const std::vector<const contracts::Frame*>& frames,
-                            trackers::Tracker& tracker, ReferenceMode reference, bool count_points) {
-  if (frames.size() != tracklet.frames.size())
-    throw std::invalid_argument("track_frames: " + std::to_string(frames.size()) + " frames for a tracklet of " +
-                                std::to_string(tracklet.frames.size()));
-  return run_loop(tracklet, [&](std::size_t i) -> const contracts::Frame& { return *frames[i]; }, tracker, reference, count_points);
 }
 
 }  // namespace sot::runner

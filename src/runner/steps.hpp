@@ -1,43 +1,78 @@
 #pragma once
-// The inner loop of every run: one tracker over one tracklet, frame by frame (OPE, PROTOCOL
-// section 3). Frame 0 is the ground-truth first box; every later frame is read as a Frame
-// (src/contracts), given its virtual cues when a cue hook is set, and passed to the tracker with
-// the reference box of the chosen mode. The runner, not the tracker, holds the ground truth: it
-// picks previous-GT reference boxes in that mode, counts the points in each frame's GT box (the
-// records' num_points_with_cues) and keeps the first box's size on every output.
-#include <functional>
+// A tracklet's run as three named steps, each a plain function (kiss-icp's pipeline habit):
+//
+//   frames_of(dataset, tracklet)  ->  with_cues(frames, variant)  ->  track(frames, tracker)
+//
+// 1. frames_of reads each tracklet frame as a Frame (src/contracts), scan included when asked;
+// 2. with_cues adds a cue variant's virtual cues to each (nothing when the variant has cues off);
+// 3. track runs one tracker over them (OPE, PROTOCOL section 3): frame 0 is the ground-truth first
+//    box; every later frame goes to the tracker with the reference box of the chosen mode.
+// The caches are lookups around the steps, never inside the loop: the keyframe cache around the
+// first two (KeyframeCache: a keyframe's frame is shared by every tracklet through it), the cue
+// cache around the cues of step 2, the track cache around step 3 (run_experiment.cpp). Tests and
+// `sotbench run` go through the same three functions. The runner, not the tracker, holds the
+// ground truth: it picks previous-GT reference boxes in that mode, counts the points in each
+// frame's GT box (the records' num_points_with_cues) and keeps the first box's size on every output.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/contracts/frame.hpp"
+#include "src/core/error.hpp"
+#include "src/cues/cache.hpp"
+#include "src/cues/oracle_masks.hpp"
+#include "src/runner/experiment_config.hpp"
+#include "src/runner/keyframe_cache.hpp"
 #include "src/trackers/tracker.hpp"
 
 namespace sot::runner {
 
-/// Where the reference (previous) box of frame t comes from (Open3DSOT's `reference_BB`).
-enum class ReferenceMode {
-  previous_result,  ///< the tracker's own box of frame t-1: the protocol (default)
-  previous_gt,      ///< the ground-truth box of frame t-1: an upper-bound diagnostic
-};
-/// "previous_result" / "previous_gt" (the records' `vars` value).
-std::string reference_mode_name(ReferenceMode mode);
-/// Parses the names above; throws InputError naming `file` and `where`.
-ReferenceMode parse_reference_mode(const std::string& text, const std::string& file, const std::string& where);
+/// The frames of one tracklet, in its order (shared: a keyframe's frame serves every tracklet).
+using Frames = std::vector<std::shared_ptr<const contracts::Frame>>;
 
-/// Adds the virtual cues of one frame to it (Frame::append_cues). Unset: cues off.
-using CueHook = std::function<void(contracts::Frame& frame, const nuscenes::TrackletFrame& tracklet_frame)>;
+/// An InputError of frames_of or with_cues (a bad scan or mask file), with the tracklet frame it
+/// happened at; its message is the original's.
+class FrameInputError : public InputError {
+ public:
+  FrameInputError(const InputError& e, std::size_t frame) : InputError(e), frame_(frame) {}
+  std::size_t frame() const { return frame_; }
 
-struct TrackletOptions {
-  ReferenceMode reference = ReferenceMode::previous_result;
-  bool load_points = true;  ///< false for trackers that use no points (TrackerSpec::uses_points)
-  CueHook cues;             ///< cue hook (empty: cues off); called only when load_points
+ private:
+  std::size_t frame_;
 };
+
+/// Step 1: every frame of `tracklet`, its scan read when `points` (false for trackers that use no
+/// points, TrackerSpec::uses_points). Through `cache` when given. Throws FrameInputError for a bad
+/// scan (naming the file and sample_data).
+Frames frames_of(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, bool points,
+                 KeyframeCache* cache = nullptr);
+
+/// Where step 2 looks things up: the annotated boxes of each sample (oracle masks; the runner
+/// holds them, a tracker never sees them; null or empty: none), the keyframe cache (the entry of
+/// the variant's index) and the cue cache (`sotbench run --cue-cache DIR`: a keyframe's cues read
+/// back bit-identical from an earlier run instead of generated). Each may be null.
+struct CueLookups {
+  const std::vector<std::vector<cues::OracleBox>>* boxes_by_sample = nullptr;
+  KeyframeCache* frames = nullptr;
+  int variant_index = 0;  ///< the keyframe cache's entry of this variant (>= 0)
+  cues::CueCache* cues = nullptr;
+};
+
+/// Step 2: the frames with the variant's cues (the same frames when its cues are off or the
+/// frames hold no points). Throws FrameInputError for a missing or malformed mask file.
+Frames with_cues(const Frames& frames, const nuscenes::Tracklet& tracklet, const CueVariant& variant,
+                 const CueLookups& lookups = {});
+
+/// One frame's share of step 2, for commands that draw a single frame (render-tracklets):
+/// cues::cues_for + cues::append_cues, nothing when the variant has cues off.
+void add_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<cues::OracleBox>& sample_boxes,
+              cues::CueCache* cache = nullptr);
 
 struct FrameResult {
   trackers::TrackOutput output;  ///< frame 0: the first box
-  int points_in_gt_box = -1;     ///< raw + cue points inside the frame's GT box (-1: not read)
+  int points_in_gt_box = -1;     ///< raw + cue points inside the frame's GT box (-1: not counted)
   int cues = 0;                  ///< cue points of the frame
 };
 
@@ -46,7 +81,7 @@ struct TrackletResult {
   double seconds = 0;               ///< wall time of the tracker calls (diagnostic)
 };
 
-/// A TrackerError of track_tracklet / track_frames, with the tracklet frame it happened at.
+/// A TrackerError of track, with the tracklet frame it happened at.
 class TrackletFrameError : public trackers::TrackerError {
  public:
   TrackletFrameError(const std::string& message, std::size_t frame) : trackers::TrackerError(message), frame_(frame) {}
@@ -56,17 +91,11 @@ class TrackletFrameError : public trackers::TrackerError {
   std::size_t frame_;
 };
 
-/// Runs `tracker` over every frame of `tracklet`. Throws InputError for a bad scan (naming the
-/// file and sample_data) and TrackerError, naming the tracklet and the frame, for a tracker that
-/// throws one or returns a box that is not finite.
-TrackletResult track_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
-                              trackers::Tracker& tracker, const TrackletOptions& options = {});
-
-/// The same loop over frames already read (*frames[i] is the Frame of tracklet.frames[i], with or
-/// without cues), so several trackers and cue variants share one reading of a tracklet.
+/// Step 3, the one tracking loop: `tracker` over `frames` (frames[i] is tracklet frame i).
 /// `count_points`: fill points_in_gt_box and cues (the frames hold points). Throws
-/// TrackletFrameError as track_tracklet does; std::invalid_argument when the sizes differ.
-TrackletResult track_frames(const nuscenes::Tracklet& tracklet, const std::vector<const contracts::Frame*>& frames,
-                            trackers::Tracker& tracker, ReferenceMode reference, bool count_points);
+/// TrackletFrameError, naming the tracklet and the frame, for a tracker that throws a
+/// TrackerError or returns a box that is not finite; std::invalid_argument when the sizes differ.
+TrackletResult track(const nuscenes::Tracklet& tracklet, const Frames& frames, trackers::Tracker& tracker,
+                     ReferenceMode reference = ReferenceMode::previous_result, bool count_points = true);
 
 }  // namespace sot::runner

@@ -44,8 +44,8 @@ int main(int argc, char** argv) try {
   }
   const trackers::M2TrackParams p = trackers::m2track_params_schema().read(j, "--params");
   const auto dataset = nuscenes::Dataset::open(argv[1], argv[2]);
-  runner::TrackletOptions options;
-  if (cues) options.cues = testing::mask_file_cues();
+  testing::StepOptions options;
+  if (cues) options.cues = cues::CueConfig{};
   if (categories.empty()) categories = nuscenes::build_tracklets(dataset, {}, {}).fingerprint.category_order;
   std::printf("m2track-style on %s (%s), cues %s, params %s\n", argv[2], argv[1], cues ? "on" : "off",
               trackers::m2track_params_schema().to_json(p).dump().c_str());

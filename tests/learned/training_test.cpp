@@ -15,7 +15,7 @@
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
-#include "src/runner/track_tracklet.hpp"
+#include "tests/support/tracker_scoring.hpp"
 #include "src/trackers/learned/learned.hpp"
 #include "src/trackers/learned/train.hpp"
 #include "src/trackers/registry.hpp"
@@ -158,7 +158,7 @@ std::vector<Box> run_tracklets(const std::string& model, const std::string& weig
   std::vector<Box> boxes;
   for (int i = 0; i < count && i < static_cast<int>(set.tracklets.size()); ++i) {
     auto tracker = spec.make(nlohmann::json{{"weights", weights}}, "params");
-    for (const runner::FrameResult& f : runner::track_tracklet(d, set.tracklets[static_cast<std::size_t>(i)], *tracker).frames)
+    for (const runner::FrameResult& f : sot::testing::track_tracklet(d, set.tracklets[static_cast<std::size_t>(i)], *tracker).frames)
       boxes.push_back(f.output.box);
   }
   return boxes;

@@ -1,10 +1,11 @@
 #pragma once
 // Scores a tracker on the tracklets of a dataset with the OPE engine's functions (eval/overlap,
-// eval/ope_metrics), through the runner's inner loop (src/runner/track_tracklet.hpp), with or
-// without virtual cues from the dataset's mask files; and the reports' first-box floor. Used by the
+// eval/ope_metrics), through the runner's own steps (src/runner/steps.hpp), with or without
+// virtual cues from the dataset's mask files; and the reports' first-box floor. Used by the
 // tracker tests and bench_m2track.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,17 +18,34 @@
 #include "src/cues/config.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/mask_source.hpp"
-#include "src/runner/track_tracklet.hpp"
+#include "src/runner/steps.hpp"
 #include "src/trackers/tracker.hpp"
 
 namespace sot::testing {
 
-/// The cue hook of the runner: mask files -> virtual cues -> appended to the frame.
-inline runner::CueHook mask_file_cues(const cues::CueConfig& config = {}) {
-  return [config](contracts::Frame& frame, const nuscenes::TrackletFrame&) {
-    const auto masks = cues::load_masks(frame, cues::MaskSource{});
-    cues::append_cues(frame, cues::generate_cues(frame, masks, config));
-  };
+/// How a test runs a tracklet: the reference mode, whether scans are read (false for trackers that
+/// use no points) and the cues (a cue configuration: cues from the dataset's mask files; none: off).
+struct StepOptions {
+  runner::ReferenceMode reference = runner::ReferenceMode::previous_result;
+  bool points = true;
+  std::optional<cues::CueConfig> cues;
+};
+
+/// The runner's cue variant of the dataset's mask files with `config`.
+inline runner::CueVariant mask_file_variant(const cues::CueConfig& config = {}) {
+  runner::CueVariant v;
+  v.label = "cues-on";
+  v.cues = true;
+  v.config = config;
+  return v;
+}
+
+/// One tracklet through the runner's three steps, as `sotbench run` takes it (without its caches).
+inline runner::TrackletResult track_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
+                                             trackers::Tracker& tracker, const StepOptions& options = {}) {
+  runner::Frames frames = runner::frames_of(dataset, tracklet, options.points);
+  if (options.cues) frames = runner::with_cues(frames, tracklet, mask_file_variant(*options.cues));
+  return runner::track(tracklet, frames, tracker, options.reference, options.points);
 }
 
 /// A tracker run over tracklets in a test and scored (runner::TrackerRun is a config's tracker entry).
@@ -41,11 +59,11 @@ struct ScoredRun {
 /// Runs a new tracker from `make` over each tracklet and scores every frame against its GT box.
 inline ScoredRun run_tracker(const nuscenes::Dataset& dataset, const std::vector<nuscenes::Tracklet>& tracklets,
                               const std::function<std::unique_ptr<trackers::Tracker>()>& make,
-                              const runner::TrackletOptions& options = {}) {
+                              const StepOptions& options = {}) {
   ScoredRun run;
   for (const auto& t : tracklets) {
     const auto tracker = make();
-    const runner::TrackletResult r = runner::track_tracklet(dataset, t, *tracker, options);
+    const runner::TrackletResult r = track_tracklet(dataset, t, *tracker, options);
     run.seconds += r.seconds;
     std::vector<Box> boxes;
     for (std::size_t i = 0; i < r.frames.size(); ++i) {

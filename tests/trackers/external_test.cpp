@@ -10,7 +10,7 @@
 #include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/error.hpp"
-#include "src/runner/track_tracklet.hpp"
+#include "tests/support/tracker_scoring.hpp"
 #include "src/trackers/external/external_tracker.hpp"
 #include "src/trackers/registry.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -383,7 +383,7 @@ TEST(StdlibClientOnTiny, FollowsTheCarsDeterministically) {
     ExternalTracker tracker(p);  // one process for every tracklet (init after end)
     for (std::size_t j = 0; j < tracklets; ++j) {
       const nuscenes::Tracklet& t = set.tracklets[j];
-      for (const runner::FrameResult& f : runner::track_tracklet(d, t, tracker).frames) {
+      for (const runner::FrameResult& f : sot::testing::track_tracklet(d, t, tracker).frames) {
         boxes.push_back(f.output.box);
       }
     }

@@ -204,7 +204,7 @@ class M2TrackTiny : public ::testing::Test {
     cars_ = sot::testing::tracklets_of(*dataset_, "Car");
   }
   static void TearDownTestSuite() { dataset_.reset(); }
-  static sot::testing::ScoredRun run(const runner::TrackletOptions& options = {}) {
+  static sot::testing::ScoredRun run(const sot::testing::StepOptions& options = {}) {
     return sot::testing::run_tracker(*dataset_, cars_, [] { return std::make_unique<M2TrackStyleTracker>(M2TrackParams{}); }, options);
   }
   static inline std::unique_ptr<nuscenes::Dataset> dataset_;
@@ -225,8 +225,8 @@ TEST_F(M2TrackTiny, BeatsStandingStillOnCar) {
 // With virtual cues on the frames: finite, deterministic; cues "never" gives exactly the boxes of
 // the raw frames (the tracker tells cues from raw points by Frame::source), the default uses them.
 TEST_F(M2TrackTiny, CuesAreUsedOnlyAsConfigured) {
-  runner::TrackletOptions with_cues;
-  with_cues.cues = sot::testing::mask_file_cues();
+  sot::testing::StepOptions with_cues;
+  with_cues.cues = cues::CueConfig{};
   const auto make = [](const std::string& cues) {
     return [cues] {
       M2TrackParams p;

@@ -25,7 +25,7 @@
 #include "src/cues/config.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/mask_source.hpp"
-#include "src/runner/track_tracklet.hpp"
+#include "tests/support/tracker_scoring.hpp"
 #include "src/trackers/p2p_style/bev_match.hpp"
 #include "src/trackers/p2p_style/p2p_style.hpp"
 #include "src/trackers/registry.hpp"
@@ -317,16 +317,12 @@ struct Scores {
 /// and scores it and the standing-still box (the first box on every frame) with the OPE functions.
 Scores run_and_score(const nuscenes::Dataset& d, const std::vector<nuscenes::Tracklet>& tracklets,
                      const P2PStyleParams& params, bool with_cues) {
-  const cues::CueConfig cue_config{};
-  runner::TrackletOptions options;
-  if (with_cues)
-    options.cues = [&](contracts::Frame& f, const nuscenes::TrackletFrame&) {
-      cues::append_cues(f, cues::generate_cues(f, cues::load_masks(f, cues::MaskSource{}), cue_config));
-    };
+  sot::testing::StepOptions options;
+  if (with_cues) options.cues = cues::CueConfig{};
   std::vector<runner::TrackletResult> results(tracklets.size());
   tbb::parallel_for(std::size_t{0}, tracklets.size(), [&](std::size_t i) {
     P2PStyleTracker tracker(params);
-    results[i] = runner::track_tracklet(d, tracklets[i], tracker, options);
+    results[i] = sot::testing::track_tracklet(d, tracklets[i], tracker, options);
   });
   Scores s;
   for (std::size_t i = 0; i < tracklets.size(); ++i) {

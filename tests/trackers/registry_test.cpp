@@ -20,7 +20,7 @@
 #include "src/contracts/records.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
-#include "src/runner/track_tracklet.hpp"
+#include "tests/support/tracker_scoring.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace {
@@ -108,10 +108,7 @@ Boxes run_all(const std::string& name, const nlohmann::json& params, ReferenceMo
   for (const auto& tracklet : d.set.tracklets) {
     if (max_tracklets > 0 && out.size() == max_tracklets) break;
     const auto tracker = spec.make(params, "test parameters");
-    sot::runner::TrackletOptions options;
-    options.reference = reference;
-    options.load_points = spec.uses_points;
-    const auto result = sot::runner::track_tracklet(d.dataset, tracklet, *tracker, options);
+    const auto result = sot::testing::track_tracklet(d.dataset, tracklet, *tracker, {.reference = reference, .points = spec.uses_points, .cues = {}});
     EXPECT_EQ(result.frames.size(), tracklet.frames.size());
     std::vector<sot::Box> boxes;
     for (const auto& f : result.frames) boxes.push_back(f.output.box);

@@ -10,7 +10,7 @@
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/contracts/records.hpp"
 #include "src/core/error.hpp"
-#include "src/runner/track_tracklet.hpp"
+#include "tests/support/tracker_scoring.hpp"
 #include "src/trackers/registry.hpp"
 #include "src/trackers/replay/replay_tracker.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -55,7 +55,7 @@ TEST_P(ReplayGroundTruth, GivesTheGroundTruthBoxesBackBitForBit) {
   long frames = 0;
   for (const nuscenes::Tracklet& t : set.tracklets) {
     ReplayTracker tracker(ReplayParams{file, "", ""});
-    const runner::TrackletResult result = runner::track_tracklet(d, t, tracker, runner::TrackletOptions{.reference = runner::ReferenceMode::previous_result, .load_points = false, .cues = {}});
+    const runner::TrackletResult result = sot::testing::track_tracklet(d, t, tracker, {.reference = runner::ReferenceMode::previous_result, .points = false, .cues = {}});
     ASSERT_EQ(result.frames.size(), t.frames.size());
     for (std::size_t i = 0; i < t.frames.size(); ++i, ++frames) {
       const Box& got = result.frames[i].output.box;
