@@ -100,6 +100,7 @@ sotbench_area_tests(runner sotbench_runner sotbench_eval FIXTURES tiny_dataset)
 # The learned trackers (libtorch): only in builds that have it (SOTBENCH_HAVE_TORCH).
 if(SOTBENCH_HAVE_TORCH)
   sotbench_area_tests(learned sotbench_trackers sotbench_runner FIXTURES tiny_dataset)
+  sotbench_area_tests(training sotbench_training sotbench_runner FIXTURES tiny_dataset)
 endif()
 
 # The bad-input catalogue (tests/cli): runs the sotbench binary on a generated tiny dataset (made

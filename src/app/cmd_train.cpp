@@ -1,4 +1,4 @@
-// `sotbench train --config F [--resume]`: trains p2p-lite or m2track-lite (src/trackers/learned).
+// `sotbench train --config F [--resume]`: trains p2p-lite or m2track-lite (src/trackers/learned; the training: src/training).
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -10,7 +10,7 @@
 #include "src/core/params.hpp"
 #include "src/trackers/registry.hpp"
 #if SOTBENCH_HAVE_TORCH
-#include "src/trackers/learned/train.hpp"
+#include "src/training/train.hpp"
 #endif
 
 namespace {
@@ -23,17 +23,17 @@ struct TrainCommandOptions {
 
 void run(const TrainCommandOptions& o) {
 #if SOTBENCH_HAVE_TORCH
-  namespace learned = sot::trackers::learned;
-  const learned::TrainConfig config = learned::read_train_config(sot::params::load(o.config), o.config);
+  namespace training = sot::training;
+  const training::TrainConfig config = training::read_train_config(sot::params::load(o.config), o.config);
   if (o.print_config) {
-    std::cout << learned::train_config_schema().to_json(config).dump(2) << "\n";
+    std::cout << training::train_config_schema().to_json(config).dump(2) << "\n";
     return;
   }
   sot::app::check_output_path(o.config + ": out", config.out, {{"the dataset", config.data.dataroot}, {"--config", o.config}});
-  learned::TrainOptions options;
+  training::TrainOptions options;
   options.resume = o.resume;
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-  options.progress = [&last](const learned::TrainProgress& p) {
+  options.progress = [&last](const training::TrainProgress& p) {
     const auto now = std::chrono::steady_clock::now();
     if (p.done != p.total && now - last < std::chrono::milliseconds(500)) return;
     last = now;
@@ -44,7 +44,7 @@ void run(const TrainCommandOptions& o) {
                    p.pairs_per_second);
     if (p.done == p.total) std::fprintf(stderr, "\n");
   };
-  const learned::TrainResult r = learned::train(config, o.config, options);
+  const training::TrainResult r = training::train(config, o.config, options);
   if (r.start_step >= r.steps) {
     std::cout << "the training in " << config.out << " is already complete (" << r.steps << " steps); weights rewritten to " << r.weights << "\n";
     return;

@@ -1,6 +1,6 @@
 // The zip integrity check of torch files on archives built here byte by byte: a sound archive
 // passes (stored and deflated), a changed data byte, a cut file, an unknown method and a damaged directory are each one
-// error naming the file and the entry. (A real torch file: tests/learned/training_test.cpp.)
+// error naming the file and the entry. (A real torch file: tests/training/training_test.cpp.)
 #include <gtest/gtest.h>
 #include <zlib.h>
 

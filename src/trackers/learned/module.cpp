@@ -1,5 +1,5 @@
 // The tracker library's side of the learned trackers' module: loading it, and the public functions
-// of learned.hpp and train.hpp, which call into it.
+// of learned.hpp, which call into it.
 #include "src/trackers/learned/module_api.hpp"
 
 #include "src/core/error.hpp"
@@ -33,9 +33,5 @@ Prediction predict(ModelKind kind, const std::string& weights, std::uint64_t see
 }
 
 void clear_weights_cache() { module_api().clear_weights_cache(); }
-
-TrainResult train(const TrainConfig& config, const std::string& config_file, const TrainOptions& options) {
-  return module_api().train(config, config_file, options);
-}
 
 }  // namespace sot::trackers::learned

@@ -1,27 +1,26 @@
 #pragma once
 // The learned trackers' module, libsotbench_learned.so (src/core/modules.hpp says why it is one and
 // where it is looked for): everything that needs libtorch, reached through one table of functions.
-// The public functions of learned.hpp and train.hpp call through it (module.cpp, in the tracker
-// library); the module defines them in namespace `module_side` (inference.cpp, train.cpp) and
-// exports only the table (module_entry.cpp). No torch in this header.
+// The public functions of learned.hpp call through it (module.cpp, in the tracker library); the
+// module defines them in namespace `module_side` (inference.cpp) and exports only the table
+// (module_entry.cpp). The same module holds the training, with its own table
+// (src/training/training_api.hpp). No torch in this header.
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "src/trackers/learned/learned.hpp"
-#include "src/trackers/learned/train.hpp"
 
 namespace sot::trackers::learned {
 
 struct ModuleApi {
   /// Changed with any change of this table, so a module of an older build is refused.
-  static constexpr int kVersion = 2;
+  static constexpr int kVersion = 3;
   int version = kVersion;
   std::unique_ptr<Tracker> (*make_tracker)(ModelKind kind, const LearnedParams& params) = nullptr;
   Prediction (*predict)(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
                         const std::vector<float>& context, int batch) = nullptr;
   void (*clear_weights_cache)() = nullptr;
-  TrainResult (*train)(const TrainConfig& config, const std::string& config_file, const TrainOptions& options) = nullptr;
 };
 
 inline constexpr const char* kModuleName = "sotbench_learned";
@@ -38,7 +37,6 @@ std::unique_ptr<Tracker> make_tracker(ModelKind kind, const LearnedParams& param
 Prediction predict(ModelKind kind, const std::string& weights, std::uint64_t seed, const std::vector<float>& rows,
                    const std::vector<float>& context, int batch);
 void clear_weights_cache();
-TrainResult train(const TrainConfig& config, const std::string& config_file, const TrainOptions& options);
 }  // namespace module_side
 
 }  // namespace sot::trackers::learned

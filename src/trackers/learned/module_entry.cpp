@@ -8,7 +8,6 @@ extern "C" __attribute__((visibility("default"))) const sot::trackers::learned::
     a.make_tracker = &side::make_tracker;
     a.predict = &side::predict;
     a.clear_weights_cache = &side::clear_weights_cache;
-    a.train = &side::train;
     return a;
   }();
   return &api;

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-namespace sot::trackers::learned {
+namespace sot::training {
 
 std::string loss_curve_png(const std::vector<double>& losses, const std::string& title);
 
-}  // namespace sot::trackers::learned
+}  // namespace sot::training

@@ -17,12 +17,15 @@
 #include "src/core/error.hpp"
 #include "tests/support/tracker_scoring.hpp"
 #include "src/trackers/learned/learned.hpp"
-#include "src/trackers/learned/train.hpp"
+#include "src/training/train.hpp"
 #include "src/trackers/registry.hpp"
 #include "tests/support/scratch_dir.hpp"
 
-namespace sot::trackers::learned {
+namespace sot::training {
 namespace {
+
+using namespace sot::trackers;
+using namespace sot::trackers::learned;
 
 namespace fs = std::filesystem;
 
@@ -362,4 +365,4 @@ TEST(Registry, BothLearnedTrackersAreRegistered) {
 }
 
 }  // namespace
-}  // namespace sot::trackers::learned
+}  // namespace sot::training

@@ -1,11 +1,11 @@
 // The training config and its reader (no torch: `sotbench train --print-config` and the config
 // checks do not load the module).
-#include "src/trackers/learned/train.hpp"
+#include "src/training/train.hpp"
 
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/error.hpp"
 
-namespace sot::trackers::learned {
+namespace sot::training {
 
 const params::Schema<TrainConfig>& train_config_schema() {
   using params::Check;
@@ -70,4 +70,4 @@ TrainConfig read_train_config(const nlohmann::json& j, const std::string& file) 
   return c;
 }
 
-}  // namespace sot::trackers::learned
+}  // namespace sot::training

@@ -1,5 +1,6 @@
 #pragma once
-// Training of the learned trackers (`sotbench train`, README.md here): pairs of consecutive frames
+// Training of the learned trackers (`sotbench train`, README.md here; the networks and their
+// inputs are src/trackers/learned): pairs of consecutive frames
 // of a split's tracklets, the reference the previous ground-truth box, exact for some pairs and
 // jittered like a tracker's own errors for the rest (after Open3DSOT's getOffsetBB), mirrored
 // left-right at random; Adam with a cosine learning-rate decay; smooth-L1 losses on the recentre,
@@ -16,7 +17,7 @@
 #include "src/core/params.hpp"
 #include "src/cues/config.hpp"
 
-namespace sot::trackers::learned {
+namespace sot::training {
 
 struct TrainData {
   std::string dataroot;                  ///< dataset root (required)
@@ -97,4 +98,4 @@ struct TrainResult {
 /// an out folder that already holds a training without `resume`, no training pairs.
 TrainResult train(const TrainConfig& config, const std::string& config_file, const TrainOptions& options = {});
 
-}  // namespace sot::trackers::learned
+}  // namespace sot::training

@@ -1,5 +1,5 @@
-// `sotbench train`'s work (in the module, module_api.hpp): the training pairs, the batches, the losses, the checkpoints.
-#include "src/trackers/learned/train.hpp"
+// `sotbench train`'s work (in the learned trackers' module, training_api.hpp): the training pairs, the batches, the losses, the checkpoints.
+#include "src/training/train.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -26,11 +26,13 @@
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframes.hpp"
 #include "src/cues/mask_source.hpp"
-#include "src/trackers/learned/loss_plot.hpp"
-#include "src/trackers/learned/module_api.hpp"
 #include "src/trackers/learned/nets.hpp"
+#include "src/training/loss_plot.hpp"
+#include "src/training/training_api.hpp"
 
-namespace sot::trackers::learned {
+namespace sot::training {
+
+using namespace sot::trackers::learned;
 
 namespace {
 
@@ -492,4 +494,4 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
   return result;
 }
 
-}  // namespace sot::trackers::learned
+}  // namespace sot::training

@@ -1,4 +1,4 @@
-#include "src/trackers/learned/loss_plot.hpp"
+#include "src/training/loss_plot.hpp"
 #include "src/masks/png.hpp"
 
 #include <algorithm>
@@ -7,7 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-namespace sot::trackers::learned {
+namespace sot::training {
 
 std::string loss_curve_png(const std::vector<double>& losses, const std::string& title) {
   constexpr int kW = 800, kH = 450, kLeft = 70, kRight = 20, kTop = 40, kBottom = 50;
@@ -42,4 +42,4 @@ std::string loss_curve_png(const std::vector<double>& losses, const std::string&
   return encode_png(img);
 }
 
-}  // namespace sot::trackers::learned
+}  // namespace sot::training
