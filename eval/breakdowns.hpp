@@ -23,7 +23,7 @@ struct FrameContext {
   bool static_tracklet;                  ///< is_static_tracklet(tracklet, config.static_threshold_m)
 };
 
-/// Which of the paper's tables a breakdown is compared with under `--reference paper`.
+/// Which of the paper's tables a breakdown is compared with under `--paper`.
 enum class PaperTable { none, by_initial_range };
 
 struct Breakdown {

@@ -1,6 +1,6 @@
 #pragma once
 // The MVCTrack paper's numbers (configs/paper_tables.json, embedded in the binary), for
-// `--reference paper`: tables then show the paper's number, ours and the difference.
+// `--paper`: tables then show the paper's number, ours and the difference.
 #include <map>
 #include <optional>
 #include <string>

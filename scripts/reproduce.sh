@@ -9,7 +9,7 @@
 # names learned-tracker weights that results/weights/ lacks, generate the `train` preset
 # (data/train, seed 1) and run those trainings (configs/train/NAME.json; about 1 h 40 min for all four, one after another);
 # the protocol fingerprint; every experiment config configs/experiments/paper/*.json in name order
-# (`sotbench run --reference paper`, shared cue and track caches, run folders under runs/<preset>/), each
+# (`sotbench run --paper`, shared cue and track caches, run folders under runs/<preset>/), each
 # report copied to results/<preset>/<name>/; the paper's Fig. 1 (`sotbench stats`:
 # results/<preset>/fig1.{png,json,md}); the paper's Fig. 3 from Table I's run (`sotbench
 # render-tracklets`: results/<preset>/table1-tracklets.png); the depth associations' quality (`sotbench cue-quality`,
@@ -268,7 +268,7 @@ mapfile -t work <<< "$work_out"
 for w in "${work[@]}"; do left_work=$((left_work + w)); done
 
 # ---- experiments ----
-run_args=(--dataroot "$dataroot" --version "$version" --threads "$threads" --cue-cache "$runs/cue-cache" --track-cache "$runs/track-cache" --reference paper)
+run_args=(--dataroot "$dataroot" --version "$version" --threads "$threads" --cue-cache "$runs/cue-cache" --track-cache "$runs/track-cache" --paper)
 if [ $masks_given -eq 1 ]; then run_args+=(--masks "$masks"); fi
 for i in "${!configs[@]}"; do
   config=${configs[$i]}

@@ -31,7 +31,7 @@ const sot::app::RegisterCommand kEval(
               ->capture_default_str(),
           1e-6, 1e6);
       sub.add_option("--by-var", o->by_var, "break down by this experiment variable (repeatable; default: every one)");
-      sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference");
+      sub.add_flag("--paper", o->paper, "show the paper's numbers and the difference");
       sub.add_option("--paper-name", o->paper_names,
                      "TRACKER=PAPER_ROW or TRACKER/VARIANT=PAPER_ROW: match a tracker (or one run) to a paper row (repeatable)");
       sub.add_option("--paper-table", o->paper_table, "paper table the main table is compared with: table1, table3 or table6")

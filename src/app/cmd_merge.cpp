@@ -16,7 +16,8 @@ namespace {
 
 struct MergeOptions {
   std::vector<std::string> dirs;
-  std::string out, dataroot, version, reference;
+  std::string out, dataroot, version;
+  bool paper = false;
   int threads = 0;
 };
 
@@ -25,8 +26,6 @@ void run(const MergeOptions& o) {
   std::vector<sot::app::ReadInput> inputs{{"the dataset", o.dataroot}};
   for (const std::string& d : o.dirs) inputs.push_back({"the shard folder", d});
   sot::app::check_output_path("--out", o.out, inputs);
-  if (!o.reference.empty() && o.reference != "paper")
-    throw sot::InputError("", "--reference", "unknown reference " + sot::quote_for_error(o.reference) + " (only 'paper')");
   // Written whole into a sibling of --out and moved into place at the end: a merge that fails
   // or is killed leaves --out as it was (src/core/staged_folder.hpp).
   sot::ReplacePolicy policy;
@@ -46,7 +45,7 @@ void run(const MergeOptions& o) {
     throw sot::InputError(run_json, "fingerprint", "differs from the data at " + config.dataroot + " (another dataset or version)");
   std::cout << "merge: " << o.dirs.size() << " shard folder(s), " << files.records << " records, " << files.failures.size()
             << " failed tracklet x run(s)\n";
-  sot::app::evaluate_run_folder(dir, config, loaded, files, o.reference == "paper", o.threads, o.out);
+  sot::app::evaluate_run_folder(dir, config, loaded, files, o.paper, o.threads, o.out);
   staged.commit();
 }
 
@@ -58,7 +57,7 @@ const sot::app::RegisterCommand kMerge(
       sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (default: the one in the shards' run.json)");
       sub.add_option("--version", o->version, "version folder (default: the one in the shards' run.json)");
       sot::app::add_threads_option(sub, o->threads, "threads of the evaluation; results do not depend on it");
-      sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference in the reports");
+      sub.add_flag("--paper", o->paper, "show the paper's numbers and the difference in the reports");
       sub.callback([o] { run(*o); });
     });
 

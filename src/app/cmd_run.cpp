@@ -31,7 +31,7 @@ const sot::app::RegisterCommand kRun(
                      "files, oracle, coco:FILE or png:DIR: the mask source of every cue variant that reads the dataset's mask files "
                      "(e.g. a segmentor's masks on real nuScenes); resolutions and oracle variants stay");
       sub.add_flag("--strict", o->strict, "stop at the first failing tracklet (exit 2) instead of recording it");
-      sub.add_option("--reference", o->reference, "'paper': show the paper's numbers and the difference in the reports");
+      sub.add_flag("--paper", o->paper, "show the paper's numbers and the difference in the reports");
       sub.callback([o, masks] {
         o->masks_given = masks->count() > 0;
         (void)sot::app::run_command(*o);

@@ -34,9 +34,7 @@ EvalSettings eval_settings_of(const EvalRequest& o) {
   config.threads = o.data.threads;
 
   eval::ReportOptions& report = s.report;
-  if (!o.reference.empty() && o.reference != "paper")
-    throw InputError("", "--reference", "unknown reference '" + o.reference + "' (only 'paper')");
-  report.paper_reference = o.reference == "paper";
+  report.paper_reference = o.paper;
   const auto paper_table = eval::parse_paper_main_table(o.paper_table);
   if (!paper_table)
     throw InputError("", "--paper-table", "unknown table " + quote_for_error(o.paper_table) + " (table1, table3 or table6)");

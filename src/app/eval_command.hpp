@@ -16,7 +16,8 @@ namespace sot::app {
 struct EvalRequest {
   DatasetOptions data;
   std::string out = "eval-out", overlap = "reference", error = "3d";
-  std::string reference, default_tracker, paper_table = "table1";
+  std::string default_tracker, paper_table = "table1";
+  bool paper = false;  ///< --paper: the paper's rows beside ours
   std::vector<std::string> predictions, by_var, paper_names;
   std::vector<double> range_edges{30.0};
   std::vector<int> density_edges{50, 300};

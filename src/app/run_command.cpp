@@ -57,14 +57,12 @@ RunResult run_command(const RunRequest& o) {
   // Everything given is checked before the (long) loading.
   runner::RunOptions options;
   options.shard = runner::Shard::parse(o.shard);
-  if (!o.reference.empty() && o.reference != "paper")
-    throw InputError("", "--reference", "unknown reference " + quote_for_error(o.reference) + " (only 'paper')");
   runner::ExperimentConfig config =
       runner::read_experiment_config(o.config_json ? *o.config_json : params::load(o.config), o.config);
   if (!o.dataroot.empty()) config.dataroot = o.dataroot;
   if (!o.version.empty()) config.version = o.version;
   if (o.masks_given) replace_mask_files(config, o.masks, o.config);
-  (void)report_options_of(config, o.reference == "paper", o.config);  // the paper names, before loading
+  (void)report_options_of(config, o.paper, o.config);  // the paper names, before loading
   if (config.dataroot.empty()) throw InputError(o.config, "dataset.dataroot", "not given (set it or pass --dataroot)");
   const std::string out = o.out.empty() ? config.output : o.out;
   // No output (the run folder, the caches) inside what the run reads.
@@ -131,7 +129,7 @@ RunResult run_command(const RunRequest& o) {
               << "; combine the shards with: sotbench merge DIR... --out DIR\n";
     return {out, false, outcome.tracklets.size(), outcome.files.failures.size(), outcome.frames, outcome.seconds};
   }
-  evaluate_run_folder(out, config, loaded, outcome.files, o.reference == "paper", o.threads);
+  evaluate_run_folder(out, config, loaded, outcome.files, o.paper, o.threads);
   return {out, true, outcome.tracklets.size(), outcome.files.failures.size(), outcome.frames, outcome.seconds};
 }
 

@@ -15,7 +15,8 @@ struct RunRequest {
   std::string config;                        ///< the config file (named in errors; "" with config_json only)
   std::optional<nlohmann::json> config_json; ///< the config document itself (else read from `config`)
   std::string dataroot, version, out;        ///< overrides of the config's dataset and output ("" = the config's)
-  std::string shard = "0/1", reference, cue_cache, track_cache, masks;
+  std::string shard = "0/1", cue_cache, track_cache, masks;
+  bool paper = false;  ///< --paper: the paper's rows in the reports
   int threads = 0;
   bool resume = false, strict = false, track_cache_given = false, masks_given = false;
   bool progress = true;                      ///< the progress line on stderr

@@ -60,7 +60,7 @@ runner::RunOptions::ProgressFn make_progress_printer(double period_s) {
 eval::ReportOptions report_options_of(const runner::ExperimentConfig& config, bool paper_reference, const std::string& file) {
   eval::ReportOptions report;
   report.title = config.report.title;
-  report.paper_reference = paper_reference || config.report.reference == "paper";
+  report.paper_reference = paper_reference || config.report.paper;
   const auto table = eval::parse_paper_main_table(config.report.paper_table);
   if (!table) throw InputError(file, "report.paper_table", "unknown paper table " + quote_for_error(config.report.paper_table));
   report.paper_table = *table;

@@ -22,7 +22,7 @@ std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set);
 runner::RunOptions::ProgressFn make_progress_printer(double period_s = 10.0);
 
 /// The engine's report options of an experiment's `report` block; `paper_reference` (the command
-/// line's --reference paper) turns the paper's rows on as well. Throws InputError naming `file` and
+/// line's --paper) turns the paper's rows on as well. Throws InputError naming `file` and
 /// report.paper_names.KEY for a paper row that the chosen paper table does not have.
 eval::ReportOptions report_options_of(const runner::ExperimentConfig& config, bool paper_reference, const std::string& file);
 

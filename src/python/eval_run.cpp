@@ -70,7 +70,7 @@ py::object evaluate(const py::object& predictions, const DatasetRef& dataset, co
                     const std::optional<std::vector<std::string>>& scenes, const std::optional<std::vector<std::string>>& categories,
                     const std::string& overlap, const std::string& error, const std::vector<double>& range_edges,
                     const std::vector<int>& density_edges, double static_threshold, const std::vector<std::string>& by_var,
-                    bool floors, bool allow_missing, const std::string& tracker, const std::string& reference,
+                    bool floors, bool allow_missing, const std::string& tracker, bool paper,
                     const std::string& paper_table, const std::map<std::string, std::string>& paper_names, bool json_tracklets,
                     int threads) {
   if (!dataset) throw py::type_error("evaluate: dataset must be a sotbench.Dataset, not None");
@@ -93,7 +93,7 @@ py::object evaluate(const py::object& predictions, const DatasetRef& dataset, co
   r.floors = floors;
   r.allow_missing = allow_missing;
   r.default_tracker = tracker;
-  r.reference = reference;
+  r.paper = paper;
   r.paper_table = paper_table;
   for (const auto& [run, row] : paper_names) r.paper_names.push_back(run + "=" + row);
   r.json_tracklets = json_tracklets;
@@ -338,7 +338,7 @@ class RunScope {
 };
 
 py::object run(const py::object& config, const py::object& trackers, const py::object& out, const py::object& dataroot,
-               const std::optional<std::string>& version, int threads, bool resume, bool strict, const std::optional<std::string>& reference,
+               const std::optional<std::string>& version, int threads, bool resume, bool strict, bool paper,
                const py::object& cue_cache, const py::object& track_cache, const std::optional<std::string>& masks,
                const std::string& shard, bool progress) {
   if (threads < 0) throw py::value_error("run: threads must be >= 0 (0 = all)");
@@ -356,7 +356,7 @@ py::object run(const py::object& config, const py::object& trackers, const py::o
   r.threads = threads;
   r.resume = resume;
   r.strict = strict;
-  if (reference) r.reference = *reference;
+  r.paper = paper;
   if (!cue_cache.is_none()) r.cue_cache = path_of(cue_cache, "run: cue_cache");
   if (!track_cache.is_none()) {
     r.track_cache = path_of(track_cache, "run: track_cache");
@@ -431,7 +431,7 @@ void bind_eval_run(py::module_& m) {
         py::arg("scenes") = py::none(), py::arg("categories") = py::none(), py::arg("overlap") = "reference", py::arg("error") = "3d",
         py::arg("range_edges") = std::vector<double>{30.0}, py::arg("density_edges") = std::vector<int>{50, 300},
         py::arg("static_threshold") = 0.5, py::arg("by_var") = std::vector<std::string>{}, py::arg("floors") = false,
-        py::arg("allow_missing") = false, py::arg("tracker") = "", py::arg("reference") = "", py::arg("paper_table") = "table1",
+        py::arg("allow_missing") = false, py::arg("tracker") = "", py::arg("paper") = false, py::arg("paper_table") = "table1",
         py::arg("paper_names") = std::map<std::string, std::string>{}, py::arg("json_tracklets") = false, py::arg("threads") = 0,
         "OPE Success / Precision of predictions against the protocol's tracklets of `dataset`, with the options of `sotbench "
         "eval` (categories default to Table I's five). predictions: a records file (.jsonl or .csv), a list of them, a run() "
@@ -439,7 +439,7 @@ void bind_eval_run(py::module_& m) {
 
   m.def("run", &run, py::arg("config"), py::kw_only(), py::arg("trackers") = py::none(), py::arg("out") = py::none(),
         py::arg("dataroot") = py::none(), py::arg("version") = py::none(), py::arg("threads") = 0, py::arg("resume") = false,
-        py::arg("strict") = false, py::arg("reference") = py::none(), py::arg("cue_cache") = py::none(),
+        py::arg("strict") = false, py::arg("paper") = false, py::arg("cue_cache") = py::none(),
         py::arg("track_cache") = py::none(), py::arg("masks") = py::none(), py::arg("shard") = "0/1", py::arg("progress") = true,
         "Runs an experiment config (a path or a dict) as `sotbench run` does, into `out` (default: the config's output). "
         "trackers: {name: class} of trackers written in Python, named in the config like any tracker (their params are the "

@@ -66,8 +66,7 @@ const params::Schema<ReportSettings>& report_schema() {
   static const params::Schema<ReportSettings> s = [] {
     params::Schema<ReportSettings> b;
     b.field("title", &ReportSettings::title, "", "heading of report.md (empty: the engine's default)")
-        .field("reference", &ReportSettings::reference, "", "'paper': the paper's numbers beside ours (as --reference paper)",
-               Check::one_of({"", "paper"}))
+        .field("paper", &ReportSettings::paper, "", "the paper's numbers and our difference beside each run matched to a paper row (as --paper)")
         .field("floors", &ReportSettings::floors, "", "add the floor rows: first box kept, constant-velocity oracle of GT boxes 0 and 1")
         .field("paper_table", &ReportSettings::paper_table, "", "paper table the main table is compared with",
                Check::one_of({"table1", "table3", "table6"}));

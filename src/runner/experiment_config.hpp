@@ -59,7 +59,7 @@ struct Breakdowns {
 /// (the runner does not use eval; the app checks the paper names against the paper's tables).
 struct ReportSettings {
   std::string title;                    ///< heading of report.md (empty: the engine's default)
-  std::string reference;                ///< "paper": the paper's rows beside ours; "" = none
+  bool paper = false;                   ///< the paper's rows beside ours (as --paper)
   bool floors = false;                  ///< the floor rows (first box kept, constant-velocity oracle)
   std::string paper_table = "table1";   ///< the paper table of the main table: table1, table3, table6
   /// Run -> paper row: key "tracker-label/variant-label" (one run) or "tracker-label" (every variant).

@@ -34,7 +34,7 @@ const AddCases kReportCases({
     {"RunReportUnknownKey", "tiny", kalman_experiment(R"({"report": {"flors": true}})"), kReportRun, 2,
      "report.flors: unknown key 'flors' (did you mean 'floors'?)"},
     {"RunReportFloorsWrongType", "tiny", kalman_experiment(R"({"report": {"floors": "yes"}})"), kReportRun, 2, "report.floors"},
-    {"RunReportReferenceUnknown", "tiny", kalman_experiment(R"({"report": {"reference": "papers"}})"), kReportRun, 2, "report.reference"},
+    {"RunReportPaperNotABool", "tiny", kalman_experiment(R"({"report": {"paper": "yes"}})"), kReportRun, 2, "report.paper"},
     {"RunReportPaperTableUnknown", "tiny", kalman_experiment(R"({"report": {"paper_table": "table9"}})"), kReportRun, 2, "report.paper_table"},
     {"RunReportTitleWrongType", "tiny", kalman_experiment(R"({"report": {"title": 7}})"), kReportRun, 2, "report.title"},
     {"RunReportPaperNamesNotAnObject", "tiny", kalman_experiment(R"({"report": {"paper_names": ["kalman"]}})"), kReportRun, 2, "report.paper_names"},

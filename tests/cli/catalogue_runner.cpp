@@ -173,7 +173,7 @@ const AddCases kRunnerCases({
     {"RunOutNotEmpty", "tiny", kalman_experiment("{}"), "run --config {dir}/e.json --out {dir}", 2, "is not empty (pass --resume"},
     {"RunConfigEmptyOutput", "tiny", kalman_experiment(R"({"output": ""})"), "run --config {dir}/e.json", 2, "output"},
     {"RunResumeNotARunFolder", "tiny", kalman_experiment("{}"), "run --config {dir}/e.json --out {dir} --resume", 2, "run.json: missing"},
-    {"RunUnknownReferenceOption", "tiny", kalman_experiment("{}"), kRun + " --reference papers", 2, "--reference"},
+    {"RunPaperFlagGivenAValue", "tiny", kalman_experiment("{}"), kRun + " --paper=papers", 2, "--paper"},
     // --masks SRC replaces the mask files of the cue variants; a config's masks take the same spellings.
     {"RunConfigUnknownMasks", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "masks": "nosuch"}]})"), kRun, 2,
      "e.json: variants[0].masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},

@@ -51,7 +51,7 @@ struct CliEval : ::testing::Test {
 };
 
 TEST_F(CliEval, GroundTruthScores100AndWritesEveryReport) {
-  const auto r = eval("--predictions " + write("gt.jsonl", lines) + " --reference paper");
+  const auto r = eval("--predictions " + write("gt.jsonl", lines) + " --paper");
   // Trailer and Bus have no frames here: the paper's Mean (over five categories) is not shown.
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("GT: Car 100.00 / 100.00 Pedestrian 100.00 / 100.00 Truck 100.00 / 100.00 Trailer - / - Bus - / - "

@@ -85,7 +85,7 @@ def test_bad_arguments(tiny, tiny_root, predictions, tmp_path):
         sotbench.evaluate([{"tracklet_token": "nope"}], tiny, split="all")
     for kwargs, text in (({"split": "nonsense"}, "--split"), ({"range_edges": [30, 10]}, "--range-edges"),
                          ({"overlap": "volume"}, "--overlap"), ({"paper_table": "table9"}, "--paper-table"),
-                         ({"paper_names": {"kalman": "no such row"}}, "--paper-name"), ({"reference": "ours"}, "--reference"),
+                         ({"paper_names": {"kalman": "no such row"}}, "--paper-name"),
                          ({"static_threshold": 0.0}, "--static-threshold"), ({"categories": ["Dog"]}, "--categories")):
         with pytest.raises(sotbench.InputError, match=text):
             sotbench.evaluate(predictions, tiny, **{"split": "all", **kwargs})

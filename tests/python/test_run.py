@@ -162,8 +162,8 @@ def test_bad_run_arguments(tiny_root, tmp_path):
         sotbench.run(config, out=tmp_path / "x", threads=-1)
     with pytest.raises(TypeError):
         sotbench.run({**config, "seed": float("nan")}, out=tmp_path / "x")
-    with pytest.raises(sotbench.InputError, match="--reference"):
-        sotbench.run(config, out=tmp_path / "x", reference="ours")
+    with pytest.raises(TypeError):
+        sotbench.run(config, out=tmp_path / "x", paper="ours")
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "other.txt").write_text("x")
     with pytest.raises(sotbench.InputError, match="full"):

@@ -94,7 +94,7 @@ TEST_F(ShippedConfigs, PaperConfigsCarryFloorsPaperReferenceAndTheWeightsOfTheir
     if (!read) continue;
     const sot::runner::ExperimentConfig& c = *read;
     EXPECT_TRUE(c.report.floors);
-    EXPECT_EQ(c.report.reference, "paper");
+    EXPECT_TRUE(c.report.paper);
     EXPECT_FALSE(c.report.title.empty());
     EXPECT_EQ(c.output, "runs/paper/" + file.stem().string());
     EXPECT_EQ(c.dataroot, "data/synth-mini-seed0");
