@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "src/core/error.hpp"
+
 namespace sot::modules {
 
 /// The modules this build has (compile-time list; empty in a build without libtorch).
@@ -25,5 +27,20 @@ void* symbol(std::string_view name, const char* symbol_name);
 /// Loads every built module that can be loaded, ignoring those that cannot (for the program
 /// identity, which must not depend on which modules a command happened to use first).
 void load_all();
+
+/// The table of functions `Table` that module `name` exports as `extern "C" const Table* entry()`,
+/// loaded on first use. A table carries `version` and its type `Table::kVersion`; a module of
+/// another build (another version) is refused: InputError naming the file, `entry` and `what`.
+template <class Table>
+const Table& table(std::string_view name, const char* entry, const char* what) {
+  using Entry = const Table* (*)();
+  const Table* t = reinterpret_cast<Entry>(symbol(name, entry))();
+  if (t == nullptr || t->version != Table::kVersion)
+    throw InputError(file(name), entry,
+                     std::string("the module is of another sotbench build (") + what + " version " +
+                         std::to_string(t == nullptr ? 0 : t->version) + ", this program's " + std::to_string(Table::kVersion) +
+                         "): rebuild");
+  return *t;
+}
 
 }  // namespace sot::modules

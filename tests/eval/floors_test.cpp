@@ -12,6 +12,7 @@
 #include "eval/report.hpp"
 #include "eval/report_model.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/shifted_run.hpp"
 
 namespace {
 
@@ -101,22 +102,12 @@ TEST(Floors, OracleYawTurnsTheShortWayAcrossPi) {
 
 // A run equal to the GT (perfect) plus the floors; `vars` on the run's records.
 TrackRecordSet perfect(const GroundTruth& gt, const std::string& tracker, double dx) {
-  TrackRecordSet s;
-  s.file = tracker + ".jsonl";
-  s.runs = {{tracker, "v"}};
+  TrackRecordSet s = sot::testing::shifted_run(gt, tracker, dx, "v");
   s.var_sets.push_back({{"cues", "on"}});
-  for (const auto& t : gt.tracklets)
-    for (const auto& f : t.frames) {
-      TrackRecord rec;
-      rec.tracklet = t.token;
-      rec.sample = f.sample_token;
-      rec.box = f.box;
-      rec.box.center.x() += dx;
-      rec.vars = 1;
-      rec.num_points_with_cues = 60;
-      rec.line = static_cast<int>(s.records.size()) + 1;
-      s.records.push_back(rec);
-    }
+  for (TrackRecord& rec : s.records) {
+    rec.vars = 1;
+    rec.num_points_with_cues = 60;
+  }
   return s;
 }
 

@@ -15,6 +15,7 @@
 #include "eval/report.hpp"
 #include "src/core/atomic_file.hpp"
 #include "tests/support/scratch_dir.hpp"
+#include "tests/support/shifted_run.hpp"
 
 namespace {
 
@@ -37,22 +38,7 @@ GroundTruth report_gt() {
   return gt;
 }
 
-TrackRecordSet shifted(const GroundTruth& gt, const std::string& tracker, double dx) {
-  TrackRecordSet s;
-  s.file = tracker + ".jsonl";
-  s.runs = {{tracker, ""}};
-  for (const auto& t : gt.tracklets)
-    for (const auto& f : t.frames) {
-      TrackRecord r;
-      r.tracklet = t.token;
-      r.sample = f.sample_token;
-      r.box = f.box;
-      r.box.center.x() += dx;
-      r.line = static_cast<int>(s.records.size()) + 1;
-      s.records.push_back(r);
-    }
-  return s;
-}
+TrackRecordSet shifted(const GroundTruth& gt, const std::string& tracker, double dx) { return sot::testing::shifted_run(gt, tracker, dx); }
 
 struct Reports : ::testing::Test {
   GroundTruth gt = report_gt();

@@ -39,6 +39,11 @@ class TablesErrors : public ::testing::Test {
 
 std::string tok(const Token& t) { return t.str(); }
 
+/// The text of an ego_pose record up to the first number of its rotation, as the fixture writes it.
+std::string rotation_head(const EgoPose& e) {
+  return "\"token\": \"" + tok(e.token) + "\",\n\"timestamp\": " + std::to_string(e.timestamp) + ",\n\"rotation\": [\n";
+}
+
 TEST_F(TablesErrors, MissingTableFileAndFolder) {
   std::filesystem::remove(file("sample"));
   EXPECT_EQ(load_error(), prefix("sample") + "table file not found");
@@ -115,8 +120,7 @@ TEST_F(TablesErrors, WrongTypeBeforeTheTokenStillNamesTheToken) {
 
 TEST_F(TablesErrors, WrongArrayShapes) {
   const EgoPose& e = tables_.ego_pose[2];
-  const std::string head = "\"token\": \"" + tok(e.token) + "\",\n\"timestamp\": " + std::to_string(e.timestamp) +
-                           ",\n\"rotation\": [\n";
+  const std::string head = rotation_head(e);
   testing::edit_file(file("ego_pose"), head, head + "1.0,\n");
   EXPECT_EQ(load_error(), prefix("ego_pose") + "token " + tok(e.token) +
                               ": field \"rotation\": expected an array of 4 numbers, found more");
@@ -208,8 +212,7 @@ TEST_F(TablesErrors, DuplicateToken) {
 
 TEST_F(TablesErrors, NonFiniteNumber) {
   const EgoPose& e = tables_.ego_pose[0];
-  const std::string head = "\"token\": \"" + tok(e.token) + "\",\n\"timestamp\": " + std::to_string(e.timestamp) +
-                           ",\n\"rotation\": [\n";
+  const std::string head = rotation_head(e);
   testing::edit_file(file("ego_pose"), head, head + "1e999,\n");
   EXPECT_EQ(load_error(), prefix("ego_pose") + "token " + tok(e.token) +
                               ": field \"rotation\": invalid number (malformed, or too large to be finite)");

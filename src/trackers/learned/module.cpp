@@ -2,25 +2,13 @@
 // of learned.hpp, which call into it.
 #include "src/trackers/learned/module_api.hpp"
 
-#include "src/core/error.hpp"
 #include "src/core/modules.hpp"
 
 namespace sot::trackers::learned {
 
 const ModuleApi& module_api() {
-  static const ModuleApi* api = [] {
-    using Entry = const ModuleApi* (*)();
-    const auto entry = reinterpret_cast<Entry>(modules::symbol(kModuleName, kModuleEntry));
-    const ModuleApi* a = entry();
-    if (a == nullptr || a->version != ModuleApi::kVersion) {
-      throw InputError(modules::file(kModuleName), kModuleEntry,
-                       "the module is of another sotbench build (table version " +
-                           std::to_string(a == nullptr ? 0 : a->version) + ", this program's " +
-                           std::to_string(ModuleApi::kVersion) + "): rebuild");
-    }
-    return a;
-  }();
-  return *api;
+  static const ModuleApi& api = modules::table<ModuleApi>(kModuleName, kModuleEntry, "table");
+  return api;
 }
 
 std::unique_ptr<Tracker> make_learned_tracker(ModelKind kind, const LearnedParams& params) {
