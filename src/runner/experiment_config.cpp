@@ -160,7 +160,7 @@ nlohmann::json normalise_params(const trackers::TrackerSpec& spec, const Value& 
 
 TrackerRun read_tracker(const Value& v) {
   v.expect_object();
-  v.allow_only({"name", "label", "params", "variants"});
+  v.allow_only({"name", "label", "params", "runs_with"});
   TrackerRun t;
   const Value name = v.at("name");
   t.name = name.as<std::string>();
@@ -177,7 +177,7 @@ TrackerRun read_tracker(const Value& v) {
   } else {
     t.params = normalise_params(spec, Value(empty, v.file(), v.path_of("params")));
   }
-  if (const auto list = v.find("variants")) t.variants = list->as<std::vector<std::string>>();  // empty: every variant
+  if (const auto list = v.find("runs_with")) t.runs_with_labels = list->as<std::vector<std::string>>();  // empty: every variant
   return t;
 }
 
@@ -219,7 +219,7 @@ CueVariant read_variant(const Value& v, std::uint64_t seed) {
 }  // namespace
 
 bool TrackerRun::runs_with(const std::string& variant_label) const {
-  return variants.empty() || std::find(variants.begin(), variants.end(), variant_label) != variants.end();
+  return runs_with_labels.empty() || std::find(runs_with_labels.begin(), runs_with_labels.end(), variant_label) != runs_with_labels.end();
 }
 
 std::size_t ExperimentConfig::run_count() const {
@@ -320,9 +320,9 @@ ExperimentConfig read_experiment_config(const nlohmann::json& j, const std::stri
   // Each tracker's variant labels name variants of this config, once each.
   for (std::size_t i = 0; i < c.trackers.size(); ++i) {
     std::set<std::string> seen;
-    for (std::size_t k = 0; k < c.trackers[i].variants.size(); ++k) {
-      const std::string& label = c.trackers[i].variants[k];
-      const Value item = list.at(i).at("variants").at(k);
+    for (std::size_t k = 0; k < c.trackers[i].runs_with_labels.size(); ++k) {
+      const std::string& label = c.trackers[i].runs_with_labels[k];
+      const Value item = list.at(i).at("runs_with").at(k);
       if (!seen.insert(label).second) item.fail("variant " + quote_for_error(label) + " listed twice");
       const bool known_label =
           std::any_of(c.variants.begin(), c.variants.end(), [&](const CueVariant& cv) { return cv.label == label; });
@@ -345,7 +345,7 @@ nlohmann::json to_json(const ExperimentConfig& c) {
   j["categories"] = c.categories;
   j["trackers"] = nlohmann::json::array();
   for (const TrackerRun& t : c.trackers)
-    j["trackers"].push_back({{"name", t.name}, {"label", t.label}, {"params", t.params}, {"variants", t.variants}});
+    j["trackers"].push_back({{"name", t.name}, {"label", t.label}, {"params", t.params}, {"runs_with", t.runs_with_labels}});
   j["variants"] = nlohmann::json::array();
   for (const CueVariant& v : c.variants) {
     nlohmann::json e = {{"label", v.label}, {"cues", v.cues}};

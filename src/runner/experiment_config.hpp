@@ -31,9 +31,10 @@ struct TrackerRun {
   std::string name;
   std::string label;
   nlohmann::json params = nlohmann::json::object();
-  /// The labels of the cue variants this tracker runs with; empty (or absent) = every variant. (A learned
-  /// tracker has one weights file for raw frames and one for frames with cues.)
-  std::vector<std::string> variants;
+  /// The labels of the cue variants this tracker runs with (config key `runs_with`); empty (or
+  /// absent) = every variant. (A learned tracker has one weights file for raw frames and one for
+  /// frames with cues.)
+  std::vector<std::string> runs_with_labels;
 
   bool runs_with(const std::string& variant_label) const;
 };

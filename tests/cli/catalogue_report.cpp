@@ -47,20 +47,20 @@ const AddCases kReportCases({
      "report.paper_names.kalman"},
     {"RunReportPaperNameWrongType", "tiny", kalman_experiment(R"({"report": {"paper_names": {"kalman": 3}}})"), kReportRun, 2,
      "report.paper_names.kalman"},
-    {"RunTrackerVariantsUnknown", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": ["cues-of"]}]})"), kReportRun, 2,
-     "trackers[0].variants[0]: no variant \"cues-of\" in this config (variants: cues-off)"},
-    {"RunTrackerVariantsTwice", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": ["cues-off", "cues-off"]}]})"), kReportRun, 2,
-     "trackers[0].variants[1]: variant \"cues-off\" listed twice"},
-    {"RunTrackerVariantsWrongType", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "variants": "cues-off"}]})"), kReportRun, 2,
-     "trackers[0].variants"},
-    {"RunTrackerVariantsHugeLabel", "tiny",
+    {"RunTrackerRunsWithUnknown", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "runs_with": ["cues-of"]}]})"), kReportRun, 2,
+     "trackers[0].runs_with[0]: no variant \"cues-of\" in this config (variants: cues-off)"},
+    {"RunTrackerRunsWithTwice", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "runs_with": ["cues-off", "cues-off"]}]})"), kReportRun, 2,
+     "trackers[0].runs_with[1]: variant \"cues-off\" listed twice"},
+    {"RunTrackerRunsWithWrongType", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalman", "runs_with": "cues-off"}]})"), kReportRun, 2,
+     "trackers[0].runs_with"},
+    {"RunTrackerRunsWithHugeLabel", "tiny",
      [](const Workspace& w) {
        kalman_experiment("{}")(w);
        nlohmann::json j = {{"dataset", {{"dataroot", w.root.string()}, {"version", w.version}}},
-                           {"trackers", {{{"name", "kalman"}, {"variants", {std::string(1 << 20, 'v')}}}}}};
+                           {"trackers", {{{"name", "kalman"}, {"runs_with", {std::string(1 << 20, 'v')}}}}}};
        w.write(w.dir / "e.json", j.dump());
      },
-     kReportRun, 2, "trackers[0].variants[0]: no variant"},
+     kReportRun, 2, "trackers[0].runs_with[0]: no variant"},
 });
 
 }  // namespace

@@ -140,8 +140,8 @@ TEST(Reproduce, RunsEveryExperimentOnTheTinyDatasetAndPrintsTheTables) {
   // Named table1 so that the Fig. 3 step runs too: it draws the runs p2p-lite/cues-off and
   // p2p-lite-cues/cues-on, here two kalman runs under those labels.
   std::ofstream(root / "configs" / "table1.json") << R"({"dataset": {"version": "v1.0-synth-tiny"}, "split": "val",
-    "categories": ["Car", "Pedestrian"], "trackers": [{"name": "kalman", "label": "p2p-lite", "variants": ["cues-off"]},
-      {"name": "kalman", "label": "p2p-lite-cues", "variants": ["cues-on"]}],
+    "categories": ["Car", "Pedestrian"], "trackers": [{"name": "kalman", "label": "p2p-lite", "runs_with": ["cues-off"]},
+      {"name": "kalman", "label": "p2p-lite-cues", "runs_with": ["cues-on"]}],
     "variants": [{"cues": false}, {"cues": true, "masks": "files"}]})";
   const fs::path build = fs::path(SOTBENCH_BINARY).parent_path().parent_path().parent_path();
   const std::string out = dir / "results";

@@ -1,6 +1,6 @@
 // `sotbench run` with the report block on the generated tiny dataset: the floor row "first box
 // kept" scores exactly what `kalman` (prior speed 0, protocol mode) scores, because in that mode
-// kalman's reference is its own result and its box never moves; a tracker's `variants` limits
+// kalman's reference is its own result and its box never moves; a tracker's `runs_with` limits
 // the runs; the report carries the config's title and the floor rows.
 #include <gtest/gtest.h>
 
@@ -38,8 +38,8 @@ TEST(CliFloors, FirstBoxFloorEqualsKalmanWithoutMotionAndVariantsLimitTheRuns) {
   sot::testing::ScratchDir dir("cli-floors");
   nlohmann::json j = nlohmann::json::parse(R"({
     "dataset": {"version": "v1.0-synth-tiny"}, "split": "all", "categories": ["all"],
-    "trackers": [{"name": "kalman", "variants": ["cues-off"]},
-                 {"name": "kalman", "label": "kalman-moving", "params": {"prior_speed_mps": 1.0}, "variants": ["also-off"]}],
+    "trackers": [{"name": "kalman", "runs_with": ["cues-off"]},
+                 {"name": "kalman", "label": "kalman-moving", "params": {"prior_speed_mps": 1.0}, "runs_with": ["also-off"]}],
     "variants": [{"label": "cues-off", "cues": false}, {"label": "also-off", "cues": false}],
     "report": {"title": "Floors on tiny", "floors": true}})");
   j["dataset"]["dataroot"] = SOTBENCH_TINY_ROOT;

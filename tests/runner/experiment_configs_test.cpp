@@ -101,7 +101,7 @@ TEST_F(ShippedConfigs, PaperConfigsCarryFloorsPaperReferenceAndTheWeightsOfTheir
     EXPECT_EQ(c.split, "val");
     for (const auto& t : c.trackers) {
       if (t.name != "p2p-lite" && t.name != "m2track-lite") continue;
-      ASSERT_FALSE(t.variants.empty()) << t.label << ": a learned tracker runs only with the variants its weights fit";
+      ASSERT_FALSE(t.runs_with_labels.empty()) << t.label << ": a learned tracker runs only with the variants its weights fit";
       bool cues = false, raw = false;
       for (const auto& v : c.variants)
         if (t.runs_with(v.label)) (v.cues ? cues : raw) = true;

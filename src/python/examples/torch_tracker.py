@@ -88,9 +88,9 @@ def main(argv):
         "categories": ["Car", "Pedestrian", "Truck", "Trailer", "Bus"],
         "trackers": [
             {"name": "torch-centroid"},
-            {"name": "p2p-lite", "params": {"weights": a.weights + "/p2p-lite/weights.pt"}, "variants": ["cues-off"]},
+            {"name": "p2p-lite", "params": {"weights": a.weights + "/p2p-lite/weights.pt"}, "runs_with": ["cues-off"]},
             {"name": "p2p-lite", "label": "p2p-lite-cues", "params": {"weights": a.weights + "/p2p-lite-cues/weights.pt"},
-             "variants": ["cues-on"]},
+             "runs_with": ["cues-on"]},
         ],
         "variants": [
             {"label": "cues-off", "cues": False},
