@@ -272,6 +272,40 @@ TEST(P2PStyleTracker, ASettledBoxDoesNotFollowAPassingCar) {
   }
 }
 
+TEST(P2PStyleTracker, ASparseTargetThatSlowsDownPullsItsBoxBack) {
+  // A car at 1.5 m per frame, dense for three frames; then it slows to 1.2 m per frame and holds
+  // only 40 points (too few to correlate), so the motion prior runs 0.3 m further ahead of it each
+  // frame. The re-centring shifts each moved box back by the least that keeps the car's points
+  // inside it: here it takes back about half of the run-away, frame after frame; with it off the
+  // box runs away at the full 0.3 m per frame.
+  const Box start = Box::from_yaw({500.0, 1200.0, 1.0}, {1.9, 4.5, 1.5}, 0.7);
+  const Eigen::Vector3d heading(std::cos(0.7), std::sin(0.7), 0);
+  double ahead[2] = {0, 0};  // after the last frame, along the heading [m]: re-centred, prior alone
+  for (const int refine : {20, 0}) {
+    std::mt19937 gen(11);
+    P2PStyleParams params;
+    params.refine_min_points = refine;
+    params.prior_weight = 0.02;
+    params.stay_margin = 0;
+    P2PStyleTracker tracker(params);
+    tracker.init(frame_of_points(to_global(car_blob(gen), start)), {make_token("t", 1), "Car", make_token("s", 1), start});
+    Box truth = start, reference = start;
+    for (int k = 1; k <= 12; ++k) {
+      const bool sparse = k > 3;
+      truth.center += (sparse ? 1.2 : 1.5) * heading;
+      const auto out = tracker.track(frame_of_points(to_global(car_blob(gen, sparse ? 40 : 300), truth)), reference);
+      if (sparse) {
+        EXPECT_TRUE(out.fallback) << "frame " << k << ": too few points to correlate";
+      }
+      reference = out.box;
+    }
+    ahead[refine > 0 ? 0 : 1] = (reference.center - truth.center).dot(heading);
+  }
+  EXPECT_GT(ahead[1], 2.5) << "the motion prior alone: 9 frames x 0.3 m";
+  EXPECT_LT(ahead[0], 0.7 * ahead[1]) << "re-centred";
+  EXPECT_GT(ahead[0], 0.0) << "the least shift that covers the points: still ahead";
+}
+
 TEST(P2PStyleTracker, UnknownCategoryIsATrackerError) {
   P2PStyleTracker tracker(P2PStyleParams{});
   EXPECT_THROW(tracker.init(frame_of_points(Eigen::Matrix3Xd(3, 0)), {make_token("t", 1), "Tram", make_token("s", 1), Box{}}),

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <vector>
 
+#include "src/trackers/covering_shift.hpp"
 #include "src/trackers/m2track_style/voxel_index.hpp"
 
 namespace sot::trackers {
@@ -83,20 +84,6 @@ Eigen::Matrix3Xd stride(const Eigen::Matrix3Xd& pts, int n) {
   Eigen::Matrix3Xd out(3, n);
   for (int i = 0; i < n; ++i) out.col(i) = pts.col(static_cast<Eigen::Index>(i) * pts.cols() / n);
   return out;
-}
-
-/// The q-quantile of v (v reordered).
-double quantile(std::vector<double>& v, double q) {
-  const auto k = static_cast<std::size_t>(std::floor(q * static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
-/// The smallest shift along one box axis that puts the [lo, hi] extent inside [-half, half]; the
-/// extent's middle when it is longer than the box.
-double covering_shift(double lo, double hi, double half) {
-  const double a = hi - half, b = lo + half;
-  return a <= b ? std::clamp(0.0, a, b) : (lo + hi) / 2;
 }
 
 /// The box moved by `m` expressed in the reference box's frame.
@@ -219,14 +206,8 @@ TrackOutput M2TrackStyleTracker::track(const contracts::Frame& frame, const Box&
   if (state_ == M2TrackState::moving && params_.refine) {
     // Refinement: the smallest xy shift of the moved box that covers its segmented points.
     if (own.cols() >= params_.min_points) {
-      Eigen::Vector2d shift;
-      for (int axis = 0; axis < 2; ++axis) {
-        std::vector<double> v(static_cast<std::size_t>(own.cols()));
-        for (Eigen::Index i = 0; i < own.cols(); ++i) v[static_cast<std::size_t>(i)] = own(axis, i);
-        const double lo = quantile(v, params_.refine_quantile), hi = quantile(v, 1.0 - params_.refine_quantile);
-        const double half = axis == 0 ? reference.length() / 2 : reference.width() / 2;
-        shift(axis) = std::clamp(covering_shift(lo, hi, half), -params_.refine_max_shift_m, params_.refine_max_shift_m);
-      }
+      const Eigen::Vector2d shift = covering_shift_xy(own, reference.length() / 2, reference.width() / 2, params_.refine_quantile,
+                                                      params_.refine_max_shift_m);
       const Eigen::Vector3d s(shift.x(), shift.y(), 0.0);
       if (s.allFinite()) box.center += box.orientation * s;
     }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "src/core/error_text.hpp"
+#include "src/trackers/covering_shift.hpp"
 
 namespace sot::trackers {
 
@@ -143,7 +144,15 @@ const params::Schema<P2PStyleParams>& p2p_style_params_schema() {
         .field("cue_share", &P2PStyleParams::cue_share, "",
                "share of the frame's virtual cue points the tracker uses, evenly strided in their order (1: every cue "
                "counts like a LiDAR point; 0: cues ignored, the boxes of a run without cues)",
-               Range::between(0, 1));
+               Range::between(0, 1))
+        .field("refine_min_points", &P2PStyleParams::refine_min_points, "",
+               "a box that moved (by the match or the motion prior) with at least this many points of frame t inside it "
+               "(footprint x 1.1 + 0.1 m, ground dropped) is shifted the least that covers them (0: never)",
+               Range::between(0, 100000))
+        .field("refine_quantile", &P2PStyleParams::refine_quantile, "",
+               "the points' extent for the re-centring: their q and 1-q quantiles along each box axis", Range::between(0, 0.5))
+        .field("refine_max_shift_m", &P2PStyleParams::refine_max_shift_m, "m", "the re-centring's largest shift per axis",
+               Range::between(0, 10));
     start_gate_fields(s, &P2PStyleParams::settle_frames, &P2PStyleParams::start_max_m)
         .block("search_region", &P2PStyleParams::search_region, regions)
         .rule([](const P2PStyleParams& p, const params::Value& v) {
@@ -270,6 +279,18 @@ TrackOutput P2PStyleTracker::track(const contracts::Frame& frame, const Box& ref
       if (params_.z_from_points) local_step.z() = median_z(matched) - median_z(templ);
       out.fallback = false;
       out.points_used = static_cast<int>(matched.cols());
+    }
+  }
+  // 5. Re-centring of a box that moved: onto frame t's points inside it (search crop coordinates
+  // are relative to `centre`; the points are taken relative to the moved box).
+  if (params_.refine_min_points > 0 && local_step.head<2>().squaredNorm() > 0) {
+    const Eigen::Vector2d at = local_step.head<2>() - centre;
+    const Eigen::Matrix3Xf own = inside_footprint(search, at, reference.length() / 2 * 1.1 + 0.1, reference.width() / 2 * 1.1 + 0.1);
+    if (own.cols() >= params_.refine_min_points) {
+      const Eigen::Matrix2Xd xy = own.topRows<2>().cast<double>().colwise() - at;
+      const Eigen::Vector2d shift = covering_shift_xy(xy, reference.length() / 2, reference.width() / 2, params_.refine_quantile,
+                                                      params_.refine_max_shift_m);
+      if (shift.allFinite()) local_step.head<2>() += shift;
     }
   }
   if (!start_.allows(reference.center + R * local_step)) {  // a settled box's implausible start: held still

@@ -12,8 +12,10 @@
 //   4. z shift = median height of frame t's points inside the moved box minus the template's;
 //      yaw kept (B's yaw: the first frame's, as P2P does on nuScenes) unless the yaw search is on;
 //   5. too few points (in the template, the crop or the moved box), no peak or a weak one: the
-//      motion prior (the tracker's own last step, damped; standing still before it has one).
-//      Never NaN.
+//      motion prior (the tracker's own last step, damped; standing still before it has one);
+//   6. a box that moved (by the match or the motion prior) is re-centred on frame t's points
+//      inside it (covering_shift.hpp), which keeps a prior that runs ahead of or behind a sparse
+//      target on it. A box standing still is never re-centred. Never NaN.
 #include <array>
 #include <string>
 
@@ -70,6 +72,9 @@ struct P2PStyleParams {
   bool z_from_points = false;        ///< false: z kept from the reference box
   double first_template_weight = 0.5;  ///< share of the first frame's template in the score (0: previous frame only, as P2P)
   bool reuse_template = true;        ///< a template with too few points: use the last one that had enough
+  int refine_min_points = 20;        ///< a moved box with this many points of frame t is re-centred on them (0: never)
+  double refine_quantile = 0.05;     ///< the points' extent: their q and 1-q quantiles along each box axis
+  double refine_max_shift_m = 0.5;   ///< [m] the re-centring's largest shift per axis
   double cue_share = 1.0;            ///< share of the frame's virtual cue points used, evenly strided (1: all, as LiDAR points; 0: none)
   int settle_frames = 3;             ///< the start gate (src/trackers/start_gate.hpp): frames held still before it applies (0: off)
   double start_max_m = 1.0;          ///< [m] the start gate's longest first step of a settled box
