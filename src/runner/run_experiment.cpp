@@ -31,10 +31,6 @@ bool reads_points(const ExperimentConfig& config) {
   return false;
 }
 
-std::string frame_where(const nuscenes::Tracklet& t, std::size_t i) {
-  return "tracklet " + t.instance_token.str() + " frame " + std::to_string(i) + " (sample " + t.frames[i].sample_token.str() + ")";
-}
-
 // The message of an InputError as the CLI prints it (file: where: problem).
 std::string describe(const InputError& e) { return e.what(); }
 
@@ -172,7 +168,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
     if (strict) throw;
     for (std::size_t t = 0; t < config.trackers.size(); ++t)
       for (std::size_t v = 0; v < config.variants.size(); ++v)
-        if (!done[slot_of(t, v)]) fail(t, v, static_cast<long>(e.frame()), frame_where(tracklet, e.frame()) + ": " + describe(e));
+        if (!done[slot_of(t, v)]) fail(t, v, static_cast<long>(e.frame()), frame_name(tracklet, e.frame()) + ": " + describe(e));
     return finish();
   }
 
@@ -188,7 +184,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
     } catch (const FrameInputError& e) {
       if (strict) throw;
       for (std::size_t t = 0; t < config.trackers.size(); ++t)
-        if (!done[slot_of(t, v)]) fail(t, v, static_cast<long>(e.frame()), frame_where(tracklet, e.frame()) + ": " + describe(e));
+        if (!done[slot_of(t, v)]) fail(t, v, static_cast<long>(e.frame()), frame_name(tracklet, e.frame()) + ": " + describe(e));
       continue;
     }
 

@@ -9,13 +9,9 @@
 
 namespace sot::runner {
 
-namespace {
-
 std::string frame_name(const nuscenes::Tracklet& t, std::size_t i) {
   return "tracklet " + t.instance_token.str() + " frame " + std::to_string(i) + " (sample " + t.frames[i].sample_token.str() + ")";
 }
-
-}  // namespace
 
 Frames frames_of(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, bool points, KeyframeCache* cache) {
   const nuscenes::FrameOptions options{.load_points = points};

@@ -29,6 +29,9 @@
 
 namespace sot::runner {
 
+/// "tracklet TOKEN frame i (sample TOKEN)": how every failure of a tracklet frame is named.
+std::string frame_name(const nuscenes::Tracklet& tracklet, std::size_t i);
+
 /// The frames of one tracklet, in its order (shared: a keyframe's frame serves every tracklet).
 using Frames = std::vector<std::shared_ptr<const contracts::Frame>>;
 
