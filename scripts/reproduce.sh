@@ -8,7 +8,7 @@
 # dataset when absent (mini: data/synth-mini-seed0, val: data/synth-val-seed0); when an experiment
 # names learned-tracker weights that results/weights/ lacks, generate the `train` preset
 # (data/train, seed 1) and run those trainings (configs/train/NAME.json; about 1 h 40 min for all four, one after another);
-# the protocol fingerprint; every experiment config configs/experiments/paper/*.json in name order
+# the protocol fingerprint (and the caches' entries of other builds removed); every experiment config configs/experiments/paper/*.json in name order
 # (`sotbench run --paper`, shared cue and track caches, run folders under runs/<preset>/), each
 # report copied to results/<preset>/<name>/; the paper's Fig. 1 (`sotbench stats`:
 # results/<preset>/fig1.{png,json,md}); the paper's Fig. 3 from Table I's run (`sotbench
@@ -232,7 +232,7 @@ fi
 if [ ${#trainings[@]} -gt 0 ]; then
   begin_step
   echo "missing weights: ${trainings[*]}; training them (one after another, one torch thread each: about 25 min each)"
-  train_data=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["data"]["dataroot"])' "configs/train/${trainings[0]}.json")
+  train_data=$("$sotbench" plan --train "configs/train/${trainings[0]}.json" --lines dataroot) || fail "configs/train/${trainings[0]}.json is not valid (above)"
   if [ -f "$train_data/generation_report.json" ]; then
     echo "$train_data: already generated"
   else
@@ -241,7 +241,7 @@ if [ ${#trainings[@]} -gt 0 ]; then
   fi
   for t in "${trainings[@]}"; do
     begin_step
-    train_out=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["out"])' "configs/train/$t.json")
+    train_out=$("$sotbench" plan --train "configs/train/$t.json" --lines out) || fail "configs/train/$t.json is not valid (above)"
     if [ ! -f "$train_out/weights.pt" ]; then
       resume=()
       if [ -f "$train_out/checkpoint.pt" ]; then resume=(--resume); fi
@@ -259,6 +259,11 @@ fi
 # ---- fingerprint ----
 begin_step
 mkdir -p "$out" "$runs"
+# The caches' entries of another build are never read again (the program's identity is in every
+# key) and nothing else evicts them: removed first, so a rebuilt program does not fill the disk.
+for cache in "$runs/cue-cache" "$runs/track-cache"; do
+  if [ -d "$cache" ]; then "$sotbench" cache --prune "$cache"; fi
+done
 if [ -f "$dataroot/generation_report.json" ]; then install_file "$dataroot/generation_report.json" "$out/generation_report.json"; fi
 "$sotbench" tracklets --dataroot "$dataroot" --version "$version" --split val --threads "$threads" --json "$out/fingerprint.json"
 work_out=$("$sotbench" plan --config "${configs[@]}" --dataroot "$dataroot" --version "$version" --threads "$threads" --frames --lines work) ||

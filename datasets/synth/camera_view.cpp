@@ -300,7 +300,7 @@ void cover(const ScreenTriangle& t, Target& tg) {
 /// Turns one primitive into screen triangles (appended to `out`).
 class Tessellator {
  public:
-  Tessellator(const CameraModel& camera, const RenderOptions& options) : camera_(camera) {
+  Tessellator(const RenderCamera& camera, const RenderOptions& options) : camera_(camera) {
     const Eigen::Matrix3d& K = camera.intrinsic;
     if (std::abs(K(2, 0)) > 1e-12 || std::abs(K(2, 1)) > 1e-12 || std::abs(K(2, 2) - 1.0) > 1e-12)
       throw std::invalid_argument("render_view: the intrinsic matrix must have the last row [0 0 1]");
@@ -407,7 +407,7 @@ class Tessellator {
     std::swap(poly_, next_);
   }
 
-  const CameraModel& camera_;
+  const RenderCamera& camera_;
   Eigen::Matrix3d k_inv_, cam_rotation_;
   Transform global2cam_;
   std::array<Plane, 5> clip_, cull_;
@@ -418,7 +418,7 @@ class Tessellator {
 
 // Ground plane z = ground_z: inverse depth coefficients at pixel centres, and the first fill of
 // the buffers (sky where the ray misses the ground).
-std::array<double, 3> ground_coefficients(const CameraModel& camera, double ground_z) {
+std::array<double, 3> ground_coefficients(const RenderCamera& camera, double ground_z) {
   const Eigen::Vector3d n_cam = camera.cam2global.rotation().transpose() * Eigen::Vector3d::UnitZ();
   const double d = ground_z - camera.cam2global.translation().z();  // n_cam . p = d on the ground
   if (d >= 0.0) return {0.0, 0.0, 0.0};                             // camera at or below the ground
@@ -439,7 +439,7 @@ inline int fast_floor(float v) {
 }
 
 /// First fill of rows [row0, row1]: the ground's 1/z (0 = sky), no agent, and the appearance.
-void fill_ground_and_sky(const CameraModel& camera, const std::vector<float>& rows, float g0, bool appearance, RenderedView& view,
+void fill_ground_and_sky(const RenderCamera& camera, const std::vector<float>& rows, float g0, bool appearance, RenderedView& view,
                          int row0, int row1) {
   const Eigen::Matrix3d ray = camera.cam2global.rotation() * camera.intrinsic.inverse();  // pixel -> global direction
   const Eigen::Vector3d origin = camera.cam2global.translation();
@@ -528,7 +528,7 @@ bool RenderedView::is_static_structure(int x, int y) const {
   return inv * kMaxGroundDepth <= 1.0 || static_cast<double>(d) * inv < 1.0 - 1e-4;
 }
 
-void render_view_into(const CameraModel& camera, const WorldSnapshot& world, int num_objects, const RenderOptions& options,
+void render_view_into(const RenderCamera& camera, const WorldSnapshot& world, int num_objects, const RenderOptions& options,
                       RenderedView& view) {
   if (camera.width <= 0 || camera.height <= 0) throw std::invalid_argument("render_view: empty image size");
   if (num_objects < 0) throw std::invalid_argument("render_view: negative object count");
@@ -627,13 +627,13 @@ void render_view_into(const CameraModel& camera, const WorldSnapshot& world, int
     if (!drawn[o].empty()) count_visible(view, o, drawn[o]);
 }
 
-RenderedView render_view(const CameraModel& camera, const WorldSnapshot& world, int num_objects, const RenderOptions& options) {
+RenderedView render_view(const RenderCamera& camera, const WorldSnapshot& world, int num_objects, const RenderOptions& options) {
   RenderedView view;
   render_view_into(camera, world, num_objects, options, view);
   return view;
 }
 
-RenderedView render_view(const CameraModel& camera, const WorldSnapshot& world, int num_objects) {
+RenderedView render_view(const RenderCamera& camera, const WorldSnapshot& world, int num_objects) {
   return render_view(camera, world, num_objects, RenderOptions{});
 }
 

@@ -13,7 +13,10 @@
 
 namespace sot::synth {
 
-struct CameraModel {
+/// The generator's pinhole camera, placed in the global frame at the camera timestamp: what the
+/// renderer draws with. (The chain from a Frame's lidar to a camera's pixels, which the cues use, is
+/// contracts::CameraModel.)
+struct RenderCamera {
   Eigen::Matrix3d intrinsic;   ///< 3x3 K of the undistorted image
   Transform cam2global;        ///< camera frame (x right, y down, z forward) -> global, at the camera timestamp
   int width = 1600, height = 900;
@@ -44,10 +47,10 @@ struct RenderOptions {
 
 /// Renders the snapshot; `num_objects` is the number of agent ids in use (ids 0..num_objects-1).
 /// Every primitive must have object in -1..num_objects-1 (std::invalid_argument otherwise).
-RenderedView render_view(const CameraModel& camera, const WorldSnapshot& world, int num_objects);
-RenderedView render_view(const CameraModel& camera, const WorldSnapshot& world, int num_objects, const RenderOptions& options);
+RenderedView render_view(const RenderCamera& camera, const WorldSnapshot& world, int num_objects);
+RenderedView render_view(const RenderCamera& camera, const WorldSnapshot& world, int num_objects, const RenderOptions& options);
 /// The same into an existing view, reusing its buffers (no allocation after the first call of a size).
-void render_view_into(const CameraModel& camera, const WorldSnapshot& world, int num_objects, const RenderOptions& options,
+void render_view_into(const RenderCamera& camera, const WorldSnapshot& world, int num_objects, const RenderOptions& options,
                       RenderedView& view);
 
 }  // namespace sot::synth

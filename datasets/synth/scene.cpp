@@ -284,7 +284,7 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
       const double tc = static_cast<double>(tsc - job.start_us) * 1e-6;
       // Table-only presets render a 1/8-scale view (only the visible fractions are needed).
       const int scale = files ? 1 : 8;
-      CameraModel model;
+      RenderCamera model;
       model.intrinsic = cam.intrinsic;
       model.intrinsic.topRows<2>() /= scale;
       model.width = cam.width / scale;

@@ -31,9 +31,9 @@ void run(const QualityOptions& o) {
                                                  {sot::app::OutputKind::json, "definitions"});
   sot::cues::CueConfig base;
   if (!o.config_file.empty()) base = sot::cues::read_cue_config(sot::params::load(o.config_file), o.config_file);
-  std::vector<sot::cues::MaskSource> sources;
+  std::vector<sot::masks::MaskSource> sources;
   for (const std::string& m : o.masks) {
-    sources.push_back(sot::cues::MaskSource::parse(m));
+    sources.push_back(sot::masks::MaskSource::parse(m));
     if (const std::string problem = sot::cues::own_box_problem(sources.back()); !problem.empty()) throw sot::InputError("", "--masks", problem);
   }
   const std::vector<std::string> associations = o.associations.empty() ? sot::cues::association_names() : o.associations;
@@ -50,7 +50,7 @@ void run(const QualityOptions& o) {
   nlohmann::json rows = nlohmann::json::array();
   std::printf("%-7s %-8s %9s %9s %12s %11s %9s %9s %9s %12s %12s\n", "masks", "assoc", "cues", "own box", "in own 1.2x",
               "in any 1.2x", "behind", "in front", "off", "behind med", "front med");
-  for (const sot::cues::MaskSource& source : sources)
+  for (const sot::masks::MaskSource& source : sources)
     for (const sot::cues::CueConfig& config : configs) {
       const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, o.data.threads, "");
       const sot::cues::AssociationQuality& q = pass.quality;

@@ -12,6 +12,7 @@
 
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
+#include "src/app/cache_note.hpp"
 #include "src/app/command.hpp"
 #include "src/app/cue_pass.hpp"
 #include "src/cues/keyframes.hpp"
@@ -22,7 +23,7 @@
 #include "src/core/params.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/cues/mvp_export.hpp"
 #include "src/cues/point_stats.hpp"
 #include "src/masks/mask_file.hpp"
@@ -44,9 +45,9 @@ struct KeyframeResult {
 };
 
 KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::cues::CueKeyframe& k, const CuesOptions& o,
-                            const sot::cues::CueConfig& config, const sot::cues::MaskSource& source, sot::cues::CueCache* cache) {
+                            const sot::cues::CueConfig& config, const sot::masks::MaskSource& source, sot::cues::CueCache* cache) {
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
-  const std::vector<sot::cues::OracleBox> boxes = sot::cues::oracle_boxes(k);
+  const std::vector<sot::masks::OracleBox> boxes = sot::cues::oracle_boxes(k);
   const sot::cues::CueSet set = sot::cues::cues_for(f, source, boxes, config, cache);
   if (o.export_format == "mvp") sot::cues::write_mvp_file(o.data.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
   KeyframeResult r;
@@ -76,15 +77,18 @@ void run(const CuesOptions& o) {
     return;
   }
   if (o.data.dataroot.empty()) throw sot::InputError("", "--dataroot", "is required");
-  sot::cues::MaskSource source = sot::cues::MaskSource::parse(o.masks);
+  sot::masks::MaskSource source = sot::masks::MaskSource::parse(o.masks);
   if (!o.export_format.empty() && o.export_format != "mvp")
     throw sot::InputError("", "--export", "expected mvp, got '" + o.export_format + "'");
   const std::vector<sot::app::ReadInput> inputs{{"the dataset", o.data.dataroot}, {"--config", o.config_file}};
   if (!o.json_out.empty()) sot::app::check_output_file("--json", o.json_out, inputs, {sot::app::OutputKind::json, "points_per_annotation_bins"});
   if (o.cache_given) sot::app::check_output_path("--cache", o.cache_dir, inputs);
-  if (!o.resolution.empty()) sot::cues::parse_resolution(o.resolution, source.width, source.height);
+  if (!o.resolution.empty()) sot::masks::parse_resolution(o.resolution, source.width, source.height);
   std::unique_ptr<sot::cues::CueCache> cache;
-  if (o.cache_given) cache = std::make_unique<sot::cues::CueCache>(o.cache_dir);
+  if (o.cache_given) {
+    cache = std::make_unique<sot::cues::CueCache>(o.cache_dir);
+    sot::app::note_other_programs_entries(o.cache_dir, "cue cache");
+  }
 
   const auto d = sot::app::open_dataset(o.data);
   const auto keyframes = sot::app::selected_keyframes(d, o.data);

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "src/app/command.hpp"
+#include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
 #include "src/app/run_evaluation.hpp"
 #include "src/core/error.hpp"
@@ -54,8 +55,7 @@ const sot::app::RegisterCommand kMerge(
       auto o = std::make_shared<MergeOptions>();
       sub.add_option("DIR", o->dirs, "the shard folders, one per shard 0..N-1 (any order)")->required();
       sub.add_option("--out", o->out, "output folder of the merged run (new or empty)")->required();
-      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (default: the one in the shards' run.json)");
-      sub.add_option("--version", o->version, "version folder (default: the one in the shards' run.json)");
+      sot::app::add_dataset_override_options(sub, o->dataroot, o->version, "the shards' run.json");
       sot::app::add_threads_option(sub, o->threads, "threads of the evaluation; results do not depend on it");
       sub.add_flag("--paper", o->paper, "show the paper's numbers and the difference in the reports");
       sub.callback([o] { run(*o); });

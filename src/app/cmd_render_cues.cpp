@@ -15,6 +15,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/app/command.hpp"
+#include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
 #include "src/cues/keyframes.hpp"
 #include "src/core/atomic_file.hpp"
@@ -22,14 +23,15 @@
 #include "src/cues/association_quality.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/projection.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/masks/mask_file.hpp"
 #include "src/masks/png.hpp"
 
 namespace {
 
 struct RenderCuesOptions {
-  std::string dataroot, version = "v1.0-trainval", scene, masks = "oracle", camera = "CAM_FRONT", association = "nearest";
+  sot::app::DatasetOptions data;  ///< --dataroot, --version (a scene, not a split: --scene)
+  std::string scene, masks = "oracle", camera = "CAM_FRONT", association = "nearest";
   std::string out_image, out_bev, colour = "camera";
   int sample = 0;
   std::optional<int> box;  // absent: the box with most cues inside
@@ -100,7 +102,7 @@ void write_image(const std::string& path, const cv::Mat& img) {
 }
 
 void run(const RenderCuesOptions& o) {
-  const auto d = sot::nuscenes::Dataset::open(o.dataroot, o.version);
+  const auto d = sot::app::open_dataset(o.data);
   const auto keyframes = sot::cues::cue_keyframes(d, {o.scene});
   if (keyframes.empty()) throw sot::InputError("", "--scene", "no keyframes for scene '" + o.scene + "'");
   if (o.sample < 0 || o.sample >= static_cast<int>(keyframes.size()))
@@ -111,14 +113,14 @@ void run(const RenderCuesOptions& o) {
   if (o.box && (*o.box < 0 || *o.box >= static_cast<int>(k.boxes.size())))
     throw sot::InputError("", "--box", std::to_string(*o.box) + " is not an index of the keyframe's " + std::to_string(k.boxes.size()) + " boxes");
   for (const auto& [option, out] : {std::pair{"--image", &o.out_image}, std::pair{"--bev", &o.out_bev}})
-    if (!out->empty()) sot::app::check_output_file(option, *out, {{"the dataset", o.dataroot}}, sot::app::OutputKind::image_of(*out));
-  const sot::cues::MaskSource source = sot::cues::MaskSource::parse(o.masks);
+    if (!out->empty()) sot::app::check_output_file(option, *out, {{"the dataset", o.data.dataroot}}, sot::app::OutputKind::image_of(*out));
+  const sot::masks::MaskSource source = sot::masks::MaskSource::parse(o.masks);
   if (o.colour == "association")
     if (const std::string problem = sot::cues::own_box_problem(source); !problem.empty())
       throw sot::InputError("", "--colour association", problem);
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
   const std::vector<sot::masks::MaskFile> files =
-      sot::cues::load_masks(f, source, sot::cues::oracle_boxes(k));
+      sot::masks::load_masks(f, source, sot::cues::oracle_boxes(k));
   const sot::cues::CueConfig config = sot::cues::read_cue_config(nlohmann::json{{"association", o.association}}, "command line");
   const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
   std::cout << "keyframe " << k.frame.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";
@@ -129,7 +131,7 @@ void run(const RenderCuesOptions& o) {
     if (it == f.cameras.end()) throw sot::InputError("", "--camera", "no keyframe image for " + o.camera);
     cv::Mat img = cv::imread(it->image_path, cv::IMREAD_COLOR);
     if (img.empty()) throw sot::InputError(it->image_path, "sample_data " + it->sample_data_token.str(), "cannot read the image");
-    const auto cam = sot::cues::CameraModel::of(f, *it, img.cols, img.rows);
+    const auto cam = sot::contracts::CameraModel::of(f, *it, img.cols, img.rows);
     for (const auto& p : sot::cues::project_points(f.sensor_points.xyz, cam))
       cv::circle(img, {p.px, p.py}, 2, cv::Scalar(200, 200, 200), -1);
     for (std::size_t i = 0; i < set.cues.size(); ++i) {
@@ -177,8 +179,7 @@ const sot::app::RegisterCommand kRenderCues(
     "render-cues", "Draw one keyframe's raw points and virtual cues over a camera image and in a bird's-eye view",
     [](CLI::App& sub) {
       auto o = std::make_shared<RenderCuesOptions>();
-      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot")->required();
-      sub.add_option("--version", o->version, "version folder")->capture_default_str();
+      sot::app::add_dataroot_options(sub, o->data);
       sub.add_option("--scene", o->scene, "scene name")->required();
       sub.add_option("--sample", o->sample, "keyframe index in the scene")->capture_default_str();
       sub.add_option("--masks", o->masks, "mask source: files, oracle, coco:FILE or png:DIR")->capture_default_str();

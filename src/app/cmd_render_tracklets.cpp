@@ -23,6 +23,7 @@
 #include "eval/tracklet_pick.hpp"
 #include "eval/tracklet_picture.hpp"
 #include "src/app/command.hpp"
+#include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
 #include "src/app/run_evaluation.hpp"
 #include "src/core/atomic_file.hpp"
@@ -220,7 +221,7 @@ void run(const RenderTrackletsOptions& o) {
     if (const auto* v = variant_named(d.config, d.result.runs[static_cast<std::size_t>(r)].key.variant); v && v->cues && !cue_variant) cue_variant = v;
   for (const auto& v : d.config.variants)
     if (v.cues && !cue_variant) cue_variant = &v;
-  std::vector<std::vector<sot::cues::OracleBox>> oracle;
+  std::vector<std::vector<sot::masks::OracleBox>> oracle;
   if (cue_variant) {
     sot::runner::ExperimentConfig only = d.config;
     only.variants = {*cue_variant};
@@ -244,7 +245,7 @@ void run(const RenderTrackletsOptions& o) {
   if (cue_variant) picture.cue_label = "virtual cues (" + cue_variant->label + ")";
   std::vector<std::vector<sot::contracts::Frame>> frames_of_row;
   frames_of_row.reserve(chosen.size());
-  static const std::vector<sot::cues::OracleBox> kNoBoxes;
+  static const std::vector<sot::masks::OracleBox> kNoBoxes;
   for (const std::size_t t : chosen) {
     const auto& tracklet = set.tracklets[t];
     const int n = static_cast<int>(tracklet.frames.size());
@@ -306,8 +307,7 @@ const sot::app::RegisterCommand kRenderTracklets(
     [](CLI::App& sub) {
       auto o = std::make_shared<RenderTrackletsOptions>();
       sub.add_option("--run", o->run_dir, "run folder of `sotbench run` (run.json, predictions.jsonl)")->required();
-      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (overrides the run's dataset.dataroot)");
-      sub.add_option("--version", o->version, "version folder (overrides the run's dataset.version)");
+      sot::app::add_dataset_override_options(sub, o->dataroot, o->version, "the run's run.json");
       sub.add_option("--runs", o->runs,
                      "runs to draw as TRACKER_LABEL/VARIANT, each in its own colour (default: p2p-lite without and with cues; else the "
                      "first tracker that reads points, without and with cues; else the first two runs)");

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "src/app/command.hpp"
+#include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
 #include "src/app/run_command.hpp"
 
@@ -14,8 +15,7 @@ const sot::app::RegisterCommand kRun(
     [](CLI::App& sub) {
       auto o = std::make_shared<sot::app::RunRequest>();
       sub.add_option("--config", o->config, "experiment config (configs/experiments/NAME.json)")->required();
-      sub.add_option("--dataroot", o->dataroot, "nuScenes dataroot (overrides the config's dataset.dataroot)");
-      sub.add_option("--version", o->version, "version folder (overrides the config's dataset.version)");
+      sot::app::add_dataset_override_options(sub, o->dataroot, o->version, "the config's dataset");
       sub.add_option("--out", o->out, "output folder (overrides the config's output; new or empty unless --resume)");
       sot::app::add_threads_option(sub, o->threads, "threads; results do not depend on it");
       sub.add_flag("--resume", o->resume, "continue the run in --out: finished tracklets are kept, the final files are the same");

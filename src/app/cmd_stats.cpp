@@ -41,7 +41,7 @@ void run(const StatsOptions& o) {
   std::optional<sot::cues::CueConfig> config;
   if (!o.cues.empty())
     config = o.cues == "default" ? sot::cues::CueConfig{} : sot::cues::read_cue_config(sot::params::load(o.cues), o.cues);
-  const sot::cues::MaskSource source = sot::cues::MaskSource::parse(o.masks);
+  const sot::masks::MaskSource source = sot::masks::MaskSource::parse(o.masks);
   const auto d = sot::app::open_dataset(o.data);
   const auto keyframes = sot::app::selected_keyframes(d, o.data);
   const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, o.data.threads, "stats");

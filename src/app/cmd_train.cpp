@@ -63,7 +63,7 @@ void run(const TrainCommandOptions& o) {
 const sot::app::RegisterCommand kTrain(
     "train", "Train a learned tracker (p2p-lite, m2track-lite) on a generated or real dataset's split", [](CLI::App& sub) {
       auto o = std::make_shared<TrainCommandOptions>();
-      sub.add_option("--config", o->config, "training config (JSON; src/trackers/learned/README.md)")->required();
+      sub.add_option("--config", o->config, "training config (JSON; src/training/README.md)")->required();
       sub.add_flag("--resume", o->resume, "continue the training in the config's out folder from its checkpoint.pt");
       sub.add_flag("--print-config", o->print_config, "print the effective config (every key with its value) and exit");
       sub.callback([o] { run(*o); });

@@ -45,7 +45,7 @@ void parallel_keyframes(std::size_t count, int threads, const std::string& progr
 }
 
 CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<cues::CueKeyframe>& keyframes,
-                           const std::optional<cues::CueConfig>& config, const cues::MaskSource& source, int threads,
+                           const std::optional<cues::CueConfig>& config, const masks::MaskSource& source, int threads,
                            const std::string& progress) {
   struct PerKeyframe {
     std::vector<cues::BoxPoints> points;

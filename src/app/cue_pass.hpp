@@ -14,7 +14,7 @@
 #include "src/cues/association_quality.hpp"
 #include "src/cues/config.hpp"
 #include "src/cues/keyframes.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/cues/point_stats.hpp"
 
 namespace sot::app {
@@ -33,7 +33,7 @@ void parallel_keyframes(std::size_t count, int threads, const std::string& progr
 /// `config` empty: raw counts only (no masks are read). `progress` names the command on the
 /// stderr progress line ("" = none).
 CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<cues::CueKeyframe>& keyframes,
-                           const std::optional<cues::CueConfig>& config, const cues::MaskSource& source, int threads,
+                           const std::optional<cues::CueConfig>& config, const masks::MaskSource& source, int threads,
                            const std::string& progress);
 
 /// The keyframes of --split / --scenes (selected_scenes: errors name the option).

@@ -23,6 +23,11 @@ struct DatasetOptions {
   std::string source;
 };
 
+/// --dataroot and --version of the data (required or not; the version defaults to o.version).
+void add_dataroot_options(CLI::App& sub, DatasetOptions& o, bool dataroot_required = true);
+/// --dataroot and --version that override, when given, the dataset named in `what` ("the config's
+/// dataset", "the run's run.json"): the commands that read a config or a run folder.
+void add_dataset_override_options(CLI::App& sub, std::string& dataroot, std::string& version, const std::string& what);
 /// Adds the options to `sub`; `o.categories` holds the command's default categories.
 void add_dataset_options(CLI::App& sub, DatasetOptions& o);
 /// The same without --categories: the commands over every keyframe of a selection (cues, stats,

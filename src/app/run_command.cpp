@@ -4,6 +4,7 @@
 #include <iostream>
 #include <utility>
 
+#include "src/app/cache_note.hpp"
 #include "src/app/options.hpp"
 #include "src/app/run_evaluation.hpp"
 #include "src/core/error.hpp"
@@ -21,10 +22,10 @@ namespace {
 // nuScenes has no mask files: a segmentor's COCO results or PNG instance images take their place);
 // its resolution stays, oracle variants stay. run.json records the source as run.
 void replace_mask_files(runner::ExperimentConfig& config, const std::string& text, const std::string& file) {
-  const cues::MaskSource source = cues::MaskSource::parse(text, "--masks");
+  const masks::MaskSource source = masks::MaskSource::parse(text, "--masks");
   std::size_t replaced = 0;
   for (runner::CueVariant& v : config.variants) {
-    if (!v.cues || v.masks.kind != cues::MaskSource::Kind::files) continue;
+    if (!v.cues || v.masks.kind != masks::MaskSource::Kind::files) continue;
     const int width = v.masks.width, height = v.masks.height;
     v.masks = source;
     v.masks.width = width;
@@ -87,10 +88,14 @@ RunResult run_command(const RunRequest& o) {
   options.resume = o.resume;
   options.strict = o.strict;
   options.cue_cache = o.cue_cache;
-  if (!o.cue_cache.empty()) (void)cues::CueCache(o.cue_cache);  // a file there: the error now, not after loading
+  if (!o.cue_cache.empty()) {
+    (void)cues::CueCache(o.cue_cache);  // a file there: the error now, not after loading
+    note_other_programs_entries(o.cue_cache, "cue cache");
+  }
   if (o.track_cache_given) {
     options.track_cache = o.track_cache;
     (void)runner::TrackCache(o.track_cache);  // empty, a file, unwritable: the error now
+    note_other_programs_entries(o.track_cache, "track cache");
   }
   if (o.progress || o.after_tracklet) {
     runner::RunOptions::ProgressFn print = o.progress ? make_progress_printer() : runner::RunOptions::ProgressFn();

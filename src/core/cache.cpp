@@ -6,9 +6,11 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <vector>
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/core/program_identity.hpp"
 
 namespace sot {
 
@@ -63,6 +65,70 @@ void probe_cache_folder(const std::string& folder, std::string_view what) {
   }
   fs::remove(probe, ec);
 }
+
+std::string program_cache_part(const std::string& folder) {
+  return (std::filesystem::path(folder) / program_identity().hex()).string();
+}
+
+namespace {
+
+/// An entry (*.cues, *.track) or the temporary file of one that a killed run left (*.cues.tmp.PID).
+bool is_entry_file(const std::filesystem::directory_entry& e) {
+  std::error_code ec;
+  if (!e.is_regular_file(ec)) return false;
+  const std::string name = e.path().filename().string();
+  for (const std::string_view ext : {".cues", ".track"}) {
+    if (name.size() > ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0) return true;
+    if (name.find(std::string(ext) + ".tmp.") != std::string::npos) return true;
+  }
+  return false;
+}
+
+/// Every entry file of `folder` with whether it is in this program's part; `remove` deletes the
+/// others (and then the folders left empty, deepest first).
+CacheUse walk_cache(const std::string& folder, bool remove) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(folder, ec)) throw InputError(folder, "", "no such cache folder");
+  if (!fs::is_directory(folder, ec)) throw InputError(folder, "", "not a folder (a cache is a folder)");
+  const std::string part = program_identity().hex();
+  CacheUse use;
+  std::vector<fs::path> folders;
+  fs::recursive_directory_iterator it(folder, fs::directory_options::none, ec);
+  if (ec) throw InputError(folder, "", "cannot read the cache folder: " + ec.message());
+  for (const fs::recursive_directory_iterator end; it != end; it.increment(ec)) {
+    if (ec) throw InputError(folder, "", "cannot read the cache folder: " + ec.message());
+    const fs::directory_entry& e = *it;
+    const bool mine = *fs::relative(e.path(), folder, ec).begin() == part;
+    if (e.is_symlink(ec)) continue;  // a link is never followed (the iterator does not) nor removed
+    if (e.is_directory(ec)) {
+      if (!mine) folders.push_back(e.path());
+      continue;
+    }
+    if (!is_entry_file(e)) continue;
+    const std::uintmax_t size = e.file_size(ec);
+    if (mine) {
+      ++use.entries;
+      use.bytes += size;
+      continue;
+    }
+    ++use.other_entries;
+    use.other_bytes += size;
+    if (remove && !fs::remove(e.path(), ec) && ec)
+      throw InputError(e.path().string(), "", "cannot remove the cache entry: " + ec.message());
+  }
+  if (remove) {
+    for (auto f = folders.rbegin(); f != folders.rend(); ++f) {
+      if (fs::is_empty(*f, ec)) fs::remove(*f, ec);  // one that is not empty holds a user's file: kept
+    }
+  }
+  return use;
+}
+
+}  // namespace
+
+CacheUse cache_use(const std::string& folder) { return walk_cache(folder, false); }
+CacheUse prune_cache(const std::string& folder) { return walk_cache(folder, true); }
 
 void CacheWriteFaults::record(const std::string& reason) noexcept {
   if (count_++ > 0) return;

@@ -5,7 +5,9 @@
 // an entry file is one header and a payload, written atomically (src/core/atomic_file.hpp); the
 // folder is probed before any work, and a write that fails during a run is a miss, counted, with
 // one warning line, never a failure of the tracklet or an abort of the run (the result is the
-// same, only slower the next time).
+// same, only slower the next time). A program writes its entries into its own part of the folder,
+// named by its identity, so the entries no other run of it can read (another build's, the Python
+// module's) are found and removed whole (`sotbench cache --prune`).
 #include <array>
 #include <atomic>
 #include <cstddef>
@@ -57,6 +59,22 @@ std::optional<std::string_view> decode_cache_entry(std::string_view bytes, const
 /// the system's reason when it is not a folder, cannot be created or cannot be written (a
 /// read-only file system, no permission). `what` names the cache in messages ("cue cache").
 void probe_cache_folder(const std::string& folder, std::string_view what);
+
+/// This program's part of a cache folder: <folder>/<program identity, 32 hex digits>.
+std::string program_cache_part(const std::string& folder);
+
+/// The entry files of a cache folder (*.cues, *.track at any depth, and the temporary files of
+/// such entries that a killed run left): this program's (below program_cache_part) and the others'.
+struct CacheUse {
+  std::size_t entries = 0, other_entries = 0;
+  std::uintmax_t bytes = 0, other_bytes = 0;
+};
+/// What `folder` holds. InputError naming it when it is missing, not a folder or unreadable.
+CacheUse cache_use(const std::string& folder);
+/// Removes the entry files outside this program's part, and the folders that leaves empty
+/// (nothing else: a file a user put there stays). Returns what was removed (in other_*), and what
+/// is kept (entries, bytes). InputError as cache_use, or naming a file that cannot be removed.
+CacheUse prune_cache(const std::string& folder);
 
 /// Counts a cache's failed writes; the first one prints one line on stderr.
 class CacheWriteFaults {

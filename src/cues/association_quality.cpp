@@ -99,8 +99,8 @@ double median_of(std::vector<double> values) {
   return *mid;
 }
 
-std::string own_box_problem(const MaskSource& source) {
-  if (source.kind != MaskSource::Kind::coco && source.kind != MaskSource::Kind::png) return "";
+std::string own_box_problem(const masks::MaskSource& source) {
+  if (source.kind != masks::MaskSource::Kind::coco && source.kind != masks::MaskSource::Kind::png) return "";
   return source.name() + " masks name no annotation, so no cue has an own box to be measured against (use files or oracle masks)";
 }
 

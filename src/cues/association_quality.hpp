@@ -17,7 +17,7 @@
 #include "src/core/box.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframes.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 
 namespace sot::cues {
 
@@ -46,7 +46,7 @@ CueFits fit_cues(const contracts::Frame& frame, const CueKeyframe& keyframe, con
 
 /// What keeps a mask source from being measured here ("" when it can be): COCO results and PNG
 /// masks name no annotation, so none of their cues has an own box and every fit would be unknown.
-std::string own_box_problem(const MaskSource& source);
+std::string own_box_problem(const masks::MaskSource& source);
 
 /// Totals over many keyframes: counts per fit, cues inside any box, and the depth errors of the
 /// cues behind (for their median).

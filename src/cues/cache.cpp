@@ -130,13 +130,13 @@ std::optional<CueSet> decode_payload(std::string_view payload) {
 
 }  // namespace
 
-Hash128 cue_cache_key(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,
+Hash128 cue_cache_key(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes,
                       const CueConfig& config) {
   ContentHash h;
   h.add_string("sotbench cue cache").add_u64(kCueCacheFormat);
   h.add_hash(program_identity());  // a rebuilt program may generate different cues
   h.add_string(to_json(config).dump());  // nlohmann sorts keys: one spelling per configuration
-  h.add_hash(mask_fingerprint(frame, source, boxes));
+  h.add_hash(masks::mask_fingerprint(frame, source, boxes));
   h.add_string(frame.lidar_token.str());
   h.add_matrix(frame.sensor_points.xyz);
   h.add_matrix(frame.lidar2ego.matrix()).add_matrix(frame.ego2global.matrix());
@@ -165,7 +165,7 @@ CueCache::CueCache(std::string folder) : folder_(std::move(folder)), faults_("cu
 }
 
 std::string CueCache::entry_path(const contracts::Frame& frame, const Hash128& key) const {
-  return (std::filesystem::path(folder_) / (frame.lidar_token.str() + "-" + key.hex() + ".cues")).string();
+  return (std::filesystem::path(program_cache_part(folder_)) / (frame.lidar_token.str() + "-" + key.hex() + ".cues")).string();
 }
 
 std::optional<CueSet> CueCache::load(const std::string& path, const Hash128& key, bool* rejected) const {
@@ -194,7 +194,7 @@ void CueCache::store(const std::string& path, const Hash128& key, const CueSet& 
   }
 }
 
-CueSet CueCache::get_or_generate(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,
+CueSet CueCache::get_or_generate(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes,
                                  const CueConfig& config) {
   const Hash128 key = cue_cache_key(frame, source, boxes, config);
   const std::string path = entry_path(frame, key);
@@ -204,7 +204,7 @@ CueSet CueCache::get_or_generate(const contracts::Frame& frame, const MaskSource
     return std::move(*hit);
   }
   if (rejected) ++rejected_;
-  CueSet set = generate_cues(frame, load_masks(frame, source, boxes), config);
+  CueSet set = generate_cues(frame, masks::load_masks(frame, source, boxes), config);
   store(path, key, set);
   ++generated_;
   return set;
@@ -212,9 +212,9 @@ CueSet CueCache::get_or_generate(const contracts::Frame& frame, const MaskSource
 
 CueCacheStats CueCache::stats() const { return {hits_.load(), generated_.load(), rejected_.load(), faults_.count()}; }
 
-CueSet cues_for(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes, const CueConfig& config,
+CueSet cues_for(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes, const CueConfig& config,
                 CueCache* cache) {
-  return cache ? cache->get_or_generate(frame, source, boxes, config) : generate_cues(frame, load_masks(frame, source, boxes), config);
+  return cache ? cache->get_or_generate(frame, source, boxes, config) : generate_cues(frame, masks::load_masks(frame, source, boxes), config);
 }
 
 }  // namespace sot::cues

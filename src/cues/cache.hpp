@@ -22,7 +22,7 @@
 #include "src/cues/config.hpp"
 #include "src/core/content_hash.hpp"
 #include "src/cues/generator.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 
 namespace sot::cues {
 
@@ -31,7 +31,7 @@ namespace sot::cues {
 inline constexpr std::uint32_t kCueCacheFormat = 2;
 
 /// The cache key of one keyframe's cues.
-Hash128 cue_cache_key(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,
+Hash128 cue_cache_key(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes,
                       const CueConfig& config);
 
 /// A CueSet as an entry file's bytes (header with magic, format, key, payload length and checksum;
@@ -56,10 +56,11 @@ class CueCache {
   /// The keyframe's cues from its entry, or generated (load_masks + generate_cues) and stored.
   /// Errors of the inputs (mask files, ...) are load_masks' InputErrors; an entry that cannot be
   /// written is a miss (CacheWriteFaults: counted, the first one warned about), never an error.
-  CueSet get_or_generate(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes,
+  CueSet get_or_generate(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes,
                          const CueConfig& config);
 
-  /// The entry file of a key: <folder>/<lidar token>-<key hex>.cues.
+  /// The entry file of a key: <folder>/<program identity>/<lidar token>-<key hex>.cues
+  /// (sot::program_cache_part).
   std::string entry_path(const contracts::Frame& frame, const Hash128& key) const;
   /// The entry's cues; nothing when the file is missing or not an intact entry of `key`
   /// (`rejected` then tells which).
@@ -80,7 +81,7 @@ class CueCache {
 /// The one way to a keyframe's cues, for every command, the runner and training: read back from
 /// `cache` (may be null: none) or generated from the source's masks (load_masks + generate_cues);
 /// both give bit-identical CueSets. Errors are load_masks' InputErrors.
-CueSet cues_for(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes, const CueConfig& config,
+CueSet cues_for(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes, const CueConfig& config,
                 CueCache* cache = nullptr);
 
 }  // namespace sot::cues

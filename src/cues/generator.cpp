@@ -114,8 +114,8 @@ CueSet generate_cues(const contracts::Frame& frame, const std::vector<masks::Mas
     const masks::MaskFile& file = masks[c];
     if (file.width <= 0 || file.height <= 0 || file.instances.empty()) continue;
     const contracts::CameraView& view = frame.cameras[c];
-    const CameraModel camera = CameraModel::of(frame, view, file.width, file.height);
-    const CameraModel::Lifter lift(camera);
+    const contracts::CameraModel camera = contracts::CameraModel::of(frame, view, file.width, file.height);
+    const contracts::CameraModel::Lifter lift(camera);
 
     // The masks that pass the filters, in file order.
     std::vector<int> kept;

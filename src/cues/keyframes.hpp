@@ -10,7 +10,7 @@
 #include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/box.hpp"
-#include "src/cues/oracle_masks.hpp"
+#include "src/masks/oracle_masks.hpp"
 
 namespace sot::cues {
 
@@ -70,8 +70,8 @@ inline std::vector<CueKeyframe> cue_keyframes(const nuscenes::Dataset& dataset, 
 
 /// The oracle-mask inputs of a keyframe: every box, labelled with the nuImages class of its
 /// category (the taxonomy, datasets/nuscenes/protocol_data.hpp), or the category name when it has none.
-inline std::vector<OracleBox> oracle_boxes(const CueKeyframe& k) {
-  std::vector<OracleBox> out;
+inline std::vector<masks::OracleBox> oracle_boxes(const CueKeyframe& k) {
+  std::vector<masks::OracleBox> out;
   for (const AnnotatedBox& b : k.boxes) {
     std::string label = nuscenes::taxonomy().segmentor_class(b.category);
     out.push_back({b.box, label.empty() ? b.category : label, b.token.str()});

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include <opencv2/imgproc.hpp>
 
 namespace sot::cues {
 
@@ -53,22 +52,6 @@ void MaskRuns::pixel(std::int64_t k, int& px, int& py) const {
   const std::uint64_t lin = start_[r] + static_cast<std::uint64_t>(k - before_[r]);
   px = static_cast<int>(lin / static_cast<std::uint64_t>(height_));
   py = static_cast<int>(lin % static_cast<std::uint64_t>(height_));
-}
-
-masks::MaskFile resize_masks(const masks::MaskFile& file, int width, int height) {
-  if (file.width == width && file.height == height) return file;
-  masks::MaskFile out = file;
-  out.width = width;
-  out.height = height;
-  const float sx = static_cast<float>(width) / static_cast<float>(file.width);
-  const float sy = static_cast<float>(height) / static_cast<float>(file.height);
-  for (auto& inst : out.instances) {
-    cv::Mat1b small;
-    cv::resize(masks::decode(inst.rle), small, cv::Size(width, height), 0, 0, cv::INTER_NEAREST);
-    inst.rle = masks::encode(small);
-    inst.box_xyxy = {inst.box_xyxy[0] * sx, inst.box_xyxy[1] * sy, inst.box_xyxy[2] * sx, inst.box_xyxy[3] * sy};
-  }
-  return out;
 }
 
 }  // namespace sot::cues

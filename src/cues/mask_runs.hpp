@@ -35,8 +35,4 @@ class MaskRuns {
   std::vector<std::int64_t> before_;  ///< set pixels before the run
 };
 
-/// The masks of `file` resized to width x height (nearest neighbour, as an image at a lower
-/// resolution would give them); boxes scaled. The file's own size is kept when it already matches.
-masks::MaskFile resize_masks(const masks::MaskFile& file, int width, int height);
-
 }  // namespace sot::cues

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
@@ -121,6 +122,22 @@ MaskFile read_mask_file(const std::string& path) {
   std::stable_sort(mf.instances.begin(), mf.instances.end(),
                    [](const MaskInstance& a, const MaskInstance& b) { return a.score > b.score; });
   return mf;
+}
+
+MaskFile resize_masks(const MaskFile& file, int width, int height) {
+  if (file.width == width && file.height == height) return file;
+  MaskFile out = file;
+  out.width = width;
+  out.height = height;
+  const float sx = static_cast<float>(width) / static_cast<float>(file.width);
+  const float sy = static_cast<float>(height) / static_cast<float>(file.height);
+  for (auto& inst : out.instances) {
+    cv::Mat1b small;
+    cv::resize(decode(inst.rle), small, cv::Size(width, height), 0, 0, cv::INTER_NEAREST);
+    inst.rle = encode(small);
+    inst.box_xyxy = {inst.box_xyxy[0] * sx, inst.box_xyxy[1] * sy, inst.box_xyxy[2] * sx, inst.box_xyxy[3] * sy};
+  }
+  return out;
 }
 
 }  // namespace sot::masks

@@ -61,4 +61,8 @@ std::string mask_path_for(const std::string& image_filename);
 void write_mask_file(const std::string& path, const MaskFile& masks);
 MaskFile read_mask_file(const std::string& path);
 
+/// The masks of `file` resized to width x height (nearest neighbour, as an image at a lower
+/// resolution would give them); boxes scaled. The file's own size is kept when it already matches.
+MaskFile resize_masks(const MaskFile& file, int width, int height);
+
 }  // namespace sot::masks

@@ -6,7 +6,7 @@
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframes.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/cues/mvp_export.hpp"
 #include "src/python/bindings.hpp"
 
@@ -20,7 +20,7 @@ struct CuesHolder {
 using CuesRef = std::shared_ptr<CuesHolder>;
 
 // The annotated boxes of the frame's sample (oracle masks), as `sotbench cues --masks oracle` has them.
-std::vector<cues::OracleBox> sample_boxes(const FrameHolder& h) {
+std::vector<masks::OracleBox> sample_boxes(const FrameHolder& h) {
   if (!h.dataset) throw py::value_error("cues: masks='oracle' needs a Frame read from a Dataset");
   return cues::oracle_boxes(keyframe_of(h.dataset->get(), h.frame().sample_token));
 }
@@ -104,9 +104,9 @@ void bind_cues(py::module_& m) {
         if (association) overrides["association"] = *association;
         if (seed) overrides["seed"] = *seed;
         cfg = cues::read_cue_config(overrides, "cues()");
-        cues::MaskSource source = cues::MaskSource::parse(masks, "masks");
-        if (resolution && !resolution->empty()) cues::parse_resolution(*resolution, source.width, source.height, "resolution");
-        const std::vector<cues::OracleBox> boxes = source.kind == cues::MaskSource::Kind::oracle ? sample_boxes(*frame) : std::vector<cues::OracleBox>{};
+        masks::MaskSource source = masks::MaskSource::parse(masks, "masks");
+        if (resolution && !resolution->empty()) masks::parse_resolution(*resolution, source.width, source.height, "resolution");
+        const std::vector<masks::OracleBox> boxes = source.kind == masks::MaskSource::Kind::oracle ? sample_boxes(*frame) : std::vector<masks::OracleBox>{};
         auto out = std::make_shared<CuesHolder>();
         out->frame = frame;
         py::gil_scoped_release release;

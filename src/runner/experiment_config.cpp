@@ -194,14 +194,14 @@ CueVariant read_variant(const Value& v, std::uint64_t seed) {
   c.label = f.label.empty() ? (f.cues ? "cues-on" : "cues-off") : f.label;
   if (!f.label.empty()) check_name(v.at("label"), f.label);
   try {
-    c.masks = cues::MaskSource::parse(f.masks, v.path_of("masks"));
+    c.masks = masks::MaskSource::parse(f.masks, v.path_of("masks"));
   } catch (const InputError& e) {
     throw InputError(e.file().empty() ? v.file() : e.file(), e.where(), e.problem());
   }
   c.resolution = f.resolution;
   if (!f.resolution.empty()) {
     try {
-      cues::parse_resolution(f.resolution, c.masks.width, c.masks.height, v.path_of("resolution"));
+      masks::parse_resolution(f.resolution, c.masks.width, c.masks.height, v.path_of("resolution"));
     } catch (const InputError& e) {
       throw InputError(v.file(), e.where(), e.problem());
     }

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/cues/config.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 
 namespace sot::runner {
 
@@ -43,7 +43,7 @@ struct TrackerRun {
 struct CueVariant {
   std::string label;       ///< the records' `variant` (default: "cues-off" / "cues-on")
   bool cues = false;
-  cues::MaskSource masks;  ///< files | oracle, with the resolution (0x0: the images' own)
+  masks::MaskSource masks;  ///< files | oracle, with the resolution (0x0: the images' own)
   std::string resolution;  ///< WIDTHxHEIGHT as given ("" = native)
   cues::CueConfig config;  ///< the generator's parameters (seed: the experiment's unless given)
 };

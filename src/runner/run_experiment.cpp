@@ -43,10 +43,10 @@ void write_track_cache_summary(const std::string& dir, const std::string& folder
   write_file_atomically((std::filesystem::path(dir) / "track_cache.json").string(), j.dump(1) + "\n");
 }
 
-std::vector<std::vector<cues::OracleBox>> oracle_boxes_by_sample(const nuscenes::Dataset& dataset, const ExperimentConfig& config) {
+std::vector<std::vector<masks::OracleBox>> oracle_boxes_by_sample(const nuscenes::Dataset& dataset, const ExperimentConfig& config) {
   bool oracle = false;
-  for (const CueVariant& v : config.variants) oracle |= v.cues && v.masks.kind == cues::MaskSource::Kind::oracle;
-  std::vector<std::vector<cues::OracleBox>> out;
+  for (const CueVariant& v : config.variants) oracle |= v.cues && v.masks.kind == masks::MaskSource::Kind::oracle;
+  std::vector<std::vector<masks::OracleBox>> out;
   if (!oracle) return out;
   out.resize(dataset.tables().sample.size());
   std::vector<std::string> scenes;
@@ -77,9 +77,9 @@ void append_records(std::string& text, const nuscenes::Tracklet& tracklet, const
 // The entry keys of every tracker x variant of a tracklet (tracker-major; nothing: not cached).
 std::vector<std::optional<Hash128>> entry_keys(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
                                                      const ExperimentConfig& config,
-                                                     const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
+                                                     const std::vector<std::vector<masks::OracleBox>>& boxes_by_sample,
                                                      TrackletCaches& caches, bool points) {
-  static const std::vector<cues::OracleBox> kNoBoxes;
+  static const std::vector<masks::OracleBox> kNoBoxes;
   std::vector<std::shared_ptr<const TrackCache::KeyframeHashes>> held(tracklet.frames.size());
   std::vector<const TrackCache::KeyframeHashes*> parts(tracklet.frames.size());
   for (std::size_t i = 0; i < tracklet.frames.size(); ++i) {
@@ -108,7 +108,7 @@ std::vector<std::optional<Hash128>> entry_keys(const nuscenes::Dataset& dataset,
 }  // namespace
 
 TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
-                                 const ExperimentConfig& config, const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
+                                 const ExperimentConfig& config, const std::vector<std::vector<masks::OracleBox>>& boxes_by_sample,
                                  TrackletCaches& caches, bool strict) {
   TrackletRecords out;
   const std::size_t n_runs = config.trackers.size() * config.variants.size();

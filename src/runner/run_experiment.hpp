@@ -85,7 +85,7 @@ struct TrackletCaches {
   std::vector<std::optional<Hash128>> run_cache_keys;  ///< with `tracks`: run_cache_key() of each tracker x variant, tracker-major
 };
 TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
-                                 const ExperimentConfig& config, const std::vector<std::vector<cues::OracleBox>>& boxes_by_sample,
+                                 const ExperimentConfig& config, const std::vector<std::vector<masks::OracleBox>>& boxes_by_sample,
                                  TrackletCaches& caches, bool strict);
 
 /// Writes <dir>/track_cache.json: the cache folder, the tracklet x runs this run did (resumed
@@ -94,6 +94,6 @@ void write_track_cache_summary(const std::string& dir, const std::string& folder
 
 /// The oracle-mask inputs (annotated boxes) of every sample, indexed by sample; empty when no
 /// variant uses oracle masks.
-std::vector<std::vector<cues::OracleBox>> oracle_boxes_by_sample(const nuscenes::Dataset& dataset, const ExperimentConfig& config);
+std::vector<std::vector<masks::OracleBox>> oracle_boxes_by_sample(const nuscenes::Dataset& dataset, const ExperimentConfig& config);
 
 }  // namespace sot::runner

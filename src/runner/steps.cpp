@@ -28,7 +28,7 @@ Frames frames_of(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tra
   return frames;
 }
 
-void add_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<cues::OracleBox>& sample_boxes,
+void add_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<masks::OracleBox>& sample_boxes,
               cues::CueCache* cache) {
   if (!variant.cues) return;
   cues::append_cues(frame, cues::cues_for(frame, variant.masks, sample_boxes, variant.config, cache));
@@ -36,11 +36,11 @@ void add_cues(contracts::Frame& frame, const CueVariant& variant, const std::vec
 
 Frames with_cues(const Frames& frames, const nuscenes::Tracklet& tracklet, const CueVariant& variant, const CueLookups& lookups) {
   if (!variant.cues) return frames;
-  static const std::vector<cues::OracleBox> kNoBoxes;
+  static const std::vector<masks::OracleBox> kNoBoxes;
   Frames out(frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const auto sample = tracklet.frames[i].sample;
-    const std::vector<cues::OracleBox>& boxes =
+    const std::vector<masks::OracleBox>& boxes =
         lookups.boxes_by_sample && !lookups.boxes_by_sample->empty() ? (*lookups.boxes_by_sample)[static_cast<std::size_t>(sample)] : kNoBoxes;
     try {
       const auto make = [&] {

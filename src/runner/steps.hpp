@@ -22,7 +22,7 @@
 #include "src/contracts/frame.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/cache.hpp"
-#include "src/cues/oracle_masks.hpp"
+#include "src/masks/oracle_masks.hpp"
 #include "src/runner/experiment_config.hpp"
 #include "src/runner/keyframe_cache.hpp"
 #include "src/trackers/tracker.hpp"
@@ -57,7 +57,7 @@ Frames frames_of(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tra
 /// the variant's index) and the cue cache (`sotbench run --cue-cache DIR`: a keyframe's cues read
 /// back bit-identical from an earlier run instead of generated). Each may be null.
 struct CueLookups {
-  const std::vector<std::vector<cues::OracleBox>>* boxes_by_sample = nullptr;
+  const std::vector<std::vector<masks::OracleBox>>* boxes_by_sample = nullptr;
   KeyframeCache* frames = nullptr;
   int variant_index = 0;  ///< the keyframe cache's entry of this variant (>= 0)
   cues::CueCache* cues = nullptr;
@@ -70,7 +70,7 @@ Frames with_cues(const Frames& frames, const nuscenes::Tracklet& tracklet, const
 
 /// One frame's share of step 2, for commands that draw a single frame (render-tracklets):
 /// cues::cues_for + cues::append_cues, nothing when the variant has cues off.
-void add_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<cues::OracleBox>& sample_boxes,
+void add_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<masks::OracleBox>& sample_boxes,
               cues::CueCache* cache = nullptr);
 
 struct FrameResult {

@@ -11,7 +11,7 @@
 #include "src/core/cache.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/core/program_identity.hpp"
 #include "src/trackers/registry.hpp"
 
@@ -58,7 +58,7 @@ std::optional<Hash128> run_cache_key(const TrackerRun& run, const CueVariant& va
 
 std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
                                                              const std::vector<CueVariant>& variants,
-                                                             const std::vector<cues::OracleBox>& sample_boxes) {
+                                                             const std::vector<masks::OracleBox>& sample_boxes) {
   std::vector<std::optional<Hash128>> parts(1 + variants.size());
   ContentHash h;
   h.add_string(frame.sample_token.str()).add_string(frame.lidar_token.str()).add_u64(static_cast<std::uint64_t>(frame.timestamp));
@@ -87,7 +87,7 @@ std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& f
   for (std::size_t v = 0; v < variants.size(); ++v) {
     if (!variants[v].cues) continue;
     try {
-      parts[1 + v] = cues::mask_fingerprint(frame, variants[v].masks, sample_boxes);
+      parts[1 + v] = masks::mask_fingerprint(frame, variants[v].masks, sample_boxes);
     } catch (const InputError&) {
     }
   }
@@ -156,7 +156,7 @@ TrackCache::TrackCache(std::string folder) : folder_(std::move(folder)), faults_
 
 std::string TrackCache::entry_path(const std::string& tracklet_token, const Hash128& key) const {
   const std::string hex = key.hex();
-  return (std::filesystem::path(folder_) / hex.substr(0, 2) / (tracklet_token + "-" + hex + ".track")).string();
+  return (std::filesystem::path(program_cache_part(folder_)) / hex.substr(0, 2) / (tracklet_token + "-" + hex + ".track")).string();
 }
 
 std::optional<std::vector<CachedFrame>> TrackCache::load(const std::string& path, const Hash128& key, std::size_t frames) {

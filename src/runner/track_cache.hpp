@@ -13,7 +13,7 @@
 // configuration (seed included), mask source and resolution; the reference mode; the experiment
 // seed; whether the run reads the scans; the tracklet's token, category and every frame's tokens,
 // timestamp, GT box, sensor geometry and paths; the bytes of every scan (when read) and the mask
-// fingerprint of every frame (cues::mask_fingerprint: the mask files' bytes, or the oracle boxes).
+// fingerprint of every frame (masks::mask_fingerprint: the mask files' bytes, or the oracle boxes).
 // A stale entry therefore cannot be read. Trackers whose spec says `cacheable = false` (external:
 // the client program can change behind the cache) are never looked up nor stored.
 //
@@ -37,7 +37,7 @@
 #include "src/core/box.hpp"
 #include "src/core/cache.hpp"
 #include "src/core/content_hash.hpp"
-#include "src/cues/oracle_masks.hpp"
+#include "src/masks/oracle_masks.hpp"
 #include "src/runner/experiment_config.hpp"
 
 namespace sot::runner {
@@ -78,7 +78,7 @@ std::optional<Hash128> run_cache_key(const TrackerRun& run, const CueVariant& va
 /// read (a missing scan or mask file: the normal run then records the failure).
 std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
                                                              const std::vector<CueVariant>& variants,
-                                                             const std::vector<cues::OracleBox>& sample_boxes);
+                                                             const std::vector<masks::OracleBox>& sample_boxes);
 
 /// The key of one tracklet x run: the run key, the tracklet's token and category, and per frame
 /// its sample and annotation tokens, timestamp, GT box, point count, distance and the keyframe's
@@ -94,7 +94,8 @@ class TrackCache {
   /// is empty, is not a folder, or cannot be created or written (naming it and the system's reason).
   explicit TrackCache(std::string folder);
 
-  /// <folder>/<first two hex digits of the key>/<tracklet token>-<key hex>.track
+  /// <folder>/<program identity>/<first two hex digits of the key>/<tracklet token>-<key hex>.track
+  /// (sot::program_cache_part)
   std::string entry_path(const std::string& tracklet_token, const Hash128& key) const;
   /// The entry's frames; nothing when the file is missing or not an intact entry of `key` with
   /// `frames` frames (counted as rejected when it exists but is not).

@@ -25,7 +25,7 @@
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframes.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/trackers/learned/nets.hpp"
 #include "src/training/loss_plot.hpp"
 #include "src/training/training_api.hpp"
@@ -136,7 +136,7 @@ void load_points(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& 
   std::vector<std::string> scenes;
   for (const nuscenes::Tracklet& t : set.tracklets)
     if (std::find(scenes.begin(), scenes.end(), t.scene_name) == scenes.end()) scenes.push_back(t.scene_name);
-  const cues::MaskSource source = cues::MaskSource::parse(c.cues.masks, "cues.masks");
+  const masks::MaskSource source = masks::MaskSource::parse(c.cues.masks, "cues.masks");
   long done = 0;
   for (const cues::CueKeyframe& k : cues::cue_keyframes(dataset, scenes)) {
     const auto it = users.find(k.frame.sample);

@@ -53,7 +53,7 @@ Primitive part(Primitive::Kind kind, const Transform& box2global, const Eigen::V
 }
 
 struct Scene {
-  std::vector<CameraModel> cameras;
+  std::vector<RenderCamera> cameras;
   WorldSnapshot world;
   std::vector<std::string> classes;          // per agent
   std::vector<Eigen::Vector3d> centres;      // per agent, global
@@ -129,7 +129,7 @@ Scene build_scene(int max_agents) {
   // The ego frame stands in for the global frame (ego2global = identity); the ground is z = 0.
   for (const auto& name : sot::nuscenes::taxonomy().camera_channels) {
     const auto& c = j["cameras"][name];
-    CameraModel cam;
+    RenderCamera cam;
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 3; ++k) cam.intrinsic(r, k) = c["cam2img"][r][k].get<double>();
     cam.cam2global = from_matrix(matrix4(c["cam2ego"]));
@@ -153,7 +153,7 @@ Scene build_scene(int max_agents) {
   return s;
 }
 
-std::vector<ViewObject> view_objects(const Scene& s, const CameraModel& cam) {
+std::vector<ViewObject> view_objects(const Scene& s, const RenderCamera& cam) {
   std::vector<ViewObject> out;
   for (std::size_t i = 0; i < s.classes.size(); ++i)
     out.push_back({s.classes[i], (s.centres[i] - cam.cam2global.translation()).norm()});

@@ -14,9 +14,9 @@
 #include "datasets/nuscenes/tables_io.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/keyframes.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/cues/generator.hpp"
-#include "src/cues/oracle_masks.hpp"
+#include "src/masks/oracle_masks.hpp"
 #include "tests/support/real_frame_dataset.hpp"
 #include "tests/support/scratch_dir.hpp"
 
@@ -42,7 +42,7 @@ const Input& real_frame_input() {
     const auto keyframes = sot::cues::cue_keyframes(d, {"scene-0061"});
     Input in;
     in.frame = sot::nuscenes::make_frame(d, keyframes.at(0).frame);
-    for (const auto& file : sot::cues::oracle_masks(in.frame, sot::cues::oracle_boxes(keyframes[0]))) {
+    for (const auto& file : sot::masks::oracle_masks(in.frame, sot::cues::oracle_boxes(keyframes[0]))) {
       in.masks.emplace_back();
       for (const auto& inst : file.instances) in.masks.back().push_back({inst.label, sot::masks::to_coco_string(inst.rle), inst.score});
     }
@@ -89,7 +89,7 @@ BENCHMARK(BM_CuesPerKeyframe)
 struct CacheInput {
   sot::testing::ScratchDir dir{"bench-cue-cache"};
   sot::contracts::Frame frame;
-  sot::cues::MaskSource files;
+  sot::masks::MaskSource files;
   sot::cues::CueConfig config;
   std::unique_ptr<sot::cues::CueCache> cache;
 };
@@ -100,7 +100,7 @@ CacheInput& cache_input() {
     CacheInput& c = *owned;
     const Input& real = real_frame_input();
     c.frame = real.frame;
-    std::vector<sot::cues::OracleBox> none;
+    std::vector<sot::masks::OracleBox> none;
     for (std::size_t cam = 0; cam < c.frame.cameras.size(); ++cam) {
       sot::masks::MaskFile file;
       file.sample_data_token = c.frame.cameras[cam].sample_data_token.str();
@@ -128,7 +128,7 @@ void BM_CuesGeneratedFromMaskFiles(benchmark::State& state) {
   CacheInput& in = cache_input();
   std::size_t cues = 0;
   for (auto _ : state) {
-    const auto set = sot::cues::generate_cues(in.frame, sot::cues::load_masks(in.frame, in.files), in.config);
+    const auto set = sot::cues::generate_cues(in.frame, sot::masks::load_masks(in.frame, in.files), in.config);
     cues = set.cues.size();
     benchmark::DoNotOptimize(set.cues.data());
   }

@@ -43,7 +43,7 @@ std::size_t masks(Fixture& f, double t, int i, RenderedView& view) {
   options.appearance = false;
   for (std::size_t c = 0; c < 6; ++c) {
     const double tc = t + 1e-6 * static_cast<double>(rig.cameras[c].timestamp_offset_us);
-    CameraModel cam;
+    RenderCamera cam;
     cam.intrinsic = rig.cameras[c].intrinsic;
     cam.cam2global = f.world.ego_pose(tc) * sot::make_transform(rig.cameras[c].translation, rig.cameras[c].rotation);
     const WorldSnapshot snap = f.world.snapshot(tc, ego, 150.0);

@@ -15,7 +15,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/cues/generator.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/trackers/m2track_style/m2track_style.hpp"
 
 namespace {
@@ -42,7 +42,7 @@ std::vector<LoadedTracklet> load(bool cues) {
     for (const auto& tf : t.frames) {
       if (frames >= kMaxFrames) break;
       sot::contracts::Frame f = sot::nuscenes::make_frame(d, tf);
-      if (cues) sot::cues::append_cues(f, sot::cues::generate_cues(f, sot::cues::load_masks(f, sot::cues::MaskSource{}), {}));
+      if (cues) sot::cues::append_cues(f, sot::cues::generate_cues(f, sot::masks::load_masks(f, sot::masks::MaskSource{}), {}));
       f.sensor_points = {};  // not read by the tracker; halves the memory
       f.cameras.clear();
       l.frames.push_back(std::move(f));

@@ -22,7 +22,7 @@
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/cues/config.hpp"
 #include "src/cues/generator.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace {
@@ -63,7 +63,7 @@ const CarFrames& car_frames(bool with_cues) {
       auto it = slot->by_sample.find(key);
       if (it == slot->by_sample.end()) {
         contracts::Frame f = nuscenes::make_frame(d, t.frames[k]);
-        if (with_cues) cues::append_cues(f, cues::generate_cues(f, cues::load_masks(f, cues::MaskSource{}), cue_config));
+        if (with_cues) cues::append_cues(f, cues::generate_cues(f, masks::load_masks(f, masks::MaskSource{}), cue_config));
         it = slot->by_sample.emplace(key, std::move(f)).first;
       }
       s.frames.push_back(&it->second);

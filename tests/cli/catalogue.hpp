@@ -48,7 +48,9 @@ struct Case {
   /// sotbench arguments; {root}, {version} and {dir} are replaced by the workspace's values.
   std::string args;
   int exit_code = 2;
-  std::string message;  ///< expected substring of stdout + stderr ({root}, {dir} replaced too)
+  /// Expected substring of stdout + stderr ({root}, {dir} replaced too); "{...}" stands for any
+  /// text between two parts that must appear in this order (e.g. a token between file and field).
+  std::string message;
   /// Errors are one line; set false for cases whose output is longer (e.g. a successful run).
   bool one_line = true;
   /// When set, this file is piped into the program's stdin (`cat FILE | sotbench ...`).

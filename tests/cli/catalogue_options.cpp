@@ -34,7 +34,7 @@ const AddCases kOptions({
      "\"18446744073709551616\" is not an integer"},
     {"SeedNotANumber", "", {}, "generate --preset tiny --out {dir}/g --seed 12abc", 2, "--seed"},
     // Unknown commands are named; usage errors exit 2.
-    {"UnknownCommand", "", {}, "nosuch", 2, "unknown command \"nosuch\" (commands: config-defaults, "},
+    {"UnknownCommand", "", {}, "nosuch", 2, "unknown command \"nosuch\" (commands: cache, config-defaults, "},
     {"UnknownCommandWithHelp", "", {}, "nosuch --help", 2, "unknown command \"nosuch\""},
     {"NoCommand", "", {}, "", 2, "sotbench: error: "},
     {"MissingRequiredOption", "", {}, "tracklets", 2, "--dataroot is required"},

@@ -75,6 +75,26 @@ const AddCases kRunnerCases({
      "table folder not found"},
     {"PlanFramesUnknownSplit", "tiny", kalman_experiment(R"({"split": "vall"})"), "plan --config {dir}/e.json --frames", 2,
      "e.json: split: unknown split \"vall\""},
+    // `sotbench cache`: a cache folder's entries of other programs, counted and pruned.
+    {"CacheFolderMissing", "", {}, "cache {dir}/nosuch", 2, "{dir}/nosuch: no such cache folder"},
+    {"CacheFolderIsAFile", "", [](const Workspace& w) { w.write(w.dir / "f", "x"); }, "cache --prune {dir}/f", 2,
+     "{dir}/f: not a folder (a cache is a folder)"},
+    {"CacheWithoutFolder", "", {}, "cache --prune", 2, "folders is required"},
+    {"CachePruneRemovesOtherProgramsEntries", "",
+     [](const Workspace& w) { w.write(w.dir / "c" / std::string(32, '0') / "x.cues", "old"); },
+     "cache --prune {dir}/c && test ! -e {dir}/c/00000000000000000000000000000000 && echo GONE", 0,
+     "{dir}/c: removed 1 entry of other programs (3 bytes); kept this build's 0 entries (0 bytes)\nGONE", false},
+    {"RunNotesOtherProgramsEntriesInItsCueCache", "tiny",
+     [](const Workspace& w) {
+       kalman_experiment("{}")(w);
+       w.write(w.dir / "cc" / std::string(32, '0') / "x.cues", "old");
+     },
+     kRun + " --cue-cache {dir}/cc", 0,
+     "sotbench: note: the cue cache {dir}/cc holds 1 entry (3 bytes) of other programs (another build, the Python module), "
+     "which this one cannot read; `sotbench cache --prune {dir}/cc` removes them", false},
+    {"PlanNothingToPlan", "", {}, "plan", 2, "plan: nothing to plan: give --config (experiment configs) or --train"},
+    {"PlanTrainLinesOfAnExperimentConfig", "tiny", kalman_experiment("{}"), "plan --config {dir}/e.json --lines out", 2,
+     "--lines: out is a key of training configs: give --train without --config"},
     {"PlanWorkOfAConfig", "tiny", kalman_experiment(R"({"variants": [{"cues": false}, {"cues": true}]})"),
      "plan --config {dir}/e.json --frames --lines run_count", 0, "2"},
     {"RunSelectsNoTrackletLeavesNoFolder", "tiny", kalman_experiment(R"({"split": "mini_train"})"),

@@ -26,6 +26,20 @@ std::size_t annotation_index(const nlohmann::json& anns, const std::string& toke
   return 0;
 }
 
+/// The instance and annotation tables, the first instance whose chain has at least `n`
+/// annotations, and the indices of its first two annotations in sample_annotation.
+struct Chain {
+  nlohmann::json inst, anns;
+  std::size_t i = 0, first = 0, second = 0;
+};
+Chain chain_of(const Workspace& w, int n) {
+  Chain c{w.table("instance"), w.table("sample_annotation")};
+  c.i = instance_with_chain(w, n);
+  c.first = annotation_index(c.anns, c.inst[c.i]["first_annotation_token"]);
+  c.second = annotation_index(c.anns, c.anns[c.first]["next"]);
+  return c;
+}
+
 const AddCases kTables({
     // Instance chains: two instances' first_annotation_token swapped (tiny, seed 1).
     {"FirstAnnotationOfAnotherInstance", "tiny",
@@ -34,14 +48,7 @@ const AddCases kTables({
        std::swap(inst[0]["first_annotation_token"], inst[1]["first_annotation_token"]);
        w.set_table("instance", inst);
      },
-     kTracklets, 2, "instance.json: token "},
-    {"FirstAnnotationOfAnotherInstanceNamesBoth", "tiny",
-     [](const Workspace& w) {
-       auto inst = w.table("instance");
-       std::swap(inst[0]["first_annotation_token"], inst[1]["first_annotation_token"]);
-       w.set_table("instance", inst);
-     },
-     kTracklets, 2, "field \"first_annotation_token\": the annotation chain runs into another instance"},
+     kTracklets, 2, "instance.json: token {...}field \"first_annotation_token\": the annotation chain runs into another instance"},
     {"NextIntoAnotherInstance", "tiny",
      [](const Workspace& w) {
        // A consistent-looking splice: the last annotation of instance i continues into instance j.
@@ -58,14 +65,10 @@ const AddCases kTables({
      kTracklets, 2, "the annotation chain runs into another instance: the next of annotation"},
     {"PrevContradictsNext", "tiny",
      [](const Workspace& w) {
-       auto inst = w.table("instance");
-       auto anns = w.table("sample_annotation");
-       const std::size_t i = instance_with_chain(w, 3);
-       const std::size_t first = annotation_index(anns, inst[i]["first_annotation_token"]);
-       const std::size_t second = annotation_index(anns, anns[first]["next"]);
-       const std::size_t third = annotation_index(anns, anns[second]["next"]);
-       anns[third]["prev"] = anns[first]["token"];  // first.next is second
-       w.set_table("sample_annotation", anns);
+       Chain c = chain_of(w, 3);
+       const std::size_t third = annotation_index(c.anns, c.anns[c.second]["next"]);
+       c.anns[third]["prev"] = c.anns[c.first]["token"];  // first.next is second
+       w.set_table("sample_annotation", c.anns);
      },
      kTracklets, 2, "instead of this record"},
     {"WrongNbrAnnotations", "tiny",
@@ -85,29 +88,21 @@ const AddCases kTables({
      kTracklets, 2, "field \"last_annotation_token\": is "},
     {"TwoAnnotationsOfOneInstanceOnOneSample", "tiny",
      [](const Workspace& w) {
-       auto inst = w.table("instance");
-       auto anns = w.table("sample_annotation");
-       const std::size_t i = instance_with_chain(w, 2);
-       const std::size_t first = annotation_index(anns, inst[i]["first_annotation_token"]);
-       const std::size_t second = annotation_index(anns, anns[first]["next"]);
-       anns[second]["sample_token"] = anns[first]["sample_token"];
-       w.set_table("sample_annotation", anns);
+       Chain c = chain_of(w, 2);
+       c.anns[c.second]["sample_token"] = c.anns[c.first]["sample_token"];
+       w.set_table("sample_annotation", c.anns);
      },
      kTracklets, 2, "two annotations of this instance on sample "},
     {"AnnotationNotOnItsInstanceChain", "tiny",
      [](const Workspace& w) {
        // Cut the chain after its first annotation (and fix the counts): the rest is orphaned.
-       auto inst = w.table("instance");
-       auto anns = w.table("sample_annotation");
-       const std::size_t i = instance_with_chain(w, 2);
-       const std::size_t first = annotation_index(anns, inst[i]["first_annotation_token"]);
-       const std::size_t second = annotation_index(anns, anns[first]["next"]);
-       anns[first]["next"] = "";
-       anns[second]["prev"] = "";
-       inst[i]["nbr_annotations"] = 1;
-       inst[i]["last_annotation_token"] = anns[first]["token"];
-       w.set_table("sample_annotation", anns);
-       w.set_table("instance", inst);
+       Chain c = chain_of(w, 2);
+       c.anns[c.first]["next"] = "";
+       c.anns[c.second]["prev"] = "";
+       c.inst[c.i]["nbr_annotations"] = 1;
+       c.inst[c.i]["last_annotation_token"] = c.anns[c.first]["token"];
+       w.set_table("sample_annotation", c.anns);
+       w.set_table("instance", c.inst);
      },
      kTracklets, 2, "names this instance but is not on its chain"},
     {"NegativeNumLidarPts", "tiny", [](const Workspace& w) { w.set_field("sample_annotation", 5, "num_lidar_pts", -3); },
@@ -156,10 +151,7 @@ const AddCases kTables({
     // Every rotation is checked at load time, naming table, token and field.
     {"EgoPoseRotationNotUnit", "tiny",
      [](const Workspace& w) { w.set_field("ego_pose", 2, "rotation", {1.01, 0, 0, 0}); }, kTracklets, 2,
-     "ego_pose.json: token "},
-    {"EgoPoseRotationNotUnitNamesField", "tiny",
-     [](const Workspace& w) { w.set_field("ego_pose", 2, "rotation", {1.01, 0, 0, 0}); }, kTracklets, 2,
-     "field \"rotation\": rotation quaternion has norm 1.010000, expected 1"},
+     "ego_pose.json: token {...}field \"rotation\": rotation quaternion has norm 1.010000, expected 1"},
     {"CalibratedSensorRotationZero", "tiny",
      [](const Workspace& w) { w.set_field("calibrated_sensor", 0, "rotation", {0, 0, 0, 0}); }, kTracklets, 2,
      "calibrated_sensor.json: token "},

@@ -80,6 +80,28 @@ std::string substitute(std::string text, const Workspace& w) {
   return text;
 }
 
+/// Whether `output` holds the parts of `expected` between its "{...}" markers, in this order.
+bool holds_in_order(const std::string& output, const std::string& expected) {
+  static const std::string kAny = "{...}";
+  std::size_t from = 0, part = 0;
+  while (true) {
+    const std::size_t end = expected.find(kAny, part);
+    const std::string piece = expected.substr(part, end == std::string::npos ? std::string::npos : end - part);
+    const std::size_t at = output.find(piece, from);
+    if (at == std::string::npos) return false;
+    if (end == std::string::npos) return true;
+    from = at + piece.size();
+    part = end + kAny.size();
+  }
+}
+
+TEST(CatalogueMessage, PartsMustAppearInOrder) {
+  EXPECT_TRUE(holds_in_order("a.json: token 12: field x", "a.json: token {...}: field x"));
+  EXPECT_TRUE(holds_in_order("a.json: token 12: field x", "token"));
+  EXPECT_FALSE(holds_in_order("a.json: token 12: field x", "field x{...}a.json"));
+  EXPECT_FALSE(holds_in_order("a.json: token 12", "a.json: token {...}: field x"));
+}
+
 struct Catalogue : ::testing::TestWithParam<Case> {
   fs::path dir;
   void SetUp() override {
@@ -115,7 +137,7 @@ TEST_P(Catalogue, ExitCodeAndMessage) {
   const auto r = sot::testing::run_command(command);
   EXPECT_EQ(r.exit_code, c.exit_code) << r.output;
   const std::string message = substitute(c.message, w);
-  EXPECT_NE(r.output.find(message), std::string::npos) << "expected: " << message << "\ngot: " << r.output;
+  EXPECT_TRUE(holds_in_order(r.output, message)) << "expected: " << message << "\ngot: " << r.output;
   if (c.one_line) {
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   }

@@ -1,5 +1,5 @@
-// Catalogue cases: `sotbench train` (src/trackers/learned): a bad config file, bad keys and
-// absurd values, unusable data or output folders are one error line with exit code 2.
+// Catalogue cases: `sotbench train` and `sotbench plan --train` (src/training): a bad config file,
+// bad keys and absurd values, unusable data or output folders are one error line with exit code 2.
 #include "tests/cli/catalogue.hpp"
 
 namespace sot::catalogue {
@@ -87,10 +87,20 @@ const AddCases kTrainCases({
      },
      kTrain, 2, "already holds a training (checkpoint.pt): pass --resume"},
     {"TrainOneStepOnTiny", "tiny", config(""), kTrain, 0, "wrote {dir}/run/weights.pt", false},
+    // `sotbench plan --train`: the training's own reader, so the same errors, and what scripts read
+    {"PlanTrainConfigMissing", "", {}, "plan --train {dir}/t.json", 2, "{dir}/t.json: cannot open file: No such file or directory"},
+    {"PlanTrainConfigIsADirectory", "", {}, "plan --train {dir}", 2, "is a directory"},
+    {"PlanTrainUnknownKey", "tiny", config(R"({"modle": "p2p-lite"})"), "plan --train {dir}/t.json", 2,
+     "unknown key 'modle' (did you mean 'model'?)"},
+    {"PlanTrainLinesWork", "tiny", config(""), "plan --train {dir}/t.json --lines work", 2,
+     "--lines: work is a key of experiment configs, and no --config is given"},
+    {"PlanTrainLinesOut", "tiny", config(""), "plan --train {dir}/t.json --lines out", 0, "{dir}/run"},
+    {"PlanTrainLinesDataroot", "tiny", config(""), "plan --train {dir}/t.json --lines dataroot", 0, "{root}"},
 });
 #else
 const AddCases kTrainCases({
     {"TrainWithoutTorch", "tiny", config(""), kTrain, 2, "train: p2p-lite and m2track-lite are not available: built with"},
+    {"PlanTrainWithoutTorch", "tiny", config(""), "plan --train {dir}/t.json", 2, "--train: p2p-lite and m2track-lite are not available"},
 });
 #endif
 

@@ -1,11 +1,17 @@
 // The one cache module (src/core/cache.hpp, content_hash.hpp): the content hash tells inputs apart,
-// and the entry codec both caches use gives back exactly its payload, or nothing for any damage.
+// the entry codec both caches use gives back exactly its payload, or nothing for any damage, and a
+// cache folder's entries of other programs are counted and pruned, nothing else.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "src/core/cache.hpp"
 #include "src/core/content_hash.hpp"
+#include "src/core/error.hpp"
+#include "src/core/program_identity.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace {
 
@@ -54,6 +60,55 @@ TEST(CacheEntry, RoundTripsAndRejectsEveryDamage) {
     damaged[i] = static_cast<char>(damaged[i] ^ 0x10);
     EXPECT_FALSE(decode_cache_entry(damaged, magic, 3, key)) << i;
   }
+}
+
+TEST(CacheFolder, PruneRemovesOtherProgramsEntriesOnly) {
+  namespace fs = std::filesystem;
+  const sot::testing::ScratchDir dir("cache-prune");
+  const fs::path root = dir.path() / "c";
+  const auto put = [](const fs::path& file, std::size_t bytes) {
+    fs::create_directories(file.parent_path());
+    std::ofstream(file) << std::string(bytes, 'x');
+  };
+  const fs::path mine = program_cache_part(root.string());
+  EXPECT_EQ(mine.parent_path(), root);
+  EXPECT_EQ(mine.filename().string(), program_identity().hex());
+  put(mine / "a.cues", 10);
+  put(mine / "ab" / "t-1.track", 20);
+  const std::string other = std::string(32, '0');
+  put(root / other / "b.cues", 100);
+  put(root / other / "cd" / "t-2.track", 200);
+  put(root / other / "cd" / "t-3.track.tmp.4242", 7);  // a killed writer's temporary file
+  put(root / "loose.cues", 1000);                        // an entry outside any program's part
+  put(root / "ef" / "t-4.track", 2000);
+  put(root / "notes.txt", 5);                            // a user's files stay, and their folders
+  put(root / other / "keep" / "mine.txt", 5);
+  const CacheUse before = cache_use(root.string());
+  EXPECT_EQ(before.entries, 2u);
+  EXPECT_EQ(before.bytes, 30u);
+  EXPECT_EQ(before.other_entries, 5u);
+  EXPECT_EQ(before.other_bytes, 3307u);
+  const CacheUse pruned = prune_cache(root.string());
+  EXPECT_EQ(pruned.other_entries, 5u);
+  EXPECT_EQ(pruned.other_bytes, 3307u);
+  EXPECT_EQ(pruned.entries, 2u);
+  EXPECT_TRUE(fs::exists(mine / "a.cues"));
+  EXPECT_TRUE(fs::exists(mine / "ab" / "t-1.track"));
+  EXPECT_TRUE(fs::exists(root / "notes.txt"));
+  EXPECT_TRUE(fs::exists(root / other / "keep" / "mine.txt"));
+  EXPECT_FALSE(fs::exists(root / other / "cd"));  // emptied: removed
+  EXPECT_FALSE(fs::exists(root / "ef"));
+  EXPECT_FALSE(fs::exists(root / "loose.cues"));
+  const CacheUse after = cache_use(root.string());
+  EXPECT_EQ(after.other_entries, 0u);
+  EXPECT_EQ(after.entries, 2u);
+}
+
+TEST(CacheFolder, AMissingFolderOrAFileIsAnInputError) {
+  const sot::testing::ScratchDir dir("cache-use");
+  EXPECT_THROW(cache_use(dir.str() + "/nosuch"), InputError);
+  std::ofstream(dir.str() + "/f") << "x";
+  EXPECT_THROW(prune_cache(dir.str() + "/f"), InputError);
 }
 
 }  // namespace

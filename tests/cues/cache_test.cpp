@@ -16,7 +16,7 @@
 #include "src/cues/cache.hpp"
 #include "src/core/content_hash.hpp"
 #include "src/cues/keyframes.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "tests/cues/mask_export.hpp"
 #include "tests/support/scratch_dir.hpp"
 #include "tests/support/tiny_keyframes.hpp"
@@ -28,15 +28,15 @@ namespace fs = std::filesystem;
 
 const sot::testing::TinyKeyframes& tiny() { return sot::testing::tiny_keyframes(); }
 
-cues::CueSet generated(const contracts::Frame& f, const cues::MaskSource& s, const std::vector<cues::OracleBox>& boxes,
+cues::CueSet generated(const contracts::Frame& f, const masks::MaskSource& s, const std::vector<masks::OracleBox>& boxes,
                        const cues::CueConfig& c) {
-  return cues::generate_cues(f, cues::load_masks(f, s, boxes), c);
+  return cues::generate_cues(f, masks::load_masks(f, s, boxes), c);
 }
 
 TEST(CueCache, LoadedCuesAreBitIdenticalToGenerated) {
   sot::testing::ScratchDir dir("cue-cache");
   cues::CueCache cache(dir.str() + "/cache");
-  const cues::MaskSource files;
+  const masks::MaskSource files;
   cues::CueConfig config;
   config.seed = 5;
   std::size_t total = 0;
@@ -69,15 +69,15 @@ TEST(CueCache, ChangedConfigurationMasksScanOrBoxesNeverReadAStaleEntry) {
   const auto& k = tiny().keyframes.at(3);
   const contracts::Frame& f = tiny().frames.at(3);
   const auto boxes = cues::oracle_boxes(k);
-  cues::MaskSource files, oracle;
-  oracle.kind = cues::MaskSource::Kind::oracle;
+  masks::MaskSource files, oracle;
+  oracle.kind = masks::MaskSource::Kind::oracle;
   const cues::CueConfig config;
   for (const auto& source : {files, oracle}) cache.get_or_generate(f, source, boxes, config);
   ASSERT_EQ(cache.stats().generated, 2u);
 
   // Each change: a miss (a new entry), and the cues of the changed input, not the stored ones.
   std::size_t expected_generated = 2;
-  const auto expect_fresh = [&](const contracts::Frame& frame, const cues::MaskSource& source, const std::vector<cues::OracleBox>& b,
+  const auto expect_fresh = [&](const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& b,
                                 const cues::CueConfig& c, const char* what) {
     SCOPED_TRACE(what);
     const cues::CueSet got = cache.get_or_generate(frame, source, b, c);
@@ -92,7 +92,7 @@ TEST(CueCache, ChangedConfigurationMasksScanOrBoxesNeverReadAStaleEntry) {
     change(c);
     expect_fresh(f, files, boxes, c, "config");
   }
-  cues::MaskSource half = files;
+  masks::MaskSource half = files;
   half.width = 800;
   half.height = 450;
   expect_fresh(f, half, boxes, config, "resolution");
@@ -137,7 +137,7 @@ TEST(CueCache, TruncatedOrCorruptEntriesAreRegeneratedNotTrusted) {
   cues::CueCache cache(dir.str());
   const contracts::Frame& f = tiny().frames.at(5);
   const auto boxes = cues::oracle_boxes(tiny().keyframes.at(5));
-  const cues::MaskSource files;
+  const masks::MaskSource files;
   const cues::CueConfig config;
   const cues::CueSet fresh = cache.get_or_generate(f, files, boxes, config);
   ASSERT_GT(fresh.cues.size(), 0u);
@@ -169,7 +169,7 @@ TEST(CueCache, TruncatedOrCorruptEntriesAreRegeneratedNotTrusted) {
 
 TEST(CueCache, ConcurrentTasksOnTheSameKeysCorruptNothing) {
   sot::testing::ScratchDir dir("cue-cache-threads");
-  const cues::MaskSource files;
+  const masks::MaskSource files;
   const cues::CueConfig config;
   const std::size_t keys = 4;
   std::vector<cues::CueSet> fresh;
@@ -187,7 +187,7 @@ TEST(CueCache, ConcurrentTasksOnTheSameKeysCorruptNothing) {
   EXPECT_EQ(a.stats().rejected + b.stats().rejected, 0u);
   EXPECT_EQ(a.stats().hits + a.stats().generated + b.stats().hits + b.stats().generated, got.size());
   std::size_t entries = 0;
-  for (const auto& e : fs::directory_iterator(dir.path())) {
+  for (const auto& e : fs::directory_iterator(sot::program_cache_part(dir.str()))) {
     ++entries;
     EXPECT_EQ(e.path().extension(), ".cues") << e.path();  // no temporary file left
   }

@@ -1,5 +1,5 @@
 // The virtual-cue generator (src/cues) on hand-made frames: the pixel-space nearest neighbour
-// against brute force, lifting that reprojects to its pixel, a planar wall, the strategies'
+// against brute force, a planar wall, the strategies'
 // counts, padding, ownership by the first mask, masks without points, seeding and the config.
 #include <gtest/gtest.h>
 
@@ -16,6 +16,7 @@
 #include "src/cues/mask_runs.hpp"
 #include "src/cues/pixel_index.hpp"
 #include "src/cues/projection.hpp"
+#include "tests/support/camera_test_frame.hpp"
 
 namespace {
 
@@ -43,56 +44,9 @@ TEST(PixelIndex, MatchesBruteForceWithTies) {
   }
 }
 
-// A frame whose lidar, ego and camera poses all differ (camera looking along the lidar's +x).
-sot::contracts::Frame test_frame() {
-  sot::contracts::Frame f;
-  f.lidar_token = sot::make_token("cue-test-lidar", 1);
-  f.lidar2ego = sot::make_transform(Eigen::Vector3d(0.9, 0.0, 1.8), sot::yaw_quaternion(0.02));
-  f.ego2global = sot::make_transform(Eigen::Vector3d(400.0, 1100.0, 0.0), sot::yaw_quaternion(1.1));
-  sot::contracts::CameraView cam;
-  cam.channel = "CAM_FRONT";
-  cam.sample_data_token = sot::make_token("cue-test-cam", 1);
-  cam.width = 1600;
-  cam.height = 900;
-  cam.intrinsic << 1266.4, 0, 816.3, 0, 1266.4, 491.5, 0, 0, 1;
-  // Camera axes: z forward = ego +x, x right = ego -y, y down = ego -z.
-  Eigen::Matrix3d R;
-  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  cam.sensor2ego = sot::make_transform(Eigen::Vector3d(1.7, 0.0, 1.5), Eigen::Quaterniond(R));
-  // The ego moved 0.3 m forward between the LiDAR and camera timestamps.
-  cam.ego2global = f.ego2global * sot::make_transform(Eigen::Vector3d(0.3, 0.0, 0.0), Eigen::Quaterniond::Identity());
-  f.cameras.push_back(cam);
-  return f;
-}
-
-TEST(CameraModel, LiftedPixelReprojectsToIt) {
-  const auto f = test_frame();
-  for (const int scale : {1, 2}) {
-    const CameraModel cam = CameraModel::of(f, f.cameras[0], 1600 / scale, 900 / scale);
-    for (const double u : {0.5, 100.25, 799.5, 1599.5 / scale}) {
-      for (const double v : {0.5, 450.75 / scale, 899.5 / scale}) {
-        for (const double d : {0.5, 7.0, 63.0}) {
-          const Eigen::Vector3d back = cam.project(cam.lift(u, v, d));
-          EXPECT_NEAR(back.x(), u, 1e-3);
-          EXPECT_NEAR(back.y(), v, 1e-3);
-          EXPECT_NEAR(back.z(), d, 1e-9);
-        }
-      }
-    }
-  }
-}
-
-TEST(CameraModel, ChainIncludesTheEgoMotion) {
-  const auto f = test_frame();
-  const CameraModel cam = CameraModel::of(f, f.cameras[0]);
-  // A point at ego (20.9, 0, 1.5) at the LiDAR time.
-  const Eigen::Vector3d p = f.lidar2ego.inverse() * Eigen::Vector3d(20.9, 0.0, 1.5);
-  EXPECT_NEAR(cam.project(p).z(), 20.9 - 0.3 - 1.7, 1e-9);  // 18.9: ego x minus motion minus camera x
-}
-
 // A wall perpendicular to the camera axis at camera depth `depth`, sampled on a grid of lidar points.
 void add_wall(sot::contracts::Frame& f, double depth) {
-  const CameraModel cam = CameraModel::of(f, f.cameras[0]);
+  const sot::contracts::CameraModel cam = sot::contracts::CameraModel::of(f, f.cameras[0]);
   std::vector<Eigen::Vector3d> pts;
   for (int u = 600; u < 1000; u += 9)
     for (int v = 300; v < 700; v += 23) pts.push_back(cam.lift(u + 0.3, v + 0.6, depth));
@@ -122,9 +76,9 @@ sot::masks::MaskFile one_file(std::vector<sot::masks::MaskInstance> inst) {
 }
 
 TEST(Generator, PlanarWallGivesCuesOnTheWall) {
-  auto f = test_frame();
+  auto f = sot::testing::camera_test_frame();
   add_wall(f, 20.0);
-  const CameraModel cam = CameraModel::of(f, f.cameras[0]);
+  const sot::contracts::CameraModel cam = sot::contracts::CameraModel::of(f, f.cameras[0]);
   for (const std::string& assoc : association_names()) {
     CueConfig c;
     c.association = assoc;
@@ -156,7 +110,7 @@ TEST(Generator, StrategiesGiveTheCountsTheyPromise) {
     EXPECT_EQ(cue_count(c, range), 120) << range;
   }
   // Through the generator: a wall at 20 m is a quarter of the way from near to far.
-  auto f = test_frame();
+  auto f = sot::testing::camera_test_frame();
   add_wall(f, 20.0);
   const std::map<int, std::size_t> expected{{1, 210}, {2, 150}, {3, 120}};
   for (const auto& [strategy, count] : expected) {
@@ -166,7 +120,7 @@ TEST(Generator, StrategiesGiveTheCountsTheyPromise) {
 }
 
 TEST(Generator, SmallMaskIsPaddedWithItsFirstDrawnPixel) {
-  auto f = test_frame();
+  auto f = sot::testing::camera_test_frame();
   add_wall(f, 20.0);
   // Three pixels, one of them holding the wall point at pixel (708, 415).
   const CueSet set = generate_cues(f, {one_file({rect_mask(707, 415, 710, 416)})}, CueConfig{});
@@ -181,7 +135,7 @@ TEST(Generator, SmallMaskIsPaddedWithItsFirstDrawnPixel) {
 }
 
 TEST(Generator, LargeMaskDrawsDistinctPixels) {
-  auto f = test_frame();
+  auto f = sot::testing::camera_test_frame();
   add_wall(f, 20.0);
   CueConfig c;
   c.lambda = 500;
@@ -192,7 +146,7 @@ TEST(Generator, LargeMaskDrawsDistinctPixels) {
 }
 
 TEST(Generator, FirstMaskOwnsOverlapAndEmptyMasksGiveNoCues) {
-  auto f = test_frame();
+  auto f = sot::testing::camera_test_frame();
   add_wall(f, 20.0);
   // Mask 1 lies inside mask 0: it owns no point. Mask 2 is off the wall: no point either.
   const CueSet set = generate_cues(
@@ -207,7 +161,7 @@ TEST(Generator, FirstMaskOwnsOverlapAndEmptyMasksGiveNoCues) {
 }
 
 TEST(Generator, ScoreAndClassFilters) {
-  auto f = test_frame();
+  auto f = sot::testing::camera_test_frame();
   add_wall(f, 20.0);
   const auto file = one_file({rect_mask(600, 300, 800, 700, "car", 0.3f), rect_mask(800, 300, 1000, 700, "pedestrian", 0.8f)});
   CueConfig c;
@@ -223,7 +177,7 @@ TEST(Generator, ScoreAndClassFilters) {
 }
 
 TEST(Generator, DrawsDependOnSeedAndTokenOnly) {
-  auto f = test_frame();
+  auto f = sot::testing::camera_test_frame();
   add_wall(f, 20.0);
   const auto files = std::vector<sot::masks::MaskFile>{one_file({rect_mask(600, 300, 1000, 700)})};
   const auto pixels = [&](const sot::contracts::Frame& frame, std::uint64_t seed) {
@@ -241,14 +195,14 @@ TEST(Generator, DrawsDependOnSeedAndTokenOnly) {
 }
 
 TEST(Generator, MasksAtHalfResolutionUseScaledIntrinsics) {
-  auto f = test_frame();
+  auto f = sot::testing::camera_test_frame();
   add_wall(f, 20.0);
   const auto full = one_file({rect_mask(650, 350, 900, 600)});
-  const auto half = resize_masks(full, 800, 450);
+  const auto half = masks::resize_masks(full, 800, 450);
   EXPECT_EQ(half.width, 800);
   const CueSet set = generate_cues(f, {half}, CueConfig{});
   ASSERT_EQ(set.cues.size(), 120u);
-  const CameraModel cam = CameraModel::of(f, f.cameras[0], 800, 450);
+  const sot::contracts::CameraModel cam = sot::contracts::CameraModel::of(f, f.cameras[0], 800, 450);
   for (const Cue& q : set.cues) {
     EXPECT_GE(q.px, 325);
     EXPECT_LT(q.px, 450);

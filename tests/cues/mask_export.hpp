@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/contracts/frame.hpp"
-#include "src/cues/coco_masks.hpp"
+#include "src/masks/coco_masks.hpp"
 #include "src/cues/generator.hpp"
 #include "src/masks/mask_file.hpp"
 
@@ -28,7 +28,7 @@ inline nlohmann::json coco_dict_of(const std::vector<contracts::Frame>& frames, 
     for (std::size_t c = 0; c < frames[i].cameras.size(); ++c) {
       const auto& cam = frames[i].cameras[c];
       // Every other image is named by its sample_data token, the rest by a path ending in the file name.
-      const std::string name = image_id % 2 == 0 ? cam.sample_data_token.str() : "samples/" + cam.channel + "/" + cues::base_name(cam.image_path);
+      const std::string name = image_id % 2 == 0 ? cam.sample_data_token.str() : "samples/" + cam.channel + "/" + masks::base_name(cam.image_path);
       images.push_back({{"id", image_id}, {"file_name", name}, {"width", cam.width}, {"height", cam.height}});
       const auto& instances = files[i][c].instances;
       for (std::size_t m = instances.size(); m-- > 0;) {  // lowest score first: the reader sorts

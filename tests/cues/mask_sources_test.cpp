@@ -18,9 +18,9 @@
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/core/zip_checksums.hpp"
-#include "src/cues/coco_masks.hpp"
-#include "src/cues/mask_source.hpp"
-#include "src/cues/png_masks.hpp"
+#include "src/masks/coco_masks.hpp"
+#include "src/masks/mask_source.hpp"
+#include "src/masks/png_masks.hpp"
 #include "tests/cues/mask_export.hpp"
 #include "tests/support/scratch_dir.hpp"
 #include "tests/support/tiny_keyframes.hpp"
@@ -71,11 +71,11 @@ TEST(CocoMasks, TinyMaskFilesAsCocoGiveTheSameMasksAndCues) {
   sot::testing::ScratchDir dir("coco-masks");
   const std::string path = dir.str() + "/results.json";
   write_file_atomically(path, sot::testing::coco_dict_of(tiny_sources().frames, tiny_sources().files).dump());
-  const cues::MaskSource coco = cues::MaskSource::parse("coco:" + path);
+  const masks::MaskSource coco = masks::MaskSource::parse("coco:" + path);
   EXPECT_EQ(coco.name(), "coco:" + path);
   std::size_t masks = 0, cue_count = 0;
   for (std::size_t i = 0; i < tiny_sources().frames.size(); ++i) {
-    const auto loaded = cues::load_masks(tiny_sources().frames[i], coco);
+    const auto loaded = masks::load_masks(tiny_sources().frames[i], coco);
     ASSERT_EQ(loaded.size(), tiny_sources().files[i].size());
     for (std::size_t c = 0; c < loaded.size(); ++c) expect_same_masks(loaded[c], tiny_sources().files[i][c]);
     const cues::CueConfig config;
@@ -95,7 +95,7 @@ TEST(CocoMasks, PolygonsAreRasterisedInPixelEdgeCoordinates) {
     "categories": [{"id": 3, "name": "car"}],
     "annotations": [{"image_id": 1, "category_id": 3, "score": 0.5, "segmentation": [[2, 1, 6, 1, 6, 4, 2, 4]]},
                     {"image_id": 1, "category_id": 3, "score": 0.9, "segmentation": [[0, 0, 2, 0, 0, 2]]}]})";
-  const cues::CocoMasks coco = cues::parse_coco_masks(text, "p.json");
+  const masks::CocoMasks coco = masks::parse_coco_masks(text, "p.json");
   contracts::CameraView cam;
   cam.width = 10;
   cam.height = 8;
@@ -117,7 +117,7 @@ TEST(CocoMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
   const std::string head = R"({"images": [{"id": 7, "file_name": "samples/CAM_FRONT/a.jpg", "width": 6, "height": 4}],
     "categories": [{"id": 1, "name": "car"}], "annotations": [)";
   const auto ann = [&](const std::string& a) { return head + a + "]}"; };
-  const auto parse = [](const std::string& text) { return error_of([&] { cues::parse_coco_masks(text, "r.json"); }); };
+  const auto parse = [](const std::string& text) { return error_of([&] { masks::parse_coco_masks(text, "r.json"); }); };
   // "5220;" is a 2 x 2 square of the 4 x 6 image (src/masks/README.md).
   EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": "5220;"}})")), sot::testing::kNoError);
   EXPECT_EQ(parse(ann(R"({"image_id": 7, "category_id": 1, "score": 0.5, "segmentation": {"size": [4, 6], "counts": [5, 2, 2, 2, 13]}})")), sot::testing::kNoError);
@@ -161,7 +161,7 @@ TEST(CocoMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
             std::string::npos);
 
   // Matching camera images: by file name (or token); a missing entry and a wrong size name the image.
-  const cues::CocoMasks ok = cues::parse_coco_masks(ann(""), "r.json");
+  const masks::CocoMasks ok = masks::parse_coco_masks(ann(""), "r.json");
   contracts::CameraView cam;
   cam.sample_data_token = *Token::parse("0123456789abcdef0123456789abcdef");
   cam.width = 6;
@@ -177,7 +177,7 @@ TEST(CocoMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
 
   // A view without a token (null) is matched by its base name alone; "" is never a name (the
   // libFuzzer find: an image "c/" had the base name "", which a token-less view then matched).
-  const cues::CocoMasks two = cues::parse_coco_masks(
+  const masks::CocoMasks two = masks::parse_coco_masks(
       R"({"images": [{"id": 1, "file_name": "b.jpg", "width": 8, "height": 4}, {"id": 2, "file_name": "c.jpg", "width": 3, "height": 3}],
           "categories": [], "annotations": []})",
       "r.json");
@@ -194,11 +194,11 @@ TEST(PngMasks, TinyMaskFilesAsPngGiveTheFlattenedMasksAndTheirCues) {
   const std::size_t frames = 6;  // of 20: PNG writing is the slow part
   for (std::size_t i = 0; i < frames; ++i)
     for (std::size_t c = 0; c < tiny_sources().frames[i].cameras.size(); ++c)
-      cues::write_png_masks(dir.str(), tiny_sources().frames[i].cameras[c], tiny_sources().files[i][c]);
-  const cues::MaskSource png = cues::MaskSource::parse("png:" + dir.str());
+      masks::write_png_masks(dir.str(), tiny_sources().frames[i].cameras[c], tiny_sources().files[i][c]);
+  const masks::MaskSource png = masks::MaskSource::parse("png:" + dir.str());
   std::size_t masks = 0, overlapping = 0;
   for (std::size_t i = 0; i < frames; ++i) {
-    const auto loaded = cues::load_masks(tiny_sources().frames[i], png);
+    const auto loaded = masks::load_masks(tiny_sources().frames[i], png);
     std::vector<masks::MaskFile> flat;
     for (std::size_t c = 0; c < loaded.size(); ++c) {
       flat.push_back(sot::testing::flattened(tiny_sources().files[i][c]));
@@ -237,9 +237,9 @@ TEST(PngMasks, SixteenBitImagesHoldMoreThan255Instances) {
     inst.rle = masks::encode(m);
     file.instances.push_back(inst);
   }
-  cues::write_png_masks(dir.str(), cam, file);
+  masks::write_png_masks(dir.str(), cam, file);
   EXPECT_EQ(cv::imread(dir.str() + "/CAM_BACK/z.png", cv::IMREAD_UNCHANGED).depth(), CV_16U);
-  expect_same_masks(cues::read_png_masks(dir.str(), cam), file);
+  expect_same_masks(masks::read_png_masks(dir.str(), cam), file);
 }
 
 TEST(PngMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
@@ -250,10 +250,10 @@ TEST(PngMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
   cam.width = 6;
   cam.height = 4;
   cam.image_path = "/d/samples/CAM_FRONT/a.jpg";
-  const cues::PngMaskPaths paths = cues::png_mask_paths(dir.str(), cam);
+  const masks::PngMaskPaths paths = masks::png_mask_paths(dir.str(), cam);
   EXPECT_EQ(paths.png, dir.str() + "/CAM_FRONT/a.png");
   EXPECT_EQ(paths.sidecar, dir.str() + "/CAM_FRONT/a.json");
-  const auto read = [&] { return error_of([&] { cues::read_png_masks(dir.str(), cam); }); };
+  const auto read = [&] { return error_of([&] { masks::read_png_masks(dir.str(), cam); }); };
   EXPECT_NE(read().find(paths.png + ": cannot open file"), std::string::npos) << read();
   const auto write_png = [&](const cv::Mat& image) {
     std::vector<std::uint8_t> bytes;
@@ -265,7 +265,7 @@ TEST(PngMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
   ids(2, 3) = 2;
   write_png(ids);
   write_file_atomically(paths.sidecar, R"({"instances": [{"id": 1, "label": "car", "score": 0.4}, {"id": 2, "label": "truck", "score": 0.8}]})");
-  const masks::MaskFile file = cues::read_png_masks(dir.str(), cam);
+  const masks::MaskFile file = masks::read_png_masks(dir.str(), cam);
   ASSERT_EQ(file.instances.size(), 2u);
   EXPECT_EQ(file.instances[0].label, "truck");  // decreasing score
   EXPECT_EQ(masks::area(file.instances[1].rle), 1);
@@ -353,7 +353,7 @@ TEST(PngMasks, EachBadInputIsOneErrorNamingTheFileAndTheImage) {
     EXPECT_EQ(stderr_of(png, error), "");
     EXPECT_EQ(error, sot::testing::kNoError) << "the unedited file reads";
   }
-  EXPECT_NE(error_of([&] { cues::MaskSource::parse("png:" + dir.str() + "/nosuch"); }).find("not found or not a folder"), std::string::npos);
+  EXPECT_NE(error_of([&] { masks::MaskSource::parse("png:" + dir.str() + "/nosuch"); }).find("not found or not a folder"), std::string::npos);
 }
 
 }  // namespace

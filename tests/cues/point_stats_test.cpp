@@ -13,7 +13,7 @@
 #include "src/cues/association_quality.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframes.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/cues/point_stats.hpp"
 #include "src/cues/point_stats_plot.hpp"
 
@@ -55,7 +55,7 @@ TEST_F(TinyPointStats, CountsEqualABruteForceRecountRawAndWithCues) {
   for (std::size_t i = 0; i < keyframes_->size(); i += 3) {
     const cues::CueKeyframe& k = (*keyframes_)[i];
     const contracts::Frame f = nuscenes::make_frame(*dataset_, k.frame);
-    const cues::CueSet set = cues::generate_cues(f, cues::load_masks(f, cues::MaskSource{}), cues::CueConfig{});
+    const cues::CueSet set = cues::generate_cues(f, masks::load_masks(f, masks::MaskSource{}), cues::CueConfig{});
     const Eigen::Matrix3Xd cue_xyz = set.global_xyz();
     const auto counts = cues::count_box_points(k, f.points.xyz, cue_xyz);
     const auto raw_only = cues::count_box_points(k, f.points.xyz, Eigen::Matrix3Xd(3, 0));
@@ -150,16 +150,16 @@ TEST_F(TinyPointStats, MasksNameAnnotationsOfTheirOwnKeyframe) {
     std::set<std::string> tokens;
     for (const auto& b : k.boxes) tokens.insert(b.token.str());
     const contracts::Frame f = nuscenes::make_frame(*dataset_, k.frame);
-    for (const auto& file : cues::load_masks(f, cues::MaskSource{}))
+    for (const auto& file : masks::load_masks(f, masks::MaskSource{}))
       for (const auto& inst : file.instances) {
         ++instances;
         if (inst.annotation.empty()) continue;
         ++named;
         EXPECT_TRUE(tokens.count(inst.annotation)) << inst.annotation << " is not an annotation of sample " << k.frame.sample_token.str();
       }
-    cues::MaskSource oracle;
-    oracle.kind = cues::MaskSource::Kind::oracle;
-    const auto oracle_files = cues::load_masks(f, oracle, cues::oracle_boxes(k));
+    masks::MaskSource oracle;
+    oracle.kind = masks::MaskSource::Kind::oracle;
+    const auto oracle_files = masks::load_masks(f, oracle, cues::oracle_boxes(k));
     for (const auto& file : oracle_files)
       for (const auto& inst : file.instances) oracle_named += tokens.count(inst.annotation);
     const cues::CueSet set = cues::generate_cues(f, oracle_files, cues::CueConfig{});

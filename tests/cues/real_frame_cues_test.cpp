@@ -57,7 +57,7 @@ TEST_F(RealFrameCues, ProjectionCountsOfTheReadmeComeFromTheCueProjector) {
                                                     {"CAM_BACK", 4820},  {"CAM_BACK_LEFT", 4089},   {"CAM_BACK_RIGHT", 3369}};
   ASSERT_EQ(f.cameras.size(), 6u);
   for (const auto& cam : f.cameras) {
-    const auto pts = cues::project_points(f.sensor_points.xyz, cues::CameraModel::of(f, cam), {1.0, 1});
+    const auto pts = cues::project_points(f.sensor_points.xyz, sot::contracts::CameraModel::of(f, cam), {1.0, 1});
     EXPECT_EQ(pts.size(), expected.at(cam.channel)) << cam.channel;
   }
 }
@@ -68,7 +68,7 @@ TEST_F(RealFrameCues, OracleCuesLowerTheShareOfSparseBoxes) {
   const auto& k = keyframes[0];
   ASSERT_EQ(k.boxes.size(), 69u);
   contracts::Frame f = nuscenes::make_frame(*dataset_, k.frame);
-  const auto masks = cues::oracle_masks(f, cues::oracle_boxes(k));
+  const auto masks = masks::oracle_masks(f, cues::oracle_boxes(k));
   ASSERT_EQ(masks.size(), 6u);
   std::size_t num_masks = 0;
   for (const auto& m : masks) {
@@ -100,7 +100,7 @@ TEST_F(RealFrameCues, MvpExportLoadsWithNumpy) {
     GTEST_SKIP() << "python3-numpy is not installed (scripts/setup.sh installs it)";
   const auto keyframes = cues::cue_keyframes(*dataset_, {"scene-0061"});
   const contracts::Frame f = nuscenes::make_frame(*dataset_, keyframes.at(0).frame);
-  const auto set = cues::generate_cues(f, cues::oracle_masks(f, cues::oracle_boxes(keyframes[0])), cues::CueConfig{});
+  const auto set = cues::generate_cues(f, masks::oracle_masks(f, cues::oracle_boxes(keyframes[0])), cues::CueConfig{});
   const auto& classes = nuscenes::taxonomy().segmentor_classes;
   ASSERT_EQ(classes.size(), 10u);
   cues::write_mvp_file(scratch_->str(), f, set, classes);

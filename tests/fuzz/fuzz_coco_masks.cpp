@@ -1,5 +1,5 @@
 // libFuzzer target: the COCO results file reader of the `--masks coco:FILE` source
-// (sot::cues::parse_coco_masks: JSON, images, categories, compressed and uncompressed RLE,
+// (sot::masks::parse_coco_masks: JSON, images, categories, compressed and uncompressed RLE,
 // polygons). Bad input must be an InputError; a file that parses must give, for every image,
 // masks that decode to the image's size.
 #include <cstddef>
@@ -7,16 +7,16 @@
 #include <string_view>
 
 #include "src/core/error.hpp"
-#include "src/cues/coco_masks.hpp"
+#include "src/masks/coco_masks.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  sot::cues::CocoMasks coco;
+  sot::masks::CocoMasks coco;
   try {
-    coco = sot::cues::parse_coco_masks(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.json");
+    coco = sot::masks::parse_coco_masks(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.json");
   } catch (const sot::InputError&) {
     return 0;
   }
-  for (const sot::cues::CocoImage& im : coco.images) {
+  for (const sot::masks::CocoImage& im : coco.images) {
     sot::contracts::CameraView cam;
     cam.width = im.width;
     cam.height = im.height;

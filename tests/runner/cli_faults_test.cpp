@@ -21,11 +21,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using sot::testing::kBin;
-using sot::testing::run_command;
-using sot::testing::report_without_paths;
-using sot::testing::same_bytes;
-using sot::testing::spit;
+using namespace sot::testing;
 
 /// A tmpfs of `size` mounted at `dir` for the test's lifetime (read-only with `read_only`).
 class Tmpfs {

@@ -19,12 +19,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using sot::testing::run_command;
-using sot::testing::kBin;
-
-using sot::testing::report_without_paths;
-using sot::testing::same_bytes;
-using sot::testing::spit;
+using namespace sot::testing;
 
 // kalman, cues off and on (mask files): every scan and mask of the selection is read.
 std::string config_text(const std::string& dataroot) {
@@ -91,7 +86,7 @@ TEST_F(CliRun, CueCacheColdAndWarmGiveTheSameBytes) {
     EXPECT_TRUE(same_bytes(out + "/predictions.jsonl", single + "/predictions.jsonl")) << name;
   }
   std::size_t entries = 0;
-  for (const auto& e : std::filesystem::directory_iterator(cache)) entries += e.path().extension() == ".cues";
+  for (const auto& e : std::filesystem::recursive_directory_iterator(cache)) entries += e.path().extension() == ".cues";
   EXPECT_GT(entries, 10u);
 }
 

@@ -108,7 +108,7 @@ TEST_F(TrackCacheKey, RunKeyHasEveryIngredientButTheLabels) {
   resolution.masks.height = 450;
   EXPECT_NE(key(kalman, resolution), base);
   runner::CueVariant oracle = on;
-  oracle.masks.kind = cues::MaskSource::Kind::oracle;
+  oracle.masks.kind = masks::MaskSource::Kind::oracle;
   EXPECT_NE(key(kalman, oracle), base);
   EXPECT_NE(key(kalman, on, /*points=*/false), base);
   config.reference = runner::ReferenceMode::previous_gt;
@@ -241,6 +241,7 @@ TEST(TrackCacheFolder, AWriteThatFailsIsCountedNotThrown) {
   runner::TrackCache cache(dir / "c");
   const Hash128 key{0x1234, 0xabcd};
   const std::string path = cache.entry_path("tok", key);
+  fs::create_directories(fs::path(path).parent_path().parent_path());  // the program's part
   spit(fs::path(path).parent_path(), "not a folder");
   EXPECT_NO_THROW(cache.store(path, key, some_frames()));
   EXPECT_NO_THROW(cache.store(path, key, some_frames()));

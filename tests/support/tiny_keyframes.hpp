@@ -10,7 +10,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "src/contracts/frame.hpp"
 #include "src/cues/keyframes.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/masks/mask_file.hpp"
 
 namespace sot::testing {
@@ -30,7 +30,7 @@ inline const TinyKeyframes& tiny_keyframes() {
     out.keyframes = cues::cue_keyframes(d, scenes);
     for (const auto& k : out.keyframes) {
       out.frames.push_back(nuscenes::make_frame(d, k.frame));
-      out.mask_files.push_back(cues::load_masks(out.frames.back(), cues::MaskSource{}));
+      out.mask_files.push_back(masks::load_masks(out.frames.back(), masks::MaskSource{}));
     }
     return out;
   }();

@@ -17,7 +17,7 @@
 #include "eval/overlap.hpp"
 #include "src/cues/config.hpp"
 #include "src/cues/generator.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "src/runner/steps.hpp"
 #include "src/trackers/tracker.hpp"
 

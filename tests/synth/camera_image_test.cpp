@@ -12,8 +12,8 @@
 namespace sot::synth {
 namespace {
 
-CameraModel small_camera() {
-  CameraModel cam;
+RenderCamera small_camera() {
+  RenderCamera cam;
   cam.width = 160;
   cam.height = 90;
   cam.intrinsic << 126.6, 0, 80, 0, 126.6, 45, 0, 0, 1;

@@ -15,8 +15,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A 160x90 camera (the nuScenes front camera scaled by 1/10) at 1.5 m, looking along global +x.
-CameraModel test_camera(int width = 160, int height = 90) {
-  CameraModel cam;
+RenderCamera test_camera(int width = 160, int height = 90) {
+  RenderCamera cam;
   cam.width = width;
   cam.height = height;
   cam.intrinsic << 126.6, 0.0, width / 2.0, 0.0, 126.6, height / 2.0, 0.0, 0.0, 1.0;
@@ -88,7 +88,7 @@ struct OracleHit {
 
 // Nearest surface along the ray through image point (u, v); q = K^-1 [u v 1] has z = 1, so the
 // ray parameter along q is the camera-frame depth.
-OracleHit cast(const CameraModel& cam, const WorldSnapshot& w, double u, double v, double near = 0.1) {
+OracleHit cast(const RenderCamera& cam, const WorldSnapshot& w, double u, double v, double near = 0.1) {
   const Eigen::Vector3d q = cam.intrinsic.inverse() * Eigen::Vector3d(u, v, 1.0);
   const Eigen::Vector3d dir = cam.cam2global.linear() * q, origin = cam.cam2global.translation();
   OracleHit best;
@@ -119,7 +119,7 @@ OracleHit cast(const CameraModel& cam, const WorldSnapshot& w, double u, double 
 struct Comparison {
   int mismatches = 0, ambiguous = 0, covered = 0;
 };
-Comparison compare(const CameraModel& cam, const WorldSnapshot& w, const RenderedView& view, double near = 0.1) {
+Comparison compare(const RenderCamera& cam, const WorldSnapshot& w, const RenderedView& view, double near = 0.1) {
   Comparison c;
   for (int y = 0; y < cam.height; ++y)
     for (int x = 0; x < cam.width; ++x) {
@@ -140,7 +140,7 @@ Comparison compare(const CameraModel& cam, const WorldSnapshot& w, const Rendere
 }
 
 TEST(CameraView, SingleCuboidMatchesRayOracleExactly) {
-  const CameraModel cam = test_camera();
+  const RenderCamera cam = test_camera();
   WorldSnapshot w;
   w.ground_z = 0.0;
   w.primitives.push_back(box({12, 1.0, 0.8}, {2.3, 0.95, 0.8}, 0.6, 0));
@@ -163,7 +163,7 @@ TEST(CameraView, RandomScenesMatchRayOracle) {
   // the static world, including boxes that reach behind the camera (near-plane clipping).
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  const CameraModel cam = test_camera(96, 54);
+  const RenderCamera cam = test_camera(96, 54);
   for (int scene = 0; scene < 12; ++scene) {
     WorldSnapshot w;
     w.ground_z = 0.0;
@@ -187,7 +187,7 @@ TEST(CameraView, RandomScenesMatchRayOracle) {
 }
 
 TEST(CameraView, CurvedPrimitivesCloseToExactSilhouette) {
-  const CameraModel cam = test_camera();
+  const RenderCamera cam = test_camera();
   WorldSnapshot w;
   w.ground_z = -100.0;
   Primitive cyl = box({10, -1.5, 1.5}, {0.8, 0.8, 1.2}, 0.3, 0);
@@ -213,7 +213,7 @@ TEST(CameraView, CurvedPrimitivesCloseToExactSilhouette) {
 }
 
 TEST(CameraView, DepthOfFrontalWallIsItsDistance) {
-  const CameraModel cam = test_camera();
+  const RenderCamera cam = test_camera();
   WorldSnapshot w;
   w.ground_z = 0.0;
   w.primitives.push_back(box({15.0 + 0.5, 0, 3}, {0.5, 40, 10}, 0.0, -1));  // front face at x = 15 m
@@ -237,7 +237,7 @@ TEST(CameraView, DepthOfFrontalWallIsItsDistance) {
 }
 
 TEST(CameraView, TiltedWallAndGroundDepth) {
-  const CameraModel cam = test_camera();
+  const RenderCamera cam = test_camera();
   WorldSnapshot w;
   w.ground_z = -0.3;
   w.primitives.push_back(box({20, 6, 2}, {0.2, 12, 4}, 0.7, -1));
@@ -263,7 +263,7 @@ TEST(CameraView, TiltedWallAndGroundDepth) {
 }
 
 TEST(CameraView, OccluderReducesVisibleButNotUnoccludedPixels) {
-  const CameraModel cam = test_camera();
+  const RenderCamera cam = test_camera();
   WorldSnapshot far_only, near_only, both;
   far_only.primitives = {box({20, 0, 1}, {2.2, 1.0, 0.8}, 0.2, 0)};
   near_only.primitives = {box({8, 0.6, 0.9}, {0.3, 0.3, 0.9}, 0.0, 1)};
@@ -287,7 +287,7 @@ TEST(CameraView, OccluderReducesVisibleButNotUnoccludedPixels) {
 }
 
 TEST(CameraView, PartsBelowGroundAreHiddenAndNotCounted) {
-  const CameraModel cam = test_camera();
+  const RenderCamera cam = test_camera();
   WorldSnapshot w;
   w.primitives = {box({10, 0, 0.0}, {1.0, 1.0, 0.5}, 0.0, 0)};  // half of it under z = 0
   const RenderedView v = render_view(cam, w, 1);
@@ -296,7 +296,7 @@ TEST(CameraView, PartsBelowGroundAreHiddenAndNotCounted) {
 }
 
 TEST(CameraView, ObjectBehindCameraAndBadIds) {
-  const CameraModel cam = test_camera();
+  const RenderCamera cam = test_camera();
   WorldSnapshot w;
   w.primitives = {box({-10, 0, 1}, {1, 1, 1}, 0.0, 0)};
   const RenderedView v = render_view(cam, w, 1);
@@ -308,7 +308,7 @@ TEST(CameraView, ObjectBehindCameraAndBadIds) {
 }
 
 TEST(CameraView, MasksModeGivesTheSameIdsAndDepth) {
-  const CameraModel cam = test_camera();
+  const RenderCamera cam = test_camera();
   WorldSnapshot w;
   w.primitives = {box({12, 1.0, 0.8}, {2.3, 0.95, 0.8}, 0.6, 0), box({25, -4, 5}, {2, 6, 5}, 0.1, -1)};
   RenderOptions masks_only;

@@ -39,6 +39,13 @@ struct ViewBuilder {
   }
 };
 
+/// A view of one agent (id 0) covering `r` at `depth`.
+RenderedView one_agent(cv::Rect r, float depth, double unoccluded_scale = 1.0) {
+  ViewBuilder vb;
+  vb.agent(r, 0, depth);
+  return vb.build(1, unoccluded_scale);
+}
+
 SegmentorParams noiseless() {
   SegmentorParams p;
   p.miss_base = 0.0;
@@ -120,9 +127,7 @@ TEST(Segmentor, ThresholdOrderAndMaskSizes) {
 }
 
 TEST(Segmentor, NoiselessMaskOfARectangleIsExact) {
-  ViewBuilder vb;
-  vb.agent(cv::Rect(50, 40, 70, 35), 0, 12.0f);
-  const RenderedView v = vb.build(1);
+  const RenderedView v = one_agent(cv::Rect(50, 40, 70, 35), 12.0f);
   const auto mf = simulate_segmentor(v, {{"bus", 12.0}}, noiseless(), 3);
   ASSERT_EQ(mf.instances.size(), 1u);
   EXPECT_EQ(mf.instances[0].label, "bus");
@@ -136,9 +141,7 @@ TEST(Segmentor, NoiselessMaskOfARectangleIsExact) {
 }
 
 TEST(Segmentor, BoundaryNoiseIsModerate) {
-  ViewBuilder vb;
-  vb.agent(cv::Rect(60, 50, 90, 60), 0, 12.0f);
-  const RenderedView v = vb.build(1);
+  const RenderedView v = one_agent(cv::Rect(60, 50, 90, 60), 12.0f);
   SegmentorParams p;
   p.miss_base = 0.0;
   p.miss_range_mid_m = 1e4;
@@ -167,9 +170,7 @@ double detection_rate(const RenderedView& v, const ViewObject& o, const Segmento
 }
 
 TEST(Segmentor, MissRateRisesWithRange) {
-  ViewBuilder vb;
-  vb.agent(cv::Rect(100, 80, 40, 30), 0, 10.0f);
-  const RenderedView v = vb.build(1);
+  const RenderedView v = one_agent(cv::Rect(100, 80, 40, 30), 10.0f);
   SegmentorParams p;
   p.false_positives_per_image = 0.0;
   p.score_threshold = 0.0;
@@ -190,9 +191,7 @@ TEST(Segmentor, MissRateRisesWithOcclusionAndSmallSize) {
   p.score_threshold = 0.0;
   std::vector<double> rates;
   for (double scale : {1.0, 1.5, 3.0, 10.0}) {  // visible fraction 1, 0.67, 0.33, 0.1
-    ViewBuilder vb;
-    vb.agent(cv::Rect(100, 80, 40, 30), 0, 10.0f);
-    rates.push_back(detection_rate(vb.build(1, scale), {"car", 20.0}, p, 400));
+    rates.push_back(detection_rate(one_agent(cv::Rect(100, 80, 40, 30), 10.0f, scale), {"car", 20.0}, p, 400));
   }
   for (std::size_t i = 1; i < rates.size(); ++i) EXPECT_LT(rates[i], rates[i - 1]) << i;
   ViewBuilder tiny;
@@ -209,9 +208,7 @@ TEST(Segmentor, ScoresGrowWithSizeAndVisibility) {
   p.score_threshold = 0.0;
   p.miss_base = 0.0;
   auto mean_score = [&](cv::Rect r, double scale) {
-    ViewBuilder vb;
-    vb.agent(r, 0, 10.0f);
-    const RenderedView v = vb.build(1, scale);
+    const RenderedView v = one_agent(r, 10.0f, scale);
     double sum = 0.0;
     int n = 0;
     for (std::uint64_t s = 0; s < 200; ++s)
@@ -225,9 +222,7 @@ TEST(Segmentor, ScoresGrowWithSizeAndVisibility) {
 }
 
 TEST(Segmentor, AgentsWithoutAClassAreNeverFound) {
-  ViewBuilder vb;
-  vb.agent(cv::Rect(50, 40, 70, 35), 0, 12.0f);
-  const RenderedView v = vb.build(1);
+  const RenderedView v = one_agent(cv::Rect(50, 40, 70, 35), 12.0f);
   for (std::uint64_t s = 0; s < 20; ++s) EXPECT_TRUE(simulate_segmentor(v, {{"", 12.0}}, noiseless(), s).instances.empty());
   EXPECT_THROW(simulate_segmentor(v, {}, noiseless(), 0), std::invalid_argument);
 }

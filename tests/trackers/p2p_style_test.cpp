@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -24,7 +25,7 @@
 #include "src/core/error.hpp"
 #include "src/cues/config.hpp"
 #include "src/cues/generator.hpp"
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 #include "tests/support/tracker_scoring.hpp"
 #include "src/trackers/p2p_style/bev_match.hpp"
 #include "src/trackers/p2p_style/p2p_style.hpp"
@@ -182,23 +183,36 @@ contracts::Frame frame_of_points(const Eigen::Matrix3Xd& xyz) {
 
 Eigen::Matrix3Xd to_global(const Eigen::Matrix3Xf& local, const Box& box) { return box.pose() * local.cast<double>(); }
 
-TEST(P2PStyleTracker, FollowsAMovingBlobAndFallsBackOnEmptyFrames) {
-  std::mt19937 gen(9);
-  const Box start = Box::from_yaw({500.0, 1200.0, 1.0}, {1.9, 4.5, 1.5}, 0.7);
-  // A weak pull towards the motion prior: the defaults (tuned on mostly parked cars) hold a
-  // blob that starts at 1.5 m per frame back.
+/// The tracker tests' car: its first box, heading 0.7 rad.
+const Box kStart = Box::from_yaw({500.0, 1200.0, 1.0}, {1.9, 4.5, 1.5}, 0.7);
+
+/// A tracker with `params`, initialised on a dense car blob in kStart.
+std::unique_ptr<P2PStyleTracker> tracker_on_blob(const P2PStyleParams& params, std::mt19937& gen) {
+  auto tracker = std::make_unique<P2PStyleTracker>(params);
+  tracker->init(frame_of_points(to_global(car_blob(gen), kStart)), {make_token("t", 1), "Car", make_token("s", 1), kStart});
+  return tracker;
+}
+
+/// A weak pull towards the motion prior: the defaults (tuned on mostly parked cars) hold back a
+/// blob that starts at 1.5 m per frame.
+P2PStyleParams weak_prior() {
   P2PStyleParams params;
   params.prior_weight = 0.02;
   params.stay_margin = 0;
+  return params;
+}
+
+TEST(P2PStyleTracker, FollowsAMovingBlobAndFallsBackOnEmptyFrames) {
+  std::mt19937 gen(9);
+  P2PStyleParams params = weak_prior();
   params.motion_damping = 0.5;
-  P2PStyleTracker tracker(params);
-  tracker.init(frame_of_points(to_global(car_blob(gen), start)), {make_token("t", 1), "Car", make_token("s", 1), start});
+  const auto tracker = tracker_on_blob(params, gen);
   // 1.5 m per frame along the heading, two empty frames, then the blob again.
-  Box truth = start, reference = start;
+  Box truth = kStart, reference = kStart;
   for (int k = 1; k <= 8; ++k) {
     truth.center += 1.5 * Eigen::Vector3d(std::cos(0.7), std::sin(0.7), 0);
     const bool empty = k == 5 || k == 6;
-    const auto out = tracker.track(frame_of_points(empty ? Eigen::Matrix3Xd(3, 0) : to_global(car_blob(gen), truth)), reference);
+    const auto out = tracker->track(frame_of_points(empty ? Eigen::Matrix3Xd(3, 0) : to_global(car_blob(gen), truth)), reference);
     ASSERT_TRUE(out.box.center.allFinite()) << "frame " << k;
     EXPECT_NEAR(out.box.yaw(), 0.7, 1e-12) << "yaw is kept";
     if (k <= 4) {
@@ -222,18 +236,17 @@ TEST(P2PStyleTracker, APeakOverAFewStrayPointsIsNotAMotion) {
   // min_points of frame 1, so the box keeps the motion prior (standing still) instead of jumping,
   // and it keeps standing on the next empty frames. With the car's 300 points at that place the
   // same correlation moves the box: the rule is about the evidence, not the correlation.
-  const Box start = Box::from_yaw({500.0, 1200.0, 1.0}, {1.9, 4.5, 1.5}, 0.7);
+  const Box& start = kStart;
   for (const int n : {30, 300}) {
     std::mt19937 gen(4);
-    P2PStyleTracker tracker(P2PStyleParams{});
-    tracker.init(frame_of_points(to_global(car_blob(gen), start)), {make_token("t", 1), "Car", make_token("s", 1), start});
+    const auto tracker = tracker_on_blob(P2PStyleParams{}, gen);
     const Eigen::Matrix3Xf piece = moved(car_blob(gen, n), 0.0, {0.0, 2.0});
-    const auto out = tracker.track(frame_of_points(to_global(with_clutter(piece, gen), start)), start);
+    const auto out = tracker->track(frame_of_points(to_global(with_clutter(piece, gen), start)), start);
     const double moved_m = (out.box.center - start.center).head<2>().norm();
     if (n == 30) {
       EXPECT_TRUE(out.fallback);
       EXPECT_EQ(moved_m, 0.0);
-      const auto next = tracker.track(frame_of_points(Eigen::Matrix3Xd(3, 0)), out.box);
+      const auto next = tracker->track(frame_of_points(Eigen::Matrix3Xd(3, 0)), out.box);
       EXPECT_EQ((next.box.center - start.center).head<2>().norm(), 0.0) << "no jump to repeat";
     } else {
       EXPECT_FALSE(out.fallback);
@@ -247,20 +260,19 @@ TEST(P2PStyleTracker, ASettledBoxDoesNotFollowAPassingCar) {
   // in the next lane, 3 m to its side. The template correlates on the passing car and its box holds the points,
   // so only the start gate (a settled box's first step is at most start_max_m) keeps the box on
   // the parked car; with the gate off the box jumps onto the passing car.
-  const Box start = Box::from_yaw({500.0, 1200.0, 1.0}, {1.9, 4.5, 1.5}, 0.7);
+  const Box& start = kStart;
   for (const int settle : {3, 0}) {
     std::mt19937 gen(6);
     P2PStyleParams params;
     params.settle_frames = settle;
-    P2PStyleTracker tracker(params);
-    tracker.init(frame_of_points(to_global(car_blob(gen), start)), {make_token("t", 1), "Car", make_token("s", 1), start});
+    const auto tracker = tracker_on_blob(params, gen);
     Box reference = start;
     for (int k = 1; k <= 4; ++k) {
-      reference = tracker.track(frame_of_points(to_global(car_blob(gen), start)), reference).box;
+      reference = tracker->track(frame_of_points(to_global(car_blob(gen), start)), reference).box;
       ASSERT_LT((reference.center - start.center).head<2>().norm(), trackers::StartGate::kStillM) << "frame " << k;
     }
     const Eigen::Matrix3Xf passing = moved(car_blob(gen), 0.0, {0.0, 3.0});
-    const auto out = tracker.track(frame_of_points(to_global(passing, start)), reference);
+    const auto out = tracker->track(frame_of_points(to_global(passing, start)), reference);
     const double moved_m = (out.box.center - start.center).head<2>().norm();
     if (settle > 0) {
       EXPECT_TRUE(out.fallback);
@@ -278,22 +290,18 @@ TEST(P2PStyleTracker, ASparseTargetThatSlowsDownPullsItsBoxBack) {
   // frame. The re-centring shifts each moved box back by the least that keeps the car's points
   // inside it: here it takes back about half of the run-away, frame after frame; with it off the
   // box runs away at the full 0.3 m per frame.
-  const Box start = Box::from_yaw({500.0, 1200.0, 1.0}, {1.9, 4.5, 1.5}, 0.7);
   const Eigen::Vector3d heading(std::cos(0.7), std::sin(0.7), 0);
   double ahead[2] = {0, 0};  // after the last frame, along the heading [m]: re-centred, prior alone
   for (const int refine : {20, 0}) {
     std::mt19937 gen(11);
-    P2PStyleParams params;
+    P2PStyleParams params = weak_prior();
     params.refine_min_points = refine;
-    params.prior_weight = 0.02;
-    params.stay_margin = 0;
-    P2PStyleTracker tracker(params);
-    tracker.init(frame_of_points(to_global(car_blob(gen), start)), {make_token("t", 1), "Car", make_token("s", 1), start});
-    Box truth = start, reference = start;
+    const auto tracker = tracker_on_blob(params, gen);
+    Box truth = kStart, reference = kStart;
     for (int k = 1; k <= 12; ++k) {
       const bool sparse = k > 3;
       truth.center += (sparse ? 1.2 : 1.5) * heading;
-      const auto out = tracker.track(frame_of_points(to_global(car_blob(gen, sparse ? 40 : 300), truth)), reference);
+      const auto out = tracker->track(frame_of_points(to_global(car_blob(gen, sparse ? 40 : 300), truth)), reference);
       if (sparse) {
         EXPECT_TRUE(out.fallback) << "frame " << k << ": too few points to correlate";
       }

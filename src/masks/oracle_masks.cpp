@@ -1,4 +1,4 @@
-#include "src/cues/oracle_masks.hpp"
+#include "src/masks/oracle_masks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,11 +6,11 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "src/cues/projection.hpp"
+#include "src/contracts/camera_model.hpp"
 
-namespace sot::cues {
+namespace sot::masks {
 
-std::vector<masks::MaskFile> oracle_masks(const contracts::Frame& frame, const std::vector<OracleBox>& boxes, int width,
+std::vector<MaskFile> oracle_masks(const contracts::Frame& frame, const std::vector<OracleBox>& boxes, int width,
                                           int height) {
   const Transform global2lidar = frame.lidar2global().inverse();
   std::vector<double> range(boxes.size());
@@ -19,11 +19,11 @@ std::vector<masks::MaskFile> oracle_masks(const contracts::Frame& frame, const s
   std::iota(near_first.begin(), near_first.end(), 0);
   std::stable_sort(near_first.begin(), near_first.end(), [&](std::size_t a, std::size_t b) { return range[a] < range[b]; });
 
-  std::vector<masks::MaskFile> out;
+  std::vector<MaskFile> out;
   constexpr int kShift = 8;  // sub-pixel vertices for fillConvexPoly
   for (const contracts::CameraView& view : frame.cameras) {
-    const CameraModel camera = CameraModel::of(frame, view, width, height);
-    masks::MaskFile file;
+    const contracts::CameraModel camera = contracts::CameraModel::of(frame, view, width, height);
+    MaskFile file;
     file.sample_data_token = view.sample_data_token.str();
     file.width = camera.width;
     file.height = camera.height;
@@ -62,12 +62,12 @@ std::vector<masks::MaskFile> oracle_masks(const contracts::Frame& frame, const s
       cv::compare(owner(r), cv::Scalar(static_cast<double>(b)), roi, cv::CMP_EQ);
       roi /= 255;
       if (cv::countNonZero(roi) == 0) continue;
-      masks::MaskInstance inst;
+      MaskInstance inst;
       inst.label = boxes[b].label;
       inst.score = 1.0f;
       inst.annotation = boxes[b].annotation;
-      inst.rle = masks::encode_roi(roi, r.x, r.y, camera.height, camera.width);
-      inst.box_xyxy = masks::box_of(inst.rle);
+      inst.rle = encode_roi(roi, r.x, r.y, camera.height, camera.width);
+      inst.box_xyxy = box_of(inst.rle);
       file.instances.push_back(std::move(inst));
     }
     out.push_back(std::move(file));
@@ -75,4 +75,4 @@ std::vector<masks::MaskFile> oracle_masks(const contracts::Frame& frame, const s
   return out;
 }
 
-}  // namespace sot::cues
+}  // namespace sot::masks

@@ -12,7 +12,7 @@
 #include "src/core/content_hash.hpp"
 #include "src/masks/mask_file.hpp"
 
-namespace sot::cues {
+namespace sot::masks {
 
 struct PngMaskPaths {
   std::string png, sidecar;
@@ -22,9 +22,9 @@ PngMaskPaths png_mask_paths(const std::string& dir, const contracts::CameraView&
 /// The camera's masks. InputError naming the PNG or the sidecar and the sample_data: a missing or
 /// unreadable file, not a PNG, not single-channel 8/16-bit, a size other than the camera image's,
 /// a pixel value the sidecar does not list, a bad sidecar (unknown key, wrong type, id given twice).
-masks::MaskFile read_png_masks(const std::string& dir, const contracts::CameraView& camera);
+MaskFile read_png_masks(const std::string& dir, const contracts::CameraView& camera);
 /// The same from the two files' bytes; the paths name them in errors.
-masks::MaskFile parse_png_masks(std::string_view png, std::string_view sidecar, const PngMaskPaths& paths,
+MaskFile parse_png_masks(std::string_view png, std::string_view sidecar, const PngMaskPaths& paths,
                                 const contracts::CameraView& camera);
 /// Hash of the two files' bytes (the cue cache's key). Missing files: read_png_masks' errors.
 Hash128 png_masks_fingerprint(const std::string& dir, const contracts::CameraView& camera);
@@ -32,6 +32,6 @@ Hash128 png_masks_fingerprint(const std::string& dir, const contracts::CameraVie
 /// Writes a camera's masks as PNG + sidecar (atomically), instance i of the file (in its order)
 /// as id i + 1 (8-bit up to 255 instances, else 16-bit); where masks overlap the earlier one
 /// (higher score) keeps the pixel. std::invalid_argument beyond 65,535 instances.
-void write_png_masks(const std::string& dir, const contracts::CameraView& camera, const masks::MaskFile& file);
+void write_png_masks(const std::string& dir, const contracts::CameraView& camera, const MaskFile& file);
 
-}  // namespace sot::cues
+}  // namespace sot::masks

@@ -10,12 +10,12 @@
 #include <vector>
 
 #include "src/contracts/frame.hpp"
-#include "src/cues/coco_masks.hpp"
+#include "src/masks/coco_masks.hpp"
 #include "src/core/content_hash.hpp"
-#include "src/cues/oracle_masks.hpp"
+#include "src/masks/oracle_masks.hpp"
 #include "src/masks/mask_file.hpp"
 
-namespace sot::cues {
+namespace sot::masks {
 
 struct MaskSource {
   enum class Kind { files, oracle, coco, png };
@@ -38,7 +38,7 @@ void parse_resolution(const std::string& text, int& width, int& height, const st
 /// files: each camera's mask file must exist, name the camera's sample_data and have the image's
 /// size (InputError naming the mask file and the sample_data otherwise). coco, png: the errors of
 /// CocoMasks::masks_of and read_png_masks. oracle: from `boxes`.
-std::vector<masks::MaskFile> load_masks(const contracts::Frame& frame, const MaskSource& source,
+std::vector<MaskFile> load_masks(const contracts::Frame& frame, const MaskSource& source,
                                         const std::vector<OracleBox>& boxes = {});
 
 /// A hash of everything load_masks' result depends on, without decoding a mask: the kind and
@@ -46,4 +46,4 @@ std::vector<masks::MaskFile> load_masks(const contracts::Frame& frame, const Mas
 /// camera's token and image name; png: the PNG and sidecar bytes; oracle: the boxes and labels.
 Hash128 mask_fingerprint(const contracts::Frame& frame, const MaskSource& source, const std::vector<OracleBox>& boxes = {});
 
-}  // namespace sot::cues
+}  // namespace sot::masks

@@ -1,5 +1,5 @@
 // PNG instance-id images with a JSON sidecar as a mask source.
-#include "src/cues/png_masks.hpp"
+#include "src/masks/png_masks.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,9 +17,9 @@
 #include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
 #include "src/core/zip_checksums.hpp"
-#include "src/cues/coco_masks.hpp"
+#include "src/masks/coco_masks.hpp"
 
-namespace sot::cues {
+namespace sot::masks {
 namespace {
 
 constexpr std::string_view kPngSignature("\x89PNG\r\n\x1a\n", 8);
@@ -168,7 +168,7 @@ std::vector<SidecarInstance> parse_sidecar(std::string_view text, const std::str
 }
 
 template <class Pixel>
-masks::MaskFile build_masks(const cv::Mat& image, const std::vector<SidecarInstance>& sidecar, const PngMaskPaths& paths,
+MaskFile build_masks(const cv::Mat& image, const std::vector<SidecarInstance>& sidecar, const PngMaskPaths& paths,
                             const std::string& where) {
   std::vector<int> slot(65536, -1);
   for (std::size_t i = 0; i < sidecar.size(); ++i) slot[static_cast<std::size_t>(sidecar[i].id)] = static_cast<int>(i);
@@ -195,11 +195,11 @@ masks::MaskFile build_masks(const cv::Mat& image, const std::vector<SidecarInsta
   std::vector<std::size_t> order(sidecar.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sidecar[a].score > sidecar[b].score; });
-  masks::MaskFile file;
+  MaskFile file;
   file.width = image.cols;
   file.height = image.rows;
   for (const std::size_t i : order) {
-    masks::MaskInstance inst;
+    MaskInstance inst;
     inst.label = sidecar[i].label;
     inst.score = sidecar[i].score;
     const Extent& e = extent[i];
@@ -211,9 +211,9 @@ masks::MaskFile build_masks(const cv::Mat& image, const std::vector<SidecarInsta
       const cv::Rect box(e.x0, e.y0, e.x1 - e.x0 + 1, e.y1 - e.y0 + 1);
       cv::Mat roi;
       cv::compare(image(box), cv::Scalar(sidecar[i].id), roi, cv::CMP_EQ);
-      inst.rle = masks::encode_roi(cv::Mat1b(roi), e.x0, e.y0, image.rows, image.cols);
+      inst.rle = encode_roi(cv::Mat1b(roi), e.x0, e.y0, image.rows, image.cols);
     }
-    inst.box_xyxy = masks::box_of(inst.rle);
+    inst.box_xyxy = box_of(inst.rle);
     file.instances.push_back(std::move(inst));
   }
   return file;
@@ -228,7 +228,7 @@ PngMaskPaths png_mask_paths(const std::string& dir, const contracts::CameraView&
   return {base.string() + ".png", base.string() + ".json"};
 }
 
-masks::MaskFile parse_png_masks(std::string_view png, std::string_view sidecar, const PngMaskPaths& paths,
+MaskFile parse_png_masks(std::string_view png, std::string_view sidecar, const PngMaskPaths& paths,
                                 const contracts::CameraView& camera) {
   const std::string where = "sample_data " + camera.sample_data_token.str();
   if (png.substr(0, kPngSignature.size()) != kPngSignature) throw InputError(paths.png, where, "not a PNG file (no PNG signature)");
@@ -251,13 +251,13 @@ masks::MaskFile parse_png_masks(std::string_view png, std::string_view sidecar, 
                      "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + ", the camera image is " +
                          std::to_string(camera.width) + "x" + std::to_string(camera.height));
   const std::vector<SidecarInstance> instances = parse_sidecar(sidecar, paths.sidecar);
-  masks::MaskFile file = image.depth() == CV_8U ? build_masks<std::uint8_t>(image, instances, paths, where)
+  MaskFile file = image.depth() == CV_8U ? build_masks<std::uint8_t>(image, instances, paths, where)
                                                 : build_masks<std::uint16_t>(image, instances, paths, where);
   file.sample_data_token = camera.sample_data_token.str();
   return file;
 }
 
-masks::MaskFile read_png_masks(const std::string& dir, const contracts::CameraView& camera) {
+MaskFile read_png_masks(const std::string& dir, const contracts::CameraView& camera) {
   const PngMaskPaths paths = png_mask_paths(dir, camera);
   const std::string png = read_file(paths.png);  // the PNG's errors first
   return parse_png_masks(png, read_file(paths.sidecar), paths, camera);
@@ -268,13 +268,13 @@ Hash128 png_masks_fingerprint(const std::string& dir, const contracts::CameraVie
   return ContentHash().add_string(read_file(paths.png)).add_string(read_file(paths.sidecar)).digest();
 }
 
-void write_png_masks(const std::string& dir, const contracts::CameraView& camera, const masks::MaskFile& file) {
+void write_png_masks(const std::string& dir, const contracts::CameraView& camera, const MaskFile& file) {
   if (file.instances.size() > 65535) throw std::invalid_argument("more than 65,535 instances do not fit a 16-bit PNG");
   const bool wide = file.instances.size() > 255;
   cv::Mat image(file.height, file.width, wide ? CV_16UC1 : CV_8UC1, cv::Scalar(0));
   nlohmann::json list = nlohmann::json::array();
   for (std::size_t i = file.instances.size(); i-- > 0;) {  // lowest score first: earlier masks overwrite
-    const cv::Mat1b mask = masks::decode(file.instances[i].rle);
+    const cv::Mat1b mask = decode(file.instances[i].rle);
     image.setTo(cv::Scalar(static_cast<double>(i + 1)), mask);
   }
   for (std::size_t i = 0; i < file.instances.size(); ++i)
@@ -286,4 +286,4 @@ void write_png_masks(const std::string& dir, const contracts::CameraView& camera
   write_file_atomically(paths.sidecar, nlohmann::json{{"instances", list}}.dump() + "\n");
 }
 
-}  // namespace sot::cues
+}  // namespace sot::masks

@@ -1,4 +1,4 @@
-#include "src/cues/mask_source.hpp"
+#include "src/masks/mask_source.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -9,10 +9,9 @@
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/atomic_file.hpp"
-#include "src/cues/mask_runs.hpp"
-#include "src/cues/png_masks.hpp"
+#include "src/masks/png_masks.hpp"
 
-namespace sot::cues {
+namespace sot::masks {
 
 MaskSource MaskSource::parse(const std::string& text, const std::string& option) {
   MaskSource s;
@@ -63,7 +62,7 @@ void parse_resolution(const std::string& text, int& width, int& height, const st
     throw InputError("", option, "expected WIDTHxHEIGHT, e.g. 800x450, got " + quote_for_error(text));
 }
 
-std::vector<masks::MaskFile> load_masks(const contracts::Frame& frame, const MaskSource& source,
+std::vector<MaskFile> load_masks(const contracts::Frame& frame, const MaskSource& source,
                                         const std::vector<OracleBox>& boxes) {
   // Masks are scaled down to a resolution, never up (an upscaled mask adds no pixel of evidence).
   for (const auto& cam : frame.cameras)
@@ -73,16 +72,16 @@ std::vector<masks::MaskFile> load_masks(const contracts::Frame& frame, const Mas
                            " is larger than the camera image, " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
                            " (masks are scaled down, never up)");
   if (source.kind == MaskSource::Kind::oracle) return oracle_masks(frame, boxes, source.width, source.height);
-  std::vector<masks::MaskFile> files;
+  std::vector<MaskFile> files;
   files.reserve(frame.cameras.size());
   for (const auto& cam : frame.cameras) {
     if (source.kind != MaskSource::Kind::files) {
       if (source.kind == MaskSource::Kind::coco && !source.coco) throw std::invalid_argument("MaskSource coco without its parsed file");
-      masks::MaskFile file = source.kind == MaskSource::Kind::coco ? source.coco->masks_of(cam) : read_png_masks(source.path, cam);
+      MaskFile file = source.kind == MaskSource::Kind::coco ? source.coco->masks_of(cam) : read_png_masks(source.path, cam);
       files.push_back(source.width > 0 ? resize_masks(file, source.width, source.height) : std::move(file));
       continue;
     }
-    masks::MaskFile file = masks::read_mask_file(cam.mask_path);
+    MaskFile file = read_mask_file(cam.mask_path);
     const std::string where = "sample_data " + cam.sample_data_token.str();
     if (file.sample_data_token != cam.sample_data_token.str())
       throw InputError(cam.mask_path, where, "the mask file is for sample_data " + quote_for_error(file.sample_data_token));
@@ -119,4 +118,4 @@ Hash128 mask_fingerprint(const contracts::Frame& frame, const MaskSource& source
   return h.digest();
 }
 
-}  // namespace sot::cues
+}  // namespace sot::masks

@@ -19,7 +19,7 @@
 #include "src/core/content_hash.hpp"
 #include "src/masks/mask_file.hpp"
 
-namespace sot::cues {
+namespace sot::masks {
 
 struct CocoMask {
   std::string label;
@@ -41,7 +41,7 @@ struct CocoMasks {
 
   /// The masks of one camera image: InputError naming the file and the sample_data when the file
   /// has no entry for it or the entry's size differs from the image's.
-  masks::MaskFile masks_of(const contracts::CameraView& camera) const;
+  MaskFile masks_of(const contracts::CameraView& camera) const;
 };
 
 /// Parses the text of a COCO file; `path` names it in errors (InputError: the file, the key path
@@ -53,4 +53,4 @@ std::shared_ptr<const CocoMasks> read_coco_masks(const std::string& path);
 /// The base name of a path ("samples/CAM_FRONT/x.jpg" -> "x.jpg").
 std::string base_name(const std::string& path);
 
-}  // namespace sot::cues
+}  // namespace sot::masks

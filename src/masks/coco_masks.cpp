@@ -1,6 +1,6 @@
 // The COCO-style results file as a mask source: parsed and checked once, masks kept as validated
 // compressed RLE strings (a few bytes per mask) and decoded per camera image on demand.
-#include "src/cues/coco_masks.hpp"
+#include "src/masks/coco_masks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 #include "src/core/error_text.hpp"
 #include "src/core/params.hpp"
 
-namespace sot::cues {
+namespace sot::masks {
 namespace {
 
 using params::Range;
@@ -28,7 +28,7 @@ std::string image_text(std::int64_t id, const CocoImage& im) {
 }
 
 /// Runs that must cover exactly height x width pixels.
-void check_sum(const Value& v, const masks::Rle& rle, const std::string& image) {
+void check_sum(const Value& v, const Rle& rle, const std::string& image) {
   std::uint64_t sum = 0;
   for (const std::uint32_t c : rle.counts) sum += c;
   const auto pixels = static_cast<std::uint64_t>(rle.height) * static_cast<std::uint64_t>(rle.width);
@@ -37,19 +37,19 @@ void check_sum(const Value& v, const masks::Rle& rle, const std::string& image) 
            std::to_string(rle.width) + " = " + std::to_string(pixels));
 }
 
-masks::Rle rle_segmentation(const Value& seg, const CocoImage& im, const std::string& image) {
+Rle rle_segmentation(const Value& seg, const CocoImage& im, const std::string& image) {
   seg.allow_only({"size", "counts"});
   const auto size = seg.get<std::array<int, 2>>("size", Range::between(0, 1'000'000));
   if (size[0] != im.height || size[1] != im.width)
     seg.fail_at("size", "segmentation size " + std::to_string(size[0]) + "x" + std::to_string(size[1]) + " (height x width) differs from " +
                             image + "'s size " + std::to_string(im.height) + "x" + std::to_string(im.width));
   const Value counts = seg.at("counts");
-  masks::Rle rle;
+  Rle rle;
   rle.height = im.height;
   rle.width = im.width;
   if (counts.json().is_string()) {
     try {
-      rle = masks::from_coco_string(counts.as<std::string>(), im.height, im.width);
+      rle = from_coco_string(counts.as<std::string>(), im.height, im.width);
     } catch (const std::invalid_argument& e) {
       counts.fail("rle counts of " + image + " do not decode: " + e.what());
     }
@@ -66,7 +66,7 @@ masks::Rle rle_segmentation(const Value& seg, const CocoImage& im, const std::st
 
 // COCO polygons are in pixel-edge coordinates (pixel x covers [x, x + 1)); OpenCV's fillPoly puts
 // integer coordinates at pixel centres: shift by half a pixel, with 8 fractional bits.
-masks::Rle polygon_segmentation(const Value& seg, const CocoImage& im, const std::string& image) {
+Rle polygon_segmentation(const Value& seg, const CocoImage& im, const std::string& image) {
   constexpr int kShift = 8;
   std::vector<std::vector<cv::Point>> polygons;
   for (std::size_t p = 0; p < seg.size(); ++p) {
@@ -81,7 +81,7 @@ masks::Rle polygon_segmentation(const Value& seg, const CocoImage& im, const std
   if (polygons.empty()) seg.fail("empty polygon list for " + image);
   cv::Mat1b raster(im.height, im.width, std::uint8_t{0});
   cv::fillPoly(raster, polygons, cv::Scalar(1), cv::LINE_8, kShift);
-  return masks::encode(raster);
+  return encode(raster);
 }
 
 }  // namespace
@@ -156,11 +156,11 @@ CocoMasks parse_coco_masks(std::string_view text, const std::string& path) {
     mask.label = label->second;
     mask.score = v.get<float>("score", Range::between(0, 1));
     const Value seg = v.at("segmentation");
-    masks::Rle rle;
+    Rle rle;
     if (seg.json().is_object()) rle = rle_segmentation(seg, im, where);
     else if (seg.json().is_array()) rle = polygon_segmentation(seg, im, where);
     else seg.fail("expected an RLE object or a list of polygons for " + where + ", got " + std::string(seg.json().type_name()));
-    mask.counts = masks::to_coco_string(rle);
+    mask.counts = to_coco_string(rle);
     im.masks.push_back(std::move(mask));
   }
   for (CocoImage& im : out.images)
@@ -172,7 +172,7 @@ std::shared_ptr<const CocoMasks> read_coco_masks(const std::string& path) {
   return std::make_shared<const CocoMasks>(parse_coco_masks(read_file(path), path));
 }
 
-masks::MaskFile CocoMasks::masks_of(const contracts::CameraView& camera) const {
+MaskFile CocoMasks::masks_of(const contracts::CameraView& camera) const {
   const std::string token = camera.sample_data_token.str();
   // No image is named "" (parse rejects a file_name ending in '/'), so a view without a token
   // (null: "") is matched by its image's base name only.
@@ -186,20 +186,20 @@ masks::MaskFile CocoMasks::masks_of(const contracts::CameraView& camera) const {
     throw InputError(path, "image " + quote_for_error(im.file_name),
                      "image size " + std::to_string(im.width) + "x" + std::to_string(im.height) + " differs from the camera image's " +
                          std::to_string(camera.width) + "x" + std::to_string(camera.height));
-  masks::MaskFile file;
+  MaskFile file;
   file.sample_data_token = token;
   file.width = im.width;
   file.height = im.height;
   file.instances.reserve(im.masks.size());
   for (const CocoMask& m : im.masks) {
-    masks::MaskInstance inst;
+    MaskInstance inst;
     inst.label = m.label;
     inst.score = m.score;
-    inst.rle = masks::from_coco_string(m.counts, im.height, im.width);
-    inst.box_xyxy = masks::box_of(inst.rle);
+    inst.rle = from_coco_string(m.counts, im.height, im.width);
+    inst.box_xyxy = box_of(inst.rle);
     file.instances.push_back(std::move(inst));
   }
   return file;
 }
 
-}  // namespace sot::cues
+}  // namespace sot::masks

@@ -12,7 +12,7 @@
 #include "src/core/box.hpp"
 #include "src/masks/mask_file.hpp"
 
-namespace sot::cues {
+namespace sot::masks {
 
 struct OracleBox {
   Box box;            ///< global frame
@@ -22,7 +22,7 @@ struct OracleBox {
 
 /// The oracle masks of every camera of `frame` (aligned with frame.cameras), at the cameras' size
 /// scaled to width x height when given (0 = the camera's own size).
-std::vector<masks::MaskFile> oracle_masks(const contracts::Frame& frame, const std::vector<OracleBox>& boxes,
+std::vector<MaskFile> oracle_masks(const contracts::Frame& frame, const std::vector<OracleBox>& boxes,
                                           int width = 0, int height = 0);
 
-}  // namespace sot::cues
+}  // namespace sot::masks
