@@ -1,11 +1,12 @@
 // `sotbench train --config F [--resume]`: trains p2p-lite or m2track-lite (src/trackers/learned; the training: src/training).
-#include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "src/app/command.hpp"
 #include "src/app/options.hpp"
+#include "src/app/progress_line.hpp"
 #include "src/core/error.hpp"
 #include "src/core/params.hpp"
 #include "src/trackers/registry.hpp"
@@ -32,17 +33,20 @@ void run(const TrainCommandOptions& o) {
   sot::app::check_output_path(o.config + ": out", config.out, {{"the dataset", config.data.dataroot}, {"--config", o.config}});
   training::TrainOptions options;
   options.resume = o.resume;
-  auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-  options.progress = [&last](const training::TrainProgress& p) {
-    const auto now = std::chrono::steady_clock::now();
-    if (p.done != p.total && now - last < std::chrono::milliseconds(500)) return;
-    last = now;
-    if (p.phase == "loading")
-      std::fprintf(stderr, "\rtrain: loading %ld / %ld keyframes   ", p.done, p.total);
-    else
-      std::fprintf(stderr, "\rtrain: step %ld / %ld, epoch %d, loss %.5f, %.0f pairs/s   ", p.done, p.total, p.epoch + 1, p.loss,
-                   p.pairs_per_second);
-    if (p.done == p.total) std::fprintf(stderr, "\n");
+  // One line per phase (loading the keyframes, then training).
+  std::map<std::string, std::unique_ptr<sot::app::ProgressLine>> lines;
+  options.progress = [&lines](const training::TrainProgress& p) {
+    auto& line = lines[p.phase];
+    if (!line) line = std::make_unique<sot::app::ProgressLine>();
+    line->update(p.done == p.total, [&] {
+      char text[200];
+      if (p.phase == "loading")
+        std::snprintf(text, sizeof text, "train: loading %ld / %ld keyframes", p.done, p.total);
+      else
+        std::snprintf(text, sizeof text, "train: step %ld / %ld, epoch %d, loss %.5f, %.0f pairs/s", p.done, p.total, p.epoch + 1,
+                      p.loss, p.pairs_per_second);
+      return std::string(text);
+    });
   };
   const training::TrainResult r = training::train(config, o.config, options);
   if (r.start_step >= r.steps) {

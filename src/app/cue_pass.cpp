@@ -1,9 +1,7 @@
 #include "src/app/cue_pass.hpp"
 
 #include <atomic>
-#include <chrono>
 #include <cstdio>
-#include <mutex>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -11,6 +9,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/app/dataset_options.hpp"
+#include "src/app/progress_line.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 
@@ -22,24 +21,20 @@ std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& datas
 
 void parallel_keyframes(std::size_t count, int threads, const std::string& progress, const std::function<void(std::size_t)>& work) {
   std::atomic<std::size_t> done{0};
-  std::mutex print;
-  const auto start = std::chrono::steady_clock::now();
-  auto last = start;
+  ProgressLine line;
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
       work(i);
       const std::size_t n = ++done;
       if (progress.empty()) return;
-      const auto now = std::chrono::steady_clock::now();
-      std::lock_guard lock(print);
-      if (n == count || now - last > std::chrono::milliseconds(500)) {
-        last = now;
-        const double s = std::chrono::duration<double>(now - start).count();
-        std::fprintf(stderr, "\r%s: %zu / %zu keyframes, %.1f s, ETA %.0f s   ", progress.c_str(), n, count, s,
-                     s / static_cast<double>(n) * static_cast<double>(count - n));
-        if (n == count) std::fprintf(stderr, "\n");
-      }
+      line.update(n == count, [&] {
+        const double s = line.seconds();
+        char text[160];
+        std::snprintf(text, sizeof text, "%s: %zu / %zu keyframes, %.1f s, ETA %.0f s", progress.c_str(), n, count, s,
+                      s / static_cast<double>(n) * static_cast<double>(count - n));
+        return std::string(text);
+      });
     });
   });
 }

@@ -1,8 +1,5 @@
 #include "src/app/run_evaluation.hpp"
 
-#include <unistd.h>
-
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +10,7 @@
 #include "eval/report.hpp"
 #include "eval/tracklet_adapter.hpp"
 #include "src/app/eval_summary.hpp"
+#include "src/app/progress_line.hpp"
 #include "eval/paper_reference.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
@@ -39,21 +37,16 @@ std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set) 
 }
 
 runner::RunOptions::ProgressFn make_progress_printer(double period_s) {
-  const bool tty = ::isatty(STDERR_FILENO) != 0;
-  struct State {
-    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
-  };
-  auto state = std::make_shared<State>();
-  return [tty, period_s, state](const runner::Progress& p) {
-    const auto now = std::chrono::steady_clock::now();
-    const bool done = p.tracklets_done == p.tracklets_total;
-    const double since = std::chrono::duration<double>(now - state->last).count();
-    if (!done && since < (tty ? 0.25 : period_s)) return;
-    state->last = now;
-    const double fps = p.seconds > 0 ? static_cast<double>(p.frames_done - p.frames_resumed) / p.seconds : 0.0;
-    const double eta = fps > 0 ? static_cast<double>(p.frames_total - p.frames_done) / fps : 0.0;
-    std::fprintf(stderr, "%srun: %ld / %ld frames (%zu / %zu tracklets), %.0f frames/s, ETA %.0f s%s", tty ? "\r" : "",
-                 p.frames_done, p.frames_total, p.tracklets_done, p.tracklets_total, fps, eta, tty && !done ? "   " : "\n");
+  auto line = std::make_shared<ProgressLine>(period_s);
+  return [line](const runner::Progress& p) {
+    line->update(p.tracklets_done == p.tracklets_total, [&] {
+      const double fps = p.seconds > 0 ? static_cast<double>(p.frames_done - p.frames_resumed) / p.seconds : 0.0;
+      const double eta = fps > 0 ? static_cast<double>(p.frames_total - p.frames_done) / fps : 0.0;
+      char text[200];
+      std::snprintf(text, sizeof text, "run: %ld / %ld frames (%zu / %zu tracklets), %.0f frames/s, ETA %.0f s", p.frames_done,
+                    p.frames_total, p.tracklets_done, p.tracklets_total, fps, eta);
+      return std::string(text);
+    });
   };
 }
 

@@ -17,8 +17,8 @@ DatasetOptions dataset_options_of(const runner::ExperimentConfig& config, int th
 /// The fingerprint's lines (ProtocolFingerprint::to_text, one entry per line).
 std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set);
 
-/// Prints progress to stderr: on a terminal one line rewritten at most 4 times a second (frames
-/// done / total, frames per second, ETA); otherwise a plain line every `period_s` seconds.
+/// The run's progress (frames done / total, tracklets, frames per second, ETA) as a ProgressLine
+/// (progress_line.hpp) with `period_s` between lines into a log.
 runner::RunOptions::ProgressFn make_progress_printer(double period_s = 10.0);
 
 /// The engine's report options of an experiment's `report` block; `paper_reference` (the command
