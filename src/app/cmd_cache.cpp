@@ -38,7 +38,7 @@ const sot::app::RegisterCommand kCache(
     "cache", "What cue and track cache folders hold (this build's entries, other programs'); --prune removes the others'",
     [](CLI::App& sub) {
       auto o = std::make_shared<CacheOptions>();
-      sub.add_option("folders", o->folders, "cache folders (--cue-cache, --track-cache or --cache of run, cues, stats)")->required();
+      sub.add_option("folders", o->folders, "cache folders (run's --cue-cache or --track-cache, cues' --cache)")->required();
       sub.add_flag("--prune", o->prune,
                    "remove the entries this build cannot read (another build's, the Python module's), and the folders that "
                    "leaves empty; other files stay");

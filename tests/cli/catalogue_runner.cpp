@@ -80,6 +80,16 @@ const AddCases kRunnerCases({
     {"CacheFolderIsAFile", "", [](const Workspace& w) { w.write(w.dir / "f", "x"); }, "cache --prune {dir}/f", 2,
      "{dir}/f: not a folder (a cache is a folder)"},
     {"CacheWithoutFolder", "", {}, "cache --prune", 2, "folders is required"},
+    // a subfolder the user cannot read stops the count with an error (it ended the walk silently)
+    {"CacheSubfolderUnreadable", "",
+     [](const Workspace& w) {
+       fs::create_directories(w.dir / "c" / "locked");
+       fs::permissions(w.dir / "c", fs::perms::owner_all | fs::perms::others_read | fs::perms::others_exec);
+       fs::permissions(w.dir / "c" / "locked", fs::perms::owner_all);
+       fs::permissions(w.dir, fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
+       fs::permissions(w.dir.parent_path(), fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
+     },
+     "cache {dir}/c", 2, "{dir}/c: cannot read the cache folder: Permission denied", true, "", true},
     {"CachePruneRemovesOtherProgramsEntries", "",
      [](const Workspace& w) { w.write(w.dir / "c" / std::string(32, '0') / "x.cues", "old"); },
      "cache --prune {dir}/c && test ! -e {dir}/c/00000000000000000000000000000000 && echo GONE", 0,
