@@ -9,7 +9,7 @@
 namespace sot::synth {
 
 /// Error model of the simulated segmentor (values are filled by the preset; units in comments).
-/// See src/masks/README.md for the model in words.
+/// datasets/synth/README.md ("Cameras: the simulated segmentor") gives the model in words.
 struct SegmentorParams {
   // Misses: P(detect) = (1 - miss_base) * (1 - logistic((range - miss_range_mid_m) / miss_range_width_m))
   //                     * (1 - occluded^miss_occlusion_power) * (1 - exp(-(visible - min_visible_pixels) / miss_size_pixels))

@@ -22,12 +22,13 @@ std::string format_bytes(std::uintmax_t bytes) {
   return text;
 }
 
+std::string format_entries(std::size_t n) { return std::to_string(n) + (n == 1 ? " entry" : " entries"); }
+
 void note_other_programs_entries(const std::string& folder, const std::string& what) {
   try {
     const CacheUse use = cache_use(folder);
     if (use.other_entries == 0) return;
-    std::cerr << "sotbench: note: the " << what << " " << folder << " holds " << use.other_entries
-              << (use.other_entries == 1 ? " entry (" : " entries (")
+    std::cerr << "sotbench: note: the " << what << " " << folder << " holds " << format_entries(use.other_entries) << " ("
               << format_bytes(use.other_bytes)
               << ") of other programs (another build, the Python module), which this one cannot read; `sotbench cache --prune "
               << folder << "` removes them\n";

@@ -17,18 +17,16 @@ struct CacheOptions {
   bool prune = false;
 };
 
-std::string entries(std::size_t n) { return std::to_string(n) + (n == 1 ? " entry" : " entries"); }
-
 void run(const CacheOptions& o) {
   for (const std::string& folder : o.folders) {
     if (o.prune) {
       const sot::CacheUse use = sot::prune_cache(folder);
-      std::cout << folder << ": removed " << entries(use.other_entries) << " of other programs (" << sot::app::format_bytes(use.other_bytes)
-                << "); kept this build's " << entries(use.entries) << " (" << sot::app::format_bytes(use.bytes) << ")\n";
+      std::cout << folder << ": removed " << sot::app::format_entries(use.other_entries) << " of other programs (" << sot::app::format_bytes(use.other_bytes)
+                << "); kept this build's " << sot::app::format_entries(use.entries) << " (" << sot::app::format_bytes(use.bytes) << ")\n";
     } else {
       const sot::CacheUse use = sot::cache_use(folder);
-      std::cout << folder << ": this build " << entries(use.entries) << " (" << sot::app::format_bytes(use.bytes) << "); other programs "
-                << entries(use.other_entries) << " (" << sot::app::format_bytes(use.other_bytes) << ")"
+      std::cout << folder << ": this build " << sot::app::format_entries(use.entries) << " (" << sot::app::format_bytes(use.bytes) << "); other programs "
+                << sot::app::format_entries(use.other_entries) << " (" << sot::app::format_bytes(use.other_bytes) << ")"
                 << (use.other_entries > 0 ? ", which `sotbench cache --prune` removes" : "") << "\n";
     }
   }

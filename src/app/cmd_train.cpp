@@ -1,7 +1,6 @@
 // `sotbench train --config F [--resume]`: trains p2p-lite or m2track-lite (src/trackers/learned; the training: src/training).
 #include <cstdio>
 #include <iostream>
-#include <map>
 #include <memory>
 
 #include "src/app/command.hpp"
@@ -33,12 +32,9 @@ void run(const TrainCommandOptions& o) {
   sot::app::check_output_path(o.config + ": out", config.out, {{"the dataset", config.data.dataroot}, {"--config", o.config}});
   training::TrainOptions options;
   options.resume = o.resume;
-  // One line per phase (loading the keyframes, then training).
-  std::map<std::string, std::unique_ptr<sot::app::ProgressLine>> lines;
-  options.progress = [&lines](const training::TrainProgress& p) {
-    auto& line = lines[p.phase];
-    if (!line) line = std::make_unique<sot::app::ProgressLine>();
-    line->update(p.done == p.total, [&] {
+  sot::app::ProgressLine loading, training_steps;  // one line per phase
+  options.progress = [&](const training::TrainProgress& p) {
+    (p.phase == "loading" ? loading : training_steps).update(p.done == p.total, [&] {
       char text[200];
       if (p.phase == "loading")
         std::snprintf(text, sizeof text, "train: loading %ld / %ld keyframes", p.done, p.total);

@@ -94,14 +94,12 @@ CacheUse walk_cache(const std::string& folder, bool remove) {
   const std::string part = program_identity().hex();
   CacheUse use;
   std::vector<fs::path> folders;
-  bool in_part = false;
+  bool mine = false;      // below the top level, the top-level folder's name decides
   std::error_code walk;  // the iteration's own error (a subfolder that cannot be read)
-  const auto unreadable = [&] { return InputError(folder, "", "cannot read the cache folder: " + walk.message()); };
   fs::recursive_directory_iterator it(folder, fs::directory_options::none, walk);
   for (const fs::recursive_directory_iterator end; !walk && it != end; it.increment(walk)) {
     const fs::directory_entry& e = *it;
-    if (it.depth() == 0) in_part = e.path().filename() == part;  // below it, the top-level name decides
-    const bool mine = in_part;
+    if (it.depth() == 0) mine = e.path().filename() == part;
     if (e.is_symlink(ec)) continue;  // a link is never followed (the iterator does not) nor removed
     if (e.is_directory(ec)) {
       if (!mine) folders.push_back(e.path());
@@ -119,7 +117,7 @@ CacheUse walk_cache(const std::string& folder, bool remove) {
     if (remove && !fs::remove(e.path(), ec) && ec)
       throw InputError(e.path().string(), "", "cannot remove the cache entry: " + ec.message());
   }
-  if (walk) throw unreadable();
+  if (walk) throw InputError(folder, "", "cannot read the cache folder: " + walk.message());
   if (remove) {
     for (auto f = folders.rbegin(); f != folders.rend(); ++f) {
       if (fs::is_empty(*f, ec)) fs::remove(*f, ec);  // one that is not empty holds a user's file: kept
