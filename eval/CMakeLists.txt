@@ -1,6 +1,8 @@
 # The OPE evaluation engine: overlap/error, Success/Precision, breakdowns, reports.
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(sotbench_eval ${sources})
+add_library(sotbench_eval breakdowns.cpp difficulty.cpp drift.cpp evaluate.cpp floors.cpp
+  ground_truth.cpp ope_metrics.cpp overlap.cpp paper_reference.cpp report_data.cpp report_drift.cpp
+  report_files.cpp report_model.cpp report_plots.cpp report_text.cpp tracklet_adapter.cpp
+  tracklet_pick.cpp tracklet_picture.cpp)
 target_link_libraries(sotbench_eval
   PUBLIC sotbench_core sotbench_contracts sotbench_nuscenes
   PRIVATE Boost::boost ${OpenCV_LIBS} nlohmann_json::nlohmann_json simdjson::simdjson TBB::tbb sotbench_warnings)

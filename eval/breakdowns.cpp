@@ -59,27 +59,27 @@ int density_bucket(int points, const std::vector<int>& edges) {
 namespace {
 
 std::vector<std::string> range_labels(const EvalConfig& c) {
-  return c.range_edges.empty() ? std::vector<std::string>{} : range_bucket_labels(c.range_edges);
+  return c.breakdowns.range_edges.empty() ? std::vector<std::string>{} : range_bucket_labels(c.breakdowns.range_edges);
 }
 std::vector<std::string> density_labels(const EvalConfig& c) {
-  return c.density_edges.empty() ? std::vector<std::string>{} : density_bucket_labels(c.density_edges);
+  return c.breakdowns.density_edges.empty() ? std::vector<std::string>{} : density_bucket_labels(c.breakdowns.density_edges);
 }
 
 // Initial range (paper Table IV): the range of the tracklet's first box from the ego vehicle.
-int initial_range_bucket(const FrameContext& f, const EvalConfig& c) { return range_bucket(f.tracklet.initial_range, c.range_edges); }
+int initial_range_bucket(const FrameContext& f, const EvalConfig& c) { return range_bucket(f.tracklet.initial_range, c.breakdowns.range_edges); }
 
 // Point density of the frame's GT box: raw LiDAR points (the annotation's num_lidar_pts).
-int gt_points_bucket(const FrameContext& f, const EvalConfig& c) { return density_bucket(f.gt.num_points, c.density_edges); }
+int gt_points_bucket(const FrameContext& f, const EvalConfig& c) { return density_bucket(f.gt.num_points, c.breakdowns.density_edges); }
 
 // The same with virtual cues, as the record gives it; frames without the count are left out.
 int gt_points_with_cues_bucket(const FrameContext& f, const EvalConfig& c) {
   if (!f.record || f.record->num_points_with_cues < 0) return -1;
-  return density_bucket(f.record->num_points_with_cues, c.density_edges);
+  return density_bucket(f.record->num_points_with_cues, c.breakdowns.density_edges);
 }
 bool gives_cue_points(const RunSummary& run) { return run.cue_point_frames > 0; }
 
 // The tracklet's motion (eval/drift.hpp): static when every GT centre stays near the first.
-std::vector<std::string> motion_labels(const EvalConfig& c) { return motion_bucket_labels(c.static_threshold_m); }
+std::vector<std::string> motion_labels(const EvalConfig& c) { return motion_bucket_labels(c.breakdowns.static_threshold_m); }
 int motion_bucket(const FrameContext& f, const EvalConfig&) { return f.static_tracklet ? kStatic : kMoving; }
 
 }  // namespace

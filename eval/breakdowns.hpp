@@ -20,7 +20,7 @@ struct FrameContext {
   const GtTracklet& tracklet;
   const GtFrame& gt;
   const contracts::TrackRecord* record;  ///< nullptr for a first frame without a record or a missing frame
-  bool static_tracklet;                  ///< is_static_tracklet(tracklet, config.static_threshold_m)
+  bool static_tracklet;                  ///< is_static_tracklet(tracklet, config.breakdowns.static_threshold_m)
 };
 
 /// Which of the paper's tables a breakdown is compared with under `--paper`.

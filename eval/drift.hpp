@@ -14,7 +14,7 @@
 namespace sot::eval {
 
 /// A tracklet is static when every GT centre lies within `threshold_m` of its first GT centre in
-/// bird's-eye view (EvalConfig::static_threshold_m, 0.5 m by default), else moving.
+/// bird's-eye view (Breakdowns::static_threshold_m, 0.5 m by default), else moving.
 bool is_static_tracklet(const GtTracklet& tracklet, double threshold_m);
 
 enum Motion { kStatic = 0, kMoving = 1 };

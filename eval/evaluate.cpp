@@ -215,18 +215,8 @@ void mark_floor_rows(ResultTable& table, const std::vector<RunSummary>& runs) {
 }  // namespace
 
 EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet>& predictions, const EvalConfig& config) {
-  // Bucket edges: finite, non-negative, strictly increasing (NaN would put every frame in "< nan").
-  const auto check_edges = [](const auto& edges, const char* name) {
-    for (std::size_t i = 0; i < edges.size(); ++i) {
-      const double e = static_cast<double>(edges[i]);
-      if (!std::isfinite(e) || e < 0) throw InputError("", name, "edge " + std::to_string(i + 1) + " is not a finite number >= 0");
-      if (i > 0 && !(e > static_cast<double>(edges[i - 1]))) throw InputError("", name, "must be strictly increasing");
-    }
-  };
-  check_edges(config.range_edges, "range edges");
-  if (!std::isfinite(config.static_threshold_m) || config.static_threshold_m <= 0)
-    throw InputError("", "static threshold", "must be a finite number > 0 [m]");
-  check_edges(config.density_edges, "density edges");
+  // Edges finite, non-negative, strictly increasing (NaN would put every frame in "< nan").
+  contracts::check_breakdowns(config.breakdowns, "", "breakdowns");
 
   const GroundTruth& g = gt.gt();
   const std::size_t nc = g.categories.size();
@@ -275,9 +265,9 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
   // Each tracklet's motion (eval/drift.hpp), for the motion breakdown and the drift diagnostics
   // of every run.
   std::vector<char> tracklet_static(g.tracklets.size());
-  res.drift.threshold_m = config.static_threshold_m;
+  res.drift.threshold_m = config.breakdowns.static_threshold_m;
   for (std::size_t i = 0; i < g.tracklets.size(); ++i) {
-    tracklet_static[i] = is_static_tracklet(g.tracklets[i], config.static_threshold_m) ? 1 : 0;
+    tracklet_static[i] = is_static_tracklet(g.tracklets[i], config.breakdowns.static_threshold_m) ? 1 : 0;
     res.drift.tracklets[tracklet_static[i] ? kStatic : kMoving] += 1;
     res.drift.max_frame = std::max(res.drift.max_frame, static_cast<int>(g.tracklets[i].frames.size()) - 1);
   }
@@ -336,8 +326,8 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
         if (!first) first = &v;
       }
     }
-    std::vector<std::string> wanted = config.var_breakdowns.empty() ? std::vector<std::string>(names.begin(), names.end())
-                                                                    : config.var_breakdowns;
+    std::vector<std::string> wanted = config.breakdowns.variables.empty() ? std::vector<std::string>(names.begin(), names.end())
+                                                                    : config.breakdowns.variables;
     for (const std::string& name : wanted) {
       if (!names.count(name))
         throw InputError("", "--by-var " + name, "no prediction record has the variable '" + name + "'");

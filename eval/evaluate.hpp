@@ -15,6 +15,7 @@
 #include "eval/ground_truth.hpp"
 #include "eval/ope_metrics.hpp"
 #include "eval/overlap.hpp"
+#include "src/contracts/eval_settings.hpp"
 #include "src/contracts/records.hpp"
 
 namespace sot::eval {
@@ -28,17 +29,8 @@ using contracts::VarSet;
 struct EvalConfig {
   OverlapMode overlap_mode = OverlapMode::reference;
   ErrorMode error_mode = ErrorMode::center3d;
-  /// Initial-range buckets [m] (range of the tracklet's first box from the ego vehicle):
-  /// < e1, [e1, e2), ..., >= ek. Paper Table IV: {30}.
-  std::vector<double> range_edges{30.0};
-  /// Point-density buckets of the frame's GT box [points]: < e1, e1..e2 (both inclusive),
-  /// then (e2, e3], ..., > ek. Paper Fig. 1: {50, 300} -> < 50, 50-300, > 300.
-  std::vector<int> density_edges{50, 300};
-  /// A tracklet is static when every GT centre stays within this of its first (bird's-eye) [m]:
-  /// the motion breakdown and the drift diagnostics (eval/drift.hpp).
-  double static_threshold_m = 0.5;
-  /// Experiment variables to break down by; empty = every variable present in the predictions.
-  std::vector<std::string> var_breakdowns;
+  /// The tables' breakdowns (src/contracts/eval_settings.hpp: defaults and checks).
+  contracts::Breakdowns breakdowns;
   /// Count every missing frame as overlap 0 / error infinity instead of failing (eval --allow-missing).
   bool allow_missing = false;
   /// The tracklet x runs that failed (run label "tracker [variant]", tracklet token): only their

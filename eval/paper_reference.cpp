@@ -8,6 +8,7 @@
 
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "eval/paper_tables_embedded.hpp"
+#include "src/contracts/records.hpp"
 #include "src/core/error.hpp"
 #include "src/core/params.hpp"
 
@@ -136,7 +137,7 @@ const std::vector<PaperRow>& paper_rows(const PaperTables& tables, PaperMainTabl
 
 const PaperRow* find_paper_run_row(const PaperTables& tables, PaperMainTable table, const std::string& tracker,
                                    const std::string& variant, const std::map<std::string, std::string>& aliases) {
-  auto alias = aliases.find(tracker + "/" + variant);
+  auto alias = aliases.find(contracts::RunKey{tracker, variant}.slash_label());
   if (alias == aliases.end()) alias = aliases.find(tracker);
   return find_paper_row_named(paper_rows(tables, table), alias == aliases.end() ? tracker : alias->second);
 }

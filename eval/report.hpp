@@ -31,6 +31,11 @@ struct ReportOptions {
   bool json_tracklets = false;
 };
 
+/// The report options of the evaluation settings' report part (src/contracts/eval_settings.hpp):
+/// title, paper rows, the paper table and the run -> paper row names, each row checked against the
+/// paper's table. InputError naming `file` and `path`.paper_table or `path`.paper_names.KEY.
+ReportOptions report_options_of(const contracts::ReportSettings& settings, const std::string& file, const std::string& path);
+
 /// The fingerprint lines every report starts with.
 std::vector<std::string> fingerprint_lines(const EvalResult& result, const ReportOptions& options);
 

@@ -6,9 +6,29 @@
 #include "eval/report.hpp"
 #include "eval/report_model.hpp"
 #include "src/core/atomic_file.hpp"
+#include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 #include "src/core/staged_folder.hpp"
 
 namespace sot::eval {
+
+ReportOptions report_options_of(const contracts::ReportSettings& settings, const std::string& file, const std::string& path) {
+  const std::string prefix = path.empty() ? "" : path + ".";
+  ReportOptions report;
+  report.title = settings.title;
+  report.paper_reference = settings.paper;
+  const auto table = parse_paper_main_table(settings.paper_table);
+  if (!table)
+    throw InputError(file, prefix + "paper_table",
+                     "unknown paper table " + quote_for_error(settings.paper_table) + " (table1, table3 or table6)");
+  report.paper_table = *table;
+  for (const auto& [run, row] : settings.paper_names) {
+    if (!find_paper_row_named(paper_rows(paper_tables(), report.paper_table), row))
+      throw InputError(file, prefix + "paper_names." + run, "no row " + quote_for_error(row) + " in the paper's " + settings.paper_table);
+    report.paper_names[run] = row;
+  }
+  return report;
+}
 
 bool is_report_file(const std::string& name) {
   for (const char* fixed : {"report.md", "tables.tex", "results.csv", "tracklets.csv", "drift.csv", "results.json"})

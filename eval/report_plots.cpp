@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "eval/report.hpp"
-#include "src/masks/png.hpp"
+#include "src/core/png.hpp"
 
 namespace sot::eval {
 namespace {

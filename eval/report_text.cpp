@@ -28,8 +28,8 @@ std::vector<std::string> fingerprint_lines(const EvalResult& r, const ReportOpti
   out.push_back(std::string("Missing frames: ") + (r.config.allow_missing ? "counted as overlap 0 / error infinity (--allow-missing)"
                                                                            : "an error"));
   std::string ranges, dens;
-  for (const auto& l : range_bucket_labels(r.config.range_edges)) ranges += (ranges.empty() ? "" : ", ") + l;
-  for (const auto& l : density_bucket_labels(r.config.density_edges)) dens += (dens.empty() ? "" : ", ") + l;
+  for (const auto& l : range_bucket_labels(r.config.breakdowns.range_edges)) ranges += (ranges.empty() ? "" : ", ") + l;
+  for (const auto& l : density_bucket_labels(r.config.breakdowns.density_edges)) dens += (dens.empty() ? "" : ", ") + l;
   out.push_back("Breakdowns: initial range " + ranges + "; GT box points " + dens);
   for (const auto& f : options.inputs) out.push_back("Predictions: " + f);
   for (const auto& run : r.runs) {

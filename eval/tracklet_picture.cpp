@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "eval/overlap.hpp"
-#include "src/masks/png.hpp"
+#include "src/core/png.hpp"
 
 namespace sot::eval {
 

@@ -136,9 +136,9 @@ if(SOTBENCH_BENCHMARKS)
   sotbench_benchmark(bench_overlap sotbench_eval)
   sotbench_benchmark(bench_eval sotbench_eval)
   sotbench_benchmark(bench_cues sotbench_cues sotbench_nuscenes)
-  sotbench_benchmark(bench_trackers sotbench_trackers sotbench_cues sotbench_nuscenes)
+  sotbench_benchmark(bench_trackers sotbench_runner sotbench_trackers sotbench_cues sotbench_nuscenes)
   target_compile_definitions(bench_trackers PRIVATE SOTBENCH_TINY_ROOT="${SOTBENCH_TINY_ROOT}")
-  sotbench_benchmark(bench_m2track sotbench_trackers sotbench_cues sotbench_nuscenes)
+  sotbench_benchmark(bench_m2track sotbench_runner sotbench_trackers sotbench_cues sotbench_nuscenes)
   target_compile_definitions(bench_m2track PRIVATE SOTBENCH_TINY_ROOT="${SOTBENCH_TINY_ROOT}")
   # m2track-style per category with its fallback share and time per frame, which `sotbench run` does
   # not report (a plain program over tests/support/tracker_scoring.hpp).

@@ -1,8 +1,8 @@
 #pragma once
 // Streams one table file in the layout of the devkit's files (Python's json.dump(indent=0):
 // one key or array element per line, no indentation) straight from records, through a 1 MB
-// buffer, into `<path>.tmp.<pid>`, renamed into place by commit() (the project's atomic-output
-// convention; an uncommitted file is removed).
+// buffer, into the project's one atomic writer (src/core/atomic_file.hpp): synced and renamed into
+// place by commit(); an uncommitted file is removed.
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -12,7 +12,7 @@
 #include <string_view>
 
 #include "datasets/nuscenes/json_token.hpp"
-#include "src/core/interrupt_cleanup.hpp"
+#include "src/core/atomic_file.hpp"
 
 namespace sot::nuscenes::json {
 
@@ -24,11 +24,10 @@ struct UnwritableValue {
 class TableWriter {
  public:
   explicit TableWriter(std::string path);
-  ~TableWriter();
   TableWriter(const TableWriter&) = delete;
   TableWriter& operator=(const TableWriter&) = delete;
 
-  /// Flushes, closes and renames the file into place. Throws InputError on failure.
+  /// Flushes, syncs and renames the file into place. Throws InputError on failure.
   void commit();
 
   void begin_table(bool empty) { raw(empty ? "[" : "[\n"); }
@@ -113,10 +112,7 @@ class TableWriter {
   void flush();
   void write_out(const char* data, std::size_t n);
 
-  std::string path_, tmp_;
-  std::unique_ptr<WriteInProgress> writing_;     ///< an interrupt waits for this table
-  std::unique_ptr<CleanupOnInterrupt> cleanup_;  ///< and then removes its temporary file
-  int fd_ = -1;
+  AtomicFileWriter out_;
   std::unique_ptr<char[]> buf_;
   std::size_t pos_ = 0;
   bool first_field_ = true;

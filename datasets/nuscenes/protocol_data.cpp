@@ -30,7 +30,7 @@ int Taxonomy::camera_id(std::string_view channel) const {
 Taxonomy parse_taxonomy(std::string_view json, const std::string& file) {
   const nlohmann::json j = params::parse(json, file);
   const params::Value root(j, file);
-  root.allow_only({"categories", "attributes", "visibility", "tracking_category_order", "tracking_categories", "mean_size_wlh",
+  root.allow_only({"categories", "attributes", "visibility", "tracking_category_order", "table1_categories", "tracking_categories", "mean_size_wlh",
                    "nuimages_segmentor_classes", "segmentor_class_of_category", "lidar_top", "cameras"});
   Taxonomy t;
   t.nuscenes_categories = root.get<std::vector<std::string>>("categories", params::Check::non_empty());
@@ -38,6 +38,7 @@ Taxonomy parse_taxonomy(std::string_view json, const std::string& file) {
   t.segmentor_classes = root.get<std::vector<std::string>>("nuimages_segmentor_classes", params::Check::non_empty());
   // Print order of the paper: Car, Pedestrian, Truck, Trailer, Bus, then Bicycle, Motorcycle.
   t.tracking_categories = root.get<std::vector<std::string>>("tracking_category_order", params::Check::non_empty());
+  t.table1_categories = root.get<std::vector<std::string>>("table1_categories", params::Check::one_of(t.tracking_categories));
   const params::Value tracking = root.at("tracking_categories");
   tracking.allow_only(t.tracking_categories);
   for (const auto& cat : t.tracking_categories)

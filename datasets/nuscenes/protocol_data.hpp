@@ -21,6 +21,7 @@ inline constexpr std::size_t kCameraCount = 6;
 
 struct Taxonomy {
   std::vector<std::string> tracking_categories;             ///< Car, Pedestrian, Truck, Trailer, Bus, Bicycle, Motorcycle
+  std::vector<std::string> table1_categories;               ///< the paper's Table I: Car, Pedestrian, Truck, Trailer, Bus
   std::map<std::string, std::string> category_of_name;      ///< nuScenes name -> tracking category
   std::map<std::string, Eigen::Vector3d> mean_size_wlh;     ///< tracking category -> mean [w, l, h] [m]
   std::vector<std::string> nuscenes_categories;             ///< the 23 category names

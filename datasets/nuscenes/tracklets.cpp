@@ -5,6 +5,7 @@
 #include <sstream>
 #include <unordered_set>
 
+#include "datasets/nuscenes/keyframes.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
@@ -136,25 +137,10 @@ TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& select
                          "field \"next\": the chain of instance " + inst.token.str() + " loops");
       }
       const SampleAnnotation& ann = t.sample_annotation[static_cast<std::size_t>(a)];
-      TrackletFrame f;
+      TrackletFrame f = sample_keyframe(dataset, ann.sample_index);
       f.annotation = a;
       f.annotation_token = ann.token;
-      f.sample = ann.sample_index;
-      const Sample& s = t.sample[static_cast<std::size_t>(ann.sample_index)];
-      f.sample_token = s.token;
-      f.timestamp = s.timestamp;
-      f.lidar = dataset.keyframe(ann.sample_index, kLidarChannel);
-      if (f.lidar == kNone) {
-        throw InputError(dataset.table_path("sample_data"), "sample " + s.token.str(), "no LIDAR_TOP keyframe sample_data for this sample");
-      }
-      for (std::size_t c = 0; c < kCameraCount; ++c) f.cameras[c] = dataset.keyframe(ann.sample_index, tax.camera_channels[c]);
-      f.gt_box.center = Eigen::Vector3d(ann.translation[0], ann.translation[1], ann.translation[2]);
-      f.gt_box.wlh = Eigen::Vector3d(ann.size[0], ann.size[1], ann.size[2]);
-      try {
-        f.gt_box.orientation = box_rotation_wxyz(ann.rotation);  // the rule of the records reader
-      } catch (const std::invalid_argument& e) {
-        throw InputError(dataset.table_path("sample_annotation"), "token " + ann.token.str() + ": field \"rotation\"", e.what());
-      }
+      f.gt_box = annotation_box(dataset, a);
       f.num_lidar_pts = ann.num_lidar_pts;
       f.ego_distance = (f.gt_box.center - dataset.ego2global(f.lidar).translation()).norm();
       tr.frames.push_back(f);

@@ -1,6 +1,7 @@
 # The generator of physically plausible nuScenes-format datasets (world, LiDAR, cameras, masks, tables).
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(sotbench_synth ${sources})
+add_library(sotbench_synth agent_motion.cpp agent_shapes.cpp annotation_model.cpp box_fit.cpp
+  camera_view.cpp config.cpp generator.cpp image_writer.cpp lidar.cpp path.cpp realism.cpp
+  record_targets.cpp rig.cpp scene.cpp segmentor.cpp segmentor_params.cpp shapes.cpp world.cpp)
 target_link_libraries(sotbench_synth
   PUBLIC sotbench_core sotbench_masks sotbench_nuscenes ${OpenCV_LIBS}
   PRIVATE TBB::tbb sotbench_warnings)

@@ -15,7 +15,7 @@
 #include "src/app/cache_note.hpp"
 #include "src/app/command.hpp"
 #include "src/app/cue_pass.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "src/app/options.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
@@ -44,10 +44,10 @@ struct KeyframeResult {
   std::vector<std::pair<int, int>> per_box;  ///< raw, raw + cues inside each box
 };
 
-KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::cues::CueKeyframe& k, const CuesOptions& o,
+KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::nuscenes::SampleKeyframe& k, const CuesOptions& o,
                             const sot::cues::CueConfig& config, const sot::masks::MaskSource& source, sot::cues::CueCache* cache) {
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
-  const std::vector<sot::masks::OracleBox> boxes = sot::cues::oracle_boxes(k);
+  const std::vector<sot::masks::OracleBox> boxes = sot::nuscenes::oracle_boxes(k);
   const sot::cues::CueSet set = sot::cues::cues_for(f, source, boxes, config, cache);
   if (o.export_format == "mvp") sot::cues::write_mvp_file(o.data.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
   KeyframeResult r;
@@ -86,7 +86,7 @@ void run(const CuesOptions& o) {
   if (!o.resolution.empty()) sot::masks::parse_resolution(o.resolution, source.width, source.height);
   std::unique_ptr<sot::cues::CueCache> cache;
   if (o.cache_given) {
-    cache = std::make_unique<sot::cues::CueCache>(o.cache_dir);
+    cache = sot::app::naming_option("--cache", [&] { return std::make_unique<sot::cues::CueCache>(o.cache_dir); });
     sot::app::note_other_programs_entries(o.cache_dir, "cue cache");
   }
 

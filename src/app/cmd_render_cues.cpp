@@ -17,7 +17,7 @@
 #include "src/app/command.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/association_quality.hpp"
@@ -25,7 +25,7 @@
 #include "src/cues/projection.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/masks/mask_file.hpp"
-#include "src/masks/png.hpp"
+#include "src/core/png.hpp"
 
 namespace {
 
@@ -43,7 +43,7 @@ const cv::Scalar kCameraColours[6] = {{0, 0, 255}, {0, 165, 255}, {0, 255, 255},
 // it, off it, no own box) blue. --colour source: every cue blue (the paper's Fig. 1 b).
 const cv::Scalar kInside{0, 170, 0}, kBehind{0, 0, 230}, kElsewhere{230, 90, 0}, kCue{230, 90, 0};
 
-std::vector<cv::Scalar> cue_colours(const std::string& mode, const sot::contracts::Frame& f, const sot::cues::CueKeyframe& k,
+std::vector<cv::Scalar> cue_colours(const std::string& mode, const sot::contracts::Frame& f, const sot::nuscenes::SampleKeyframe& k,
                                     const sot::cues::CueSet& set) {
   std::vector<cv::Scalar> out;
   if (mode == "association") {
@@ -103,7 +103,7 @@ void write_image(const std::string& path, const cv::Mat& img) {
 
 void run(const RenderCuesOptions& o) {
   const auto d = sot::app::open_dataset(o.data);
-  const auto keyframes = sot::cues::cue_keyframes(d, {o.scene});
+  const auto keyframes = sot::nuscenes::sample_keyframes(d, {o.scene});
   if (keyframes.empty()) throw sot::InputError("", "--scene", "no keyframes for scene '" + o.scene + "'");
   if (o.sample < 0 || o.sample >= static_cast<int>(keyframes.size()))
     throw sot::InputError("", "--sample", "scene has " + std::to_string(keyframes.size()) + " keyframes");
@@ -120,7 +120,7 @@ void run(const RenderCuesOptions& o) {
       throw sot::InputError("", "--colour association", problem);
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
   const std::vector<sot::masks::MaskFile> files =
-      sot::masks::load_masks(f, source, sot::cues::oracle_boxes(k));
+      sot::masks::load_masks(f, source, sot::nuscenes::oracle_boxes(k));
   const sot::cues::CueConfig config = sot::cues::read_cue_config(nlohmann::json{{"association", o.association}}, "command line");
   const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
   std::cout << "keyframe " << k.frame.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";

@@ -63,7 +63,6 @@ struct RunChoice {
   std::vector<int> runs;  ///< indices into EvalResult::runs, in the picture's order
 };
 
-std::string slash_label(const sot::contracts::RunKey& k) { return k.tracker + "/" + k.variant; }
 
 const sot::runner::CueVariant* variant_named(const sot::runner::ExperimentConfig& c, const std::string& label) {
   for (const auto& v : c.variants)
@@ -83,7 +82,7 @@ std::vector<int> choose_runs(const std::vector<std::string>& given, const sot::e
   std::vector<int> out;
   if (!given.empty()) {
     std::string known;
-    for (const auto& r : result.runs) known += (known.empty() ? "" : ", ") + slash_label(r.key);
+    for (const auto& r : result.runs) known += (known.empty() ? "" : ", ") + r.key.slash_label();
     for (const std::string& g : given) {
       const auto slash = g.find('/');
       if (slash == std::string::npos)

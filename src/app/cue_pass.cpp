@@ -15,8 +15,8 @@
 
 namespace sot::app {
 
-std::vector<cues::CueKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection) {
-  return cues::cue_keyframes(dataset, selected_scenes(selection, dataset));
+std::vector<nuscenes::SampleKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection) {
+  return nuscenes::sample_keyframes(dataset, selected_scenes(selection, dataset));
 }
 
 void parallel_keyframes(std::size_t count, int threads, const std::string& progress, const std::function<void(std::size_t)>& work) {
@@ -39,7 +39,7 @@ void parallel_keyframes(std::size_t count, int threads, const std::string& progr
   });
 }
 
-CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<cues::CueKeyframe>& keyframes,
+CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<nuscenes::SampleKeyframe>& keyframes,
                            const std::optional<cues::CueConfig>& config, const masks::MaskSource& source, int threads,
                            const std::string& progress) {
   struct PerKeyframe {
@@ -49,11 +49,11 @@ CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<c
   };
   std::vector<PerKeyframe> results(keyframes.size());
   parallel_keyframes(keyframes.size(), threads, progress, [&](std::size_t i) {
-    const cues::CueKeyframe& k = keyframes[i];
+    const nuscenes::SampleKeyframe& k = keyframes[i];
     const contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
     PerKeyframe& r = results[i];
     if (config) {
-      const cues::CueSet set = cues::cues_for(f, source, cues::oracle_boxes(k), *config);
+      const cues::CueSet set = cues::cues_for(f, source, nuscenes::oracle_boxes(k), *config);
       r.points = cues::count_box_points(k, f.points.xyz, set.global_xyz());
       r.quality.add(cues::fit_cues(f, k, set));
       r.masks = set.masks.size();

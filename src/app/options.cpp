@@ -46,16 +46,6 @@ CLI::Option* check_finite_range(CLI::Option* option, double lo, double hi) {
       "FINITE"));
 }
 
-void check_bucket_edges(const std::string& option, const std::vector<double>& edges) {
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const double e = edges[i];
-    const std::string where = option + " edge " + std::to_string(i + 1);
-    if (!std::isfinite(e)) throw InputError("", where, "not a finite number");
-    if (e < 0) throw InputError("", where, "negative (" + std::to_string(e) + ")");
-    if (i > 0 && !(e > edges[i - 1])) throw InputError("", where, "edges must increase strictly");
-  }
-}
-
 void reject_empty_values(CLI::App& sub) {
   const CLI::Validator non_empty(
       [](std::string& text) { return text.empty() ? std::string("empty value (leave the option out for its default)") : std::string(); },

@@ -7,7 +7,22 @@
 
 #include <CLI/CLI.hpp>
 
+#include "src/core/error.hpp"
+
 namespace sot::app {
+
+/// Calls `f` and gives an InputError it throws that names neither a file nor a place `option` as
+/// its place: library errors name no command-line flag, the command that calls adds its own
+/// (an empty cache folder name -> "--track-cache: empty track cache folder name").
+template <class F>
+decltype(auto) naming_option(const std::string& option, F&& f) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    if (!e.file().empty() || !e.where().empty()) throw;
+    throw InputError("", option, e.problem());
+  }
+}
 
 /// Largest accepted --threads (a TBB arena beyond a few thousand threads crashes; no machine this
 /// harness targets has more cores).
@@ -23,10 +38,6 @@ CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed, const std::stri
 /// Checks a number option: lo..hi (CLI::Range), then a finite number and nothing after it
 /// (CLI::Range lets "nan" through, every comparison with NaN being false). Returns `option`.
 CLI::Option* check_finite_range(CLI::Option* option, double lo, double hi);
-
-/// Throws InputError naming `option` unless every edge is finite, >= 0 and the list strictly
-/// increases (bucket edges such as --range-edges, --density-edges).
-void check_bucket_edges(const std::string& option, const std::vector<double>& edges);
 
 /// Gives every option of `sub` that takes a value (and every positional argument) a check that
 /// refuses an empty value: an option left out keeps its default, an option given must say

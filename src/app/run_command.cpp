@@ -63,7 +63,7 @@ RunResult run_command(const RunRequest& o) {
   if (!o.dataroot.empty()) config.dataroot = o.dataroot;
   if (!o.version.empty()) config.version = o.version;
   if (o.masks_given) replace_mask_files(config, o.masks, o.config);
-  (void)report_options_of(config, o.paper, o.config);  // the paper names, before loading
+  (void)eval_settings_of(config, o.paper, o.config);  // the paper names, before loading
   if (config.dataroot.empty()) throw InputError(o.config, "dataset.dataroot", "not given (set it or pass --dataroot)");
   const std::string out = o.out.empty() ? config.output : o.out;
   // No output (the run folder, the caches) inside what the run reads.
@@ -89,12 +89,12 @@ RunResult run_command(const RunRequest& o) {
   options.strict = o.strict;
   options.cue_cache = o.cue_cache;
   if (!o.cue_cache.empty()) {
-    (void)cues::CueCache(o.cue_cache);  // a file there: the error now, not after loading
+    naming_option("--cue-cache", [&] { (void)cues::CueCache(o.cue_cache); });  // a file there: the error now, not after loading
     note_other_programs_entries(o.cue_cache, "cue cache");
   }
   if (o.track_cache_given) {
     options.track_cache = o.track_cache;
-    (void)runner::TrackCache(o.track_cache);  // empty, a file, unwritable: the error now
+    naming_option("--track-cache", [&] { (void)runner::TrackCache(o.track_cache); });  // empty, a file, unwritable: the error now
     note_other_programs_entries(o.track_cache, "track cache");
   }
   if (o.progress || o.after_tracklet) {

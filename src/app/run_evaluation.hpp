@@ -1,12 +1,12 @@
 #pragma once
 // What `sotbench run` and `sotbench merge` share: opening the data of an experiment, the progress
-// line, and the evaluation of a finished run folder (the engine and the report writer, composed
-// here because the runner library does not use eval).
+// line, and the evaluation of a finished run folder (along the one path from records to reports,
+// scoring.hpp, composed here because the runner library does not use eval).
 #include <string>
 #include <vector>
 
-#include "eval/report.hpp"
 #include "src/app/dataset_options.hpp"
+#include "src/app/scoring.hpp"
 #include "src/runner/experiment_config.hpp"
 #include "src/runner/run_experiment.hpp"
 
@@ -21,10 +21,11 @@ std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set);
 /// (progress_line.hpp) with `period_s` between lines into a log.
 runner::RunOptions::ProgressFn make_progress_printer(double period_s = 10.0);
 
-/// The engine's report options of an experiment's `report` block; `paper_reference` (the command
-/// line's --paper) turns the paper's rows on as well. Throws InputError naming `file` and
-/// report.paper_names.KEY for a paper row that the chosen paper table does not have.
-eval::ReportOptions report_options_of(const runner::ExperimentConfig& config, bool paper_reference, const std::string& file);
+/// The evaluation settings of an experiment's `breakdowns` and `report` blocks (scoring.hpp);
+/// `paper_reference` (the command line's --paper) turns the paper's rows on as well. Throws
+/// InputError naming `file` and report.paper_names.KEY for a paper row that the chosen paper table
+/// does not have.
+EvalSettings eval_settings_of(const runner::ExperimentConfig& config, bool paper_reference, const std::string& file);
 
 /// Scores out_dir/predictions.jsonl (a failed tracklet x run counts as overlap 0, and the report
 /// says how many failed), writes the reports into out_dir/report (as the config's `report` block

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "src/core/box.hpp"
+#include "src/core/content_hash.hpp"
 #include "src/core/point_cloud.hpp"
 #include "src/core/token.hpp"
 #include "src/core/transform.hpp"
@@ -67,6 +68,13 @@ struct Frame {
   /// dropped from `points` (cues have none), as PointCloud::append does.
   void append_cues(const Eigen::Matrix3Xd& global_xyz);
 };
+
+/// The one hash of a frame's inputs apart from its files, for every cache key: the sample and
+/// LiDAR tokens, the timestamp, the LiDAR geometry, and per camera its channel, token, timestamp,
+/// intrinsics, geometry and size. Files are keyed by their content, never by where they are (a
+/// copied dataset hits the same entries): whoever reads them adds it (the cue cache the scan read,
+/// the track cache the scan file's bytes, both the masks' fingerprint).
+Hash128 frame_inputs_hash(const Frame& frame);
 
 /// Builds a frame's points from its raw scan: sensor_points = raw, points = raw moved by
 /// lidar2global(), every source raw.

@@ -23,7 +23,10 @@ using VarSet = std::vector<std::pair<std::string, std::string>>;
 struct RunKey {
   std::string tracker;
   std::string variant;
+  /// "tracker [variant]": how tables and messages show a run.
   std::string label() const { return variant.empty() ? tracker : tracker + " [" + variant + "]"; }
+  /// "tracker/variant": how configs (report.paper_names) and --paper-name name one run.
+  std::string slash_label() const { return tracker + "/" + variant; }
   friend auto operator<=>(const RunKey&, const RunKey&) = default;
 };
 

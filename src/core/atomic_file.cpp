@@ -28,54 +28,77 @@ struct FileDescriptor {
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, std::string_view bytes) {
+AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
   namespace fs = std::filesystem;
-  const fs::path target(path);
-  if (path.empty()) throw InputError("", "", "empty output file name");
-  const WriteInProgress writing;
+  const fs::path target(path_);
+  if (path_.empty()) throw InputError("", "", "empty output file name");
+  writing_ = std::make_unique<WriteInProgress>();
   std::error_code ec;
   if (target.has_parent_path() && !fs::is_directory(target.parent_path(), ec)) {
     fs::create_directories(target.parent_path(), ec);
-    if (ec) throw InputError(path, "", "cannot create the output folder " + target.parent_path().string() + ": " + ec.message());
+    if (ec) throw InputError(path_, "", "cannot create the output folder " + target.parent_path().string() + ": " + ec.message());
   }
-  if (fs::is_directory(target, ec)) throw InputError(path, "", "cannot write the output file: is a directory");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const CleanupOnInterrupt cleanup(tmp);
-  FileDescriptor out{::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644)};
-  if (out.fd < 0) throw InputError(path, "", "cannot create the output file: " + system_reason(errno));
+  if (fs::is_directory(target, ec)) throw InputError(path_, "", "cannot write the output file: is a directory");
+  tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+  cleanup_ = std::make_unique<CleanupOnInterrupt>(tmp_);
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError(path_, "", "cannot create the output file: " + system_reason(errno));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void AtomicFileWriter::fail(const std::string& what, int err) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(tmp_.c_str());
+  throw InputError(path_, "", what + ": " + system_reason(err));
+}
+
+void AtomicFileWriter::write(std::string_view bytes) {
+  if (fd_ < 0) throw InputError(path_, "", "write after the file was committed or failed");
   for (std::size_t done = 0; done < bytes.size();) {
-    const ssize_t n = ::write(out.fd, bytes.data() + done, bytes.size() - done);
+    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : EIO;
-      ::unlink(tmp.c_str());
-      throw InputError(path, "", "write failed: " + system_reason(err));
-    }
+    if (n <= 0) fail("write failed", n < 0 ? errno : EIO);
     done += static_cast<std::size_t>(n);
   }
+}
+
+void AtomicFileWriter::commit() {
+  if (fd_ < 0) throw InputError(path_, "", "commit after the file was committed or failed");
   // Synced before the rename: ext4 and others may otherwise commit the rename before the data,
   // and a power loss then leaves an empty file under the final name.
-  if (::fsync(out.fd) != 0 && errno != EINVAL) {  // EINVAL: a file system that cannot sync (none to wait for)
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(path, "", "write failed (sync): " + system_reason(err));
-  }
-  const int closed = ::close(out.fd);
-  out.fd = -1;
+  if (::fsync(fd_) != 0 && errno != EINVAL) fail("write failed (sync)", errno);  // EINVAL: a file system that cannot sync
+  const int closed = ::close(fd_);
+  fd_ = -1;
   if (closed != 0) {
     const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(path, "", "write failed: " + system_reason(err));
+    ::unlink(tmp_.c_str());
+    throw InputError(path_, "", "write failed: " + system_reason(err));
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(path, "", "cannot move the output into place: " + system_reason(err));
+    ::unlink(tmp_.c_str());
+    throw InputError(path_, "", "cannot move the output into place: " + system_reason(err));
   }
   // The rename itself reaches the disk with its folder (best effort: the file is whole either way).
+  const std::filesystem::path target(path_);
   const std::string folder = target.has_parent_path() ? target.parent_path().string() : std::string(".");
   const FileDescriptor dir{::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)};
   if (dir.fd >= 0) (void)::fsync(dir.fd);
+  cleanup_.reset();
+  writing_.reset();
+}
+
+void write_file_atomically(const std::string& path, std::string_view bytes) {
+  AtomicFileWriter out(path);
+  out.write(bytes);
+  out.commit();
 }
 
 int remove_dead_temporaries(const std::string& folder) {

@@ -4,12 +4,41 @@
 // half-written result and a power loss leaves the old file or the whole new one, never an empty
 // one (an interrupted run removes the temporary file too, see interrupt_cleanup.hpp).
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <string_view>
 
 namespace sot {
 
-/// Writes bytes to path atomically and durably (above), creating parent folders. Throws InputError naming the path and
+class CleanupOnInterrupt;
+class WriteInProgress;
+
+/// The one atomic writer: a file streamed into `<path>.tmp.<pid>` and moved into place by commit()
+/// (synced, renamed, the folder synced; above). A writer destroyed uncommitted removes its
+/// temporary file, so an error or an exception on the way leaves the old file as it was. Every
+/// error is an InputError naming `path` and the system's reason.
+class AtomicFileWriter {
+ public:
+  /// Creates the parent folders and the temporary file.
+  explicit AtomicFileWriter(std::string path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  void write(std::string_view bytes);
+  /// Syncs, closes and renames the file into place. Nothing may be written after it.
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  [[noreturn]] void fail(const std::string& what, int err);
+  std::string path_, tmp_;
+  std::unique_ptr<WriteInProgress> writing_;     ///< an interrupt waits for this file
+  std::unique_ptr<CleanupOnInterrupt> cleanup_;  ///< and then removes its temporary file
+  int fd_ = -1;
+};
+
+/// Writes bytes to path atomically and durably (AtomicFileWriter), creating parent folders. Throws InputError naming the path and
 /// the system's reason (e.g. "Permission denied") on failure.
 void write_file_atomically(const std::string& path, std::string_view bytes);
 

@@ -10,6 +10,7 @@
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
 #include "src/core/program_identity.hpp"
 
 namespace sot {
@@ -139,5 +140,57 @@ void CacheWriteFaults::record(const std::string& reason) noexcept {
   } catch (...) {  // a warning never ends the run
   }
 }
+
+EntryStore::EntryStore(std::string folder, Kind kind)
+    : folder_(std::move(folder)), kind_(std::move(kind)), faults_(kind_.what + " " + folder_) {
+  if (folder_.empty()) throw InputError("", "", "empty " + kind_.what + " folder name");
+  if (folder_.size() >= 4096)  // PATH_MAX: no system call would take it
+    throw InputError("", "", kind_.what + " folder name longer than 4095 bytes: " + quote_for_error(folder_));
+  probe_cache_folder(folder_, kind_.what);
+  (void)program_identity();  // its cost is paid once, before the workers start
+}
+
+std::string EntryStore::entry_path(std::string_view name, const Hash128& key) const {
+  const std::string hex = key.hex();
+  std::filesystem::path p(program_cache_part(folder_));
+  if (kind_.fan_out) p /= hex.substr(0, 2);
+  return (p / (std::string(name) + "-" + hex + kind_.extension)).string();
+}
+
+std::optional<std::string> EntryStore::load(const std::string& path, const Hash128& key) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  std::optional<std::string> payload;
+  try {
+    const std::string bytes = read_file(path);
+    if (const auto p = decode_cache_entry(bytes, kind_.magic, kind_.format, key)) payload.emplace(*p);
+  } catch (const InputError&) {  // vanished or unreadable: computed again (the store then names any lasting problem)
+  }
+  if (payload)
+    ++hits_;
+  else
+    ++rejected_;
+  return payload;
+}
+
+void EntryStore::reject_loaded() {
+  --hits_;
+  ++rejected_;
+}
+
+bool EntryStore::store(const std::string& path, const Hash128& key, std::string_view payload) {
+  const std::string bytes = encode_cache_entry(kind_.magic, kind_.format, key, payload);
+  const std::lock_guard lock(writers_[key.lo % writers_.size()]);
+  try {
+    write_file_atomically(path, bytes);
+  } catch (const InputError& e) {
+    faults_.record(e.what());
+    return false;
+  }
+  ++stored_;
+  return true;
+}
+
+EntryStoreStats EntryStore::stats() const { return {hits_.load(), rejected_.load(), stored_.load(), faults_.count()}; }
 
 }  // namespace sot

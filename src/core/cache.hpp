@@ -1,6 +1,7 @@
 #pragma once
-// The one cache module: what the two caches (the cue cache, src/cues/cache.hpp, and the track
-// cache, src/runner/track_cache.hpp) share. Their keys are content hashes
+// The one cache module: the keyed entry store that the two caches (the cue cache,
+// src/cues/cache.hpp, and the track cache, src/runner/track_cache.hpp) are built on, and what
+// `sotbench cache` reads of their folders. Their keys are content hashes
 // (src/core/content_hash.hpp) that include the program's identity (src/core/program_identity.hpp);
 // an entry file is one header and a payload, written atomically (src/core/atomic_file.hpp); the
 // folder is probed before any work, and a write that fails during a run is a miss, counted, with
@@ -13,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -87,6 +89,56 @@ class CacheWriteFaults {
  private:
   std::string what_;
   std::atomic<std::size_t> count_{0};
+};
+
+/// What an EntryStore did so far.
+struct EntryStoreStats {
+  std::size_t hits = 0;            ///< intact entries read
+  std::size_t rejected = 0;        ///< entries found but unreadable, truncated, corrupt or of another key
+  std::size_t stored = 0;          ///< entries written
+  std::size_t store_failures = 0;  ///< entries that could not be written (a full or read-only disk)
+};
+
+/// The one keyed entry store: payloads under 128-bit content keys, one file each in this program's
+/// part of a folder (program_cache_part), as the entry header above and written atomically.
+/// Thread-safe: any number of workers may load and store at once, on the same key too (one writer
+/// per key stripe in this process, since atomic writes share a temporary name per process; other
+/// processes write through their own temporary files). A load that finds no intact entry of its
+/// key is a miss; a store that fails is counted (CacheWriteFaults), never an error.
+class EntryStore {
+ public:
+  struct Kind {
+    std::string what;          ///< names the cache in messages: "cue cache"
+    CacheMagic magic;
+    std::uint32_t format;      ///< the entry layout's version
+    std::string extension;     ///< of the entry files: ".cues"
+    bool fan_out = false;      ///< entries in subfolders named by the key's first two hex digits
+  };
+  /// Creates and probes the folder now (probe_cache_folder). InputError naming no option (the
+  /// command that catches it adds its own): an empty name, a name longer than PATH_MAX, a file, a
+  /// folder that cannot be created or written.
+  EntryStore(std::string folder, Kind kind);
+
+  /// The entry file of a key: <part>/[<2 hex>/]<name>-<key hex><extension>; `name` makes the file
+  /// findable by a reader (a token).
+  std::string entry_path(std::string_view name, const Hash128& key) const;
+  /// The payload of the entry at `path`, counted as a hit, or nothing: a miss, counted as rejected
+  /// when a file was there but is not an intact entry of `key`.
+  std::optional<std::string> load(const std::string& path, const Hash128& key);
+  /// Counts a payload that load returned but the cache could not decode: rejected, not a hit.
+  void reject_loaded();
+  /// Writes the entry; returns false (counted, the first failure warned about) when it cannot.
+  bool store(const std::string& path, const Hash128& key, std::string_view payload);
+
+  const std::string& folder() const { return folder_; }
+  EntryStoreStats stats() const;
+
+ private:
+  std::string folder_;
+  Kind kind_;
+  std::array<std::mutex, 64> writers_;
+  std::atomic<std::size_t> hits_{0}, rejected_{0}, stored_{0};
+  CacheWriteFaults faults_;
 };
 
 }  // namespace sot

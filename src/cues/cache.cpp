@@ -1,4 +1,4 @@
-// The cue cache's entry files and its get-or-generate. Layout (little-endian; src/cues/README.md):
+// The cue cache's payload and its get-or-generate. Entry layout (little-endian; src/cues/README.md):
 //   header  the one cache entry header (src/core/cache.hpp), magic "SOTCUES\0"
 //   payload u32 masks, u32 cues, u32 foreground points;
 //           per mask  i32 camera, i32 mask, f32 score, i32 lidar_points, f64 range_m, i32 cues, u32 label bytes, label,
@@ -9,10 +9,7 @@
 #include "src/cues/cache.hpp"
 
 #include <cstring>
-#include <filesystem>
-#include <type_traits>
 
-#include "src/core/atomic_file.hpp"
 #include "src/core/cache.hpp"
 #include "src/core/error.hpp"
 #include "src/core/program_identity.hpp"
@@ -137,15 +134,8 @@ Hash128 cue_cache_key(const contracts::Frame& frame, const masks::MaskSource& so
   h.add_hash(program_identity());  // a rebuilt program may generate different cues
   h.add_string(to_json(config).dump());  // nlohmann sorts keys: one spelling per configuration
   h.add_hash(masks::mask_fingerprint(frame, source, boxes));
-  h.add_string(frame.lidar_token.str());
+  h.add_hash(contracts::frame_inputs_hash(frame));
   h.add_matrix(frame.sensor_points.xyz);
-  h.add_matrix(frame.lidar2ego.matrix()).add_matrix(frame.ego2global.matrix());
-  h.add_u64(frame.cameras.size());
-  for (const contracts::CameraView& cam : frame.cameras) {
-    h.add_string(cam.channel).add_string(cam.sample_data_token.str());
-    h.add_matrix(cam.intrinsic).add_matrix(cam.sensor2ego.matrix()).add_matrix(cam.ego2global.matrix());
-    h.add_u64(static_cast<std::uint64_t>(cam.width)).add_u64(static_cast<std::uint64_t>(cam.height));
-  }
   return h.digest();
 }
 
@@ -159,58 +149,37 @@ std::optional<CueSet> decode_cue_entry(std::string_view bytes, const Hash128& ke
   return decode_payload(*payload);
 }
 
-CueCache::CueCache(std::string folder) : folder_(std::move(folder)), faults_("cue cache " + folder_) {
-  if (folder_.empty()) throw InputError("", "--cache", "empty cache folder name");
-  probe_cache_folder(folder_, "cue cache");
-}
+CueCache::CueCache(std::string folder)
+    : store_(std::move(folder), {"cue cache", kMagic, kCueCacheFormat, ".cues", false}) {}
 
 std::string CueCache::entry_path(const contracts::Frame& frame, const Hash128& key) const {
-  return (std::filesystem::path(program_cache_part(folder_)) / (frame.lidar_token.str() + "-" + key.hex() + ".cues")).string();
+  return store_.entry_path(frame.lidar_token.str(), key);
 }
 
-std::optional<CueSet> CueCache::load(const std::string& path, const Hash128& key, bool* rejected) const {
-  if (rejected) *rejected = false;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
-  std::string bytes;
-  try {
-    bytes = read_file(path);
-  } catch (const InputError&) {  // vanished or unreadable: regenerate (the store then names any lasting problem)
-    if (rejected) *rejected = true;
-    return std::nullopt;
-  }
-  std::optional<CueSet> set = decode_cue_entry(bytes, key);
-  if (!set && rejected) *rejected = true;
+std::optional<CueSet> CueCache::load(const std::string& path, const Hash128& key) {
+  const std::optional<std::string> payload = store_.load(path, key);
+  if (!payload) return std::nullopt;
+  std::optional<CueSet> set = decode_payload(*payload);
+  if (!set) store_.reject_loaded();
   return set;
 }
 
-void CueCache::store(const std::string& path, const Hash128& key, const CueSet& cues) {
-  const std::string bytes = encode_cue_entry(key, cues);
-  const std::lock_guard lock(writers_[key.lo % writers_.size()]);
-  try {
-    write_file_atomically(path, bytes);
-  } catch (const InputError& e) {
-    faults_.record(e.what());
-  }
-}
+void CueCache::store(const std::string& path, const Hash128& key, const CueSet& cues) { (void)store_.store(path, key, encode_payload(cues)); }
 
 CueSet CueCache::get_or_generate(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes,
                                  const CueConfig& config) {
   const Hash128 key = cue_cache_key(frame, source, boxes, config);
   const std::string path = entry_path(frame, key);
-  bool rejected = false;
-  if (std::optional<CueSet> hit = load(path, key, &rejected)) {
-    ++hits_;
-    return std::move(*hit);
-  }
-  if (rejected) ++rejected_;
+  if (std::optional<CueSet> hit = load(path, key)) return std::move(*hit);
   CueSet set = generate_cues(frame, masks::load_masks(frame, source, boxes), config);
   store(path, key, set);
-  ++generated_;
   return set;
 }
 
-CueCacheStats CueCache::stats() const { return {hits_.load(), generated_.load(), rejected_.load(), faults_.count()}; }
+CueCacheStats CueCache::stats() const {
+  const EntryStoreStats s = store_.stats();
+  return {s.hits, s.stored + s.store_failures, s.rejected, s.store_failures};
+}
 
 CueSet cues_for(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes, const CueConfig& config,
                 CueCache* cache) {

@@ -1,17 +1,13 @@
 #pragma once
-// The virtual-cue cache: one file per keyframe and cue configuration, so later runs skip
-// generation. The key is a 128-bit content hash (content_hash.hpp) of everything the cues depend
-// on: the normalised cue configuration JSON, the mask source (kind, resolution and the masks'
-// bytes or boxes, mask_fingerprint), the scan's points, the lidar and camera geometry and the
-// LiDAR sample_data token; a changed input never reads a stale entry. The file layout is in
-// src/cues/README.md ("Cue cache"). An entry that is truncated, corrupt (checksum) or for another
-// key is regenerated and rewritten, never trusted. Thread-safe: any number of TBB tasks may call
-// get_or_generate at once, on the same key too (entries are written atomically, one writer per
-// key at a time in this process; other processes write through their own temporary files).
-#include <array>
-#include <atomic>
+// The virtual-cue cache: one entry per keyframe and cue configuration in the one keyed entry store
+// (src/core/cache.hpp), so later runs skip generation. The key is a 128-bit content hash
+// (content_hash.hpp) of everything the cues depend on: the normalised cue configuration JSON, the
+// mask source (kind, resolution and the masks' bytes or boxes, mask_fingerprint), the frame's
+// inputs (contracts::frame_inputs_hash) and the scan's points; a changed input never reads a stale
+// entry. The payload layout is in src/cues/README.md ("Cue cache"). An entry that is truncated,
+// corrupt (checksum) or for another key is regenerated and rewritten, never trusted. Thread-safe,
+// as the store is.
 #include <cstdint>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -49,8 +45,8 @@ struct CueCacheStats {
 
 class CueCache {
  public:
-  /// The cache folder, created and probed now (sot::probe_cache_folder): InputError when
-  /// `folder` is empty, is not a folder, or cannot be created or written.
+  /// The cache folder, created and probed now (sot::EntryStore): InputError when `folder` is empty,
+  /// is not a folder, or cannot be created or written.
   explicit CueCache(std::string folder);
 
   /// The keyframe's cues from its entry, or generated (load_masks + generate_cues) and stored.
@@ -62,20 +58,16 @@ class CueCache {
   /// The entry file of a key: <folder>/<program identity>/<lidar token>-<key hex>.cues
   /// (sot::program_cache_part).
   std::string entry_path(const contracts::Frame& frame, const Hash128& key) const;
-  /// The entry's cues; nothing when the file is missing or not an intact entry of `key`
-  /// (`rejected` then tells which).
-  std::optional<CueSet> load(const std::string& path, const Hash128& key, bool* rejected = nullptr) const;
+  /// The entry's cues; nothing when the file is missing or not an intact entry of `key`.
+  std::optional<CueSet> load(const std::string& path, const Hash128& key);
   /// Writes the entry atomically; a write that fails is counted (stats().store_failures).
   void store(const std::string& path, const Hash128& key, const CueSet& cues);
 
-  const std::string& folder() const { return folder_; }
+  const std::string& folder() const { return store_.folder(); }
   CueCacheStats stats() const;
 
  private:
-  std::string folder_;
-  std::array<std::mutex, 64> writers_;  ///< one writer per key stripe (atomic writes share a temporary name per process)
-  std::atomic<std::size_t> hits_{0}, generated_{0}, rejected_{0};
-  CacheWriteFaults faults_;
+  EntryStore store_;
 };
 
 /// The one way to a keyframe's cues, for every command, the runner and training: read back from

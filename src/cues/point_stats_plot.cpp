@@ -1,6 +1,6 @@
 // Fig. 1 (a) drawn with OpenCV (as eval/report_plots.cpp draws the curves; no plotting library).
 #include "src/cues/point_stats_plot.hpp"
-#include "src/masks/png.hpp"
+#include "src/core/png.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -18,7 +18,7 @@
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/contracts/frame.hpp"
 #include "src/core/box.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 
 namespace sot::python {
 
@@ -53,10 +53,10 @@ struct FirstBoxView {
   contracts::FirstBox first;
 };
 
-/// The keyframe of a sample, as the commands over keyframes have it (cues::cue_keyframes of its
+/// The keyframe of a sample, as the commands over keyframes have it (nuscenes::sample_keyframes of its
 /// scene: the LIDAR_TOP and camera keyframes, the annotated boxes). InputError naming the sample
 /// table for a token it does not hold, or a sample without a LIDAR_TOP keyframe.
-cues::CueKeyframe keyframe_of(const nuscenes::Dataset& dataset, const Token& sample);
+nuscenes::SampleKeyframe keyframe_of(const nuscenes::Dataset& dataset, const Token& sample);
 
 /// A JSON value as Python objects (json.loads of its text) and back (json.dumps, NaN refused).
 py::object to_python(const nlohmann::json& j);

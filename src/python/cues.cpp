@@ -5,7 +5,7 @@
 #include "src/cues/config.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/cues/mvp_export.hpp"
 #include "src/python/bindings.hpp"
@@ -22,7 +22,7 @@ using CuesRef = std::shared_ptr<CuesHolder>;
 // The annotated boxes of the frame's sample (oracle masks), as `sotbench cues --masks oracle` has them.
 std::vector<masks::OracleBox> sample_boxes(const FrameHolder& h) {
   if (!h.dataset) throw py::value_error("cues: masks='oracle' needs a Frame read from a Dataset");
-  return cues::oracle_boxes(keyframe_of(h.dataset->get(), h.frame().sample_token));
+  return nuscenes::oracle_boxes(keyframe_of(h.dataset->get(), h.frame().sample_token));
 }
 
 template <class F>

@@ -5,7 +5,7 @@
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/core/error.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "src/python/bindings.hpp"
 
 namespace sot::python {
@@ -21,11 +21,11 @@ void FrameHolder::detach() {
   view = nullptr;
 }
 
-cues::CueKeyframe keyframe_of(const nuscenes::Dataset& dataset, const Token& sample) {
+nuscenes::SampleKeyframe keyframe_of(const nuscenes::Dataset& dataset, const Token& sample) {
   const auto& t = dataset.tables();
   for (const auto& s : t.sample) {
     if (s.token != sample) continue;
-    for (cues::CueKeyframe& k : cues::cue_keyframes(dataset, {t.scene[static_cast<std::size_t>(s.scene_index)].name}))
+    for (nuscenes::SampleKeyframe& k : nuscenes::sample_keyframes(dataset, {t.scene[static_cast<std::size_t>(s.scene_index)].name}))
       if (k.frame.sample_token == sample) return std::move(k);
     throw InputError(dataset.table_path("sample_data"), sample.str(), "the sample has no LIDAR_TOP keyframe");
   }

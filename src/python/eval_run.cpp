@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "eval/report.hpp"
 #include "src/app/eval_command.hpp"
 #include "src/app/options.hpp"
@@ -82,21 +83,25 @@ py::object evaluate(const py::object& predictions, const DatasetRef& dataset, co
   r.data.version = d.version();
   r.data.split = split;
   if (scenes) r.data.scenes = *scenes;
-  r.data.categories = categories ? *categories : std::vector<std::string>{"Car", "Pedestrian", "Truck", "Trailer", "Bus"};
+  r.data.categories = categories ? *categories : nuscenes::taxonomy().table1_categories;
   r.data.threads = threads;
   r.overlap = overlap;
   r.error = error;
-  r.range_edges = range_edges;
-  r.density_edges = density_edges;
-  r.static_threshold_m = static_threshold;
-  r.by_var = by_var;
-  r.floors = floors;
+  r.breakdowns.range_edges = range_edges;
+  r.breakdowns.density_edges = density_edges;
+  r.breakdowns.static_threshold_m = static_threshold;
+  r.breakdowns.variables = by_var;
+  r.report.floors = floors;
+  r.report.paper = paper;
+  r.report.paper_table = paper_table;
+  r.report.paper_names = paper_names;
   r.allow_missing = allow_missing;
   r.default_tracker = tracker;
-  r.paper = paper;
-  r.paper_table = paper_table;
-  for (const auto& [run, row] : paper_names) r.paper_names.push_back(run + "=" + row);
   r.json_tracklets = json_tracklets;
+  // Errors name this function's keywords.
+  r.names = {{"range_edges", "range_edges"}, {"density_edges", "density_edges"}, {"static_threshold_m", "static_threshold"},
+             {"variables", "by_var"},        {"paper_table", "paper_table"},     {"paper_names", "paper_names"},
+             {"overlap", "overlap"},         {"error", "error"}};
   const Predictions p = predictions_of(predictions);
   r.predictions = p.files;
   h->settings = app::eval_settings_of(r);
@@ -107,7 +112,7 @@ py::object evaluate(const py::object& predictions, const DatasetRef& dataset, co
   else
     sets = app::read_predictions(r);
   const app::SelectedTracklets selected = app::select_tracklets(r.data, d);
-  h->result = app::evaluate_predictions(r, h->settings, selected.set, selected.categories, sets);
+  h->result = app::score_records(selected.set, selected.categories, r.data.dataroot, sets, h->settings.config);
   py::gil_scoped_acquire acquire;
   return py::cast(h);
 }
@@ -429,9 +434,10 @@ void bind_eval_run(py::module_& m) {
 
   m.def("evaluate", &evaluate, py::arg("predictions"), py::arg("dataset"), py::kw_only(), py::arg("split") = "val",
         py::arg("scenes") = py::none(), py::arg("categories") = py::none(), py::arg("overlap") = "reference", py::arg("error") = "3d",
-        py::arg("range_edges") = std::vector<double>{30.0}, py::arg("density_edges") = std::vector<int>{50, 300},
-        py::arg("static_threshold") = 0.5, py::arg("by_var") = std::vector<std::string>{}, py::arg("floors") = false,
-        py::arg("allow_missing") = false, py::arg("tracker") = "", py::arg("paper") = false, py::arg("paper_table") = "table1",
+        py::arg("range_edges") = contracts::Breakdowns{}.range_edges, py::arg("density_edges") = contracts::Breakdowns{}.density_edges,
+        py::arg("static_threshold") = contracts::Breakdowns{}.static_threshold_m, py::arg("by_var") = std::vector<std::string>{},
+        py::arg("floors") = false, py::arg("allow_missing") = false, py::arg("tracker") = "", py::arg("paper") = false,
+        py::arg("paper_table") = contracts::ReportSettings{}.paper_table,
         py::arg("paper_names") = std::map<std::string, std::string>{}, py::arg("json_tracklets") = false, py::arg("threads") = 0,
         "OPE Success / Precision of predictions against the protocol's tracklets of `dataset`, with the options of `sotbench "
         "eval` (categories default to Table I's five). predictions: a records file (.jsonl or .csv), a list of them, a run() "

@@ -40,51 +40,16 @@ const params::Schema<DatasetBlock>& dataset_schema() {
   return s;
 }
 
-const params::Schema<Breakdowns>& breakdowns_schema() {
-  static const params::Schema<Breakdowns> s = [] {
-    params::Schema<Breakdowns> b;
-    b.field("range_edges", &Breakdowns::range_edges, "m", "initial-range bucket edges (increasing)", Range::between(0, 1e6))
-        .field("density_edges", &Breakdowns::density_edges, "points", "GT-box point bucket edges (increasing)", Range::between(0, 1e8))
-        .field("variables", &Breakdowns::variables, "", "experiment variables to break down by (empty: every one)")
-        .field("static_threshold_m", &Breakdowns::static_threshold_m, "m",
-               "a tracklet is static when every GT centre stays this close to its first (bird's-eye): the motion "
-               "breakdown and the drift diagnostics",
-               Range::between(1e-6, 1e6))
-        .rule([](const Breakdowns& d, const Value& v) {
-          for (std::size_t i = 1; i < d.range_edges.size(); ++i)
-            if (!(d.range_edges[i] > d.range_edges[i - 1])) v.fail_at("range_edges", "edges must increase");
-          for (std::size_t i = 1; i < d.density_edges.size(); ++i)
-            if (d.density_edges[i] <= d.density_edges[i - 1]) v.fail_at("density_edges", "edges must increase");
-        });
-    return b;
-  }();
-  return s;
-}
-
-// The plain fields of the report block (paper_names, a map, is read by read_report).
-const params::Schema<ReportSettings>& report_schema() {
-  static const params::Schema<ReportSettings> s = [] {
-    params::Schema<ReportSettings> b;
-    b.field("title", &ReportSettings::title, "", "heading of report.md (empty: the engine's default)")
-        .field("paper", &ReportSettings::paper, "", "the paper's numbers and our difference beside each run matched to a paper row (as --paper)")
-        .field("floors", &ReportSettings::floors, "", "add the floor rows: first box kept, constant-velocity oracle of GT boxes 0 and 1")
-        .field("paper_table", &ReportSettings::paper_table, "", "paper table the main table is compared with",
-               Check::one_of({"table1", "table3", "table6"}));
-    return b;
-  }();
-  return s;
-}
-
 // The report block: plain fields, then paper_names {"tracker/variant" or "tracker": "paper row"},
 // each key naming a run of this config.
 ReportSettings read_report(const Value& v, const std::vector<TrackerRun>& trackers, const std::vector<CueVariant>& variants) {
   v.expect_object();
-  std::vector<std::string> known = report_schema().keys();
+  std::vector<std::string> known = contracts::report_settings_schema().keys();
   known.push_back("paper_names");
   v.allow_only(known);
   nlohmann::json plain = v.json();
   plain.erase("paper_names");
-  ReportSettings r = report_schema().read(Value(plain, v.file(), v.path()));
+  ReportSettings r = contracts::report_settings_schema().read(Value(plain, v.file(), v.path()));
   const auto names = v.find("paper_names");
   if (!names) return r;
   names->expect_object();
@@ -92,7 +57,7 @@ ReportSettings read_report(const Value& v, const std::vector<TrackerRun>& tracke
   for (const TrackerRun& t : trackers) {
     runs.push_back(t.label);
     for (const CueVariant& c : variants)
-      if (t.runs_with(c.label)) runs.push_back(t.label + "/" + c.label);
+      if (t.runs_with(c.label)) runs.push_back(contracts::RunKey{t.label, c.label}.slash_label());
   }
   for (const auto& [key, row] : names->members()) {
     if (key == "about" || key == "comment") continue;
@@ -118,7 +83,7 @@ const params::Schema<Plain>& plain_schema() {
         .field("seed", &Plain::seed, "", "default seed of every cue variant's draws")
         .field("on_error", &Plain::on_error, "", "skip: a failing tracklet is recorded and scored 0; fail: it stops the run",
                Check::one_of({"skip", "fail"}))
-        .block("breakdowns", &Plain::breakdowns, breakdowns_schema());
+        .block("breakdowns", &Plain::breakdowns, contracts::breakdowns_schema());
     return p;
   }();
   return s;
@@ -357,8 +322,8 @@ nlohmann::json to_json(const ExperimentConfig& c) {
     j["variants"].push_back(std::move(e));
   }
   j["reference"] = reference_mode_name(c.reference);
-  j["breakdowns"] = breakdowns_schema().to_json(c.breakdowns);
-  j["report"] = report_schema().to_json(c.report);
+  j["breakdowns"] = contracts::breakdowns_schema().to_json(c.breakdowns);
+  j["report"] = contracts::report_settings_schema().to_json(c.report);
   j["report"]["paper_names"] = c.report.paper_names;
   j["output"] = c.output;
   j["seed"] = c.seed;

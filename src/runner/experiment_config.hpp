@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/contracts/eval_settings.hpp"
 #include "src/cues/config.hpp"
 #include "src/masks/mask_source.hpp"
 
@@ -48,24 +49,10 @@ struct CueVariant {
   cues::CueConfig config;  ///< the generator's parameters (seed: the experiment's unless given)
 };
 
-/// The breakdowns the app hands to the engine (eval's EvalConfig); the runner only carries them.
-struct Breakdowns {
-  std::vector<double> range_edges{30.0};     ///< [m] initial-range bucket edges
-  std::vector<int> density_edges{50, 300};   ///< [points] GT-box density bucket edges
-  std::vector<std::string> variables;        ///< experiment variables to break down by (empty: all)
-  double static_threshold_m = 0.5;           ///< [m] static tracklet: every GT centre this close to the first
-};
-
-/// How the app reports the run (the `report` block): the engine's settings, carried as plain values
-/// (the runner does not use eval; the app checks the paper names against the paper's tables).
-struct ReportSettings {
-  std::string title;                    ///< heading of report.md (empty: the engine's default)
-  bool paper = false;                   ///< the paper's rows beside ours (as --paper)
-  bool floors = false;                  ///< the floor rows (first box kept, constant-velocity oracle)
-  std::string paper_table = "table1";   ///< the paper table of the main table: table1, table3, table6
-  /// Run -> paper row: key "tracker-label/variant-label" (one run) or "tracker-label" (every variant).
-  std::map<std::string, std::string> paper_names;
-};
+// The evaluation settings the run carries to the engine (src/contracts/eval_settings.hpp: the
+// `breakdowns` and `report` blocks, declared and checked there).
+using contracts::Breakdowns;
+using contracts::ReportSettings;
 
 enum class OnError { fail, skip };
 

@@ -16,7 +16,7 @@
 #include "src/contracts/records.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "src/runner/steps.hpp"
 #include "src/trackers/registry.hpp"
 
@@ -51,8 +51,8 @@ std::vector<std::vector<masks::OracleBox>> oracle_boxes_by_sample(const nuscenes
   out.resize(dataset.tables().sample.size());
   std::vector<std::string> scenes;
   for (const auto& s : dataset.tables().scene) scenes.push_back(s.name);
-  for (const cues::CueKeyframe& k : cues::cue_keyframes(dataset, scenes))
-    out[static_cast<std::size_t>(k.frame.sample)] = cues::oracle_boxes(k);
+  for (const nuscenes::SampleKeyframe& k : nuscenes::sample_keyframes(dataset, scenes))
+    out[static_cast<std::size_t>(k.frame.sample)] = nuscenes::oracle_boxes(k);
   return out;
 }
 

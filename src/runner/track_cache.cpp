@@ -5,12 +5,10 @@
 #include "src/runner/track_cache.hpp"
 
 #include <filesystem>
-#include <fstream>
 
 #include "src/core/atomic_file.hpp"
 #include "src/core/cache.hpp"
 #include "src/core/error.hpp"
-#include "src/core/error_text.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/core/program_identity.hpp"
 #include "src/trackers/registry.hpp"
@@ -24,8 +22,6 @@ constexpr std::size_t kFrameBytes = 10 * 8 + 4;
 void add_box(ContentHash& h, const Box& b) {
   h.add_matrix(b.center).add_matrix(b.wlh).add_matrix(b.orientation.coeffs());
 }
-
-void add_transform(ContentHash& h, const Transform& t) { h.add_matrix(t.matrix()); }
 
 }  // namespace
 
@@ -61,19 +57,7 @@ std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& f
                                                              const std::vector<masks::OracleBox>& sample_boxes) {
   std::vector<std::optional<Hash128>> parts(1 + variants.size());
   ContentHash h;
-  h.add_string(frame.sample_token.str()).add_string(frame.lidar_token.str()).add_u64(static_cast<std::uint64_t>(frame.timestamp));
-  h.add_string(frame.lidar_path);
-  add_transform(h, frame.lidar2ego);
-  add_transform(h, frame.ego2global);
-  h.add_u64(frame.cameras.size());
-  for (const contracts::CameraView& cam : frame.cameras) {
-    h.add_string(cam.channel).add_string(cam.sample_data_token.str()).add_u64(static_cast<std::uint64_t>(cam.timestamp));
-    h.add_matrix(cam.intrinsic);
-    add_transform(h, cam.sensor2ego);
-    add_transform(h, cam.ego2global);
-    h.add_u64(static_cast<std::uint64_t>(cam.width)).add_u64(static_cast<std::uint64_t>(cam.height));
-    h.add_string(cam.image_path).add_string(cam.mask_path);
-  }
+  h.add_hash(contracts::frame_inputs_hash(frame));
   bool readable = true;
   if (points) {
     // The scan's bytes: 0.77 ms of CPU for a real 34,688-point scan (bench_track_cache), once per keyframe and run.
@@ -117,7 +101,9 @@ std::optional<Hash128> tracklet_cache_key(const Hash128& run, const nuscenes::Tr
   return h.digest();
 }
 
-std::string encode_track_entry(const Hash128& key, const std::vector<CachedFrame>& frames) {
+namespace {
+
+std::string encode_payload(const std::vector<CachedFrame>& frames) {
   std::string payload;
   append_bytes(payload, static_cast<std::uint32_t>(frames.size()));
   for (const CachedFrame& f : frames) {
@@ -126,13 +112,11 @@ std::string encode_track_entry(const Hash128& key, const std::vector<CachedFrame
     for (int i = 0; i < 4; ++i) append_bytes(payload, f.box.orientation.coeffs()[i]);
     append_bytes(payload, static_cast<std::int32_t>(f.num_points_with_cues));
   }
-  return encode_cache_entry(kMagic, kTrackCacheFormat, key, payload);
+  return payload;
 }
 
-std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view bytes, const Hash128& key, std::size_t frames) {
-  const std::optional<std::string_view> entry = decode_cache_entry(bytes, kMagic, kTrackCacheFormat, key);
-  if (!entry || entry->size() < 4) return std::nullopt;
-  const std::string_view payload = *entry;
+std::optional<std::vector<CachedFrame>> decode_payload(std::string_view payload, std::size_t frames) {
+  if (payload.size() < 4) return std::nullopt;
   std::size_t at = 0;
   const auto count = read_bytes<std::uint32_t>(payload, at);
   if (count != frames || payload.size() != 4 + std::size_t{count} * kFrameBytes) return std::nullopt;
@@ -146,46 +130,35 @@ std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view byte
   return out;
 }
 
-TrackCache::TrackCache(std::string folder) : folder_(std::move(folder)), faults_("track cache " + folder_) {
-  if (folder_.empty()) throw InputError("", "--track-cache", "empty track cache folder name");
-  if (folder_.size() >= 4096)  // PATH_MAX: no system call would take it
-    throw InputError("", "--track-cache", "folder name longer than 4095 bytes: " + quote_for_error(folder_));
-  probe_cache_folder(folder_, "track cache");
-  (void)program_identity();  // its cost is paid once, before the workers start
+}  // namespace
+
+std::string encode_track_entry(const Hash128& key, const std::vector<CachedFrame>& frames) {
+  return encode_cache_entry(kMagic, kTrackCacheFormat, key, encode_payload(frames));
 }
 
+std::optional<std::vector<CachedFrame>> decode_track_entry(std::string_view bytes, const Hash128& key, std::size_t frames) {
+  const std::optional<std::string_view> entry = decode_cache_entry(bytes, kMagic, kTrackCacheFormat, key);
+  if (!entry) return std::nullopt;
+  return decode_payload(*entry, frames);
+}
+
+TrackCache::TrackCache(std::string folder)
+    : store_(std::move(folder), {"track cache", kMagic, kTrackCacheFormat, ".track", true}) {}
+
 std::string TrackCache::entry_path(const std::string& tracklet_token, const Hash128& key) const {
-  const std::string hex = key.hex();
-  return (std::filesystem::path(program_cache_part(folder_)) / hex.substr(0, 2) / (tracklet_token + "-" + hex + ".track")).string();
+  return store_.entry_path(tracklet_token, key);
 }
 
 std::optional<std::vector<CachedFrame>> TrackCache::load(const std::string& path, const Hash128& key, std::size_t frames) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
-  std::optional<std::vector<CachedFrame>> out;
-  try {
-    out = decode_track_entry(read_file(path), key, frames);
-  } catch (const InputError&) {  // vanished or unreadable: recompute (the store then names any lasting problem)
-  }
-  if (out)
-    ++hits_;
-  else
-    ++rejected_;
+  const std::optional<std::string> payload = store_.load(path, key);
+  if (!payload) return std::nullopt;
+  std::optional<std::vector<CachedFrame>> out = decode_payload(*payload, frames);
+  if (!out) store_.reject_loaded();
   return out;
 }
 
 void TrackCache::store(const std::string& path, const Hash128& key, const std::vector<CachedFrame>& frames) {
-  const std::string bytes = encode_track_entry(key, frames);
-  {
-    const std::lock_guard lock(writers_[key.lo % writers_.size()]);
-    try {
-      write_file_atomically(path, bytes);
-    } catch (const InputError& e) {
-      faults_.record(e.what());
-      return;
-    }
-  }
-  ++stored_;
+  (void)store_.store(path, key, encode_payload(frames));
 }
 
 std::shared_ptr<const TrackCache::KeyframeHashes> TrackCache::keyframe_hashes(std::int64_t sample,
@@ -200,7 +173,8 @@ std::shared_ptr<const TrackCache::KeyframeHashes> TrackCache::keyframe_hashes(st
 }
 
 TrackCacheStats TrackCache::stats() const {
-  return {hits_.load(), stored_.load(), rejected_.load(), uncacheable_.load(), faults_.count()};
+  const EntryStoreStats s = store_.stats();
+  return {s.hits, s.stored, s.rejected, uncacheable_.load(), s.store_failures};
 }
 
 }  // namespace sot::runner

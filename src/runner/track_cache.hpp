@@ -12,15 +12,14 @@
 // bytes of every file they name (TrackerSpec::file_params); the variant's normalised cue
 // configuration (seed included), mask source and resolution; the reference mode; the experiment
 // seed; whether the run reads the scans; the tracklet's token, category and every frame's tokens,
-// timestamp, GT box, sensor geometry and paths; the bytes of every scan (when read) and the mask
+// timestamp, GT box and sensor geometry (contracts::frame_inputs_hash); the bytes of every scan (when read) and the mask
 // fingerprint of every frame (masks::mask_fingerprint: the mask files' bytes, or the oracle boxes).
 // A stale entry therefore cannot be read. Trackers whose spec says `cacheable = false` (external:
 // the client program can change behind the cache) are never looked up nor stored.
 //
-// Entries are written atomically (one writer per key stripe in this process, other processes
-// through their own temporary files); an entry that is truncated, corrupt (checksum), of another
-// format or key, or of another frame count is recomputed and rewritten, never trusted.
-#include <array>
+// Entries live in the one keyed entry store (src/core/cache.hpp, written atomically); an entry that
+// is truncated, corrupt (checksum), of another format or key, or of another frame count is
+// recomputed and rewritten, never trusted.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -72,8 +71,8 @@ struct TrackCacheStats {
 /// (the run then goes without the cache and the tracker reports the file itself).
 std::optional<Hash128> run_cache_key(const TrackerRun& run, const CueVariant& variant, const ExperimentConfig& config, bool points);
 
-/// The key ingredients of one keyframe, from its frame without points: [0] its geometry, tokens and
-/// paths, with the scan's bytes when `points`; [1 + v] the mask fingerprint of variant v (for a
+/// The key ingredients of one keyframe, from its frame without points: [0] its inputs
+/// (contracts::frame_inputs_hash), with the scan's bytes when `points`; [1 + v] the mask fingerprint of variant v (for a
 /// variant with cues on; nothing for cues off). An element is nothing when its input cannot be
 /// read (a missing scan or mask file: the normal run then records the failure).
 std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
@@ -90,8 +89,8 @@ std::optional<Hash128> tracklet_cache_key(const Hash128& run, const nuscenes::Tr
 
 class TrackCache {
  public:
-  /// The cache folder, created and probed now (sot::probe_cache_folder). InputError when `folder`
-  /// is empty, is not a folder, or cannot be created or written (naming it and the system's reason).
+  /// The cache folder, created and probed now (sot::EntryStore). InputError when `folder` is empty,
+  /// is not a folder, or cannot be created or written (naming it and the system's reason).
   explicit TrackCache(std::string folder);
 
   /// <folder>/<program identity>/<first two hex digits of the key>/<tracklet token>-<key hex>.track
@@ -111,14 +110,12 @@ class TrackCache {
   using KeyframeHashes = std::vector<std::optional<Hash128>>;
   std::shared_ptr<const KeyframeHashes> keyframe_hashes(std::int64_t sample, const std::function<KeyframeHashes()>& make);
 
-  const std::string& folder() const { return folder_; }
+  const std::string& folder() const { return store_.folder(); }
   TrackCacheStats stats() const;
 
  private:
-  std::string folder_;
-  std::array<std::mutex, 64> writers_;  ///< one writer per key stripe (atomic writes share a temporary name per process)
-  std::atomic<std::size_t> hits_{0}, stored_{0}, rejected_{0}, uncacheable_{0};
-  CacheWriteFaults faults_;
+  EntryStore store_;
+  std::atomic<std::size_t> uncacheable_{0};
   std::mutex memo_mutex_;
   std::unordered_map<std::int64_t, std::shared_ptr<const KeyframeHashes>> memo_;
 };

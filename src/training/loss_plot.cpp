@@ -1,5 +1,5 @@
 #include "src/training/loss_plot.hpp"
-#include "src/masks/png.hpp"
+#include "src/core/png.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -24,7 +24,7 @@
 #include "src/core/zip_checksums.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/trackers/learned/nets.hpp"
 #include "src/training/loss_plot.hpp"
@@ -138,11 +138,11 @@ void load_points(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& 
     if (std::find(scenes.begin(), scenes.end(), t.scene_name) == scenes.end()) scenes.push_back(t.scene_name);
   const masks::MaskSource source = masks::MaskSource::parse(c.cues.masks, "cues.masks");
   long done = 0;
-  for (const cues::CueKeyframe& k : cues::cue_keyframes(dataset, scenes)) {
+  for (const nuscenes::SampleKeyframe& k : nuscenes::sample_keyframes(dataset, scenes)) {
     const auto it = users.find(k.frame.sample);
     if (it == users.end()) continue;
     contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
-    if (c.cues.enabled) cues::append_cues(f, cues::cues_for(f, source, cues::oracle_boxes(k), c.cues.config));
+    if (c.cues.enabled) cues::append_cues(f, cues::cues_for(f, source, nuscenes::oracle_boxes(k), c.cues.config));
     for (const auto& [index, is_current] : it->second) {
       TrainingPair& p = pairs[index];
       keep_for_jitter(f, p.prev_gt, search_region(kind, p.category, p.wlh), c, is_current ? p.cur_points : p.prev_points,

@@ -2,6 +2,7 @@
 // checks do not load the module).
 #include "src/training/train.hpp"
 
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/error.hpp"
 
@@ -17,7 +18,7 @@ const params::Schema<TrainConfig>& train_config_schema() {
         .field("split", &TrainData::split, "", "split whose tracklets give the pairs (a key of configs/nuscenes_splits.json, or all)",
                Check::non_empty())
         .field("categories", &TrainData::categories, "", "tracking categories; [] = all seven (one model, the category an input)",
-               Check::one_of({"Car", "Pedestrian", "Truck", "Trailer", "Bus", "Bicycle", "Motorcycle"}))
+               Check::one_of(nuscenes::taxonomy().tracking_categories))
         .field("max_pairs", &TrainData::max_pairs, "", "0 = every pair; else a seeded subset of this size", Range::between(0, 100000000))
         .field("min_target_points", &TrainData::min_target_points, "",
                "a pair needs the current annotation to hold at least this many LiDAR points", Range::between(0, 1000000));

@@ -2,7 +2,8 @@
 // (SOTBENCH_BENCH_DATAROOT with SOTBENCH_BENCH_VERSION, e.g. data/mini v1.0-synth-mini; default:
 // the tests' tiny fixture, build/tests/fixtures/tiny, which exists while ctest runs), their frames read and given their virtual cues
 // (the dataset's mask files, default cue config) before timing, then the tracker run over every
-// frame with its own previous boxes as references (the protocol). Argument: cues on (1) / off (0).
+// frame with its own previous boxes as references (the protocol) by the runner's tracking loop
+// (runner::track). Argument: cues on (1) / off (0).
 // Counters: frames/s (items_per_second), mean points per frame, fallback share.
 #include <cstdlib>
 #include <exception>
@@ -16,13 +17,14 @@
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/cues/generator.hpp"
 #include "src/masks/mask_source.hpp"
+#include "src/runner/steps.hpp"
 #include "src/trackers/m2track_style/m2track_style.hpp"
 
 namespace {
 
 struct LoadedTracklet {
-  sot::contracts::FirstBox first;
-  std::vector<sot::contracts::Frame> frames;
+  sot::nuscenes::Tracklet tracklet;  ///< its first kMaxFrames frames at most
+  sot::runner::Frames frames;
 };
 
 // At most kMaxFrames frames of Car tracklets with at least 2 frames, in tracklet order.
@@ -38,14 +40,16 @@ std::vector<LoadedTracklet> load(bool cues) {
   for (const auto& t : set.tracklets) {
     if (t.frames.size() < 2 || frames >= kMaxFrames) continue;
     LoadedTracklet l;
-    l.first = sot::nuscenes::first_box(t);
+    l.tracklet = t;
+    l.tracklet.frames.clear();
     for (const auto& tf : t.frames) {
       if (frames >= kMaxFrames) break;
+      l.tracklet.frames.push_back(tf);
       sot::contracts::Frame f = sot::nuscenes::make_frame(d, tf);
       if (cues) sot::cues::append_cues(f, sot::cues::generate_cues(f, sot::masks::load_masks(f, sot::masks::MaskSource{}), {}));
       f.sensor_points = {};  // not read by the tracker; halves the memory
       f.cameras.clear();
-      l.frames.push_back(std::move(f));
+      l.frames.push_back(std::make_shared<const sot::contracts::Frame>(std::move(f)));
       ++frames;
     }
     out.push_back(std::move(l));
@@ -72,17 +76,15 @@ void BM_M2TrackCarFrames(benchmark::State& state) {
   for (auto _ : state) {
     for (const auto& t : data) {
       sot::trackers::M2TrackStyleTracker tracker(params);
-      tracker.init(t.frames[0], t.first);
-      sot::Box reference = t.first.box;
-      for (std::size_t i = 1; i < t.frames.size(); ++i) {
-        const auto out = tracker.track(t.frames[i], reference);
-        reference = out.box;
-        reference.wlh = t.first.box.wlh;
-        fallbacks += out.fallback ? 1 : 0;
-        points += static_cast<std::int64_t>(t.frames[i].num_points());
+      // The runner's one tracking loop, without the GT-box point counts (the runner's work).
+      const sot::runner::TrackletResult r =
+          sot::runner::track(t.tracklet, t.frames, tracker, sot::runner::ReferenceMode::previous_result, false);
+      for (std::size_t i = 1; i < r.frames.size(); ++i) {
+        fallbacks += r.frames[i].output.fallback ? 1 : 0;
+        points += static_cast<std::int64_t>(t.frames[i]->num_points());
         ++frames;
       }
-      benchmark::DoNotOptimize(reference);
+      benchmark::DoNotOptimize(r);
     }
   }
   state.SetItemsProcessed(frames);

@@ -12,7 +12,7 @@
 
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "src/core/program_identity.hpp"
 #include "src/runner/track_cache.hpp"
 #include "tests/support/real_frame_dataset.hpp"
@@ -32,7 +32,7 @@ const RealFrame& real_frame() {
     sot::nuscenes::write_tables(t, in->dir.str(), "v1.0-real-frame");
     sot::testing::copy_real_frame_files(in->dir.str(), t);
     const auto d = sot::nuscenes::Dataset::open(in->dir.str(), "v1.0-real-frame");
-    const auto keyframes = sot::cues::cue_keyframes(d, {"scene-0061"});
+    const auto keyframes = sot::nuscenes::sample_keyframes(d, {"scene-0061"});
     in->frame = sot::nuscenes::make_frame(d, keyframes.at(0).frame, {.load_points = false});
     return in;
   }();

@@ -3,7 +3,8 @@
 // order until kMaxTrackedFrames tracked frames (every tracklet of tiny and mini; the val preset's
 // 106,751 Car frames with their scans would need more than 24 GB), their frames read once, with or
 // without virtual cues (mask files, default cue config), then each tracker run over those
-// tracklets per iteration, its previous result as the reference (the protocol).
+// tracklets per iteration by the runner's tracking loop (runner::track), its previous result as
+// the reference (the protocol).
 // items_per_second = tracked frames per second on one core (the first frame of a tracklet, its
 // init, is not counted but its time is).
 //
@@ -23,6 +24,7 @@
 #include "src/cues/config.hpp"
 #include "src/cues/generator.hpp"
 #include "src/masks/mask_source.hpp"
+#include "src/runner/steps.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace {
@@ -32,10 +34,10 @@ using namespace sot;
 /// The Car tracklets and their frames, each sample's frame read (and given cues) once.
 struct CarFrames {
   struct Sequence {
-    contracts::FirstBox first;
-    std::vector<const contracts::Frame*> frames;
+    nuscenes::Tracklet tracklet;
+    runner::Frames frames;
   };
-  std::map<std::string, contracts::Frame> by_sample;  ///< keyed by sample token
+  std::map<std::string, std::shared_ptr<const contracts::Frame>> by_sample;  ///< keyed by sample token
   std::vector<Sequence> tracklets;
   long tracked_frames = 0;  ///< frames after the first, summed over tracklets
   long points = 0;          ///< points of those frames (raw + cues)
@@ -57,19 +59,19 @@ const CarFrames& car_frames(bool with_cues) {
   for (const auto& t : set.tracklets) {
     if (slot->tracked_frames >= kMaxTrackedFrames) break;
     CarFrames::Sequence s;
-    s.first = nuscenes::first_box(t);
+    s.tracklet = t;
     for (std::size_t k = 0; k < t.frames.size(); ++k) {
       const std::string key = t.frames[k].sample_token.str();
       auto it = slot->by_sample.find(key);
       if (it == slot->by_sample.end()) {
         contracts::Frame f = nuscenes::make_frame(d, t.frames[k]);
         if (with_cues) cues::append_cues(f, cues::generate_cues(f, masks::load_masks(f, masks::MaskSource{}), cue_config));
-        it = slot->by_sample.emplace(key, std::move(f)).first;
+        it = slot->by_sample.emplace(key, std::make_shared<const contracts::Frame>(std::move(f))).first;
       }
-      s.frames.push_back(&it->second);
+      s.frames.push_back(it->second);
       if (k > 0) {
         ++slot->tracked_frames;
-        slot->points += static_cast<long>(it->second.num_points());
+        slot->points += static_cast<long>(it->second->num_points());
       }
     }
     slot->tracklets.push_back(std::move(s));
@@ -84,13 +86,9 @@ void BM_Tracker(benchmark::State& state, const std::string& name, bool with_cues
   for (auto _ : state) {
     for (const auto& t : data.tracklets) {
       const auto tracker = spec.make(nlohmann::json::object(), "");
-      tracker->init(*t.frames[0], t.first);
-      Box reference = t.first.box;
-      for (std::size_t k = 1; k < t.frames.size(); ++k) {
-        reference = tracker->track(*t.frames[k], reference).box;
-        reference.wlh = t.first.box.wlh;
-      }
-      benchmark::DoNotOptimize(reference);
+      // The runner's one tracking loop (its previous result as the reference), without the GT-box
+      // point counts, which are the runner's, not the tracker's, work.
+      benchmark::DoNotOptimize(runner::track(t.tracklet, t.frames, *tracker, runner::ReferenceMode::previous_result, false));
     }
   }
   state.SetItemsProcessed(state.iterations() * data.tracked_frames);

@@ -16,16 +16,16 @@ const AddCases kOptions({
     {"GenerateThreadsTooLarge", "", {}, "generate --preset tiny --out {dir}/g --threads 100000", 2, "--threads"},
     {"ThreadsNotANumber", "", {}, "tracklets --dataroot {dir} --threads many", 2, "--threads"},
     // Bucket edges.
-    {"RangeEdgesNan", "", {}, kEval + " --range-edges nan", 2, "--range-edges"},
+    {"RangeEdgesNan", "", {}, kEval + " --range-edges nan", 2, "--range-edges value 1: is not a finite number"},
     {"RangeEdgesInfinite", "", {}, kEval + " --range-edges 10,inf", 2, "--range-edges"},
-    {"RangeEdgesUnsorted", "", {}, kEval + " --range-edges 30,10", 2, "--range-edges edge 2: edges must increase strictly"},
+    {"RangeEdgesUnsorted", "", {}, kEval + " --range-edges 30,10", 2, "--range-edges value 2: edges must increase strictly"},
     {"RangeEdgesRepeated", "", {}, kEval + " --range-edges 10,10", 2, "edges must increase strictly"},
-    {"RangeEdgesNegative", "", {}, kEval + " --range-edges -5,10", 2, "--range-edges edge 1: negative"},
-    {"DensityEdgesNegative", "", {}, kEval + " --density-edges -5,10", 2, "--density-edges edge 1: negative"},
-    {"DensityEdgesUnsorted", "", {}, kEval + " --density-edges 300,50", 2, "--density-edges edge 2"},
+    {"RangeEdgesNegative", "", {}, kEval + " --range-edges -5,10", 2, "--range-edges value 1: -5 is out of range"},
+    {"DensityEdgesNegative", "", {}, kEval + " --density-edges -5,10", 2, "--density-edges value 1: -5 is out of range"},
+    {"DensityEdgesUnsorted", "", {}, kEval + " --density-edges 300,50", 2, "--density-edges value 2: edges must increase strictly"},
     // The static threshold of the motion breakdown and the drift diagnostics.
-    {"StaticThresholdZero", "", {}, kEval + " --static-threshold 0", 2, "--static-threshold: Value 0 not in range"},
-    {"StaticThresholdNan", "", {}, kEval + " --static-threshold nan", 2, "--static-threshold"},
+    {"StaticThresholdZero", "", {}, kEval + " --static-threshold 0", 2, "--static-threshold: 0 is out of range"},
+    {"StaticThresholdNan", "", {}, kEval + " --static-threshold nan", 2, "--static-threshold: is not a finite number"},
     {"StaticThresholdHuge", "", {}, kEval + " --static-threshold 1e300", 2, "--static-threshold"},
     {"StaticThresholdNotANumber", "", {}, kEval + " --static-threshold half", 2, "--static-threshold"},
     // Seeds outside 0..2^64-1 are rejected instead of wrapping.

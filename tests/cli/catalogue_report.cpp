@@ -14,12 +14,12 @@ const std::string kReportRun = "run --config {dir}/e.json --out {dir}/out";
 
 const AddCases kReportCases({
     {"EvalPaperTableUnknown", "", {}, kReportEval + " --paper-table table2", 2,
-     "--paper-table: unknown table \"table2\" (table1, table3 or table6)"},
+     "--paper-table: unknown paper table \"table2\" (table1, table3 or table6)"},
     {"EvalPaperTableEmpty", "", {}, kReportEval + " --paper-table ''", 2, "--paper-table: empty value"},
-    {"EvalPaperTableHuge", "", {}, kReportEval + " --paper-table " + std::string(100000, 't'), 2, "--paper-table: unknown table"},
-    {"EvalPaperNameUnknownRow", "", {}, kReportEval + " --paper-name mine=M3Track", 2, "--paper-name: no row \"M3Track\" in the paper's table1"},
+    {"EvalPaperTableHuge", "", {}, kReportEval + " --paper-table " + std::string(100000, 't'), 2, "--paper-table: unknown paper table"},
+    {"EvalPaperNameUnknownRow", "", {}, kReportEval + " --paper-name mine=M3Track", 2, "--paper-name mine: no row \"M3Track\" in the paper's table1"},
     {"EvalPaperNameNotInChosenTable", "", {}, kReportEval + " --paper-table table6 --paper-name mine=MVCTrack", 2,
-     "--paper-name: no row \"MVCTrack\" in the paper's table6"},
+     "--paper-name mine: no row \"MVCTrack\" in the paper's table6"},
     {"EvalPaperNameMalformed", "", {}, kReportEval + " --paper-name mine", 2, "--paper-name: expected TRACKER=PAPER_ROW"},
     {"EvalPaperNameEmptyRow", "", {}, kReportEval + " --paper-name mine=", 2, "--paper-name: expected TRACKER=PAPER_ROW"},
     {"EvalFloorsTakesNoValue", "", {}, kReportEval + " --floors=maybe", 2, "--floors"},

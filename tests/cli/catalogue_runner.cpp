@@ -162,7 +162,7 @@ const AddCases kRunnerCases({
      kRun + " --track-cache {dir}/f/cache", 2, "{dir}/f/cache: cannot create the track cache folder: Not a directory"},
     {"RunTrackCacheEmpty", "tiny", kalman_experiment("{}"), kRun + " --track-cache ''", 2, "--track-cache: empty value"},
     {"RunTrackCacheHugeName", "tiny", kalman_experiment("{}"), kRun + " --track-cache {dir}/" + std::string(5000, 'c'), 2,
-     "--track-cache: folder name longer than 4095 bytes: \""},
+     "--track-cache: track cache folder name longer than 4095 bytes: \""},
     {"RunTrackCacheComponentTooLong", "tiny", kalman_experiment("{}"), kRun + " --track-cache {dir}/" + std::string(300, 'c'), 2,
      "cannot create the track cache folder: File name too long"},
     // A folder the user cannot write: the system's reason before any work (as an unprivileged user).

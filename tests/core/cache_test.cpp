@@ -111,4 +111,49 @@ TEST(CacheFolder, AMissingFolderOrAFileIsAnInputError) {
   EXPECT_THROW(prune_cache(dir.str() + "/f"), InputError);
 }
 
+TEST(EntryStore, GivesBackWhatItStoredAndCountsMissesRejectsAndFaults) {
+  sot::testing::ScratchDir dir("entry-store");
+  EntryStore store(dir.str() + "/c", {"test cache", {'S', 'O', 'T', 'T', 'E', 'S', 'T', '\0'}, 3, ".test", true});
+  const Hash128 key{0x1234, 0xabcd};
+  const std::string path = store.entry_path("tok", key);
+  // <part>/<2 hex>/<name>-<key hex><extension>
+  EXPECT_EQ(path, program_cache_part(dir.str() + "/c") + "/" + key.hex().substr(0, 2) + "/tok-" + key.hex() + ".test");
+  EXPECT_FALSE(store.load(path, key));  // no file: a miss, not a reject
+  EXPECT_EQ(store.stats().rejected, 0u);
+  ASSERT_TRUE(store.store(path, key, "payload"));
+  EXPECT_EQ(store.load(path, key), std::optional<std::string>("payload"));
+  EXPECT_FALSE(store.load(path, {key.lo + 1, key.hi}));  // another key's file
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 1);  // truncated
+  EXPECT_FALSE(store.load(path, key));
+  std::ofstream(dir.str() + "/plain") << "x";
+  EXPECT_FALSE(store.store(dir.str() + "/plain/sub/e.test", key, "p"));  // a file where a folder should be
+  const EntryStoreStats s = store.stats();
+  EXPECT_EQ(s.hits, 1u);
+  EXPECT_EQ(s.rejected, 2u);
+  EXPECT_EQ(s.stored, 1u);
+  EXPECT_EQ(s.store_failures, 1u);
+  // Without fan-out the entry sits in the program's part itself.
+  EntryStore flat(dir.str() + "/f", {"flat cache", {'S', 'O', 'T', 'F', 'L', 'A', 'T', '\0'}, 1, ".flat", false});
+  EXPECT_EQ(flat.entry_path("tok", key), program_cache_part(dir.str() + "/f") + "/tok-" + key.hex() + ".flat");
+}
+
+TEST(EntryStore, ItsErrorsNameTheFolderOrTheCacheNeverAFlag) {
+  sot::testing::ScratchDir dir("entry-store-errors");
+  const EntryStore::Kind kind{"test cache", {'S', 'O', 'T', 'T', 'E', 'S', 'T', '\0'}, 1, ".test", false};
+  try {
+    EntryStore("", kind);
+    FAIL() << "an empty name was taken";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "empty test cache folder name");
+  }
+  std::ofstream(dir.str() + "/file") << "x";
+  try {
+    EntryStore(dir.str() + "/file", kind);
+    FAIL() << "a file was taken";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir.str() + "/file");
+    EXPECT_EQ(e.where(), "");
+  }
+}
+
 }  // namespace

@@ -15,7 +15,7 @@
 #include "src/core/error.hpp"
 #include "src/cues/cache.hpp"
 #include "src/core/content_hash.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "src/masks/mask_source.hpp"
 #include "tests/cues/mask_export.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -42,7 +42,7 @@ TEST(CueCache, LoadedCuesAreBitIdenticalToGenerated) {
   std::size_t total = 0;
   for (std::size_t i = 0; i < tiny().frames.size(); ++i) {
     const auto& f = tiny().frames[i];
-    const auto boxes = cues::oracle_boxes(tiny().keyframes[i]);
+    const auto boxes = nuscenes::oracle_boxes(tiny().keyframes[i]);
     const cues::CueSet fresh = generated(f, files, boxes, config);
     const cues::CueSet first = cache.get_or_generate(f, files, boxes, config);
     const cues::CueSet second = cache.get_or_generate(f, files, boxes, config);
@@ -57,8 +57,8 @@ TEST(CueCache, LoadedCuesAreBitIdenticalToGenerated) {
   // A second cache object on the same folder (a later run) reads every entry.
   cues::CueCache later(dir.str() + "/cache");
   for (std::size_t i = 0; i < tiny().frames.size(); ++i)
-    sot::testing::expect_identical(later.get_or_generate(tiny().frames[i], files, cues::oracle_boxes(tiny().keyframes[i]), config),
-                              generated(tiny().frames[i], files, cues::oracle_boxes(tiny().keyframes[i]), config));
+    sot::testing::expect_identical(later.get_or_generate(tiny().frames[i], files, nuscenes::oracle_boxes(tiny().keyframes[i]), config),
+                              generated(tiny().frames[i], files, nuscenes::oracle_boxes(tiny().keyframes[i]), config));
   EXPECT_EQ(later.stats().hits, tiny().frames.size());
   EXPECT_EQ(later.stats().generated, 0u);
 }
@@ -68,7 +68,7 @@ TEST(CueCache, ChangedConfigurationMasksScanOrBoxesNeverReadAStaleEntry) {
   cues::CueCache cache(dir.str());
   const auto& k = tiny().keyframes.at(3);
   const contracts::Frame& f = tiny().frames.at(3);
-  const auto boxes = cues::oracle_boxes(k);
+  const auto boxes = nuscenes::oracle_boxes(k);
   masks::MaskSource files, oracle;
   oracle.kind = masks::MaskSource::Kind::oracle;
   const cues::CueConfig config;
@@ -136,7 +136,7 @@ TEST(CueCache, TruncatedOrCorruptEntriesAreRegeneratedNotTrusted) {
   sot::testing::ScratchDir dir("cue-cache-corrupt");
   cues::CueCache cache(dir.str());
   const contracts::Frame& f = tiny().frames.at(5);
-  const auto boxes = cues::oracle_boxes(tiny().keyframes.at(5));
+  const auto boxes = nuscenes::oracle_boxes(tiny().keyframes.at(5));
   const masks::MaskSource files;
   const cues::CueConfig config;
   const cues::CueSet fresh = cache.get_or_generate(f, files, boxes, config);

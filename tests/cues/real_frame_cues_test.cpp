@@ -16,7 +16,7 @@
 
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/mvp_export.hpp"
@@ -48,7 +48,7 @@ class RealFrameCues : public ::testing::Test {
 };
 
 TEST_F(RealFrameCues, ProjectionCountsOfTheReadmeComeFromTheCueProjector) {
-  const auto keyframes = cues::cue_keyframes(*dataset_, {"scene-0061"});
+  const auto keyframes = nuscenes::sample_keyframes(*dataset_, {"scene-0061"});
   ASSERT_EQ(keyframes.size(), 1u);
   const contracts::Frame f = nuscenes::make_frame(*dataset_, keyframes[0].frame);
   ASSERT_EQ(f.sensor_points.size(), 34688);
@@ -63,12 +63,12 @@ TEST_F(RealFrameCues, ProjectionCountsOfTheReadmeComeFromTheCueProjector) {
 }
 
 TEST_F(RealFrameCues, OracleCuesLowerTheShareOfSparseBoxes) {
-  const auto keyframes = cues::cue_keyframes(*dataset_, {"scene-0061"});
+  const auto keyframes = nuscenes::sample_keyframes(*dataset_, {"scene-0061"});
   ASSERT_EQ(keyframes.size(), 1u);
   const auto& k = keyframes[0];
   ASSERT_EQ(k.boxes.size(), 69u);
   contracts::Frame f = nuscenes::make_frame(*dataset_, k.frame);
-  const auto masks = masks::oracle_masks(f, cues::oracle_boxes(k));
+  const auto masks = masks::oracle_masks(f, nuscenes::oracle_boxes(k));
   ASSERT_EQ(masks.size(), 6u);
   std::size_t num_masks = 0;
   for (const auto& m : masks) {
@@ -98,9 +98,9 @@ TEST_F(RealFrameCues, OracleCuesLowerTheShareOfSparseBoxes) {
 TEST_F(RealFrameCues, MvpExportLoadsWithNumpy) {
   if (sot::testing::run_command("/usr/bin/python3 -c 'import numpy'").exit_code != 0)
     GTEST_SKIP() << "python3-numpy is not installed (scripts/setup.sh installs it)";
-  const auto keyframes = cues::cue_keyframes(*dataset_, {"scene-0061"});
+  const auto keyframes = nuscenes::sample_keyframes(*dataset_, {"scene-0061"});
   const contracts::Frame f = nuscenes::make_frame(*dataset_, keyframes.at(0).frame);
-  const auto set = cues::generate_cues(f, masks::oracle_masks(f, cues::oracle_boxes(keyframes[0])), cues::CueConfig{});
+  const auto set = cues::generate_cues(f, masks::oracle_masks(f, nuscenes::oracle_boxes(keyframes[0])), cues::CueConfig{});
   const auto& classes = nuscenes::taxonomy().segmentor_classes;
   ASSERT_EQ(classes.size(), 10u);
   cues::write_mvp_file(scratch_->str(), f, set, classes);
@@ -163,7 +163,7 @@ TEST(TinyDatasetCues, IdenticalOnOneAndTwoThreadsAndInReverseOrder) {
   const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
   std::vector<std::string> scenes;
   for (const auto& s : d.tables().scene) scenes.push_back(s.name);
-  const auto keyframes = cues::cue_keyframes(d, scenes);
+  const auto keyframes = nuscenes::sample_keyframes(d, scenes);
   ASSERT_GE(keyframes.size(), 20u);
   std::vector<contracts::Frame> frames;
   std::vector<std::vector<masks::MaskFile>> files;

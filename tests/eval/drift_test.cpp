@@ -146,7 +146,7 @@ TEST(Drift, AThresholdThatIsNotPositiveIsAnError) {
   const GroundTruthIndex index(gt);
   for (double bad : {0.0, -1.0, std::nan("")}) {
     EvalConfig c;
-    c.static_threshold_m = bad;
+    c.breakdowns.static_threshold_m = bad;
     EXPECT_THROW(evaluate(index, {creeping(gt, 0, 0)}, c), sot::InputError) << bad;
   }
 }

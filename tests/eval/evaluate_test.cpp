@@ -156,7 +156,7 @@ TEST(Evaluate, BreakdownsSwitchOffByConfigAndRunsWithoutCueCounts) {
   auto no_cues = predictions_from(gt, "b", 0.2);
   for (auto& rec : no_cues.records) rec.num_points_with_cues = -1;
   EvalConfig config;
-  config.range_edges.clear();
+  config.breakdowns.range_edges.clear();
   const EvalResult r = evaluate(index, {predictions_from(gt, "a", 0.1), no_cues}, config);
   std::vector<std::string> ids;
   for (const auto& t : r.tables) ids.push_back(t.id);

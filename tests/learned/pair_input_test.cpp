@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "datasets/nuscenes/protocol_data.hpp"
 #include "src/core/error.hpp"
 #include "src/trackers/learned/pair_input.hpp"
 
@@ -43,6 +44,14 @@ TEST(Context, SizeThenCategoryOneHot) {
   EXPECT_TRUE(std::all_of(u.begin() + 3, u.end(), [](float v) { return v == 0.0f; }));
   EXPECT_EQ(category_index("Motorcycle"), 6);
   EXPECT_EQ(category_index("car"), -1);
+}
+
+// The one-hot's order is part of the shipped weights' input, so it is fixed in the trackers (which
+// do not use the dataset reader); it must be the taxonomy's order of the tracking categories.
+TEST(Context, TheOneHotFollowsTheTaxonomysCategoryOrder) {
+  const auto& categories = sot::nuscenes::taxonomy().tracking_categories;
+  ASSERT_EQ(categories.size(), static_cast<std::size_t>(kCategories));
+  for (std::size_t i = 0; i < categories.size(); ++i) EXPECT_EQ(category_index(categories[i]), static_cast<int>(i)) << categories[i];
 }
 
 TEST(Crop, StrictInequalitiesInTheBoxFrame) {

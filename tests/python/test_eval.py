@@ -83,10 +83,11 @@ def test_bad_arguments(tiny, tiny_root, predictions, tmp_path):
         sotbench.evaluate(str(bad), tiny, split="all")
     with pytest.raises(sotbench.InputError, match="records"):
         sotbench.evaluate([{"tracklet_token": "nope"}], tiny, split="all")
-    for kwargs, text in (({"split": "nonsense"}, "--split"), ({"range_edges": [30, 10]}, "--range-edges"),
-                         ({"overlap": "volume"}, "--overlap"), ({"paper_table": "table9"}, "--paper-table"),
-                         ({"paper_names": {"kalman": "no such row"}}, "--paper-name"),
-                         ({"static_threshold": 0.0}, "--static-threshold"), ({"categories": ["Dog"]}, "--categories")):
+    # The evaluation settings' errors name this function's keywords (the selection's still the flags).
+    for kwargs, text in (({"split": "nonsense"}, "--split"), ({"range_edges": [30, 10]}, "range_edges value 2: edges must increase"),
+                         ({"overlap": "volume"}, "overlap"), ({"paper_table": "table9"}, "paper_table"),
+                         ({"paper_names": {"kalman": "no such row"}}, "paper_names kalman"),
+                         ({"static_threshold": 0.0}, "static_threshold: 0 is out of range"), ({"categories": ["Dog"]}, "--categories")):
         with pytest.raises(sotbench.InputError, match=text):
             sotbench.evaluate(predictions, tiny, **{"split": "all", **kwargs})
     with pytest.raises(ValueError):

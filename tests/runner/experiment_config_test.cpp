@@ -111,7 +111,7 @@ TEST_F(ExperimentConfig, ErrorsNameTheKeyPath) {
   expect(j, "seed");
   j = minimal();
   j["breakdowns"] = {{"range_edges", {30, 10}}};
-  expect(j, "breakdowns.range_edges: edges must increase");
+  expect(j, "breakdowns.range_edges[1]: edges must increase strictly");
   j = minimal();
   j["trackers"][0]["label"] = std::string(100, 'x');
   expect(j, "trackers[0].label: is 100 bytes long, the limit is 64");

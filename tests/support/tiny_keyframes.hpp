@@ -9,14 +9,14 @@
 #include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/frames.hpp"
 #include "src/contracts/frame.hpp"
-#include "src/cues/keyframes.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/masks/mask_file.hpp"
 
 namespace sot::testing {
 
 struct TinyKeyframes {
-  std::vector<cues::CueKeyframe> keyframes;
+  std::vector<nuscenes::SampleKeyframe> keyframes;
   std::vector<contracts::Frame> frames;                     ///< frames[i] is keyframes[i]'s
   std::vector<std::vector<masks::MaskFile>> mask_files;     ///< mask_files[i][c]: frames[i].cameras[c]'s
 };
@@ -27,7 +27,7 @@ inline const TinyKeyframes& tiny_keyframes() {
     std::vector<std::string> scenes;
     for (const auto& s : d.tables().scene) scenes.push_back(s.name);
     TinyKeyframes out;
-    out.keyframes = cues::cue_keyframes(d, scenes);
+    out.keyframes = nuscenes::sample_keyframes(d, scenes);
     for (const auto& k : out.keyframes) {
       out.frames.push_back(nuscenes::make_frame(d, k.frame));
       out.mask_files.push_back(masks::load_masks(out.frames.back(), masks::MaskSource{}));

@@ -53,7 +53,8 @@ SearchRegion m2track_search_region(const Eigen::Vector3d& wlh);
 /// what both models crop.
 SearchRegion search_region(ModelKind kind, const std::string& category, const Eigen::Vector3d& wlh);
 
-/// 0..6: Car, Pedestrian, Truck, Trailer, Bus, Bicycle, Motorcycle; -1 for any other name.
+/// 0..6: Car, Pedestrian, Truck, Trailer, Bus, Bicycle, Motorcycle (the weights' input: fixed here, and the
+/// taxonomy's order, which a test checks); -1 for any other name.
 int category_index(const std::string& category);
 /// The context of a pair: w, l, h, then the category's one-hot (all zero for an unknown one).
 std::vector<float> pair_context(const std::string& category, const Eigen::Vector3d& wlh);

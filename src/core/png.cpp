@@ -1,4 +1,4 @@
-#include "src/masks/png.hpp"
+#include "src/core/png.hpp"
 
 #include <stdexcept>
 #include <vector>

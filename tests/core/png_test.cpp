@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "src/masks/png.hpp"
+#include "src/core/png.hpp"
 
 namespace {
 

@@ -1,0 +1,82 @@
+#include "datasets/nuscenes/keyframes.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/core/error.hpp"
+
+namespace sot::nuscenes {
+
+TrackletFrame sample_keyframe(const Dataset& dataset, Index sample) {
+  const Sample& s = dataset.tables().sample[static_cast<std::size_t>(sample)];
+  TrackletFrame f;
+  f.sample = sample;
+  f.sample_token = s.token;
+  f.timestamp = s.timestamp;
+  f.lidar = dataset.keyframe(sample, kLidarChannel);
+  if (f.lidar == kNone)
+    throw InputError(dataset.table_path("sample_data"), "sample " + s.token.str(), "no LIDAR_TOP keyframe sample_data for this sample");
+  const auto& channels = taxonomy().camera_channels;
+  for (std::size_t c = 0; c < channels.size(); ++c) f.cameras[c] = dataset.keyframe(sample, channels[c]);
+  return f;
+}
+
+Box annotation_box(const Dataset& dataset, Index annotation) {
+  const SampleAnnotation& a = dataset.tables().sample_annotation[static_cast<std::size_t>(annotation)];
+  Box b;
+  b.center = Eigen::Vector3d(a.translation[0], a.translation[1], a.translation[2]);
+  b.wlh = Eigen::Vector3d(a.size[0], a.size[1], a.size[2]);
+  try {
+    b.orientation = box_rotation_wxyz(a.rotation);  // the rule of the records reader
+  } catch (const std::invalid_argument& e) {
+    throw InputError(dataset.table_path("sample_annotation"), "token " + a.token.str() + ": field \"rotation\"", e.what());
+  }
+  return b;
+}
+
+std::vector<SampleKeyframe> sample_keyframes(const Dataset& dataset, const std::vector<std::string>& scene_names) {
+  const Tables& t = dataset.tables();
+  std::vector<std::vector<Index>> by_sample(t.sample.size());
+  for (std::size_t a = 0; a < t.sample_annotation.size(); ++a)
+    if (t.sample_annotation[a].sample_index != kNone)
+      by_sample[static_cast<std::size_t>(t.sample_annotation[a].sample_index)].push_back(static_cast<Index>(a));
+  std::vector<SampleKeyframe> out;
+  for (const std::string& name : scene_names) {
+    const Index scene = dataset.scene_by_name(name);
+    if (scene == kNone) continue;
+    std::vector<Index> samples;
+    for (std::size_t s = 0; s < t.sample.size(); ++s)
+      if (t.sample[s].scene_index == scene) samples.push_back(static_cast<Index>(s));
+    std::stable_sort(samples.begin(), samples.end(), [&](Index a, Index b) {
+      return t.sample[static_cast<std::size_t>(a)].timestamp < t.sample[static_cast<std::size_t>(b)].timestamp;
+    });
+    for (const Index s : samples) {
+      SampleKeyframe k;
+      k.frame = sample_keyframe(dataset, s);
+      for (const Index ai : by_sample[static_cast<std::size_t>(s)]) {
+        const SampleAnnotation& a = t.sample_annotation[static_cast<std::size_t>(ai)];
+        AnnotatedBox b;
+        b.token = a.token;
+        b.box = annotation_box(dataset, ai);
+        const auto& inst = t.instance[static_cast<std::size_t>(a.instance_index)];
+        if (inst.category_index != kNone) b.category = t.category[static_cast<std::size_t>(inst.category_index)].name;
+        b.num_lidar_pts = a.num_lidar_pts;
+        k.boxes.push_back(std::move(b));
+      }
+      out.push_back(std::move(k));
+    }
+  }
+  return out;
+}
+
+std::vector<masks::OracleBox> oracle_boxes(const SampleKeyframe& k) {
+  std::vector<masks::OracleBox> out;
+  for (const AnnotatedBox& b : k.boxes) {
+    std::string label = taxonomy().segmentor_class(b.category);
+    out.push_back({b.box, label.empty() ? b.category : label, b.token.str()});
+  }
+  return out;
+}
+
+}  // namespace sot::nuscenes
