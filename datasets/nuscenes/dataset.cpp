@@ -36,6 +36,10 @@ Dataset::Dataset(std::string dataroot, std::string version, Tables tables)
       keyframes_[static_cast<std::size_t>(sd.sample_index) * nch + static_cast<std::size_t>(ch)] = static_cast<Index>(i);
     }
   }
+  annotations_.resize(tables_.sample.size());
+  for (std::size_t a = 0; a < tables_.sample_annotation.size(); ++a)
+    if (tables_.sample_annotation[a].sample_index != kNone)
+      annotations_[static_cast<std::size_t>(tables_.sample_annotation[a].sample_index)].push_back(static_cast<Index>(a));
 }
 
 const std::string& Dataset::channel(Index sample_data) const {

@@ -40,6 +40,8 @@ class Dataset {
   Index keyframe(Index sample, std::string_view channel) const;
   /// Index of a scene by name, or kNone.
   Index scene_by_name(std::string_view name) const;
+  /// The sample_annotations of `sample`, in table order.
+  const std::vector<Index>& annotations(Index sample) const { return annotations_.at(static_cast<std::size_t>(sample)); }
 
   /// A LiDAR keyframe's points moved sensor -> ego -> global (xyz; intensity and ring kept).
   /// Throws InputError naming the file and the sample_data token for a missing or corrupt file.
@@ -51,6 +53,7 @@ class Dataset {
   std::vector<std::string> channels_;          ///< distinct channel names
   std::vector<std::int16_t> sd_channel_;       ///< per sample_data: index into channels_
   std::vector<Index> keyframes_;               ///< per sample x channel: keyframe sample_data
+  std::vector<std::vector<Index>> annotations_;  ///< per sample: its sample_annotations
 };
 
 }  // namespace sot::nuscenes

@@ -35,12 +35,25 @@ Box annotation_box(const Dataset& dataset, Index annotation) {
   return b;
 }
 
+SampleKeyframe annotated_keyframe(const Dataset& dataset, Index sample) {
+  const Tables& t = dataset.tables();
+  SampleKeyframe k;
+  k.frame = sample_keyframe(dataset, sample);
+  for (const Index ai : dataset.annotations(sample)) {
+    const SampleAnnotation& a = t.sample_annotation[static_cast<std::size_t>(ai)];
+    AnnotatedBox b;
+    b.token = a.token;
+    b.box = annotation_box(dataset, ai);
+    const auto& inst = t.instance[static_cast<std::size_t>(a.instance_index)];
+    if (inst.category_index != kNone) b.category = t.category[static_cast<std::size_t>(inst.category_index)].name;
+    b.num_lidar_pts = a.num_lidar_pts;
+    k.boxes.push_back(std::move(b));
+  }
+  return k;
+}
+
 std::vector<SampleKeyframe> sample_keyframes(const Dataset& dataset, const std::vector<std::string>& scene_names) {
   const Tables& t = dataset.tables();
-  std::vector<std::vector<Index>> by_sample(t.sample.size());
-  for (std::size_t a = 0; a < t.sample_annotation.size(); ++a)
-    if (t.sample_annotation[a].sample_index != kNone)
-      by_sample[static_cast<std::size_t>(t.sample_annotation[a].sample_index)].push_back(static_cast<Index>(a));
   std::vector<SampleKeyframe> out;
   for (const std::string& name : scene_names) {
     const Index scene = dataset.scene_by_name(name);
@@ -51,21 +64,7 @@ std::vector<SampleKeyframe> sample_keyframes(const Dataset& dataset, const std::
     std::stable_sort(samples.begin(), samples.end(), [&](Index a, Index b) {
       return t.sample[static_cast<std::size_t>(a)].timestamp < t.sample[static_cast<std::size_t>(b)].timestamp;
     });
-    for (const Index s : samples) {
-      SampleKeyframe k;
-      k.frame = sample_keyframe(dataset, s);
-      for (const Index ai : by_sample[static_cast<std::size_t>(s)]) {
-        const SampleAnnotation& a = t.sample_annotation[static_cast<std::size_t>(ai)];
-        AnnotatedBox b;
-        b.token = a.token;
-        b.box = annotation_box(dataset, ai);
-        const auto& inst = t.instance[static_cast<std::size_t>(a.instance_index)];
-        if (inst.category_index != kNone) b.category = t.category[static_cast<std::size_t>(inst.category_index)].name;
-        b.num_lidar_pts = a.num_lidar_pts;
-        k.boxes.push_back(std::move(b));
-      }
-      out.push_back(std::move(k));
-    }
+    for (const Index s : samples) out.push_back(annotated_keyframe(dataset, s));
   }
   return out;
 }

@@ -24,6 +24,7 @@
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 #include "src/masks/mask_source.hpp"
+#include "src/cues/keyframe_cues.hpp"
 #include "src/cues/mvp_export.hpp"
 #include "src/cues/point_stats.hpp"
 #include "src/masks/mask_file.hpp"
@@ -47,8 +48,7 @@ struct KeyframeResult {
 KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::nuscenes::SampleKeyframe& k, const CuesOptions& o,
                             const sot::cues::CueConfig& config, const sot::masks::MaskSource& source, sot::cues::CueCache* cache) {
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
-  const std::vector<sot::masks::OracleBox> boxes = sot::nuscenes::oracle_boxes(k);
-  const sot::cues::CueSet set = sot::cues::cues_for(f, source, boxes, config, cache);
+  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.frame.sample}, source, config, cache);
   if (o.export_format == "mvp") sot::cues::write_mvp_file(o.data.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
   KeyframeResult r;
   r.masks = set.masks.size();
@@ -67,11 +67,11 @@ KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::nuscenes
 void run(const CuesOptions& o) {
   sot::cues::CueConfig config;
   if (!o.config_file.empty()) config = sot::cues::read_cue_config(sot::params::load(o.config_file), o.config_file);
-  nlohmann::json overrides = sot::cues::to_json(config);
-  if (o.lambda) overrides["lambda"] = *o.lambda;
-  if (o.strategy) overrides["strategy"] = *o.strategy;
-  if (!o.association.empty()) overrides["association"] = o.association;
-  config = sot::cues::read_cue_config(overrides, "command line");
+  sot::cues::CueOverrides overrides;
+  overrides.lambda = o.lambda;
+  overrides.strategy = o.strategy;
+  if (!o.association.empty()) overrides.association = o.association;
+  config = sot::cues::with_overrides(config, overrides, "command line");
   if (o.print_config) {
     std::cout << sot::cues::cue_config_schema().describe(config).dump(2) << "\n";
     return;

@@ -22,6 +22,7 @@
 #include "src/core/error.hpp"
 #include "src/cues/association_quality.hpp"
 #include "src/cues/generator.hpp"
+#include "src/cues/keyframe_cues.hpp"
 #include "src/cues/projection.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/masks/mask_file.hpp"
@@ -119,10 +120,10 @@ void run(const RenderCuesOptions& o) {
     if (const std::string problem = sot::cues::own_box_problem(source); !problem.empty())
       throw sot::InputError("", "--colour association", problem);
   sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
-  const std::vector<sot::masks::MaskFile> files =
-      sot::masks::load_masks(f, source, sot::nuscenes::oracle_boxes(k));
-  const sot::cues::CueConfig config = sot::cues::read_cue_config(nlohmann::json{{"association", o.association}}, "command line");
-  const sot::cues::CueSet set = sot::cues::generate_cues(f, files, config);
+  sot::cues::CueOverrides overrides;
+  overrides.association = o.association;
+  const sot::cues::CueConfig config = sot::cues::with_overrides({}, overrides, "command line");
+  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.frame.sample}, source, config);
   std::cout << "keyframe " << k.frame.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";
   const std::vector<cv::Scalar> colours = cue_colours(o.colour, f, k, set);
 

@@ -220,12 +220,6 @@ void run(const RenderTrackletsOptions& o) {
     if (const auto* v = variant_named(d.config, d.result.runs[static_cast<std::size_t>(r)].key.variant); v && v->cues && !cue_variant) cue_variant = v;
   for (const auto& v : d.config.variants)
     if (v.cues && !cue_variant) cue_variant = &v;
-  std::vector<std::vector<sot::masks::OracleBox>> oracle;
-  if (cue_variant) {
-    sot::runner::ExperimentConfig only = d.config;
-    only.variants = {*cue_variant};
-    oracle = sot::runner::oracle_boxes_by_sample(d.loaded.dataset, only);
-  }
 
   // The records' boxes of the chosen tracklets by (run, tracklet, sample).
   std::set<sot::Token> chosen_tokens;
@@ -244,7 +238,6 @@ void run(const RenderTrackletsOptions& o) {
   if (cue_variant) picture.cue_label = "virtual cues (" + cue_variant->label + ")";
   std::vector<std::vector<sot::contracts::Frame>> frames_of_row;
   frames_of_row.reserve(chosen.size());
-  static const std::vector<sot::masks::OracleBox> kNoBoxes;
   for (const std::size_t t : chosen) {
     const auto& tracklet = set.tracklets[t];
     const int n = static_cast<int>(tracklet.frames.size());
@@ -259,7 +252,7 @@ void run(const RenderTrackletsOptions& o) {
       sot::contracts::Frame f = sot::nuscenes::make_frame(d.loaded.dataset, tf);
       const int raw = sot::count_points_in_box(tf.gt_box, f.points.xyz);
       if (cue_variant)
-        sot::runner::add_cues(f, *cue_variant, oracle.empty() ? kNoBoxes : oracle[static_cast<std::size_t>(tf.sample)]);
+        sot::runner::add_cues(f, {&d.loaded.dataset, tf.sample}, *cue_variant);
       const int all = sot::count_points_in_box(tf.gt_box, f.points.xyz);
       raw_sum += raw;
       all_sum += all;

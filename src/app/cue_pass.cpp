@@ -12,6 +12,7 @@
 #include "src/app/progress_line.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
+#include "src/cues/keyframe_cues.hpp"
 
 namespace sot::app {
 
@@ -53,7 +54,7 @@ CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<n
     const contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
     PerKeyframe& r = results[i];
     if (config) {
-      const cues::CueSet set = cues::cues_for(f, source, nuscenes::oracle_boxes(k), *config);
+      const cues::CueSet set = cues::keyframe_cues(f, {&dataset, k.frame.sample}, source, *config);
       r.points = cues::count_box_points(k, f.points.xyz, set.global_xyz());
       r.quality.add(cues::fit_cues(f, k, set));
       r.masks = set.masks.size();

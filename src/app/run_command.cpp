@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <utility>
 
 #include "src/app/cache_note.hpp"
@@ -13,6 +14,7 @@
 #include "src/cues/cache.hpp"
 #include "src/runner/experiment_config.hpp"
 #include "src/runner/run_experiment.hpp"
+#include "src/runner/track_cache.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace sot::app {
@@ -51,92 +53,150 @@ void check_resolutions(const runner::ExperimentConfig& config, const nuscenes::D
   }
 }
 
-}  // namespace
+// The run's steps. A check, an open, a folder, the tracking, the evaluation: run_command below is
+// those five calls, and each step is what its name says.
 
-RunResult run_command(const RunRequest& o) {
-  trackers::register_builtin_trackers();
-  // Everything given is checked before the (long) loading.
+// The run's inputs once checked: the config with the command line's overrides, where it goes, the
+// runner's options, and the caches opened once (they wrap the tracking step, never enter it).
+struct CheckedRun {
+  runner::ExperimentConfig config;
+  std::optional<runner::CheckedConfig> checked;  ///< `config`, its trackers built once
+  std::string out;
   runner::RunOptions options;
-  options.shard = runner::Shard::parse(o.shard);
-  runner::ExperimentConfig config =
-      runner::read_experiment_config(o.config_json ? *o.config_json : params::load(o.config), o.config);
+  std::optional<cues::CueCache> cue_cache;
+  std::optional<runner::TrackCache> track_cache;
+};
+
+// The config as the request gives it: the file (or document) with the command line's overrides.
+runner::ExperimentConfig requested_config(const RunRequest& o) {
+  runner::ExperimentConfig config = runner::read_experiment_config(o.config_json ? *o.config_json : params::load(o.config), o.config);
   if (!o.dataroot.empty()) config.dataroot = o.dataroot;
   if (!o.version.empty()) config.version = o.version;
   if (o.masks_given) replace_mask_files(config, o.masks, o.config);
   (void)eval_settings_of(config, o.paper, o.config);  // the paper names, before loading
   if (config.dataroot.empty()) throw InputError(o.config, "dataset.dataroot", "not given (set it or pass --dataroot)");
-  const std::string out = o.out.empty() ? config.output : o.out;
-  // No output (the run folder, the caches) inside what the run reads.
+  return config;
+}
+
+// No output (the run folder, the caches, the trackers' own files) inside what the run reads; a
+// cache outlives runs, so it is never inside the run folder, which holds one run only.
+void check_outputs(const runner::ExperimentConfig& config, const std::string& out, const RunRequest& o) {
   std::vector<ReadInput> inputs{{"the dataset", config.dataroot}};
   if (!o.config_json) inputs.push_back({"--config", o.config});
   for (std::size_t i = 0; i < config.trackers.size(); ++i)
     for (const auto& [key, path] : trackers::registry().at(config.trackers[i].name).named_files(config.trackers[i].params))
       inputs.push_back({"trackers[" + std::to_string(i) + "].params." + key, path});
   check_output_path("--out", out, inputs);
-  // A cache outlives runs; the run folder holds one run only (and must be new or empty).
   for (const auto& [option, folder] : {std::pair<const char*, const std::string*>{"--cue-cache", &o.cue_cache}, {"--track-cache", &o.track_cache}}) {
     if (folder->empty()) continue;
     check_output_path(option, *folder, inputs);
     if (is_inside(*folder, out))
       throw InputError("", option, quote_for_error(*folder) + " is inside --out " + quote_for_error(out) +
-                                            ": a cache outlives the run, so keep it beside the run folder");
+                                       ": a cache outlives the run, so keep it beside the run folder");
   }
   for (std::size_t i = 0; i < config.trackers.size(); ++i)  // files the trackers write (external's stderr_log)
     for (const auto& [key, path] : trackers::registry().at(config.trackers[i].name).named_outputs(config.trackers[i].params))
       if (!path.empty()) check_output_file("trackers[" + std::to_string(i) + "].params." + key, path, inputs);
-  options.threads = o.threads;
-  options.resume = o.resume;
-  options.strict = o.strict;
-  options.cue_cache = o.cue_cache;
+}
+
+// The caches, opened once: a file in their place, an empty name or an unwritable folder is the error now, before loading.
+void open_caches(CheckedRun& run, const RunRequest& o) {
   if (!o.cue_cache.empty()) {
-    naming_option("--cue-cache", [&] { (void)cues::CueCache(o.cue_cache); });  // a file there: the error now, not after loading
+    naming_option("--cue-cache", [&] { run.cue_cache.emplace(o.cue_cache); });
     note_other_programs_entries(o.cue_cache, "cue cache");
+    run.options.cue_cache = &*run.cue_cache;
   }
   if (o.track_cache_given) {
-    options.track_cache = o.track_cache;
-    naming_option("--track-cache", [&] { (void)runner::TrackCache(o.track_cache); });  // empty, a file, unwritable: the error now
+    naming_option("--track-cache", [&] { run.track_cache.emplace(o.track_cache); });
     note_other_programs_entries(o.track_cache, "track cache");
+    run.options.track_cache = &*run.track_cache;
   }
-  if (o.progress || o.after_tracklet) {
-    runner::RunOptions::ProgressFn print = o.progress ? make_progress_printer() : runner::RunOptions::ProgressFn();
-    options.progress = [print, after = o.after_tracklet](const runner::Progress& p) {
-      if (print) print(p);
-      if (after) after();
-    };
-  }
+}
 
-  const LoadedTracklets loaded = load_tracklets(dataset_options_of(config, o.threads, o.config));
+runner::RunOptions::ProgressFn progress_of(const RunRequest& o) {
+  if (!o.progress && !o.after_tracklet) return {};
+  runner::RunOptions::ProgressFn print = o.progress ? make_progress_printer() : runner::RunOptions::ProgressFn();
+  return [print, after = o.after_tracklet](const runner::Progress& p) {
+    if (print) print(p);
+    if (after) after();
+  };
+}
+
+// Step 1: everything given is checked before the (long) loading, the trackers built once among it.
+void check(CheckedRun& run, const RunRequest& o) {
+  run.options.shard = runner::Shard::parse(o.shard);
+  run.config = requested_config(o);
+  run.out = o.out.empty() ? run.config.output : o.out;
+  check_outputs(run.config, run.out, o);
+  run.checked.emplace(runner::check_trackers_build(run.config));  // before the run folder: a tracker that cannot be built leaves nothing behind
+  run.options.threads = o.threads;
+  run.options.resume = o.resume;
+  run.options.strict = o.strict;
+  run.options.progress = progress_of(o);
+  open_caches(run, o);
+}
+
+// Step 2: the dataset and its tracklets, and what can be checked only against them.
+LoadedTracklets open_data(const CheckedRun& run, const RunRequest& o) {
+  const runner::ExperimentConfig& config = run.config;
+  LoadedTracklets loaded = load_tracklets(dataset_options_of(config, o.threads, o.config));
   check_resolutions(config, loaded.dataset, o.config);
   if (loaded.set.tracklets.empty())  // before the run folder: nothing to run leaves nothing behind
     throw InputError(o.config, config.scenes.empty() ? "split" : "scenes",
-                          "the selection (split " + quote_for_error(config.scenes.empty() ? config.split : "custom") +
-                              ", categories " + (config.categories.empty() ? std::string("all") : quote_for_error(config.categories.front()) +
-                              (config.categories.size() > 1 ? " ..." : "")) + ") has no tracklet in " + config.dataroot);
-  runner::check_trackers_build(config);  // before the run folder: a tracker that cannot be built leaves nothing behind
-  const auto fingerprint = fingerprint_lines_of(loaded.set);
-  runner::prepare_run_folder(out, runner::run_header(runner::to_json(config), fingerprint,
-                                                                loaded.set.tracklets.size(), options.shard,
-                                                                runner::input_hashes(config)),
-                                  o.resume);
-  const runner::RunOutcome outcome = runner::run_experiment(loaded.dataset, loaded.set, config, out, options);
+                     "the selection (split " + quote_for_error(config.scenes.empty() ? config.split : "custom") + ", categories " +
+                         (config.categories.empty() ? std::string("all")
+                                                    : quote_for_error(config.categories.front()) + (config.categories.size() > 1 ? " ..." : "")) +
+                         ") has no tracklet in " + config.dataroot);
+  return loaded;
+}
+
+// Step 3: the run folder, new or resumed, its header naming the inputs.
+void prepare_folder(const CheckedRun& run, const LoadedTracklets& loaded) {
+  runner::prepare_run_folder(run.out,
+                             runner::run_header(runner::to_json(run.config), fingerprint_lines_of(loaded.set), loaded.set.tracklets.size(),
+                                                run.options.shard, runner::input_hashes(run.config)),
+                             run.options.resume);
+}
+
+// Step 4: every tracker x variant over the tracklets (src/runner), and its account.
+runner::RunOutcome track(const CheckedRun& run, const LoadedTracklets& loaded) {
+  const runner::RunOutcome outcome = runner::run_experiment(loaded.dataset, loaded.set, *run.checked, run.out, run.options);
+  const runner::ExperimentConfig& config = run.config;
   std::cout << "run: " << outcome.tracklets.size() << " tracklets (" << outcome.resumed << " finished earlier), " << outcome.frames
             << " frames, " << config.run_count() << " run(s) (" << config.trackers.size() << " tracker(s), " << config.variants.size()
-            << " variant(s)), "
-            << outcome.files.failures.size() << " failed tracklet x run(s), " << outcome.seconds << " s; frames made "
+            << " variant(s)), " << outcome.files.failures.size() << " failed tracklet x run(s), " << outcome.seconds << " s; frames made "
             << outcome.cache_misses << ", reused " << outcome.cache_hits << "\n";
   if (const auto& c = outcome.track_cache)
-    std::cerr << "track cache " << o.track_cache << ": " << c->hits << " of " << (c->hits + c->stored + c->uncacheable)
+    std::cerr << "track cache " << run.track_cache->folder() << ": " << c->hits << " of " << (c->hits + c->stored + c->uncacheable)
               << " tracklet x run(s) read from the cache, " << c->stored << " computed and stored (" << c->rejected
               << " corrupt entries replaced), " << c->uncacheable << " not cacheable, " << c->store_failures
-              << " could not be stored (" << out << "/track_cache.json)\n";
-  if (options.shard.count > 1) {
-    std::cout << "shard " << options.shard.text() << ": wrote " << outcome.files.predictions << " and " << outcome.files.failures_file
+              << " could not be stored (" << run.out << "/track_cache.json)\n";
+  return outcome;
+}
+
+// Step 5: the reports beside the predictions; a shard of several only says how to merge.
+RunResult evaluate(const CheckedRun& run, const LoadedTracklets& loaded, const runner::RunOutcome& outcome, const RunRequest& o) {
+  RunResult result{run.out, false, outcome.tracklets.size(), outcome.files.failures.size(), outcome.frames, outcome.seconds};
+  if (run.options.shard.count > 1) {
+    std::cout << "shard " << run.options.shard.text() << ": wrote " << outcome.files.predictions << " and " << outcome.files.failures_file
               << "; combine the shards with: sotbench merge DIR... --out DIR\n";
-    return {out, false, outcome.tracklets.size(), outcome.files.failures.size(), outcome.frames, outcome.seconds};
+    return result;
   }
-  evaluate_run_folder(out, config, loaded, outcome.files, o.paper, o.threads);
-  return {out, true, outcome.tracklets.size(), outcome.files.failures.size(), outcome.frames, outcome.seconds};
+  evaluate_run_folder(run.out, run.config, loaded, outcome.files, o.paper, o.threads);
+  result.evaluated = true;
+  return result;
+}
+
+}  // namespace
+
+RunResult run_command(const RunRequest& o) {
+  trackers::register_builtin_trackers();
+  CheckedRun run;
+  check(run, o);
+  const LoadedTracklets loaded = open_data(run, o);
+  prepare_folder(run, loaded);
+  const runner::RunOutcome outcome = track(run, loaded);
+  return evaluate(run, loaded, outcome, o);
 }
 
 }  // namespace sot::app
-

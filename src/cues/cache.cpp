@@ -181,9 +181,4 @@ CueCacheStats CueCache::stats() const {
   return {s.hits, s.stored + s.store_failures, s.rejected, s.store_failures};
 }
 
-CueSet cues_for(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes, const CueConfig& config,
-                CueCache* cache) {
-  return cache ? cache->get_or_generate(frame, source, boxes, config) : generate_cues(frame, masks::load_masks(frame, source, boxes), config);
-}
-
 }  // namespace sot::cues

@@ -70,10 +70,4 @@ class CueCache {
   EntryStore store_;
 };
 
-/// The one way to a keyframe's cues, for every command, the runner and training: read back from
-/// `cache` (may be null: none) or generated from the source's masks (load_masks + generate_cues);
-/// both give bit-identical CueSets. Errors are load_masks' InputErrors.
-CueSet cues_for(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes, const CueConfig& config,
-                CueCache* cache = nullptr);
-
 }  // namespace sot::cues

@@ -53,4 +53,13 @@ int cue_count(const CueConfig& c, double range_m) {
   return static_cast<int>(std::lround(f * c.lambda));
 }
 
+CueConfig with_overrides(const CueConfig& base, const CueOverrides& overrides, const std::string& where) {
+  nlohmann::json j = to_json(base);
+  if (overrides.lambda) j["lambda"] = *overrides.lambda;
+  if (overrides.strategy) j["strategy"] = *overrides.strategy;
+  if (overrides.association) j["association"] = *overrides.association;
+  if (overrides.seed) j["seed"] = *overrides.seed;
+  return read_cue_config(j, where);
+}
+
 }  // namespace sot::cues

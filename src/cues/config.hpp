@@ -2,6 +2,7 @@
 // The parameters of the virtual-cue generator, read with the one parameter reader
 // (src/core/params.hpp): unknown keys are rejected, defaults print with units and bounds.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,16 @@ const params::Schema<CueConfig>& cue_config_schema();
 CueConfig read_cue_config(const nlohmann::json& j, const std::string& file);
 /// The configuration as JSON (reads back to the same struct); the cache and summaries key on it.
 nlohmann::json to_json(const CueConfig& c);
+
+/// The keys `sotbench cues` and Python's `cues()` override one by one (absent: the configuration's value).
+struct CueOverrides {
+  std::optional<int> lambda, strategy;
+  std::optional<std::string> association;
+  std::optional<std::uint64_t> seed;
+};
+/// `base` with the given keys replaced, read back through the schema: its checks, `where` naming
+/// the input in errors.
+CueConfig with_overrides(const CueConfig& base, const CueOverrides& overrides, const std::string& where);
 
 /// Cues drawn for one mask whose LiDAR points have mean camera depth `range_m` (the paper's
 /// sampling strategies; see src/cues/README.md).

@@ -53,10 +53,8 @@ struct FirstBoxView {
   contracts::FirstBox first;
 };
 
-/// The keyframe of a sample, as the commands over keyframes have it (nuscenes::sample_keyframes of its
-/// scene: the LIDAR_TOP and camera keyframes, the annotated boxes). InputError naming the sample
-/// table for a token it does not hold, or a sample without a LIDAR_TOP keyframe.
-nuscenes::SampleKeyframe keyframe_of(const nuscenes::Dataset& dataset, const Token& sample);
+/// The index of a sample by token. InputError naming the sample table for a token it does not hold.
+nuscenes::Index sample_index_of(const nuscenes::Dataset& dataset, const Token& sample);
 
 /// A JSON value as Python objects (json.loads of its text) and back (json.dumps, NaN refused).
 py::object to_python(const nlohmann::json& j);

@@ -5,6 +5,7 @@
 #include "src/cues/config.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
+#include "src/cues/keyframe_cues.hpp"
 #include "datasets/nuscenes/keyframes.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/cues/mvp_export.hpp"
@@ -19,10 +20,11 @@ struct CuesHolder {
 };
 using CuesRef = std::shared_ptr<CuesHolder>;
 
-// The annotated boxes of the frame's sample (oracle masks), as `sotbench cues --masks oracle` has them.
-std::vector<masks::OracleBox> sample_boxes(const FrameHolder& h) {
-  if (!h.dataset) throw py::value_error("cues: masks='oracle' needs a Frame read from a Dataset");
-  return nuscenes::oracle_boxes(keyframe_of(h.dataset->get(), h.frame().sample_token));
+// Where the frame's annotated boxes are (oracle masks): its dataset's sample; none for a frame of no dataset.
+cues::KeyframeOrigin origin_of(const FrameHolder& h) {
+  if (!h.dataset) return {};
+  const nuscenes::Dataset& d = h.dataset->get();
+  return {&d, sample_index_of(d, h.frame().sample_token)};
 }
 
 template <class F>
@@ -98,19 +100,14 @@ void bind_cues(py::module_& m) {
         // The configuration as `sotbench cues` builds it: the file (here a dict), then the overrides.
         cues::CueConfig cfg;
         if (!config.is_none()) cfg = cues::read_cue_config(to_json(config, "cues: config"), "config");
-        nlohmann::json overrides = cues::to_json(cfg);
-        if (lambda) overrides["lambda"] = *lambda;
-        if (strategy) overrides["strategy"] = *strategy;
-        if (association) overrides["association"] = *association;
-        if (seed) overrides["seed"] = *seed;
-        cfg = cues::read_cue_config(overrides, "cues()");
+        cfg = cues::with_overrides(cfg, {lambda, strategy, association, seed}, "cues()");
         masks::MaskSource source = masks::MaskSource::parse(masks, "masks");
         if (resolution && !resolution->empty()) masks::parse_resolution(*resolution, source.width, source.height, "resolution");
-        const std::vector<masks::OracleBox> boxes = source.kind == masks::MaskSource::Kind::oracle ? sample_boxes(*frame) : std::vector<masks::OracleBox>{};
+        const cues::KeyframeOrigin origin = origin_of(*frame);
         auto out = std::make_shared<CuesHolder>();
         out->frame = frame;
         py::gil_scoped_release release;
-        out->set = cues::cues_for(frame->frame(), source, boxes, cfg);
+        out->set = cues::keyframe_cues(frame->frame(), origin, source, cfg);
         return out;
       },
       py::arg("frame"), py::kw_only(), py::arg("masks") = "files", py::arg("lambda_") = py::none(), py::arg("strategy") = py::none(),

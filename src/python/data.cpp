@@ -21,14 +21,10 @@ void FrameHolder::detach() {
   view = nullptr;
 }
 
-nuscenes::SampleKeyframe keyframe_of(const nuscenes::Dataset& dataset, const Token& sample) {
-  const auto& t = dataset.tables();
-  for (const auto& s : t.sample) {
-    if (s.token != sample) continue;
-    for (nuscenes::SampleKeyframe& k : nuscenes::sample_keyframes(dataset, {t.scene[static_cast<std::size_t>(s.scene_index)].name}))
-      if (k.frame.sample_token == sample) return std::move(k);
-    throw InputError(dataset.table_path("sample_data"), sample.str(), "the sample has no LIDAR_TOP keyframe");
-  }
+nuscenes::Index sample_index_of(const nuscenes::Dataset& dataset, const Token& sample) {
+  const auto& samples = dataset.tables().sample;
+  for (std::size_t s = 0; s < samples.size(); ++s)
+    if (samples[s].token == sample) return static_cast<nuscenes::Index>(s);
   throw InputError(dataset.table_path("sample"), sample.str(), "no sample with this token");
 }
 
@@ -432,7 +428,7 @@ void bind_data(py::module_& m) {
              const nuscenes::Dataset& d = h->get();
              const auto token = Token::parse(sample_token);
              if (!token || token->is_null()) throw InputError("", "sample_token", "not a token (32 hex digits): '" + sample_token + "'");
-             return frame_of(h, keyframe_of(d, *token).frame, points);
+             return frame_of(h, nuscenes::sample_keyframe(d, sample_index_of(d, *token)), points);
            },
            py::arg("sample_token"), py::arg("points") = true, "the keyframe of a sample as a tracker sees it")
       .def("__repr__", [](const DatasetHandle& h) {

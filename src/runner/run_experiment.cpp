@@ -43,19 +43,6 @@ void write_track_cache_summary(const std::string& dir, const std::string& folder
   write_file_atomically((std::filesystem::path(dir) / "track_cache.json").string(), j.dump(1) + "\n");
 }
 
-std::vector<std::vector<masks::OracleBox>> oracle_boxes_by_sample(const nuscenes::Dataset& dataset, const ExperimentConfig& config) {
-  bool oracle = false;
-  for (const CueVariant& v : config.variants) oracle |= v.cues && v.masks.kind == masks::MaskSource::Kind::oracle;
-  std::vector<std::vector<masks::OracleBox>> out;
-  if (!oracle) return out;
-  out.resize(dataset.tables().sample.size());
-  std::vector<std::string> scenes;
-  for (const auto& s : dataset.tables().scene) scenes.push_back(s.name);
-  for (const nuscenes::SampleKeyframe& k : nuscenes::sample_keyframes(dataset, scenes))
-    out[static_cast<std::size_t>(k.frame.sample)] = nuscenes::oracle_boxes(k);
-  return out;
-}
-
 namespace {
 
 // The records of one tracker run x variant over a tracklet, from computed or cached frames.
@@ -76,10 +63,7 @@ void append_records(std::string& text, const nuscenes::Tracklet& tracklet, const
 
 // The entry keys of every tracker x variant of a tracklet (tracker-major; nothing: not cached).
 std::vector<std::optional<Hash128>> entry_keys(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
-                                                     const ExperimentConfig& config,
-                                                     const std::vector<std::vector<masks::OracleBox>>& boxes_by_sample,
-                                                     TrackletCaches& caches, bool points) {
-  static const std::vector<masks::OracleBox> kNoBoxes;
+                                                     const ExperimentConfig& config, TrackletCaches& caches, bool points) {
   std::vector<std::shared_ptr<const TrackCache::KeyframeHashes>> held(tracklet.frames.size());
   std::vector<const TrackCache::KeyframeHashes*> parts(tracklet.frames.size());
   for (std::size_t i = 0; i < tracklet.frames.size(); ++i) {
@@ -87,8 +71,7 @@ std::vector<std::optional<Hash128>> entry_keys(const nuscenes::Dataset& dataset,
     held[i] = caches.tracks->keyframe_hashes(tf.sample, [&] {
       try {
         const contracts::Frame frame = nuscenes::make_frame(dataset, tf, {.load_points = false});
-        const auto sample = static_cast<std::size_t>(tf.sample);
-        return keyframe_key_parts(frame, points, config.variants, boxes_by_sample.empty() ? kNoBoxes : boxes_by_sample[sample]);
+        return keyframe_key_parts(frame, points, config.variants, {&dataset, tf.sample});
       } catch (const InputError&) {  // the run without the cache records the problem
         return TrackCache::KeyframeHashes(1 + config.variants.size());
       }
@@ -108,8 +91,7 @@ std::vector<std::optional<Hash128>> entry_keys(const nuscenes::Dataset& dataset,
 }  // namespace
 
 TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
-                                 const ExperimentConfig& config, const std::vector<std::vector<masks::OracleBox>>& boxes_by_sample,
-                                 TrackletCaches& caches, bool strict) {
+                                 const ExperimentConfig& config, TrackletCaches& caches, bool strict) {
   TrackletRecords out;
   const std::size_t n_runs = config.trackers.size() * config.variants.size();
   std::vector<std::string> slots(n_runs);  // tracker-major
@@ -133,7 +115,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
         ++n_done;
       }
   if (caches.tracks) {
-    keys = entry_keys(dataset, tracklet, config, boxes_by_sample, caches, points);
+    keys = entry_keys(dataset, tracklet, config, caches, points);
     for (std::size_t t = 0; t < config.trackers.size(); ++t)
       for (std::size_t v = 0; v < config.variants.size(); ++v) {
         const std::size_t s = slot_of(t, v);
@@ -180,7 +162,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
     // 2. The variant's frames: the raw ones, or with its cues (computed once per keyframe while cached).
     Frames frames;
     try {
-      frames = with_cues(raw, tracklet, variant, {&boxes_by_sample, &caches.frames, static_cast<int>(v), caches.cues});
+      frames = with_cues(dataset, raw, tracklet, variant, {&caches.frames, static_cast<int>(v), caches.cues});
     } catch (const FrameInputError& e) {
       if (strict) throw;
       for (std::size_t t = 0; t < config.trackers.size(); ++t)
@@ -218,7 +200,7 @@ TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscene
   return finish();
 }
 
-void check_trackers_build(const ExperimentConfig& config) {
+CheckedConfig check_trackers_build(const ExperimentConfig& config) {
   for (std::size_t i = 0; i < config.trackers.size(); ++i) {
     const TrackerRun& run = config.trackers[i];
     try {
@@ -227,10 +209,12 @@ void check_trackers_build(const ExperimentConfig& config) {
       throw InputError("", "trackers[" + std::to_string(i) + "]", std::string("cannot be built: ") + e.what());
     }
   }
+  return CheckedConfig(config);
 }
 
-RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, const ExperimentConfig& config,
+RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, const CheckedConfig& checked,
                           const std::string& out_dir, const RunOptions& options) {
+  const ExperimentConfig& config = checked.config();
   RunOutcome outcome;
   const bool strict = options.strict || config.on_error == OnError::fail;
   std::vector<std::size_t> todo;
@@ -271,19 +255,9 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
     const std::int64_t sb = tb.frames.empty() ? 0 : tb.frames.front().timestamp;
     return std::tie(ta.scene_name, sa) < std::tie(tb.scene_name, sb);
   });
-  // Every tracker is built once before any tracking: a problem of every tracklet (parameters
-  // that build no tracker, weights that do not load) is one error here, whatever on_error says,
-  // never a failure per tracklet that `skip` would turn into a damaged report.
-  if (!todo.empty()) check_trackers_build(config);
-  const auto boxes = oracle_boxes_by_sample(dataset, config);
   KeyframeCache cache(options.cache_bytes);
-  std::optional<cues::CueCache> cue_cache;
-  if (!options.cue_cache.empty()) cue_cache.emplace(options.cue_cache);
-  std::optional<TrackCache> track_cache;
-  TrackletCaches caches{cache, cue_cache ? &*cue_cache : nullptr, nullptr, {}};
-  if (!options.track_cache.empty()) {
-    track_cache.emplace(options.track_cache);
-    caches.tracks = &*track_cache;
+  TrackletCaches caches{cache, options.cue_cache, options.track_cache, {}};
+  if (options.track_cache) {
     const bool points = reads_points(config);
     for (const TrackerRun& run : config.trackers)
       for (const CueVariant& variant : config.variants) caches.run_cache_keys.push_back(run_cache_key(run, variant, config, points));
@@ -301,7 +275,7 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
         for (std::size_t k = next++; k < todo.size() && !stop; k = next++) {
           const std::size_t t = todo[k];
           const nuscenes::Tracklet& tracklet = set.tracklets[t];
-          const TrackletRecords r = run_one_tracklet(dataset, tracklet, t, config, boxes, caches, strict);
+          const TrackletRecords r = run_one_tracklet(dataset, tracklet, t, config, caches, strict);
           write_part(out_dir, t, tracklet.instance_token.str(), r.failures, r.records);
           std::lock_guard lock(report);
           progress.frames_done += static_cast<long>(tracklet.frames.size());
@@ -317,9 +291,9 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
   });
   outcome.cache_hits = cache.hits();
   outcome.cache_misses = cache.misses();
-  if (track_cache) {
-    outcome.track_cache = track_cache->stats();
-    write_track_cache_summary(out_dir, track_cache->folder(), todo.size() * config.trackers.size() * config.variants.size(),
+  if (options.track_cache) {
+    outcome.track_cache = options.track_cache->stats();
+    write_track_cache_summary(out_dir, options.track_cache->folder(), todo.size() * config.trackers.size() * config.variants.size(),
                               *outcome.track_cache);
   }
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

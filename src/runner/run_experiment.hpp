@@ -36,12 +36,13 @@ struct RunOptions {
   Shard shard;
   /// Memory budget of the frames kept for other tracklets (KeyframeCache) [bytes].
   std::size_t cache_bytes = std::size_t{256} << 20;
-  /// Folder of the cue cache (cues::CueCache) shared by later runs; "" = none. Changes no result.
-  std::string cue_cache;
-  /// Folder of the track cache (TrackCache) shared by later runs and other experiments: a tracklet
-  /// x tracker run x variant already computed with the same inputs is read, not tracked; "" = none.
+  /// The cue cache (cues::CueCache) shared by later runs, opened by the caller; null = none.
   /// Changes no result.
-  std::string track_cache;
+  cues::CueCache* cue_cache = nullptr;
+  /// The track cache (TrackCache) shared by later runs and other experiments, opened by the caller:
+  /// a tracklet x tracker run x variant already computed with the same inputs is read, not
+  /// tracked; null = none. Changes no result.
+  TrackCache* track_cache = nullptr;
   /// Called after each tracklet (from worker threads, one call at a time).
   using ProgressFn = std::function<void(const Progress&)>;
   ProgressFn progress;
@@ -58,17 +59,30 @@ struct RunOutcome {
   std::optional<TrackCacheStats> track_cache;    ///< with RunOptions::track_cache: its counts in this run
 };
 
-/// Builds each tracker of the config once and drops it: InputError "trackers[i]: cannot be built:
-/// ..." for one that cannot be (parameters that build no tracker, weights that do not load). The
-/// app calls it before it makes the run folder, so such a config leaves nothing behind.
-void check_trackers_build(const ExperimentConfig& config);
+/// A config whose every tracker was built once and dropped: what check_trackers_build gives back,
+/// and what run_experiment takes, so the trackers are built and checked once, by the caller, before
+/// it makes the run folder (a config that builds no tracker leaves nothing behind). It refers to
+/// the config, which must outlive it.
+class CheckedConfig {
+ public:
+  const ExperimentConfig& config() const { return *config_; }
 
-/// Runs the experiment into `out_dir` (prepared with run_header(to_json(config), ...)). Throws
-/// InputError for a folder that cannot be used, for a tracker that cannot be built (each is built
-/// once before any tracking, whatever on_error says), and, when strict, for the first failure (a
+ private:
+  explicit CheckedConfig(const ExperimentConfig& config) : config_(&config) {}
+  friend CheckedConfig check_trackers_build(const ExperimentConfig& config);
+  const ExperimentConfig* config_;
+};
+
+/// Builds each tracker of the config once and drops it: InputError "trackers[i]: cannot be built:
+/// ..." for one that cannot be (parameters that build no tracker, weights that do not load),
+/// whatever on_error says: never a failure per tracklet that `skip` would turn into a damaged report.
+CheckedConfig check_trackers_build(const ExperimentConfig& config);
+
+/// Runs the checked experiment into `out_dir` (prepared with run_header(to_json(config), ...)).
+/// Throws InputError for a folder that cannot be used and, when strict, for the first failure (a
 /// bad scan or mask file, a tracker that throws or returns a non-finite box) naming the tracklet,
 /// the frame and the problem. A part of an earlier run that does not check out is computed again.
-RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, const ExperimentConfig& config,
+RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, const CheckedConfig& checked,
                           const std::string& out_dir, const RunOptions& options);
 
 /// The records of one tracklet for every tracker x variant (tracker-major, then variant, then
@@ -85,15 +99,10 @@ struct TrackletCaches {
   std::vector<std::optional<Hash128>> run_cache_keys;  ///< with `tracks`: run_cache_key() of each tracker x variant, tracker-major
 };
 TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
-                                 const ExperimentConfig& config, const std::vector<std::vector<masks::OracleBox>>& boxes_by_sample,
-                                 TrackletCaches& caches, bool strict);
+                                 const ExperimentConfig& config, TrackletCaches& caches, bool strict);
 
 /// Writes <dir>/track_cache.json: the cache folder, the tracklet x runs this run did (resumed
 /// tracklets not counted) and the cache's counts (TrackCacheStats).
 void write_track_cache_summary(const std::string& dir, const std::string& folder, std::size_t runs, const TrackCacheStats& stats);
-
-/// The oracle-mask inputs (annotated boxes) of every sample, indexed by sample; empty when no
-/// variant uses oracle masks.
-std::vector<std::vector<masks::OracleBox>> oracle_boxes_by_sample(const nuscenes::Dataset& dataset, const ExperimentConfig& config);
 
 }  // namespace sot::runner

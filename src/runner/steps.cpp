@@ -28,24 +28,21 @@ Frames frames_of(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tra
   return frames;
 }
 
-void add_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<masks::OracleBox>& sample_boxes,
-              cues::CueCache* cache) {
+void add_cues(contracts::Frame& frame, const cues::KeyframeOrigin& origin, const CueVariant& variant, cues::CueCache* cache) {
   if (!variant.cues) return;
-  cues::append_cues(frame, cues::cues_for(frame, variant.masks, sample_boxes, variant.config, cache));
+  cues::append_cues(frame, cues::keyframe_cues(frame, origin, variant.masks, variant.config, cache));
 }
 
-Frames with_cues(const Frames& frames, const nuscenes::Tracklet& tracklet, const CueVariant& variant, const CueLookups& lookups) {
+Frames with_cues(const nuscenes::Dataset& dataset, const Frames& frames, const nuscenes::Tracklet& tracklet, const CueVariant& variant,
+                 const CueLookups& lookups) {
   if (!variant.cues) return frames;
-  static const std::vector<masks::OracleBox> kNoBoxes;
   Frames out(frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const auto sample = tracklet.frames[i].sample;
-    const std::vector<masks::OracleBox>& boxes =
-        lookups.boxes_by_sample && !lookups.boxes_by_sample->empty() ? (*lookups.boxes_by_sample)[static_cast<std::size_t>(sample)] : kNoBoxes;
     try {
       const auto make = [&] {
         contracts::Frame frame = *frames[i];
-        add_cues(frame, variant, boxes, lookups.cues);
+        add_cues(frame, {&dataset, sample}, variant, lookups.cues);
         return frame;
       };
       out[i] = lookups.frames ? lookups.frames->get_or_make(sample, lookups.variant_index, make)

@@ -22,7 +22,7 @@
 #include "src/contracts/frame.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/cache.hpp"
-#include "src/masks/oracle_masks.hpp"
+#include "src/cues/keyframe_cues.hpp"
 #include "src/runner/experiment_config.hpp"
 #include "src/runner/keyframe_cache.hpp"
 #include "src/trackers/tracker.hpp"
@@ -52,12 +52,10 @@ class FrameInputError : public InputError {
 Frames frames_of(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, bool points,
                  KeyframeCache* cache = nullptr);
 
-/// Where step 2 looks things up: the annotated boxes of each sample (oracle masks; the runner
-/// holds them, a tracker never sees them; null or empty: none), the keyframe cache (the entry of
-/// the variant's index) and the cue cache (`sotbench run --cue-cache DIR`: a keyframe's cues read
-/// back bit-identical from an earlier run instead of generated). Each may be null.
+/// Where step 2 looks things up: the keyframe cache (the entry of the variant's index) and the cue
+/// cache (`sotbench run --cue-cache DIR`: a keyframe's cues read back bit-identical from an earlier
+/// run instead of generated). Each may be null.
 struct CueLookups {
-  const std::vector<std::vector<masks::OracleBox>>* boxes_by_sample = nullptr;
   KeyframeCache* frames = nullptr;
   int variant_index = 0;  ///< the keyframe cache's entry of this variant (>= 0)
   cues::CueCache* cues = nullptr;
@@ -65,13 +63,14 @@ struct CueLookups {
 
 /// Step 2: the frames with the variant's cues (the same frames when its cues are off or the
 /// frames hold no points). Throws FrameInputError for a missing or malformed mask file.
-Frames with_cues(const Frames& frames, const nuscenes::Tracklet& tracklet, const CueVariant& variant,
+/// The annotated boxes of oracle masks are looked up in `dataset` by cues::keyframe_cues (the runner
+/// holds them; a tracker never sees them).
+Frames with_cues(const nuscenes::Dataset& dataset, const Frames& frames, const nuscenes::Tracklet& tracklet, const CueVariant& variant,
                  const CueLookups& lookups = {});
 
 /// One frame's share of step 2, for commands that draw a single frame (render-tracklets):
-/// cues::cues_for + cues::append_cues, nothing when the variant has cues off.
-void add_cues(contracts::Frame& frame, const CueVariant& variant, const std::vector<masks::OracleBox>& sample_boxes,
-              cues::CueCache* cache = nullptr);
+/// cues::keyframe_cues + cues::append_cues, nothing when the variant has cues off.
+void add_cues(contracts::Frame& frame, const cues::KeyframeOrigin& origin, const CueVariant& variant, cues::CueCache* cache = nullptr);
 
 struct FrameResult {
   trackers::TrackOutput output;  ///< frame 0: the first box

@@ -53,8 +53,7 @@ std::optional<Hash128> run_cache_key(const TrackerRun& run, const CueVariant& va
 }
 
 std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
-                                                             const std::vector<CueVariant>& variants,
-                                                             const std::vector<masks::OracleBox>& sample_boxes) {
+                                                             const std::vector<CueVariant>& variants, const cues::KeyframeOrigin& origin) {
   std::vector<std::optional<Hash128>> parts(1 + variants.size());
   ContentHash h;
   h.add_hash(contracts::frame_inputs_hash(frame));
@@ -71,7 +70,7 @@ std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& f
   for (std::size_t v = 0; v < variants.size(); ++v) {
     if (!variants[v].cues) continue;
     try {
-      parts[1 + v] = masks::mask_fingerprint(frame, variants[v].masks, sample_boxes);
+      parts[1 + v] = masks::mask_fingerprint(frame, variants[v].masks, cues::mask_boxes(origin, variants[v].masks));
     } catch (const InputError&) {
     }
   }

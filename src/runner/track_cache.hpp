@@ -36,7 +36,7 @@
 #include "src/core/box.hpp"
 #include "src/core/cache.hpp"
 #include "src/core/content_hash.hpp"
-#include "src/masks/oracle_masks.hpp"
+#include "src/cues/keyframe_cues.hpp"
 #include "src/runner/experiment_config.hpp"
 
 namespace sot::runner {
@@ -73,11 +73,11 @@ std::optional<Hash128> run_cache_key(const TrackerRun& run, const CueVariant& va
 
 /// The key ingredients of one keyframe, from its frame without points: [0] its inputs
 /// (contracts::frame_inputs_hash), with the scan's bytes when `points`; [1 + v] the mask fingerprint of variant v (for a
-/// variant with cues on; nothing for cues off). An element is nothing when its input cannot be
-/// read (a missing scan or mask file: the normal run then records the failure).
+/// variant with cues on; nothing for cues off), its oracle boxes looked up through `origin`. An
+/// element is nothing when its input cannot be read (a missing scan or mask file: the normal run
+/// then records the failure).
 std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& frame, bool points,
-                                                             const std::vector<CueVariant>& variants,
-                                                             const std::vector<masks::OracleBox>& sample_boxes);
+                                                             const std::vector<CueVariant>& variants, const cues::KeyframeOrigin& origin);
 
 /// The key of one tracklet x run: the run key, the tracklet's token and category, and per frame
 /// its sample and annotation tokens, timestamp, GT box, point count, distance and the keyframe's

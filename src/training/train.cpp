@@ -25,6 +25,7 @@
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 #include "datasets/nuscenes/keyframes.hpp"
+#include "src/cues/keyframe_cues.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/trackers/learned/nets.hpp"
 #include "src/training/loss_plot.hpp"
@@ -142,7 +143,7 @@ void load_points(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& 
     const auto it = users.find(k.frame.sample);
     if (it == users.end()) continue;
     contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
-    if (c.cues.enabled) cues::append_cues(f, cues::cues_for(f, source, nuscenes::oracle_boxes(k), c.cues.config));
+    if (c.cues.enabled) cues::append_cues(f, cues::keyframe_cues(f, {&dataset, k.frame.sample}, source, c.cues.config));
     for (const auto& [index, is_current] : it->second) {
       TrainingPair& p = pairs[index];
       keep_for_jitter(f, p.prev_gt, search_region(kind, p.category, p.wlh), c, is_current ? p.cur_points : p.prev_points,

@@ -8,17 +8,13 @@
 #include "datasets/nuscenes/keyframes.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/handmade_dataset.hpp"
 
 namespace {
 
 using namespace sot::nuscenes;
 
-const std::string kRoot = std::string(SOTBENCH_TEST_DATA) + "/handmade";
-
-const Dataset& handmade() {
-  static const Dataset d = Dataset::open(kRoot, "v1.0-handmade");
-  return d;
-}
+const Dataset& handmade() { return sot::testing::handmade_dataset(); }
 
 TEST(Keyframes, ScenesAndTrackletsShareTheirKeyframesAndBoxes) {
   const Dataset& d = handmade();

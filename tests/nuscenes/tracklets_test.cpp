@@ -5,18 +5,14 @@
 
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/error.hpp"
+#include "tests/support/handmade_dataset.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace {
 
 using namespace sot::nuscenes;
 
-const std::string kRoot = std::string(SOTBENCH_TEST_DATA) + "/handmade";
-
-const Dataset& handmade() {
-  static const Dataset d = Dataset::open(kRoot, "v1.0-handmade");
-  return d;
-}
+const Dataset& handmade() { return sot::testing::handmade_dataset(); }
 
 const Tracklet* find(const TrackletSet& set, const std::string& category, std::size_t frames) {
   for (const auto& t : set.tracklets)
@@ -122,7 +118,7 @@ TEST(Tracklets, TruncatedCloudNamesTheFileAndTheSampleData) {
   namespace fs = std::filesystem;
   const sot::testing::ScratchDir scratch("trunc");
   const fs::path root = scratch.path() / "handmade";
-  fs::copy(kRoot, root, fs::copy_options::recursive);
+  fs::copy(sot::testing::handmade_root(), root, fs::copy_options::recursive);
   const Dataset d = Dataset::open(root.string(), "v1.0-handmade");
   const TrackletSet set = build_tracklets(d, {"val", {}}, {"Car"});
   const TrackletFrame& f = set.tracklets.front().frames.front();

@@ -46,14 +46,16 @@ TEST(RunExperiment, ATrackerThatCannotBeBuiltIsOneErrorBeforeTrackingEvenUnderSk
   const sot::runner::ExperimentConfig config = sot::runner::read_experiment_config(j, "e.json");
   const sot::testing::ScratchDir dir("run-experiment");
   const std::string out = dir / "out";
-  sot::runner::prepare_run_folder(out, sot::runner::run_header(to_json(config), {}, set.tracklets.size(), {}), false);
+  // The run takes only a checked config, and the check is where the error is: before any folder or tracking.
   try {
-    (void)sot::runner::run_experiment(dataset, set, config, out, {});
+    const sot::runner::CheckedConfig checked = sot::runner::check_trackers_build(config);
+    sot::runner::prepare_run_folder(out, sot::runner::run_header(to_json(config), {}, set.tracklets.size(), {}), false);
+    (void)sot::runner::run_experiment(dataset, set, checked, out, {});
     ADD_FAILURE() << "the run went ahead";
   } catch (const sot::InputError& e) {
     EXPECT_STREQ(e.what(), "trackers[1]: cannot be built: the model file could not be opened");
   }
-  EXPECT_FALSE(sot::runner::has_part(out, 0));
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ inline runner::CueVariant mask_file_variant(const cues::CueConfig& config = {}) 
 inline runner::TrackletResult track_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
                                              trackers::Tracker& tracker, const StepOptions& options = {}) {
   runner::Frames frames = runner::frames_of(dataset, tracklet, options.points);
-  if (options.cues) frames = runner::with_cues(frames, tracklet, mask_file_variant(*options.cues));
+  if (options.cues) frames = runner::with_cues(dataset, frames, tracklet, mask_file_variant(*options.cues));
   return runner::track(tracklet, frames, tracker, options.reference, options.points);
 }
 

@@ -1,0 +1,37 @@
+#pragma once
+// The one way to a keyframe's virtual cues, for every command (`cues`, `render-cues`, `stats`,
+// `cue-quality`, `render-tracklets`), the runner, training and the Python module: the boxes the
+// masks are drawn from are looked up here (only oracle masks draw from boxes), then the cues are
+// read back from the cue cache or generated. A new source of cues is added here, once.
+#include <vector>
+
+#include "datasets/nuscenes/dataset.hpp"
+#include "src/contracts/frame.hpp"
+#include "src/cues/cache.hpp"
+#include "src/cues/config.hpp"
+#include "src/cues/generator.hpp"
+#include "src/masks/mask_source.hpp"
+#include "src/masks/oracle_masks.hpp"
+
+namespace sot::cues {
+
+/// Where a keyframe's annotated boxes are found: its dataset and sample. A frame that belongs to no
+/// dataset (one the Python module handed a tracker, or built by hand) has none.
+struct KeyframeOrigin {
+  const nuscenes::Dataset* dataset = nullptr;
+  nuscenes::Index sample = nuscenes::kNone;
+};
+
+/// The boxes `source`'s masks are drawn from: the sample's annotated boxes, labelled as
+/// nuscenes::oracle_boxes does, when the masks are oracle masks; none for every other source.
+/// InputError for oracle masks of a frame without an origin, and the keyframe builder's errors
+/// (datasets/nuscenes/keyframes.hpp) for a bad sample.
+std::vector<masks::OracleBox> mask_boxes(const KeyframeOrigin& origin, const masks::MaskSource& source);
+
+/// The keyframe's cues: read back from `cache` (may be null: none) or generated from the source's
+/// masks (masks::load_masks + generate_cues); both give bit-identical CueSets. Errors are
+/// mask_boxes' and load_masks' InputErrors.
+CueSet keyframe_cues(const contracts::Frame& frame, const KeyframeOrigin& origin, const masks::MaskSource& source,
+                     const CueConfig& config, CueCache* cache = nullptr);
+
+}  // namespace sot::cues
