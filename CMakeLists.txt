@@ -80,7 +80,7 @@ endif()
 # The learned trackers are one, so that libtorch is loaded only by the commands that use it. Their
 # objects link the static libraries below, so those are position-independent code in such a build
 # (-fno-semantic-interposition keeps the inlining of a non-PIC build).
-set(SOTBENCH_MODULE_DIR ${CMAKE_BINARY_DIR}/src/app)
+set(SOTBENCH_MODULE_DIR ${CMAKE_BINARY_DIR}/src/cli)
 set(SOTBENCH_MODULES "")
 if(SOTBENCH_HAVE_TORCH)
   list(APPEND SOTBENCH_MODULES sotbench_learned)
@@ -123,6 +123,7 @@ add_subdirectory(src/training)
 add_subdirectory(src/runner)
 add_subdirectory(eval)
 add_subdirectory(src/app)
+add_subdirectory(src/cli)
 if(SOTBENCH_HAVE_PYTHON)
   add_subdirectory(src/python)
 endif()

@@ -38,7 +38,7 @@ bool is_report_file(const std::string& name) {
 }
 
 ReplacePolicy report_folder_policy() {
-  return {false, is_report_file, "only a folder of earlier report files is replaced; choose another --out"};
+  return {false, is_report_file, "only a folder of earlier report files is replaced; choose another folder"};
 }
 
 std::vector<std::string> write_reports(const EvalResult& result, const std::string& out_dir, const ReportOptions& options) {

@@ -66,7 +66,7 @@ min_time=${MIN_TIME:-0.1}
 
 build=${BUILD_DIR:-build}
 data=${DATA_DIR:-data}
-sotbench=$build/src/app/sotbench
+sotbench=$build/src/cli/sotbench
 dataroot=${dataroot:-$data/synth-$preset-seed0}
 version=v1.0-synth-$preset
 meta=$data/synth-trainval-meta-seed0

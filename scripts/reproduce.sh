@@ -137,7 +137,7 @@ command -v python3 >/dev/null 2>&1 || fail "python3 is needed (scripts/setup.sh 
 
 # ---- helpers ----
 build=${BUILD_DIR:-build}
-sotbench=$build/src/app/sotbench
+sotbench=$build/src/cli/sotbench
 start=$SECONDS
 hms() { printf '%dm%02ds' $(($1 / 60)) $(($1 % 60)); }
 

@@ -7,28 +7,6 @@
 
 namespace sot::app {
 
-void add_dataroot_options(CLI::App& sub, DatasetOptions& o, bool dataroot_required) {
-  sub.add_option("--dataroot", o.dataroot, "nuScenes dataroot (folder holding the version folder)")->required(dataroot_required);
-  sub.add_option("--version", o.version, "version folder, e.g. v1.0-trainval, v1.0-mini, v1.0-synth-mini")->capture_default_str();
-}
-
-void add_dataset_override_options(CLI::App& sub, std::string& dataroot, std::string& version, const std::string& what) {
-  sub.add_option("--dataroot", dataroot, "nuScenes dataroot (default: the dataroot of " + what + ")");
-  sub.add_option("--version", version, "version folder (default: the version of " + what + ")");
-}
-
-void add_keyframe_options(CLI::App& sub, DatasetOptions& o, bool dataroot_required) {
-  add_dataroot_options(sub, o, dataroot_required);
-  sub.add_option("--split", o.split, "official split (val, train_track, mini_val, ...) or 'all'")->capture_default_str();
-  sub.add_option("--scenes", o.scenes, "explicit scene names (overrides --split)");
-  add_threads_option(sub, o.threads, "threads; results do not depend on it");
-}
-
-void add_dataset_options(CLI::App& sub, DatasetOptions& o) {
-  add_keyframe_options(sub, o);
-  sub.add_option("--categories", o.categories, "tracking categories, or 'all' for the seven")->capture_default_str();
-}
-
 nuscenes::Dataset open_dataset(const DatasetOptions& o) {
   nuscenes::LoadOptions load;
   load.threads = o.threads;

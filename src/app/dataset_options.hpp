@@ -4,7 +4,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "datasets/nuscenes/tracklets.hpp"
@@ -22,18 +21,6 @@ struct DatasetOptions {
   /// --scenes), else the config file (errors name FILE: split, categories[i], scenes[i]).
   std::string source;
 };
-
-/// --dataroot and --version of the data (required or not; the version defaults to o.version).
-void add_dataroot_options(CLI::App& sub, DatasetOptions& o, bool dataroot_required = true);
-/// --dataroot and --version that override, when given, the dataset named in `what` ("the config's
-/// dataset", "the run's run.json"): the commands that read a config or a run folder.
-void add_dataset_override_options(CLI::App& sub, std::string& dataroot, std::string& version, const std::string& what);
-/// Adds the options to `sub`; `o.categories` holds the command's default categories.
-void add_dataset_options(CLI::App& sub, DatasetOptions& o);
-/// The same without --categories: the commands over every keyframe of a selection (cues, stats,
-/// cue-quality), whose annotations are all counted. `dataroot_required` false: the command checks
-/// it itself (`cues --print-config` needs no dataset).
-void add_keyframe_options(CLI::App& sub, DatasetOptions& o, bool dataroot_required = true);
 
 struct LoadedTracklets {
   nuscenes::Dataset dataset;

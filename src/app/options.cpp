@@ -13,47 +13,6 @@
 
 namespace sot::app {
 
-CLI::Option* add_threads_option(CLI::App& sub, int& threads, const std::string& help) {
-  return sub.add_option("--threads", threads, help + " (0 = all cores, at most " + std::to_string(kMaxThreads) + ")")
-      ->capture_default_str()
-      ->check(CLI::Range(0, kMaxThreads));
-}
-
-CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed, const std::string& help) {
-  auto* option = sub.add_option_function<std::string>(
-      "--seed",
-      [&seed](const std::string& text) {
-        std::uint64_t value = 0;
-        const char* end = text.data() + text.size();
-        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-        if (text.empty() || ec != std::errc() || ptr != end) {
-          throw CLI::ValidationError("--seed", quote_for_error(text) + " is not an integer from 0 to 18446744073709551615");
-        }
-        seed = value;
-      },
-      help + " (0 to 2^64-1)");
-  option->default_str(std::to_string(seed));
-  return option;
-}
-
-CLI::Option* check_finite_range(CLI::Option* option, double lo, double hi) {
-  return option->check(CLI::Range(lo, hi))->check(CLI::Validator(
-      [](std::string& text) {
-        char* end = nullptr;
-        const double x = std::strtod(text.c_str(), &end);
-        return end != text.c_str() && *end == 0 && std::isfinite(x) ? std::string() : std::string("not a finite number");
-      },
-      "FINITE"));
-}
-
-void reject_empty_values(CLI::App& sub) {
-  const CLI::Validator non_empty(
-      [](std::string& text) { return text.empty() ? std::string("empty value (leave the option out for its default)") : std::string(); },
-      "NON-EMPTY");
-  for (CLI::Option* option : sub.get_options())
-    if (option->get_type_size_max() > 0) option->check(non_empty);
-}
-
 OutputKind OutputKind::image_of(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   return {ext == ".jpg" || ext == ".jpeg" ? jpeg : png, ""};

@@ -1,11 +1,10 @@
 #pragma once
-// Command-line options that several commands share, each checked in one place: a bad value is a
-// usage error (one line naming the option, exit code 2), never a crash or a silent change.
+// The checks every command and the Python module apply to what they are given: the flag an error
+// names, the limit of --threads, the one output guard (the command-line options themselves are
+// src/cli's, cli_options.hpp).
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "src/core/error.hpp"
 
@@ -27,23 +26,6 @@ decltype(auto) naming_option(const std::string& option, F&& f) {
 /// Largest accepted --threads (a TBB arena beyond a few thousand threads crashes; no machine this
 /// harness targets has more cores).
 inline constexpr int kMaxThreads = 1024;
-
-/// --threads N: 0 = all hardware threads, 1..kMaxThreads; anything else is rejected.
-CLI::Option* add_threads_option(CLI::App& sub, int& threads, const std::string& help);
-
-/// --seed S: a decimal integer 0..2^64-1; a sign, other characters or overflow are rejected
-/// (the plain integer parse would wrap "-1" to 2^64-1).
-CLI::Option* add_seed_option(CLI::App& sub, std::uint64_t& seed, const std::string& help);
-
-/// Checks a number option: lo..hi (CLI::Range), then a finite number and nothing after it
-/// (CLI::Range lets "nan" through, every comparison with NaN being false). Returns `option`.
-CLI::Option* check_finite_range(CLI::Option* option, double lo, double hi);
-
-/// Gives every option of `sub` that takes a value (and every positional argument) a check that
-/// refuses an empty value: an option left out keeps its default, an option given must say
-/// something (`--out ''` is not the config's output folder, `--resolution ''` not the native size).
-/// main() applies it to every command, so no command treats "" as "not given".
-void reject_empty_values(CLI::App& sub);
 
 /// Something a command reads, which none of its outputs may be or lie inside.
 struct ReadInput {

@@ -1,7 +1,7 @@
 #pragma once
 // Paths to remove when the program is interrupted (SIGINT, SIGTERM, SIGHUP): temporary files of
 // atomic writes and staging folders. Library code registers them for as long as they exist; the
-// program's signal handling (src/app/main.cpp) calls remove_registered_paths() before it dies, so
+// program's signal handling (src/cli/main.cpp) calls remove_registered_paths() before it dies, so
 // an interrupted run leaves neither `.tmp.<pid>` files nor half-written folders behind.
 #include <string>
 

@@ -30,7 +30,7 @@ class CMakeBuild(build_ext):
         if len(names) != 1:
             raise RuntimeError("expected one _sotbench*.so in %s, found %s" % (built, names))
         shutil.copy2(os.path.join(built, names[0]), target)
-        learned = os.path.join(build, "src", "app", "libsotbench_learned.so")
+        learned = os.path.join(build, "src", "cli", "libsotbench_learned.so")
         if os.path.exists(learned):  # found beside the extension (src/core/modules.hpp)
             shutil.copy2(learned, os.path.dirname(target))
 

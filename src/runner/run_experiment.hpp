@@ -5,7 +5,7 @@
 // computed once per frame and shared by every tracker; each tracker gets a fresh instance per
 // tracklet and variant. A finished tracklet is one part file of the run folder (run_folder.hpp),
 // so --resume skips it. The runner does not evaluate: the app hands predictions.jsonl to the
-// engine (src/app/cmd_run.cpp).
+// engine (src/cli/cmd_run.cpp).
 #include <cstddef>
 #include <functional>
 #include <optional>

@@ -8,7 +8,7 @@
    each, the dataset's loading included, median of --repeat).
 
     PYTHONPATH=build/python:tests/python python3 tests/benchmarks/bench_python.py \\
-        --dataroot data/synth-mini-seed0 --version v1.0-synth-mini --binary build/src/app/sotbench
+        --dataroot data/synth-mini-seed0 --version v1.0-synth-mini --binary build/src/cli/sotbench
 """
 import argparse
 import os

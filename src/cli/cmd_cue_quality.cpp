@@ -10,7 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/cue_pass.hpp"
 #include "src/app/options.hpp"
 #include "src/core/atomic_file.hpp"
@@ -94,11 +95,11 @@ void run(const QualityOptions& o) {
   }
 }
 
-const sot::app::RegisterCommand kCueQuality(
+const sot::cli::Command kCueQuality{
     "cue-quality", "Per mask source and depth association: the share of cues on their own object's box, behind it, off it",
     [](CLI::App& sub) {
       auto o = std::make_shared<QualityOptions>();
-      sot::app::add_keyframe_options(sub, o->data);
+      sot::cli::add_keyframe_options(sub, o->data);
       sub.add_option("--config", o->config_file, "base cue configuration JSON (its association is replaced)");
       sub.add_option("--masks", o->masks, "mask sources, each files or oracle (the files must name their annotations)")
           ->capture_default_str();
@@ -108,6 +109,8 @@ const sot::app::RegisterCommand kCueQuality(
         o->json_given = sub.count("--json") > 0;
         run(*o);
       });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_cue_quality() { return kCueQuality; }

@@ -14,7 +14,8 @@
 
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
 #include "datasets/nuscenes/keyframes.hpp"
@@ -176,11 +177,11 @@ void run(const RenderCuesOptions& o) {
   }
 }
 
-const sot::app::RegisterCommand kRenderCues(
+const sot::cli::Command kRenderCues{
     "render-cues", "Draw one keyframe's raw points and virtual cues over a camera image and in a bird's-eye view",
     [](CLI::App& sub) {
       auto o = std::make_shared<RenderCuesOptions>();
-      sot::app::add_dataroot_options(sub, o->data);
+      sot::cli::add_dataroot_options(sub, o->data);
       sub.add_option("--scene", o->scene, "scene name")->required();
       sub.add_option("--sample", o->sample, "keyframe index in the scene")->capture_default_str();
       sub.add_option("--masks", o->masks, "mask source: files, oracle, coco:FILE or png:DIR")->capture_default_str();
@@ -194,9 +195,11 @@ const sot::app::RegisterCommand kRenderCues(
       sub.add_option("--image", o->out_image, "write the camera image with raw points (grey) and cues (coloured as --colour says)");
       sub.add_option("--bev", o->out_bev, "write a bird's-eye view around --box (default: the box with most cues)");
       sub.add_option("--box", o->box, "annotation index in the keyframe for --bev");
-      sot::app::check_finite_range(
+      sot::cli::check_finite_range(
           sub.add_option("--bev-half-m", o->bev_half_m, "half width of the bird's-eye view [m]")->capture_default_str(), 1.0, 200.0);
       sub.callback([o] { run(*o); });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_render_cues() { return kRenderCues; }

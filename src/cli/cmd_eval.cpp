@@ -3,7 +3,8 @@
 #include <memory>
 
 #include "datasets/nuscenes/protocol_data.hpp"
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/app/eval_command.hpp"
 #include "src/app/options.hpp"
@@ -12,12 +13,12 @@
 
 namespace {
 
-const sot::app::RegisterCommand kEval(
+const sot::cli::Command kEval{
     "eval", "Score saved predictions (OPE Success / Precision) and write Markdown, LaTeX, CSV, JSON and PNG reports",
     [](CLI::App& sub) {
       auto o = std::make_shared<sot::app::EvalRequest>();
       o->data.categories = sot::nuscenes::taxonomy().table1_categories;
-      sot::app::add_dataset_options(sub, o->data);
+      sot::cli::add_dataset_options(sub, o->data);
       sub.add_option("--predictions", o->predictions, "predictions file (.jsonl or .csv; repeatable)")->required();
       sub.add_option("--out", o->out, "folder for the report files (replaced whole; new, empty or earlier reports only)")
           ->capture_default_str();
@@ -55,6 +56,8 @@ const sot::app::RegisterCommand kEval(
         }
         sot::app::eval_command(*o);
       });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_eval() { return kEval; }

@@ -5,7 +5,8 @@
 #include "datasets/synth/config.hpp"
 #include "datasets/synth/generator.hpp"
 #include "eval/difficulty.hpp"
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/options.hpp"
 #include "src/core/staged_folder.hpp"
 
@@ -18,7 +19,7 @@ struct GenerateArgs {
   bool no_images = false, print_config = false, replace = false;
 };
 
-const sot::app::RegisterCommand kGenerate(
+const sot::cli::Command kGenerate{
     "generate", "Generate a synthetic nuScenes-format dataset (tables, LiDAR scans, camera images, masks)", [](CLI::App& sub) {
       auto args = std::make_shared<GenerateArgs>();
       std::string presets;
@@ -27,8 +28,8 @@ const sot::app::RegisterCommand kGenerate(
       sub.add_option("--preset-file", args->preset_file, "preset JSON file (instead of a built-in preset)");
       sub.add_option("--out", args->out, "output folder (the dataroot); must be empty or new unless --replace")->required();
       sub.add_flag("--replace", args->replace, "replace a non-empty --out folder whole (after the new dataset is complete)");
-      sot::app::add_seed_option(sub, args->seed, "random seed");
-      sot::app::add_threads_option(sub, args->threads, "scenes generated in parallel");
+      sot::cli::add_seed_option(sub, args->seed, "random seed");
+      sot::cli::add_threads_option(sub, args->threads, "scenes generated in parallel");
       sub.add_flag("--no-images", args->no_images, "do not write camera JPEGs (masks and tables are still written)");
       sub.add_flag("--print-config", args->print_config, "print the effective preset as JSON before generating");
       sub.callback([args] {
@@ -56,6 +57,8 @@ const sot::app::RegisterCommand kGenerate(
         std::cout << result.to_text();
         std::cout << "report: " << args->out << "/generation_report.json\n";
       });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_generate() { return kGenerate; }

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <memory>
 
-#include "src/app/command.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/options.hpp"
 #include "src/app/progress_line.hpp"
 #include "src/core/error.hpp"
@@ -60,13 +60,15 @@ void run(const TrainCommandOptions& o) {
 #endif
 }
 
-const sot::app::RegisterCommand kTrain(
+const sot::cli::Command kTrain{
     "train", "Train a learned tracker (p2p-lite, m2track-lite) on a generated or real dataset's split", [](CLI::App& sub) {
       auto o = std::make_shared<TrainCommandOptions>();
       sub.add_option("--config", o->config, "training config (JSON; src/training/README.md)")->required();
       sub.add_flag("--resume", o->resume, "continue the training in the config's out folder from its checkpoint.pt");
       sub.add_flag("--print-config", o->print_config, "print the effective config (every key with its value) and exit");
       sub.callback([o] { run(*o); });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_train() { return kTrain; }

@@ -22,7 +22,8 @@
 #include "eval/tracklet_adapter.hpp"
 #include "eval/tracklet_pick.hpp"
 #include "eval/tracklet_picture.hpp"
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
 #include "src/app/run_evaluation.hpp"
@@ -294,12 +295,12 @@ void run(const RenderTrackletsOptions& o) {
   }
 }
 
-const sot::app::RegisterCommand kRenderTracklets(
+const sot::cli::Command kRenderTracklets{
     "render-tracklets", "Draw a bird's-eye picture of tracklets of a run folder: points, cues, GT and the runs' boxes (paper Fig. 3)",
     [](CLI::App& sub) {
       auto o = std::make_shared<RenderTrackletsOptions>();
       sub.add_option("--run", o->run_dir, "run folder of `sotbench run` (run.json, predictions.jsonl)")->required();
-      sot::app::add_dataset_override_options(sub, o->dataroot, o->version, "the run's run.json");
+      sot::cli::add_dataset_override_options(sub, o->dataroot, o->version, "the run's run.json");
       sub.add_option("--runs", o->runs,
                      "runs to draw as TRACKER_LABEL/VARIANT, each in its own colour (default: p2p-lite without and with cues; else the "
                      "first tracker that reads points, without and with cues; else the first two runs)");
@@ -313,11 +314,13 @@ const sot::app::RegisterCommand kRenderTracklets(
           ->capture_default_str()
           ->check(CLI::Range(1, kMaxFrames));
       CLI::Option* out = sub.add_option("--out", o->out, "the picture (.png; default RUN/tracklets.png), written atomically");
-      sot::app::add_threads_option(sub, o->threads, "threads of the evaluation; results do not depend on it");
+      sot::cli::add_threads_option(sub, o->threads, "threads of the evaluation; results do not depend on it");
       sub.callback([o, out] {
         o->out_given = out->count() > 0;
         run(*o);
       });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_render_tracklets() { return kRenderTracklets; }

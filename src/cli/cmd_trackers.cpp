@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "src/app/command.hpp"
+#include "src/cli/command.hpp"
 #include "src/trackers/registry.hpp"
 
 namespace {
@@ -46,11 +46,13 @@ void run(bool json) {
   if (!learned.empty()) std::cout << "not registered: p2p-lite, m2track-lite (" << learned << ")\n";
 }
 
-const sot::app::RegisterCommand kTrackers(
+const sot::cli::Command kTrackers{
     "trackers", "List the registered trackers with their parameters, defaults, units and bounds", [](CLI::App& sub) {
       auto json = std::make_shared<bool>(false);
       sub.add_flag("--json", *json, "print JSON instead of text");
       sub.callback([json] { run(*json); });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_trackers() { return kTrackers; }

@@ -13,7 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
 #include "src/app/run_evaluation.hpp"
@@ -147,20 +148,22 @@ void run(const PlanOptions& o) {
   }
 }
 
-const sot::app::RegisterCommand kPlan(
+const sot::cli::Command kPlan{
     "plan", "What experiment configs would run: selection, runs, the files the trackers read (missing ones), with --frames the work",
     [](CLI::App& sub) {
       auto o = std::make_shared<PlanOptions>();
       sub.add_option("--config", o->configs, "experiment configs (configs/experiments/NAME.json; several allowed)");
       sub.add_option("--train", o->trainings,
                      "training configs (configs/train/NAME.json; several allowed): their data, out folder and weights (libtorch builds)");
-      sot::app::add_dataset_override_options(sub, o->dataroot, o->version, "each config's dataset");
+      sot::cli::add_dataset_override_options(sub, o->dataroot, o->version, "each config's dataset");
       sub.add_flag("--frames", o->frames, "also read the dataset: tracklets, tracklet frames and work (frames x runs) of each config");
       sub.add_option("--lines", o->lines,
                      "print one value per line instead of the JSON: run_count, tracklets, frames or work (one per config), files or "
                      "missing_files (each file); with --train alone: dataroot, out or weights (one per training config)");
-      sot::app::add_threads_option(sub, o->threads, "threads of the dataset's loading");
+      sot::cli::add_threads_option(sub, o->threads, "threads of the dataset's loading");
       sub.callback([o] { run(*o); });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_plan() { return kPlan; }

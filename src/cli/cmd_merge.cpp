@@ -3,7 +3,8 @@
 #include <iostream>
 #include <memory>
 
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
 #include "src/app/run_evaluation.hpp"
@@ -50,15 +51,17 @@ void run(const MergeOptions& o) {
   staged.commit();
 }
 
-const sot::app::RegisterCommand kMerge(
+const sot::cli::Command kMerge{
     "merge", "Combine the output folders of `sotbench run --shard i/N` into one run and evaluate it", [](CLI::App& sub) {
       auto o = std::make_shared<MergeOptions>();
       sub.add_option("DIR", o->dirs, "the shard folders, one per shard 0..N-1 (any order)")->required();
       sub.add_option("--out", o->out, "output folder of the merged run (new or empty)")->required();
-      sot::app::add_dataset_override_options(sub, o->dataroot, o->version, "the shards' run.json");
-      sot::app::add_threads_option(sub, o->threads, "threads of the evaluation; results do not depend on it");
+      sot::cli::add_dataset_override_options(sub, o->dataroot, o->version, "the shards' run.json");
+      sot::cli::add_threads_option(sub, o->threads, "threads of the evaluation; results do not depend on it");
       sub.add_flag("--paper", o->paper, "show the paper's numbers and the difference in the reports");
       sub.callback([o] { run(*o); });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_merge() { return kMerge; }

@@ -13,7 +13,8 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/app/cache_note.hpp"
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/cue_pass.hpp"
 #include "datasets/nuscenes/keyframes.hpp"
 #include "src/app/options.hpp"
@@ -171,10 +172,10 @@ void run(const CuesOptions& o) {
   }
 }
 
-const sot::app::RegisterCommand kCues(
+const sot::cli::Command kCues{
     "cues", "Generate MVCP virtual cues for every keyframe of a selection and print totals", [](CLI::App& sub) {
       auto o = std::make_shared<CuesOptions>();
-      sot::app::add_keyframe_options(sub, o->data, false);  // --print-config needs no dataset
+      sot::cli::add_keyframe_options(sub, o->data, false);  // --print-config needs no dataset
       sub.add_option("--masks", o->masks, "mask source: files (masks/CAM_*/*.json), oracle (from the 3D boxes), coco:FILE (COCO results JSON) or png:DIR (instance-id PNGs)")->capture_default_str();
       sub.add_option("--config", o->config_file, "cue configuration JSON (keys: see --print-config)");
       sub.add_option("--lambda", o->lambda, "cues per mask (overrides the configuration)");
@@ -188,6 +189,8 @@ const sot::app::RegisterCommand kCues(
                      "mvp: also write samples/LIDAR_TOP_VIRTUAL/<scan>.pcd.bin.pkl.npy per keyframe (the MVCTrack release's input)");
       sub.add_flag("--print-config", o->print_config, "print the cue configuration with units and bounds, and exit");
       sub.callback([o] { run(*o); });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_cues() { return kCues; }

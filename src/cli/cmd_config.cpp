@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "datasets/synth/config.hpp"
-#include "src/app/command.hpp"
+#include "src/cli/command.hpp"
 #include "src/core/error.hpp"
 
 namespace {
@@ -60,7 +60,7 @@ void print_markdown(const nlohmann::ordered_json& described, const std::string& 
   for (const auto& b : blocks) print_markdown(described.at(b), block.empty() ? b : block + "." + b);
 }
 
-const sot::app::RegisterCommand kConfigDefaults(
+const sot::cli::Command kConfigDefaults{
     "config-defaults", "Print a component's default parameters as JSON (or --describe them with units and bounds)", [](CLI::App& sub) {
       auto args = std::make_shared<ConfigArgs>();
       std::string names;
@@ -80,6 +80,8 @@ const sot::app::RegisterCommand kConfigDefaults(
         for (const auto& c : components()) known += std::string(known.empty() ? "" : ", ") + c.name;
         throw sot::InputError("", "component", "unknown component '" + args->component + "' (known: " + known + ")");
       });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_config() { return kConfigDefaults; }

@@ -11,8 +11,8 @@
 #include <string_view>
 #include <thread>
 
-#include "src/app/command.hpp"
-#include "src/app/options.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 #include "src/core/interrupt_cleanup.hpp"
@@ -82,8 +82,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "sotbench 0.1.0");
   app.require_subcommand(1);
   try {
-    auto& cmds = sot::app::commands();
-    std::sort(cmds.begin(), cmds.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+    const auto& cmds = sot::cli::commands();
     // The first word that is not an option must name a command (before --help is looked at, so
     // `sotbench nosuch --help` is an error too).
     if (argc > 1 && argv[1][0] != '-') {
@@ -98,7 +97,7 @@ int main(int argc, char** argv) {
     for (const auto& c : cmds) {
       CLI::App* sub = app.add_subcommand(c.name, c.help);
       c.setup(*sub);
-      sot::app::reject_empty_values(*sub);
+      sot::cli::reject_empty_values(*sub);
     }
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

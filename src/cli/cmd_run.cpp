@@ -3,21 +3,22 @@
 // engine with the reports written beside the predictions (src/runner/README.md).
 #include <memory>
 
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
 #include "src/app/run_command.hpp"
 
 namespace {
 
-const sot::app::RegisterCommand kRun(
+const sot::cli::Command kRun{
     "run", "Run an experiment config: trackers x cue variants over the tracklets, records, then the OPE reports",
     [](CLI::App& sub) {
       auto o = std::make_shared<sot::app::RunRequest>();
       sub.add_option("--config", o->config, "experiment config (configs/experiments/NAME.json)")->required();
-      sot::app::add_dataset_override_options(sub, o->dataroot, o->version, "the config's dataset");
+      sot::cli::add_dataset_override_options(sub, o->dataroot, o->version, "the config's dataset");
       sub.add_option("--out", o->out, "output folder (overrides the config's output; new or empty unless --resume)");
-      sot::app::add_threads_option(sub, o->threads, "threads; results do not depend on it");
+      sot::cli::add_threads_option(sub, o->threads, "threads; results do not depend on it");
       sub.add_flag("--resume", o->resume, "continue the run in --out: finished tracklets are kept, the final files are the same");
       sub.add_option("--shard", o->shard, "i/N: run only the tracklets t with t mod N = i (0 <= i < N); combine with `sotbench merge`")
           ->capture_default_str();
@@ -36,6 +37,8 @@ const sot::app::RegisterCommand kRun(
         o->masks_given = masks->count() > 0;
         (void)sot::app::run_command(*o);
       });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_run() { return kRun; }

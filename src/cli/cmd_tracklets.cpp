@@ -3,7 +3,8 @@
 #include <memory>
 
 #include "datasets/nuscenes/tracklets.hpp"
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/options.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/core/atomic_file.hpp"
@@ -26,13 +27,15 @@ void run(const TrackletsOptions& o) {
   }
 }
 
-const sot::app::RegisterCommand kTracklets(
+const sot::cli::Command kTracklets{
     "tracklets", "Build the SOT tracklets of a split and print the protocol fingerprint", [](CLI::App& sub) {
       auto o = std::make_shared<TrackletsOptions>();
       o->data.categories = {"all"};
-      sot::app::add_dataset_options(sub, o->data);
+      sot::cli::add_dataset_options(sub, o->data);
       sub.add_option("--json", o->json_out, "also write the fingerprint as JSON to this file");
       sub.callback([o] { run(*o); });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_tracklets() { return kTracklets; }

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "src/app/command.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/cache_note.hpp"
 #include "src/core/cache.hpp"
 
@@ -32,7 +32,7 @@ void run(const CacheOptions& o) {
   }
 }
 
-const sot::app::RegisterCommand kCache(
+const sot::cli::Command kCache{
     "cache", "What cue and track cache folders hold (this build's entries, other programs'); --prune removes the others'",
     [](CLI::App& sub) {
       auto o = std::make_shared<CacheOptions>();
@@ -41,6 +41,8 @@ const sot::app::RegisterCommand kCache(
                    "remove the entries this build cannot read (another build's, the Python module's), and the folders that "
                    "leaves empty; other files stay");
       sub.callback([o] { run(*o); });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_cache() { return kCache; }

@@ -8,7 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "src/app/command.hpp"
+#include "src/cli/cli_options.hpp"
+#include "src/cli/command.hpp"
 #include "src/app/cue_pass.hpp"
 #include "src/app/options.hpp"
 #include "src/core/atomic_file.hpp"
@@ -117,11 +118,11 @@ void run(const StatsOptions& o) {
   }
 }
 
-const sot::app::RegisterCommand kStats(
+const sot::cli::Command kStats{
     "stats", "Points per annotation per category, raw and with virtual cues (the paper's Fig. 1): table, PNG, JSON",
     [](CLI::App& sub) {
       auto o = std::make_shared<StatsOptions>();
-      sot::app::add_keyframe_options(sub, o->data);
+      sot::cli::add_keyframe_options(sub, o->data);
       sub.add_option("--cues", o->cues, "also count raw + cues, with this cue configuration JSON ('default': the defaults)");
       sub.add_option("--masks", o->masks, "mask source of the cues: files, oracle, coco:FILE or png:DIR")->capture_default_str();
       sub.add_option("--png", o->png, "write the histograms as a PNG (Fig. 1 style)");
@@ -131,6 +132,8 @@ const sot::app::RegisterCommand kStats(
         o->json_given = sub.count("--json") > 0;
         run(*o);
       });
-    });
+    }};
 
 }  // namespace
+
+sot::cli::Command sot::cli::cmd_stats() { return kStats; }
