@@ -21,7 +21,7 @@ double quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
-DatasetDifficulty measure_difficulty(const nuscenes::TrackletSet& set, int threads) {
+DatasetDifficulty measure_difficulty(const contracts::TrackletSet& set, int threads) {
   DatasetDifficulty out;
   std::vector<std::string> categories;
   for (const auto& name : set.fingerprint.category_order) {
@@ -47,7 +47,7 @@ DatasetDifficulty measure_difficulty(const nuscenes::TrackletSet& set, int threa
       (floors()[static_cast<std::size_t>(row.run)].kind == FloorKind::first_box ? d.static_floor : d.constant_velocity_floor) = *s;
     }
     std::vector<double> speeds, turn_rates;
-    for (const nuscenes::Tracklet& t : set.tracklets) {
+    for (const contracts::Tracklet& t : set.tracklets) {
       if (t.category != d.category) continue;
       for (std::size_t k = 1; k < t.frames.size(); ++k) {
         const double dt = static_cast<double>(t.frames[k].timestamp - t.frames[k - 1].timestamp) * 1e-6;

@@ -37,6 +37,6 @@ struct DatasetDifficulty {
 };
 
 /// Scores the two floors with evaluate() and measures the motion. threads: as EvalConfig::threads.
-DatasetDifficulty measure_difficulty(const nuscenes::TrackletSet& set, int threads = 0);
+DatasetDifficulty measure_difficulty(const contracts::TrackletSet& set, int threads = 0);
 
 }  // namespace sot::eval

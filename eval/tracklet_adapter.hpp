@@ -12,9 +12,9 @@ namespace sot::eval {
 /// Copies the tracklets: GT boxes, num_lidar_pts, scene, initial range = the first frame's
 /// ego_distance. `categories` gives the column order (every tracklet's category must be in it);
 /// `protocol_lines` are the dataset fingerprint lines printed at the top of every report.
-GroundTruth ground_truth_from(const nuscenes::TrackletSet& set, const std::vector<std::string>& categories,
+GroundTruth ground_truth_from(const contracts::TrackletSet& set, const std::vector<std::string>& categories,
                               std::vector<std::string> protocol_lines);
 /// One tracklet, as ground_truth_from copies it.
-GtTracklet gt_tracklet_of(const nuscenes::Tracklet& t);
+GtTracklet gt_tracklet_of(const contracts::Tracklet& t);
 
 }  // namespace sot::eval

@@ -9,6 +9,7 @@
 
 #include "datasets/nuscenes/records.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
+#include "src/contracts/dataset.hpp"
 #include "src/core/point_cloud.hpp"
 #include "src/core/transform.hpp"
 
@@ -17,7 +18,9 @@ namespace sot::nuscenes {
 inline constexpr std::string_view kLidarChannel = "LIDAR_TOP";
 // The camera channels and their order (ids 0-5) come from the taxonomy: taxonomy().camera_channels.
 
-class Dataset {
+/// Implements the dataset contract (src/contracts/dataset.hpp): a keyframe is a sample, its handle
+/// the sample's index (dataset_contract.cpp).
+class Dataset : public contracts::Dataset {
  public:
   /// Loads `<dataroot>/<version>/` (see load_tables for the errors).
   static Dataset open(const std::string& dataroot, const std::string& version, const LoadOptions& options = {});
@@ -41,11 +44,19 @@ class Dataset {
   /// Index of a scene by name, or kNone.
   Index scene_by_name(std::string_view name) const;
   /// The sample_annotations of `sample`, in table order.
-  const std::vector<Index>& annotations(Index sample) const { return annotations_.at(static_cast<std::size_t>(sample)); }
+  const std::vector<Index>& sample_annotations(Index sample) const { return annotations_.at(static_cast<std::size_t>(sample)); }
 
   /// A LiDAR keyframe's points moved sensor -> ego -> global (xyz; intensity and ring kept).
   /// Throws InputError naming the file and the sample_data token for a missing or corrupt file.
   PointCloud load_lidar_global(Index sample_data) const;
+
+  // The dataset contract.
+  const std::string& root() const override { return dataroot_; }
+  contracts::TrackletSet tracklets(const contracts::Selection& selection) const override;
+  std::vector<contracts::Keyframe> keyframes(const std::vector<std::string>& scene_names) const override;
+  contracts::Frame frame(std::size_t keyframe, bool points) const override;
+  std::vector<contracts::AnnotatedBox> annotations(std::size_t keyframe) const override;
+  std::string mask_label(const std::string& category) const override;
 
  private:
   std::string dataroot_, version_;

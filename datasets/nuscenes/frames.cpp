@@ -6,7 +6,7 @@
 
 namespace sot::nuscenes {
 
-contracts::Frame make_frame(const Dataset& dataset, const TrackletFrame& frame, const FrameOptions& options) {
+contracts::Frame make_frame(const Dataset& dataset, const KeyframeRefs& frame, const FrameOptions& options) {
   const Tables& t = dataset.tables();
   const SampleData& lidar = t.sample_data[static_cast<std::size_t>(frame.lidar)];
   contracts::Frame out;
@@ -49,12 +49,6 @@ contracts::Frame make_frame(const Dataset& dataset, const TrackletFrame& frame, 
     out.cameras.push_back(std::move(cam));
   }
   return out;
-}
-
-contracts::FirstBox first_box(const Tracklet& tracklet) {
-  if (tracklet.frames.empty())
-    throw InputError("sample_annotation.json", "instance " + tracklet.instance_token.str(), "tracklet has no frames");
-  return {tracklet.instance_token, tracklet.category, tracklet.frames.front().sample_token, tracklet.frames.front().gt_box};
 }
 
 }  // namespace sot::nuscenes

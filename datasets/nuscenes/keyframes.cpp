@@ -8,9 +8,9 @@
 
 namespace sot::nuscenes {
 
-TrackletFrame sample_keyframe(const Dataset& dataset, Index sample) {
+KeyframeRefs sample_keyframe(const Dataset& dataset, Index sample) {
   const Sample& s = dataset.tables().sample[static_cast<std::size_t>(sample)];
-  TrackletFrame f;
+  KeyframeRefs f;
   f.sample = sample;
   f.sample_token = s.token;
   f.timestamp = s.timestamp;
@@ -39,7 +39,7 @@ SampleKeyframe annotated_keyframe(const Dataset& dataset, Index sample) {
   const Tables& t = dataset.tables();
   SampleKeyframe k;
   k.frame = sample_keyframe(dataset, sample);
-  for (const Index ai : dataset.annotations(sample)) {
+  for (const Index ai : dataset.sample_annotations(sample)) {
     const SampleAnnotation& a = t.sample_annotation[static_cast<std::size_t>(ai)];
     AnnotatedBox b;
     b.token = a.token;
@@ -65,15 +65,6 @@ std::vector<SampleKeyframe> sample_keyframes(const Dataset& dataset, const std::
       return t.sample[static_cast<std::size_t>(a)].timestamp < t.sample[static_cast<std::size_t>(b)].timestamp;
     });
     for (const Index s : samples) out.push_back(annotated_keyframe(dataset, s));
-  }
-  return out;
-}
-
-std::vector<masks::OracleBox> oracle_boxes(const SampleKeyframe& k) {
-  std::vector<masks::OracleBox> out;
-  for (const AnnotatedBox& b : k.boxes) {
-    std::string label = taxonomy().segmentor_class(b.category);
-    out.push_back({b.box, label.empty() ? b.category : label, b.token.str()});
   }
   return out;
 }

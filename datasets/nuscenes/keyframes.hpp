@@ -1,38 +1,42 @@
 #pragma once
 // The one keyframe builder: a sample's keyframe (its LIDAR_TOP and camera sample_data) and an
 // annotation's box, with one rule for bad samples (an InputError naming the sample or the
-// annotation, never a sample skipped in silence). The tracklets (tracklets.cpp) and the keyframe
-// passes over scenes (`sotbench cues`, `render-cues`, `stats`, `cue-quality`, training, the runner's
-// oracle boxes, Python) both build their keyframes here.
+// annotation, never a sample skipped in silence). The tracklets (tracklets.cpp) and the dataset
+// contract's keyframes, frames and annotations (dataset_contract.cpp) are all built here.
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "datasets/nuscenes/dataset.hpp"
-#include "datasets/nuscenes/tracklets.hpp"
+#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/contracts/dataset.hpp"
 #include "src/core/box.hpp"
-#include "src/masks/oracle_masks.hpp"
 
 namespace sot::nuscenes {
 
-/// The keyframe of `sample`: sample, token, timestamp, LIDAR_TOP and the cameras' keyframes (the
-/// fields of TrackletFrame that do not depend on an annotation). InputError naming the
-/// sample_data table and the sample when it has no LIDAR_TOP keyframe.
-TrackletFrame sample_keyframe(const Dataset& dataset, Index sample);
+/// A sample's keyframe records: the sample, its LIDAR_TOP and the cameras' keyframe sample_data.
+struct KeyframeRefs {
+  Index sample = kNone;
+  Token sample_token;
+  std::int64_t timestamp = 0;  ///< sample timestamp [us]
+  Index lidar = kNone;         ///< the LIDAR_TOP keyframe sample_data
+  std::array<Index, kCameraCount> cameras{kNone, kNone, kNone, kNone, kNone, kNone};  ///< taxonomy().camera_channels order
+};
+
+/// The keyframe of `sample`. InputError naming the sample_data table and the sample when it has
+/// no LIDAR_TOP keyframe.
+KeyframeRefs sample_keyframe(const Dataset& dataset, Index sample);
 
 /// The box of a sample_annotation (global frame). InputError naming the annotation for a rotation
 /// that is not a rotation (the rule of the records reader, box_rotation_wxyz).
 Box annotation_box(const Dataset& dataset, Index annotation);
 
-struct AnnotatedBox {
-  Token token;           ///< sample_annotation
-  Box box;               ///< global frame
-  std::string category;  ///< nuScenes category name
-  int num_lidar_pts = 0;
-};
+using contracts::AnnotatedBox;  ///< its category: the nuScenes category name
 
 /// A keyframe with every annotation of its sample.
 struct SampleKeyframe {
-  TrackletFrame frame;   ///< sample, lidar and camera indices (annotation fields unused)
+  KeyframeRefs frame;
   std::vector<AnnotatedBox> boxes;
 };
 
@@ -45,8 +49,5 @@ SampleKeyframe annotated_keyframe(const Dataset& dataset, Index sample);
 /// that is not a scene of the dataset has none).
 std::vector<SampleKeyframe> sample_keyframes(const Dataset& dataset, const std::vector<std::string>& scene_names);
 
-/// The oracle-mask inputs of a keyframe: every box, labelled with the nuImages class of its
-/// category (the taxonomy, protocol_data.hpp), or the category name when it has none.
-std::vector<masks::OracleBox> oracle_boxes(const SampleKeyframe& k);
 
 }  // namespace sot::nuscenes

@@ -35,11 +35,7 @@ struct Issue {
 };
 using Check = std::optional<Issue>;
 
-template <class Record>
-std::string table_file(const std::string& table_dir) {
-  const std::string name = std::string(detail::table_name<Record>()) + ".json";
-  return table_dir.empty() ? name : (std::filesystem::path(table_dir) / name).string();
-}
+using detail::table_file;
 
 /// Index of the first record for which check(i) finds an issue (parallel), or nullopt.
 template <class Fn>

@@ -18,11 +18,7 @@ namespace {
 
 using detail::TokenIndex;
 
-template <class Record>
-std::string table_file(const std::string& table_dir) {
-  const std::string name = std::string(detail::table_name<Record>()) + ".json";
-  return table_dir.empty() ? name : (std::filesystem::path(table_dir) / name).string();
-}
+using detail::table_file;
 
 /// One link field of a source table: token member -> index member in the target table.
 template <class Src, class Dst>

@@ -3,6 +3,7 @@
 // Internal to the nuscenes library.
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -50,6 +51,13 @@ std::size_t min_record_bytes();
 /// The table's file name without ".json" ("sample_data").
 template <class Record>
 const char* table_name();
+
+/// The table's file in `table_dir` (its bare name for an empty folder), as errors name it.
+template <class Record>
+std::string table_file(const std::string& table_dir) {
+  const std::string name = std::string(table_name<Record>()) + ".json";
+  return table_dir.empty() ? name : (std::filesystem::path(table_dir) / name).string();
+}
 
 /// A record's token as written in its table (visibility tokens are "1".."4", not 32 hex digits).
 template <class Record>

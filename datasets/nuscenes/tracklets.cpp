@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <set>
-#include <sstream>
 #include <unordered_set>
 
 #include "datasets/nuscenes/keyframes.hpp"
@@ -15,36 +14,6 @@ namespace sot::nuscenes {
 std::string TrackletRule::description() const {
   return "first annotation in a selected scene with num_lidar_pts >= " + std::to_string(min_first_frame_points) +
          "; frames first_annotation -> next (keyframes, every frame counted)";
-}
-
-int ProtocolFingerprint::total_tracklets() const {
-  int n = 0;
-  for (const auto& [_, c] : per_category) n += c.tracklets;
-  return n;
-}
-
-long ProtocolFingerprint::total_frames() const {
-  long n = 0;
-  for (const auto& [_, c] : per_category) n += c.frames;
-  return n;
-}
-
-std::string ProtocolFingerprint::to_text() const {
-  std::ostringstream out;
-  out << "dataset: " << version << "  split: " << split << "\n";
-  out << "rule: " << rule << "\n";
-  char line[128];
-  std::snprintf(line, sizeof line, "%-12s %10s %10s\n", "category", "tracklets", "frames");
-  out << line;
-  for (const auto& name : category_order) {
-    const auto it = per_category.find(name);
-    const CategoryCount c = it == per_category.end() ? CategoryCount{} : it->second;
-    std::snprintf(line, sizeof line, "%-12s %10d %10ld\n", name.c_str(), c.tracklets, c.frames);
-    out << line;
-  }
-  std::snprintf(line, sizeof line, "%-12s %10d %10ld\n", "Total", total_tracklets(), total_frames());
-  out << line;
-  return out.str();
 }
 
 std::string split_name_problem(const std::string& split) {
@@ -126,7 +95,6 @@ TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& select
 
     Tracklet tr;
     tr.instance_token = inst.token;
-    tr.instance = static_cast<Index>(i);
     tr.category = category;
     tr.category_name = nus_name;
     tr.scene_name = scene_name;
@@ -137,12 +105,15 @@ TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& select
                          "field \"next\": the chain of instance " + inst.token.str() + " loops");
       }
       const SampleAnnotation& ann = t.sample_annotation[static_cast<std::size_t>(a)];
-      TrackletFrame f = sample_keyframe(dataset, ann.sample_index);
-      f.annotation = a;
+      const KeyframeRefs k = sample_keyframe(dataset, ann.sample_index);
+      TrackletFrame f;
+      f.keyframe = static_cast<std::size_t>(k.sample);
+      f.sample_token = k.sample_token;
+      f.timestamp = k.timestamp;
       f.annotation_token = ann.token;
       f.gt_box = annotation_box(dataset, a);
       f.num_lidar_pts = ann.num_lidar_pts;
-      f.ego_distance = (f.gt_box.center - dataset.ego2global(f.lidar).translation()).norm();
+      f.ego_distance = (f.gt_box.center - dataset.ego2global(k.lidar).translation()).norm();
       tr.frames.push_back(f);
     }
     auto& counts = set.fingerprint.per_category[category];
@@ -158,7 +129,7 @@ TrackletSet build_tracklets(const Dataset& dataset, const SceneSelection& select
 }
 
 PointCloud load_frame_cloud(const Dataset& dataset, const TrackletFrame& frame, const CloudOptions& options) {
-  PointCloud cloud = dataset.load_lidar_global(frame.lidar);
+  PointCloud cloud = dataset.load_lidar_global(sample_keyframe(dataset, static_cast<Index>(frame.keyframe)).lidar);
   if (!options.gt_crop) return cloud;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
   for (const auto& c : frame.gt_box.corners()) {

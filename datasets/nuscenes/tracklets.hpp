@@ -10,31 +10,15 @@
 
 #include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
+#include "src/contracts/dataset.hpp"
 #include "src/core/box.hpp"
 
 namespace sot::nuscenes {
 
-struct TrackletFrame {
-  Index sample = kNone;             ///< sample (keyframe) of this frame
-  Token sample_token;
-  Index annotation = kNone;         ///< sample_annotation of the target in this frame
-  Token annotation_token;
-  Index lidar = kNone;              ///< the sample's LIDAR_TOP keyframe sample_data
-  std::array<Index, kCameraCount> cameras{kNone, kNone, kNone, kNone, kNone, kNone};  ///< taxonomy().camera_channels order
-  std::int64_t timestamp = 0;       ///< sample timestamp [us]
-  Box gt_box;                       ///< ground-truth box, global frame
-  int num_lidar_pts = 0;            ///< the annotation's own count
-  double ego_distance = 0.0;        ///< |box centre - ego position at the lidar timestamp| [m]
-};
-
-struct Tracklet {
-  Token instance_token;
-  Index instance = kNone;
-  std::string category;       ///< tracking category: Car, Pedestrian, ...
-  std::string category_name;  ///< nuScenes name, e.g. vehicle.car
-  std::string scene_name;     ///< scene of the first annotation
-  std::vector<TrackletFrame> frames;
-};
+// The tracklets, their frames and the fingerprint are the dataset contract's (src/contracts/dataset.hpp);
+// a frame's `keyframe` is the index of its sample.
+using contracts::Tracklet;
+using contracts::TrackletFrame;
 
 /// Which scenes are evaluated: a named split from the official lists, all scenes, or a user list.
 struct SceneSelection {
@@ -47,25 +31,9 @@ struct TrackletRule {
   std::string description() const;
 };
 
-struct CategoryCount {
-  int tracklets = 0;
-  long frames = 0;
-};
-
-/// The protocol fingerprint printed with every result.
-struct ProtocolFingerprint {
-  std::string version, split, rule;
-  std::map<std::string, CategoryCount> per_category;  ///< only categories that were asked for
-  std::vector<std::string> category_order;            ///< print order
-  int total_tracklets() const;
-  long total_frames() const;
-  std::string to_text() const;
-};
-
-struct TrackletSet {
-  std::vector<Tracklet> tracklets;  ///< ordered by category (paper order), then instance table order
-  ProtocolFingerprint fingerprint;
-};
+using contracts::CategoryCount;
+using contracts::ProtocolFingerprint;
+using contracts::TrackletSet;
 
 /// What is wrong with a split or a tracking category name ("" when it is known): the text of the
 /// errors that name where the name was given (a config key, an option).

@@ -203,7 +203,7 @@ GenerationResult generate_dataset(const GeneratorConfig& config, const Generatio
                     tables.ego_pose.size(), tables.calibrated_sensor.size(), tables.sensor.size(), tables.instance.size(),
                     tables.sample_annotation.size(), tables.category.size()};
   const nuscenes::Dataset dataset(options.dataroot, result.version, std::move(tables));
-  const nuscenes::TrackletSet tracklets = nuscenes::build_tracklets(dataset, {"val", {}});
+  const contracts::TrackletSet tracklets = nuscenes::build_tracklets(dataset, {"val", {}});
   result.fingerprint_text = tracklets.fingerprint.to_text();
   if (options.extra_report) result.extra = options.extra_report(tracklets);
   for (const auto& name : tracklets.fingerprint.category_order) {

@@ -12,10 +12,7 @@
 #include "datasets/synth/box_fit.hpp"
 #include "datasets/synth/config.hpp"
 #include "datasets/synth/realism.hpp"
-
-namespace sot::nuscenes {
-struct TrackletSet;
-}
+#include "src/contracts/dataset.hpp"
 
 namespace sot::synth {
 
@@ -34,7 +31,7 @@ struct GenerationOptions {
   /// Computed from the val-split tracklets of the written tables, added to the report and the
   /// printed summary. `sotbench generate` scores the difficulty floors with it: they need the
   /// evaluation engine, which this library must not use (data-flow order).
-  std::function<ReportSection(const nuscenes::TrackletSet&)> extra_report;
+  std::function<ReportSection(const contracts::TrackletSet&)> extra_report;
 };
 
 struct RecordCounts {

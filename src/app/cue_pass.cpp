@@ -6,7 +6,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/app/progress_line.hpp"
@@ -16,8 +15,8 @@
 
 namespace sot::app {
 
-std::vector<nuscenes::SampleKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection) {
-  return nuscenes::sample_keyframes(dataset, selected_scenes(selection, dataset));
+std::vector<contracts::Keyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection) {
+  return dataset.keyframes(selected_scenes(selection, dataset));
 }
 
 void parallel_keyframes(std::size_t count, int threads, const std::string& progress, const std::function<void(std::size_t)>& work) {
@@ -40,7 +39,7 @@ void parallel_keyframes(std::size_t count, int threads, const std::string& progr
   });
 }
 
-CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<nuscenes::SampleKeyframe>& keyframes,
+CuePassResult run_cue_pass(const contracts::Dataset& dataset, const std::vector<contracts::Keyframe>& keyframes,
                            const std::optional<cues::CueConfig>& config, const masks::MaskSource& source, int threads,
                            const std::string& progress) {
   struct PerKeyframe {
@@ -50,11 +49,11 @@ CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<n
   };
   std::vector<PerKeyframe> results(keyframes.size());
   parallel_keyframes(keyframes.size(), threads, progress, [&](std::size_t i) {
-    const nuscenes::SampleKeyframe& k = keyframes[i];
-    const contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
+    const contracts::Keyframe& k = keyframes[i];
+    const contracts::Frame f = dataset.frame(k.keyframe, true);
     PerKeyframe& r = results[i];
     if (config) {
-      const cues::CueSet set = cues::keyframe_cues(f, {&dataset, k.frame.sample}, source, *config);
+      const cues::CueSet set = cues::keyframe_cues(f, {&dataset, k.keyframe}, source, *config);
       r.points = cues::count_box_points(k, f.points.xyz, set.global_xyz());
       r.quality.add(cues::fit_cues(f, k, set));
       r.masks = set.masks.size();

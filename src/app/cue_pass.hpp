@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "datasets/nuscenes/dataset.hpp"
+#include "src/contracts/dataset.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/cues/association_quality.hpp"
 #include "src/cues/config.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/cues/point_stats.hpp"
 
@@ -32,11 +32,11 @@ void parallel_keyframes(std::size_t count, int threads, const std::string& progr
 
 /// `config` empty: raw counts only (no masks are read). `progress` names the command on the
 /// stderr progress line ("" = none).
-CuePassResult run_cue_pass(const nuscenes::Dataset& dataset, const std::vector<nuscenes::SampleKeyframe>& keyframes,
+CuePassResult run_cue_pass(const contracts::Dataset& dataset, const std::vector<contracts::Keyframe>& keyframes,
                            const std::optional<cues::CueConfig>& config, const masks::MaskSource& source, int threads,
                            const std::string& progress);
 
 /// The keyframes of --split / --scenes (selected_scenes: errors name the option).
-std::vector<nuscenes::SampleKeyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection);
+std::vector<contracts::Keyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection);
 
 }  // namespace sot::app

@@ -62,11 +62,11 @@ SelectedTracklets select_tracklets(const DatasetOptions& o, const nuscenes::Data
   selection.split = o.scenes.empty() ? o.split : "custom";
   selection.scene_names = o.scenes;
   std::vector<std::string> categories = expanded_categories(o.categories);
-  nuscenes::TrackletSet set = nuscenes::build_tracklets(dataset, selection, categories);
+  contracts::TrackletSet set = nuscenes::build_tracklets(dataset, selection, categories);
   return {std::move(set), std::move(categories)};
 }
 
-nlohmann::json fingerprint_json(const nuscenes::ProtocolFingerprint& fp) {
+nlohmann::json fingerprint_json(const contracts::ProtocolFingerprint& fp) {
   nlohmann::json j;
   j["dataset_version"] = fp.version;
   j["split"] = fp.split;

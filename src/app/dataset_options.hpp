@@ -24,7 +24,7 @@ struct DatasetOptions {
 
 struct LoadedTracklets {
   nuscenes::Dataset dataset;
-  nuscenes::TrackletSet set;
+  contracts::TrackletSet set;
   std::vector<std::string> categories;  ///< the categories asked for, "all" expanded
 };
 
@@ -40,14 +40,14 @@ std::vector<std::string> expanded_categories(const std::vector<std::string>& cat
 /// o.threads unused). A split, category or scene name the data does not have is an InputError
 /// naming where it was given (`source`).
 struct SelectedTracklets {
-  nuscenes::TrackletSet set;
+  contracts::TrackletSet set;
   std::vector<std::string> categories;  ///< the categories asked for, "all" expanded
 };
 SelectedTracklets select_tracklets(const DatasetOptions& o, const nuscenes::Dataset& dataset);
 
 /// The fingerprint as `sotbench tracklets --json` writes it (dataset_version, split, rule, the
 /// tracklets and frames of each category, the total).
-nlohmann::json fingerprint_json(const nuscenes::ProtocolFingerprint& fp);
+nlohmann::json fingerprint_json(const contracts::ProtocolFingerprint& fp);
 
 /// Opens <dataroot>/<version> with o.threads loading threads (nuscenes::Dataset::open's errors).
 nuscenes::Dataset open_dataset(const DatasetOptions& o);

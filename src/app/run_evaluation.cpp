@@ -23,7 +23,7 @@ DatasetOptions dataset_options_of(const runner::ExperimentConfig& config, int th
   return o;
 }
 
-std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set) {
+std::vector<std::string> fingerprint_lines_of(const contracts::TrackletSet& set) {
   std::vector<std::string> lines;
   std::istringstream in(set.fingerprint.to_text());
   for (std::string line; std::getline(in, line);) lines.push_back(line);

@@ -15,7 +15,7 @@ namespace sot::app {
 /// The experiment's selection as DatasetOptions (threads as given; errors name `file`, the config).
 DatasetOptions dataset_options_of(const runner::ExperimentConfig& config, int threads, const std::string& file);
 /// The fingerprint's lines (ProtocolFingerprint::to_text, one entry per line).
-std::vector<std::string> fingerprint_lines_of(const nuscenes::TrackletSet& set);
+std::vector<std::string> fingerprint_lines_of(const contracts::TrackletSet& set);
 
 /// The run's progress (frames done / total, tracklets, frames per second, ETA) as a ProgressLine
 /// (progress_line.hpp) with `period_s` between lines into a log.

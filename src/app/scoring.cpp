@@ -54,7 +54,7 @@ EvalSettings eval_settings_of(const contracts::Breakdowns& breakdowns, const con
   return s;
 }
 
-eval::EvalResult score_records(const nuscenes::TrackletSet& set, const std::vector<std::string>& categories,
+eval::EvalResult score_records(const contracts::TrackletSet& set, const std::vector<std::string>& categories,
                                const std::string& dataroot, const std::vector<contracts::TrackRecordSet>& predictions,
                                const eval::EvalConfig& config) {
   const auto& fp = set.fingerprint;

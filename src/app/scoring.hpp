@@ -37,7 +37,7 @@ EvalSettings eval_settings_of(const contracts::Breakdowns& breakdowns, const con
 
 /// Scores `predictions` against the tracklets' ground truth (header: the dataset, its root and the
 /// tracklet rule).
-eval::EvalResult score_records(const nuscenes::TrackletSet& set, const std::vector<std::string>& categories,
+eval::EvalResult score_records(const contracts::TrackletSet& set, const std::vector<std::string>& categories,
                                const std::string& dataroot, const std::vector<contracts::TrackRecordSet>& predictions,
                                const eval::EvalConfig& config);
 

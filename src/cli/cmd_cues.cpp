@@ -46,10 +46,10 @@ struct KeyframeResult {
   std::vector<std::pair<int, int>> per_box;  ///< raw, raw + cues inside each box
 };
 
-KeyframeResult run_keyframe(const sot::nuscenes::Dataset& d, const sot::nuscenes::SampleKeyframe& k, const CuesOptions& o,
+KeyframeResult run_keyframe(const sot::contracts::Dataset& d, const sot::contracts::Keyframe& k, const CuesOptions& o,
                             const sot::cues::CueConfig& config, const sot::masks::MaskSource& source, sot::cues::CueCache* cache) {
-  sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
-  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.frame.sample}, source, config, cache);
+  sot::contracts::Frame f = d.frame(k.keyframe, true);
+  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.keyframe}, source, config, cache);
   if (o.export_format == "mvp") sot::cues::write_mvp_file(o.data.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
   KeyframeResult r;
   r.masks = set.masks.size();

@@ -47,7 +47,7 @@ const sot::cli::Command kGenerate{
         options.seed = args->seed;
         options.threads = args->threads;
         if (args->no_images) options.images = false;
-        options.extra_report = [threads = args->threads](const sot::nuscenes::TrackletSet& set) {
+        options.extra_report = [threads = args->threads](const sot::contracts::TrackletSet& set) {
           const auto d = sot::eval::measure_difficulty(set, threads);  // the two trivial floors and the motion (eval/difficulty.hpp)
           return sot::synth::ReportSection{"difficulty_val", d.to_json(), "difficulty (val split; eval/difficulty.hpp):\n" + d.to_text()};
         };

@@ -45,7 +45,7 @@ const cv::Scalar kCameraColours[6] = {{0, 0, 255}, {0, 165, 255}, {0, 255, 255},
 // it, off it, no own box) blue. --colour source: every cue blue (the paper's Fig. 1 b).
 const cv::Scalar kInside{0, 170, 0}, kBehind{0, 0, 230}, kElsewhere{230, 90, 0}, kCue{230, 90, 0};
 
-std::vector<cv::Scalar> cue_colours(const std::string& mode, const sot::contracts::Frame& f, const sot::nuscenes::SampleKeyframe& k,
+std::vector<cv::Scalar> cue_colours(const std::string& mode, const sot::contracts::Frame& f, const sot::contracts::Keyframe& k,
                                     const sot::cues::CueSet& set) {
   std::vector<cv::Scalar> out;
   if (mode == "association") {
@@ -105,7 +105,7 @@ void write_image(const std::string& path, const cv::Mat& img) {
 
 void run(const RenderCuesOptions& o) {
   const auto d = sot::app::open_dataset(o.data);
-  const auto keyframes = sot::nuscenes::sample_keyframes(d, {o.scene});
+  const auto keyframes = d.keyframes({o.scene});
   if (keyframes.empty()) throw sot::InputError("", "--scene", "no keyframes for scene '" + o.scene + "'");
   if (o.sample < 0 || o.sample >= static_cast<int>(keyframes.size()))
     throw sot::InputError("", "--sample", "scene has " + std::to_string(keyframes.size()) + " keyframes");
@@ -120,12 +120,12 @@ void run(const RenderCuesOptions& o) {
   if (o.colour == "association")
     if (const std::string problem = sot::cues::own_box_problem(source); !problem.empty())
       throw sot::InputError("", "--colour association", problem);
-  sot::contracts::Frame f = sot::nuscenes::make_frame(d, k.frame);
+  sot::contracts::Frame f = d.frame(k.keyframe, true);
   sot::cues::CueOverrides overrides;
   overrides.association = o.association;
   const sot::cues::CueConfig config = sot::cues::with_overrides({}, overrides, "command line");
-  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.frame.sample}, source, config);
-  std::cout << "keyframe " << k.frame.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";
+  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.keyframe}, source, config);
+  std::cout << "keyframe " << k.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";
   const std::vector<cv::Scalar> colours = cue_colours(o.colour, f, k, set);
 
   if (!o.out_image.empty()) {

@@ -115,7 +115,7 @@ std::vector<int> choose_runs(const std::vector<std::string>& given, const sot::e
 }
 
 // --tracklet TOKEN: a full token or a unique prefix of one of the run's tracklets.
-std::size_t find_tracklet(const sot::nuscenes::TrackletSet& set, const std::string& given, const std::string& run_json) {
+std::size_t find_tracklet(const sot::contracts::TrackletSet& set, const std::string& given, const std::string& run_json) {
   if (given.empty() || given.size() > 32 || given.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
     throw InputError("", "--tracklet", quote_for_error(given) + " is not a token (1 to 32 hex digits)");
   std::string lower = given;
@@ -250,10 +250,10 @@ void run(const RenderTrackletsOptions& o) {
     double raw_sum = 0, all_sum = 0;
     for (int i = 0; i < n; ++i) {
       const auto& tf = tracklet.frames[static_cast<std::size_t>(i)];
-      sot::contracts::Frame f = sot::nuscenes::make_frame(d.loaded.dataset, tf);
+      sot::contracts::Frame f = d.loaded.dataset.frame(tf.keyframe, true);
       const int raw = sot::count_points_in_box(tf.gt_box, f.points.xyz);
       if (cue_variant)
-        sot::runner::add_cues(f, {&d.loaded.dataset, tf.sample}, *cue_variant);
+        sot::runner::add_cues(f, {&d.loaded.dataset, tf.keyframe}, *cue_variant);
       const int all = sot::count_points_in_box(tf.gt_box, f.points.xyz);
       raw_sum += raw;
       all_sum += all;

@@ -42,9 +42,9 @@ CueFitResult fit_cue(const Box& own, const Eigen::Vector3d& camera_global, const
   return r;
 }
 
-CueFits fit_cues(const contracts::Frame& frame, const nuscenes::SampleKeyframe& keyframe, const CueSet& set, double factor) {
+CueFits fit_cues(const contracts::Frame& frame, const contracts::Keyframe& keyframe, const CueSet& set, double factor) {
   std::map<std::string, const Box*> by_token;
-  for (const nuscenes::AnnotatedBox& b : keyframe.boxes) by_token[b.token.str()] = &b.box;
+  for (const contracts::AnnotatedBox& b : keyframe.boxes) by_token[b.token.str()] = &b.box;
   // The mask summaries are camera by camera in file order: index them by (camera, mask).
   std::map<std::pair<int, int>, const Box*> own_box;
   for (const MaskSummary& m : set.masks) {
@@ -64,7 +64,7 @@ CueFits fit_cues(const contracts::Frame& frame, const nuscenes::SampleKeyframe& 
       out.own.push_back(fit_cue(*own, camera, c.global_xyz, factor));
     }
     bool any = false;
-    for (const nuscenes::AnnotatedBox& b : keyframe.boxes)
+    for (const contracts::AnnotatedBox& b : keyframe.boxes)
       if (b.box.contains(c.global_xyz, factor)) {
         any = true;
         break;

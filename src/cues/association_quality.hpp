@@ -16,7 +16,7 @@
 #include "src/contracts/frame.hpp"
 #include "src/core/box.hpp"
 #include "src/cues/generator.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
+#include "src/contracts/dataset.hpp"
 #include "src/masks/mask_source.hpp"
 
 namespace sot::cues {
@@ -42,7 +42,7 @@ struct CueFits {
   std::vector<CueFitResult> own;
   std::vector<char> in_any_box;
 };
-CueFits fit_cues(const contracts::Frame& frame, const nuscenes::SampleKeyframe& keyframe, const CueSet& set, double factor = 1.2);
+CueFits fit_cues(const contracts::Frame& frame, const contracts::Keyframe& keyframe, const CueSet& set, double factor = 1.2);
 
 /// What keeps a mask source from being measured here ("" when it can be): COCO results and PNG
 /// masks name no annotation, so none of their cues has an own box and every fit would be unknown.

@@ -1,15 +1,23 @@
 #include "src/cues/keyframe_cues.hpp"
 
-#include "datasets/nuscenes/keyframes.hpp"
 #include "src/core/error.hpp"
 
 namespace sot::cues {
 
+std::vector<masks::OracleBox> oracle_boxes(const contracts::Dataset& dataset, const std::vector<contracts::AnnotatedBox>& boxes) {
+  std::vector<masks::OracleBox> out;
+  for (const contracts::AnnotatedBox& b : boxes) {
+    std::string label = dataset.mask_label(b.category);
+    out.push_back({b.box, label.empty() ? b.category : label, b.token.str()});
+  }
+  return out;
+}
+
 std::vector<masks::OracleBox> mask_boxes(const KeyframeOrigin& origin, const masks::MaskSource& source) {
   if (source.kind != masks::MaskSource::Kind::oracle) return {};
-  if (!origin.dataset || origin.sample == nuscenes::kNone)
+  if (!origin.dataset)
     throw InputError("", "masks oracle", "oracle masks need the frame's dataset and sample (their annotated boxes); this frame has none");
-  return nuscenes::oracle_boxes(nuscenes::annotated_keyframe(*origin.dataset, origin.sample));
+  return oracle_boxes(*origin.dataset, origin.dataset->annotations(origin.keyframe));
 }
 
 CueSet keyframe_cues(const contracts::Frame& frame, const KeyframeOrigin& origin, const masks::MaskSource& source,

@@ -3,9 +3,10 @@
 // `cue-quality`, `render-tracklets`), the runner, training and the Python module: the boxes the
 // masks are drawn from are looked up here (only oracle masks draw from boxes), then the cues are
 // read back from the cue cache or generated. A new source of cues is added here, once.
+#include <cstddef>
 #include <vector>
 
-#include "datasets/nuscenes/dataset.hpp"
+#include "src/contracts/dataset.hpp"
 #include "src/contracts/frame.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/config.hpp"
@@ -15,17 +16,20 @@
 
 namespace sot::cues {
 
-/// Where a keyframe's annotated boxes are found: its dataset and sample. A frame that belongs to no
-/// dataset (one the Python module handed a tracker, or built by hand) has none.
+/// Where a keyframe's annotated boxes are found: its dataset (the contract) and keyframe. A frame
+/// that belongs to no dataset (one the Python module handed a tracker, or built by hand) has none.
 struct KeyframeOrigin {
-  const nuscenes::Dataset* dataset = nullptr;
-  nuscenes::Index sample = nuscenes::kNone;
+  const contracts::Dataset* dataset = nullptr;
+  std::size_t keyframe = 0;
 };
 
-/// The boxes `source`'s masks are drawn from: the sample's annotated boxes, labelled as
-/// nuscenes::oracle_boxes does, when the masks are oracle masks; none for every other source.
-/// InputError for oracle masks of a frame without an origin, and the keyframe builder's errors
-/// (datasets/nuscenes/keyframes.hpp) for a bad sample.
+/// The oracle-mask inputs of annotated boxes: each box labelled with the dataset's mask label of
+/// its category (the segmentor class), or the category itself when it has none.
+std::vector<masks::OracleBox> oracle_boxes(const contracts::Dataset& dataset, const std::vector<contracts::AnnotatedBox>& boxes);
+
+/// The boxes `source`'s masks are drawn from: the keyframe's annotated boxes (oracle_boxes) when the
+/// masks are oracle masks; none for every other source. InputError for oracle masks of a frame
+/// without an origin, and the dataset's errors for a bad keyframe.
 std::vector<masks::OracleBox> mask_boxes(const KeyframeOrigin& origin, const masks::MaskSource& source);
 
 /// The keyframe's cues: read back from `cache` (may be null: none) or generated from the source's

@@ -8,11 +8,11 @@
 
 namespace sot::cues {
 
-std::vector<BoxPoints> count_box_points(const nuscenes::SampleKeyframe& keyframe, const Eigen::Matrix3Xd& raw_global,
+std::vector<BoxPoints> count_box_points(const contracts::Keyframe& keyframe, const Eigen::Matrix3Xd& raw_global,
                                         const Eigen::Matrix3Xd& cues_global) {
   std::vector<BoxPoints> out;
   out.reserve(keyframe.boxes.size());
-  for (const nuscenes::AnnotatedBox& b : keyframe.boxes) {
+  for (const contracts::AnnotatedBox& b : keyframe.boxes) {
     BoxPoints p;
     p.raw = count_points_in_box(b.box, raw_global);
     p.with_cues = p.raw + (cues_global.cols() > 0 ? count_points_in_box(b.box, cues_global) : 0);
@@ -49,7 +49,7 @@ std::string category_of(const std::string& nuscenes_category) {
   return c.empty() ? "(other)" : c;
 }
 
-std::map<std::string, PointHistogram> histograms_by_category(const std::vector<nuscenes::SampleKeyframe>& keyframes,
+std::map<std::string, PointHistogram> histograms_by_category(const std::vector<contracts::Keyframe>& keyframes,
                                                              const std::vector<std::vector<BoxPoints>>& counts) {
   if (counts.size() != keyframes.size()) throw std::invalid_argument("histograms_by_category: one count list per keyframe expected");
   std::map<std::string, PointHistogram> out;

@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include "datasets/nuscenes/keyframes.hpp"
+#include "src/contracts/dataset.hpp"
 
 namespace sot::cues {
 
@@ -24,7 +24,7 @@ struct BoxPoints {
 /// One count per box of `keyframe` (keyframe.boxes order). `raw_global` is the keyframe's scan in
 /// the global frame (Frame::points before cues are appended), `cues_global` the cues' global xyz
 /// (3 x 0 without cues).
-std::vector<BoxPoints> count_box_points(const nuscenes::SampleKeyframe& keyframe, const Eigen::Matrix3Xd& raw_global,
+std::vector<BoxPoints> count_box_points(const contracts::Keyframe& keyframe, const Eigen::Matrix3Xd& raw_global,
                                         const Eigen::Matrix3Xd& cues_global);
 
 /// The paper's three bins: 0 = fewer than 50 points, 1 = 50 to 300, 2 = more than 300.
@@ -47,7 +47,7 @@ struct PointHistogram {
 };
 
 /// Per tracking category (the taxonomy's; other categories as "(other)"), in name order.
-std::map<std::string, PointHistogram> histograms_by_category(const std::vector<nuscenes::SampleKeyframe>& keyframes,
+std::map<std::string, PointHistogram> histograms_by_category(const std::vector<contracts::Keyframe>& keyframes,
                                                              const std::vector<std::vector<BoxPoints>>& counts);
 
 /// The tracking category of a nuScenes category name, "(other)" when it has none.

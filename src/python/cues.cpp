@@ -24,7 +24,7 @@ using CuesRef = std::shared_ptr<CuesHolder>;
 cues::KeyframeOrigin origin_of(const FrameHolder& h) {
   if (!h.dataset) return {};
   const nuscenes::Dataset& d = h.dataset->get();
-  return {&d, sample_index_of(d, h.frame().sample_token)};
+  return {&d, static_cast<std::size_t>(sample_index_of(d, h.frame().sample_token))};
 }
 
 template <class F>

@@ -117,7 +117,7 @@ std::string box_repr(const Box& b) {
 // The tracklets of one selection, with the dataset they index into.
 struct TrackletsHolder {
   DatasetRef dataset;
-  nuscenes::TrackletSet set;
+  contracts::TrackletSet set;
   std::vector<std::string> categories;
 };
 using TrackletsRef = std::shared_ptr<TrackletsHolder>;
@@ -125,7 +125,7 @@ using TrackletsRef = std::shared_ptr<TrackletsHolder>;
 struct TrackletRef {
   TrackletsRef set;
   std::size_t index = 0;
-  const nuscenes::Tracklet& get() const { return set->set.tracklets[index]; }
+  const contracts::Tracklet& get() const { return set->set.tracklets[index]; }
 };
 
 // One value per frame of a tracklet as an (N,) array.
@@ -148,13 +148,11 @@ app::DatasetOptions selection_of(const std::string& split, const std::optional<s
   return o;
 }
 
-FrameRef frame_of(const DatasetRef& ds, const nuscenes::TrackletFrame& tf, bool points) {
+FrameRef frame_of(const DatasetRef& ds, std::size_t keyframe, bool points) {
   auto h = std::make_shared<FrameHolder>();
-  nuscenes::FrameOptions options;
-  options.load_points = points;
   {
     py::gil_scoped_release release;
-    h->owned = nuscenes::make_frame(ds->get(), tf, options);
+    h->owned = ds->get().frame(keyframe, points);
   }
   h->dataset = ds;
   return h;
@@ -302,13 +300,13 @@ void bind_data(py::module_& m) {
              return out;
            })
       .def_property_readonly("timestamps", [](const TrackletRef& t) {
-             return per_frame<std::int64_t>(t, [](const nuscenes::TrackletFrame& f) { return f.timestamp; });
+             return per_frame<std::int64_t>(t, [](const contracts::TrackletFrame& f) { return f.timestamp; });
            }, "int64 (N,) [us]")
       .def_property_readonly("num_lidar_pts", [](const TrackletRef& t) {
-             return per_frame<std::int32_t>(t, [](const nuscenes::TrackletFrame& f) { return f.num_lidar_pts; });
+             return per_frame<std::int32_t>(t, [](const contracts::TrackletFrame& f) { return f.num_lidar_pts; });
            }, "int32 (N,): each annotation's own LiDAR point count")
       .def_property_readonly("ego_distance", [](const TrackletRef& t) {
-             return per_frame<double>(t, [](const nuscenes::TrackletFrame& f) { return f.ego_distance; });
+             return per_frame<double>(t, [](const contracts::TrackletFrame& f) { return f.ego_distance; });
            }, "float64 (N,): box centre to ego position [m]")
       .def_property_readonly("boxes", [](const TrackletRef& t) {
              const auto& fr = t.get().frames;
@@ -338,13 +336,13 @@ void bind_data(py::module_& m) {
              if (i < 0 || i >= n) throw py::index_error("frame index out of range");
              return t.get().frames[static_cast<std::size_t>(i)].gt_box;
            }, py::arg("i"), "the ground-truth Box of frame i")
-      .def_property_readonly("first_box", [](const TrackletRef& t) { return FirstBoxView{nuscenes::first_box(t.get())}; },
+      .def_property_readonly("first_box", [](const TrackletRef& t) { return FirstBoxView{contracts::first_box(t.get())}; },
                              "what a tracker's init() is given")
       .def("frame", [](const TrackletRef& t, long i, bool points) {
              const auto n = static_cast<long>(t.get().frames.size());
              if (i < 0) i += n;
              if (i < 0 || i >= n) throw py::index_error("frame index out of range");
-             return frame_of(t.set->dataset, t.get().frames[static_cast<std::size_t>(i)], points);
+             return frame_of(t.set->dataset, t.get().frames[static_cast<std::size_t>(i)].keyframe, points);
            }, py::arg("i"), py::arg("points") = true, "frame i as a tracker sees it (points=False: poses and cameras only)")
       .def("__repr__", [](const TrackletRef& t) {
         return "Tracklet(" + t.get().category + ", " + t.get().instance_token.str() + ", " + std::to_string(t.get().frames.size()) + " frames)";
@@ -428,7 +426,7 @@ void bind_data(py::module_& m) {
              const nuscenes::Dataset& d = h->get();
              const auto token = Token::parse(sample_token);
              if (!token || token->is_null()) throw InputError("", "sample_token", "not a token (32 hex digits): '" + sample_token + "'");
-             return frame_of(h, nuscenes::sample_keyframe(d, sample_index_of(d, *token)), points);
+             return frame_of(h, static_cast<std::size_t>(sample_index_of(d, *token)), points);
            },
            py::arg("sample_token"), py::arg("points") = true, "the keyframe of a sample as a tracker sees it")
       .def("__repr__", [](const DatasetHandle& h) {

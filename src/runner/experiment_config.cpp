@@ -1,5 +1,7 @@
 #include "src/runner/experiment_config.hpp"
 
+#include "datasets/nuscenes/tracklets.hpp"
+
 #include <algorithm>
 #include <set>
 

@@ -12,11 +12,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "src/contracts/records.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
 #include "src/runner/steps.hpp"
 #include "src/trackers/registry.hpp"
 
@@ -46,7 +44,7 @@ void write_track_cache_summary(const std::string& dir, const std::string& folder
 namespace {
 
 // The records of one tracker run x variant over a tracklet, from computed or cached frames.
-void append_records(std::string& text, const nuscenes::Tracklet& tracklet, const contracts::RunKey& key, const contracts::VarSet& vars,
+void append_records(std::string& text, const contracts::Tracklet& tracklet, const contracts::RunKey& key, const contracts::VarSet& vars,
                     const std::vector<CachedFrame>& frames) {
   for (std::size_t k = 0; k < frames.size(); ++k) {
     contracts::TrackRecordOut r;
@@ -62,16 +60,16 @@ void append_records(std::string& text, const nuscenes::Tracklet& tracklet, const
 }
 
 // The entry keys of every tracker x variant of a tracklet (tracker-major; nothing: not cached).
-std::vector<std::optional<Hash128>> entry_keys(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
+std::vector<std::optional<Hash128>> entry_keys(const contracts::Dataset& dataset, const contracts::Tracklet& tracklet,
                                                      const ExperimentConfig& config, TrackletCaches& caches, bool points) {
   std::vector<std::shared_ptr<const TrackCache::KeyframeHashes>> held(tracklet.frames.size());
   std::vector<const TrackCache::KeyframeHashes*> parts(tracklet.frames.size());
   for (std::size_t i = 0; i < tracklet.frames.size(); ++i) {
-    const nuscenes::TrackletFrame& tf = tracklet.frames[i];
-    held[i] = caches.tracks->keyframe_hashes(tf.sample, [&] {
+    const contracts::TrackletFrame& tf = tracklet.frames[i];
+    held[i] = caches.tracks->keyframe_hashes(static_cast<std::int64_t>(tf.keyframe), [&] {
       try {
-        const contracts::Frame frame = nuscenes::make_frame(dataset, tf, {.load_points = false});
-        return keyframe_key_parts(frame, points, config.variants, {&dataset, tf.sample});
+        const contracts::Frame frame = dataset.frame(tf.keyframe, false);
+        return keyframe_key_parts(frame, points, config.variants, {&dataset, tf.keyframe});
       } catch (const InputError&) {  // the run without the cache records the problem
         return TrackCache::KeyframeHashes(1 + config.variants.size());
       }
@@ -90,7 +88,7 @@ std::vector<std::optional<Hash128>> entry_keys(const nuscenes::Dataset& dataset,
 
 }  // namespace
 
-TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
+TrackletRecords run_one_tracklet(const contracts::Dataset& dataset, const contracts::Tracklet& tracklet, std::size_t index,
                                  const ExperimentConfig& config, TrackletCaches& caches, bool strict) {
   TrackletRecords out;
   const std::size_t n_runs = config.trackers.size() * config.variants.size();
@@ -212,7 +210,7 @@ CheckedConfig check_trackers_build(const ExperimentConfig& config) {
   return CheckedConfig(config);
 }
 
-RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, const CheckedConfig& checked,
+RunOutcome run_experiment(const contracts::Dataset& dataset, const contracts::TrackletSet& set, const CheckedConfig& checked,
                           const std::string& out_dir, const RunOptions& options) {
   const ExperimentConfig& config = checked.config();
   RunOutcome outcome;
@@ -274,7 +272,7 @@ RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::Trac
       try {
         for (std::size_t k = next++; k < todo.size() && !stop; k = next++) {
           const std::size_t t = todo[k];
-          const nuscenes::Tracklet& tracklet = set.tracklets[t];
+          const contracts::Tracklet& tracklet = set.tracklets[t];
           const TrackletRecords r = run_one_tracklet(dataset, tracklet, t, config, caches, strict);
           write_part(out_dir, t, tracklet.instance_token.str(), r.failures, r.records);
           std::lock_guard lock(report);

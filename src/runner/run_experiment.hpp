@@ -12,8 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "datasets/nuscenes/dataset.hpp"
-#include "datasets/nuscenes/tracklets.hpp"
+#include "src/contracts/dataset.hpp"
 #include "src/cues/cache.hpp"
 #include "src/runner/experiment_config.hpp"
 #include "src/runner/keyframe_cache.hpp"
@@ -82,7 +81,7 @@ CheckedConfig check_trackers_build(const ExperimentConfig& config);
 /// Throws InputError for a folder that cannot be used and, when strict, for the first failure (a
 /// bad scan or mask file, a tracker that throws or returns a non-finite box) naming the tracklet,
 /// the frame and the problem. A part of an earlier run that does not check out is computed again.
-RunOutcome run_experiment(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, const CheckedConfig& checked,
+RunOutcome run_experiment(const contracts::Dataset& dataset, const contracts::TrackletSet& set, const CheckedConfig& checked,
                           const std::string& out_dir, const RunOptions& options);
 
 /// The records of one tracklet for every tracker x variant (tracker-major, then variant, then
@@ -98,7 +97,7 @@ struct TrackletCaches {
   TrackCache* tracks = nullptr;
   std::vector<std::optional<Hash128>> run_cache_keys;  ///< with `tracks`: run_cache_key() of each tracker x variant, tracker-major
 };
-TrackletRecords run_one_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, std::size_t index,
+TrackletRecords run_one_tracklet(const contracts::Dataset& dataset, const contracts::Tracklet& tracklet, std::size_t index,
                                  const ExperimentConfig& config, TrackletCaches& caches, bool strict);
 
 /// Writes <dir>/track_cache.json: the cache folder, the tracklet x runs this run did (resumed

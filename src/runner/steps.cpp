@@ -4,23 +4,21 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "src/cues/generator.hpp"
 
 namespace sot::runner {
 
-std::string frame_name(const nuscenes::Tracklet& t, std::size_t i) {
+std::string frame_name(const contracts::Tracklet& t, std::size_t i) {
   return "tracklet " + t.instance_token.str() + " frame " + std::to_string(i) + " (sample " + t.frames[i].sample_token.str() + ")";
 }
 
-Frames frames_of(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, bool points, KeyframeCache* cache) {
-  const nuscenes::FrameOptions options{.load_points = points};
+Frames frames_of(const contracts::Dataset& dataset, const contracts::Tracklet& tracklet, bool points, KeyframeCache* cache) {
   Frames frames(tracklet.frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    const nuscenes::TrackletFrame& tf = tracklet.frames[i];
+    const contracts::TrackletFrame& tf = tracklet.frames[i];
     try {
-      const auto make = [&] { return nuscenes::make_frame(dataset, tf, options); };
-      frames[i] = cache ? cache->get_or_make(tf.sample, -1, make) : std::make_shared<const contracts::Frame>(make());
+      const auto make = [&] { return dataset.frame(tf.keyframe, points); };
+      frames[i] = cache ? cache->get_or_make(static_cast<std::int64_t>(tf.keyframe), -1, make) : std::make_shared<const contracts::Frame>(make());
     } catch (const InputError& e) {
       throw FrameInputError(e, i);
     }
@@ -33,19 +31,19 @@ void add_cues(contracts::Frame& frame, const cues::KeyframeOrigin& origin, const
   cues::append_cues(frame, cues::keyframe_cues(frame, origin, variant.masks, variant.config, cache));
 }
 
-Frames with_cues(const nuscenes::Dataset& dataset, const Frames& frames, const nuscenes::Tracklet& tracklet, const CueVariant& variant,
+Frames with_cues(const contracts::Dataset& dataset, const Frames& frames, const contracts::Tracklet& tracklet, const CueVariant& variant,
                  const CueLookups& lookups) {
   if (!variant.cues) return frames;
   Frames out(frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    const auto sample = tracklet.frames[i].sample;
+    const std::size_t keyframe = tracklet.frames[i].keyframe;
     try {
       const auto make = [&] {
         contracts::Frame frame = *frames[i];
-        add_cues(frame, {&dataset, sample}, variant, lookups.cues);
+        add_cues(frame, {&dataset, keyframe}, variant, lookups.cues);
         return frame;
       };
-      out[i] = lookups.frames ? lookups.frames->get_or_make(sample, lookups.variant_index, make)
+      out[i] = lookups.frames ? lookups.frames->get_or_make(static_cast<std::int64_t>(keyframe), lookups.variant_index, make)
                               : std::make_shared<const contracts::Frame>(make());
     } catch (const InputError& e) {
       throw FrameInputError(e, i);
@@ -54,14 +52,14 @@ Frames with_cues(const nuscenes::Dataset& dataset, const Frames& frames, const n
   return out;
 }
 
-TrackletResult track(const nuscenes::Tracklet& tracklet, const Frames& frames, trackers::Tracker& tracker, ReferenceMode reference_mode,
+TrackletResult track(const contracts::Tracklet& tracklet, const Frames& frames, trackers::Tracker& tracker, ReferenceMode reference_mode,
                      bool count_points) {
   if (frames.size() != tracklet.frames.size())
     throw std::invalid_argument("track: " + std::to_string(frames.size()) + " frames for a tracklet of " +
                                 std::to_string(tracklet.frames.size()));
   TrackletResult result;
   if (tracklet.frames.empty()) return result;
-  const contracts::FirstBox first = nuscenes::first_box(tracklet);
+  const contracts::FirstBox first = contracts::first_box(tracklet);
   using clock = std::chrono::steady_clock;
   clock::duration spent{};
   const auto count = [&](const contracts::Frame& f, std::size_t i, FrameResult& r) {

@@ -17,8 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "datasets/nuscenes/dataset.hpp"
-#include "datasets/nuscenes/tracklets.hpp"
+#include "src/contracts/dataset.hpp"
 #include "src/contracts/frame.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/cache.hpp"
@@ -30,7 +29,7 @@
 namespace sot::runner {
 
 /// "tracklet TOKEN frame i (sample TOKEN)": how every failure of a tracklet frame is named.
-std::string frame_name(const nuscenes::Tracklet& tracklet, std::size_t i);
+std::string frame_name(const contracts::Tracklet& tracklet, std::size_t i);
 
 /// The frames of one tracklet, in its order (shared: a keyframe's frame serves every tracklet).
 using Frames = std::vector<std::shared_ptr<const contracts::Frame>>;
@@ -49,7 +48,7 @@ class FrameInputError : public InputError {
 /// Step 1: every frame of `tracklet`, its scan read when `points` (false for trackers that use no
 /// points, TrackerSpec::uses_points). Through `cache` when given. Throws FrameInputError for a bad
 /// scan (naming the file and sample_data).
-Frames frames_of(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet, bool points,
+Frames frames_of(const contracts::Dataset& dataset, const contracts::Tracklet& tracklet, bool points,
                  KeyframeCache* cache = nullptr);
 
 /// Where step 2 looks things up: the keyframe cache (the entry of the variant's index) and the cue
@@ -65,7 +64,7 @@ struct CueLookups {
 /// frames hold no points). Throws FrameInputError for a missing or malformed mask file.
 /// The annotated boxes of oracle masks are looked up in `dataset` by cues::keyframe_cues (the runner
 /// holds them; a tracker never sees them).
-Frames with_cues(const nuscenes::Dataset& dataset, const Frames& frames, const nuscenes::Tracklet& tracklet, const CueVariant& variant,
+Frames with_cues(const contracts::Dataset& dataset, const Frames& frames, const contracts::Tracklet& tracklet, const CueVariant& variant,
                  const CueLookups& lookups = {});
 
 /// One frame's share of step 2, for commands that draw a single frame (render-tracklets):
@@ -97,7 +96,7 @@ class TrackletFrameError : public trackers::TrackerError {
 /// `count_points`: fill points_in_gt_box and cues (the frames hold points). Throws
 /// TrackletFrameError, naming the tracklet and the frame, for a tracker that throws a
 /// TrackerError or returns a box that is not finite; std::invalid_argument when the sizes differ.
-TrackletResult track(const nuscenes::Tracklet& tracklet, const Frames& frames, trackers::Tracker& tracker,
+TrackletResult track(const contracts::Tracklet& tracklet, const Frames& frames, trackers::Tracker& tracker,
                      ReferenceMode reference = ReferenceMode::previous_result, bool count_points = true);
 
 }  // namespace sot::runner

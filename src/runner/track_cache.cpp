@@ -77,7 +77,7 @@ std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& f
   return parts;
 }
 
-std::optional<Hash128> tracklet_cache_key(const Hash128& run, const nuscenes::Tracklet& tracklet,
+std::optional<Hash128> tracklet_cache_key(const Hash128& run, const contracts::Tracklet& tracklet,
                                               const std::vector<const std::vector<std::optional<Hash128>>*>& parts,
                                               std::optional<std::size_t> variant) {
   if (parts.size() != tracklet.frames.size()) return std::nullopt;
@@ -85,7 +85,7 @@ std::optional<Hash128> tracklet_cache_key(const Hash128& run, const nuscenes::Tr
   h.add_hash(run);
   h.add_string(tracklet.instance_token.str()).add_string(tracklet.category).add_u64(tracklet.frames.size());
   for (std::size_t i = 0; i < tracklet.frames.size(); ++i) {
-    const nuscenes::TrackletFrame& f = tracklet.frames[i];
+    const contracts::TrackletFrame& f = tracklet.frames[i];
     h.add_string(f.sample_token.str()).add_string(f.annotation_token.str()).add_u64(static_cast<std::uint64_t>(f.timestamp));
     add_box(h, f.gt_box);
     h.add_u64(static_cast<std::uint64_t>(f.num_lidar_pts)).add_double(f.ego_distance);

@@ -31,7 +31,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "datasets/nuscenes/tracklets.hpp"
+#include "src/contracts/dataset.hpp"
 #include "src/contracts/frame.hpp"
 #include "src/core/box.hpp"
 #include "src/core/cache.hpp"
@@ -83,7 +83,7 @@ std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& f
 /// its sample and annotation tokens, timestamp, GT box, point count, distance and the keyframe's
 /// ingredients (`parts[i]` of frame i: [0] and, for a variant with cues, [1 + variant]).
 /// Nothing when an ingredient is missing.
-std::optional<Hash128> tracklet_cache_key(const Hash128& run, const nuscenes::Tracklet& tracklet,
+std::optional<Hash128> tracklet_cache_key(const Hash128& run, const contracts::Tracklet& tracklet,
                                               const std::vector<const std::vector<std::optional<Hash128>>*>& parts,
                                               std::optional<std::size_t> variant);
 

@@ -45,7 +45,7 @@ struct TrainingPair {
   std::string category;
   Eigen::Vector3d wlh;    ///< the tracklet's first box size (what a tracker keeps)
   Box prev_gt, cur_gt;
-  nuscenes::Index prev_sample = nuscenes::kNone, cur_sample = nuscenes::kNone;
+  std::size_t prev_keyframe = 0, cur_keyframe = 0;  ///< the dataset's keyframes of the two frames
   Eigen::Matrix3Xf prev_points, cur_points;  ///< float: half the memory (cast back per batch)
   std::vector<contracts::PointSource> prev_source, cur_source;
 };
@@ -63,9 +63,9 @@ double uniform01(std::uint64_t& state) {
 double triangular_pm1(std::uint64_t& state) { return uniform01(state) + uniform01(state) - 1.0; }
 
 /// The pairs of consecutive frames of the split's tracklets, points not yet loaded.
-std::vector<TrainingPair> make_pairs(const nuscenes::TrackletSet& set, const TrainConfig& c) {
+std::vector<TrainingPair> make_pairs(const contracts::TrackletSet& set, const TrainConfig& c) {
   std::vector<TrainingPair> pairs;
-  for (const nuscenes::Tracklet& t : set.tracklets)
+  for (const contracts::Tracklet& t : set.tracklets)
     for (std::size_t i = 1; i < t.frames.size(); ++i) {
       if (t.frames[i].num_lidar_pts < c.data.min_target_points) continue;
       TrainingPair p;
@@ -75,8 +75,8 @@ std::vector<TrainingPair> make_pairs(const nuscenes::TrackletSet& set, const Tra
       p.wlh = t.frames[0].gt_box.wlh;
       p.prev_gt = t.frames[i - 1].gt_box;
       p.cur_gt = t.frames[i].gt_box;
-      p.prev_sample = t.frames[i - 1].sample;
-      p.cur_sample = t.frames[i].sample;
+      p.prev_keyframe = t.frames[i - 1].keyframe;
+      p.cur_keyframe = t.frames[i].keyframe;
       pairs.push_back(std::move(p));
     }
   if (c.data.max_pairs > 0 && static_cast<int>(pairs.size()) > c.data.max_pairs) {
@@ -127,23 +127,23 @@ void keep_for_jitter(const contracts::Frame& frame, const Box& previous, const S
 
 /// Loads each needed keyframe once (with its cues when enabled) and keeps, per pair, the points
 /// of both frames that a jittered reference box's search region can hold (keep_for_jitter).
-void load_points(const nuscenes::Dataset& dataset, const nuscenes::TrackletSet& set, std::vector<TrainingPair>& pairs,
+void load_points(const contracts::Dataset& dataset, const contracts::TrackletSet& set, std::vector<TrainingPair>& pairs,
                  const TrainConfig& c, ModelKind kind, const TrainOptions& options) {
-  std::map<nuscenes::Index, std::vector<std::pair<std::size_t, bool>>> users;  // sample -> (pair, is current)
+  std::map<std::size_t, std::vector<std::pair<std::size_t, bool>>> users;  // keyframe -> (pair, is current)
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    users[pairs[i].prev_sample].push_back({i, false});
-    users[pairs[i].cur_sample].push_back({i, true});
+    users[pairs[i].prev_keyframe].push_back({i, false});
+    users[pairs[i].cur_keyframe].push_back({i, true});
   }
   std::vector<std::string> scenes;
-  for (const nuscenes::Tracklet& t : set.tracklets)
+  for (const contracts::Tracklet& t : set.tracklets)
     if (std::find(scenes.begin(), scenes.end(), t.scene_name) == scenes.end()) scenes.push_back(t.scene_name);
   const masks::MaskSource source = masks::MaskSource::parse(c.cues.masks, "cues.masks");
   long done = 0;
-  for (const nuscenes::SampleKeyframe& k : nuscenes::sample_keyframes(dataset, scenes)) {
-    const auto it = users.find(k.frame.sample);
+  for (const contracts::Keyframe& k : dataset.keyframes(scenes)) {
+    const auto it = users.find(k.keyframe);
     if (it == users.end()) continue;
-    contracts::Frame f = nuscenes::make_frame(dataset, k.frame);
-    if (c.cues.enabled) cues::append_cues(f, cues::keyframe_cues(f, {&dataset, k.frame.sample}, source, c.cues.config));
+    contracts::Frame f = dataset.frame(k.keyframe, true);
+    if (c.cues.enabled) cues::append_cues(f, cues::keyframe_cues(f, {&dataset, k.keyframe}, source, c.cues.config));
     for (const auto& [index, is_current] : it->second) {
       TrainingPair& p = pairs[index];
       keep_for_jitter(f, p.prev_gt, search_region(kind, p.category, p.wlh), c, is_current ? p.cur_points : p.prev_points,
@@ -414,7 +414,7 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
 
   const auto t_load = clock::now();
   const nuscenes::Dataset dataset = nuscenes::Dataset::open(c.data.dataroot, c.data.version);
-  const nuscenes::TrackletSet set = nuscenes::build_tracklets(dataset, {c.data.split, {}}, c.data.categories);
+  const contracts::TrackletSet set = nuscenes::build_tracklets(dataset, {c.data.split, {}}, c.data.categories);
   std::vector<TrainingPair> pairs = make_pairs(set, c);
   if (pairs.empty())
     throw InputError(config_file, "data", "no training pairs: split " + quote_for_error(c.data.split) + " of " + quote_for_error(c.data.dataroot) +

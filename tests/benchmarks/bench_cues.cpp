@@ -13,6 +13,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
 #include "src/cues/cache.hpp"
+#include "src/cues/keyframe_cues.hpp"
 #include "datasets/nuscenes/keyframes.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/cues/generator.hpp"
@@ -39,10 +40,10 @@ const Input& real_frame_input() {
     sot::nuscenes::write_tables(t, dir.str(), "v1.0-real-frame");
     sot::testing::copy_real_frame_files(dir.str(), t);
     const auto d = sot::nuscenes::Dataset::open(dir.str(), "v1.0-real-frame");
-    const auto keyframes = sot::nuscenes::sample_keyframes(d, {"scene-0061"});
+    const auto keyframes = d.keyframes({"scene-0061"});
     Input in;
-    in.frame = sot::nuscenes::make_frame(d, keyframes.at(0).frame);
-    for (const auto& file : sot::masks::oracle_masks(in.frame, sot::nuscenes::oracle_boxes(keyframes[0]))) {
+    in.frame = d.frame(keyframes.at(0).keyframe, true);
+    for (const auto& file : sot::masks::oracle_masks(in.frame, sot::cues::oracle_boxes(d, keyframes[0].boxes))) {
       in.masks.emplace_back();
       for (const auto& inst : file.instances) in.masks.back().push_back({inst.label, sot::masks::to_coco_string(inst.rle), inst.score});
     }

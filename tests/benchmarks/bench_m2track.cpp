@@ -23,7 +23,7 @@
 namespace {
 
 struct LoadedTracklet {
-  sot::nuscenes::Tracklet tracklet;  ///< its first kMaxFrames frames at most
+  sot::contracts::Tracklet tracklet;  ///< its first kMaxFrames frames at most
   sot::runner::Frames frames;
 };
 
@@ -45,7 +45,7 @@ std::vector<LoadedTracklet> load(bool cues) {
     for (const auto& tf : t.frames) {
       if (frames >= kMaxFrames) break;
       l.tracklet.frames.push_back(tf);
-      sot::contracts::Frame f = sot::nuscenes::make_frame(d, tf);
+      sot::contracts::Frame f = d.frame(tf.keyframe, true);
       if (cues) sot::cues::append_cues(f, sot::cues::generate_cues(f, sot::masks::load_masks(f, sot::masks::MaskSource{}), {}));
       f.sensor_points = {};  // not read by the tracker; halves the memory
       f.cameras.clear();

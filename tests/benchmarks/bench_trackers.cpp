@@ -34,7 +34,7 @@ using namespace sot;
 /// The Car tracklets and their frames, each sample's frame read (and given cues) once.
 struct CarFrames {
   struct Sequence {
-    nuscenes::Tracklet tracklet;
+    contracts::Tracklet tracklet;
     runner::Frames frames;
   };
   std::map<std::string, std::shared_ptr<const contracts::Frame>> by_sample;  ///< keyed by sample token
@@ -64,7 +64,7 @@ const CarFrames& car_frames(bool with_cues) {
       const std::string key = t.frames[k].sample_token.str();
       auto it = slot->by_sample.find(key);
       if (it == slot->by_sample.end()) {
-        contracts::Frame f = nuscenes::make_frame(d, t.frames[k]);
+        contracts::Frame f = d.frame(t.frames[k].keyframe, true);
         if (with_cues) cues::append_cues(f, cues::generate_cues(f, masks::load_masks(f, masks::MaskSource{}), cue_config));
         it = slot->by_sample.emplace(key, std::make_shared<const contracts::Frame>(std::move(f))).first;
       }

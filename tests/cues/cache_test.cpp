@@ -42,7 +42,7 @@ TEST(CueCache, LoadedCuesAreBitIdenticalToGenerated) {
   std::size_t total = 0;
   for (std::size_t i = 0; i < tiny().frames.size(); ++i) {
     const auto& f = tiny().frames[i];
-    const auto boxes = nuscenes::oracle_boxes(tiny().keyframes[i]);
+    const auto boxes = tiny().oracle_boxes(i);
     const cues::CueSet fresh = generated(f, files, boxes, config);
     const cues::CueSet first = cache.get_or_generate(f, files, boxes, config);
     const cues::CueSet second = cache.get_or_generate(f, files, boxes, config);
@@ -57,8 +57,8 @@ TEST(CueCache, LoadedCuesAreBitIdenticalToGenerated) {
   // A second cache object on the same folder (a later run) reads every entry.
   cues::CueCache later(dir.str() + "/cache");
   for (std::size_t i = 0; i < tiny().frames.size(); ++i)
-    sot::testing::expect_identical(later.get_or_generate(tiny().frames[i], files, nuscenes::oracle_boxes(tiny().keyframes[i]), config),
-                              generated(tiny().frames[i], files, nuscenes::oracle_boxes(tiny().keyframes[i]), config));
+    sot::testing::expect_identical(later.get_or_generate(tiny().frames[i], files, tiny().oracle_boxes(i), config),
+                              generated(tiny().frames[i], files, tiny().oracle_boxes(i), config));
   EXPECT_EQ(later.stats().hits, tiny().frames.size());
   EXPECT_EQ(later.stats().generated, 0u);
 }
@@ -66,9 +66,8 @@ TEST(CueCache, LoadedCuesAreBitIdenticalToGenerated) {
 TEST(CueCache, ChangedConfigurationMasksScanOrBoxesNeverReadAStaleEntry) {
   sot::testing::ScratchDir dir("cue-cache-stale");
   cues::CueCache cache(dir.str());
-  const auto& k = tiny().keyframes.at(3);
   const contracts::Frame& f = tiny().frames.at(3);
-  const auto boxes = nuscenes::oracle_boxes(k);
+  const auto boxes = tiny().oracle_boxes(3);
   masks::MaskSource files, oracle;
   oracle.kind = masks::MaskSource::Kind::oracle;
   const cues::CueConfig config;
@@ -136,7 +135,7 @@ TEST(CueCache, TruncatedOrCorruptEntriesAreRegeneratedNotTrusted) {
   sot::testing::ScratchDir dir("cue-cache-corrupt");
   cues::CueCache cache(dir.str());
   const contracts::Frame& f = tiny().frames.at(5);
-  const auto boxes = nuscenes::oracle_boxes(tiny().keyframes.at(5));
+  const auto boxes = tiny().oracle_boxes(5);
   const masks::MaskSource files;
   const cues::CueConfig config;
   const cues::CueSet fresh = cache.get_or_generate(f, files, boxes, config);

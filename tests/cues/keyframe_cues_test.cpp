@@ -4,7 +4,6 @@
 // the schema.
 #include <gtest/gtest.h>
 
-#include "datasets/nuscenes/keyframes.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/keyframe_cues.hpp"
 #include "tests/cues/mask_export.hpp"
@@ -16,10 +15,7 @@ namespace {
 
 using namespace sot;
 
-const nuscenes::Dataset& tiny_dataset() {
-  static const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
-  return d;
-}
+const nuscenes::Dataset& tiny_dataset() { return sot::testing::tiny_keyframes().dataset; }
 
 // The first keyframe with at least one annotated box.
 std::size_t annotated() {
@@ -38,10 +34,10 @@ masks::MaskSource oracle() {
 
 TEST(KeyframeCues, OracleMasksDrawFromTheSamplesAnnotatedBoxesAndNoOtherSourceDoes) {
   const std::size_t i = annotated();
-  const nuscenes::SampleKeyframe& k = sot::testing::tiny_keyframes().keyframes[i];
-  const cues::KeyframeOrigin origin{&tiny_dataset(), k.frame.sample};
+  const contracts::Keyframe& k = sot::testing::tiny_keyframes().keyframes[i];
+  const cues::KeyframeOrigin origin{&tiny_dataset(), k.keyframe};
   const std::vector<masks::OracleBox> boxes = cues::mask_boxes(origin, oracle());
-  const std::vector<masks::OracleBox> expected = nuscenes::oracle_boxes(k);
+  const std::vector<masks::OracleBox> expected = sot::testing::tiny_keyframes().oracle_boxes(i);
   ASSERT_EQ(boxes.size(), expected.size());
   ASSERT_FALSE(boxes.empty());
   for (std::size_t b = 0; b < boxes.size(); ++b) {
@@ -61,7 +57,7 @@ TEST(KeyframeCues, OracleMasksOfAFrameWithoutADatasetAreOneClearError) {
 TEST(KeyframeCues, CachedAndGeneratedCuesAreBitIdenticalForOracleAndFileMasks) {
   const std::size_t i = annotated();
   const auto& t = sot::testing::tiny_keyframes();
-  const cues::KeyframeOrigin origin{&tiny_dataset(), t.keyframes[i].frame.sample};
+  const cues::KeyframeOrigin origin{&tiny_dataset(), t.keyframes[i].keyframe};
   sot::testing::ScratchDir dir("keyframe-cues");
   cues::CueCache cache(dir.str() + "/cache");
   for (const masks::MaskSource& source : {masks::MaskSource{}, oracle()}) {

@@ -12,7 +12,7 @@
 #include "datasets/nuscenes/frames.hpp"
 #include "src/cues/association_quality.hpp"
 #include "src/cues/generator.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
+#include "src/cues/keyframe_cues.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/cues/point_stats.hpp"
 #include "src/cues/point_stats_plot.hpp"
@@ -38,23 +38,23 @@ class TinyPointStats : public ::testing::Test {
     dataset_ = new nuscenes::Dataset(nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny"));
     std::vector<std::string> scenes;
     for (const auto& s : dataset_->tables().scene) scenes.push_back(s.name);
-    keyframes_ = new std::vector<nuscenes::SampleKeyframe>(nuscenes::sample_keyframes(*dataset_, scenes));
+    keyframes_ = new std::vector<contracts::Keyframe>(dataset_->keyframes(scenes));
   }
   static void TearDownTestSuite() {
     delete keyframes_;
     delete dataset_;
   }
   static nuscenes::Dataset* dataset_;
-  static std::vector<nuscenes::SampleKeyframe>* keyframes_;
+  static std::vector<contracts::Keyframe>* keyframes_;
 };
 nuscenes::Dataset* TinyPointStats::dataset_ = nullptr;
-std::vector<nuscenes::SampleKeyframe>* TinyPointStats::keyframes_ = nullptr;
+std::vector<contracts::Keyframe>* TinyPointStats::keyframes_ = nullptr;
 
 TEST_F(TinyPointStats, CountsEqualABruteForceRecountRawAndWithCues) {
   std::size_t boxes = 0, with_points = 0, gained = 0;
   for (std::size_t i = 0; i < keyframes_->size(); i += 3) {
-    const nuscenes::SampleKeyframe& k = (*keyframes_)[i];
-    const contracts::Frame f = nuscenes::make_frame(*dataset_, k.frame);
+    const contracts::Keyframe& k = (*keyframes_)[i];
+    const contracts::Frame f = dataset_->frame(k.keyframe, true);
     const cues::CueSet set = cues::generate_cues(f, masks::load_masks(f, masks::MaskSource{}), cues::CueConfig{});
     const Eigen::Matrix3Xd cue_xyz = set.global_xyz();
     const auto counts = cues::count_box_points(k, f.points.xyz, cue_xyz);
@@ -146,20 +146,20 @@ TEST(AssociationQuality, FitAlongTheRay) {
 TEST_F(TinyPointStats, MasksNameAnnotationsOfTheirOwnKeyframe) {
   std::size_t named = 0, instances = 0, oracle_named = 0, oracle_cues_unknown = 0, oracle_cues = 0, oracle_inside = 0;
   for (std::size_t i = 0; i < keyframes_->size(); i += 2) {
-    const nuscenes::SampleKeyframe& k = (*keyframes_)[i];
+    const contracts::Keyframe& k = (*keyframes_)[i];
     std::set<std::string> tokens;
     for (const auto& b : k.boxes) tokens.insert(b.token.str());
-    const contracts::Frame f = nuscenes::make_frame(*dataset_, k.frame);
+    const contracts::Frame f = dataset_->frame(k.keyframe, true);
     for (const auto& file : masks::load_masks(f, masks::MaskSource{}))
       for (const auto& inst : file.instances) {
         ++instances;
         if (inst.annotation.empty()) continue;
         ++named;
-        EXPECT_TRUE(tokens.count(inst.annotation)) << inst.annotation << " is not an annotation of sample " << k.frame.sample_token.str();
+        EXPECT_TRUE(tokens.count(inst.annotation)) << inst.annotation << " is not an annotation of sample " << k.sample_token.str();
       }
     masks::MaskSource oracle;
     oracle.kind = masks::MaskSource::Kind::oracle;
-    const auto oracle_files = masks::load_masks(f, oracle, nuscenes::oracle_boxes(k));
+    const auto oracle_files = masks::load_masks(f, oracle, cues::oracle_boxes(*dataset_, k.boxes));
     for (const auto& file : oracle_files)
       for (const auto& inst : file.instances) oracle_named += tokens.count(inst.annotation);
     const cues::CueSet set = cues::generate_cues(f, oracle_files, cues::CueConfig{});

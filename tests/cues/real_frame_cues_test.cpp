@@ -19,6 +19,7 @@
 #include "datasets/nuscenes/keyframes.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/cues/generator.hpp"
+#include "src/cues/keyframe_cues.hpp"
 #include "src/cues/mvp_export.hpp"
 #include "src/cues/projection.hpp"
 #include "src/masks/mask_file.hpp"
@@ -48,9 +49,9 @@ class RealFrameCues : public ::testing::Test {
 };
 
 TEST_F(RealFrameCues, ProjectionCountsOfTheReadmeComeFromTheCueProjector) {
-  const auto keyframes = nuscenes::sample_keyframes(*dataset_, {"scene-0061"});
+  const auto keyframes = dataset_->keyframes({"scene-0061"});
   ASSERT_EQ(keyframes.size(), 1u);
-  const contracts::Frame f = nuscenes::make_frame(*dataset_, keyframes[0].frame);
+  const contracts::Frame f = dataset_->frame(keyframes[0].keyframe, true);
   ASSERT_EQ(f.sensor_points.size(), 34688);
   // The README's rule: depth > 1 m and a 1-pixel margin.
   const std::map<std::string, std::size_t> expected{{"CAM_FRONT", 3053}, {"CAM_FRONT_RIGHT", 3076}, {"CAM_FRONT_LEFT", 3696},
@@ -63,12 +64,12 @@ TEST_F(RealFrameCues, ProjectionCountsOfTheReadmeComeFromTheCueProjector) {
 }
 
 TEST_F(RealFrameCues, OracleCuesLowerTheShareOfSparseBoxes) {
-  const auto keyframes = nuscenes::sample_keyframes(*dataset_, {"scene-0061"});
+  const auto keyframes = dataset_->keyframes({"scene-0061"});
   ASSERT_EQ(keyframes.size(), 1u);
   const auto& k = keyframes[0];
   ASSERT_EQ(k.boxes.size(), 69u);
-  contracts::Frame f = nuscenes::make_frame(*dataset_, k.frame);
-  const auto masks = masks::oracle_masks(f, nuscenes::oracle_boxes(k));
+  contracts::Frame f = dataset_->frame(k.keyframe, true);
+  const auto masks = masks::oracle_masks(f, cues::oracle_boxes(*dataset_, k.boxes));
   ASSERT_EQ(masks.size(), 6u);
   std::size_t num_masks = 0;
   for (const auto& m : masks) {
@@ -98,9 +99,9 @@ TEST_F(RealFrameCues, OracleCuesLowerTheShareOfSparseBoxes) {
 TEST_F(RealFrameCues, MvpExportLoadsWithNumpy) {
   if (sot::testing::run_command("/usr/bin/python3 -c 'import numpy'").exit_code != 0)
     GTEST_SKIP() << "python3-numpy is not installed (scripts/setup.sh installs it)";
-  const auto keyframes = nuscenes::sample_keyframes(*dataset_, {"scene-0061"});
-  const contracts::Frame f = nuscenes::make_frame(*dataset_, keyframes.at(0).frame);
-  const auto set = cues::generate_cues(f, masks::oracle_masks(f, nuscenes::oracle_boxes(keyframes[0])), cues::CueConfig{});
+  const auto keyframes = dataset_->keyframes({"scene-0061"});
+  const contracts::Frame f = dataset_->frame(keyframes.at(0).keyframe, true);
+  const auto set = cues::generate_cues(f, masks::oracle_masks(f, cues::oracle_boxes(*dataset_, keyframes[0].boxes)), cues::CueConfig{});
   const auto& classes = nuscenes::taxonomy().segmentor_classes;
   ASSERT_EQ(classes.size(), 10u);
   cues::write_mvp_file(scratch_->str(), f, set, classes);

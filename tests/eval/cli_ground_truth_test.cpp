@@ -4,6 +4,8 @@
 // preset (the CTest fixture tiny_dataset) and on the real nuScenes frame (tests/data/real-frame).
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <cstdio>
 #include <sstream>
 
@@ -23,9 +25,11 @@ std::string table_boxes(const Dataset& d, bool csv, long* frames) {
   const TrackletSet set = build_tracklets(d, {"all", {}}, {});
   std::string out = csv ? "tracker,tracklet_token,sample_token,x,y,z,w,l,h,qw,qx,qy,qz\n" : "";
   *frames = 0;
+  std::map<sot::Token, const SampleAnnotation*> by_token;
+  for (const SampleAnnotation& a : d.tables().sample_annotation) by_token[a.token] = &a;
   for (const Tracklet& t : set.tracklets) {
     for (const TrackletFrame& f : t.frames) {
-      const SampleAnnotation& a = d.tables().sample_annotation[static_cast<std::size_t>(f.annotation)];
+      const SampleAnnotation& a = *by_token.at(f.annotation_token);
       const std::string tr = t.instance_token.str(), s = f.sample_token.str();
       char buf[1024];
       if (csv)

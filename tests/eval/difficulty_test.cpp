@@ -8,8 +8,8 @@
 
 namespace {
 
-using sot::nuscenes::Tracklet;
-using sot::nuscenes::TrackletFrame;
+using sot::contracts::Tracklet;
+using sot::contracts::TrackletFrame;
 
 // A tracklet of n frames 0.5 s apart; frame k at centre c0 + k * step, heading yaw0 + k * dyaw.
 Tracklet tracklet(int id, const std::string& category, int n, Eigen::Vector3d step, double dyaw, Eigen::Vector3d wlh) {
@@ -29,8 +29,8 @@ Tracklet tracklet(int id, const std::string& category, int n, Eigen::Vector3d st
   return t;
 }
 
-sot::nuscenes::TrackletSet make_set() {
-  sot::nuscenes::TrackletSet set;
+sot::contracts::TrackletSet make_set() {
+  sot::contracts::TrackletSet set;
   // Car: one parked (never moves), one driving straight at 12 m/s (6 m per step, more than its length).
   set.tracklets.push_back(tracklet(0, "Car", 10, Eigen::Vector3d::Zero(), 0.0, {1.9, 4.6, 1.7}));
   set.tracklets.push_back(tracklet(1, "Car", 10, {6.0, 0.0, 0.0}, 0.0, {1.9, 4.6, 1.7}));

@@ -6,7 +6,9 @@
 #include <filesystem>
 
 #include "datasets/nuscenes/frames.hpp"
+#include "datasets/nuscenes/keyframes.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
+#include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/error.hpp"
 #include "tests/support/real_frame_dataset.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -37,7 +39,7 @@ class RealFrameFrames : public ::testing::Test {
 
 TEST_F(RealFrameFrames, PointsAreTheEnginesCloudAndTheRawScan) {
   const TrackletFrame& tf = set_->tracklets.front().frames.front();
-  const sot::contracts::Frame f = make_frame(*dataset_, tf);
+  const sot::contracts::Frame f = dataset_->frame(tf.keyframe, true);
   const sot::PointCloud engine = load_frame_cloud(*dataset_, tf);
   ASSERT_EQ(f.num_points(), 34688u);
   EXPECT_TRUE(f.points.xyz == engine.xyz);  // bit for bit: the same transform of the same file
@@ -47,17 +49,17 @@ TEST_F(RealFrameFrames, PointsAreTheEnginesCloudAndTheRawScan) {
   EXPECT_EQ(f.source.size(), f.num_points());
   EXPECT_EQ(f.num_cues(), 0u);
   EXPECT_EQ(f.sample_token, tf.sample_token);
-  EXPECT_EQ(f.lidar_token, dataset_->tables().sample_data[static_cast<std::size_t>(tf.lidar)].token);
+  EXPECT_EQ(f.lidar_token, dataset_->tables().sample_data[static_cast<std::size_t>(sample_keyframe(*dataset_, static_cast<Index>(tf.keyframe)).lidar)].token);
   EXPECT_EQ(f.timestamp, 1532402927647951);
   // lidar2global() maps the raw scan onto the global points.
   EXPECT_LT((f.lidar2global() * f.sensor_points.xyz.col(100) - f.points.xyz.col(100)).norm(), 1e-9);
   // Every tracklet of the sample sees the same frame (one keyframe).
-  const sot::contracts::Frame g = make_frame(*dataset_, set_->tracklets.back().frames.front());
+  const sot::contracts::Frame g = dataset_->frame(set_->tracklets.back().frames.front().keyframe, true);
   EXPECT_TRUE(g.points.xyz == f.points.xyz);
 }
 
 TEST_F(RealFrameFrames, SixCamerasWithTheirOwnPosesAndPaths) {
-  const sot::contracts::Frame f = make_frame(*dataset_, set_->tracklets.front().frames.front(), {.load_points = false});
+  const sot::contracts::Frame f = dataset_->frame(set_->tracklets.front().frames.front().keyframe, false);
   EXPECT_EQ(f.num_points(), 0u);
   ASSERT_EQ(f.cameras.size(), 6u);
   // The release's camera ids 0-5 (PROTOCOL section 5).
@@ -86,7 +88,7 @@ TEST_F(RealFrameFrames, SixCamerasWithTheirOwnPosesAndPaths) {
 
 TEST_F(RealFrameFrames, CuesAreFlaggedAndTheFirstBoxIsSeparate) {
   const Tracklet& t = set_->tracklets.front();
-  sot::contracts::Frame f = make_frame(*dataset_, t.frames.front());
+  sot::contracts::Frame f = dataset_->frame(t.frames.front().keyframe, true);
   const std::size_t raw = f.num_points();
   Eigen::Matrix3Xd cues(3, 2);
   cues << 1, 2, 3, 4, 5, 6;
@@ -97,7 +99,7 @@ TEST_F(RealFrameFrames, CuesAreFlaggedAndTheFirstBoxIsSeparate) {
   EXPECT_EQ(f.source[raw], sot::contracts::PointSource::cue);
   EXPECT_EQ(f.points.xyz.col(static_cast<Eigen::Index>(raw) + 1), Eigen::Vector3d(2, 4, 6));
   EXPECT_TRUE(f.points.intensity.empty());  // cues have no intensity
-  const sot::contracts::FirstBox first = first_box(t);
+  const sot::contracts::FirstBox first = sot::contracts::first_box(t);
   EXPECT_EQ(first.tracklet, t.instance_token);
   EXPECT_EQ(first.category, t.category);
   EXPECT_EQ(first.sample, t.frames.front().sample_token);
@@ -109,13 +111,14 @@ TEST_F(RealFrameFrames, MissingScanNamesTheFileAndTheSampleData) {
   std::filesystem::copy(scratch_->str(), copy.str(), std::filesystem::copy_options::recursive);
   const Dataset d = Dataset::open(copy.str(), "v1.0-real-frame");
   const TrackletFrame& tf = set_->tracklets.front().frames.front();
-  std::filesystem::resize_file(d.path(tf.lidar), 30);
+  const Index lidar = sample_keyframe(d, static_cast<Index>(tf.keyframe)).lidar;
+  std::filesystem::resize_file(d.path(lidar), 30);
   try {
-    make_frame(d, tf);
+    (void)d.frame(tf.keyframe, true);
     FAIL() << "no error";
   } catch (const sot::InputError& e) {
-    EXPECT_EQ(e.file(), d.path(tf.lidar));
-    EXPECT_EQ(e.where(), "sample_data " + d.tables().sample_data[static_cast<std::size_t>(tf.lidar)].token.str());
+    EXPECT_EQ(e.file(), d.path(lidar));
+    EXPECT_EQ(e.where(), "sample_data " + d.tables().sample_data[static_cast<std::size_t>(lidar)].token.str());
   }
 }
 

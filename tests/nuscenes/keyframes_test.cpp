@@ -27,9 +27,8 @@ TEST(Keyframes, ScenesAndTrackletsShareTheirKeyframesAndBoxes) {
   for (const Tracklet& t : set.tracklets)
     for (const TrackletFrame& f : t.frames)
       for (const SampleKeyframe& k : keyframes) {
-        if (k.frame.sample != f.sample) continue;
-        EXPECT_EQ(k.frame.lidar, f.lidar);
-        EXPECT_EQ(k.frame.cameras, f.cameras);
+        if (static_cast<std::size_t>(k.frame.sample) != f.keyframe) continue;
+        EXPECT_EQ(k.frame.sample_token, f.sample_token);
         EXPECT_EQ(k.frame.timestamp, f.timestamp);
         bool found = false;
         for (const AnnotatedBox& b : k.boxes)

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "datasets/nuscenes/keyframes.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/error.hpp"
 #include "tests/support/handmade_dataset.hpp"
@@ -75,13 +76,15 @@ TEST(Tracklets, FramesCarryLidarKeyframeCamerasAndGlobalBox) {
   const TrackletSet set = build_tracklets(d, {"val", {}}, {"Car"});
   for (const auto& t : set.tracklets) {
     for (const auto& f : t.frames) {
-      ASSERT_NE(f.lidar, kNone);
-      EXPECT_EQ(d.channel(f.lidar), "LIDAR_TOP");
-      EXPECT_TRUE(d.tables().sample_data[f.lidar].is_key_frame);  // never the sweep
-      EXPECT_EQ(d.tables().sample_data[f.lidar].sample_index, f.sample);
-      ASSERT_NE(f.cameras[0], kNone);
-      EXPECT_EQ(d.channel(f.cameras[0]), "CAM_FRONT");
-      for (int c = 1; c < 6; ++c) EXPECT_EQ(f.cameras[c], kNone);  // the dataset has CAM_FRONT only
+      const KeyframeRefs k = sample_keyframe(d, static_cast<Index>(f.keyframe));
+      ASSERT_NE(k.lidar, kNone);
+      EXPECT_EQ(d.channel(k.lidar), "LIDAR_TOP");
+      EXPECT_TRUE(d.tables().sample_data[static_cast<std::size_t>(k.lidar)].is_key_frame);  // never the sweep
+      EXPECT_EQ(static_cast<std::size_t>(d.tables().sample_data[static_cast<std::size_t>(k.lidar)].sample_index), f.keyframe);
+      EXPECT_EQ(k.sample_token, f.sample_token);
+      ASSERT_NE(k.cameras[0], kNone);
+      EXPECT_EQ(d.channel(k.cameras[0]), "CAM_FRONT");
+      for (int c = 1; c < 6; ++c) EXPECT_EQ(k.cameras[static_cast<std::size_t>(c)], kNone);  // the dataset has CAM_FRONT only
       // Every annotation's count equals the points of its keyframe cloud in its box (global frame).
       const sot::PointCloud cloud = load_frame_cloud(d, f);
       EXPECT_EQ(sot::count_points_in_box(f.gt_box, cloud.xyz), f.num_lidar_pts);
@@ -122,13 +125,14 @@ TEST(Tracklets, TruncatedCloudNamesTheFileAndTheSampleData) {
   const Dataset d = Dataset::open(root.string(), "v1.0-handmade");
   const TrackletSet set = build_tracklets(d, {"val", {}}, {"Car"});
   const TrackletFrame& f = set.tracklets.front().frames.front();
-  fs::resize_file(d.path(f.lidar), 33);
+  const Index lidar = sample_keyframe(d, static_cast<Index>(f.keyframe)).lidar;
+  fs::resize_file(d.path(lidar), 33);
   try {
     load_frame_cloud(d, f);
     FAIL() << "no error";
   } catch (const sot::InputError& e) {
-    EXPECT_EQ(e.file(), d.path(f.lidar));
-    EXPECT_EQ(e.where(), "sample_data " + d.tables().sample_data[f.lidar].token.str());
+    EXPECT_EQ(e.file(), d.path(lidar));
+    EXPECT_EQ(e.where(), "sample_data " + d.tables().sample_data[static_cast<std::size_t>(lidar)].token.str());
     EXPECT_NE(e.problem().find("33 bytes is not a multiple of 20"), std::string::npos) << e.what();
   }
 }

@@ -187,7 +187,7 @@ TEST(TrackCacheKeyframe, ScanAndMaskBytesAreInTheKeyframeParts) {
 }
 
 TEST(TrackCacheTracklet, TheTrackletsDataIsInTheKey) {
-  nuscenes::Tracklet t;
+  contracts::Tracklet t;
   t.instance_token = *Token::parse("00000000000000000000000000000001");
   t.category = "Car";
   t.frames.resize(2);

@@ -41,7 +41,7 @@ inline runner::CueVariant mask_file_variant(const cues::CueConfig& config = {}) 
 }
 
 /// One tracklet through the runner's three steps, as `sotbench run` takes it (without its caches).
-inline runner::TrackletResult track_tracklet(const nuscenes::Dataset& dataset, const nuscenes::Tracklet& tracklet,
+inline runner::TrackletResult track_tracklet(const nuscenes::Dataset& dataset, const contracts::Tracklet& tracklet,
                                              trackers::Tracker& tracker, const StepOptions& options = {}) {
   runner::Frames frames = runner::frames_of(dataset, tracklet, options.points);
   if (options.cues) frames = runner::with_cues(dataset, frames, tracklet, mask_file_variant(*options.cues));
@@ -57,7 +57,7 @@ struct ScoredRun {
 };
 
 /// Runs a new tracker from `make` over each tracklet and scores every frame against its GT box.
-inline ScoredRun run_tracker(const nuscenes::Dataset& dataset, const std::vector<nuscenes::Tracklet>& tracklets,
+inline ScoredRun run_tracker(const nuscenes::Dataset& dataset, const std::vector<contracts::Tracklet>& tracklets,
                               const std::function<std::unique_ptr<trackers::Tracker>()>& make,
                               const StepOptions& options = {}) {
   ScoredRun run;
@@ -78,7 +78,7 @@ inline ScoredRun run_tracker(const nuscenes::Dataset& dataset, const std::vector
 }
 
 /// The reports' first-box floor (eval/floors.hpp), scored over the tracklets.
-inline eval::OpeCounts standing_still(const std::vector<nuscenes::Tracklet>& tracklets) {
+inline eval::OpeCounts standing_still(const std::vector<contracts::Tracklet>& tracklets) {
   eval::OpeCounts c;
   for (const auto& t : tracklets) {
     const eval::GtTracklet gt = eval::gt_tracklet_of(t);
@@ -90,7 +90,7 @@ inline eval::OpeCounts standing_still(const std::vector<nuscenes::Tracklet>& tra
   return c;
 }
 
-inline std::vector<nuscenes::Tracklet> tracklets_of(const nuscenes::Dataset& dataset, const std::string& category) {
+inline std::vector<contracts::Tracklet> tracklets_of(const nuscenes::Dataset& dataset, const std::string& category) {
   return nuscenes::build_tracklets(dataset, nuscenes::SceneSelection{}, {category}).tracklets;
 }
 

@@ -373,7 +373,7 @@ namespace {
 TEST(StdlibClientOnTiny, FollowsTheCarsDeterministically) {
   if (python3().empty()) GTEST_SKIP() << "python3 not found";
   const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
-  const nuscenes::TrackletSet set = nuscenes::build_tracklets(d, {"all", {}}, {"Car"});
+  const contracts::TrackletSet set = nuscenes::build_tracklets(d, {"all", {}}, {"Car"});
   ASSERT_GE(set.tracklets.size(), 2u);
   ExternalParams p;
   p.command = {python3(), kStdlibClient};
@@ -382,7 +382,7 @@ TEST(StdlibClientOnTiny, FollowsTheCarsDeterministically) {
     std::vector<Box> boxes;
     ExternalTracker tracker(p);  // one process for every tracklet (init after end)
     for (std::size_t j = 0; j < tracklets; ++j) {
-      const nuscenes::Tracklet& t = set.tracklets[j];
+      const contracts::Tracklet& t = set.tracklets[j];
       for (const runner::FrameResult& f : sot::testing::track_tracklet(d, t, tracker).frames) {
         boxes.push_back(f.output.box);
       }
@@ -393,7 +393,7 @@ TEST(StdlibClientOnTiny, FollowsTheCarsDeterministically) {
   ASSERT_LE(second.size(), first.size());
   double err = 0, err_static = 0;
   std::size_t k = 0, frames = 0;
-  for (const nuscenes::Tracklet& t : set.tracklets) {
+  for (const contracts::Tracklet& t : set.tracklets) {
     for (std::size_t i = 0; i < t.frames.size(); ++i, ++k) {
       ASSERT_TRUE(first[k].is_valid());
       if (k < second.size()) {

@@ -208,7 +208,7 @@ class M2TrackTiny : public ::testing::Test {
     return sot::testing::run_tracker(*dataset_, cars_, [] { return std::make_unique<M2TrackStyleTracker>(M2TrackParams{}); }, options);
   }
   static inline std::unique_ptr<nuscenes::Dataset> dataset_;
-  static inline std::vector<nuscenes::Tracklet> cars_;
+  static inline std::vector<contracts::Tracklet> cars_;
 };
 
 // The default configuration, raw points (the protocol's input). On this dataset most cars are

@@ -357,7 +357,7 @@ struct Scores {
 
 /// Runs p2p-style over the tracklets (in parallel; each tracklet's result lands in its own slot)
 /// and scores it and the standing-still box (the first box on every frame) with the OPE functions.
-Scores run_and_score(const nuscenes::Dataset& d, const std::vector<nuscenes::Tracklet>& tracklets,
+Scores run_and_score(const nuscenes::Dataset& d, const std::vector<contracts::Tracklet>& tracklets,
                      const P2PStyleParams& params, bool with_cues) {
   sot::testing::StepOptions options;
   if (with_cues) options.cues = cues::CueConfig{};
@@ -393,14 +393,14 @@ class P2PStyleTiny : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dataset_ = new nuscenes::Dataset(nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny"));
-    cars_ = new std::vector<nuscenes::Tracklet>(nuscenes::build_tracklets(*dataset_, {}, {"Car"}).tracklets);
+    cars_ = new std::vector<contracts::Tracklet>(nuscenes::build_tracklets(*dataset_, {}, {"Car"}).tracklets);
   }
   static void TearDownTestSuite() {
     delete cars_;
     delete dataset_;
   }
   static inline nuscenes::Dataset* dataset_ = nullptr;
-  static inline std::vector<nuscenes::Tracklet>* cars_ = nullptr;
+  static inline std::vector<contracts::Tracklet>* cars_ = nullptr;
 };
 
 TEST_F(P2PStyleTiny, FiniteDeterministicAndBeatsStandingStillOnCar) {
@@ -486,7 +486,7 @@ TEST(P2PStyleMini, SuccessPrecisionPerCategory) {
   }
   const auto d = nuscenes::Dataset::open(root, version ? version : "v1.0-synth-mini");
   const auto set = nuscenes::build_tracklets(d, {}, categories);
-  std::map<std::string, std::vector<nuscenes::Tracklet>> by_category;
+  std::map<std::string, std::vector<contracts::Tracklet>> by_category;
   for (const auto& t : set.tracklets) by_category[t.category].push_back(t);
   std::ostringstream table;
   table << "| category | tracklets / frames | standing still | p2p-style | p2p-style + cues | fallbacks (no cues / cues) |\n"

@@ -36,7 +36,7 @@ std::vector<std::string> tracker_names() {
 
 struct TinyData {
   sot::nuscenes::Dataset dataset;
-  sot::nuscenes::TrackletSet set;
+  sot::contracts::TrackletSet set;
   std::vector<std::string> categories;
   static const TinyData& get() {
     static const TinyData d = [] {

@@ -40,20 +40,20 @@ class ReplayGroundTruth : public ::testing::TestWithParam<bool> {};
 TEST_P(ReplayGroundTruth, GivesTheGroundTruthBoxesBackBitForBit) {
   const bool csv = GetParam();
   const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
-  const nuscenes::TrackletSet set = nuscenes::build_tracklets(d, {"all", {}}, {});
+  const contracts::TrackletSet set = nuscenes::build_tracklets(d, {"all", {}}, {});
   ASSERT_GE(set.tracklets.size(), 5u);
   sot::testing::ScratchDir dir("replay-gt");
   const std::string file = dir / (csv ? "gt.csv" : "gt.jsonl");
   std::string text = csv ? contracts::csv_header({}) + "\n" : "";
-  for (const nuscenes::Tracklet& t : set.tracklets)
-    for (const nuscenes::TrackletFrame& f : t.frames) {
+  for (const contracts::Tracklet& t : set.tracklets)
+    for (const contracts::TrackletFrame& f : t.frames) {
       const auto r = record("gt", "", t.instance_token, f.sample_token, f.gt_box);
       text += (csv ? contracts::format_record_csv(r, {}) : contracts::format_record_jsonl(r)) + "\n";
     }
   write_text(file, text);
 
   long frames = 0;
-  for (const nuscenes::Tracklet& t : set.tracklets) {
+  for (const contracts::Tracklet& t : set.tracklets) {
     ReplayTracker tracker(ReplayParams{file, "", ""});
     const runner::TrackletResult result = sot::testing::track_tracklet(d, t, tracker, {.reference = runner::ReferenceMode::previous_result, .points = false, .cues = {}});
     ASSERT_EQ(result.frames.size(), t.frames.size());

@@ -155,7 +155,7 @@ class Inference : public ::testing::TestWithParam<std::string> {};
 
 std::vector<Box> run_tracklets(const std::string& model, const std::string& weights, int count) {
   const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
-  const nuscenes::TrackletSet set = nuscenes::build_tracklets(d, {"val", {}});
+  const contracts::TrackletSet set = nuscenes::build_tracklets(d, {"val", {}});
   register_builtin_trackers();
   const TrackerSpec& spec = registry().at(model);
   std::vector<Box> boxes;
