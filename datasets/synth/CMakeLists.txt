@@ -3,7 +3,7 @@ add_library(sotbench_synth agent_motion.cpp agent_shapes.cpp annotation_model.cp
   camera_view.cpp config.cpp generator.cpp image_writer.cpp lidar.cpp path.cpp realism.cpp
   record_targets.cpp rig.cpp scene.cpp segmentor.cpp segmentor_params.cpp shapes.cpp world.cpp)
 target_link_libraries(sotbench_synth
-  PUBLIC sotbench_core sotbench_masks sotbench_nuscenes ${OpenCV_LIBS}
+  PUBLIC sotbench_core sotbench_contracts sotbench_masks sotbench_nuscenes ${OpenCV_LIBS}
   PRIVATE TBB::tbb sotbench_warnings)
 
 # Embed the presets (configs/presets/*.json) and the real rig calibration (configs/rig_nuscenes.json)
