@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "datasets/nuscenes/tracklets.hpp"
+#include "src/contracts/dataset.hpp"
 #include "eval/ope_metrics.hpp"
 
 namespace sot::eval {

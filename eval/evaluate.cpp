@@ -125,11 +125,11 @@ std::vector<MatchedRun> match(const GroundTruthIndex& gt, const std::vector<cons
     if (unexcused > 0) {
       std::string files;
       for (const auto& file : run.summary.files) files += (files.empty() ? "" : ", ") + file;
-      throw InputError(files, label,
-                       std::to_string(unexcused) + " frame(s) missing" +
-                           (config.failed.empty() ? std::string() : " outside the recorded failures") + ", the first: " +
-                           gt.describe_frame(static_cast<std::size_t>(first_unexcused)) +
-                           (config.failed.empty() ? " (use --allow-missing to count them as overlap 0 / error infinity)" : ""));
+      const std::string problem = std::to_string(unexcused) + " frame(s) missing" +
+                                  (config.failed.empty() ? std::string() : " outside the recorded failures") + ", the first: " +
+                                  gt.describe_frame(static_cast<std::size_t>(first_unexcused));
+      if (config.failed.empty()) throw MissingFramesError(files, label, problem);
+      throw InputError(files, label, problem);
     }
     run.summary.missing_frames = missing;
     // The run's variables, when constant.
@@ -330,7 +330,7 @@ EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet
                                                                     : config.breakdowns.variables;
     for (const std::string& name : wanted) {
       if (!names.count(name))
-        throw InputError("", "--by-var " + name, "no prediction record has the variable '" + name + "'");
+        throw InputError("", "variables." + name, "no prediction record has the variable '" + name + "'");
       auto value_of = [&](int r, std::size_t f) -> const std::string* {
         const TrackRecord* rec = runs[r].slot[f];
         const VarSet* v = rec ? &runs[r].slot_set[f]->var_sets[rec->vars] : tracklet_vars[r][gt.tracklet_of(f)];

@@ -17,6 +17,7 @@
 #include "eval/overlap.hpp"
 #include "src/contracts/eval_settings.hpp"
 #include "src/contracts/records.hpp"
+#include "src/core/error.hpp"
 
 namespace sot::eval {
 
@@ -104,10 +105,19 @@ struct EvalResult {
   DriftReport drift;                    ///< error by frame index, static / moving (eval/drift.hpp)
 };
 
+/// The InputError of frames missing from a run with no recorded failure to excuse them. The
+/// caller that offers to count them as overlap 0 (eval's --allow-missing, Python's allow_missing)
+/// adds how (src/app/scoring.cpp): the engine names no option.
+class MissingFramesError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// Scores the predictions against the ground truth. Throws InputError naming the file and line
 /// for an unknown tracklet or sample, a duplicate frame, a degenerate box; naming the run, the
-/// tracklet and the frame for a missing frame (unless allow_missing); naming the file for a run
-/// whose name is a floor row's (config.floors).
+/// tracklet and the frame for a missing frame (unless allow_missing; MissingFramesError when no
+/// failure excuses it); naming the file for a run whose name is a floor row's (config.floors); and
+/// "variables.NAME" for a breakdown variable no record has.
 EvalResult evaluate(const GroundTruthIndex& gt, const std::vector<TrackRecordSet>& predictions, const EvalConfig& config);
 
 }  // namespace sot::eval

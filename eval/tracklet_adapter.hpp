@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "datasets/nuscenes/tracklets.hpp"
+#include "src/contracts/dataset.hpp"
 #include "eval/ground_truth.hpp"
 
 namespace sot::eval {

@@ -47,6 +47,7 @@ SampleKeyframe annotated_keyframe(const Dataset& dataset, Index sample) {
     const auto& inst = t.instance[static_cast<std::size_t>(a.instance_index)];
     if (inst.category_index != kNone) b.category = t.category[static_cast<std::size_t>(inst.category_index)].name;
     b.num_lidar_pts = a.num_lidar_pts;
+    b.tracking_category = taxonomy().tracking_category(b.category);
     k.boxes.push_back(std::move(b));
   }
   return k;

@@ -50,7 +50,7 @@ void eval_command(const EvalRequest& o) {
   check_output_folder(o.out, eval::report_folder_policy());
 
   const auto loaded = load_tracklets(o.data);  // the names checked before the scoring
-  const eval::EvalResult result = score_records(loaded.set, loaded.categories, o.data.dataroot, read_predictions(o), settings.config);
+  const eval::EvalResult result = score_records(loaded.set, loaded.categories, o.data.dataroot, read_predictions(o), settings.config, o.names);
   for (const auto& f : write_reports_and_summary(result, o.out, settings.report)) std::cout << "wrote " << f << "\n";
 }
 

@@ -35,7 +35,8 @@ const SettingNames& eval_flag_names() {
   static const SettingNames names{{"range_edges", "--range-edges"},   {"density_edges", "--density-edges"},
                                   {"static_threshold_m", "--static-threshold"}, {"variables", "--by-var"},
                                   {"paper_table", "--paper-table"},   {"paper_names", "--paper-name"},
-                                  {"overlap", "--overlap"},           {"error", "--error"}};
+                                  {"overlap", "--overlap"},           {"error", "--error"},
+                                  {"allow_missing", "--allow-missing"}};
   return names;
 }
 
@@ -56,12 +57,21 @@ EvalSettings eval_settings_of(const contracts::Breakdowns& breakdowns, const con
 
 eval::EvalResult score_records(const contracts::TrackletSet& set, const std::vector<std::string>& categories,
                                const std::string& dataroot, const std::vector<contracts::TrackRecordSet>& predictions,
-                               const eval::EvalConfig& config) {
+                               const eval::EvalConfig& config, const SettingNames& names) {
   const auto& fp = set.fingerprint;
   const eval::GroundTruth gt = eval::ground_truth_from(
       set, categories, {"Dataset: nuScenes " + fp.version + " (" + dataroot + "), split " + fp.split, "Tracklet rule: " + fp.rule});
   const eval::GroundTruthIndex index(gt);
-  return eval::evaluate(index, predictions, config);
+  try {
+    return eval::evaluate(index, predictions, config);
+  } catch (const eval::MissingFramesError& e) {
+    const auto it = names.find("allow_missing");
+    if (it == names.end()) throw;
+    throw InputError(e.file(), e.where(), e.problem() + " (use " + it->second + " to count them as overlap 0 / error infinity)");
+  } catch (const InputError& e) {
+    if (names.empty()) throw;
+    rethrow_named(e, names);
+  }
 }
 
 std::vector<std::string> write_reports_and_summary(const eval::EvalResult& result, const std::string& dir,

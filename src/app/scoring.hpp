@@ -36,10 +36,12 @@ EvalSettings eval_settings_of(const contracts::Breakdowns& breakdowns, const con
                               const std::string& file, const SettingNames& names, bool in_config = false);
 
 /// Scores `predictions` against the tracklets' ground truth (header: the dataset, its root and the
-/// tracklet rule).
+/// tracklet rule). The engine's errors name its settings by key; `names` renames them as the caller
+/// calls them, and its "allow_missing" entry, when there is one, is how missing frames could be
+/// counted (a run, which cannot count them, gives no such entry).
 eval::EvalResult score_records(const contracts::TrackletSet& set, const std::vector<std::string>& categories,
                                const std::string& dataroot, const std::vector<contracts::TrackRecordSet>& predictions,
-                               const eval::EvalConfig& config);
+                               const eval::EvalConfig& config, const SettingNames& names = {});
 
 /// Writes the reports of `result` into `dir` and prints the summary on stdout (eval_summary.hpp).
 /// Returns the files written.

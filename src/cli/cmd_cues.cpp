@@ -127,8 +127,7 @@ void run(const CuesOptions& o) {
   std::map<std::string, Bins> per_category;
   for (std::size_t i = 0; i < keyframes.size(); ++i)
     for (std::size_t b = 0; b < keyframes[i].boxes.size(); ++b) {
-      std::string cat = sot::nuscenes::taxonomy().tracking_category(keyframes[i].boxes[b].category);
-      Bins& bins = per_category[cat.empty() ? "(other)" : cat];
+      Bins& bins = per_category[sot::cues::category_of(keyframes[i].boxes[b])];
       ++bins.n;
       ++bins.raw[bin(results[i].per_box[b].first)];
       ++bins.cues[bin(results[i].per_box[b].second)];

@@ -35,7 +35,13 @@ void run(const MergeOptions& o) {
   sot::StagedFolder staged(o.out, policy);
   const std::string& dir = staged.staging();
   // The shards are checked (one run, every shard once, every tracklet's part sound) before the merge.
-  const sot::runner::Assembled files = sot::runner::merge_shards(o.dirs, dir);
+  const sot::runner::Assembled files = [&] {
+    try {
+      return sot::runner::merge_shards(o.dirs, dir);
+    } catch (const sot::runner::UnsoundShardError& e) {  // the command says how to finish the shard
+      throw sot::InputError(e.file(), e.where(), e.problem() + " (finish that shard: `sotbench run` with its --shard and --resume recomputes it)");
+    }
+  }();
   const nlohmann::json header = sot::runner::read_run_header(dir);
   const std::string run_json = o.dirs.front() + "/run.json";  // what errors name (the staging folder goes away)
   sot::runner::ExperimentConfig config = sot::runner::read_experiment_config(header["config"], run_json);

@@ -253,7 +253,7 @@ void run(const RenderTrackletsOptions& o) {
       sot::contracts::Frame f = d.loaded.dataset.frame(tf.keyframe, true);
       const int raw = sot::count_points_in_box(tf.gt_box, f.points.xyz);
       if (cue_variant)
-        sot::runner::add_cues(f, {&d.loaded.dataset, tf.keyframe}, *cue_variant);
+        f = sot::runner::add_cues(std::move(f), {&d.loaded.dataset, tf.keyframe}, *cue_variant);
       const int all = sot::count_points_in_box(tf.gt_box, f.points.xyz);
       raw_sum += raw;
       all_sum += all;

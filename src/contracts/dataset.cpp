@@ -39,7 +39,7 @@ std::string ProtocolFingerprint::to_text() const {
 
 FirstBox first_box(const Tracklet& tracklet) {
   if (tracklet.frames.empty())
-    throw InputError("sample_annotation.json", "instance " + tracklet.instance_token.str(), "tracklet has no frames");
+    throw InputError("", "tracklet " + tracklet.instance_token.str(), "the tracklet has no frames");
   return {tracklet.instance_token, tracklet.category, tracklet.frames.front().sample_token, tracklet.frames.front().gt_box};
 }
 

@@ -71,10 +71,11 @@ struct Selection {
 
 /// An annotated box of a keyframe.
 struct AnnotatedBox {
-  Token token;           ///< the annotation
-  Box box;               ///< global frame
-  std::string category;  ///< the dataset's own category name
+  Token token;                    ///< the annotation
+  Box box;                        ///< global frame
+  std::string category;           ///< the dataset's own category name
   int num_lidar_pts = 0;
+  std::string tracking_category;  ///< the protocol's tracking category of `category` ("" = none)
 };
 
 /// A keyframe of a scene with every annotation in it.

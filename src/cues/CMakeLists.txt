@@ -4,5 +4,5 @@
 add_library(sotbench_cues config.cpp projection.cpp mask_runs.cpp pixel_index.cpp generator.cpp mvp_export.cpp cache.cpp keyframe_cues.cpp
   point_stats.cpp point_stats_plot.cpp association_quality.cpp)
 target_link_libraries(sotbench_cues
-  PUBLIC sotbench_core sotbench_masks sotbench_contracts sotbench_nuscenes
+  PUBLIC sotbench_core sotbench_masks sotbench_contracts
   PRIVATE ${OpenCV_LIBS} sotbench_warnings)

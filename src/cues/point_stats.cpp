@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "datasets/nuscenes/protocol_data.hpp"
 #include "src/core/box.hpp"
 
 namespace sot::cues {
@@ -44,10 +43,7 @@ void PointHistogram::add(const BoxPoints& p) {
   ++with_cues_fine[static_cast<std::size_t>(fine_bin(p.with_cues))];
 }
 
-std::string category_of(const std::string& nuscenes_category) {
-  std::string c = nuscenes::taxonomy().tracking_category(nuscenes_category);
-  return c.empty() ? "(other)" : c;
-}
+std::string category_of(const contracts::AnnotatedBox& box) { return box.tracking_category.empty() ? "(other)" : box.tracking_category; }
 
 std::map<std::string, PointHistogram> histograms_by_category(const std::vector<contracts::Keyframe>& keyframes,
                                                              const std::vector<std::vector<BoxPoints>>& counts) {
@@ -55,7 +51,7 @@ std::map<std::string, PointHistogram> histograms_by_category(const std::vector<c
   std::map<std::string, PointHistogram> out;
   for (std::size_t i = 0; i < keyframes.size(); ++i) {
     if (counts[i].size() != keyframes[i].boxes.size()) throw std::invalid_argument("histograms_by_category: one count per box expected");
-    for (std::size_t b = 0; b < counts[i].size(); ++b) out[category_of(keyframes[i].boxes[b].category)].add(counts[i][b]);
+    for (std::size_t b = 0; b < counts[i].size(); ++b) out[category_of(keyframes[i].boxes[b])].add(counts[i][b]);
   }
   return out;
 }

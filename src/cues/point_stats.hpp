@@ -46,11 +46,11 @@ struct PointHistogram {
   void add(const BoxPoints& p);
 };
 
-/// Per tracking category (the taxonomy's; other categories as "(other)"), in name order.
+/// Per tracking category (each box's, as its dataset gives it; other categories as "(other)"), in name order.
 std::map<std::string, PointHistogram> histograms_by_category(const std::vector<contracts::Keyframe>& keyframes,
                                                              const std::vector<std::vector<BoxPoints>>& counts);
 
-/// The tracking category of a nuScenes category name, "(other)" when it has none.
-std::string category_of(const std::string& nuscenes_category);
+/// The histogram a box counts in: its tracking category, "(other)" when it has none.
+std::string category_of(const contracts::AnnotatedBox& box);
 
 }  // namespace sot::cues

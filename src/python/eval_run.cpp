@@ -101,7 +101,7 @@ py::object evaluate(const py::object& predictions, const DatasetRef& dataset, co
   // Errors name this function's keywords.
   r.names = {{"range_edges", "range_edges"}, {"density_edges", "density_edges"}, {"static_threshold_m", "static_threshold"},
              {"variables", "by_var"},        {"paper_table", "paper_table"},     {"paper_names", "paper_names"},
-             {"overlap", "overlap"},         {"error", "error"}};
+             {"overlap", "overlap"},         {"error", "error"},           {"allow_missing", "allow_missing=True"}};
   const Predictions p = predictions_of(predictions);
   r.predictions = p.files;
   h->settings = app::eval_settings_of(r);
@@ -112,7 +112,7 @@ py::object evaluate(const py::object& predictions, const DatasetRef& dataset, co
   else
     sets = app::read_predictions(r);
   const app::SelectedTracklets selected = app::select_tracklets(r.data, d);
-  h->result = app::score_records(selected.set, selected.categories, r.data.dataroot, sets, h->settings.config);
+  h->result = app::score_records(selected.set, selected.categories, r.data.dataroot, sets, h->settings.config, r.names);
   py::gil_scoped_acquire acquire;
   return py::cast(h);
 }

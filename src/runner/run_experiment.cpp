@@ -143,7 +143,10 @@ TrackletRecords run_one_tracklet(const contracts::Dataset& dataset, const contra
   // 1. The raw frames (scans read once per keyframe while it stays in the cache).
   Frames raw;
   try {
-    raw = frames_of(dataset, tracklet, points, &caches.frames);
+    raw = each_frame(tracklet.frames.size(), [&](std::size_t i) {
+      return caches.frames.get_or_make(static_cast<std::int64_t>(tracklet.frames[i].keyframe), -1,
+                                       [&] { return read_frame(dataset, tracklet.frames[i], points); });
+    });
   } catch (const FrameInputError& e) {
     if (strict) throw;
     for (std::size_t t = 0; t < config.trackers.size(); ++t)
@@ -160,7 +163,11 @@ TrackletRecords run_one_tracklet(const contracts::Dataset& dataset, const contra
     // 2. The variant's frames: the raw ones, or with its cues (computed once per keyframe while cached).
     Frames frames;
     try {
-      frames = with_cues(dataset, raw, tracklet, variant, {&caches.frames, static_cast<int>(v), caches.cues});
+      frames = !variant.cues ? raw : each_frame(raw.size(), [&](std::size_t i) {
+        const std::size_t keyframe = tracklet.frames[i].keyframe;
+        return caches.frames.get_or_make(static_cast<std::int64_t>(keyframe), static_cast<int>(v),
+                                         [&] { return add_cues(*raw[i], {&dataset, keyframe}, variant, caches.cues); });
+      });
     } catch (const FrameInputError& e) {
       if (strict) throw;
       for (std::size_t t = 0; t < config.trackers.size(); ++t)

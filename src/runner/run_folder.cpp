@@ -119,7 +119,7 @@ nlohmann::json read_run_header(const std::string& dir) {
 }
 
 void prepare_run_folder(const std::string& dir, const nlohmann::json& header, bool resume, std::string_view when_not_empty) {
-  if (dir.empty()) throw InputError("", "--out", "must not be empty");
+  if (dir.empty()) throw InputError("", "run folder", "the name is empty");
   const fs::path p(dir);
   std::error_code ec;
   if (fs::exists(p, ec) && !fs::is_directory(p, ec)) throw InputError(dir, "", "is not a folder (expected the run's output folder)");
@@ -267,11 +267,10 @@ Assembled merge_shards(const std::vector<std::string>& dirs, const std::string& 
   for (std::size_t t = 0; t < tracklets; ++t) {
     const std::string problem = part_problem(part_dirs[t], t);
     if (!problem.empty())
-      throw InputError("", "", problem + ": shard " + std::to_string(t % static_cast<std::size_t>(count)) + "/" + std::to_string(count) +
-                                   " has no sound part for tracklet " + std::to_string(t) +
-                                   " (finish that shard: `sotbench run` with its --shard and --resume recomputes it)");
+      throw UnsoundShardError("", "", problem + ": shard " + std::to_string(t % static_cast<std::size_t>(count)) + "/" +
+                                          std::to_string(count) + " has no sound part for tracklet " + std::to_string(t));
   }
-  prepare_run_folder(out, single, false, "merge writes into a new or empty --out");  // merge has no --resume
+  prepare_run_folder(out, single, false, "merge writes into a new or empty folder");  // merge has no resume
   for (std::size_t t = 0; t < tracklets; ++t) write_file_atomically(part_path(out, t), read_file(part_path(part_dirs[t], t)));
   return assemble(out, all, std::vector<std::string>(tracklets, out));
 }

@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "src/core/error.hpp"
+
 namespace sot::runner {
 
 struct ExperimentConfig;
@@ -97,7 +99,14 @@ Assembled assemble(const std::string& dir, const std::vector<std::size_t>& track
 /// output and the dataroot) into `out` (new or empty): run.json as an unsharded run's, every
 /// part, predictions.jsonl and failures.json, byte for byte what one unsharded run writes.
 /// Throws InputError naming the folder for a missing, repeated or unfinished shard or a
-/// different run, and naming the part for one that does not check out (read_part).
+/// different run, and naming the part for one that does not check out (read_part: an
+/// UnsoundShardError, to which the command adds how to finish the shard).
 Assembled merge_shards(const std::vector<std::string>& dirs, const std::string& out);
+
+/// The InputError of a shard whose part of a tracklet is missing or unsound.
+class UnsoundShardError : public InputError {
+ public:
+  using InputError::InputError;
+};
 
 }  // namespace sot::runner

@@ -12,13 +12,20 @@ std::string frame_name(const contracts::Tracklet& t, std::size_t i) {
   return "tracklet " + t.instance_token.str() + " frame " + std::to_string(i) + " (sample " + t.frames[i].sample_token.str() + ")";
 }
 
-Frames frames_of(const contracts::Dataset& dataset, const contracts::Tracklet& tracklet, bool points, KeyframeCache* cache) {
-  Frames frames(tracklet.frames.size());
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const contracts::TrackletFrame& tf = tracklet.frames[i];
+contracts::Frame read_frame(const contracts::Dataset& dataset, const contracts::TrackletFrame& frame, bool points) {
+  return dataset.frame(frame.keyframe, points);
+}
+
+contracts::Frame add_cues(contracts::Frame raw, const cues::KeyframeOrigin& origin, const CueVariant& variant, cues::CueCache* cue_cache) {
+  if (variant.cues) cues::append_cues(raw, cues::keyframe_cues(raw, origin, variant.masks, variant.config, cue_cache));
+  return raw;
+}
+
+Frames each_frame(std::size_t count, const FrameMaker& make) {
+  Frames frames(count);
+  for (std::size_t i = 0; i < count; ++i) {
     try {
-      const auto make = [&] { return dataset.frame(tf.keyframe, points); };
-      frames[i] = cache ? cache->get_or_make(static_cast<std::int64_t>(tf.keyframe), -1, make) : std::make_shared<const contracts::Frame>(make());
+      frames[i] = make(i);
     } catch (const InputError& e) {
       throw FrameInputError(e, i);
     }
@@ -26,30 +33,18 @@ Frames frames_of(const contracts::Dataset& dataset, const contracts::Tracklet& t
   return frames;
 }
 
-void add_cues(contracts::Frame& frame, const cues::KeyframeOrigin& origin, const CueVariant& variant, cues::CueCache* cache) {
-  if (!variant.cues) return;
-  cues::append_cues(frame, cues::keyframe_cues(frame, origin, variant.masks, variant.config, cache));
+Frames frames_of(const contracts::Dataset& dataset, const contracts::Tracklet& tracklet, bool points) {
+  return each_frame(tracklet.frames.size(), [&](std::size_t i) {
+    return std::make_shared<const contracts::Frame>(read_frame(dataset, tracklet.frames[i], points));
+  });
 }
 
 Frames with_cues(const contracts::Dataset& dataset, const Frames& frames, const contracts::Tracklet& tracklet, const CueVariant& variant,
-                 const CueLookups& lookups) {
+                 cues::CueCache* cue_cache) {
   if (!variant.cues) return frames;
-  Frames out(frames.size());
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const std::size_t keyframe = tracklet.frames[i].keyframe;
-    try {
-      const auto make = [&] {
-        contracts::Frame frame = *frames[i];
-        add_cues(frame, {&dataset, keyframe}, variant, lookups.cues);
-        return frame;
-      };
-      out[i] = lookups.frames ? lookups.frames->get_or_make(static_cast<std::int64_t>(keyframe), lookups.variant_index, make)
-                              : std::make_shared<const contracts::Frame>(make());
-    } catch (const InputError& e) {
-      throw FrameInputError(e, i);
-    }
-  }
-  return out;
+  return each_frame(frames.size(), [&](std::size_t i) {
+    return std::make_shared<const contracts::Frame>(add_cues(*frames[i], {&dataset, tracklet.frames[i].keyframe}, variant, cue_cache));
+  });
 }
 
 TrackletResult track(const contracts::Tracklet& tracklet, const Frames& frames, trackers::Tracker& tracker, ReferenceMode reference_mode,

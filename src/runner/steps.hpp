@@ -3,16 +3,20 @@
 //
 //   frames_of(dataset, tracklet)  ->  with_cues(frames, variant)  ->  track(frames, tracker)
 //
-// 1. frames_of reads each tracklet frame as a Frame (src/contracts), scan included when asked;
-// 2. with_cues adds a cue variant's virtual cues to each (nothing when the variant has cues off);
+// 1. frames_of reads each tracklet frame as a Frame (src/contracts, read_frame per frame), scan
+//    included when asked;
+// 2. with_cues adds a cue variant's virtual cues to each (add_cues per frame; nothing when the
+//    variant has cues off);
 // 3. track runs one tracker over them (OPE, PROTOCOL section 3): frame 0 is the ground-truth first
 //    box; every later frame goes to the tracker with the reference box of the chosen mode.
-// The caches are lookups around the steps, never inside the loop: the keyframe cache around the
-// first two (KeyframeCache: a keyframe's frame is shared by every tracklet through it), the cue
-// cache around the cues of step 2, the track cache around step 3 (run_experiment.cpp). Tests and
-// `sotbench run` go through the same three functions. The runner, not the tracker, holds the
+// The steps know no cache. run_experiment.cpp wraps them: the keyframe cache around read_frame and
+// add_cues (KeyframeCache::get_or_make through each_frame: a keyframe's frame is shared by every
+// tracklet), the track cache around step 3. The cue cache is the generator's own store of its
+// results (cues::keyframe_cues), handed to add_cues. Tests and `sotbench run` go through the same
+// functions. The runner, not the tracker, holds the
 // ground truth: it picks previous-GT reference boxes in that mode, counts the points in each
 // frame's GT box (the records' num_points_with_cues) and keeps the first box's size on every output.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,7 +27,6 @@
 #include "src/cues/cache.hpp"
 #include "src/cues/keyframe_cues.hpp"
 #include "src/runner/experiment_config.hpp"
-#include "src/runner/keyframe_cache.hpp"
 #include "src/trackers/tracker.hpp"
 
 namespace sot::runner {
@@ -45,31 +48,30 @@ class FrameInputError : public InputError {
   std::size_t frame_;
 };
 
-/// Step 1: every frame of `tracklet`, its scan read when `points` (false for trackers that use no
-/// points, TrackerSpec::uses_points). Through `cache` when given. Throws FrameInputError for a bad
-/// scan (naming the file and sample_data).
-Frames frames_of(const contracts::Dataset& dataset, const contracts::Tracklet& tracklet, bool points,
-                 KeyframeCache* cache = nullptr);
+/// Step 1 for one frame: the keyframe of a tracklet frame, its scan read when `points` (false for
+/// trackers that use no points, TrackerSpec::uses_points). The dataset's InputError for a bad scan.
+contracts::Frame read_frame(const contracts::Dataset& dataset, const contracts::TrackletFrame& frame, bool points);
 
-/// Where step 2 looks things up: the keyframe cache (the entry of the variant's index) and the cue
-/// cache (`sotbench run --cue-cache DIR`: a keyframe's cues read back bit-identical from an earlier
-/// run instead of generated). Each may be null.
-struct CueLookups {
-  KeyframeCache* frames = nullptr;
-  int variant_index = 0;  ///< the keyframe cache's entry of this variant (>= 0)
-  cues::CueCache* cues = nullptr;
-};
+/// Step 2 for one frame: `raw` with the variant's virtual cues (cues::keyframe_cues: the oracle
+/// boxes looked up there, never by the runner; read back from `cue_cache`, the generator's own
+/// store of its results, when given). `raw` itself when the variant has cues off. load_masks'
+/// InputError for a missing or malformed mask file.
+contracts::Frame add_cues(contracts::Frame raw, const cues::KeyframeOrigin& origin, const CueVariant& variant,
+                          cues::CueCache* cue_cache = nullptr);
 
-/// Step 2: the frames with the variant's cues (the same frames when its cues are off or the
-/// frames hold no points). Throws FrameInputError for a missing or malformed mask file.
-/// The annotated boxes of oracle masks are looked up in `dataset` by cues::keyframe_cues (the runner
-/// holds them; a tracker never sees them).
+/// The tracklet's frames, frame i made by `make(i)`: the one loop of steps 1 and 2, through which a
+/// cache wraps a step (run_experiment.cpp gives KeyframeCache::get_or_make around read_frame and
+/// add_cues). An InputError of frame i becomes a FrameInputError naming it.
+using FrameMaker = std::function<std::shared_ptr<const contracts::Frame>(std::size_t i)>;
+Frames each_frame(std::size_t count, const FrameMaker& make);
+
+/// Step 1 for a tracklet, without caches: read_frame of every frame.
+Frames frames_of(const contracts::Dataset& dataset, const contracts::Tracklet& tracklet, bool points);
+
+/// Step 2 for a tracklet, without the keyframe cache: add_cues of every frame (the same frames when
+/// the variant has cues off).
 Frames with_cues(const contracts::Dataset& dataset, const Frames& frames, const contracts::Tracklet& tracklet, const CueVariant& variant,
-                 const CueLookups& lookups = {});
-
-/// One frame's share of step 2, for commands that draw a single frame (render-tracklets):
-/// cues::keyframe_cues + cues::append_cues, nothing when the variant has cues off.
-void add_cues(contracts::Frame& frame, const cues::KeyframeOrigin& origin, const CueVariant& variant, cues::CueCache* cache = nullptr);
+                 cues::CueCache* cue_cache = nullptr);
 
 struct FrameResult {
   trackers::TrackOutput output;  ///< frame 0: the first box

@@ -122,6 +122,8 @@ TEST_F(CliEval, MissingFrameIsAnErrorUnlessAllowed) {
   EXPECT_NE(r.output.find("sotbench: error: " + p + ": GT: 1 frame(s) missing, the first: tracklet " + first_tracklet + " frame 1"),
             std::string::npos)
       << r.output;
+  EXPECT_NE(r.output.find(") (use --allow-missing to count them as overlap 0 / error infinity)"), std::string::npos)
+      << "the command names its own option: " << r.output;
   r = eval("--predictions " + p + " --allow-missing --no-plots");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("note: GT: 1 missing frame(s) counted as overlap 0 / error infinity (--allow-missing)"), std::string::npos)

@@ -243,9 +243,10 @@ TEST(Evaluate, BadPredictionsAreErrorsNamingTheLine) {
     auto p = predictions_from(gt, "x");
     p.records.erase(p.records.begin() + 2);  // tracklet 0 frame 2
     const std::string msg = error_of(index, {p});
+    // The engine names no option: the caller that can count missing frames says how (scoring.cpp).
     EXPECT_EQ(msg, "x.jsonl: x: 1 frame(s) missing, the first: tracklet " + t0 + " frame 2 (sample " +
-                       gt.tracklets[0].frames[2].sample_token.str() +
-                       ") (use --allow-missing to count them as overlap 0 / error infinity)");
+                       gt.tracklets[0].frames[2].sample_token.str() + ")");
+    EXPECT_THROW(evaluate(index, {p}, {}), MissingFramesError);
     EvalConfig allow;
     allow.allow_missing = true;
     const EvalResult r = evaluate(index, {p}, allow);

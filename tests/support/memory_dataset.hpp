@@ -40,8 +40,12 @@ class MemoryDataset : public contracts::Dataset {
     set.fingerprint.split = selection.split;
     set.fingerprint.rule = "every keyframe of the one car";
     set.fingerprint.category_order = {"Car"};
-    const bool wanted = selection.split == "all" ||
-                        std::find(selection.scene_names.begin(), selection.scene_names.end(), kScene) != selection.scene_names.end();
+    const auto named = [](const std::vector<std::string>& list, const std::string& name) {
+      return std::find(list.begin(), list.end(), name) != list.end();
+    };
+    for (const std::string& c : selection.categories)
+      if (c != "Car") throw InputError("", "category " + c, "the memory dataset tracks Car only");
+    const bool wanted = selection.split == "all" || named(selection.scene_names, kScene);
     set.fingerprint.per_category["Car"] = {};
     if (!wanted) return set;
     contracts::Tracklet t;
@@ -107,7 +111,7 @@ class MemoryDataset : public contracts::Dataset {
 
   std::vector<contracts::AnnotatedBox> annotations(std::size_t keyframe) const override {
     check(keyframe);
-    return {{annotation_token(keyframe), car_box(keyframe), "vehicle.car", static_cast<int>(car_points(keyframe).cols())}};
+    return {{annotation_token(keyframe), car_box(keyframe), "vehicle.car", static_cast<int>(car_points(keyframe).cols()), "Car"}};
   }
 
   std::string mask_label(const std::string& category) const override { return category == "vehicle.car" ? "car" : ""; }
