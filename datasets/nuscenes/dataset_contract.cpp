@@ -27,10 +27,7 @@ contracts::TrackletSet Dataset::tracklets(const contracts::Selection& selection)
 }
 
 std::vector<contracts::Keyframe> Dataset::keyframes(const std::vector<std::string>& scene_names) const {
-  std::vector<contracts::Keyframe> out;
-  for (SampleKeyframe& k : sample_keyframes(*this, scene_names))
-    out.push_back({static_cast<std::size_t>(k.frame.sample), k.frame.sample_token, k.frame.timestamp, std::move(k.boxes)});
-  return out;
+  return sample_keyframes(*this, scene_names);
 }
 
 contracts::Frame Dataset::frame(std::size_t keyframe, bool points) const {

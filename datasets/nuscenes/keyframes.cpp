@@ -35,10 +35,10 @@ Box annotation_box(const Dataset& dataset, Index annotation) {
   return b;
 }
 
-SampleKeyframe annotated_keyframe(const Dataset& dataset, Index sample) {
+contracts::Keyframe annotated_keyframe(const Dataset& dataset, Index sample) {
   const Tables& t = dataset.tables();
-  SampleKeyframe k;
-  k.frame = sample_keyframe(dataset, sample);
+  const KeyframeRefs refs = sample_keyframe(dataset, sample);  // the rule for a sample without LIDAR_TOP
+  contracts::Keyframe k{static_cast<std::size_t>(refs.sample), refs.sample_token, refs.timestamp, {}};
   for (const Index ai : dataset.sample_annotations(sample)) {
     const SampleAnnotation& a = t.sample_annotation[static_cast<std::size_t>(ai)];
     AnnotatedBox b;
@@ -53,9 +53,9 @@ SampleKeyframe annotated_keyframe(const Dataset& dataset, Index sample) {
   return k;
 }
 
-std::vector<SampleKeyframe> sample_keyframes(const Dataset& dataset, const std::vector<std::string>& scene_names) {
+std::vector<contracts::Keyframe> sample_keyframes(const Dataset& dataset, const std::vector<std::string>& scene_names) {
   const Tables& t = dataset.tables();
-  std::vector<SampleKeyframe> out;
+  std::vector<contracts::Keyframe> out;
   for (const std::string& name : scene_names) {
     const Index scene = dataset.scene_by_name(name);
     if (scene == kNone) continue;

@@ -34,20 +34,15 @@ Box annotation_box(const Dataset& dataset, Index annotation);
 
 using contracts::AnnotatedBox;  ///< its category: the nuScenes category name
 
-/// A keyframe with every annotation of its sample.
-struct SampleKeyframe {
-  KeyframeRefs frame;
-  std::vector<AnnotatedBox> boxes;
-};
-
-/// `sample`'s keyframe with every annotation of the sample (the errors of sample_keyframe and
-/// annotation_box). The scene walk below and a single sample's lookup (the oracle boxes of the
-/// virtual cues, src/cues/keyframe_cues.hpp) both build it here.
-SampleKeyframe annotated_keyframe(const Dataset& dataset, Index sample);
+/// `sample`'s keyframe (the contract's: its handle is the sample's index) with every annotation of
+/// the sample (the errors of sample_keyframe and annotation_box). The scene walk below and a
+/// single sample's lookup (Dataset::annotations: the oracle boxes of the virtual cues) both build
+/// it here.
+contracts::Keyframe annotated_keyframe(const Dataset& dataset, Index sample);
 
 /// The samples of the named scenes, scene by scene in the given order, each in time order (a name
 /// that is not a scene of the dataset has none).
-std::vector<SampleKeyframe> sample_keyframes(const Dataset& dataset, const std::vector<std::string>& scene_names);
+std::vector<contracts::Keyframe> sample_keyframes(const Dataset& dataset, const std::vector<std::string>& scene_names);
 
 
 }  // namespace sot::nuscenes

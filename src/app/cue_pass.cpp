@@ -6,7 +6,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "datasets/nuscenes/tracklets.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/app/progress_line.hpp"
 #include "src/cues/cache.hpp"

@@ -10,13 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/app/cache_note.hpp"
 #include "src/cli/cli_options.hpp"
 #include "src/cli/command.hpp"
 #include "src/app/cue_pass.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
 #include "src/app/options.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"

@@ -12,13 +12,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "datasets/nuscenes/frames.hpp"
-#include "datasets/nuscenes/tracklets.hpp"
 #include "src/cli/cli_options.hpp"
 #include "src/cli/command.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/association_quality.hpp"

@@ -17,7 +17,6 @@
 #include <sstream>
 #include <tuple>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/tracklet_adapter.hpp"
 #include "eval/tracklet_pick.hpp"

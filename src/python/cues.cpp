@@ -6,7 +6,6 @@
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframe_cues.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/cues/mvp_export.hpp"
 #include "src/python/bindings.hpp"

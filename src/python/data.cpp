@@ -1,11 +1,9 @@
 // sotbench.Box, Dataset, Tracklets, Tracklet, Frame, Camera, FirstBox.
 #include <cmath>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/app/dataset_options.hpp"
 #include "src/core/error.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
 #include "src/python/bindings.hpp"
 
 namespace sot::python {

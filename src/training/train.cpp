@@ -14,7 +14,6 @@
 #endif
 
 #include "datasets/nuscenes/dataset.hpp"
-#include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
@@ -24,7 +23,6 @@
 #include "src/core/zip_checksums.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
 #include "src/cues/keyframe_cues.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/trackers/learned/nets.hpp"

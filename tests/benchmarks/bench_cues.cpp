@@ -10,11 +10,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "datasets/nuscenes/frames.hpp"
+#include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/keyframe_cues.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/cues/generator.hpp"
 #include "src/masks/oracle_masks.hpp"

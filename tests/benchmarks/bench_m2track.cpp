@@ -13,7 +13,6 @@
 
 #include <benchmark/benchmark.h>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/cues/generator.hpp"
 #include "src/masks/mask_source.hpp"

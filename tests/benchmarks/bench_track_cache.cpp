@@ -10,7 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "datasets/nuscenes/frames.hpp"
+#include "datasets/nuscenes/dataset.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
 #include "datasets/nuscenes/keyframes.hpp"
 #include "src/core/program_identity.hpp"
@@ -33,7 +33,7 @@ const RealFrame& real_frame() {
     sot::testing::copy_real_frame_files(in->dir.str(), t);
     const auto d = sot::nuscenes::Dataset::open(in->dir.str(), "v1.0-real-frame");
     const auto keyframes = sot::nuscenes::sample_keyframes(d, {"scene-0061"});
-    in->frame = sot::nuscenes::make_frame(d, keyframes.at(0).frame, {.load_points = false});
+    in->frame = d.frame(keyframes.at(0).keyframe, false);
     return in;
   }();
   return *input;

@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "datasets/nuscenes/dataset.hpp"
-#include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tracklets.hpp"
 #include "src/cues/config.hpp"
 #include "src/cues/generator.hpp"

@@ -9,7 +9,6 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "src/cues/association_quality.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframe_cues.hpp"

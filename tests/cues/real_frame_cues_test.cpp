@@ -14,9 +14,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "datasets/nuscenes/frames.hpp"
 #include "datasets/nuscenes/tables_io.hpp"
-#include "datasets/nuscenes/keyframes.hpp"
 #include "datasets/nuscenes/protocol_data.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframe_cues.hpp"
@@ -26,6 +24,7 @@
 #include "tests/support/real_frame_dataset.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/scratch_dir.hpp"
+#include "tests/support/tiny_keyframes.hpp"
 
 namespace {
 
@@ -161,19 +160,9 @@ TEST_F(RealFrameCues, MvpExportLoadsWithNumpy) {
 
 // Every keyframe of the generated tiny dataset (its segmentor's mask files).
 TEST(TinyDatasetCues, IdenticalOnOneAndTwoThreadsAndInReverseOrder) {
-  const nuscenes::Dataset d = nuscenes::Dataset::open(SOTBENCH_TINY_ROOT, "v1.0-synth-tiny");
-  std::vector<std::string> scenes;
-  for (const auto& s : d.tables().scene) scenes.push_back(s.name);
-  const auto keyframes = nuscenes::sample_keyframes(d, scenes);
-  ASSERT_GE(keyframes.size(), 20u);
-  std::vector<contracts::Frame> frames;
-  std::vector<std::vector<masks::MaskFile>> files;
-  for (const auto& k : keyframes) {
-    frames.push_back(nuscenes::make_frame(d, k.frame));
-    std::vector<masks::MaskFile> per_camera;
-    for (const auto& cam : frames.back().cameras) per_camera.push_back(masks::read_mask_file(cam.mask_path));
-    files.push_back(std::move(per_camera));
-  }
+  const std::vector<contracts::Frame>& frames = sot::testing::tiny_keyframes().frames;
+  const std::vector<std::vector<masks::MaskFile>>& files = sot::testing::tiny_keyframes().mask_files;
+  ASSERT_GE(frames.size(), 20u);
   cues::CueConfig config;
   config.seed = 11;
   const auto run = [&](int threads, bool reverse) {

@@ -21,15 +21,15 @@ TEST(Keyframes, ScenesAndTrackletsShareTheirKeyframesAndBoxes) {
   const TrackletSet set = build_tracklets(d, {"all", {}});
   std::vector<std::string> scenes;
   for (const auto& s : d.tables().scene) scenes.push_back(s.name);
-  const std::vector<SampleKeyframe> keyframes = sample_keyframes(d, scenes);
+  const std::vector<sot::contracts::Keyframe> keyframes = sample_keyframes(d, scenes);
   ASSERT_EQ(keyframes.size(), d.tables().sample.size());
   std::size_t checked = 0;
   for (const Tracklet& t : set.tracklets)
     for (const TrackletFrame& f : t.frames)
-      for (const SampleKeyframe& k : keyframes) {
-        if (static_cast<std::size_t>(k.frame.sample) != f.keyframe) continue;
-        EXPECT_EQ(k.frame.sample_token, f.sample_token);
-        EXPECT_EQ(k.frame.timestamp, f.timestamp);
+      for (const sot::contracts::Keyframe& k : keyframes) {
+        if (k.keyframe != f.keyframe) continue;
+        EXPECT_EQ(k.sample_token, f.sample_token);
+        EXPECT_EQ(k.timestamp, f.timestamp);
         bool found = false;
         for (const AnnotatedBox& b : k.boxes)
           if (b.token == f.annotation_token) {
