@@ -4,7 +4,7 @@ add_library(sotbench_eval breakdowns.cpp difficulty.cpp drift.cpp evaluate.cpp f
   report_files.cpp report_model.cpp report_plots.cpp report_text.cpp tracklet_adapter.cpp
   tracklet_pick.cpp tracklet_picture.cpp)
 target_link_libraries(sotbench_eval
-  PUBLIC sotbench_core sotbench_contracts sotbench_nuscenes
+  PUBLIC sotbench_core sotbench_contracts
   PRIVATE Boost::boost ${OpenCV_LIBS} nlohmann_json::nlohmann_json simdjson::simdjson TBB::tbb sotbench_warnings)
 target_include_directories(sotbench_eval PRIVATE ${OpenCV_INCLUDE_DIRS})
 

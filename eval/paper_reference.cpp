@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/contracts/protocol.hpp"
 #include "eval/paper_tables_embedded.hpp"
 #include "src/contracts/records.hpp"
 #include "src/core/error.hpp"
@@ -19,7 +19,7 @@ using ParamValue = params::Value;  // not "Value": report_model.hpp has one (uni
 
 // A row's results: category (or "Mean") -> null or {success, precision} in 0..100.
 std::map<std::string, std::optional<PaperScore>> read_results(const ParamValue& v) {
-  std::vector<std::string> known = nuscenes::taxonomy().tracking_categories;
+  std::vector<std::string> known = contracts::protocol_names().tracking_categories;
   known.push_back("Mean");
   v.allow_only(known);
   std::map<std::string, std::optional<PaperScore>> out;

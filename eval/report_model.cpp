@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/contracts/protocol.hpp"
 #include "eval/paper_reference.hpp"
 
 namespace sot::eval::report {
@@ -199,7 +199,7 @@ std::vector<DisplayTable> build_tables(const EvalResult& result, const ReportOpt
       DisplayRow pr = paper_row(*p, d.columns, r.bucket);
       // The paper's Mean pools Table I's five categories: show it only over the same columns, all
       // with frames.
-      if (result.categories != nuscenes::taxonomy().table1_categories ||
+      if (result.categories != contracts::protocol_names().table1_categories ||
           std::find(result.gt_frames.begin(), result.gt_frames.end(), 0L) != result.gt_frames.end())
         pr.values.back() = Value{};
       if (extra) {

@@ -1,5 +1,5 @@
 #pragma once
-// The thin adapter from the nuScenes tracklets (datasets/nuscenes/tracklets.hpp) to the engine's
+// The thin adapter from a dataset's tracklets (the dataset contract, src/contracts/dataset.hpp) to the engine's
 // plain ground-truth records. The engine itself never sees the dataset.
 #include <string>
 #include <vector>

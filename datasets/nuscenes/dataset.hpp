@@ -57,6 +57,8 @@ class Dataset : public contracts::Dataset {
   contracts::Frame frame(std::size_t keyframe, bool points) const override;
   std::vector<contracts::AnnotatedBox> annotations(std::size_t keyframe) const override;
   std::string mask_label(const std::string& category) const override;
+  std::size_t keyframe_of(const Token& sample_token) const override;
+  contracts::ImageSize smallest_camera_image() const override;
 
  private:
   std::string dataroot_, version_;

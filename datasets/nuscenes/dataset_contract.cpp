@@ -40,4 +40,18 @@ std::vector<contracts::AnnotatedBox> Dataset::annotations(std::size_t keyframe) 
 
 std::string Dataset::mask_label(const std::string& category) const { return taxonomy().segmentor_class(category); }
 
+std::size_t Dataset::keyframe_of(const Token& sample_token) const {
+  const auto& samples = tables().sample;
+  for (std::size_t s = 0; s < samples.size(); ++s)
+    if (samples[s].token == sample_token) return s;
+  throw InputError(table_path("sample"), sample_token.str(), "no sample with this token");
+}
+
+contracts::ImageSize Dataset::smallest_camera_image() const {
+  contracts::ImageSize smallest;
+  for (const auto& sd : tables().sample_data)
+    if (sd.width > 0 && (smallest.width == 0 || sd.width * sd.height < smallest.width * smallest.height)) smallest = {sd.width, sd.height};
+  return smallest;
+}
+
 }  // namespace sot::nuscenes

@@ -4,12 +4,7 @@
 
 #include "src/core/params.hpp"
 
-#include "datasets/nuscenes/protocol_data_embedded.hpp"
-
 namespace sot::nuscenes {
-
-std::string_view embedded_splits_json() { return kEmbeddedSplitsJson; }
-std::string_view embedded_taxonomy_json() { return kEmbeddedTaxonomyJson; }
 
 std::string Taxonomy::tracking_category(const std::string& nuscenes_name) const {
   const auto it = category_of_name.find(nuscenes_name);
@@ -21,24 +16,15 @@ std::string Taxonomy::segmentor_class(const std::string& nuscenes_name) const {
   return it == segmentor_class_of.end() ? std::string() : it->second;
 }
 
-int Taxonomy::camera_id(std::string_view channel) const {
-  for (std::size_t i = 0; i < camera_channels.size(); ++i)
-    if (camera_channels[i] == channel) return static_cast<int>(i);
-  return -1;
-}
-
 Taxonomy parse_taxonomy(std::string_view json, const std::string& file) {
   const nlohmann::json j = params::parse(json, file);
   const params::Value root(j, file);
   root.allow_only({"categories", "attributes", "visibility", "tracking_category_order", "table1_categories", "tracking_categories", "mean_size_wlh",
                    "nuimages_segmentor_classes", "segmentor_class_of_category", "lidar_top", "cameras"});
   Taxonomy t;
+  static_cast<contracts::ProtocolNames&>(t) = contracts::parse_protocol_names(json, embedded_splits_json(), file);
   t.nuscenes_categories = root.get<std::vector<std::string>>("categories", params::Check::non_empty());
   t.attributes = root.get<std::vector<std::string>>("attributes");
-  t.segmentor_classes = root.get<std::vector<std::string>>("nuimages_segmentor_classes", params::Check::non_empty());
-  // Print order of the paper: Car, Pedestrian, Truck, Trailer, Bus, then Bicycle, Motorcycle.
-  t.tracking_categories = root.get<std::vector<std::string>>("tracking_category_order", params::Check::non_empty());
-  t.table1_categories = root.get<std::vector<std::string>>("table1_categories", params::Check::one_of(t.tracking_categories));
   const params::Value tracking = root.at("tracking_categories");
   tracking.allow_only(t.tracking_categories);
   for (const auto& cat : t.tracking_categories)
@@ -53,8 +39,6 @@ Taxonomy parse_taxonomy(std::string_view json, const std::string& file) {
   const params::Value classes = root.at("segmentor_class_of_category");
   classes.allow_only(t.nuscenes_categories);
   for (const auto& [name, cls] : classes.members()) t.segmentor_class_of[name] = cls.as<std::string>(params::Check::one_of(t.segmentor_classes));
-  const params::Value cameras = root.at("cameras");
-  t.camera_channels = cameras.get<std::vector<std::string>>("order", params::Check::count(kCameraCount));
   return t;
 }
 

@@ -16,20 +16,6 @@ std::string TrackletRule::description() const {
          "; frames first_annotation -> next (keyframes, every frame counted)";
 }
 
-std::string split_name_problem(const std::string& split) {
-  const auto& splits = official_splits();
-  if (split == "all" || split == "custom" || splits.count(split)) return "";
-  std::string known = "all, custom";
-  for (const auto& [name, _] : splits) known += ", " + name;
-  return "unknown split " + quote_for_error(split) + " (known: " + known + ")";
-}
-
-std::string category_name_problem(const std::string& category) {
-  const auto& known = taxonomy().tracking_categories;
-  if (std::find(known.begin(), known.end(), category) != known.end()) return "";
-  return "unknown tracking category " + quote_for_error(category) + " (Car, Pedestrian, Truck, Trailer, Bus, Bicycle, Motorcycle)";
-}
-
 std::vector<std::string> selected_scene_names(const SceneSelection& selection, const Dataset& dataset) {
   if (selection.split == "all") {
     std::vector<std::string> names;

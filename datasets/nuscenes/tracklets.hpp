@@ -35,11 +35,6 @@ using contracts::CategoryCount;
 using contracts::ProtocolFingerprint;
 using contracts::TrackletSet;
 
-/// What is wrong with a split or a tracking category name ("" when it is known): the text of the
-/// errors that name where the name was given (a config key, an option).
-std::string split_name_problem(const std::string& split);
-std::string category_name_problem(const std::string& category);
-
 /// The scene names a selection stands for. Throws InputError for an unknown split name.
 std::vector<std::string> selected_scene_names(const SceneSelection& selection, const Dataset& dataset);
 

@@ -6,17 +6,12 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "src/app/dataset_options.hpp"
 #include "src/app/progress_line.hpp"
 #include "src/cues/cache.hpp"
 #include "src/cues/generator.hpp"
 #include "src/cues/keyframe_cues.hpp"
 
 namespace sot::app {
-
-std::vector<contracts::Keyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection) {
-  return dataset.keyframes(selected_scenes(selection, dataset));
-}
 
 void parallel_keyframes(std::size_t count, int threads, const std::string& progress, const std::function<void(std::size_t)>& work) {
   std::atomic<std::size_t> done{0};

@@ -9,9 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "datasets/nuscenes/dataset.hpp"
 #include "src/contracts/dataset.hpp"
-#include "src/app/dataset_options.hpp"
 #include "src/cues/association_quality.hpp"
 #include "src/cues/config.hpp"
 #include "src/masks/mask_source.hpp"
@@ -35,8 +33,5 @@ void parallel_keyframes(std::size_t count, int threads, const std::string& progr
 CuePassResult run_cue_pass(const contracts::Dataset& dataset, const std::vector<contracts::Keyframe>& keyframes,
                            const std::optional<cues::CueConfig>& config, const masks::MaskSource& source, int threads,
                            const std::string& progress);
-
-/// The keyframes of --split / --scenes (selected_scenes: errors name the option).
-std::vector<contracts::Keyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection);
 
 }  // namespace sot::app

@@ -21,7 +21,7 @@ std::string key_of(const DatasetOptions& o, const std::string& name, std::size_t
 
 void check_split(const DatasetOptions& o) {
   if (!o.scenes.empty()) return;
-  if (const std::string problem = nuscenes::split_name_problem(o.split); !problem.empty())
+  if (const std::string problem = contracts::split_name_problem(o.split); !problem.empty())
     throw InputError(o.source, o.source.empty() ? "--split" : "split", problem);
 }
 
@@ -44,14 +44,18 @@ namespace {
 void check_categories(const DatasetOptions& o) {
   for (std::size_t i = 0; i < o.categories.size(); ++i)
     if (!(o.categories[i] == "all" && o.categories.size() == 1))
-      if (const std::string problem = nuscenes::category_name_problem(o.categories[i]); !problem.empty())
+      if (const std::string problem = contracts::category_name_problem(o.categories[i]); !problem.empty())
         throw InputError(o.source, key_of(o, "categories", i), problem);
 }
 
 }  // namespace
 
+std::vector<contracts::Keyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection) {
+  return dataset.keyframes(selected_scenes(selection, dataset));
+}
+
 std::vector<std::string> expanded_categories(const std::vector<std::string>& categories) {
-  if (categories.empty() || (categories.size() == 1 && categories[0] == "all")) return nuscenes::taxonomy().tracking_categories;
+  if (categories.empty() || (categories.size() == 1 && categories[0] == "all")) return contracts::protocol_names().tracking_categories;
   return categories;
 }
 

@@ -33,6 +33,9 @@ struct LoadedTracklets {
 /// given (`source`). The one scene selection of every command.
 std::vector<std::string> selected_scenes(const DatasetOptions& o, const nuscenes::Dataset& dataset);
 
+/// The keyframes of the selection's scenes (selected_scenes: errors name where they were given).
+std::vector<contracts::Keyframe> selected_keyframes(const nuscenes::Dataset& dataset, const DatasetOptions& selection);
+
 /// The categories asked for with "all" (or none) expanded to the seven tracking categories.
 std::vector<std::string> expanded_categories(const std::vector<std::string>& categories);
 

@@ -40,16 +40,14 @@ void replace_mask_files(runner::ExperimentConfig& config, const std::string& tex
 
 // A mask resolution beyond the dataset's smallest camera image is refused before any tracking (the
 // cue generator refuses it per frame, which would make every cue tracklet a failure).
-void check_resolutions(const runner::ExperimentConfig& config, const nuscenes::Dataset& d, const std::string& file) {
-  int width = 0, height = 0;
-  for (const auto& sd : d.tables().sample_data)
-    if (sd.width > 0 && (width == 0 || sd.width * sd.height < width * height)) width = sd.width, height = sd.height;
+void check_resolutions(const runner::ExperimentConfig& config, const contracts::Dataset& d, const std::string& file) {
+  const contracts::ImageSize smallest = d.smallest_camera_image();
   for (std::size_t i = 0; i < config.variants.size(); ++i) {
     const auto& m = config.variants[i].masks;
-    if (width > 0 && (m.width > width || m.height > height))
+    if (smallest.width > 0 && (m.width > smallest.width || m.height > smallest.height))
       throw InputError(file, "variants[" + std::to_string(i) + "].resolution",
                             config.variants[i].resolution + " is larger than the dataset's smallest camera image, " +
-                                std::to_string(width) + "x" + std::to_string(height) + " (masks are scaled down, never up)");
+                                std::to_string(smallest.width) + "x" + std::to_string(smallest.height) + " (masks are scaled down, never up)");
   }
 }
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "datasets/nuscenes/tracklets.hpp"
+#include "src/contracts/dataset.hpp"
 #include "eval/evaluate.hpp"
 #include "eval/report.hpp"
 #include "src/contracts/eval_settings.hpp"

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/contracts/protocol.hpp"
 #include "src/app/cache_note.hpp"
 #include "src/cli/cli_options.hpp"
 #include "src/cli/command.hpp"
@@ -48,7 +48,7 @@ KeyframeResult run_keyframe(const sot::contracts::Dataset& d, const sot::contrac
                             const sot::cues::CueConfig& config, const sot::masks::MaskSource& source, sot::cues::CueCache* cache) {
   sot::contracts::Frame f = d.frame(k.keyframe, true);
   const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.keyframe}, source, config, cache);
-  if (o.export_format == "mvp") sot::cues::write_mvp_file(o.data.dataroot, f, set, sot::nuscenes::taxonomy().segmentor_classes);
+  if (o.export_format == "mvp") sot::cues::write_mvp_file(o.data.dataroot, f, set, sot::contracts::protocol_names().segmentor_classes);
   KeyframeResult r;
   r.masks = set.masks.size();
   r.masks_with_lidar = set.masks_with_lidar();

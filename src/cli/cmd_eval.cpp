@@ -2,7 +2,7 @@
 // Precision, PROTOCOL section 3) and writes the reports (eval/README.md).
 #include <memory>
 
-#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/contracts/protocol.hpp"
 #include "src/cli/cli_options.hpp"
 #include "src/cli/command.hpp"
 #include "src/app/dataset_options.hpp"
@@ -17,7 +17,7 @@ const sot::cli::Command kEval{
     "eval", "Score saved predictions (OPE Success / Precision) and write Markdown, LaTeX, CSV, JSON and PNG reports",
     [](CLI::App& sub) {
       auto o = std::make_shared<sot::app::EvalRequest>();
-      o->data.categories = sot::nuscenes::taxonomy().table1_categories;
+      o->data.categories = sot::contracts::protocol_names().table1_categories;
       sot::cli::add_dataset_options(sub, o->data);
       sub.add_option("--predictions", o->predictions, "predictions file (.jsonl or .csv; repeatable)")->required();
       sub.add_option("--out", o->out, "folder for the report files (replaced whole; new, empty or earlier reports only)")

@@ -25,6 +25,7 @@
 #include "src/masks/mask_source.hpp"
 #include "src/masks/mask_file.hpp"
 #include "src/core/png.hpp"
+#include "src/contracts/protocol.hpp"
 
 namespace {
 
@@ -71,7 +72,7 @@ void legend(cv::Mat& img, const std::string& mode, const cv::Scalar& raw) {
   } else if (mode == "source") {
     items.push_back({"virtual cues", kCue});
   } else {
-    const auto& channels = sot::nuscenes::taxonomy().camera_channels;
+    const auto& channels = sot::contracts::protocol_names().camera_channels;
     for (std::size_t c = 0; c < channels.size() && c < 6; ++c) items.push_back({"cue from " + channels[c], kCameraColours[c]});
   }
   int y = img.rows - 12 - 24 * static_cast<int>(items.size() - 1);

@@ -2,7 +2,7 @@
 #include <iostream>
 #include <memory>
 
-#include "datasets/nuscenes/tracklets.hpp"
+#include "src/contracts/dataset.hpp"
 #include "src/cli/cli_options.hpp"
 #include "src/cli/command.hpp"
 #include "src/app/options.hpp"

@@ -86,6 +86,12 @@ struct Keyframe {
   std::vector<AnnotatedBox> boxes;
 };
 
+/// A camera image's size [pixels].
+struct ImageSize {
+  int width = 0;
+  int height = 0;
+};
+
 class Dataset {
  public:
   virtual ~Dataset() = default;
@@ -105,6 +111,12 @@ class Dataset {
   virtual std::vector<AnnotatedBox> annotations(std::size_t keyframe) const = 0;
   /// The mask label (segmentor class) of one of the dataset's categories, "" when it has none.
   virtual std::string mask_label(const std::string& category) const = 0;
+  /// The keyframe of a sample token. InputError naming where the dataset's keyframes are listed
+  /// for a token it does not hold.
+  virtual std::size_t keyframe_of(const Token& sample_token) const = 0;
+  /// The smallest camera image of the dataset (by area); {0, 0} when it has no camera. Masks are
+  /// scaled down to a cue variant's resolution, never up, so a larger one is refused before a run.
+  virtual ImageSize smallest_camera_image() const = 0;
 };
 
 /// The tracker's initialisation: frame 0's box of the tracklet (`first` of the OPE protocol).

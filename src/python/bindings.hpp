@@ -53,9 +53,6 @@ struct FirstBoxView {
   contracts::FirstBox first;
 };
 
-/// The index of a sample by token. InputError naming the sample table for a token it does not hold.
-nuscenes::Index sample_index_of(const nuscenes::Dataset& dataset, const Token& sample);
-
 /// A JSON value as Python objects (json.loads of its text) and back (json.dumps, NaN refused).
 py::object to_python(const nlohmann::json& j);
 nlohmann::json to_json(const py::handle& value, const std::string& what);

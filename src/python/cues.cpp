@@ -1,6 +1,6 @@
 // sotbench.cues(frame, ...) and sotbench.Cues: the MVCP virtual cues of one keyframe, the same
 // generator, configuration reader and mask sources as `sotbench cues`.
-#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/contracts/protocol.hpp"
 #include "src/core/error.hpp"
 #include "src/cues/config.hpp"
 #include "src/cues/cache.hpp"
@@ -22,8 +22,8 @@ using CuesRef = std::shared_ptr<CuesHolder>;
 // Where the frame's annotated boxes are (oracle masks): its dataset's sample; none for a frame of no dataset.
 cues::KeyframeOrigin origin_of(const FrameHolder& h) {
   if (!h.dataset) return {};
-  const nuscenes::Dataset& d = h.dataset->get();
-  return {&d, static_cast<std::size_t>(sample_index_of(d, h.frame().sample_token))};
+  const contracts::Dataset& d = h.dataset->get();
+  return {&d, d.keyframe_of(h.frame().sample_token)};
 }
 
 template <class F>
@@ -82,7 +82,7 @@ void bind_cues(py::module_& m) {
              return h;
            }, "a new Frame: the raw points followed by these cues (source 1), what a tracker sees with cues on")
       .def("mvp_npy", [](const CuesHolder& c) {
-             const std::string bytes = cues::mvp_npy_bytes(c.frame->frame(), c.set, nuscenes::taxonomy().segmentor_classes);
+             const std::string bytes = cues::mvp_npy_bytes(c.frame->frame(), c.set, contracts::protocol_names().segmentor_classes);
              return py::bytes(bytes);
            }, "the bytes of the MVCTrack release's .pcd.bin.pkl.npy file, as `sotbench cues --export mvp` writes them")
       .def("__repr__", [](const CuesHolder& c) {

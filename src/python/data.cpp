@@ -19,13 +19,6 @@ void FrameHolder::detach() {
   view = nullptr;
 }
 
-nuscenes::Index sample_index_of(const nuscenes::Dataset& dataset, const Token& sample) {
-  const auto& samples = dataset.tables().sample;
-  for (std::size_t s = 0; s < samples.size(); ++s)
-    if (samples[s].token == sample) return static_cast<nuscenes::Index>(s);
-  throw InputError(dataset.table_path("sample"), sample.str(), "no sample with this token");
-}
-
 py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 nlohmann::json to_json(const py::handle& value, const std::string& what) {
@@ -421,10 +414,10 @@ void bind_data(py::module_& m) {
            py::arg("split") = "val", py::arg("scenes") = py::none(), py::arg("categories") = py::none(),
            "the protocol fingerprint of a selection (tracklets and frames per category), as `sotbench tracklets --json` writes it")
       .def("frame", [](const DatasetRef& h, const std::string& sample_token, bool points) {
-             const nuscenes::Dataset& d = h->get();
+             const contracts::Dataset& d = h->get();
              const auto token = Token::parse(sample_token);
              if (!token || token->is_null()) throw InputError("", "sample_token", "not a token (32 hex digits): '" + sample_token + "'");
-             return frame_of(h, static_cast<std::size_t>(sample_index_of(d, *token)), points);
+             return frame_of(h, d.keyframe_of(*token), points);
            },
            py::arg("sample_token"), py::arg("points") = true, "the keyframe of a sample as a tracker sees it")
       .def("__repr__", [](const DatasetHandle& h) {

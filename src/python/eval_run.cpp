@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "datasets/nuscenes/protocol_data.hpp"
+#include "src/contracts/protocol.hpp"
 #include "eval/report.hpp"
 #include "src/app/eval_command.hpp"
 #include "src/app/options.hpp"
@@ -76,14 +76,14 @@ py::object evaluate(const py::object& predictions, const DatasetRef& dataset, co
                     int threads) {
   if (!dataset) throw py::type_error("evaluate: dataset must be a sotbench.Dataset, not None");
   if (threads < 0) throw py::value_error("evaluate: threads must be >= 0 (0 = all)");
-  const nuscenes::Dataset& d = dataset->get();
+  const auto& d = dataset->get();  // the devkit folder the evaluation opens again
   auto h = std::make_shared<EvaluationHolder>();
   app::EvalRequest& r = h->request;
   r.data.dataroot = d.dataroot();
   r.data.version = d.version();
   r.data.split = split;
   if (scenes) r.data.scenes = *scenes;
-  r.data.categories = categories ? *categories : nuscenes::taxonomy().table1_categories;
+  r.data.categories = categories ? *categories : contracts::protocol_names().table1_categories;
   r.data.threads = threads;
   r.overlap = overlap;
   r.error = error;

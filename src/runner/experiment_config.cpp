@@ -1,6 +1,6 @@
 #include "src/runner/experiment_config.hpp"
 
-#include "datasets/nuscenes/tracklets.hpp"
+#include "src/contracts/protocol.hpp"
 
 #include <algorithm>
 #include <set>
@@ -246,10 +246,10 @@ ExperimentConfig read_experiment_config(const nlohmann::json& j, const std::stri
   c.version = data.version;
   // The selection's names are checked here, so the error names the config and its key.
   const Value plain_value(plain_json, file);
-  if (const std::string problem = nuscenes::split_name_problem(plain.split); !problem.empty()) plain_value.fail_at("split", problem);
+  if (const std::string problem = contracts::split_name_problem(plain.split); !problem.empty()) plain_value.fail_at("split", problem);
   for (std::size_t i = 0; i < plain.categories.size(); ++i) {
     if (plain.categories[i] == "all" && plain.categories.size() == 1) break;
-    if (const std::string problem = nuscenes::category_name_problem(plain.categories[i]); !problem.empty())
+    if (const std::string problem = contracts::category_name_problem(plain.categories[i]); !problem.empty())
       plain_value.fail_at("categories[" + std::to_string(i) + "]", problem);
   }
   c.split = plain.split;

@@ -14,7 +14,6 @@
 #endif
 
 #include "datasets/nuscenes/dataset.hpp"
-#include "datasets/nuscenes/tracklets.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
@@ -412,7 +411,7 @@ TrainResult module_side::train(const TrainConfig& c, const std::string& config_f
 
   const auto t_load = clock::now();
   const nuscenes::Dataset dataset = nuscenes::Dataset::open(c.data.dataroot, c.data.version);
-  const contracts::TrackletSet set = nuscenes::build_tracklets(dataset, {c.data.split, {}}, c.data.categories);
+  const contracts::TrackletSet set = dataset.tracklets({c.data.split, {}, c.data.categories});
   std::vector<TrainingPair> pairs = make_pairs(set, c);
   if (pairs.empty())
     throw InputError(config_file, "data", "no training pairs: split " + quote_for_error(c.data.split) + " of " + quote_for_error(c.data.dataroot) +

@@ -2,8 +2,7 @@
 // checks do not load the module).
 #include "src/training/train.hpp"
 
-#include "datasets/nuscenes/protocol_data.hpp"
-#include "datasets/nuscenes/tracklets.hpp"
+#include "src/contracts/protocol.hpp"
 #include "src/core/error.hpp"
 
 namespace sot::training {
@@ -18,7 +17,7 @@ const params::Schema<TrainConfig>& train_config_schema() {
         .field("split", &TrainData::split, "", "split whose tracklets give the pairs (a key of configs/nuscenes_splits.json, or all)",
                Check::non_empty())
         .field("categories", &TrainData::categories, "", "tracking categories; [] = all seven (one model, the category an input)",
-               Check::one_of(nuscenes::taxonomy().tracking_categories))
+               Check::one_of(contracts::protocol_names().tracking_categories))
         .field("max_pairs", &TrainData::max_pairs, "", "0 = every pair; else a seeded subset of this size", Range::between(0, 100000000))
         .field("min_target_points", &TrainData::min_target_points, "",
                "a pair needs the current annotation to hold at least this many LiDAR points", Range::between(0, 1000000));
@@ -67,7 +66,7 @@ const params::Schema<TrainConfig>& train_config_schema() {
 TrainConfig read_train_config(const nlohmann::json& j, const std::string& file) {
   TrainConfig c = train_config_schema().read(j, file);
   // The split's name is checked here, so the error names the config and its key.
-  if (const std::string problem = nuscenes::split_name_problem(c.data.split); !problem.empty()) throw InputError(file, "data.split", problem);
+  if (const std::string problem = contracts::split_name_problem(c.data.split); !problem.empty()) throw InputError(file, "data.split", problem);
   return c;
 }
 

@@ -7,6 +7,7 @@
 #include "datasets/nuscenes/tracklets.hpp"
 #include "tests/support/real_frame_dataset.hpp"
 #include "tests/support/scratch_dir.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace {
 
@@ -59,6 +60,17 @@ TEST_F(RealFrameDataset, AnnotationCountsThroughTheDatasetPath) {
     matched += sot::count_points_in_box(box, cloud.xyz) == a.num_lidar_pts;
   }
   EXPECT_EQ(matched, 69);
+}
+
+TEST_F(RealFrameDataset, KeyframeByTokenAndTheSmallestCamera) {
+  // The contract's lookups: the one sample's keyframe by its token, and the cameras' full-size image.
+  const auto& samples = dataset_->tables().sample;
+  ASSERT_EQ(samples.size(), 1u);
+  EXPECT_EQ(dataset_->keyframe_of(samples[0].token), 0u);
+  EXPECT_EQ(sot::testing::input_error_of([&] { dataset_->keyframe_of(sot::make_token("other", 1)); }),
+            dataset_->table_path("sample") + ": " + sot::make_token("other", 1).str() + ": no sample with this token");
+  EXPECT_EQ(dataset_->smallest_camera_image().width, 1600);
+  EXPECT_EQ(dataset_->smallest_camera_image().height, 900);
 }
 
 TEST_F(RealFrameDataset, TrackletsOfTheFrame) {

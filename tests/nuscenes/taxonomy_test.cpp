@@ -1,5 +1,6 @@
-// The taxonomy (configs/nuscenes_taxonomy.json, embedded), the one source of the tracking
-// categories, the nuImages segmentor classes, the category -> class map and the camera order.
+// The taxonomy (configs/nuscenes_taxonomy.json, embedded): the protocol's names
+// (src/contracts/protocol.hpp) and the devkit's part, the category -> tracking category and
+// -> segmentor class maps and the mean sizes.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -10,13 +11,18 @@
 namespace sot::nuscenes {
 namespace {
 
-TEST(Taxonomy, CameraOrderIsTheProtocolsCameraIds) {
-  // PROTOCOL section 5: camera ids 0-5 of the MVP / MVCTrack releases.
-  const std::vector<std::string> ids = {"CAM_FRONT", "CAM_FRONT_RIGHT", "CAM_BACK_RIGHT", "CAM_BACK", "CAM_BACK_LEFT", "CAM_FRONT_LEFT"};
-  EXPECT_EQ(taxonomy().camera_channels, ids);
-  EXPECT_EQ(taxonomy().camera_channels.size(), kCameraCount);
-  EXPECT_EQ(taxonomy().camera_id("CAM_BACK"), 3);
-  EXPECT_EQ(taxonomy().camera_id("LIDAR_TOP"), -1);
+TEST(Taxonomy, ExtendsTheProtocolsNames) {
+  // One parser reads the protocol's names of the file (src/contracts/protocol.hpp); the taxonomy adds the devkit's part.
+  const contracts::ProtocolNames& names = taxonomy();
+  EXPECT_EQ(names.tracking_categories, contracts::protocol_names().tracking_categories);
+  EXPECT_EQ(names.table1_categories, contracts::protocol_names().table1_categories);
+  EXPECT_EQ(names.segmentor_classes, contracts::protocol_names().segmentor_classes);
+  EXPECT_EQ(names.camera_channels, contracts::protocol_names().camera_channels);
+  EXPECT_EQ(names.splits, contracts::protocol_names().splits);
+  // The split names are the keys of the scene lists.
+  std::vector<std::string> keys;
+  for (const auto& [name, scenes] : official_splits()) keys.push_back(name);
+  EXPECT_EQ(keys, contracts::protocol_names().splits);
 }
 
 TEST(Taxonomy, CategoriesAndSegmentorClasses) {

@@ -82,3 +82,11 @@ TEST(MemoryDataset, AWholeRunIsScoredByTheEngine) {
 }
 
 }  // namespace
+
+TEST(MemoryDataset, KeyframesByTokenAndTheSmallestCamera) {
+  const MemoryDataset d;
+  for (std::size_t k = 0; k < MemoryDataset::kKeyframes; ++k) EXPECT_EQ(d.keyframe_of(d.frame(k, false).sample_token), k);
+  EXPECT_THROW(d.keyframe_of(sot::make_token("sample", 99)), sot::InputError);
+  EXPECT_EQ(d.smallest_camera_image().width, d.frame(0, false).cameras.at(0).width);
+  EXPECT_EQ(d.smallest_camera_image().height, d.frame(0, false).cameras.at(0).height);
+}

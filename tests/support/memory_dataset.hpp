@@ -23,6 +23,7 @@ class MemoryDataset : public contracts::Dataset {
  public:
   static constexpr std::size_t kKeyframes = 8;
   static constexpr double kSpeed = 1.0;  ///< [m per keyframe] along +x
+  static constexpr int kCameraWidth = 320, kCameraHeight = 180;  ///< the front camera's image [pixels]
   inline static const std::string kScene = "scene-memory";
 
   const std::string& root() const override { return root_; }
@@ -103,8 +104,8 @@ class MemoryDataset : public contracts::Dataset {
     cam.sensor2ego = Transform::Identity();
     cam.sensor2ego.linear() = camera2ego;
     cam.sensor2ego.translation() = Eigen::Vector3d(1.5, 0.0, 1.5);
-    cam.width = 320;
-    cam.height = 180;
+    cam.width = kCameraWidth;
+    cam.height = kCameraHeight;
     f.cameras.push_back(cam);
     return f;
   }
@@ -115,6 +116,14 @@ class MemoryDataset : public contracts::Dataset {
   }
 
   std::string mask_label(const std::string& category) const override { return category == "vehicle.car" ? "car" : ""; }
+
+  std::size_t keyframe_of(const Token& token) const override {
+    for (std::size_t k = 0; k < kKeyframes; ++k)
+      if (sample_token(k) == token) return k;
+    throw InputError("", token.str(), "not a keyframe of the memory dataset");
+  }
+
+  contracts::ImageSize smallest_camera_image() const override { return {kCameraWidth, kCameraHeight}; }
 
   /// The points of the car's rear face (towards the sensor) and top face, 0.2 m apart.
   static Eigen::Matrix3Xd car_points(std::size_t k) {
