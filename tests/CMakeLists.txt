@@ -173,6 +173,27 @@ else()
   message(STATUS "scripts.claims not registered: no python3 with pytest (apt-get install python3-pytest)")
 endif()
 
+# tests/data/mvp-npy/make_files.py --check: the committed .npy fixtures of the np.save'd-dict
+# reader are byte for byte what numpy writes. Run by the first python3 with numpy (PATH, then
+# /usr/bin/python3); the script exits 77 (skipped) without numpy or under numpy 2, whose pickles
+# name other modules; with no python3 at all the test is not registered.
+set(SOTBENCH_NUMPY_PYTHON "")
+foreach(candidate ${SOTBENCH_PYTHON3} /usr/bin/python3)
+  if(NOT SOTBENCH_NUMPY_PYTHON AND EXISTS "${candidate}")
+    execute_process(COMMAND "${candidate}" -c "import numpy" RESULT_VARIABLE has_numpy OUTPUT_QUIET ERROR_QUIET)
+    if(has_numpy EQUAL 0)
+      set(SOTBENCH_NUMPY_PYTHON "${candidate}")
+    endif()
+  endif()
+endforeach()
+if(NOT SOTBENCH_NUMPY_PYTHON AND SOTBENCH_PYTHON3)
+  set(SOTBENCH_NUMPY_PYTHON "${SOTBENCH_PYTHON3}")
+endif()
+if(SOTBENCH_NUMPY_PYTHON)
+  add_test(NAME data.mvp_npy_files COMMAND ${SOTBENCH_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/data/mvp-npy/make_files.py --check)
+  set_tests_properties(data.mvp_npy_files PROPERTIES LABELS core SKIP_RETURN_CODE 77 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()
+
 # The Python module (src/python): pytest over tests/python, one ctest per file, each comparing the
 # module with the matching command on the tiny fixture. Registered when the module is built and
 # its interpreter has pytest and numpy (Debian python3-pytest, python3-numpy: scripts/setup.sh).

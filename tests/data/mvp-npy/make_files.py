@@ -166,6 +166,9 @@ def write_all(folder):
 
 def main():
     if sys.argv[1:] == ["--check"]:
+        if not np.__version__.startswith("1."):
+            print(f"make_files.py --check: skipped, numpy {np.__version__} is not 1.x (numpy 2 pickles name numpy._core)")
+            return 77
         with tempfile.TemporaryDirectory() as tmp:
             names = write_all(tmp)
             differ = [n for n in names if open(os.path.join(tmp, n), "rb").read() != open(os.path.join(HERE, n), "rb").read()]
