@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${FUZZ_BUILD_DIR:-build-fuzz}
 SECONDS_EACH=${FUZZ_SECONDS:-60}
-TARGETS=${FUZZ_TARGETS:-"fuzz_tables fuzz_pcd_bin fuzz_mask_file fuzz_rle fuzz_records_jsonl fuzz_records_csv fuzz_coco_masks"}
+TARGETS=${FUZZ_TARGETS:-"fuzz_tables fuzz_pcd_bin fuzz_npy_dict fuzz_mask_file fuzz_rle fuzz_records_jsonl fuzz_records_csv fuzz_coco_masks"}
 LAUNCHER=()
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 if command -v ccache >/dev/null; then LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi

@@ -18,6 +18,7 @@ endfunction()
 
 sotbench_add_fuzzer(fuzz_tables fuzz_tables.cpp sotbench_nuscenes)
 sotbench_add_fuzzer(fuzz_pcd_bin fuzz_pcd_bin.cpp sotbench_core)
+sotbench_add_fuzzer(fuzz_npy_dict fuzz_npy_dict.cpp sotbench_core)
 sotbench_add_fuzzer(fuzz_mask_file fuzz_mask_file.cpp sotbench_masks)
 sotbench_add_fuzzer(fuzz_rle fuzz_rle.cpp sotbench_masks)
 sotbench_add_fuzzer(fuzz_records_jsonl fuzz_records_jsonl.cpp sotbench_contracts)
