@@ -573,6 +573,7 @@ class Machine {
       case Callable::CodecsEncode: {  // protocol 2 pickles bytes b as _codecs.encode(b.decode('latin1'), 'latin1')
         const auto& a = args_of(args, 2, "_codecs.encode");
         if (expect(a[1], Kind::Str, "_codecs.encode's encoding").text != "latin1") fail("_codecs.encode with an encoding other than 'latin1'");
+        charge(expect(a[0], Kind::Str, "_codecs.encode's text").text.size(), "_codecs.encode of one text again and again");
         std::string& out = owned_.emplace_back();
         bool latin1 = true;
         each_code_point(expect(a[0], Kind::Str, "_codecs.encode's text").text, [&](char32_t c) {
@@ -622,6 +623,13 @@ class Machine {
          " (only arrays and dtypes take a state)");
   }
 
+  // Data made from the file's bytes (array values, protocol 2's bytes) adds up to at most the
+  // file's size: one memoized buffer given to many arrays cannot multiply the memory taken.
+  void charge(std::size_t bytes, const char* how) {
+    if (bytes > b_.size() - decoded_bytes_) fail(std::string("the pickle decodes more data than the file holds (") + how + ")");
+    decoded_bytes_ += bytes;
+  }
+
   // The array of `target` from its shape tuple, dtype, order and data (bytes, or a list for an
   // object array). The element count is checked against the bytes present before anything is
   // allocated, without overflow.
@@ -662,8 +670,7 @@ class Machine {
     const std::string_view raw = expect(data_id, Kind::Bytes, "a numeric array's data").text;
     if (count * item != raw.size())
       fail("shape " + text + " of " + std::to_string(item) + "-byte items needs " + std::to_string(count * item) + " bytes, the data has " + std::to_string(raw.size()));
-    decoded_bytes_ += raw.size();
-    if (decoded_bytes_ > b_.size()) fail("the pickle decodes more array data than the file holds (one buffer used again and again)");
+    charge(raw.size(), "one buffer used again and again");
     npy::Array a;
     a.shape = std::move(shape), a.kind = d.kind, a.item_bytes = d.item_bytes;
     a.values.resize(count);
@@ -757,8 +764,9 @@ class Machine {
         continue;
       }
       const npy::Array& first = out.arrays.at(it->second);  // one array under two keys: a copy, from the budget
+      if (first.values.size() * static_cast<std::size_t>(first.item_bytes) > b_.size() - decoded_bytes_)
+        fail_key(name, "the pickle decodes more data than the file holds (one array under many keys)");
       decoded_bytes_ += first.values.size() * static_cast<std::size_t>(first.item_bytes);
-      if (decoded_bytes_ > b_.size()) fail_key(name, "the pickle decodes more array data than the file holds (one array under many keys)");
       out.arrays[name] = first;
     }
     return out;
@@ -813,7 +821,7 @@ class Machine {
   std::vector<std::uint32_t> stack_;
   std::vector<std::size_t> marks_;
   std::unordered_map<std::uint64_t, std::uint32_t> memo_;
-  std::size_t decoded_bytes_ = 0;  ///< array data decoded so far, at most the file's size
+  std::size_t decoded_bytes_ = 0;  ///< data decoded so far (charge), at most the file's size
   std::vector<Visit> visit_;
 };
 

@@ -316,7 +316,7 @@ TEST(NpyDictHostile, DeclaredLengthsBeyondTheFileAreRefused) {
   EXPECT_NE(error_of(dict_file("k", [](Pickle& q) { q.op('X').le(2, 4).raw("\xff\xfe"); })).find("not valid UTF-8"), std::string::npos);
 }
 
-TEST(NpyDictHostile, OneArrayDataReusedManyTimesIsBoundedByTheFileSize) {
+TEST(NpyDictHostile, DataReusedManyTimesIsBoundedByTheFileSize) {
   // One 64 KiB bytes object, memoized, given as the data of 100 arrays: 6.4 MB of values from a
   // 64 KiB file is refused.
   const std::string reuse = [] {
@@ -333,7 +333,17 @@ TEST(NpyDictHostile, OneArrayDataReusedManyTimesIsBoundedByTheFileSize) {
     });
     return npy_header(kObjectHeader) + p.op('.').b;
   }();
-  EXPECT_NE(error_of(reuse).find("decodes more array data than the file holds"), std::string::npos) << error_of(reuse);
+  EXPECT_NE(error_of(reuse).find("decodes more data than the file holds (one buffer used again and again)"), std::string::npos)
+      << error_of(reuse);
+  // The same with protocol 2's bytes: one 64 KiB text given to _codecs.encode 100 times.
+  const std::string reencode = dict_file("list", [](Pickle& q) {
+    q.op(']').op('(');
+    q.global("_codecs", "encode").op('q').le(92, 1).text(std::string(1 << 16, 'a')).op('q').le(91, 1).text("latin1").op('q').le(93, 1).op('\x86').op('R');
+    for (int i = 1; i < 100; ++i) q.op('h').le(92, 1).op('h').le(91, 1).op('h').le(93, 1).op('\x86').op('R');
+    q.op('e');
+  }, 2);
+  EXPECT_NE(error_of(reencode).find("decodes more data than the file holds (_codecs.encode of one text again and again)"), std::string::npos)
+      << error_of(reencode);
 }
 
 TEST(NpyDictHostile, NonDictContentsAreOneClearError) {
