@@ -34,12 +34,13 @@ void parallel_keyframes(std::size_t count, int threads, const std::string& progr
 }
 
 CuePassResult run_cue_pass(const contracts::Dataset& dataset, const std::vector<contracts::Keyframe>& keyframes,
-                           const std::optional<cues::CueConfig>& config, const masks::MaskSource& source, int threads,
-                           const std::string& progress) {
+                           const std::optional<cues::CueConfig>& config, const masks::MaskSource& source,
+                           const cues::VirtualPoints& points, int threads, const std::string& progress) {
   struct PerKeyframe {
     std::vector<cues::BoxPoints> points;
     cues::AssociationQuality quality;
     std::size_t masks = 0, masks_with_lidar = 0;
+    bool without_file = false;
   };
   std::vector<PerKeyframe> results(keyframes.size());
   parallel_keyframes(keyframes.size(), threads, progress, [&](std::size_t i) {
@@ -47,7 +48,8 @@ CuePassResult run_cue_pass(const contracts::Dataset& dataset, const std::vector<
     const contracts::Frame f = dataset.frame(k.keyframe, true);
     PerKeyframe& r = results[i];
     if (config) {
-      const cues::CueSet set = cues::keyframe_cues(f, {&dataset, k.keyframe}, source, *config);
+      const cues::CueSet set = cues::keyframe_cues(f, {&dataset, k.keyframe}, source, points, *config);
+      r.without_file = set.without_file;
       r.points = cues::count_box_points(k, f.points.xyz, set.global_xyz());
       r.quality.add(cues::fit_cues(f, k, set));
       r.masks = set.masks.size();
@@ -62,6 +64,7 @@ CuePassResult run_cue_pass(const contracts::Dataset& dataset, const std::vector<
     out.quality.merge(r.quality);
     out.masks += r.masks;
     out.masks_with_lidar += r.masks_with_lidar;
+    out.without_file += r.without_file;
   }
   return out;
 }

@@ -12,6 +12,7 @@
 #include "src/contracts/dataset.hpp"
 #include "src/cues/association_quality.hpp"
 #include "src/cues/config.hpp"
+#include "src/cues/virtual_points.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/cues/point_stats.hpp"
 
@@ -21,6 +22,7 @@ struct CuePassResult {
   std::vector<std::vector<cues::BoxPoints>> box_points;  ///< per keyframe, per box
   cues::AssociationQuality quality;                       ///< empty without cues
   std::size_t masks = 0, masks_with_lidar = 0;
+  std::size_t without_file = 0;  ///< virtual points from files: keyframes that had none (no cues)
 };
 
 /// Calls work(i) for i = 0 .. count-1 in parallel (TBB, `threads`; 0 = all), with one progress line
@@ -30,8 +32,9 @@ void parallel_keyframes(std::size_t count, int threads, const std::string& progr
 
 /// `config` empty: raw counts only (no masks are read). `progress` names the command on the
 /// stderr progress line ("" = none).
+/// `points` from files: the cues are the files' (`config` then only says cues are counted).
 CuePassResult run_cue_pass(const contracts::Dataset& dataset, const std::vector<contracts::Keyframe>& keyframes,
-                           const std::optional<cues::CueConfig>& config, const masks::MaskSource& source, int threads,
-                           const std::string& progress);
+                           const std::optional<cues::CueConfig>& config, const masks::MaskSource& source,
+                           const cues::VirtualPoints& points, int threads, const std::string& progress);
 
 }  // namespace sot::app

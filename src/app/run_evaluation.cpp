@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -50,6 +51,30 @@ EvalSettings eval_settings_of(const runner::ExperimentConfig& config, bool paper
   return eval_settings_of(config.breakdowns, report, file, {}, true);
 }
 
+// The report's count of the frames a variant reading virtual points from files found no file for
+// (virtual_points_missing none: no cues on them), per variant; the same on every thread count.
+std::vector<std::string> missing_virtual_point_notes(const runner::ExperimentConfig& config, const LoadedTracklets& loaded) {
+  std::vector<std::string> notes;
+  for (const runner::CueVariant& v : config.variants) {
+    if (!v.cues || !v.points.from_files() || !v.points.missing_none) continue;
+    std::map<std::size_t, bool> missing;  // per keyframe
+    long frames = 0, without = 0;
+    for (const contracts::Tracklet& t : loaded.set.tracklets)
+      for (const contracts::TrackletFrame& f : t.frames) {
+        auto [it, fresh] = missing.try_emplace(f.keyframe, false);
+        if (fresh) {
+          std::error_code ec;
+          it->second = !std::filesystem::exists(cues::virtual_points_file(v.points, loaded.dataset.frame(f.keyframe, false)), ec);
+        }
+        ++frames;
+        without += it->second;
+      }
+    notes.push_back("variant " + v.label + ": " + std::to_string(without) + " of " + std::to_string(frames) +
+                    " tracklet frames had no virtual-point file (" + v.points.name() + ", virtual_points_missing none): no cues on them");
+  }
+  return notes;
+}
+
 void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentConfig& config, const LoadedTracklets& loaded,
                          const runner::Assembled& files, bool paper_reference, int threads, const std::string& shown_dir) {
   // Where the files are once the run folder is in place (merge writes into a staging folder).
@@ -68,6 +93,7 @@ void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentCon
   if (!files.failures.empty())
     result.notes.push_back(std::to_string(files.failures.size()) + " tracklet x run(s) failed (" + failures_file +
                            "): their frames are scored as overlap 0 / error infinity");
+  for (std::string& note : missing_virtual_point_notes(config, loaded)) result.notes.push_back(std::move(note));
   const auto written = write_reports_and_summary(result, (std::filesystem::path(out_dir) / "report").string(), settings.report);
   std::cout << "wrote " << predictions_file << ", " << failures_file << " and " << written.size() << " report files in "
             << (shown / "report").string() << "\n";

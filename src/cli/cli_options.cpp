@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "src/core/error.hpp"
 #include "src/core/error_text.hpp"
 
 namespace sot::cli {
@@ -72,6 +73,37 @@ void add_keyframe_options(CLI::App& sub, DatasetOptions& o, bool dataroot_requir
 void add_dataset_options(CLI::App& sub, DatasetOptions& o) {
   add_keyframe_options(sub, o);
   sub.add_option("--categories", o.categories, "tracking categories, or 'all' for the seven")->capture_default_str();
+}
+
+void add_virtual_points_options(CLI::App& sub, VirtualPointsOptions& o) {
+  sub.add_option("--virtual-points", o.source,
+                 "where the cues come from: generated (from the masks), or the MVP / MVCTrack release's files: mvp "
+                 "(samples/LIDAR_TOP_VIRTUAL/<scan>.pkl.npy) or mvp:DIR")
+      ->capture_default_str();
+  sub.add_option("--virtual-points-missing", o.missing, "with files: a keyframe without its file is an error, or has no cues (none), counted")
+      ->check(CLI::IsMember({"error", "none"}))
+      ->capture_default_str();
+  check_finite_range(sub.add_option("--virtual-points-min-score", o.min_score,
+                                    "with files: rows whose mask score is lower are dropped (0: keep all, as the release does)"),
+                     0.0, 1.0)
+      ->capture_default_str();
+}
+
+cues::VirtualPoints checked_virtual_points(const CLI::App& sub, const VirtualPointsOptions& o,
+                                           const std::vector<std::string>& generator_options) {
+  cues::VirtualPoints points = cues::VirtualPoints::parse(o.source, "--virtual-points");
+  if (points.from_files()) {
+    for (const std::string& name : generator_options)
+      if (sub.count(name) > 0)
+        throw InputError("", name, "does not apply to virtual points read from files (--virtual-points " + o.source +
+                                       "): the files hold the cues as their generator made them");
+    points.missing_none = o.missing == "none";
+    points.min_score = o.min_score;
+  } else {
+    for (const char* name : {"--virtual-points-missing", "--virtual-points-min-score"})
+      if (sub.count(name) > 0) throw InputError("", name, "applies to virtual points read from files only (--virtual-points mvp or mvp:DIR)");
+  }
+  return points;
 }
 
 }  // namespace sot::cli

@@ -8,6 +8,7 @@
 
 #include "src/app/dataset_options.hpp"
 #include "src/app/options.hpp"
+#include "src/cues/virtual_points.hpp"
 
 namespace sot::cli {
 
@@ -39,5 +40,19 @@ void add_dataset_options(CLI::App& sub, app::DatasetOptions& o);
 /// cue-quality), whose annotations are all counted. `dataroot_required` false: the command checks
 /// it itself (`cues --print-config` needs no dataset).
 void add_keyframe_options(CLI::App& sub, app::DatasetOptions& o, bool dataroot_required = true);
+
+/// Where a command's cues come from: --virtual-points generated | mvp | mvp:DIR, with
+/// --virtual-points-missing error | none and --virtual-points-min-score S for files.
+struct VirtualPointsOptions {
+  std::string source = "generated";
+  std::string missing = "error";
+  double min_score = 0.0;
+};
+void add_virtual_points_options(CLI::App& sub, VirtualPointsOptions& o);
+/// The source, checked once the command line is parsed: with virtual points from files, every
+/// option of `generator_options` that was given (e.g. --lambda, --masks) is a usage error naming it
+/// (the files hold the cues as their generator made them); without, the two file options are.
+cues::VirtualPoints checked_virtual_points(const CLI::App& sub, const VirtualPointsOptions& o,
+                                           const std::vector<std::string>& generator_options);
 
 }  // namespace sot::cli

@@ -53,7 +53,7 @@ void run(const QualityOptions& o) {
               "in any 1.2x", "behind", "in front", "off", "behind med", "front med");
   for (const sot::masks::MaskSource& source : sources)
     for (const sot::cues::CueConfig& config : configs) {
-      const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, o.data.threads, "");
+      const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, sot::cues::VirtualPoints{}, o.data.threads, "");
       const sot::cues::AssociationQuality& q = pass.quality;
       const std::size_t own = q.with_own_box();
       if (own == 0 && q.cues > 0)  // mask files written by a segmentor that names no annotation

@@ -37,19 +37,24 @@ struct CuesOptions {
   std::optional<int> lambda, strategy;  // absent: the configuration's value
   std::string association, export_format;
   bool print_config = false, cache_given = false;
+  sot::cli::VirtualPointsOptions virtual_points;
 };
 
 struct KeyframeResult {
   std::size_t masks = 0, masks_with_lidar = 0, cues = 0, cues_in_box = 0;
+  bool without_file = false;  ///< virtual points from files: the keyframe had none
   std::vector<std::pair<int, int>> per_box;  ///< raw, raw + cues inside each box
 };
 
 KeyframeResult run_keyframe(const sot::contracts::Dataset& d, const sot::contracts::Keyframe& k, const CuesOptions& o,
-                            const sot::cues::CueConfig& config, const sot::masks::MaskSource& source, sot::cues::CueCache* cache) {
+                            const sot::cues::CueConfig& config, const sot::masks::MaskSource& source, const sot::cues::VirtualPoints& points,
+                            sot::cues::CueCache* cache) {
   sot::contracts::Frame f = d.frame(k.keyframe, true);
-  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.keyframe}, source, config, cache);
-  if (o.export_format == "mvp") sot::cues::write_mvp_file(o.data.dataroot, f, set, sot::contracts::protocol_names().segmentor_classes);
+  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.keyframe}, source, points, config, cache);
+  if (o.export_format == "mvp" && !set.without_file)
+    sot::cues::write_mvp_file(o.data.dataroot, f, set, sot::contracts::protocol_names().segmentor_classes);
   KeyframeResult r;
+  r.without_file = set.without_file;
   r.masks = set.masks.size();
   r.masks_with_lidar = set.masks_with_lidar();
   r.cues = set.cues.size();
@@ -63,7 +68,9 @@ KeyframeResult run_keyframe(const sot::contracts::Dataset& d, const sot::contrac
   return r;
 }
 
-void run(const CuesOptions& o) {
+void run(const CLI::App& sub, const CuesOptions& o) {
+  const sot::cues::VirtualPoints points = sot::cli::checked_virtual_points(
+      sub, o.virtual_points, {"--masks", "--config", "--lambda", "--strategy", "--association", "--resolution", "--print-config"});
   sot::cues::CueConfig config;
   if (!o.config_file.empty()) config = sot::cues::read_cue_config(sot::params::load(o.config_file), o.config_file);
   sot::cues::CueOverrides overrides;
@@ -83,6 +90,8 @@ void run(const CuesOptions& o) {
   if (!o.json_out.empty()) sot::app::check_output_file("--json", o.json_out, inputs, {sot::app::OutputKind::json, "points_per_annotation_bins"});
   if (o.cache_given) sot::app::check_output_path("--cache", o.cache_dir, inputs);
   if (!o.resolution.empty()) sot::masks::parse_resolution(o.resolution, source.width, source.height);
+  if (o.export_format == "mvp" && points.from_files() && points.folder.empty())
+    throw sot::InputError("", "--export", "mvp would overwrite the files --virtual-points mvp reads (samples/LIDAR_TOP_VIRTUAL/); read them from mvp:DIR");
   std::unique_ptr<sot::cues::CueCache> cache;
   if (o.cache_given) {
     cache = sot::app::naming_option("--cache", [&] { return std::make_unique<sot::cues::CueCache>(o.cache_dir); });
@@ -95,11 +104,11 @@ void run(const CuesOptions& o) {
   std::vector<KeyframeResult> results(keyframes.size());
   const auto start = std::chrono::steady_clock::now();
   sot::app::parallel_keyframes(keyframes.size(), o.data.threads, "cues",
-                               [&](std::size_t i) { results[i] = run_keyframe(d, keyframes[i], o, config, source, cache.get()); });
+                               [&](std::size_t i) { results[i] = run_keyframe(d, keyframes[i], o, config, source, points, cache.get()); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   KeyframeResult total;
-  std::size_t boxes = 0, sparse_raw = 0, sparse_cues = 0;
+  std::size_t boxes = 0, sparse_raw = 0, sparse_cues = 0, without_file = 0;
   nlohmann::json annotations = nlohmann::json::array();
   for (std::size_t i = 0; i < keyframes.size(); ++i) {
     const KeyframeResult& r = results[i];
@@ -107,6 +116,7 @@ void run(const CuesOptions& o) {
     total.masks_with_lidar += r.masks_with_lidar;
     total.cues += r.cues;
     total.cues_in_box += r.cues_in_box;
+    without_file += r.without_file;
     for (std::size_t b = 0; b < keyframes[i].boxes.size(); ++b) {
       const auto& box = keyframes[i].boxes[b];
       ++boxes;
@@ -134,6 +144,8 @@ void run(const CuesOptions& o) {
   const auto share = [&](std::size_t n) { return boxes > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(boxes) : 0.0; };
   std::printf("keyframes %zu, masks %zu (%zu with LiDAR points), cues %zu, cues inside 1.2x a box %.1f%%\n", keyframes.size(),
               total.masks, total.masks_with_lidar, total.cues, 100.0 * in_box);
+  if (points.from_files())
+    std::printf("virtual points %s: %zu keyframes without a file (no cues)\n", points.name().c_str(), without_file);
   std::printf("annotations %zu: < 50 points raw %.1f%%, raw + cues %.1f%%\n", boxes, share(sparse_raw), share(sparse_cues));
   std::printf("%-12s %8s   %-26s %-26s\n", "category", "boxes", "raw: <50 / 50-300 / >300", "raw + cues: <50 / 50-300 / >300");
   nlohmann::json categories = nlohmann::json::object();
@@ -153,9 +165,14 @@ void run(const CuesOptions& o) {
   std::printf("time %.2f s (%.2f ms per keyframe)\n", seconds, keyframes.empty() ? 0.0 : 1e3 * seconds / static_cast<double>(keyframes.size()));
   if (!o.json_out.empty()) {
     nlohmann::json j;
-    j["config"] = sot::cues::to_json(config);
-    j["masks_source"] = o.masks;
-    j["resolution"] = o.resolution.empty() ? "native" : o.resolution;
+    if (points.from_files()) {
+      j["virtual_points"] = points.name();
+      j["keyframes_without_file"] = without_file;
+    } else {
+      j["config"] = sot::cues::to_json(config);
+      j["masks_source"] = o.masks;
+      j["resolution"] = o.resolution.empty() ? "native" : o.resolution;
+    }
     j["keyframes"] = keyframes.size();
     j["masks"] = total.masks;
     j["masks_with_lidar"] = total.masks_with_lidar;
@@ -185,7 +202,8 @@ const sot::cli::Command kCues{
       sub.add_option("--export", o->export_format,
                      "mvp: also write samples/LIDAR_TOP_VIRTUAL/<scan>.pcd.bin.pkl.npy per keyframe (the MVCTrack release's input)");
       sub.add_flag("--print-config", o->print_config, "print the cue configuration with units and bounds, and exit");
-      sub.callback([o] { run(*o); });
+      sot::cli::add_virtual_points_options(sub, o->virtual_points);
+      sub.callback([o, &sub] { run(sub, *o); });
     }};
 
 }  // namespace

@@ -57,7 +57,8 @@ std::vector<cv::Scalar> cue_colours(const std::string& mode, const sot::contract
       std::cerr << "render-cues: warning: none of the " << set.cues.size()
                 << " cues comes from a mask naming an annotation of the keyframe: all are drawn as 'cue elsewhere'\n";
   } else {
-    for (const auto& c : set.cues) out.push_back(mode == "source" ? kCue : kCameraColours[c.camera % 6]);
+    // A cue read from a virtual-point file has no camera (-1): drawn as a plain cue.
+    for (const auto& c : set.cues) out.push_back(mode == "source" || c.camera < 0 ? kCue : kCameraColours[c.camera % 6]);
   }
   return out;
 }
@@ -101,7 +102,7 @@ void write_image(const std::string& path, const cv::Mat& img) {
   std::cout << "wrote " << path << "\n";
 }
 
-void run(const RenderCuesOptions& o) {
+void run(const RenderCuesOptions& o, const sot::cues::VirtualPoints& points) {
   const auto d = sot::app::open_dataset(o.data);
   const auto keyframes = d.keyframes({o.scene});
   if (keyframes.empty()) throw sot::InputError("", "--scene", "no keyframes for scene '" + o.scene + "'");
@@ -122,7 +123,7 @@ void run(const RenderCuesOptions& o) {
   sot::cues::CueOverrides overrides;
   overrides.association = o.association;
   const sot::cues::CueConfig config = sot::cues::with_overrides({}, overrides, "command line");
-  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.keyframe}, source, config);
+  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k.keyframe}, source, points, config);
   std::cout << "keyframe " << k.sample_token.str() << ": " << set.masks.size() << " masks, " << set.cues.size() << " cues\n";
   const std::vector<cv::Scalar> colours = cue_colours(o.colour, f, k, set);
 
@@ -195,7 +196,9 @@ const sot::cli::Command kRenderCues{
       sub.add_option("--box", o->box, "annotation index in the keyframe for --bev");
       sot::cli::check_finite_range(
           sub.add_option("--bev-half-m", o->bev_half_m, "half width of the bird's-eye view [m]")->capture_default_str(), 1.0, 200.0);
-      sub.callback([o] { run(*o); });
+      auto points = std::make_shared<sot::cli::VirtualPointsOptions>();
+      sot::cli::add_virtual_points_options(sub, *points);
+      sub.callback([o, points, &sub] { run(*o, sot::cli::checked_virtual_points(sub, *points, {"--masks", "--association"})); });
     }};
 
 }  // namespace

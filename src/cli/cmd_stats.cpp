@@ -23,6 +23,7 @@ struct StatsOptions {
   sot::app::DatasetOptions data;  // --dataroot, --version, --split, --scenes, --threads
   std::string cues, masks = "files", png, json;
   bool png_given = false, json_given = false;
+  sot::cues::VirtualPoints points;  // --virtual-points (files: the cues are counted from them)
 };
 
 nlohmann::json bins_json(const sot::cues::PointHistogram& h, bool with_cues) {
@@ -42,10 +43,11 @@ void run(const StatsOptions& o) {
   std::optional<sot::cues::CueConfig> config;
   if (!o.cues.empty())
     config = o.cues == "default" ? sot::cues::CueConfig{} : sot::cues::read_cue_config(sot::params::load(o.cues), o.cues);
+  if (o.points.from_files()) config = sot::cues::CueConfig{};  // counted, not generated: the settings are unused
   const sot::masks::MaskSource source = sot::masks::MaskSource::parse(o.masks);
   const auto d = sot::app::open_dataset(o.data);
   const auto keyframes = sot::app::selected_keyframes(d, o.data);
-  const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, o.data.threads, "stats");
+  const sot::app::CuePassResult pass = sot::app::run_cue_pass(d, keyframes, config, source, o.points, o.data.threads, "stats");
   const bool with_cues = config.has_value();
 
   std::map<std::string, sot::cues::PointHistogram> by_category = sot::cues::histograms_by_category(keyframes, pass.box_points);
@@ -63,7 +65,9 @@ void run(const StatsOptions& o) {
 
   std::printf("keyframes %zu, annotations %zu; points recounted from the scans (devkit rule): %zu annotations differ from the "
               "table's num_lidar_pts\n", keyframes.size(), all.annotations, recount_differs);
-  if (with_cues)
+  if (o.points.from_files())
+    std::printf("cues: %zu (virtual points %s; %zu keyframes without a file)\n", pass.quality.cues, o.points.name().c_str(), pass.without_file);
+  else if (with_cues)
     std::printf("cues: masks %zu (%zu with LiDAR points), cues %zu (masks %s, association %s, lambda %d, strategy %d)\n", pass.masks,
                 pass.masks_with_lidar, pass.quality.cues, source.name().c_str(), config->association.c_str(),
                 config->lambda, config->strategy);
@@ -88,7 +92,7 @@ void run(const StatsOptions& o) {
   std::printf("\n");
 
   if (!o.png.empty()) {
-    const std::string title = "points per annotation, " + o.data.version + (with_cues ? ", cues: " + source.name() + " masks" : "");
+    const std::string title = "points per annotation, " + o.data.version + (!with_cues ? "" : o.points.from_files() ? ", cues: " + o.points.name() : ", cues: " + source.name() + " masks");
     sot::write_file_atomically(o.png, sot::cues::render_points_histogram_png(by_category, with_cues, title));
     std::cout << "wrote " << o.png << "\n";
   }
@@ -105,7 +109,9 @@ void run(const StatsOptions& o) {
     nlohmann::json fine = nlohmann::json::array();
     for (std::size_t b = 0; b < sot::cues::kFineBinLower.size(); ++b) fine.push_back(sot::cues::fine_bin_name(b));
     j["fine_bins"] = fine;
-    if (with_cues) {
+    if (o.points.from_files()) {
+      j["cues"] = {{"virtual_points", o.points.name()}, {"keyframes_without_file", pass.without_file}, {"cues", pass.quality.cues}};
+    } else if (with_cues) {
       j["cues"] = {{"config", sot::cues::to_json(*config)}, {"masks_source", source.name()}, {"masks", pass.masks},
                    {"masks_with_lidar", pass.masks_with_lidar}, {"cues", pass.quality.cues}};
     }
@@ -127,7 +133,10 @@ const sot::cli::Command kStats{
       sub.add_option("--masks", o->masks, "mask source of the cues: files, oracle, coco:FILE or png:DIR")->capture_default_str();
       sub.add_option("--png", o->png, "write the histograms as a PNG (Fig. 1 style)");
       sub.add_option("--json", o->json, "write the histograms as JSON");
-      sub.callback([o, &sub] {
+      auto points = std::make_shared<sot::cli::VirtualPointsOptions>();
+      sot::cli::add_virtual_points_options(sub, *points);
+      sub.callback([o, points, &sub] {
+        o->points = sot::cli::checked_virtual_points(sub, *points, {"--cues", "--masks"});
         o->png_given = sub.count("--png") > 0;
         o->json_given = sub.count("--json") > 0;
         run(*o);

@@ -139,6 +139,16 @@ Hash128 cue_cache_key(const contracts::Frame& frame, const masks::MaskSource& so
   return h.digest();
 }
 
+Hash128 virtual_points_cache_key(const contracts::Frame& frame, const VirtualPoints& points) {
+  ContentHash h;
+  h.add_string("sotbench cue cache").add_u64(kCueCacheFormat);
+  h.add_hash(program_identity());
+  h.add_hash(virtual_points_fingerprint(frame, points));
+  h.add_hash(contracts::frame_inputs_hash(frame));
+  h.add_matrix(frame.sensor_points.xyz);
+  return h.digest();
+}
+
 std::string encode_cue_entry(const Hash128& key, const CueSet& cues) {
   return encode_cache_entry(kMagic, kCueCacheFormat, key, encode_payload(cues));
 }
@@ -174,6 +184,20 @@ CueSet CueCache::get_or_generate(const contracts::Frame& frame, const masks::Mas
   CueSet set = generate_cues(frame, masks::load_masks(frame, source, boxes), config);
   store(path, key, set);
   return set;
+}
+
+CueSet CueCache::get_or_read(const contracts::Frame& frame, const VirtualPoints& points) {
+  const Hash128 key = virtual_points_cache_key(frame, points);
+  const std::string path = entry_path(frame, key);
+  if (std::optional<CueSet> hit = load(path, key)) return std::move(*hit);
+  std::optional<CueSet> set = read_virtual_points(frame, points);
+  if (!set) {
+    CueSet none;
+    none.without_file = true;
+    return none;
+  }
+  store(path, key, *set);
+  return std::move(*set);
 }
 
 CueCacheStats CueCache::stats() const {

@@ -18,6 +18,7 @@
 #include "src/cues/config.hpp"
 #include "src/core/content_hash.hpp"
 #include "src/cues/generator.hpp"
+#include "src/cues/virtual_points.hpp"
 #include "src/masks/mask_source.hpp"
 
 namespace sot::cues {
@@ -29,6 +30,10 @@ inline constexpr std::uint32_t kCueCacheFormat = 2;
 /// The cache key of one keyframe's cues.
 Hash128 cue_cache_key(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes,
                       const CueConfig& config);
+
+/// The cache key of one keyframe's cues read from a virtual-point file: the file's content and the
+/// source's settings (virtual_points_fingerprint), the frame's inputs and its scan.
+Hash128 virtual_points_cache_key(const contracts::Frame& frame, const VirtualPoints& points);
 
 /// A CueSet as an entry file's bytes (header with magic, format, key, payload length and checksum;
 /// then the payload), and back. decode returns nothing when the bytes are not a complete, intact
@@ -54,6 +59,11 @@ class CueCache {
   /// written is a miss (CacheWriteFaults: counted, the first one warned about), never an error.
   CueSet get_or_generate(const contracts::Frame& frame, const masks::MaskSource& source, const std::vector<masks::OracleBox>& boxes,
                          const CueConfig& config);
+
+  /// The keyframe's cues read from its virtual-point file (read_virtual_points), from the entry when
+  /// the file's content is the same. A missing file of a source that allows it gives a set with
+  /// `without_file`, never stored.
+  CueSet get_or_read(const contracts::Frame& frame, const VirtualPoints& points);
 
   /// The entry file of a key: <folder>/<program identity>/<lidar token>-<key hex>.cues
   /// (sot::program_cache_part).

@@ -49,6 +49,9 @@ struct CueSet {
   std::vector<Cue> cues;            ///< camera by camera, mask by mask, in draw order
   std::vector<MaskSummary> masks;   ///< camera by camera, in file order
   std::vector<ForegroundPoint> foreground;  ///< camera by camera, mask by mask, in scan order
+  /// Virtual points from files (virtual_points.hpp) whose keyframe had no file, when the source says
+  /// so: no cues, counted by whoever adds them (never cached).
+  bool without_file = false;
   std::size_t masks_with_lidar() const;
   Eigen::Matrix3Xd global_xyz() const;
   Eigen::Matrix3Xd lidar_xyz() const;

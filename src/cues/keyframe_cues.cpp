@@ -21,7 +21,15 @@ std::vector<masks::OracleBox> mask_boxes(const KeyframeOrigin& origin, const mas
 }
 
 CueSet keyframe_cues(const contracts::Frame& frame, const KeyframeOrigin& origin, const masks::MaskSource& source,
-                     const CueConfig& config, CueCache* cache) {
+                     const VirtualPoints& points, const CueConfig& config, CueCache* cache) {
+  if (points.from_files()) {
+    if (cache) return cache->get_or_read(frame, points);
+    std::optional<CueSet> set = read_virtual_points(frame, points);
+    if (set) return std::move(*set);
+    CueSet none;
+    none.without_file = true;
+    return none;
+  }
   const std::vector<masks::OracleBox> boxes = mask_boxes(origin, source);
   return cache ? cache->get_or_generate(frame, source, boxes, config) : generate_cues(frame, masks::load_masks(frame, source, boxes), config);
 }

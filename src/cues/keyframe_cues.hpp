@@ -11,6 +11,7 @@
 #include "src/cues/cache.hpp"
 #include "src/cues/config.hpp"
 #include "src/cues/generator.hpp"
+#include "src/cues/virtual_points.hpp"
 #include "src/masks/mask_source.hpp"
 #include "src/masks/oracle_masks.hpp"
 
@@ -32,10 +33,13 @@ std::vector<masks::OracleBox> oracle_boxes(const contracts::Dataset& dataset, co
 /// without an origin, and the dataset's errors for a bad keyframe.
 std::vector<masks::OracleBox> mask_boxes(const KeyframeOrigin& origin, const masks::MaskSource& source);
 
-/// The keyframe's cues: read back from `cache` (may be null: none) or generated from the source's
-/// masks (masks::load_masks + generate_cues); both give bit-identical CueSets. Errors are
+/// The keyframe's cues: read back from `cache` (may be null: none), or made from their source. With
+/// virtual points from files (`points.from_files()`), read from the keyframe's file
+/// (read_virtual_points; `source` and `config` unused; a missing file the source allows gives a set
+/// with `without_file`); else generated from the source's masks (masks::load_masks +
+/// generate_cues). Cached and made sets are bit-identical. Errors are read_virtual_points',
 /// mask_boxes' and load_masks' InputErrors.
 CueSet keyframe_cues(const contracts::Frame& frame, const KeyframeOrigin& origin, const masks::MaskSource& source,
-                     const CueConfig& config, CueCache* cache = nullptr);
+                     const VirtualPoints& points, const CueConfig& config, CueCache* cache = nullptr);
 
 }  // namespace sot::cues

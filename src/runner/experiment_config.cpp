@@ -95,6 +95,8 @@ struct VariantFields {
   std::string label;
   bool cues = false;
   std::string masks = "files", resolution;
+  std::string virtual_points = "generated", virtual_points_missing = "error";
+  double virtual_points_min_score = 0.0;
 };
 
 const params::Schema<VariantFields>& variant_schema() {
@@ -105,7 +107,15 @@ const params::Schema<VariantFields>& variant_schema() {
         .field("masks", &VariantFields::masks, "",
                "mask source: the dataset's mask files (files), oracle masks from the GT boxes (oracle), a COCO results file "
                "(coco:FILE) or PNG instance images (png:DIR)")
-        .field("resolution", &VariantFields::resolution, "", "masks at WIDTHxHEIGHT (empty: the images' own)");
+        .field("resolution", &VariantFields::resolution, "", "masks at WIDTHxHEIGHT (empty: the images' own)")
+        .field("virtual_points", &VariantFields::virtual_points, "",
+               "generated (from the masks), or read from the MVP / MVCTrack release's files: mvp (each scan's "
+               "samples/LIDAR_TOP_VIRTUAL/<scan>.pkl.npy) or mvp:DIR")
+        .field("virtual_points_missing", &VariantFields::virtual_points_missing, "",
+               "files: a keyframe without its file is an error (error) or has no cues, counted (none)",
+               params::Check::one_of({"error", "none"}))
+        .field("virtual_points_min_score", &VariantFields::virtual_points_min_score, "",
+               "files: rows whose mask score is lower are dropped (0: keep all, as the release does)", params::Range::between(0, 1));
     return v;
   }();
   return s;
@@ -178,8 +188,24 @@ CueVariant read_variant(const Value& v, std::uint64_t seed) {
     block->expect_object();
     cues::cue_config_schema().read(*block, c.config);
   }
-  if (!c.cues && (v.has("config") || v.has("masks") || v.has("resolution")))
-    v.fail("a variant with cues off takes no config, masks or resolution");
+  if (!c.cues && (v.has("config") || v.has("masks") || v.has("resolution") || v.has("virtual_points")))
+    v.fail("a variant with cues off takes no config, masks, resolution or virtual_points");
+  try {
+    c.points = cues::VirtualPoints::parse(f.virtual_points, v.path_of("virtual_points"));
+  } catch (const InputError& e) {
+    throw InputError(e.file().empty() ? v.file() : e.file(), e.where(), e.problem());
+  }
+  if (c.points.from_files()) {
+    for (const char* key : {"config", "masks", "resolution"})
+      if (v.has(key))
+        v.fail_at(key, std::string("virtual points read from files take no ") + key +
+                           " (the files hold the cues as their generator made them)");
+    c.points.missing_none = f.virtual_points_missing == "none";
+    c.points.min_score = f.virtual_points_min_score;
+  } else {
+    for (const char* key : {"virtual_points_missing", "virtual_points_min_score"})
+      if (v.has(key)) v.fail_at(key, "applies to virtual points read from files only (virtual_points mvp or mvp:DIR)");
+  }
   return c;
 }
 
@@ -215,15 +241,17 @@ ReferenceMode parse_reference_mode(const std::string& text, const std::string& f
 std::vector<std::pair<std::string, std::string>> run_vars(const TrackerRun& tracker, const CueVariant& variant,
                                                           ReferenceMode reference) {
   const bool on = variant.cues;
+  const bool made = on && !variant.points.from_files();  // generated: the generator's settings apply
   std::vector<std::pair<std::string, std::string>> vars{
-      {"association", on ? variant.config.association : "-"},
+      {"association", made ? variant.config.association : "-"},
       {"cues", on ? "on" : "off"},
-      {"lambda", on ? std::to_string(variant.config.lambda) : "-"},
-      {"masks", on ? variant.masks.name() : "-"},
+      {"lambda", made ? std::to_string(variant.config.lambda) : "-"},
+      {"masks", made ? variant.masks.name() : "-"},
       {"reference", reference_mode_name(reference)},
-      {"resolution", on ? (variant.resolution.empty() ? "native" : variant.resolution) : "-"},
-      {"strategy", on ? std::to_string(variant.config.strategy) : "-"},
+      {"resolution", made ? (variant.resolution.empty() ? "native" : variant.resolution) : "-"},
+      {"strategy", made ? std::to_string(variant.config.strategy) : "-"},
       {"tracker", tracker.label},
+      {"virtual_points", on ? variant.points.name() : "-"},
   };
   std::sort(vars.begin(), vars.end());
   return vars;
@@ -316,7 +344,11 @@ nlohmann::json to_json(const ExperimentConfig& c) {
   j["variants"] = nlohmann::json::array();
   for (const CueVariant& v : c.variants) {
     nlohmann::json e = {{"label", v.label}, {"cues", v.cues}};
-    if (v.cues) {
+    if (v.cues && v.points.from_files()) {
+      e["virtual_points"] = v.points.name();
+      e["virtual_points_missing"] = v.points.missing_none ? "none" : "error";
+      e["virtual_points_min_score"] = v.points.min_score;
+    } else if (v.cues) {
       e["masks"] = v.masks.name();
       e["resolution"] = v.resolution;
       e["config"] = cues::to_json(v.config);

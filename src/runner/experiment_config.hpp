@@ -12,6 +12,7 @@
 
 #include "src/contracts/eval_settings.hpp"
 #include "src/cues/config.hpp"
+#include "src/cues/virtual_points.hpp"
 #include "src/masks/mask_source.hpp"
 
 namespace sot::runner {
@@ -47,6 +48,7 @@ struct CueVariant {
   masks::MaskSource masks;  ///< files | oracle, with the resolution (0x0: the images' own)
   std::string resolution;  ///< WIDTHxHEIGHT as given ("" = native)
   cues::CueConfig config;  ///< the generator's parameters (seed: the experiment's unless given)
+  cues::VirtualPoints points;  ///< generated (from `masks` with `config`), or read from MVP files (masks, resolution, config unused)
 };
 
 // The evaluation settings the run carries to the engine (src/contracts/eval_settings.hpp: the

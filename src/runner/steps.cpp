@@ -17,7 +17,7 @@ contracts::Frame read_frame(const contracts::Dataset& dataset, const contracts::
 }
 
 contracts::Frame add_cues(contracts::Frame raw, const cues::KeyframeOrigin& origin, const CueVariant& variant, cues::CueCache* cue_cache) {
-  if (variant.cues) cues::append_cues(raw, cues::keyframe_cues(raw, origin, variant.masks, variant.config, cue_cache));
+  if (variant.cues) cues::append_cues(raw, cues::keyframe_cues(raw, origin, variant.masks, variant.points, variant.config, cue_cache));
   return raw;
 }
 

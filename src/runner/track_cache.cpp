@@ -42,7 +42,9 @@ std::optional<Hash128> run_cache_key(const TrackerRun& run, const CueVariant& va
     }
   }
   h.add_u64(variant.cues ? 1 : 0);
-  if (variant.cues) {
+  if (variant.cues && variant.points.from_files()) {
+    h.add_string("virtual points from files");  // their content and settings are in each keyframe's part
+  } else if (variant.cues) {
     h.add_string(cues::to_json(variant.config).dump()).add_string(variant.masks.name());
     h.add_u64(static_cast<std::uint64_t>(variant.masks.width)).add_u64(static_cast<std::uint64_t>(variant.masks.height));
   }
@@ -70,8 +72,11 @@ std::vector<std::optional<Hash128>> keyframe_key_parts(const contracts::Frame& f
   for (std::size_t v = 0; v < variants.size(); ++v) {
     if (!variants[v].cues) continue;
     try {
-      parts[1 + v] = masks::mask_fingerprint(frame, variants[v].masks, cues::mask_boxes(origin, variants[v].masks));
+      parts[1 + v] = variants[v].points.from_files()
+                         ? cues::virtual_points_fingerprint(frame, variants[v].points)
+                         : masks::mask_fingerprint(frame, variants[v].masks, cues::mask_boxes(origin, variants[v].masks));
     } catch (const InputError&) {
+    } catch (const std::filesystem::filesystem_error&) {
     }
   }
   return parts;

@@ -135,12 +135,13 @@ void load_points(const contracts::Dataset& dataset, const contracts::TrackletSet
   for (const contracts::Tracklet& t : set.tracklets)
     if (std::find(scenes.begin(), scenes.end(), t.scene_name) == scenes.end()) scenes.push_back(t.scene_name);
   const masks::MaskSource source = masks::MaskSource::parse(c.cues.masks, "cues.masks");
+  const cues::VirtualPoints points = c.cues.points();
   long done = 0;
   for (const contracts::Keyframe& k : dataset.keyframes(scenes)) {
     const auto it = users.find(k.keyframe);
     if (it == users.end()) continue;
     contracts::Frame f = dataset.frame(k.keyframe, true);
-    if (c.cues.enabled) cues::append_cues(f, cues::keyframe_cues(f, {&dataset, k.keyframe}, source, c.cues.config));
+    if (c.cues.enabled) cues::append_cues(f, cues::keyframe_cues(f, {&dataset, k.keyframe}, source, points, c.cues.config));
     for (const auto& [index, is_current] : it->second) {
       TrainingPair& p = pairs[index];
       keep_for_jitter(f, p.prev_gt, search_region(kind, p.category, p.wlh), c, is_current ? p.cur_points : p.prev_points,

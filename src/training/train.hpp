@@ -16,6 +16,7 @@
 
 #include "src/core/params.hpp"
 #include "src/cues/config.hpp"
+#include "src/cues/virtual_points.hpp"
 
 namespace sot::training {
 
@@ -32,6 +33,11 @@ struct TrainCues {
   bool enabled = false;         ///< train on raw points + virtual cues
   std::string masks = "files";  ///< files | oracle
   cues::CueConfig config;       ///< the cue generator's parameters (src/cues/README.md)
+  std::string virtual_points = "generated";  ///< generated | mvp | mvp:DIR (virtual points read from files: masks and config unused)
+  std::string virtual_points_missing = "error";  ///< files: error | none
+  double virtual_points_min_score = 0.0;         ///< files: rows with a lower score are dropped
+  /// `virtual_points` and its settings, read (read_train_config).
+  cues::VirtualPoints points() const;
 };
 
 struct TrainConfig {

@@ -24,7 +24,13 @@ const params::Schema<TrainConfig>& train_config_schema() {
     params::Schema<TrainCues> c;
     c.field("enabled", &TrainCues::enabled, "", "train on raw points + virtual cues")
         .field("masks", &TrainCues::masks, "", "mask source of the cues", Check::one_of({"files", "oracle"}))
-        .block("config", &TrainCues::config, cues::cue_config_schema());
+        .block("config", &TrainCues::config, cues::cue_config_schema())
+        .field("virtual_points", &TrainCues::virtual_points, "",
+               "generated (from the masks), or the MVP / MVCTrack release's files: mvp (samples/LIDAR_TOP_VIRTUAL/) or mvp:DIR")
+        .field("virtual_points_missing", &TrainCues::virtual_points_missing, "",
+               "files: a keyframe without its file is an error (error) or has no cues (none)", Check::one_of({"error", "none"}))
+        .field("virtual_points_min_score", &TrainCues::virtual_points_min_score, "",
+               "files: rows whose mask score is lower are dropped (0: keep all)", Range::between(0.0, 1.0));
     params::Schema<TrainConfig> s;
     s.field("model", &TrainConfig::model, "", "model to train", Check::one_of({"p2p-lite", "m2track-lite"}))
         .required("out", &TrainConfig::out, "path",
@@ -63,10 +69,26 @@ const params::Schema<TrainConfig>& train_config_schema() {
   return schema;
 }
 
+cues::VirtualPoints TrainCues::points() const {
+  cues::VirtualPoints p = cues::VirtualPoints::parse(virtual_points, "cues.virtual_points");
+  p.missing_none = virtual_points_missing == "none";
+  p.min_score = virtual_points_min_score;
+  return p;
+}
+
 TrainConfig read_train_config(const nlohmann::json& j, const std::string& file) {
   TrainConfig c = train_config_schema().read(j, file);
   // The split's name is checked here, so the error names the config and its key.
   if (const std::string problem = contracts::split_name_problem(c.data.split); !problem.empty()) throw InputError(file, "data.split", problem);
+  const cues::VirtualPoints points = cues::VirtualPoints::parse(c.cues.virtual_points, "cues.virtual_points");  // checks the folder
+  const nlohmann::json* block = j.is_object() && j.contains("cues") ? &j.at("cues") : nullptr;
+  const auto given = [&](const char* key) { return block && block->is_object() && block->contains(key); };
+  for (const char* key : {"masks", "config"})
+    if (points.from_files() && given(key))
+      throw InputError(file, std::string("cues.") + key, "does not apply to virtual points read from files (the files hold the cues)");
+  for (const char* key : {"virtual_points_missing", "virtual_points_min_score"})
+    if (!points.from_files() && given(key))
+      throw InputError(file, std::string("cues.") + key, "applies to virtual points read from files only (virtual_points mvp or mvp:DIR)");
   return c;
 }
 

@@ -61,9 +61,9 @@ TEST(KeyframeCues, CachedAndGeneratedCuesAreBitIdenticalForOracleAndFileMasks) {
   sot::testing::ScratchDir dir("keyframe-cues");
   cues::CueCache cache(dir.str() + "/cache");
   for (const masks::MaskSource& source : {masks::MaskSource{}, oracle()}) {
-    const cues::CueSet generated = cues::keyframe_cues(t.frames[i], origin, source, {});
-    const cues::CueSet stored = cues::keyframe_cues(t.frames[i], origin, source, {}, &cache);
-    const cues::CueSet loaded = cues::keyframe_cues(t.frames[i], origin, source, {}, &cache);
+    const cues::CueSet generated = cues::keyframe_cues(t.frames[i], origin, source, {}, {});
+    const cues::CueSet stored = cues::keyframe_cues(t.frames[i], origin, source, {}, {}, &cache);
+    const cues::CueSet loaded = cues::keyframe_cues(t.frames[i], origin, source, {}, {}, &cache);
     sot::testing::expect_identical(stored, generated);
     sot::testing::expect_identical(loaded, generated);
     EXPECT_FALSE(generated.cues.empty());

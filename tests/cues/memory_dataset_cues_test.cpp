@@ -19,7 +19,7 @@ TEST(MemoryDatasetCues, OracleCuesComeFromTheDatasetsBoxesAndLieOnTheCar) {
   ASSERT_EQ(boxes.size(), 1u);
   EXPECT_EQ(boxes[0].label, "car") << "the dataset's mask label of vehicle.car";
   const sot::contracts::Frame f = d.frame(k, true);
-  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k}, oracle, sot::cues::CueConfig{});
+  const sot::cues::CueSet set = sot::cues::keyframe_cues(f, {&d, k}, oracle, {}, sot::cues::CueConfig{});
   ASSERT_FALSE(set.cues.empty());
   std::size_t on_car = 0;
   for (const auto& c : set.cues) on_car += MemoryDataset::car_box(k).contains(c.global_xyz, 1.2);
