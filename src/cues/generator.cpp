@@ -194,7 +194,9 @@ CueSet generate_cues(const contracts::Frame& frame, const std::vector<masks::Mas
         cue.py = py;
         cue.depth = pts.depth[static_cast<std::size_t>(source)];
         // Lifted at the pixel's centre (the point of the pixel, floor u = px, nearest to all of it).
-        cue.lidar_xyz = lift(px + 0.5, py + 0.5, cue.depth);
+        // Rounded to float32, as the release's files hold them: a cue read back from an exported file
+        // (virtual_points.hpp) is then bit for bit the generated one, and so are the tracks made with it.
+        cue.lidar_xyz = lift(px + 0.5, py + 0.5, cue.depth).cast<float>().cast<double>();
         cue.global_xyz = lidar2global * cue.lidar_xyz;
         out.cues.push_back(cue);
         ++summary.cues;

@@ -1,6 +1,9 @@
 // Catalogue cases: the virtual-cue commands (`cues`, `render-cues`) and `config-defaults`: absurd
 // option values and unusable paths are one error line with exit code 2 (the rule for every
 // command).
+#include <cstdint>
+#include <filesystem>
+
 #include "tests/cli/catalogue.hpp"
 
 namespace sot::catalogue {
@@ -10,7 +13,69 @@ const std::string kCues = "cues --dataroot {root} --version {version} --split al
 const std::string kCuesWith = "cues --dataroot {root} --version {version} --split all";  // + --masks
 const std::string kRenderCues = "render-cues --dataroot {root} --version {version} --scene scene-0003 --masks oracle";
 
+
+// A file under each scan's name in {dir}/vp, with these bytes (the virtual-point files of a source mvp:{dir}/vp).
+std::function<void(const Workspace&)> virtual_point_files(const std::string& bytes) {
+  return [bytes](const Workspace& w) {
+    fs::create_directories(w.dir / "vp");
+    for (const auto& e : fs::directory_iterator(w.root / "samples" / "LIDAR_TOP"))
+      w.write(w.dir / "vp" / (e.path().filename().string() + ".pkl.npy"), bytes);
+  };
+}
+
+// An np.save'd 0-d object array whose pickle calls posix.system: refused, never run.
+std::string hostile_npy(const fs::path& marker) {
+  const std::string command = "touch " + marker.string();
+  std::string pickle = "\x80\x03" "cposix\nsystem\nX";  // split: "\x03c" would be one hex escape
+  const auto n = static_cast<std::uint32_t>(command.size());
+  for (int i = 0; i < 4; ++i) pickle.push_back(static_cast<char>((n >> (8 * i)) & 0xff));
+  pickle += command + "\x85R.";
+  std::string header = "{'descr': '|O', 'fortran_order': False, 'shape': (), }";
+  header.append(64 - (10 + header.size() + 1) % 64, ' ');
+  header.push_back('\n');
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out.push_back(static_cast<char>(header.size() & 0xff));
+  out.push_back(static_cast<char>(header.size() >> 8));
+  return out + header + pickle;
+}
+
 const AddCases kCueCases({
+    // Virtual points read from files (src/cues/README.md, "Virtual points from files").
+    {"CuesVirtualPointsUnknown", "tiny", {}, kCuesWith + " --virtual-points MVP", 2, "--virtual-points: expected generated, mvp or mvp:DIR, got \"MVP\""},
+    {"CuesVirtualPointsEmptyFolder", "tiny", {}, kCuesWith + " --virtual-points mvp:", 2, "--virtual-points: expected a folder after \"mvp:\""},
+    {"CuesVirtualPointsNoFolder", "tiny", {}, kCuesWith + " --virtual-points mvp:{dir}/nosuch", 2,
+     "{dir}/nosuch: --virtual-points: mvp: needs the folder of the .pkl.npy virtual-point files (not found or not a folder)"},
+    {"CuesVirtualPointsFolderIsAFile", "tiny", [](const Workspace& w) { w.write(w.dir / "vp", "x"); }, kCuesWith + " --virtual-points mvp:{dir}/vp", 2,
+     "not found or not a folder"},
+    {"CuesVirtualPointsWithLambda", "tiny", virtual_point_files(""), kCuesWith + " --virtual-points mvp:{dir}/vp --lambda 5", 2,
+     "--lambda: does not apply to virtual points read from files (--virtual-points mvp:{dir}/vp)"},
+    {"CuesVirtualPointsWithMasks", "tiny", virtual_point_files(""), kCues + " --virtual-points mvp:{dir}/vp", 2,
+     "--masks: does not apply to virtual points read from files"},
+    {"CuesVirtualPointsMissingFile", "tiny", [](const Workspace& w) { fs::create_directories(w.dir / "vp"); },
+     kCuesWith + " --virtual-points mvp:{dir}/vp", 2, "no virtual-point file for this scan"},
+    {"CuesVirtualPointsEmptyFile", "tiny", virtual_point_files(""), kCuesWith + " --virtual-points mvp:{dir}/vp", 2, "{dir}/vp/"},
+    {"CuesVirtualPointsGarbage", "tiny", virtual_point_files(std::string(300, 'x')), kCuesWith + " --virtual-points mvp:{dir}/vp", 2, "{dir}/vp/"},
+    {"CuesVirtualPointsHostilePickle", "tiny",
+     [](const Workspace& w) { virtual_point_files(hostile_npy(w.dir / "ran"))(w); },
+     kCuesWith + " --virtual-points mvp:{dir}/vp", 2, "global \"posix\\nsystem\\n\" is not allowed"},
+    {"CuesVirtualPointsAFolderForAFile", "tiny",
+     [](const Workspace& w) {
+       for (const auto& e : fs::directory_iterator(w.root / "samples" / "LIDAR_TOP"))
+         fs::create_directories(w.dir / "vp" / (e.path().filename().string() + ".pkl.npy"));
+     },
+     kCuesWith + " --virtual-points mvp:{dir}/vp", 2, "is a directory"},
+    {"CuesVirtualPointsMissingWithoutFiles", "tiny", {}, kCuesWith + " --virtual-points-missing none", 2,
+     "--virtual-points-missing: applies to virtual points read from files only"},
+    {"CuesVirtualPointsMissingUnknown", "tiny", {}, kCuesWith + " --virtual-points mvp --virtual-points-missing skip", 2, "--virtual-points-missing"},
+    {"CuesVirtualPointsMinScoreNaN", "tiny", {}, kCuesWith + " --virtual-points mvp --virtual-points-min-score nan", 2, "--virtual-points-min-score"},
+    {"CuesVirtualPointsMinScoreAboveOne", "tiny", {}, kCuesWith + " --virtual-points mvp --virtual-points-min-score 2", 2, "--virtual-points-min-score"},
+    {"CuesVirtualPointsExportOverTheInput", "tiny", {}, kCuesWith + " --virtual-points mvp --export mvp", 2,
+     "--export: mvp would overwrite the files --virtual-points mvp reads"},
+    {"StatsVirtualPointsWithCues", "tiny", virtual_point_files(""),
+     "stats --dataroot {root} --version {version} --split all --cues default --virtual-points mvp:{dir}/vp", 2, "--cues: does not apply"},
+    {"RenderCuesVirtualPointsWithMasks", "tiny", virtual_point_files(""), kRenderCues + " --virtual-points mvp:{dir}/vp --image {dir}/a.png", 2,
+     "--masks: does not apply"},
+
     {"CuesUnknownMaskSource", "tiny", {}, "cues --dataroot {root} --version {version} --split all --masks nosuch", 2,
      "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
     // measured against an own box that COCO results and PNG masks never name: 0.0% without a word

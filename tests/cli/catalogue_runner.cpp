@@ -21,6 +21,28 @@ std::function<void(const Workspace&)> shard_folder(const std::string& name, cons
 }
 
 const AddCases kRunnerCases({
+    {"RunConfigVirtualPointsWithMasks", "tiny",
+     kalman_experiment(R"({"variants": [{"cues": true, "virtual_points": "mvp", "masks": "oracle"}]})"), kRun, 2,
+     "variants[0].masks: virtual points read from files take no masks"},
+    {"RunConfigVirtualPointsWithConfig", "tiny",
+     kalman_experiment(R"({"variants": [{"cues": true, "virtual_points": "mvp", "config": {"lambda": 5}}]})"), kRun, 2,
+     "variants[0].config: virtual points read from files take no config"},
+    {"RunConfigVirtualPointsCuesOff", "tiny", kalman_experiment(R"({"variants": [{"cues": false, "virtual_points": "mvp"}]})"), kRun, 2,
+     "a variant with cues off takes no config, masks, resolution or virtual_points"},
+    {"RunConfigVirtualPointsUnknown", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "virtual_points": "pkl"}]})"), kRun, 2,
+     "variants[0].virtual_points: expected generated, mvp or mvp:DIR"},
+    {"RunConfigVirtualPointsNoFolder", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "virtual_points": "mvp:/no/such"}]})"), kRun, 2,
+     "/no/such: variants[0].virtual_points: mvp: needs the folder"},
+    {"RunConfigVirtualPointsMissingUnknown", "tiny",
+     kalman_experiment(R"({"variants": [{"cues": true, "virtual_points": "mvp", "virtual_points_missing": "skip"}]})"), kRun, 2,
+     "virtual_points_missing"},
+    {"RunConfigVirtualPointsMinScoreWrongType", "tiny",
+     kalman_experiment(R"({"variants": [{"cues": true, "virtual_points": "mvp", "virtual_points_min_score": "high"}]})"), kRun, 2,
+     "virtual_points_min_score"},
+    {"RunConfigVirtualPointsMissingWithoutFiles", "tiny",
+     kalman_experiment(R"({"variants": [{"cues": true, "virtual_points_missing": "none"}]})"), kRun, 2,
+     "variants[0].virtual_points_missing: applies to virtual points read from files only"},
+
     {"RunConfigMissing", "", {}, kRun, 2, "e.json: cannot open file"},
     {"RunConfigEmpty", "", [](const Workspace& w) { w.write(w.dir / "e.json", ""); }, kRun, 2, "e.json"},
     {"RunConfigIsADirectory", "", {}, "run --config {dir} --out {dir}/out", 2, "is a directory"},
