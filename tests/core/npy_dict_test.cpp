@@ -210,8 +210,9 @@ TEST(NpyDictHeader, APlainNumericNpyOrAnotherVersionIsOneClearError) {
 TEST(NpyDictHostile, AnyOtherGlobalIsRefusedAndNothingRuns) {
   const sot::testing::ScratchDir scratch("npy-hostile");
   const std::string marker = scratch / "ran";
-  for (const auto& [module, name] : std::vector<std::pair<std::string, std::string>>{
+  for (const auto& global : std::vector<std::pair<std::string, std::string>>{
            {"posix", "system"}, {"os", "system"}, {"builtins", "eval"}, {"subprocess", "Popen"}, {"numpy", "load"}}) {
+    const std::string &module = global.first, &name = global.second;  // (clang before 16 captures no structured bindings)
     SCOPED_TRACE(module + "." + name);
     // The callable as the value of a key, and as the pickle's top object.
     const std::string in_dict = dict_file("virtual_points", [&](Pickle& q) {
