@@ -187,6 +187,13 @@ RunResult evaluate(const CheckedRun& run, const LoadedTracklets& loaded, const r
 
 }  // namespace
 
+std::size_t check_run_request(const RunRequest& o) {
+  trackers::register_builtin_trackers();
+  CheckedRun run;
+  check(run, o);
+  return open_data(run, o).set.tracklets.size();
+}
+
 RunResult run_command(const RunRequest& o) {
   trackers::register_builtin_trackers();
   CheckedRun run;

@@ -34,6 +34,12 @@ struct RunResult {
   double seconds = 0;       ///< wall time of the tracking loop
 };
 
+/// The checks of `run_command` before it writes anything (its steps 1 and 2): the config with the
+/// overrides, the outputs, the trackers built once, the caches opened, the dataset loaded and the
+/// selection's tracklets. `sotbench slurm` runs them before it submits. Returns the number of
+/// tracklets of the selection. Throws InputError as run_command does.
+std::size_t check_run_request(const RunRequest& request);
+
 /// Runs the experiment as `sotbench run` does, printing what the command prints. Throws InputError
 /// for everything the command refuses (before any tracking where it can).
 RunResult run_command(const RunRequest& request);

@@ -35,6 +35,7 @@ Command cmd_plan();
 Command cmd_render_cues();
 Command cmd_render_tracklets();
 Command cmd_run();
+Command cmd_slurm();
 Command cmd_stats();
 Command cmd_trackers();
 Command cmd_tracklets();
