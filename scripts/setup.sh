@@ -24,6 +24,7 @@ PACKAGES=(
   python3-torch          # test: scripts/external_client_torch.py (18 packages, 139 MB beyond libtorch1.13; skipped without it)
   python3-pytest         # test: scripts/claims.py over hand-made reports (tests/scripts, ctest scripts.claims)
   time                   # scripts/bench.sh: /usr/bin/time -v (wall, CPU, peak RSS of the whole runs)
+  slurm-wlm munge        # test: `sotbench slurm` against a one-machine Slurm cluster (tests/slurm/slurm_test.sh; skipped without them)
   shellcheck             # test: scripts/*.sh are shellcheck-clean (tests/cli/scripts_test.cpp; skipped without it)
 )
 

@@ -120,6 +120,12 @@ target_compile_definitions(cli_tests PRIVATE SOTBENCH_HAVE_TORCH=$<BOOL:${SOTBEN
 add_dependencies(cli_tests sotbench)
 sotbench_discover(cli_tests cli PROPERTIES FIXTURES_REQUIRED cli_tiny_dataset)
 
+# The Slurm test (tests/slurm/slurm_test.sh): `sotbench slurm` against a one-machine Slurm cluster
+# it starts and stops (Debian slurm-wlm and munge, root; else it exits 77: skipped, with the reason).
+# Label slurm-slow: it re-runs `run` and `merge` end to end, whose own tests run under the sanitizers.
+add_test(NAME Slurm.Cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:sotbench> ${SOTBENCH_TINY_ROOT} ${SOTBENCH_ROOT})
+set_tests_properties(Slurm.Cluster PROPERTIES LABELS slurm-slow FIXTURES_REQUIRED tiny_dataset SKIP_RETURN_CODE 77 TIMEOUT 400)
+
 # Google Benchmark programs: tests/benchmarks/bench_*.cpp, one program each (not run by ctest).
 function(sotbench_benchmark name)
   add_executable(${name} benchmarks/${name}.cpp)
