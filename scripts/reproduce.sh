@@ -2,14 +2,15 @@
 # The main command: reproduce the paper's experiments on the embedded dataset (or a real nuScenes).
 #
 #   bash scripts/reproduce.sh [--preset mini|val] [--dataroot D --version V] [--masks SRC]
-#                             [--threads N] [--only NAME...] [--out DIR] [--resume]
+#                             [--threads N] [--only NAME...] [--out DIR] [--resume] [--slurm N]
 #
 # Steps: build sotbench (Release, build/, ccache if present) when needed; generate the preset's
 # dataset when absent (mini: data/synth-mini-seed0, val: data/synth-val-seed0); when an experiment
 # names learned-tracker weights that results/weights/ lacks, generate the `train` preset
 # (data/train, seed 1) and run those trainings (configs/train/NAME.json; about 1 h 40 min for all four, one after another);
 # the protocol fingerprint (and the caches' entries of other builds removed); every experiment config configs/experiments/paper/*.json in name order
-# (`sotbench run --paper`, shared cue and track caches, run folders under runs/<preset>/), each
+# (`sotbench run --paper`, shared cue and track caches, run folders under runs/<preset>/; with
+# --slurm N `sotbench slurm --shards N --wait`, the run folder being runs/<preset>/<name>/merged), each
 # report copied to results/<preset>/<name>/; the paper's Fig. 1 (`sotbench stats`:
 # results/<preset>/fig1.{png,json,md}); the paper's Fig. 3 from Table I's run (`sotbench
 # render-tracklets`: results/<preset>/table1-tracklets.png); the depth associations' quality (`sotbench cue-quality`,
@@ -26,6 +27,7 @@ usage() {
   cat <<'EOF'
 usage: bash scripts/reproduce.sh [--preset mini|val] [--dataroot D --version V] [--masks SRC]
                                  [--threads N] [--only NAME...] [--out DIR] [--resume]
+                                 [--slurm N]
 
 Reproduces the paper's tables: builds sotbench if needed, generates the dataset if absent, trains
 the learned trackers whose weights results/weights/ lacks (about 1 h 40 min for all four), runs every
@@ -44,6 +46,10 @@ experiment config configs/experiments/paper/*.json and prints each main table be
                         with --dataroot)
   --resume              continue the run folders of a killed reproduction (same build and
                         configs); without it every experiment runs afresh
+  --slurm N             run each experiment on Slurm (`sotbench slurm --shards N --wait`: an
+                        array job of N shards, then a merge job, waited for; sbatch from PATH,
+                        a file system the nodes share); the reports are made from the merged
+                        run folder, the same as without it; not with --resume
   -h, --help            this text
 
 Outputs: results/<preset>/<name>/{report.md,tables.tex,results.csv,drift.csv,results.json,tracklets.csv.gz,*.png} per
@@ -58,13 +64,13 @@ fail() {  # one clear line, exit 2 (as sotbench's usage errors)
 }
 
 # ---- options (all checked before anything is built or run) ----
-preset="" dataroot="" version="" masks="" masks_given=0 threads=0 out="" resume_runs=0
+preset="" dataroot="" version="" masks="" masks_given=0 threads=0 out="" resume_runs=0 slurm=0 slurm_given=0
 only=()
 while [ $# -gt 0 ]; do
   case "$1" in
     -h|--help) usage; exit 0 ;;
     --resume) resume_runs=1; shift ;;
-    --preset|--dataroot|--version|--masks|--threads|--out)
+    --preset|--dataroot|--version|--masks|--threads|--out|--slurm)
       if [ $# -lt 2 ] || [ -z "$2" ]; then fail "$1 needs a value"; fi
       case "$1" in
         --preset) preset=$2 ;;
@@ -73,6 +79,7 @@ while [ $# -gt 0 ]; do
         --masks) masks=$2; masks_given=1 ;;
         --threads) threads=$2 ;;
         --out) out=$2 ;;
+        --slurm) slurm=$2; slurm_given=1 ;;
       esac
       shift 2 ;;
     --only)
@@ -115,6 +122,12 @@ if [ $masks_given -eq 1 ]; then
   esac
 fi
 if ! [[ "$threads" =~ ^[0-9]{1,4}$ ]] || [ "$threads" -gt 1024 ]; then fail "--threads '${threads:0:80}': expected 0..1024"; fi
+if ! [[ "$slurm" =~ ^[0-9]{1,6}$ ]] || [ "$slurm" -gt 100000 ]; then fail "--slurm '${slurm:0:80}': expected a shard count 1..100000"; fi
+if [ "$slurm" -eq 0 ] && [ $slurm_given -eq 1 ]; then fail "--slurm '$slurm': expected a shard count 1..100000"; fi
+if [ "$slurm" -gt 0 ] && [ $resume_runs -eq 1 ]; then
+  fail "--slurm and --resume exclude each other (a Slurm task resumes its own shard when requeued; a new submission starts afresh)"
+fi
+if [ "$slurm" -gt 0 ] && ! command -v sbatch >/dev/null 2>&1; then fail "--slurm: no sbatch in PATH (Slurm's client commands)"; fi
 out=${out:-results/$label}
 if [ -e "$out" ] && [ ! -d "$out" ]; then fail "--out '${out:0:80}': not a folder"; fi
 runs=${RUNS_DIR:-runs}/$label
@@ -289,11 +302,22 @@ for i in "${!configs[@]}"; do
   else
     rm -rf "$folder"
   fi
-  if ! "$sotbench" run --config "$config" --out "$folder" "${resume[@]}" "${run_args[@]}" > "$runs/$name.log"; then
-    cat "$runs/$name.log"
-    fail "step $step/$total: $name failed (log: $runs/$name.log)"
+  if [ "$slurm" -gt 0 ]; then
+    # N shards as an array job, then the merge job, waited for (sotbench slurm --wait exits 2 when
+    # the merge fails: a failed task leaves its shard unfinished, which the merge names).
+    if ! "$sotbench" slurm --config "$config" --out "$folder" --shards "$slurm" --wait "${run_args[@]}" > "$runs/$name.log" 2>&1; then
+      cat "$runs/$name.log"
+      fail "step $step/$total: $name failed on Slurm (log: $runs/$name.log; the jobs' logs: $folder/slurm/)"
+    fi
+    tail -n 1 "$runs/$name.log"
+    folder=$folder/merged
+  else
+    if ! "$sotbench" run --config "$config" --out "$folder" "${resume[@]}" "${run_args[@]}" > "$runs/$name.log"; then
+      cat "$runs/$name.log"
+      fail "step $step/$total: $name failed (log: $runs/$name.log)"
+    fi
+    grep '^run: ' "$runs/$name.log" || true
   fi
-  grep '^run: ' "$runs/$name.log" || true
   staging=$out/$name.partial-$$
   rm -rf "$staging"
   mkdir -p "$staging"
@@ -328,7 +352,9 @@ cat "$out/fig1.md"
 # ---- Fig. 3 ----
 if [ $fig3 -eq 1 ]; then
   begin_step
-  "$sotbench" render-tracklets --run "$runs/table1" --runs p2p-lite/cues-off p2p-lite-cues/cues-on --pick 3 \
+  table1_run=$runs/table1
+  if [ "$slurm" -gt 0 ]; then table1_run=$runs/table1/merged; fi
+  "$sotbench" render-tracklets --run "$table1_run" --runs p2p-lite/cues-off p2p-lite-cues/cues-on --pick 3 \
     --threads "$threads" --out "$out/table1-tracklets.png"
 fi
 

@@ -77,7 +77,11 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFlag{"UnknownMasks", "--masks weird", "--masks 'weird': expected coco:FILE, png:DIR, files or oracle"},
                       BadFlag{"MasksCocoMissing", "--masks coco:{dir}/nosuch.json", "--masks coco:{dir}/nosuch.json: no such file"},
                       BadFlag{"MasksPngNotAFolder", "--masks png:{dir}/f", "--masks png:{dir}/f: no such folder"},
-                      BadFlag{"OutIsAFile", "--out {dir}/f", "--out '{dir}/f': not a folder"}),
+                      BadFlag{"OutIsAFile", "--out {dir}/f", "--out '{dir}/f': not a folder"},
+                      BadFlag{"SlurmZeroShards", "--slurm 0", "--slurm '0': expected a shard count 1..100000"},
+                      BadFlag{"SlurmNotANumber", "--slurm many", "--slurm 'many': expected a shard count 1..100000"},
+                      BadFlag{"SlurmWithoutValue", "--slurm", "--slurm needs a value"},
+                      BadFlag{"SlurmAndResume", "--slurm 2 --resume", "--slurm and --resume exclude each other"}),
     [](const ::testing::TestParamInfo<BadFlag>& p) { return p.param.name; });
 
 TEST(Reproduce, NoExperimentConfigsIsAnError) {
@@ -106,7 +110,7 @@ TEST(Reproduce, ABadConfigStopsItBeforeAnyStepNamingTheKey) {
 TEST(Reproduce, HelpNamesEveryFlag) {
   const auto r = run_command(script("reproduce.sh") + " --help");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  for (const char* flag : {"--preset mini|val", "--dataroot D", "--version V", "--masks SRC", "--threads N", "--only NAME", "--out DIR"})
+  for (const char* flag : {"--preset mini|val", "--dataroot D", "--version V", "--masks SRC", "--threads N", "--only NAME", "--out DIR", "--slurm N"})
     EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
 }
 
