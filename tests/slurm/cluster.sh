@@ -91,7 +91,16 @@ CONF
 }
 
 cluster_stop() {
-  local pid
+  local pid i
+  # Jobs first: a job step outlives a stopped slurmd, so every job of this cluster is cancelled
+  # and waited for (at most 20 s) while the daemons still run.
+  if [ -n "${SLURM_CONF:-}" ] && [ ${#cluster_pids[@]} -eq 3 ]; then
+    scancel --quiet --full --user=root 2>/dev/null || true
+    for i in $(seq 1 100); do
+      [ -z "$(squeue -h -o %i 2>/dev/null)" ] && break
+      sleep 0.2
+    done
+  fi
   # slurmd and slurmctld first (the newest), munged last; then wait for each.
   for ((i = ${#cluster_pids[@]} - 1; i >= 0; i--)); do kill "${cluster_pids[$i]}" 2>/dev/null || true; done
   for pid in "${cluster_pids[@]}"; do wait "$pid" 2>/dev/null || true; done
