@@ -12,6 +12,14 @@
 namespace sot::cues {
 namespace {
 
+// The float32 nearest a double, as a double. The store through volatile keeps the rounding: GCC 12
+// at -O3 dropped a plain double -> float -> double cast in the loop below (measured: the cues came
+// out unrounded), which would make exported files differ from the cues tracked.
+double as_float32(double v) {
+  volatile float f = static_cast<float>(v);
+  return static_cast<double>(f);
+}
+
 // A small, fully specified generator (the standard distributions differ between libraries).
 struct Rng {
   std::uint64_t state;
@@ -196,7 +204,8 @@ CueSet generate_cues(const contracts::Frame& frame, const std::vector<masks::Mas
         // Lifted at the pixel's centre (the point of the pixel, floor u = px, nearest to all of it).
         // Rounded to float32, as the release's files hold them: a cue read back from an exported file
         // (virtual_points.hpp) is then bit for bit the generated one, and so are the tracks made with it.
-        cue.lidar_xyz = lift(px + 0.5, py + 0.5, cue.depth).cast<float>().cast<double>();
+        const Eigen::Vector3d lifted = lift(px + 0.5, py + 0.5, cue.depth);
+        for (int a = 0; a < 3; ++a) cue.lidar_xyz[a] = as_float32(lifted[a]);
         cue.global_xyz = lidar2global * cue.lidar_xyz;
         out.cues.push_back(cue);
         ++summary.cues;

@@ -5,8 +5,8 @@
 // naming the file and the row; the caches key on the file's content.
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <cmath>
+#include <iomanip>
 #include <filesystem>
 #include <fstream>
 
@@ -39,8 +39,6 @@ void write_export(const fs::path& dir, std::size_t i, const cues::CueSet& set) {
   const auto& f = sot::testing::tiny_keyframes().frames[i];
   write_file_atomically((dir / (fs::path(f.lidar_path).filename().string() + ".pkl.npy")).string(), cues::mvp_npy_bytes(f, set, classes()));
 }
-
-std::uint32_t bits(double v) { return std::bit_cast<std::uint32_t>(static_cast<float>(v)); }
 
 TEST(VirtualPoints, ParsesItsThreeSpellings) {
   EXPECT_FALSE(cues::VirtualPoints::parse("generated", "x").from_files());
@@ -79,9 +77,9 @@ TEST(VirtualPoints, ExportedFilesReadBackBitIdenticalAndExportAgainToTheSameByte
     ASSERT_EQ(read->cues.size(), original.cues.size()) << "keyframe " << i;
     ASSERT_EQ(read->foreground.size(), original.foreground.size());
     for (std::size_t c = 0; c < original.cues.size(); ++c) {
-      for (int a = 0; a < 3; ++a) ASSERT_EQ(bits(read->cues[c].lidar_xyz[a]), bits(original.cues[c].lidar_xyz[a])) << "cue " << c;
-      const Eigen::Vector3d global = t.frames[i].lidar2global() * read->cues[c].lidar_xyz;
-      EXPECT_EQ(read->cues[c].global_xyz, global);
+      // The generator rounds to float32 as the files do: the cue read back is the generated one, bit for bit.
+      ASSERT_EQ(read->cues[c].lidar_xyz, original.cues[c].lidar_xyz) << "keyframe " << i << " cue " << c << std::setprecision(17) << " read " << read->cues[c].lidar_xyz.transpose() << " generated " << original.cues[c].lidar_xyz.transpose();
+      ASSERT_EQ(read->cues[c].global_xyz, original.cues[c].global_xyz) << "keyframe " << i << " cue " << c;
       EXPECT_EQ(read->cues[c].camera, -1) << "the files do not say which camera";
       const auto& m = read->masks[static_cast<std::size_t>(read->cues[c].mask)];
       const auto& o = *std::find_if(original.masks.begin(), original.masks.end(), [&](const cues::MaskSummary& s) {

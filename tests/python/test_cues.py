@@ -1,4 +1,5 @@
 """sotbench.cues against `sotbench cues --export mvp` (the same bytes per keyframe)."""
+import json
 import os
 
 import numpy as np
@@ -107,3 +108,60 @@ def test_a_mask_of_the_wrong_size_names_the_file(tiny_copy):
             fh.write(text.replace('"width": %d' % w, '"width": %d' % (w + 1)).replace('"width":%d' % w, '"width":%d' % (w + 1)))
         with pytest.raises(sotbench.InputError, match=os.path.basename(path)):
             sotbench.cues(f)
+
+
+def numpy_rewrite(folder, out):
+    """Each file of `folder` loaded by numpy and saved again by np.save, as the release's generator writes them."""
+    os.makedirs(out, exist_ok=True)
+    for name in os.listdir(folder):
+        d = np.load(os.path.join(folder, name), allow_pickle=True).item()
+        release = {"virtual_points": np.asarray(d["virtual_points"], np.float32), "real_points": np.asarray(d["real_points"], np.float32),
+                   "real_points_indice": np.asarray(d["real_points_indice"], np.int64)}
+        with open(os.path.join(out, name), "wb") as f:  # np.save's own layout; the name keeps its .pkl.npy
+            np.save(f, release, allow_pickle=True)
+    return str(out)
+
+
+def test_virtual_points_from_files_are_the_generated_cues(binary, tiny_copy, tmp_path):
+    exported(binary, tiny_copy)
+    rewritten = numpy_rewrite(os.path.join(tiny_copy, "samples", "LIDAR_TOP_VIRTUAL"), tmp_path / "numpy")
+    with sotbench.Dataset(tiny_copy, TINY_VERSION) as ds:
+        for f in frames_of(ds):
+            generated = sotbench.cues(f)
+            for source in ("mvp", "mvp:" + rewritten):
+                c = sotbench.cues(f, virtual_points=source)
+                assert not c.without_file
+                assert np.array_equal(c.points, generated.points), source
+                assert np.array_equal(c.lidar_points, generated.lidar_points), source
+                assert (c.camera == -1).all()
+                assert c.mvp_npy() == generated.mvp_npy(), source
+        f = frames_of(ds)[0]
+        for kwargs in ({"lambda_": 5}, {"masks": "oracle"}, {"association": "median"}, {"config": {"lambda": 5}}):
+            with pytest.raises(sotbench.InputError, match="does not apply to virtual points read from files"):
+                sotbench.cues(f, virtual_points="mvp", **kwargs)
+        with pytest.raises(sotbench.InputError, match="applies to virtual points read from files only"):
+            sotbench.cues(f, virtual_points_missing="none")
+        with pytest.raises(sotbench.InputError, match="no virtual-point file for this scan"):
+            sotbench.cues(f, virtual_points="mvp:" + str(tmp_path))
+        none = sotbench.cues(f, virtual_points="mvp:" + str(tmp_path), virtual_points_missing="none")
+        assert none.without_file and len(none) == 0
+
+
+def test_a_python_tracker_on_files_tracks_as_on_generated_cues(binary, tiny_copy, tmp_path):
+    import tiny_trackers
+    from conftest import tiny_config
+    exported(binary, tiny_copy)
+    config = tiny_config(tiny_copy, [{"name": "centroid"}, {"name": "p2p-style"}],
+                         variants=[{"label": "generated", "cues": True}, {"label": "files", "cues": True, "virtual_points": "mvp"}])
+    r = sotbench.run(config, trackers={"centroid": tiny_trackers.Centroid}, out=tmp_path / "run", progress=False)
+    assert r["failures"] == 0
+    boxes = {}
+    with open(r["predictions"]) as f:
+        for line in f:
+            rec = json.loads(line)
+            key = (rec["tracker"], rec["tracklet_token"], rec["sample_token"])
+            boxes.setdefault(rec["variant"], {})[key] = (rec["translation"], rec["rotation"], rec["num_points_with_cues"])
+            if rec["variant"] == "files":
+                assert rec["vars"]["virtual_points"] == "mvp" and rec["vars"]["masks"] == "-"
+    assert len(boxes["generated"]) > 50
+    assert boxes["files"] == boxes["generated"]
