@@ -8,6 +8,8 @@
 #include <iostream>
 #include <memory>
 
+#include <optional>
+
 #include <nlohmann/json.hpp>
 
 #include "src/cli/cli_options.hpp"
@@ -25,6 +27,7 @@ struct QualityOptions {
   std::string config_file, json;
   std::vector<std::string> masks = {"files", "oracle"}, associations;
   bool json_given = false;
+  sot::cues::VirtualPoints points;  // --virtual-points: files add one row (their cues name no object: no own box)
 };
 
 void run(const QualityOptions& o) {
@@ -47,6 +50,11 @@ void run(const QualityOptions& o) {
   const auto d = sot::app::open_dataset(o.data);
   const auto keyframes = sot::app::selected_keyframes(d, o.data);
 
+  // Virtual points read from files say no mask, so no cue has an own box: the share in any box is
+  // what is measured. Read first, so that a bad file stops the command before any row is printed.
+  std::optional<sot::app::CuePassResult> files;
+  if (o.points.from_files())
+    files = sot::app::run_cue_pass(d, keyframes, sot::cues::CueConfig{}, sot::masks::MaskSource{}, o.points, o.data.threads, "");
   const auto share = [](std::size_t v, std::size_t n) { return n > 0 ? static_cast<double>(v) / static_cast<double>(n) : 0.0; };
   nlohmann::json rows = nlohmann::json::array();
   std::printf("%-7s %-8s %9s %9s %12s %11s %9s %9s %9s %12s %12s\n", "masks", "assoc", "cues", "own box", "in own 1.2x",
@@ -79,6 +87,16 @@ void run(const QualityOptions& o) {
                       {"median_behind_m", behind_median},
                       {"median_in_front_m", front_median}});
     }
+  if (files) {
+    const sot::cues::AssociationQuality& q = files->quality;
+    std::printf("%-7s %-8s %9zu %9s %12s %10.1f%% %9s %9s %9s %12s %12s\n", o.points.name().c_str(), "-", q.cues, "-", "-",
+                100 * share(q.in_any_box, q.cues), "-", "-", "-", "-", "-");
+    rows.push_back({{"virtual_points", o.points.name()},
+                    {"keyframes_without_file", files->without_file},
+                    {"cues", q.cues},
+                    {"inside_any_box_1_2", q.in_any_box},
+                    {"share_inside_any_box_1_2", share(q.in_any_box, q.cues)}});
+  }
   std::printf("own box: share of cues whose mask names an annotation of the keyframe; the next four columns are shares of those\n");
   if (o.json_given) {
     nlohmann::json j;
@@ -105,7 +123,10 @@ const sot::cli::Command kCueQuality{
           ->capture_default_str();
       sub.add_option("--associations", o->associations, "associations to measure (default: all: nearest median front robust)");
       sub.add_option("--json", o->json, "write the table as JSON");
-      sub.callback([o, &sub] {
+      auto points = std::make_shared<sot::cli::VirtualPointsOptions>();
+      sot::cli::add_virtual_points_options(sub, *points);
+      sub.callback([o, points, &sub] {
+        o->points = sot::cli::checked_virtual_points(sub, *points, {});
         o->json_given = sub.count("--json") > 0;
         run(*o);
       });

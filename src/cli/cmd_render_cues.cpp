@@ -64,14 +64,14 @@ std::vector<cv::Scalar> cue_colours(const std::string& mode, const sot::contract
 }
 
 // The legend of the colouring, bottom left.
-void legend(cv::Mat& img, const std::string& mode, const cv::Scalar& raw) {
+void legend(cv::Mat& img, const std::string& mode, const cv::Scalar& raw, bool from_files) {
   std::vector<std::pair<std::string, cv::Scalar>> items = {{"raw points", raw}};
   if (mode == "association") {
     items.push_back({"cue inside 1.2x its own box", kInside});
     items.push_back({"cue behind its box", kBehind});
     items.push_back({"cue elsewhere", kElsewhere});
-  } else if (mode == "source") {
-    items.push_back({"virtual cues", kCue});
+  } else if (mode == "source" || from_files) {
+    items.push_back({from_files ? "virtual cues (from files: no camera)" : "virtual cues", kCue});
   } else {
     const auto& channels = sot::contracts::protocol_names().camera_channels;
     for (std::size_t c = 0; c < channels.size() && c < 6; ++c) items.push_back({"cue from " + channels[c], kCameraColours[c]});
@@ -140,7 +140,7 @@ void run(const RenderCuesOptions& o, const sot::cues::VirtualPoints& points) {
       if (uv.z() > 0 && uv.x() >= 0 && uv.x() < img.cols && uv.y() >= 0 && uv.y() < img.rows)
         cv::circle(img, {static_cast<int>(uv.x()), static_cast<int>(uv.y())}, 2, colours[i], -1);
     }
-    legend(img, o.colour, cv::Scalar(200, 200, 200));
+    legend(img, o.colour, cv::Scalar(200, 200, 200), points.from_files());
     write_image(o.out_image, img);
   }
   if (!o.out_bev.empty()) {
@@ -171,7 +171,7 @@ void run(const RenderCuesOptions& o, const sot::cues::VirtualPoints& points) {
     const auto corners = box.corners();
     for (int i = 0; i < 4; ++i) cv::line(img, to_px(corners[static_cast<std::size_t>(i)]), to_px(corners[static_cast<std::size_t>((i + 1) % 4)]), cv::Scalar(0, 0, 0), 2);
     cv::putText(img, k.boxes[b].category + " " + k.boxes[b].token.str().substr(0, 8), {10, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 2);
-    legend(img, o.colour, cv::Scalar(60, 60, 60));
+    legend(img, o.colour, cv::Scalar(60, 60, 60), points.from_files());
     write_image(o.out_bev, img);
   }
 }

@@ -57,7 +57,7 @@ const AddCases kCueCases({
     {"CuesVirtualPointsGarbage", "tiny", virtual_point_files(std::string(300, 'x')), kCuesWith + " --virtual-points mvp:{dir}/vp", 2, "{dir}/vp/"},
     {"CuesVirtualPointsHostilePickle", "tiny",
      [](const Workspace& w) { virtual_point_files(hostile_npy(w.dir / "ran"))(w); },
-     kCuesWith + " --virtual-points mvp:{dir}/vp", 2, "global \"posix\\nsystem\\n\" is not allowed"},
+     kCuesWith + " --virtual-points mvp:{dir}/vp", 2, "global \"posix.system\" is not allowed"},
     {"CuesVirtualPointsAFolderForAFile", "tiny",
      [](const Workspace& w) {
        for (const auto& e : fs::directory_iterator(w.root / "samples" / "LIDAR_TOP"))
@@ -71,6 +71,8 @@ const AddCases kCueCases({
     {"CuesVirtualPointsMinScoreAboveOne", "tiny", {}, kCuesWith + " --virtual-points mvp --virtual-points-min-score 2", 2, "--virtual-points-min-score"},
     {"CuesVirtualPointsExportOverTheInput", "tiny", {}, kCuesWith + " --virtual-points mvp --export mvp", 2,
      "--export: mvp would overwrite the files --virtual-points mvp reads"},
+    {"CueQualityVirtualPointsMissingFile", "tiny", [](const Workspace& w) { fs::create_directories(w.dir / "vp"); },
+     "cue-quality --dataroot {root} --version {version} --split all --virtual-points mvp:{dir}/vp", 2, "no virtual-point file for this scan"},
     {"StatsVirtualPointsWithCues", "tiny", virtual_point_files(""),
      "stats --dataroot {root} --version {version} --split all --cues default --virtual-points mvp:{dir}/vp", 2, "--cues: does not apply"},
     {"RenderCuesVirtualPointsWithMasks", "tiny", virtual_point_files(""), kRenderCues + " --virtual-points mvp:{dir}/vp --image {dir}/a.png", 2,
