@@ -87,7 +87,10 @@ void evaluate_run_folder(const std::string& out_dir, const runner::ExperimentCon
   settings.config.threads = threads;
   settings.report.inputs = {predictions_file};
   std::vector<contracts::TrackRecordSet> predictions;
-  if (files.records > 0) predictions.push_back(contracts::read_records(files.predictions, "run"));
+  if (files.records > 0) {
+    predictions.push_back(contracts::read_records(files.predictions, "run"));
+    predictions.back().file = predictions_file;  // where it will be: merge reads it from its staging folder
+  }
   if (predictions.empty()) throw InputError(predictions_file, "", "no records: every tracklet failed (see " + failures_file + ")");
   eval::EvalResult result = score_records(loaded.set, loaded.categories, config.dataroot, predictions, settings.config);
   if (!files.failures.empty())

@@ -166,6 +166,10 @@ TEST_F(CliRun, ShardsMergedAreTheSingleRun) {
   EXPECT_TRUE(same_bytes(merged + "/failures.json", single + "/failures.json"));
   EXPECT_TRUE(same_bytes(merged + "/run.json", single + "/run.json"));
   EXPECT_TRUE(report_without_paths(merged + "/report/results.csv") == report_without_paths(single + "/report/results.csv"));
+  // The report names the merged predictions where they are, not the staging folder merge wrote them in.
+  const std::string results = sot::read_file(merged + "/report/results.json");
+  EXPECT_NE(results.find("\"" + merged + "/predictions.jsonl\""), std::string::npos) << results.substr(0, 2000);
+  EXPECT_EQ(results.find(".partial-"), std::string::npos);
 }
 
 // Stored parts are checked on --resume and merge: a part edited in place, one cut at a line
