@@ -1,5 +1,9 @@
 #include "src/core/atomic_file.hpp"
 
+#include <limits>
+
+#include <functional>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -121,16 +125,23 @@ int remove_dead_temporaries(const std::string& folder) {
   return removed;
 }
 
-std::string read_file(const std::string& path, std::size_t max_streamed) {
+namespace {
+
+// The one read loop: a regular file into a buffer of its size, anything else (a pipe, a device, a
+// file that grew) in blocks. `regular_limit` bounds every file by its size before a byte is read and
+// while it grows, `stream_limit` what a non-regular file may stream; each throws `too_large(size
+// text)`'s error.
+std::string read_bounded(const std::string& path, std::uint64_t regular_limit, std::uint64_t stream_limit,
+                         const std::function<InputError(const std::string&)>& too_large) {
   if (path.empty()) throw InputError("", "", "empty file name");
   FileDescriptor in{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
   if (in.fd < 0) throw InputError(path, "", "cannot open file: " + system_reason(errno));
   struct stat st {};
   if (::fstat(in.fd, &st) != 0) throw InputError(path, "", "cannot read file status: " + system_reason(errno));
   if (S_ISDIR(st.st_mode)) throw InputError(path, "", "is a directory (expected a file)");
-  // A regular file is read into a buffer of its size; a pipe or device (or a file that grew) in
-  // blocks to its end.
-  std::string data(S_ISREG(st.st_mode) ? static_cast<std::size_t>(st.st_size) : 0, '\0');
+  const bool regular = S_ISREG(st.st_mode);
+  if (regular && static_cast<std::uint64_t>(st.st_size) > regular_limit) throw too_large(std::to_string(st.st_size) + " bytes");
+  std::string data(regular ? static_cast<std::size_t>(st.st_size) : 0, '\0');
   std::size_t got = 0;
   char block[1 << 16];
   for (;;) {
@@ -147,13 +158,27 @@ std::string read_file(const std::string& path, std::size_t max_streamed) {
       data.resize(got);
       data.append(block, static_cast<std::size_t>(n));
       got = data.size();
-      if (!S_ISREG(st.st_mode) && got > max_streamed)
-        throw InputError(path, "", "not a regular file, and it streams more than " + std::to_string(max_streamed >> 20) +
-                                       " MiB (a device such as /dev/zero?)");
+      const std::uint64_t limit = regular ? regular_limit : stream_limit;
+      if (got > limit) throw too_large("more than " + std::to_string(limit) + " bytes");
     }
   }
   data.resize(got);
   return data;
+}
+
+}  // namespace
+
+std::string read_file(const std::string& path, std::size_t max_streamed) {
+  return read_bounded(path, std::numeric_limits<std::uint64_t>::max(), max_streamed, [&](const std::string&) {
+    return InputError(path, "", "not a regular file, and it streams more than " + std::to_string(max_streamed >> 20) +
+                                    " MiB (a device such as /dev/zero?)");
+  });
+}
+
+std::string read_file_at_most(const std::string& path, std::uint64_t max_bytes, const std::string& what) {
+  return read_bounded(path, max_bytes, max_bytes, [&](const std::string& size) {
+    return InputError(path, "", size + " is larger than the " + std::to_string(max_bytes >> 20) + " MiB " + what);
+  });
 }
 
 }  // namespace sot

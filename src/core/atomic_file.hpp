@@ -5,6 +5,7 @@
 // one (an interrupted run removes the temporary file too, see interrupt_cleanup.hpp).
 #include <cstddef>
 #include <memory>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -55,5 +56,10 @@ inline constexpr std::size_t kMaxStreamedBytes = std::size_t{4} << 30;
 /// (/dev/zero has no end). Throws InputError naming the file when it is a directory ("is a
 /// directory"), cannot be opened (the system's reason), fails to read or streams past the limit.
 std::string read_file(const std::string& path, std::size_t max_streamed = kMaxStreamedBytes);
+
+/// Reads a whole file of at most `max_bytes`, whatever its kind: a regular file larger than that is
+/// refused by its size before a byte is read, and any file once it passes the bound ("<size> is
+/// larger than the <N> MiB <what>"). read_file's other errors.
+std::string read_file_at_most(const std::string& path, std::uint64_t max_bytes, const std::string& what);
 
 }  // namespace sot

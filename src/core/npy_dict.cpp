@@ -1,5 +1,7 @@
 #include "src/core/npy_dict.hpp"
 
+#include "src/core/atomic_file.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -835,45 +837,7 @@ Dict parse_npy_dict(std::string_view bytes, const std::string& file) {
 }
 
 Dict read_npy_dict(const std::string& path) {
-  if (path.empty()) throw InputError("", "", "empty file name");
-  const auto reason = [](int err) { return std::string(std::strerror(err)); };
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(path, "", "cannot open file: " + reason(errno));
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) throw InputError(path, "", "cannot read file status: " + reason(errno));
-  if (S_ISDIR(st.st_mode)) throw InputError(path, "", "is a directory (expected a .npy file)");
-  const auto too_large = [&](const std::string& size) {
-    return InputError(path, "", size + " is larger than the " + std::to_string(kMaxFileBytes >> 20) +
-                                    " MiB a .npy dict may have (a real MVP file is a few MB)");
-  };
-  if (S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > kMaxFileBytes) throw too_large(std::to_string(st.st_size) + " bytes");
-  // A regular file is read into a buffer of its size, anything more (a pipe, a file that grew)
-  // in blocks, at most 64 KiB past the bound.
-  std::string data(S_ISREG(st.st_mode) ? static_cast<std::size_t>(st.st_size) : std::size_t{0}, '\0');
-  std::size_t got = 0;
-  char block[1 << 16];
-  for (;;) {
-    const bool into_data = got < data.size();
-    char* dst = into_data ? data.data() + got : block;
-    const std::size_t want = into_data ? data.size() - got : sizeof block;
-    const ssize_t n = ::read(fd, dst, want);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw InputError(path, "", "read failed: " + reason(errno));
-    if (n == 0) break;
-    if (into_data) {
-      got += static_cast<std::size_t>(n);
-    } else {
-      data.resize(got);
-      data.append(block, static_cast<std::size_t>(n));
-      got = data.size();
-      if (got > kMaxFileBytes) throw too_large("more than " + std::to_string(kMaxFileBytes) + " bytes");
-    }
-  }
-  data.resize(got);
+  const std::string data = read_file_at_most(path, kMaxFileBytes, "a .npy dict may have (a real MVP file is a few MB)");
   if (data.empty()) throw InputError(path, "", "empty file (0 bytes; np.save writes at least a header)");
   return parse_npy_dict(data, path);
 }

@@ -175,9 +175,11 @@ Hash128 virtual_points_fingerprint(const contracts::Frame& frame, const VirtualP
   const std::string file = virtual_points_file(source, frame);
   std::error_code ec;
   if (!fs::exists(file, ec)) return h.add_string("missing").digest();
-  const auto size = fs::file_size(file, ec);
-  if (ec || size > npy::kMaxFileBytes) return h.add_string("unreadable").digest();  // the reader names the problem
-  h.add_string(read_file(file, npy::kMaxFileBytes));
+  try {
+    h.add_string(read_file_at_most(file, npy::kMaxFileBytes, "a .npy dict may have"));
+  } catch (const InputError&) {
+    h.add_string("unreadable");  // read_virtual_points names the problem
+  }
   return h.digest();
 }
 
