@@ -43,4 +43,13 @@ class TrackerError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A tracker stopped from outside the run: its program ended by SIGINT, SIGTERM or SIGHUP, which
+/// is what a scheduler sends when it stops or requeues the run (and this process gets the same
+/// signal a moment later). Not an outcome of the tracklet: the runner records nothing for it and
+/// stops, so --resume computes it again instead of keeping a failure that never happened.
+class TrackerStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace sot::trackers

@@ -24,6 +24,7 @@ using namespace sot::testing;
 using trackers::ExternalParams;
 using trackers::ExternalTracker;
 using trackers::TrackerError;
+using trackers::TrackerStopped;
 
 const std::string kStdlibClient = std::string(SOTBENCH_SOURCE_ROOT) + "/scripts/external_client_stdlib.py";
 
@@ -260,6 +261,32 @@ TEST(External, AWriteToAClientThatExitedIsAnErrorNotASignal) {
         << e.what();
   }
   EXPECT_TRUE(no_children());
+}
+
+// A client ended by SIGTERM (what a scheduler sends to every process of a job it stops or
+// requeues) is no failure of the tracklet: TrackerStopped, which the runner does not record. One
+// that crashes (SIGSEGV) stays a TrackerError, recorded with the tracklet.
+TEST(External, AClientStoppedFromOutsideIsNoTrackletFailure) {
+  ScratchDir dir("external-stopped");
+  for (const auto& [signal_name, stopped] : {std::pair{"TERM", true}, std::pair{"HUP", true}, std::pair{"SEGV", false}}) {
+    const std::string script = write_script(dir / (std::string(signal_name) + ".sh"),
+                                            std::string("#!/bin/sh\nread hello\nkill -") + signal_name + " $$\nsleep 10\n");
+    ExternalParams p;
+    p.command = {"/bin/sh", script};
+    p.timeout_s = 5.0;
+    ExternalTracker tracker(p);
+    try {
+      tracker.init(moving_cluster_frame(0), moving_cluster_first());
+      ADD_FAILURE() << signal_name << ": no error";
+    } catch (const TrackerStopped& e) {
+      EXPECT_TRUE(stopped) << signal_name << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("stopped from outside the run"), std::string::npos) << e.what();
+    } catch (const TrackerError& e) {
+      EXPECT_FALSE(stopped) << signal_name << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("SIGSEGV"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(no_children());
+  }
 }
 
 TEST(External, AClientThatCannotStartIsATrackerError) {
