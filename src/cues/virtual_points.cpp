@@ -120,6 +120,10 @@ std::optional<CueSet> read_virtual_points(const contracts::Frame& frame, const V
     throw InputError(file, "scan " + frame.lidar_token.str() + " (" + fs::path(frame.lidar_path).filename().string() + ")",
                      "no virtual-point file for this scan");
   }
+  // A pipe or device under a scan's name would block or stream: only a regular file is read (a
+  // directory gets the reader's own error).
+  if (!fs::is_regular_file(file, ec) && !fs::is_directory(file, ec))
+    throw InputError(file, "scan " + frame.lidar_token.str(), "not a regular file (a pipe or a device?)");
   const npy::Dict d = npy::read_npy_dict(file);
   const std::vector<std::string>& classes = contracts::protocol_names().segmentor_classes;
   const std::size_t nc = classes.size();
@@ -175,6 +179,7 @@ Hash128 virtual_points_fingerprint(const contracts::Frame& frame, const VirtualP
   const std::string file = virtual_points_file(source, frame);
   std::error_code ec;
   if (!fs::exists(file, ec)) return h.add_string("missing").digest();
+  if (!fs::is_regular_file(file, ec)) return h.add_string("not a regular file").digest();  // read_virtual_points names it
   try {
     h.add_string(read_file_at_most(file, npy::kMaxFileBytes, "a .npy dict may have"));
   } catch (const InputError&) {

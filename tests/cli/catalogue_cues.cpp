@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <filesystem>
 
+#include <sys/stat.h>
+
 #include "tests/cli/catalogue.hpp"
 
 namespace sot::catalogue {
@@ -64,6 +66,13 @@ const AddCases kCueCases({
          fs::create_directories(w.dir / "vp" / (e.path().filename().string() + ".pkl.npy"));
      },
      kCuesWith + " --virtual-points mvp:{dir}/vp", 2, "is a directory"},
+    {"CuesVirtualPointsAFifoForAFile", "tiny",
+     [](const Workspace& w) {
+       fs::create_directories(w.dir / "vp");
+       for (const auto& e : fs::directory_iterator(w.root / "samples" / "LIDAR_TOP"))
+         ::mkfifo((w.dir / "vp" / (e.path().filename().string() + ".pkl.npy")).c_str(), 0644);
+     },
+     kCuesWith + " --virtual-points mvp:{dir}/vp", 2, "not a regular file (a pipe or a device?)"},
     {"CuesVirtualPointsMissingWithoutFiles", "tiny", {}, kCuesWith + " --virtual-points-missing none", 2,
      "--virtual-points-missing: applies to virtual points read from files only"},
     {"CuesVirtualPointsMissingUnknown", "tiny", {}, kCuesWith + " --virtual-points mvp --virtual-points-missing skip", 2, "--virtual-points-missing"},
