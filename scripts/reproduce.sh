@@ -10,7 +10,7 @@
 # (data/train, seed 1) and run those trainings (configs/train/NAME.json; about 1 h 40 min for all four, one after another);
 # the protocol fingerprint (and the caches' entries of other builds removed); every experiment config configs/experiments/paper/*.json in name order
 # (`sotbench run --paper`, shared cue and track caches, run folders under runs/<preset>/; with
-# --slurm N `sotbench slurm --shards N --wait`, the run folder being runs/<preset>/<name>/merged), each
+# --slurm N `sotbench slurm --shards N --wait`, the merged run being runs/<preset>/<name>, the shards in <name>.slurm/), each
 # report copied to results/<preset>/<name>/; the paper's Fig. 1 (`sotbench stats`:
 # results/<preset>/fig1.{png,json,md}); the paper's Fig. 3 from Table I's run (`sotbench
 # render-tracklets`: results/<preset>/table1-tracklets.png); the depth associations' quality (`sotbench cue-quality`,
@@ -304,13 +304,16 @@ for i in "${!configs[@]}"; do
   fi
   if [ "$slurm" -gt 0 ]; then
     # N shards as an array job, then the merge job, waited for (sotbench slurm --wait exits 2 when
-    # the merge fails: a failed task leaves its shard unfinished, which the merge names).
-    if ! "$sotbench" slurm --config "$config" --out "$folder" --shards "$slurm" --wait "${run_args[@]}" > "$runs/$name.log" 2>&1; then
+    # the merge fails: a failed task leaves its shard unfinished, which the merge names). The shards
+    # and the jobs' logs go to <name>.slurm/; the merged run is the run folder itself, so its
+    # reports name the same predictions file as a run without Slurm.
+    rm -rf "$folder.slurm"
+    if ! "$sotbench" slurm --config "$config" --out "$folder.slurm" --merged "$folder" --shards "$slurm" --wait "${run_args[@]}" \
+      > "$runs/$name.log" 2>&1; then
       cat "$runs/$name.log"
-      fail "step $step/$total: $name failed on Slurm (log: $runs/$name.log; the jobs' logs: $folder/slurm/)"
+      fail "step $step/$total: $name failed on Slurm (log: $runs/$name.log; the jobs' logs: $folder.slurm/slurm/)"
     fi
     tail -n 1 "$runs/$name.log"
-    folder=$folder/merged
   else
     if ! "$sotbench" run --config "$config" --out "$folder" "${resume[@]}" "${run_args[@]}" > "$runs/$name.log"; then
       cat "$runs/$name.log"
@@ -353,7 +356,6 @@ cat "$out/fig1.md"
 if [ $fig3 -eq 1 ]; then
   begin_step
   table1_run=$runs/table1
-  if [ "$slurm" -gt 0 ]; then table1_run=$runs/table1/merged; fi
   "$sotbench" render-tracklets --run "$table1_run" --runs p2p-lite/cues-off p2p-lite-cues/cues-on --pick 3 \
     --threads "$threads" --out "$out/table1-tracklets.png"
 fi

@@ -220,6 +220,8 @@ void check_slurm_options(const SlurmRequest& r) {
   if (r.program.empty() || !fs::path(r.program).is_absolute()) throw InputError("", "program", "the sotbench binary's absolute path is not known");
 }
 
+std::string merged_folder(const SlurmRequest& r) { return r.merged.empty() ? absolute(r.run.out) + "/merged" : r.merged; }
+
 SlurmScripts slurm_scripts(const SlurmRequest& r) {
   SlurmScripts s;
   const std::string out = absolute(r.run.out);
@@ -253,14 +255,14 @@ SlurmScripts slurm_scripts(const SlurmRequest& r) {
   for (int i = 0; i < r.shards; ++i) shards += " " + shell_quote(out + "/shard-" + std::to_string(i));
   s.merge = "#!/bin/bash\n"
             "# Written by `sotbench slurm`: after every task of the array has ended (sbatch\n"
-            "# --dependency=afterany:ARRAY), the " + n + " shard folders merged into " + out + "/merged;\n"
+            "# --dependency=afterany:ARRAY), the " + n + " shard folders merged into " + merged_folder(r) + ";\n"
             "# a shard left unfinished fails the merge, naming it, and leaves no merged folder.\n"
             "#SBATCH --job-name=" + name + "-merge\n"
             "#SBATCH --output=\"" + s.folder + "/merge-%j.out\"\n"
             "#SBATCH --cpus-per-task=" + std::to_string(cpus_of(r)) + "\n" + resource_lines(r) +
             "set -euo pipefail\n"
             "cd " + shell_quote(cwd) + "\n"
-            "exec " + shell_quote(r.program) + " merge" + shards + " --out " + shell_quote(out + "/merged") + dataset_args(r.run) +
+            "exec " + shell_quote(r.program) + " merge" + shards + " --out " + shell_quote(merged_folder(r)) + dataset_args(r.run) +
             " --threads " + threads + (r.run.paper ? " --paper" : "") + "\n";
   return s;
 }
@@ -274,6 +276,17 @@ SlurmSubmission slurm_command(const SlurmRequest& r) {
     ReplacePolicy policy;
     policy.hint = "slurm writes into a new or empty --out";
     check_output_folder(out, policy);
+  }
+  if (!r.merged.empty()) {  // beside the submission's folder, never inside it (its shards are merged into it)
+    const fs::path merged = fs::weakly_canonical(absolute(r.merged)), folder = fs::weakly_canonical(absolute(out));
+    const auto [end, rest] = std::mismatch(folder.begin(), folder.end(), merged.begin(), merged.end());
+    if (end == folder.end())
+      throw InputError("", "--merged", quote_for_error(r.merged) + " is inside --out " + quote_for_error(out) +
+                                           " (its default, <out>/merged, is: give a folder beside it)");
+    check_sbatch_path("--merged", absolute(r.merged));
+    ReplacePolicy policy;
+    policy.hint = "merge writes into a new or empty --merged";
+    check_output_folder(r.merged, policy);
   }
   if (!r.dry_run && !can_run(r.sbatch))
     throw InputError("", "--sbatch", "cannot run " + quote_for_error(r.sbatch) + ": no such program in PATH (is Slurm installed?)");
@@ -323,7 +336,7 @@ SlurmSubmission slurm_command(const SlurmRequest& r) {
                                 " or merge its shards yourself with sbatch --dependency=afterany:" + result.array_job + " " + s.merge_path,
                             s.folder + "/merge-%j.out");
   std::cout << "array job " << result.array_job << " (" << r.shards << " task" << (r.shards == 1 ? "" : "s") << "), merge job "
-            << result.merge_job << (r.wait ? " done" : "") << "; merged run: " << absolute(out) << "/merged (log " << s.folder
+            << result.merge_job << (r.wait ? " done" : "") << "; merged run: " << absolute(merged_folder(r)) << " (log " << s.folder
             << "/merge-" << result.merge_job << ".out)" << std::endl;
   return result;
 }

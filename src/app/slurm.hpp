@@ -17,6 +17,7 @@ struct SlurmRequest {
   int shards = 0;                  ///< N: the array's tasks, shard i/N each (1..100000)
   int cpus_per_task = 0;           ///< 0 = --threads (1 when --threads is 0)
   std::string partition, time, mem, job_name;  ///< "" = Slurm's default (job name: sotbench-<config stem>)
+  std::string merged;              ///< the merged run's folder, as given ("" = <out>/merged); new or empty
   std::string sbatch = "sbatch";   ///< the submitting program (a name in PATH or a path)
   std::string program;             ///< the absolute path of the sotbench binary the jobs run
   bool dry_run = false;            ///< print the scripts, write and submit nothing
@@ -34,6 +35,10 @@ struct SlurmSubmission {
   SlurmScripts scripts;
   std::string array_job, merge_job;  ///< Slurm's job ids ("" with dry_run)
 };
+
+/// The merged run's folder of a request: --merged as given (the jobs run in this working folder,
+/// so a relative path means what it means here, and the report names it so), else <out>/merged.
+std::string merged_folder(const SlurmRequest& request);
 
 /// Checks the request's own options (shards, time, memory, partition, job name, cpus, the
 /// program), each error an InputError naming the option; nothing is read or written.

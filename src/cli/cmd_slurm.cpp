@@ -33,6 +33,8 @@ const sot::cli::Command kSlurm{
       sub.add_option("--time", o->time, "#SBATCH --time of each job, e.g. 02:00:00 (default: the partition's)");
       sub.add_option("--cpus-per-task", o->cpus_per_task, "#SBATCH --cpus-per-task (default: --threads)")->check(CLI::Range(1, sot::app::kMaxThreads));
       sub.add_option("--mem", o->mem, "#SBATCH --mem of each job, e.g. 8G (default: the partition's)");
+      sub.add_option("--merged", o->merged, "folder of the merged run (new or empty, beside --out; default <out>/merged), as given: "
+                                            "the jobs run in this working folder, so the reports name the path as written here");
       sub.add_option("--job-name", o->job_name, "job name (default sotbench-<config name>; the merge job adds -merge)");
       sub.add_option("--sbatch", o->sbatch, "the program that submits (default sbatch, from PATH)")->capture_default_str();
       sub.add_flag("--wait", o->wait, "wait until the merge job has ended (sbatch --wait); exit 2 when it failed");

@@ -23,6 +23,12 @@ std::function<void(const Workspace&)> with_program(const std::string& name, cons
 }
 
 const AddCases kSlurmCases({
+    {"SlurmMergedInsideOut", "tiny", kalman_experiment("{}"), kSlurm + " --merged {dir}/s/all", 2,
+     "--merged: \"{dir}/s/all\" is inside --out \"{dir}/s\""},
+    {"SlurmMergedNotEmpty", "tiny", [](const Workspace& w) { kalman_experiment("{}")(w); w.write(w.dir / "m" / "x", "x"); },
+     kSlurm + " --merged {dir}/m", 2, "{dir}/m"},
+    {"SlurmMergedIsAFile", "tiny", [](const Workspace& w) { kalman_experiment("{}")(w); w.write(w.dir / "m", "x"); },
+     kSlurm + " --merged {dir}/m", 2, "{dir}/m"},
     // the run's own checks, before anything is submitted
     {"SlurmConfigMissing", "", {}, kSlurm, 2, "e.json: cannot open file"},
     {"SlurmConfigUnknownTracker", "tiny", kalman_experiment(R"({"trackers": [{"name": "kalmann"}]})"), kSlurm, 2,
