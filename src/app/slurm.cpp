@@ -10,8 +10,8 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <string_view>
 #include <iostream>
-#include <regex>
 
 #include "src/app/options.hpp"
 #include "src/core/atomic_file.hpp"
@@ -40,11 +40,45 @@ std::string absolute(const std::string& path) { return fs::absolute(path).lexica
 
 // Slurm's own spellings, checked here so that sbatch never sees a value it would reject or read
 // differently once the array already runs.
+// No std::regex here: GCC 12's <regex> trips -Wmaybe-uninitialized in the sanitizer build.
+bool digits(std::string_view s, std::size_t most) {
+  return !s.empty() && s.size() <= most && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+std::vector<std::string_view> split(std::string_view s, char sep) {
+  std::vector<std::string_view> parts;
+  for (std::size_t at = 0;;) {
+    const std::size_t next = s.find(sep, at);
+    parts.push_back(s.substr(at, next == std::string_view::npos ? std::string_view::npos : next - at));
+    if (next == std::string_view::npos) return parts;
+    at = next + 1;
+  }
+}
+
+// Slurm's forms: MINUTES, MINUTES:SECONDS, HOURS:MINUTES:SECONDS, DAYS-HOURS,
+// DAYS-HOURS:MINUTES, DAYS-HOURS:MINUTES:SECONDS (or UNLIMITED), above zero.
 bool is_slurm_time(const std::string& t) {
   if (t == "UNLIMITED" || t == "INFINITE" || t == "unlimited" || t == "infinite") return true;
-  static const std::regex forms(R"(^(\d{1,6}|\d{1,6}:\d{1,2}|\d{1,6}:\d{1,2}:\d{1,2}|\d{1,4}-\d{1,2}|\d{1,4}-\d{1,2}:\d{1,2}|\d{1,4}-\d{1,2}:\d{1,2}:\d{1,2})$)");
-  if (!std::regex_match(t, forms)) return false;
+  const std::size_t dash = t.find('-');
+  const std::string_view clock = dash == std::string::npos ? std::string_view(t) : std::string_view(t).substr(dash + 1);
+  if (dash != std::string::npos && !digits(std::string_view(t).substr(0, dash), 4)) return false;
+  const std::vector<std::string_view> parts = split(clock, ':');
+  if (parts.size() > 3) return false;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (!digits(parts[i], i == 0 && dash == std::string::npos ? 6 : 2)) return false;
   return std::any_of(t.begin(), t.end(), [](char c) { return c >= '1' && c <= '9'; });  // not all zero
+}
+
+bool is_slurm_memory(const std::string& m) {  // [1-9][0-9]{0,11}, then K, M, G or T or nothing
+  std::string_view v(m);
+  if (!v.empty() && std::string_view("KMGT").find(v.back()) != std::string_view::npos) v.remove_suffix(1);
+  return digits(v, 12) && v.front() != '0';
+}
+
+bool plain_name(std::string_view s, std::string_view extra, std::size_t most) {
+  return !s.empty() && s.size() <= most && std::all_of(s.begin(), s.end(), [&](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || extra.find(c) != std::string_view::npos;
+  });
 }
 
 // A path that goes into an #SBATCH line: sbatch reads it between double quotes and replaces %
@@ -207,14 +241,15 @@ void check_slurm_options(const SlurmRequest& r) {
     throw InputError("", "--time", quote_for_error(r.time) +
                                        " is not a Slurm time limit above zero (MINUTES, MINUTES:SECONDS, HOURS:MINUTES:SECONDS, DAYS-HOURS, "
                                        "DAYS-HOURS:MINUTES, DAYS-HOURS:MINUTES:SECONDS or UNLIMITED)");
-  static const std::regex mem(R"(^[1-9]\d{0,11}[KMGT]?$)");
-  if (!r.mem.empty() && !std::regex_match(r.mem, mem))
+  if (!r.mem.empty() && !is_slurm_memory(r.mem))
     throw InputError("", "--mem", quote_for_error(r.mem) + " is not a Slurm memory size above zero (an integer with K, M, G or T, e.g. 8G; no unit: megabytes)");
-  static const std::regex partition(R"(^[A-Za-z0-9_.-]+(,[A-Za-z0-9_.-]+)*$)");
-  if (!r.partition.empty() && !std::regex_match(r.partition, partition))
+  const auto partition_names = [](const std::string& p) {
+    const std::vector<std::string_view> names = split(p, ',');
+    return std::all_of(names.begin(), names.end(), [](std::string_view n) { return plain_name(n, "_.-", 1000); });
+  };
+  if (!r.partition.empty() && !partition_names(r.partition))
     throw InputError("", "--partition", quote_for_error(r.partition) + " is not a partition name (letters, digits, '_', '.', '-'; several separated by commas)");
-  static const std::regex name(R"(^[A-Za-z0-9_.+:@=-]{1,200}$)");
-  if (!r.job_name.empty() && !std::regex_match(r.job_name, name))
+  if (!r.job_name.empty() && !plain_name(r.job_name, "_.+:@=-", 200))
     throw InputError("", "--job-name", quote_for_error(r.job_name) + " is not a job name of letters, digits and _ . + - : @ = (at most 200)");
   if (r.sbatch.empty()) throw InputError("", "--sbatch", "empty program name");
   if (r.program.empty() || !fs::path(r.program).is_absolute()) throw InputError("", "program", "the sotbench binary's absolute path is not known");
