@@ -65,7 +65,9 @@ class Pickle {
 
 std::string floats_le(const std::vector<float>& v) {
   std::string s(v.size() * sizeof(float), '\0');
-  std::memcpy(s.data(), v.data(), s.size());  // x86-64 / aarch64 are little-endian, as '<f4' says
+  // x86-64 / aarch64 are little-endian, as '<f4' says. No call for no cues: an empty vector's data()
+  // may be null, which memcpy may not be given even for 0 bytes (UBSan in CI found it).
+  if (!v.empty()) std::memcpy(s.data(), v.data(), s.size());
   return s;
 }
 
