@@ -145,6 +145,16 @@ def test_virtual_points_from_files_are_the_generated_cues(binary, tiny_copy, tmp
             sotbench.cues(f, virtual_points="mvp:" + str(tmp_path))
         none = sotbench.cues(f, virtual_points="mvp:" + str(tmp_path), virtual_points_missing="none")
         assert none.without_file and len(none) == 0
+        for bad in (float("nan"), -0.1, 2.0):
+            with pytest.raises(sotbench.InputError, match="virtual_points_min_score"):
+                sotbench.cues(f, virtual_points="mvp", virtual_points_min_score=bad)
+        with pytest.raises(sotbench.InputError, match="virtual_points_missing"):
+            sotbench.cues(f, virtual_points="mvp", virtual_points_missing="skip")
+        with pytest.raises(sotbench.InputError, match="expected generated, mvp or mvp:DIR"):
+            sotbench.cues(f, virtual_points="MVP")
+        for wrong in ({"virtual_points": 3}, {"virtual_points_min_score": "high"}, {"virtual_points_missing": 1}):
+            with pytest.raises(TypeError):
+                sotbench.cues(f, **wrong)
 
 
 def test_a_python_tracker_on_files_tracks_as_on_generated_cues(binary, tiny_copy, tmp_path):
