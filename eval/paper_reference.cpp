@@ -69,6 +69,10 @@ PaperTables parse_paper_tables(std::string_view json, const std::string& file) {
   const ParamValue t1 = root.at("table1_main");
   for (const auto& [cat, n] : t1.at("frames").members()) t.table1_frames[cat] = n.as<long>(params::Range::at_least(0));
   t.table1 = read_rows(t1, "tracker", {"venue", "modality"});
+  const ParamValue fig1 = root.at("figure1_point_statistics");
+  t.figure1.raw_below_50 = fig1.at("raw").at("lt50").as<double>(params::Range::between(0, 1));
+  t.figure1.raw_above_300 = fig1.at("raw").at("gt300").as<double>(params::Range::between(0, 1));
+  t.figure1.cues_below_50 = fig1.at("with_virtual_cues").at("lt50").as<double>(params::Range::between(0, 1));
   t.table2 = read_rows(root.at("table2_sampling_strategy"), "strategy", {});
   t.table3 = read_rows(root.at("table3_small_objects"), "tracker", {});
   t.table4 = read_rows(root.at("table4_distance"), "tracker", {"range"});

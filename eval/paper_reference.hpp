@@ -19,8 +19,15 @@ struct PaperRow {
   std::map<std::string, std::optional<PaperScore>> results;   ///< category (and "Mean") -> score; nullopt = "-"
 };
 
+/// Fig. 1: shares of the nuScenes car annotations by LiDAR points.
+struct PaperFigure1 {
+  double raw_below_50 = 0, raw_above_300 = 0;  ///< raw LiDAR points: < 50, > 300
+  double cues_below_50 = 0;                    ///< raw points plus virtual cues: < 50
+};
+
 struct PaperTables {
   std::map<std::string, long> table1_frames;  ///< category (and "Mean") -> frames in the header
+  PaperFigure1 figure1;                       ///< Fig. 1 (car annotations by points)
   std::vector<PaperRow> table1;               ///< Table I
   std::vector<PaperRow> table2;               ///< Table II (sampling strategy; range = "1", "2", "3")
   std::vector<PaperRow> table3;               ///< Table III (small objects: Pedestrian, Bicycle)

@@ -40,6 +40,8 @@ const params::Schema<WorldParams>& world_schema() {
           // Agents
           .field("moving_vehicles_per_100m_lane", &P::moving_vehicles_per_100m_lane, "1/100 m", "density of moving vehicles per lane", kNonNegative)
           .field("parked_occupancy", &P::parked_occupancy, "", "share of parking slots taken", kProbability)
+          .field("parked_mix", &P::parked_mix, "", "weights of parking-lane vehicles: car, truck, trailer, motorcycle", Check::count(4, kNonNegative))
+          .field("parking_lot_mix", &P::parking_lot_mix, "", "weights of parking-lot vehicles: car, truck, trailer", Check::count(3, kNonNegative))
           .field("parking_lot_occupancy_min", &P::parking_lot_occupancy_min, "", "range of a parking lot's occupancy, lower end", kProbability)
           .field("parking_lot_occupancy_max", &P::parking_lot_occupancy_max, "", "range of a parking lot's occupancy, upper end", kProbability)
           .field("pedestrians_per_100m_sidewalk", &P::pedestrians_per_100m_sidewalk, "1/100 m", "pedestrians per sidewalk", kNonNegative)

@@ -40,6 +40,8 @@ struct WorldParams {
   // Agents
   double moving_vehicles_per_100m_lane = 0.9;    ///< density of moving vehicles per lane [1/100 m]
   double parked_occupancy = 0.55;                ///< share of parking slots taken
+  std::vector<double> parked_mix = {0.89, 0.08, 0.02, 0.01};  ///< weights of parking-lane vehicles: car, truck, trailer, motorcycle
+  std::vector<double> parking_lot_mix = {0.88, 0.10, 0.02};    ///< weights of parking-lot vehicles: car, truck, trailer
   double parking_lot_occupancy_min = 0.45;       ///< range of a parking lot's occupancy
   double parking_lot_occupancy_max = 0.95;
   double pedestrians_per_100m_sidewalk = 1.4;    ///< pedestrians per sidewalk [1/100 m]

@@ -205,7 +205,7 @@ GenerationResult generate_dataset(const GeneratorConfig& config, const Generatio
   const nuscenes::Dataset dataset(options.dataroot, result.version, std::move(tables));
   const contracts::TrackletSet tracklets = nuscenes::build_tracklets(dataset, {"val", {}});
   result.fingerprint_text = tracklets.fingerprint.to_text();
-  if (options.extra_report) result.extra = options.extra_report(tracklets);
+  if (options.extra_report) result.extra = options.extra_report(dataset, tracklets);
   for (const auto& name : tracklets.fingerprint.category_order) {
     const auto it = tracklets.fingerprint.per_category.find(name);
     const nuscenes::CategoryCount c = it == tracklets.fingerprint.per_category.end() ? nuscenes::CategoryCount{} : it->second;
@@ -213,6 +213,7 @@ GenerationResult generate_dataset(const GeneratorConfig& config, const Generatio
   }
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   write_file_atomically(options.dataroot + "/generation_report.json", result.to_json().dump(1) + "\n");
+  if (!result.extra.empty()) write_file_atomically(options.dataroot + "/generation_report.md", result.to_markdown());
   return result;
 }
 
@@ -251,13 +252,22 @@ nlohmann::json GenerationResult::to_json() const {
                         {"real_scan", {{"share_leaving_at_0.999", kRealShrinkShare}, {"share_entering_at_1.001", kRealGrowShare}}}};
   j["annotations_per_category"] = annotations.per_category;
   j["fingerprint_val"] = fingerprint_json;
-  if (!extra.key.empty()) j[extra.key] = extra.json;
+  for (const ReportSection& section : extra) j[section.key] = section.json;
   const double kf = static_cast<double>(std::max(1L, times.keyframes));
   j["timing"] = {{"wall_seconds", wall_seconds}, {"threads", threads}, {"keyframes", times.keyframes},
                  {"per_keyframe_ms", {{"world", times.world_ms / kf}, {"scan", times.scan_ms / kf}, {"count", times.count_ms / kf},
                                       {"render", times.render_ms / kf}, {"segment", times.segment_ms / kf}, {"jpeg", times.jpeg_ms / kf},
                                       {"write", times.write_ms / kf}}}};
   return j;
+}
+
+std::string GenerationResult::to_markdown() const {
+  std::ostringstream o;
+  o << "# Generation report: " << version << " (preset " << preset << ", seed " << seed << ")\n\n"
+    << "The JSON of every figure, with the LiDAR, annotation and timing figures: generation_report.json "
+       "(datasets/synth/README.md).\n";
+  for (const ReportSection& section : extra) o << "\n" << section.text;
+  return o.str();
 }
 
 std::string GenerationResult::to_text() const {
@@ -301,7 +311,7 @@ std::string GenerationResult::to_text() const {
     o << line;
   }
   o << "\nprotocol fingerprint:\n" << fingerprint_text;
-  o << extra.text;
+  for (const ReportSection& section : extra) o << section.text;
   const double kf = static_cast<double>(std::max(1L, times.keyframes));
   std::snprintf(line, sizeof line,
                 "time: %.1f s wall on %d threads; per keyframe (one core): scan %.1f ms, points in boxes %.1f ms, render %.1f ms, "

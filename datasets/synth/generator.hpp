@@ -6,17 +6,20 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "datasets/synth/box_fit.hpp"
 #include "datasets/synth/config.hpp"
 #include "datasets/synth/realism.hpp"
+#include "datasets/nuscenes/dataset.hpp"
 #include "src/contracts/dataset.hpp"
 
 namespace sot::synth {
 
-/// A section the caller adds to the report (JSON key, value and the lines printed).
+/// A section the caller adds to the report: its JSON key and value in generation_report.json, and
+/// its text (Markdown: a title line and a table), printed and written to generation_report.md.
 struct ReportSection {
   std::string key;
   nlohmann::json json;
@@ -28,10 +31,11 @@ struct GenerationOptions {
   std::uint64_t seed = 0;
   int threads = 0;             ///< scenes generated in parallel; 0 = all hardware threads
   std::optional<bool> images;  ///< overrides the preset's output.images (--no-images)
-  /// Computed from the val-split tracklets of the written tables, added to the report and the
-  /// printed summary. `sotbench generate` scores the difficulty floors with it: they need the
-  /// evaluation engine, which this library must not use (data-flow order).
-  std::function<ReportSection(const contracts::TrackletSet&)> extra_report;
+  /// Computed from the written dataset (opened from its tables) and its val-split tracklets, added to
+  /// the report and the printed summary. `sotbench generate` adds the difficulty floors and the
+  /// fidelity table with it: they need the evaluation engine and the cue generator, which this
+  /// library must not use (data-flow order).
+  std::function<std::vector<ReportSection>(const nuscenes::Dataset&, const contracts::TrackletSet&)> extra_report;
 };
 
 struct RecordCounts {
@@ -51,7 +55,10 @@ struct GenerationResult {
   int threads = 0;
   std::string fingerprint_text;     ///< protocol fingerprint (val split) of the generated tables
   nlohmann::json fingerprint_json;  ///< per category: tracklets, frames
-  ReportSection extra;              ///< from GenerationOptions::extra_report (empty key: none)
+  std::vector<ReportSection> extra;  ///< from GenerationOptions::extra_report
+
+  /// generation_report.md: the caller's sections (difficulty floors, fidelity) as Markdown.
+  std::string to_markdown() const;
 
   nlohmann::json to_json() const;
   std::string to_text() const;

@@ -435,8 +435,8 @@ struct Builder {
         if (!rng.chance(occ)) continue;
         const Vector2d q = c + t * u + n * (row - depth / 2);
         const double heading = h + side_sign * M_PI / 2 + (rng.chance(0.5) ? 0.0 : M_PI);
-        const double u_cat = rng.uniform();
-        add_parked(u_cat < 0.88 ? "vehicle.car" : (u_cat < 0.98 ? "vehicle.truck" : "vehicle.trailer"), q, heading);
+        static const char* kLotCats[] = {"vehicle.car", "vehicle.truck", "vehicle.trailer"};
+        add_parked(kLotCats[rng.pick(P.parking_lot_mix)], q, heading);
       }
     }
   }
@@ -515,8 +515,8 @@ struct Builder {
       // Parking lane.
       if (r.parking[side] > 0) {
         for (double s = rng.uniform(2, 8); s < L - 3;) {
-          const double u_cat = rng.uniform();
-          const std::string cat = u_cat < 0.01 ? "vehicle.motorcycle" : (u_cat < 0.09 ? "vehicle.truck" : (u_cat < 0.11 ? "vehicle.trailer" : "vehicle.car"));
+          static const char* kLaneCats[] = {"vehicle.car", "vehicle.truck", "vehicle.trailer", "vehicle.motorcycle"};
+          const std::string cat = kLaneCats[rng.pick(P.parked_mix)];
           const double len = cat == "vehicle.car" ? 4.6 : (cat == "vehicle.truck" ? 6.8 : (cat == "vehicle.trailer" ? 12.0 : 2.1));
           const double gap = rng.uniform(0.6, 3.0);
           const double sc = s + len / 2;

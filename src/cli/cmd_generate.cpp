@@ -7,6 +7,7 @@
 #include "eval/difficulty.hpp"
 #include "src/cli/cli_options.hpp"
 #include "src/cli/command.hpp"
+#include "src/app/fidelity.hpp"
 #include "src/app/options.hpp"
 #include "src/core/staged_folder.hpp"
 
@@ -47,9 +48,17 @@ const sot::cli::Command kGenerate{
         options.seed = args->seed;
         options.threads = args->threads;
         if (args->no_images) options.images = false;
-        options.extra_report = [threads = args->threads](const sot::contracts::TrackletSet& set) {
+        options.extra_report = [threads = args->threads, &config](const sot::nuscenes::Dataset& dataset, const sot::contracts::TrackletSet& set) {
           const auto d = sot::eval::measure_difficulty(set, threads);  // the two trivial floors and the motion (eval/difficulty.hpp)
-          return sot::synth::ReportSection{"difficulty_val", d.to_json(), "difficulty (val split; eval/difficulty.hpp):\n" + d.to_text()};
+          sot::app::FidelityInputs inputs;  // how close to nuScenes' published statistics (src/app/fidelity.hpp)
+          inputs.split = config.output.scene_names == "train_track" ? "train_track" : "val";
+          inputs.scans = !config.output.tables_only;
+          inputs.masks = inputs.scans && config.output.masks;
+          inputs.threads = threads;
+          const auto f = sot::app::measure_fidelity(dataset, set, inputs);
+          return std::vector<sot::synth::ReportSection>{
+              {"difficulty_val", d.to_json(), "## Difficulty (val split; eval/difficulty.hpp)\n\n" + d.to_text()},
+              {"fidelity", f.to_json(), f.to_markdown()}};
         };
         auto result = sot::synth::generate_dataset(config, options);
         staged.commit();

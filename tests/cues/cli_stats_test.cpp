@@ -99,3 +99,58 @@ TEST(CliCueQuality, RowsPerMaskSourceAndAssociation) {
 }
 
 }  // namespace
+
+namespace {
+
+// The fidelity table of the tiny fixture's generation report (src/app/fidelity.hpp) states the same
+// numbers as `sotbench tracklets` and `sotbench stats --cues default` on the val split.
+TEST(CliStats, GenerationReportFidelityAgreesWithStatsAndTracklets) {
+  sot::testing::ScratchDir dir("cli-stats-fidelity");
+  const std::string root = SOTBENCH_TINY_ROOT;
+  const auto report = nlohmann::json::parse(sot::read_file(root + "/generation_report.json"));
+  ASSERT_TRUE(report.contains("fidelity")) << report.dump(1);
+  const auto& fidelity = report["fidelity"];
+  EXPECT_EQ(fidelity["split"], "val");
+  const double scenes = fidelity["scenes"].get<double>();
+  EXPECT_EQ(scenes, 2.0);  // the tiny preset's two (val-named) scenes, not the official list's 150
+  const auto& rows = fidelity["statistics"];
+  ASSERT_EQ(rows.size(), 9u) << fidelity.dump(1);  // five categories, their total, three Fig. 1 shares
+
+  const std::string fp = dir.str() + "/fp.json", stats = dir.str() + "/stats.json";
+  const std::string data = std::string(" --dataroot ") + root + " --version v1.0-synth-tiny --split val";
+  ASSERT_EQ(sot::testing::run_command(std::string(SOTBENCH_BINARY) + " tracklets" + data + " --json " + fp).exit_code, 0);
+  const auto f = nlohmann::json::parse(sot::read_file(fp));
+  double total = 0;
+  for (std::size_t i = 0; i < 5; ++i) {
+    const std::string category = rows[i]["statistic"].get<std::string>().substr(0, rows[i]["statistic"].get<std::string>().find(' '));
+    long frames = -1;
+    for (const auto& c : f["categories"])
+      if (c["category"] == category) frames = c["frames"].get<long>();
+    ASSERT_GE(frames, 0) << category;
+    EXPECT_DOUBLE_EQ(rows[i]["generated"].get<double>(), static_cast<double>(frames) * 150.0 / scenes) << category;
+    total += rows[i]["generated"].get<double>();
+    const auto band = rows[i]["band"];
+    EXPECT_NEAR(band[0].get<double>(), 0.9 * rows[i]["published"].get<double>(), 1e-6);
+    EXPECT_EQ(rows[i]["within_band"].get<bool>(), rows[i]["generated"] >= band[0] && rows[i]["generated"] <= band[1]);
+  }
+  EXPECT_NEAR(rows[5]["generated"].get<double>(), total, 1e-6);
+  EXPECT_EQ(rows[0]["published"].get<double>(), 64159.0);  // the paper's Table I header
+
+  ASSERT_EQ(sot::testing::run_command(std::string(SOTBENCH_BINARY) + " stats" + data + " --cues default --json " + stats).exit_code, 0);
+  const auto s = nlohmann::json::parse(sot::read_file(stats));
+  const auto& car = s["categories"]["Car"];
+  const double n = car["annotations"].get<double>();
+  ASSERT_GT(n, 0);
+  EXPECT_DOUBLE_EQ(rows[6]["generated"].get<double>(), car["raw"][0].get<double>() / n);
+  EXPECT_DOUBLE_EQ(rows[7]["generated"].get<double>(), car["raw"][2].get<double>() / n);
+  EXPECT_DOUBLE_EQ(rows[8]["generated"].get<double>(), car["raw_plus_cues"][0].get<double>() / n);
+  EXPECT_DOUBLE_EQ(rows[6]["published"].get<double>(), 0.81);  // Fig. 1
+
+  // The Markdown beside it holds both tables.
+  const std::string md = sot::read_file(root + "/generation_report.md");
+  EXPECT_NE(md.find("## Difficulty"), std::string::npos) << md;
+  EXPECT_NE(md.find("## Fidelity"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Car frames per 150 scenes |"), std::string::npos) << md;
+}
+
+}  // namespace

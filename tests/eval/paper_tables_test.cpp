@@ -17,7 +17,8 @@ std::string tables_with_table1_row(const std::string& row) {
   const std::string empty = R"({"rows": []})";
   return R"({"table1_main": {"frames": {"Car": 10}, "rows": [)" + row + R"(]}, "table2_sampling_strategy": )" + empty +
          R"(, "table3_small_objects": )" + empty + R"(, "table4_distance": )" + empty + R"(, "table5_resolution": )" + empty +
-         R"(, "table6_generalization": )" + empty + "}";
+         R"(, "table6_generalization": )" + empty +
+         R"(, "figure1_point_statistics": {"raw": {"lt50": 0.81, "gt300": 0.07}, "with_virtual_cues": {"lt50": 0.55}}})";
 }
 
 TEST(PaperTables, EmbeddedCopyParses) {
@@ -31,6 +32,9 @@ TEST(PaperTables, EmbeddedCopyParses) {
   EXPECT_EQ(t.table2[0].range, "1");
   ASSERT_EQ(t.table6.size(), 2u);
   EXPECT_EQ(t.table6[0].modality, "L+S");
+  EXPECT_DOUBLE_EQ(t.figure1.raw_below_50, 0.81);  // Fig. 1, the generator's calibration targets
+  EXPECT_DOUBLE_EQ(t.figure1.raw_above_300, 0.07);
+  EXPECT_DOUBLE_EQ(t.figure1.cues_below_50, 0.55);
 }
 
 TEST(PaperTables, BadLayoutNamesTheField) {
@@ -46,6 +50,9 @@ TEST(PaperTables, BadLayoutNamesTheField) {
                 "t.json: line 1, column ", 0),
             0u);
   EXPECT_EQ(error_of("{}"), "t.json: missing field \"table1_main\"");
+  std::string bad_share = tables_with_table1_row("");
+  bad_share.replace(bad_share.find("0.81"), 4, "81");
+  EXPECT_EQ(error_of(bad_share), "t.json: figure1_point_statistics.raw.lt50: 81 is out of range (must be 0..1)");
 }
 
 }  // namespace
