@@ -54,7 +54,7 @@ experiment config configs/experiments/paper/*.json and prints each main table be
 
 Outputs: results/<preset>/<name>/{report.md,tables.tex,results.csv,drift.csv,results.json,tracklets.csv.gz,*.png} per
 experiment, results/<preset>/fig1.{png,json,md}, table1-tracklets.png (with table1),
-fingerprint.json, generation_report.json, associations.json, claims.md (scripts/claims.py); run folders (predictions) under runs/<preset>/.
+fingerprint.json, generation_report.{json,md} (the difficulty floors and the fidelity table), associations.json, claims.md (scripts/claims.py); run folders (predictions) under runs/<preset>/.
 EOF
 }
 
@@ -263,7 +263,13 @@ if [ ${#trainings[@]} -gt 0 ]; then
       mv "$train_out/train.log.partial" "$train_out/train.log"
     fi
     mkdir -p "results/weights/$t"
-    for f in loss.csv loss.png config.json train.log weights.pt; do  # weights.pt last: its presence means complete
+    # loss.csv gzipped (a line per step: a tenth of the size); weights.pt last: its presence means complete.
+    if [ -f "$train_out/loss.csv" ]; then
+      gzip -9 -n -c "$train_out/loss.csv" > "results/weights/$t/loss.csv.gz.tmp.$$"
+      mv "results/weights/$t/loss.csv.gz.tmp.$$" "results/weights/$t/loss.csv.gz"
+      rm -f "results/weights/$t/loss.csv"
+    fi
+    for f in loss.png config.json train.log weights.pt; do
       if [ -f "$train_out/$f" ]; then install_file "$train_out/$f" "results/weights/$t/$f"; fi
     done
   done
@@ -277,7 +283,9 @@ mkdir -p "$out" "$runs"
 for cache in "$runs/cue-cache" "$runs/track-cache"; do
   if [ -d "$cache" ]; then "$sotbench" cache --prune "$cache"; fi
 done
-if [ -f "$dataroot/generation_report.json" ]; then install_file "$dataroot/generation_report.json" "$out/generation_report.json"; fi
+for report in generation_report.json generation_report.md; do
+  if [ -f "$dataroot/$report" ]; then install_file "$dataroot/$report" "$out/$report"; fi
+done
 "$sotbench" tracklets --dataroot "$dataroot" --version "$version" --split val --threads "$threads" --json "$out/fingerprint.json"
 work_out=$("$sotbench" plan --config "${configs[@]}" --dataroot "$dataroot" --version "$version" --threads "$threads" --frames --lines work) ||
   fail "cannot plan the experiments on $dataroot"

@@ -22,7 +22,7 @@ struct WorldParams {
   int max_lanes_per_direction = 2;           ///< lanes per direction are drawn from 1..this
   double sidewalk_width_min_m = 2.5;         ///< sidewalk width range [m]
   double sidewalk_width_max_m = 4.5;
-  double parking_lane_prob = 0.35;            ///< share of road sides with a parking lane
+  double parking_lane_prob = 0.45;            ///< share of road sides with a parking lane
   double parking_lane_width_m = 2.3;         ///< [m]
   double cross_street_spacing_m = 110.0;     ///< mean distance between cross streets along straight route pieces [m]
   double cross_street_half_length_m = 220.0; ///< cross streets extend this far either side of the route [m]
@@ -38,27 +38,27 @@ struct WorldParams {
   double tree_side_prob = 0.35;              ///< share of road sides with street trees
   double pole_spacing_m = 30.0;              ///< spacing of street lights / poles [m]
   // Agents
-  double moving_vehicles_per_100m_lane = 0.9;    ///< density of moving vehicles per lane [1/100 m]
-  double parked_occupancy = 0.55;                ///< share of parking slots taken
-  std::vector<double> parked_mix = {0.89, 0.08, 0.02, 0.01};  ///< weights of parking-lane vehicles: car, truck, trailer, motorcycle
-  std::vector<double> parking_lot_mix = {0.88, 0.10, 0.02};    ///< weights of parking-lot vehicles: car, truck, trailer
-  double parking_lot_occupancy_min = 0.45;       ///< range of a parking lot's occupancy
-  double parking_lot_occupancy_max = 0.95;
-  double pedestrians_per_100m_sidewalk = 1.4;    ///< pedestrians per sidewalk [1/100 m]
+  double moving_vehicles_per_100m_lane = 0.3821;    ///< density of moving vehicles per lane [1/100 m]
+  double parked_occupancy = 0.2178;                ///< share of parking slots taken
+  std::vector<double> parked_mix = {0.8507, 0.1059, 0.0298, 0.0136};  ///< weights of parking-lane vehicles: car, truck, trailer, motorcycle
+  std::vector<double> parking_lot_mix = {0.8394, 0.1307, 0.0299};    ///< weights of parking-lot vehicles: car, truck, trailer
+  double parking_lot_occupancy_min = 0.1343;       ///< range of a parking lot's occupancy
+  double parking_lot_occupancy_max = 0.2829;
+  double pedestrians_per_100m_sidewalk = 0.97;    ///< pedestrians per sidewalk [1/100 m]
   double pedestrian_walking_share = 0.6;         ///< share of sidewalk pedestrians walking (rest stand)
   int crossing_pedestrians_max = 4;              ///< crossing pedestrians per crosswalk drawn from 0..this
   double cyclists_per_100m = 0.1;               ///< riding cyclists per road [1/100 m]
   double parked_bicycles_per_100m = 0.1;         ///< parked bicycles per sidewalk [1/100 m]
   double roadwork_prob = 0.65;                    ///< chance of a roadwork zone (barriers, cones, workers) per road
   double size_sd = 0.08;                         ///< relative standard deviation of instance sizes around the taxonomy means
-  std::vector<double> vehicle_mix = {0.74, 0.12, 0.06, 0.02, 0.05, 0.01};  ///< weights of moving vehicles: car, truck, bus, motorcycle, truck with trailer, emergency/police car
+  std::vector<double> vehicle_mix = {0.6375, 0.1473, 0.0972, 0.0325, 0.0708, 0.0147};  ///< weights of moving vehicles: car, truck, bus, motorcycle, truck with trailer, emergency/police car
   // Ego
   double ego_speed_max_mps = 11.0;           ///< cruise speed range top [m/s]
   double ego_stationary_prob = 0.12;         ///< chance that the ego stands still for the whole scene
   double ego_stop_prob = 0.3;                ///< chance of one stop (red light) during the scene
   double lateral_accel_mps2 = 2.5;           ///< speed limit in curves: v <= sqrt(a * radius) [m/s^2]
   // Annotation
-  double annotation_range_m = 70.0;          ///< agents with box centre within this horizontal distance of the ego are annotated [m]
+  double annotation_range_m = 95.0;          ///< agents with box centre within this horizontal distance of the ego are annotated [m]
 
   bool operator==(const WorldParams&) const = default;
 };

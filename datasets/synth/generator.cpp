@@ -238,13 +238,12 @@ nlohmann::json GenerationResult::to_json() const {
                   {"real_scan", {{"points_per_scan", 34688}, {"share_within_1m", 0.2315}, {"median_horizontal_range_m", 6.44},
                                  {"q90_horizontal_range_m", 28.98}, {"share_beyond_50m", 0.0301}, {"mean_intensity", 19.85}}}};
   }
+  // Over every scene's car annotations, from the tables' num_lidar_pts; the published shares and
+  // their bands are in the fidelity table (src/app/fidelity.hpp).
   j["car_annotations"] = {{"count", annotations.car},
                           {"share_below_50_points", annotations.car_below_50_share()},
                           {"share_above_300_points", annotations.car_above_300_share()},
-                          {"share_zero_points", annotations.car ? double(annotations.car_zero) / double(annotations.car) : 0.0},
-                          {"required_below_50", {0.73, 0.89}},
-                          {"required_above_300", {0.03, 0.11}},
-                          {"nuscenes", {{"below_50", 0.81}, {"above_300", 0.07}}}};
+                          {"share_zero_points", annotations.car ? double(annotations.car_zero) / double(annotations.car) : 0.0}};
   if (box_scaling.inside > 0)
     j["box_scaling"] = {{"points_in_boxes", box_scaling.inside},
                         {"share_leaving_at_0.999", box_scaling.shrink_share()},
@@ -287,10 +286,8 @@ std::string GenerationResult::to_text() const {
                   percent(scan.beyond_50m_share()).c_str(), scan.mean_intensity());
     o << line;
   }
-  const double lt = annotations.car_below_50_share(), gt = annotations.car_above_300_share();
-  std::snprintf(line, sizeof line, "car annotations: %ld; < 50 points %s (nuScenes 81%%, required 73-89%%: %s), > 300 points %s (nuScenes 7%%, required 3-11%%: %s)\n",
-                annotations.car, percent(lt).c_str(), lt >= 0.73 && lt <= 0.89 ? "ok" : "OUT OF RANGE", percent(gt).c_str(),
-                gt >= 0.03 && gt <= 0.11 ? "ok" : "OUT OF RANGE");
+  std::snprintf(line, sizeof line, "car annotations (every scene; the fidelity table compares them with nuScenes): %ld; < 50 points %s, > 300 points %s\n",
+                annotations.car, percent(annotations.car_below_50_share()).c_str(), percent(annotations.car_above_300_share()).c_str());
   o << line;
   if (box_scaling.inside > 0) {
     std::snprintf(line, sizeof line,

@@ -14,7 +14,7 @@ struct SegmentorParams {
   // Misses: P(detect) = (1 - miss_base) * (1 - logistic((range - miss_range_mid_m) / miss_range_width_m))
   //                     * (1 - occluded^miss_occlusion_power) * (1 - exp(-(visible - min_visible_pixels) / miss_size_pixels))
   double miss_base = 0.03;             ///< P(miss) of a near, unoccluded, large object [probability]
-  double miss_range_mid_m = 60.0;      ///< range at which the range term alone misses half the objects [m]
+  double miss_range_mid_m = 50.0;      ///< range at which the range term alone misses half the objects [m]
   double miss_range_width_m = 10.0;    ///< width of that logistic roll-off [m]
   double miss_occlusion_power = 2.5;   ///< occluded fraction f (1 - visible / unoccluded) misses with f^power [-]
   int min_visible_pixels = 25;         ///< objects with fewer visible pixels are never found [px]

@@ -17,6 +17,9 @@ namespace sot::app {
 struct FidelityRow {
   std::string statistic;  ///< e.g. "Car frames per 150 scenes"
   double generated = 0, published = 0;
+  /// Of `generated`, over scenes (scenes are the sampling unit: each has its own world): the spread
+  /// a dataset of as many scenes with another seed would show. 0 = not measured.
+  double standard_error = 0;
   double low = 0, high = 0;  ///< the band the presets are calibrated to
   bool percent = false;      ///< a share (printed in %) rather than a count
   std::string source;        ///< where the published number is from

@@ -134,6 +134,9 @@ TEST(CliStats, GenerationReportFidelityAgreesWithStatsAndTracklets) {
     EXPECT_EQ(rows[i]["within_band"].get<bool>(), rows[i]["generated"] >= band[0] && rows[i]["generated"] <= band[1]);
   }
   EXPECT_NEAR(rows[5]["generated"].get<double>(), total, 1e-6);
+  // Over two scenes: the spread of the sums is measured, and none is negative.
+  EXPECT_GT(rows[0]["standard_error"].get<double>(), 0.0);
+  for (const auto& r : rows) EXPECT_GE(r["standard_error"].get<double>(), 0.0) << r.dump();
   EXPECT_EQ(rows[0]["published"].get<double>(), 64159.0);  // the paper's Table I header
 
   ASSERT_EQ(sot::testing::run_command(std::string(SOTBENCH_BINARY) + " stats" + data + " --cues default --json " + stats).exit_code, 0);

@@ -177,10 +177,12 @@ TEST(Segmentor, MissRateRisesWithRange) {
   std::vector<double> rates;
   for (double range : {10.0, 40.0, 55.0, 65.0, 80.0}) rates.push_back(detection_rate(v, {"car", range}, p, 600));
   for (std::size_t i = 1; i < rates.size(); ++i) EXPECT_LT(rates[i], rates[i - 1]) << i;
-  // Against the model: (1 - 0.03) * (1 - logistic((r - 60) / 10)) * (1 - exp(-(1200 - 25) / 60)).
+  // Against the model: (1 - miss_base) * (1 - logistic((r - mid) / width)) * (1 - exp(-(1200 - 25) / 60)).
   const double size_term = 1.0 - std::exp(-(1200.0 - 25.0) / 60.0);
-  const double expect10 = 0.97 * (1.0 - 1.0 / (1.0 + std::exp(-(10.0 - 60.0) / 10.0))) * size_term;
-  const double expect65 = 0.97 * (1.0 - 1.0 / (1.0 + std::exp(-(65.0 - 60.0) / 10.0))) * size_term;
+  const auto expect = [&](double r) {
+    return (1.0 - p.miss_base) * (1.0 - 1.0 / (1.0 + std::exp(-(r - p.miss_range_mid_m) / p.miss_range_width_m))) * size_term;
+  };
+  const double expect10 = expect(10.0), expect65 = expect(65.0);
   EXPECT_NEAR(rates[0], expect10, 0.03);
   EXPECT_NEAR(rates[3], expect65, 0.06);
 }
