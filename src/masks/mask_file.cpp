@@ -82,6 +82,13 @@ std::string mask_path_for(const std::string& image_filename) {
   return "masks/" + rest + ".json";
 }
 
+std::string mask_set_folder(int width, int height) { return "masks@" + std::to_string(width) + "x" + std::to_string(height); }
+
+std::string mask_path_for(const std::string& image_filename, int set_width, int set_height) {
+  // "masks/<CHANNEL>/<stem>.json" with its first folder replaced.
+  return mask_set_folder(set_width, set_height) + mask_path_for(image_filename).substr(std::string("masks").size());
+}
+
 void write_mask_file(const std::string& path, const MaskFile& masks) {
   nlohmann::json j;
   j["format"] = kFormat;

@@ -54,6 +54,12 @@ struct MaskFile {
 /// Path of a camera image's mask file relative to dataroot:
 /// "samples/CAM_FRONT/x.jpg" -> "masks/CAM_FRONT/x.json".
 std::string mask_path_for(const std::string& image_filename);
+/// The folder of a mask set, a segmentor run on the camera images at another size than their own
+/// (the generator writes one per size of its preset's output.segmentor_sizes), beside masks/:
+/// "masks@800x450".
+std::string mask_set_folder(int width, int height);
+/// mask_path_for under that folder: "samples/CAM_FRONT/x.jpg" -> "masks@800x450/CAM_FRONT/x.json".
+std::string mask_path_for(const std::string& image_filename, int set_width, int set_height);
 
 /// Writes atomically. Reads with validation: malformed JSON, a missing field, a mask whose RLE size
 /// differs from the file's image size, or counts that do not decode are InputErrors naming the

@@ -88,7 +88,7 @@ const AddCases kCueCases({
      "--masks: does not apply"},
 
     {"CuesUnknownMaskSource", "tiny", {}, "cues --dataroot {root} --version {version} --split all --masks nosuch", 2,
-     "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
+     "--masks: expected files, files@WxH, oracle, coco:FILE or png:DIR, got \"nosuch\""},
     // measured against an own box that COCO results and PNG masks never name: 0.0% without a word
     {"CueQualityCocoMasks", "tiny", [](const Workspace& w) { w.write(w.dir / "r.json", R"({"images": [], "annotations": [], "categories": []})"); },
      "cue-quality --dataroot {root} --version {version} --split all --masks files --masks coco:{dir}/r.json", 2,
@@ -163,7 +163,7 @@ const AddCases kCueCases({
      2, "--scene: no keyframes for scene 'nosuch'"},
     {"RenderCuesUnknownMaskSource", "tiny", {},
      "render-cues --dataroot {root} --version {version} --scene scene-0003 --masks nosuch --bev {dir}/b.png", 2,
-     "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
+     "--masks: expected files, files@WxH, oracle, coco:FILE or png:DIR, got \"nosuch\""},
     {"RenderCuesSampleOutOfRange", "tiny", {}, kRenderCues + " --sample 999 --bev {dir}/b.png", 2, "--sample: scene has 10 keyframes"},
     {"RenderCuesBoxOutOfRange", "tiny", {}, kRenderCues + " --box 99999 --bev {dir}/b.png", 2, "--box: 99999 is not an index of the keyframe's"},
     // -1 was the "not given" marker: any negative index picked the box with most cues

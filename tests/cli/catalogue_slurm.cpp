@@ -39,7 +39,7 @@ const AddCases kSlurmCases({
     {"SlurmSelectsNoTracklet", "tiny", kalman_experiment(R"({"split": "mini_train"})"), kSlurm, 2,
      "e.json: split: the selection (split \"mini_train\", categories all) has no tracklet in {root}"},
     {"SlurmMasksUnknown", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kSlurm + " --masks nosuch", 2,
-     "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
+     "--masks: expected files, files@WxH, oracle, coco:FILE or png:DIR, got \"nosuch\""},
     {"SlurmThreadsAbsurd", "tiny", kalman_experiment("{}"), kSlurm + " --threads 5000", 2, "--threads: Value 5000 not in range 0 to 1024"},
     // its own options
     {"SlurmShardsZero", "tiny", kalman_experiment("{}"), "slurm --config {dir}/e.json --shards 0 --out {dir}/s --dry-run", 2,

@@ -13,7 +13,7 @@ const std::string kQuality = "cue-quality --dataroot {root} --version {version} 
 
 const AddCases kStatsCases({
     {"StatsNoDataroot", "", {}, "stats --version v1.0-synth-tiny", 2, "--dataroot is required"},
-    {"StatsUnknownMaskSource", "tiny", {}, kStats + " --cues default --masks nosuch", 2, "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
+    {"StatsUnknownMaskSource", "tiny", {}, kStats + " --cues default --masks nosuch", 2, "--masks: expected files, files@WxH, oracle, coco:FILE or png:DIR, got \"nosuch\""},
     {"StatsUnknownSplit", "tiny", {}, "stats --dataroot {root} --version {version} --split nosuch", 2, "--split: unknown split \"nosuch\""},
     // the one scene selection of every command: the option is named, not the dataset's scene.json
     {"StatsUnknownScene", "tiny", {}, "stats --dataroot {root} --version {version} --scenes scene-0003 --scenes scene-9999", 2,
@@ -65,7 +65,7 @@ const AddCases kStatsCases({
      kStats + " --cues default", 2, "instances[0].annotation: not a sample_annotation token (32 hex digits): \"not-a-token\""},
     {"CueQualityUnknownAssociation", "tiny", {}, kQuality + " --associations nearest nope", 2,
      "association: \"nope\" is not one of: nearest, median, front, robust"},
-    {"CueQualityUnknownMaskSource", "tiny", {}, kQuality + " --masks files nosuch", 2, "--masks: expected files, oracle, coco:FILE or png:DIR, got \"nosuch\""},
+    {"CueQualityUnknownMaskSource", "tiny", {}, kQuality + " --masks files nosuch", 2, "--masks: expected files, files@WxH, oracle, coco:FILE or png:DIR, got \"nosuch\""},
     {"CueQualityJsonIsADirectory", "tiny", {}, kQuality + " --json {dir}", 2, "cannot write the output file: is a directory"},
     {"CueQualityJsonEmpty", "tiny", {}, kQuality + " --json ''", 2, "--json: empty value"},
     {"CueQualityThreadsNegative", "tiny", {}, kQuality + " --threads -1", 2, "--threads"},
