@@ -1,7 +1,11 @@
 #include "datasets/synth/config.hpp"
 
+#include <algorithm>
+
 #include "datasets/synth/presets_embedded.hpp"
+#include "datasets/synth/rig.hpp"
 #include "src/core/error.hpp"
+#include "src/masks/mask_source.hpp"
 
 namespace sot::synth {
 namespace {
@@ -92,6 +96,30 @@ const params::Schema<LidarParams>& lidar_schema() {
   return schema;
 }
 
+// output.segmentor_sizes: each WxH within the cameras' images, none twice, the cameras' own size
+// among them (its masks are masks/, which the mask files source reads). Every camera of the rig
+// has one size. Called with the block only when the key is given (the default passes).
+void check_segmentor_sizes(const std::vector<std::string>& sizes, const params::Value& v) {
+  if (!v.has("segmentor_sizes")) return;
+  const params::Value list = v.at("segmentor_sizes");
+  const RigCamera& camera = nuscenes_rig().cameras.front();
+  const std::string own = std::to_string(camera.width) + "x" + std::to_string(camera.height);
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    int width = 0, height = 0;
+    try {
+      masks::parse_resolution(sizes[i], width, height, list.path_of(i));
+    } catch (const InputError& e) {
+      list.at(i).fail(e.problem());
+    }
+    if (width > camera.width || height > camera.height)
+      list.at(i).fail(sizes[i] + " is larger than the camera images, " + own + " (the segmentor runs on them or on smaller ones)");
+    if (std::find(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(i), sizes[i]) != sizes.begin() + static_cast<std::ptrdiff_t>(i))
+      list.at(i).fail("\"" + sizes[i] + "\" is given twice");
+  }
+  if (std::find(sizes.begin(), sizes.end(), own) == sizes.end())
+    list.fail("must include the cameras' own size " + own + " (its masks are masks/, the dataset's mask files)");
+}
+
 const params::Schema<OutputParams>& output_schema() {
   using P = OutputParams;
   static const params::Schema<P> schema =
@@ -103,6 +131,11 @@ const params::Schema<OutputParams>& output_schema() {
           .field("images", &P::images, "", "write camera JPEGs (masks are written in any case unless tables_only)")
           .field("jpeg_quality", &P::jpeg_quality, "", "JPEG quality", Range::between(0, 100))
           .field("masks", &P::masks, "", "write instance-mask files")
+          .field("segmentor_sizes", &P::segmentor_sizes, "",
+                 "image sizes WxH the simulated segmentor runs at on every camera image (each at most the cameras' 1600x900, none "
+                 "twice): the cameras' own size, required, writes masks/, each smaller one the mask set masks@WxH/ (a masks-only "
+                 "render at that size; the same segmentor parameters, in its pixels; the same seed)",
+                 Check::non_empty())
           .field("match_trainval_counts", &P::match_trainval_counts, "",
                  "tables_only, 850 scenes: keyframes and sweeps at the real v1.0-trainval sample / sample_data counts")
           .field("target_instances", &P::target_instances, "", "tables_only: keep exactly this many instances (0 = every candidate)", kNonNegative)
@@ -114,6 +147,7 @@ const params::Schema<OutputParams>& output_schema() {
                         "needs output.tables_only (data files would show dropped instances)");
             if (p.target_annotations != 0 && p.target_annotations < p.target_instances)
               v.fail_at("target_annotations", "must be >= output.target_instances (every instance has an annotation)");
+            check_segmentor_sizes(p.segmentor_sizes, v);
           });
   return schema;
 }

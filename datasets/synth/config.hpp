@@ -89,6 +89,10 @@ struct OutputParams {
   bool images = true;              ///< write camera JPEGs (masks are written in any case unless tables_only)
   int jpeg_quality = 90;           ///< 0..100
   bool masks = true;               ///< write instance-mask files
+  /// Image sizes "WxH" the simulated segmentor runs at on every camera image (masks on): the
+  /// cameras' own size writes masks/, each smaller size a mask set masks@WxH/ from a masks-only
+  /// render at that size (same segmentor parameters, in that run's pixels; same seed).
+  std::vector<std::string> segmentor_sizes = {"1600x900", "800x450"};
   bool match_trainval_counts = false;  ///< tables_only, 850 scenes: keyframes and sweeps at the real v1.0-trainval sample / sample_data counts
   long target_instances = 0;       ///< tables_only: keep exactly this many instances (0 = every candidate)
   long target_annotations = 0;     ///< tables_only: keep exactly this many sample_annotations (0 = every one of the kept instances)

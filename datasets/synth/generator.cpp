@@ -19,6 +19,8 @@
 #include "datasets/synth/scene.hpp"
 #include "src/core/atomic_file.hpp"
 #include "src/core/error.hpp"
+#include "src/masks/mask_file.hpp"
+#include "src/masks/mask_source.hpp"
 
 namespace sot::synth {
 namespace {
@@ -67,6 +69,12 @@ std::vector<std::string> scene_names(const GeneratorConfig& c) {
 
 // 0.1%-scaling sensitivity of the real frame's 69 boxes (tests/synth/box_fit_test.cpp, RealFrameSlack).
 constexpr double kRealShrinkShare = 0.0030, kRealGrowShare = 0.0030;
+
+std::string megabytes(std::uintmax_t bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f MB", static_cast<double>(bytes) / 1e6);
+  return b;
+}
 
 std::string percent(double v) {
   char b[32];
@@ -159,7 +167,16 @@ GenerationResult generate_dataset(const GeneratorConfig& config, const Generatio
   for (int v = 0; v < 4; ++v)
     tables.visibility.push_back({std::to_string(v + 1), levels[v],
                                  std::string("visibility of whole object is between ") + ranges[v] + " (rendered visible fraction over the six cameras)"});
+  if (!tables_only && config.output.masks) {
+    const RigCamera& camera = nuscenes_rig().cameras.front();  // every camera of the rig has this size
+    for (const std::string& size : config.output.segmentor_sizes) {
+      int width = 0, height = 0;
+      masks::parse_resolution(size, width, height, "output.segmentor_sizes");
+      result.mask_sets.push_back({size, width == camera.width && height == camera.height ? "masks" : masks::mask_set_folder(width, height), {}});
+    }
+  }
   for (auto& r : results) {
+    for (std::size_t s = 0; s < r.mask_sets.size() && s < result.mask_sets.size(); ++s) result.mask_sets[s].stats.merge(r.mask_sets[s]);
     auto append = [](auto& dst, auto& src) { dst.insert(dst.end(), std::make_move_iterator(src.begin()), std::make_move_iterator(src.end())); };
     append(tables.scene, r.tables.scene);
     append(tables.sample, r.tables.sample);
@@ -253,6 +270,21 @@ nlohmann::json GenerationResult::to_json() const {
   j["fingerprint_val"] = fingerprint_json;
   if (!extra.key.empty()) j[extra.key] = extra.json;
   const double kf = static_cast<double>(std::max(1L, times.keyframes));
+  if (!mask_sets.empty()) {
+    nlohmann::json sets = nlohmann::json::array();
+    for (const MaskSet& m : mask_sets)
+      sets.push_back({{"size", m.size},
+                      {"folder", m.folder},
+                      {"files", m.stats.files},
+                      {"masks", m.stats.masks},
+                      {"bytes", m.stats.bytes},
+                      {"masks_per_label", m.stats.masks_per_label},
+                      {"masks_per_keyframe", double(m.stats.masks) / kf},
+                      // The cameras' own size segments the render the visibility and the JPEGs need
+                      // anyway (render 0); a smaller size renders its own masks-only view.
+                      {"per_keyframe_ms", {{"render", m.stats.render_ms / kf}, {"segment", m.stats.segment_ms / kf}}}});
+    j["mask_sets"] = sets;
+  }
   j["timing"] = {{"wall_seconds", wall_seconds}, {"threads", threads}, {"keyframes", times.keyframes},
                  {"per_keyframe_ms", {{"world", times.world_ms / kf}, {"scan", times.scan_ms / kf}, {"count", times.count_ms / kf},
                                       {"render", times.render_ms / kf}, {"segment", times.segment_ms / kf}, {"jpeg", times.jpeg_ms / kf},
@@ -309,6 +341,17 @@ std::string GenerationResult::to_text() const {
                 wall_seconds, threads, times.scan_ms / kf, times.count_ms / kf, times.render_ms / kf, times.segment_ms / kf,
                 times.jpeg_ms / kf, times.write_ms / kf, times.world_ms / static_cast<double>(std::max<std::size_t>(1, records.scene)));
   o << line;
+  for (const MaskSet& m : mask_sets) {
+    const auto car = m.stats.masks_per_label.find("car");
+    char render[64] = "render shared";
+    if (m.folder != "masks") std::snprintf(render, sizeof render, "render %.1f ms", m.stats.render_ms / kf);
+    std::snprintf(line, sizeof line,
+                  "mask set %s (%s/): %ld files, %ld masks (%.1f per keyframe, car %.1f), %s; per keyframe (one core): %s, segmentor %.1f ms\n",
+                  m.size.c_str(), m.folder.c_str(), m.stats.files, m.stats.masks, double(m.stats.masks) / kf,
+                  car == m.stats.masks_per_label.end() ? 0.0 : double(car->second) / kf, megabytes(m.stats.bytes).c_str(), render,
+                  m.stats.segment_ms / kf);
+    o << line;
+  }
   return o.str();
 }
 

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -47,6 +48,13 @@ struct GenerationResult {
   AnnotationStatistics annotations;
   ScalingSensitivity box_scaling;  ///< points in the annotation boxes at scale 1, 0.999, 1.001 (not for table-only presets)
   StageTimes times;
+  /// The mask sets written, in output.segmentor_sizes order: the size ("800x450"), its folder
+  /// ("masks" for the cameras' own size, "masks@800x450") and what it holds and cost.
+  struct MaskSet {
+    std::string size, folder;
+    MaskSetStatistics stats;
+  };
+  std::vector<MaskSet> mask_sets;
   double wall_seconds = 0.0;
   int threads = 0;
   std::string fingerprint_text;     ///< protocol fingerprint (val split) of the generated tables

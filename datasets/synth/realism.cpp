@@ -49,6 +49,11 @@ void AnnotationStatistics::merge(const AnnotationStatistics& o) {
   samples += o.samples;
 }
 
+void MaskSetStatistics::merge(const MaskSetStatistics& o) {
+  files += o.files, masks += o.masks, bytes += o.bytes, render_ms += o.render_ms, segment_ms += o.segment_ms;
+  for (const auto& [label, n] : o.masks_per_label) masks_per_label[label] += n;
+}
+
 void StageTimes::merge(const StageTimes& o) {
   world_ms += o.world_ms, scan_ms += o.scan_ms, count_ms += o.count_ms, render_ms += o.render_ms;
   segment_ms += o.segment_ms, jpeg_ms += o.jpeg_ms, write_ms += o.write_ms, keyframes += o.keyframes;

@@ -38,6 +38,16 @@ struct AnnotationStatistics {
   double car_above_300_share() const { return car ? double(car_above_300) / double(car) : 0.0; }
 };
 
+/// One mask set written: the simulated segmentor's run on every camera image at one size (the
+/// cameras' own: masks/; a smaller one: masks@WxH/). What it holds and what it cost.
+struct MaskSetStatistics {
+  long files = 0, masks = 0;
+  std::uintmax_t bytes = 0;                    ///< sizes of its files on disk, summed
+  std::map<std::string, long> masks_per_label;  ///< masks per nuImages class
+  double render_ms = 0, segment_ms = 0;  ///< its own masks-only render (0 for the cameras' size: that render is shared) and segmentor [ms]
+  void merge(const MaskSetStatistics& o);
+};
+
 /// Wall-clock time spent per stage, summed over threads [ms].
 struct StageTimes {
   double world_ms = 0, scan_ms = 0, count_ms = 0, render_ms = 0, segment_ms = 0, jpeg_ms = 0, write_ms = 0;

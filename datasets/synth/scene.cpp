@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <tuple>
 
@@ -15,6 +16,7 @@
 #include "datasets/synth/world.hpp"
 #include "src/core/box.hpp"
 #include "src/masks/mask_file.hpp"
+#include "src/masks/mask_source.hpp"
 
 namespace sot::synth {
 namespace {
@@ -88,6 +90,7 @@ struct PendingMasks {
   masks::MaskFile file;
   std::vector<int> source_agent;  // per instance (-1: a false positive)
   int keyframe = 0;
+  std::size_t set = 0;  // index in output.segmentor_sizes
 };
 
 }  // namespace
@@ -107,6 +110,11 @@ SceneGenerator::SceneGenerator(const GeneratorConfig& config, const GenerationOp
       lidar_(config.lidar, nuscenes_rig()),
       tokens_(config.preset, options.seed) {
   images_ = options.images.value_or(config.output.images) && !config.output.tables_only;
+  for (const std::string& size : config.output.segmentor_sizes) {  // checked by the preset's reader
+    int width = 0, height = 0;
+    masks::parse_resolution(size, width, height, "output.segmentor_sizes");
+    segmentor_sizes_.emplace_back(width, height);
+  }
 }
 
 SceneResult SceneGenerator::run(const SceneJob& job) const {
@@ -217,8 +225,10 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
   const double range = config_.world.annotation_range_m;
   const std::string pcd_ext = ".pcd.bin";
 
-  RenderedView view;  // buffers reused by every camera of the scene
+  RenderedView view;      // buffers reused by every camera of the scene
+  RenderedView set_view;  // the masks-only render of a smaller segmentor size, likewise
   std::vector<PendingMasks> pending_masks;
+  if (files && config_.output.masks) out.mask_sets.resize(segmentor_sizes_.size());
   for (int k = 0; k < job.keyframes; ++k) {
     const std::int64_t ts = T.sample[static_cast<std::size_t>(k)].timestamp;
     const double t = static_cast<double>(ts - job.start_us) * 1e-6;
@@ -309,14 +319,42 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
           objects[a].segmentor_class = world.agents[a].segmentor_class;
           objects[a].distance = (world.agents[a].box_at(tc).center - cam_pos).norm();
         }
-        SegmentorOutput seg = simulate_segmentor_with_sources(view, objects, seg_params,
-                                                              derive_seed(scene_seed, {3, static_cast<std::uint64_t>(k), c}));
-        seg.masks.sample_data_token = T.sample_data[sd].token.str();
-        seg.masks.width = cam.width;
-        seg.masks.height = cam.height;
-        out.times.segment_ms += ms_since(t_seg);
-        pending_masks.push_back({options_.dataroot + "/" + masks::mask_path_for(image_file), std::move(seg.masks),
-                                 std::move(seg.source_agent), k});
+        const double objects_ms = ms_since(t_seg);
+        // One segmentor run per output.segmentor_sizes entry, each with the same parameters and the
+        // same seed (common random numbers: the runs differ by the image size alone). The cameras'
+        // own size segments the view rendered above; a smaller size renders the masks only, with
+        // the intrinsics' first two rows scaled by W/W0 and H/H0 (contracts::CameraModel::of's
+        // convention), and its pixel thresholds, sizes and noise are then in that image's pixels.
+        const std::uint64_t seg_seed = derive_seed(scene_seed, {3, static_cast<std::uint64_t>(k), c});
+        for (std::size_t s = 0; s < segmentor_sizes_.size(); ++s) {
+          const auto [width, height] = segmentor_sizes_[s];
+          const bool own = width == cam.width && height == cam.height;
+          MaskSetStatistics& set = out.mask_sets[s];
+          const RenderedView* seg_view = &view;
+          if (!own) {
+            const auto t_set_render = Clock::now();
+            RenderCamera small = model;
+            small.intrinsic.row(0) *= static_cast<double>(width) / cam.width;
+            small.intrinsic.row(1) *= static_cast<double>(height) / cam.height;
+            small.width = width;
+            small.height = height;
+            RenderOptions masks_only;
+            masks_only.appearance = false;
+            render_view_into(small, view_world, num_objects, masks_only, set_view);
+            seg_view = &set_view;
+            set.render_ms += ms_since(t_set_render);
+          }
+          const auto t_set_seg = Clock::now();
+          SegmentorOutput seg = simulate_segmentor_with_sources(*seg_view, objects, seg_params, seg_seed);
+          seg.masks.sample_data_token = T.sample_data[sd].token.str();
+          seg.masks.width = width;
+          seg.masks.height = height;
+          const double seg_ms = ms_since(t_set_seg);
+          if (own) out.times.segment_ms += objects_ms + seg_ms;
+          set.segment_ms += own ? objects_ms + seg_ms : seg_ms;
+          const std::string path = own ? masks::mask_path_for(image_file) : masks::mask_path_for(image_file, width, height);
+          pending_masks.push_back({options_.dataroot + "/" + path, std::move(seg.masks), std::move(seg.source_agent), k, s});
+        }
       }
       if (images_) {
         auto t_jpeg = Clock::now();
@@ -424,6 +462,11 @@ SceneResult SceneGenerator::run(const SceneJob& job) const {
       if (const auto it = tokens.find(m.keyframe); it != tokens.end()) m.file.instances[i].annotation = it->second.str();
     }
     masks::write_mask_file(m.path, m.file);
+    MaskSetStatistics& set = out.mask_sets[m.set];
+    ++set.files;
+    set.masks += static_cast<long>(m.file.instances.size());
+    for (const auto& inst : m.file.instances) ++set.masks_per_label[inst.label];
+    set.bytes += std::filesystem::file_size(m.path);
   }
   out.times.write_ms += ms_since(t_write);
   T.scene.push_back(scene);

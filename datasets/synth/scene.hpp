@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "datasets/nuscenes/records.hpp"
@@ -54,6 +55,8 @@ struct SceneResult {
   ScanStatistics scan;
   ScalingSensitivity box_scaling;  ///< points in the annotation boxes at scale 1, 0.999, 1.001
   StageTimes times;
+  /// The mask sets written, one per output.segmentor_sizes entry in its order (empty: no masks).
+  std::vector<MaskSetStatistics> mask_sets;
 };
 
 class SceneGenerator {
@@ -69,6 +72,7 @@ class SceneGenerator {
   LidarSimulator lidar_;
   TokenSpace tokens_;
   bool images_ = true;
+  std::vector<std::pair<int, int>> segmentor_sizes_;  ///< output.segmentor_sizes as (width, height)
 };
 
 }  // namespace sot::synth

@@ -3,8 +3,11 @@
 // to the sizes written; generation is deterministic on any thread count; presets reject unknown keys.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <set>
 
@@ -149,6 +152,110 @@ TEST_F(TinyDataset, MasksAndImagesDecodeToTheSizesWritten) {
   EXPECT_GT(instances, 50);
 }
 
+// The segmentor's second run, on the 800x450 images (output.segmentor_sizes' default): one file per
+// camera image under masks@800x450/, at that size, naming the same sample_data; the report counts
+// every set's files, masks and bytes on disk.
+TEST_F(TinyDataset, MaskSetsAreWrittenAtTheirSizes) {
+  const auto& t = dataset_->tables();
+  long files = 0, instances = 0;
+  std::uintmax_t bytes = 0;
+  for (const auto& sd : t.sample_data) {
+    if (sd.fileformat != "jpg") continue;
+    const std::string path = root_ + "/" + sot::masks::mask_path_for(sd.filename.str(), 800, 450);
+    ASSERT_EQ(path.find(root_ + "/masks@800x450/"), 0u) << path;
+    const sot::masks::MaskFile m = sot::masks::read_mask_file(path);
+    EXPECT_EQ(m.sample_data_token, sd.token.str());
+    EXPECT_EQ(m.width, 800);
+    EXPECT_EQ(m.height, 450);
+    for (const auto& inst : m.instances) {
+      const cv::Mat1b mask = sot::masks::decode(inst.rle);
+      EXPECT_EQ(mask.cols, 800);
+      EXPECT_EQ(mask.rows, 450);
+      EXPECT_LE(inst.box_xyxy[2], 800.0f);
+      EXPECT_LE(inst.box_xyxy[3], 450.0f);
+    }
+    ++files;
+    instances += static_cast<long>(m.instances.size());
+    bytes += fs::file_size(path);
+  }
+  EXPECT_EQ(files, 120);
+  const auto report = nlohmann::json::parse(sot::read_file(root_ + "/generation_report.json"));
+  const auto& sets = report.at("mask_sets");
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[0].at("size"), "1600x900");
+  EXPECT_EQ(sets[0].at("folder"), "masks");
+  EXPECT_EQ(sets[0].at("files").get<long>(), 120);
+  EXPECT_EQ(sets[1].at("size"), "800x450");
+  EXPECT_EQ(sets[1].at("folder"), "masks@800x450");
+  EXPECT_EQ(sets[1].at("files").get<long>(), files);
+  EXPECT_EQ(sets[1].at("masks").get<long>(), instances);
+  EXPECT_EQ(sets[1].at("bytes").get<std::uintmax_t>(), bytes);
+  EXPECT_GT(sets[1].at("per_keyframe_ms").at("render").get<double>(), 0.0);  // its own masks-only render
+  EXPECT_EQ(sets[0].at("per_keyframe_ms").at("render").get<double>(), 0.0);  // shares the cameras' render
+  EXPECT_LT(sets[1].at("masks").get<long>(), sets[0].at("masks").get<long>());
+}
+
+// The smaller run is a worse segmentor: on the same images with the same seed (common random
+// numbers) it finds fewer objects, and it loses the distant and the small ones (pedestrians) far
+// more often than the near ones, because their pixels fall under the size thresholds and the
+// small-object miss term, which are in that run's pixels. Counted over a generated dataset of 48
+// keyframes (288 camera images; about 2 s on 2 threads): every (image, annotated object) pair
+// that a mask names, by the object's horizontal range from the camera's ego pose.
+TEST(SegmentorRuns, TheSmallerImageMissesMoreDistantAndSmallObjects) {
+  auto config = sot::synth::builtin_preset("tiny");
+  config.output.scenes = 6;
+  config.output.keyframes_per_scene = 8;
+  const sot::testing::ScratchDir dir("segmentor-runs");
+  sot::synth::GenerationOptions options;
+  options.seed = 5;
+  options.images = false;
+  options.threads = 2;
+  options.dataroot = dir.str();
+  sot::synth::generate_dataset(config, options);
+  const auto dataset = sot::nuscenes::Dataset::open(dir.str(), config.version());
+  const auto& t = dataset.tables();
+  std::map<std::string, const sot::nuscenes::SampleAnnotation*> annotation;
+  for (const auto& a : t.sample_annotation) annotation[a.token.str()] = &a;
+  auto category = [&](const sot::nuscenes::SampleAnnotation& a) {
+    return t.category[static_cast<std::size_t>(t.instance[static_cast<std::size_t>(a.instance_index)].category_index)].name;
+  };
+  // Found pairs at [0] 1600x900, [1] 800x450: near (< 20 m), far (>= 40 m), pedestrians (any range), all.
+  std::array<long, 2> near{}, far{}, pedestrians{}, all{};
+  long only_small = 0;
+  for (const auto& sd : t.sample_data) {
+    if (sd.fileformat != "jpg") continue;
+    const auto& pose = t.ego_pose[static_cast<std::size_t>(sd.ego_pose_index)];
+    std::array<std::set<std::string>, 2> found;
+    for (std::size_t run = 0; run < 2; ++run) {
+      const std::string path = dir.str() + "/" + (run == 0 ? sot::masks::mask_path_for(sd.filename.str()) : sot::masks::mask_path_for(sd.filename.str(), 800, 450));
+      for (const auto& inst : sot::masks::read_mask_file(path).instances)
+        if (!inst.annotation.empty()) found[run].insert(inst.annotation);
+      for (const auto& token : found[run]) {
+        const auto& a = *annotation.at(token);
+        const double range = std::hypot(a.translation[0] - pose.translation[0], a.translation[1] - pose.translation[1]);
+        near[run] += range < 20;
+        far[run] += range >= 40;
+        pedestrians[run] += category(a).rfind("human.pedestrian.", 0) == 0;
+        ++all[run];
+      }
+    }
+    for (const auto& token : found[1]) only_small += found[0].count(token) == 0;
+  }
+  const auto kept = [](const std::array<long, 2>& n) { return static_cast<double>(n[1]) / static_cast<double>(n[0]); };
+  std::cout << "found at 1600x900 -> 800x450: near " << near[0] << " -> " << near[1] << ", far " << far[0] << " -> " << far[1]
+            << ", pedestrians " << pedestrians[0] << " -> " << pedestrians[1] << ", all " << all[0] << " -> " << all[1]
+            << " (found only at 800x450: " << only_small << ")\n";
+  ASSERT_GT(near[0], 200);
+  ASSERT_GT(far[0], 100);
+  ASSERT_GT(pedestrians[0], 100);
+  EXPECT_LT(all[1], all[0]);
+  // Seeds 5-8 gave: near kept 0.99 each, far 0.71-0.84, pedestrians 0.73-0.82.
+  EXPECT_GT(kept(near), 0.97);  // near objects: nearly all kept
+  EXPECT_LT(kept(far), 0.92);
+  EXPECT_LT(kept(far), kept(near) - 0.05);
+  EXPECT_LT(kept(pedestrians), 0.9);
+}
+
 TEST_F(TinyDataset, ReportMatchesTheTables) {
   const auto report = nlohmann::json::parse(sot::read_file(root_ + "/generation_report.json"));
   EXPECT_EQ(report.at("records").at("sample_annotation").get<std::size_t>(), dataset_->tables().sample_annotation.size());
@@ -230,10 +337,25 @@ TEST(Generator, SamePresetAndSeedGiveByteIdenticalFilesOnAnyThreadCount) {
   sot::synth::generate_dataset(config, options);
   options.dataroot = c, options.threads = 2, options.seed = 12;
   sot::synth::generate_dataset(config, options);
-  const auto ta = tree(a), tb = tree(b), tc = tree(c);
+  const sot::testing::ScratchDir dd("det-d");
+  const std::string d = dd.str();
+  auto native_only = config;
+  native_only.output.segmentor_sizes = {"1600x900"};
+  options.dataroot = d, options.threads = 2, options.seed = 11;
+  sot::synth::generate_dataset(native_only, options);
+  const auto ta = tree(a), tb = tree(b), tc = tree(c), td = tree(d);
   EXPECT_GT(ta.size(), 20u);
   EXPECT_TRUE(ta == tb);
   EXPECT_FALSE(ta == tc);  // another seed, another dataset
+  // The 800x450 set is in the comparison; without it, every other file is the same bytes (its run
+  // takes no draw from the full-size run's streams).
+  std::size_t set_files = 0;
+  auto without_set = ta;
+  for (auto it = without_set.begin(); it != without_set.end();)
+    if (it->first.rfind("masks@800x450/", 0) == 0) ++set_files, it = without_set.erase(it);
+    else ++it;
+  EXPECT_EQ(set_files, 2u * 3u * 6u);
+  EXPECT_TRUE(without_set == td);
 }
 
 TEST(Presets, BuiltinPresetsParse) {
@@ -268,6 +390,21 @@ TEST(Presets, UnknownKeysAreRejectedByName) {
   expect_error({{"preset", "x"}, {"segmentor", {{"miss_base", 1.5}}}}, "segmentor.miss_base", "1.5 is out of range (must be 0..1)");
   expect_error({{"preset", "x"}, {"world", {{"vehicle_mix", {1, 1}}}}}, "world.vehicle_mix", "has 2 elements, expected 6");
   expect_error({{"output", {{"scenes", 1}}}}, "", "missing field \"preset\"");
+  // output.segmentor_sizes: WxH sizes within the camera images, none twice, the cameras' own among them.
+  const auto sizes = [](nlohmann::json list) { return nlohmann::json{{"preset", "x"}, {"output", {{"segmentor_sizes", std::move(list)}}}}; };
+  expect_error(sizes({"1600x900", "800by450"}), "output.segmentor_sizes[1]", "expected WIDTHxHEIGHT, e.g. 800x450, got \"800by450\"");
+  expect_error(sizes({"1600x900", "0x450"}), "output.segmentor_sizes[1]", "expected WIDTHxHEIGHT, e.g. 800x450, got \"0x450\"");
+  expect_error(sizes({"1600x900", "3200x1800"}), "output.segmentor_sizes[1]",
+               "3200x1800 is larger than the camera images, 1600x900 (the segmentor runs on them or on smaller ones)");
+  expect_error(sizes({"1600x900", "1600x901"}), "output.segmentor_sizes[1]",
+               "1600x901 is larger than the camera images, 1600x900 (the segmentor runs on them or on smaller ones)");
+  expect_error(sizes({"1600x900", "800x450", "800x450"}), "output.segmentor_sizes[2]", "\"800x450\" is given twice");
+  expect_error(sizes({"800x450"}), "output.segmentor_sizes",
+               "must include the cameras' own size 1600x900 (its masks are masks/, the dataset's mask files)");
+  expect_error(sizes(nlohmann::json::array()), "output.segmentor_sizes", "has 0 elements, expected at least 1");
+  expect_error(sizes({1600}), "output.segmentor_sizes[0]", "wrong type: expected a string, got the integer 1600");
+  EXPECT_EQ(sot::synth::config_from_json(sizes({"800x450", "1600x900", "1x1"}), "p.json").output.segmentor_sizes,
+            (std::vector<std::string>{"800x450", "1600x900", "1x1"}));
   EXPECT_THROW(sot::synth::builtin_preset("huge"), sot::InputError);
 }
 
