@@ -23,6 +23,7 @@ set(SOTBENCH_SLOW_TESTS
   "CliRun.TwoThreadsGiveTheSameBytes"                  #   run under the sanitizers; CliRun.Writes... and
   "CliRun.CueCacheColdAndWarmGiveTheSameBytes"         #   CliRun.AFailingTracklet... stay)
   "CliRun.MasksOptionReplacesTheMaskFilesOfTheCueVariants"
+  "CliRun.MasksOptionOverAMaskSetReadsTheSourceResizedToTheSetsSize"
   "CliCues.CacheAndCocoSourceGiveTheSameSummary"       # cues/cache_test.cpp, mask_sources_test.cpp
   "CliStats.BinsAgreeWithCuesAndDoNotDependOnThreads"  # cues/point_stats_test.cpp
   "CliRenderTracklets.*"                               # eval/tracklet_picture_test.cpp

@@ -23,15 +23,33 @@ namespace {
 // `--masks SRC`: every cue variant that reads the dataset's mask files reads SRC instead (real
 // nuScenes has no mask files: a segmentor's COCO results or PNG instance images take their place);
 // its resolution stays, oracle variants stay. run.json records the source as run.
+// A variant reading a mask set (files@WxH, the generator's segmentor run at a smaller image size)
+// has no counterpart in one results file or PNG folder: with such an SRC it reads SRC's masks
+// resized down to the set's size (the resizing ablation, not a segmentor run at that size), which
+// a note on stderr says and its records' masks and resolution show. SRC files or files@WxH
+// replaces the plain files variants only (the sets are the dataset's mask files too).
 void replace_mask_files(runner::ExperimentConfig& config, const std::string& text, const std::string& file) {
   const masks::MaskSource source = masks::MaskSource::parse(text, "--masks");
+  const bool files_source = source.kind == masks::MaskSource::Kind::files;
   std::size_t replaced = 0;
   for (runner::CueVariant& v : config.variants) {
     if (!v.cues || v.masks.kind != masks::MaskSource::Kind::files) continue;
-    const int width = v.masks.width, height = v.masks.height;
+    if (v.masks.has_set() && files_source) continue;
+    const masks::MaskSource was = v.masks;
     v.masks = source;
-    v.masks.width = width;
-    v.masks.height = height;
+    if (was.has_set()) {
+      v.masks.width = was.width > 0 ? was.width : was.set_width;
+      v.masks.height = was.width > 0 ? was.height : was.set_height;
+      std::cerr << "sotbench: note: --masks " << source.name() << ": variant " << v.label << " read the mask set " << was.name()
+                << " (a segmentor run at " << was.set_name() << "); it reads " << source.name() << " resized to "
+                << v.masks.resolution_name() << " instead\n";
+    } else {
+      if (source.has_set() && (was.width > source.set_width || was.height > source.set_height))
+        throw InputError(file, "--masks", "variant " + v.label + "'s resolution " + was.resolution_name() +
+                                             " is larger than the mask set " + source.name() + " (masks are resized down, never up)");
+      v.masks.width = was.width;
+      v.masks.height = was.height;
+    }
     ++replaced;
   }
   if (replaced == 0)
@@ -48,6 +66,29 @@ void check_resolutions(const runner::ExperimentConfig& config, const contracts::
       throw InputError(file, "variants[" + std::to_string(i) + "].resolution",
                             config.variants[i].resolution + " is larger than the dataset's smallest camera image, " +
                                 std::to_string(smallest.width) + "x" + std::to_string(smallest.height) + " (masks are scaled down, never up)");
+    if (smallest.width > 0 && (m.set_width > smallest.width || m.set_height > smallest.height))
+      throw InputError(file, "variants[" + std::to_string(i) + "].masks",
+                       m.name() + " is larger than the dataset's smallest camera image, " + std::to_string(smallest.width) + "x" +
+                           std::to_string(smallest.height) + " (a mask set is the segmentor run on a smaller image)");
+  }
+}
+
+// A cue variant reading a mask set (files@WxH) whose folder the dataset lacks (one generated before
+// the sets existed, or real nuScenes) is refused before any tracking, with the folder and the sets
+// there are (masks::mask_file_path), rather than failing every cue tracklet.
+void check_mask_sets(const runner::ExperimentConfig& config, const contracts::Dataset& d, const contracts::TrackletSet& set) {
+  if (set.tracklets.empty() || set.tracklets.front().frames.empty()) return;
+  std::optional<contracts::Frame> frame;
+  for (std::size_t i = 0; i < config.variants.size(); ++i) {
+    const runner::CueVariant& v = config.variants[i];
+    if (!v.cues || v.points.from_files() || !v.masks.has_set()) continue;
+    if (!frame) frame = d.frame(set.tracklets.front().frames.front().keyframe, false);
+    if (frame->cameras.empty()) return;
+    try {
+      (void)masks::mask_file_path(frame->cameras.front(), v.masks);
+    } catch (const InputError& e) {
+      throw InputError(e.file(), "variants[" + std::to_string(i) + "].masks", e.problem());
+    }
   }
 }
 
@@ -139,6 +180,7 @@ LoadedTracklets open_data(const CheckedRun& run, const RunRequest& o) {
   const runner::ExperimentConfig& config = run.config;
   LoadedTracklets loaded = load_tracklets(dataset_options_of(config, o.threads, o.config));
   check_resolutions(config, loaded.dataset, o.config);
+  check_mask_sets(config, loaded.dataset, loaded.set);
   if (loaded.set.tracklets.empty())  // before the run folder: nothing to run leaves nothing behind
     throw InputError(o.config, config.scenes.empty() ? "split" : "scenes",
                      "the selection (split " + quote_for_error(config.scenes.empty() ? config.split : "custom") + ", categories " +

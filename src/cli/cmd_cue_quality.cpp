@@ -119,7 +119,7 @@ const sot::cli::Command kCueQuality{
       auto o = std::make_shared<QualityOptions>();
       sot::cli::add_keyframe_options(sub, o->data);
       sub.add_option("--config", o->config_file, "base cue configuration JSON (its association is replaced)");
-      sub.add_option("--masks", o->masks, "mask sources, each files or oracle (the files must name their annotations)")
+      sub.add_option("--masks", o->masks, "mask sources, each files, files@WxH or oracle (the files must name their annotations)")
           ->capture_default_str();
       sub.add_option("--associations", o->associations, "associations to measure (default: all: nearest median front robust)");
       sub.add_option("--json", o->json, "write the table as JSON");

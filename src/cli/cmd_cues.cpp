@@ -89,7 +89,7 @@ void run(const CLI::App& sub, const CuesOptions& o) {
   const std::vector<sot::app::ReadInput> inputs{{"the dataset", o.data.dataroot}, {"--config", o.config_file}};
   if (!o.json_out.empty()) sot::app::check_output_file("--json", o.json_out, inputs, {sot::app::OutputKind::json, "points_per_annotation_bins"});
   if (o.cache_given) sot::app::check_output_path("--cache", o.cache_dir, inputs);
-  if (!o.resolution.empty()) sot::masks::parse_resolution(o.resolution, source.width, source.height);
+  if (!o.resolution.empty()) source.set_resolution(o.resolution);
   if (o.export_format == "mvp" && points.from_files() && points.folder.empty())
     throw sot::InputError("", "--export", "mvp would overwrite the files --virtual-points mvp reads (samples/LIDAR_TOP_VIRTUAL/); read them from mvp:DIR");
   std::unique_ptr<sot::cues::CueCache> cache;
@@ -171,7 +171,7 @@ void run(const CLI::App& sub, const CuesOptions& o) {
     } else {
       j["config"] = sot::cues::to_json(config);
       j["masks_source"] = o.masks;
-      j["resolution"] = o.resolution.empty() ? "native" : o.resolution;
+      j["resolution"] = source.resolution_name();  // a resolution, else a mask set's size, else native
     }
     j["keyframes"] = keyframes.size();
     j["masks"] = total.masks;
@@ -190,12 +190,12 @@ const sot::cli::Command kCues{
     "cues", "Generate MVCP virtual cues for every keyframe of a selection and print totals", [](CLI::App& sub) {
       auto o = std::make_shared<CuesOptions>();
       sot::cli::add_keyframe_options(sub, o->data, false);  // --print-config needs no dataset
-      sub.add_option("--masks", o->masks, "mask source: files (masks/CAM_*/*.json), oracle (from the 3D boxes), coco:FILE (COCO results JSON) or png:DIR (instance-id PNGs)")->capture_default_str();
+      sub.add_option("--masks", o->masks, "mask source: files (masks/CAM_*/*.json), files@WxH (a mask set: the segmentor run at that image size, masks@WxH/CAM_*/*.json), oracle (from the 3D boxes), coco:FILE (COCO results JSON) or png:DIR (instance-id PNGs)")->capture_default_str();
       sub.add_option("--config", o->config_file, "cue configuration JSON (keys: see --print-config)");
       sub.add_option("--lambda", o->lambda, "cues per mask (overrides the configuration)");
       sub.add_option("--strategy", o->strategy, "sampling strategy 1, 2 or 3 (overrides the configuration)");
       sub.add_option("--association", o->association, "depth association: nearest, median, front, robust");
-      sub.add_option("--resolution", o->resolution, "masks at WIDTHxHEIGHT (e.g. 800x450) with scaled intrinsics");
+      sub.add_option("--resolution", o->resolution, "masks resized down to WIDTHxHEIGHT (e.g. 800x450) with scaled intrinsics");
       sub.add_option("--cache", o->cache_dir, "cue cache folder: cues stored per keyframe and configuration, read back by later runs")
           ->each([o](const std::string&) { o->cache_given = true; });
       sub.add_option("--json", o->json_out, "write a JSON summary (totals and per annotation counts) to this file");

@@ -183,7 +183,7 @@ const sot::cli::Command kRenderCues{
       sot::cli::add_dataroot_options(sub, o->data);
       sub.add_option("--scene", o->scene, "scene name")->required();
       sub.add_option("--sample", o->sample, "keyframe index in the scene")->capture_default_str();
-      sub.add_option("--masks", o->masks, "mask source: files, oracle, coco:FILE or png:DIR")->capture_default_str();
+      sub.add_option("--masks", o->masks, "mask source: files, files@WxH, oracle, coco:FILE or png:DIR")->capture_default_str();
       sub.add_option("--association", o->association, "depth association")->capture_default_str();
       sub.add_option("--camera", o->camera, "camera of --image")->capture_default_str();
       sub.add_option("--colour", o->colour,

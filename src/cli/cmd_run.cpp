@@ -29,8 +29,9 @@ const sot::cli::Command kRun{
                      "and other experiments with the same inputs (same results)")
           ->each([o](const std::string&) { o->track_cache_given = true; });
       CLI::Option* masks = sub.add_option("--masks", o->masks,
-                     "files, oracle, coco:FILE or png:DIR: the mask source of every cue variant that reads the dataset's mask files "
-                     "(e.g. a segmentor's masks on real nuScenes); resolutions and oracle variants stay");
+                     "files, files@WxH, oracle, coco:FILE or png:DIR: the mask source of every cue variant that reads the dataset's "
+                     "mask files (e.g. a segmentor's masks on real nuScenes); resolutions and oracle variants stay; a variant reading a "
+                     "mask set (files@WxH) reads a coco, png or oracle source resized to the set's size (a note says so)");
       sub.add_flag("--strict", o->strict, "stop at the first failing tracklet (exit 2) instead of recording it");
       sub.add_flag("--paper", o->paper, "show the paper's numbers and the difference in the reports");
       sub.callback([o, masks] {

@@ -23,7 +23,7 @@ const sot::cli::Command kSlurm{
       sub.add_option("--out", run.out, "folder of the submission (new or empty): shard-i/, merged/, slurm/ (scripts, logs)")->required();
       sot::cli::add_dataset_override_options(sub, run.dataroot, run.version, "the config's dataset");
       sot::cli::add_threads_option(sub, run.threads, "threads of each task and of the merge (0: --cpus-per-task)");
-      CLI::Option* masks = sub.add_option("--masks", run.masks, "as `sotbench run --masks`: files, oracle, coco:FILE or png:DIR");
+      CLI::Option* masks = sub.add_option("--masks", run.masks, "as `sotbench run --masks`: files, files@WxH, oracle, coco:FILE or png:DIR");
       sub.add_option("--cue-cache", run.cue_cache, "as `sotbench run --cue-cache` (a folder the tasks share)");
       sub.add_option("--track-cache", run.track_cache, "as `sotbench run --track-cache` (a folder the tasks share)")
           ->each([o](const std::string&) { o->run.track_cache_given = true; });

@@ -130,7 +130,7 @@ const sot::cli::Command kStats{
       auto o = std::make_shared<StatsOptions>();
       sot::cli::add_keyframe_options(sub, o->data);
       sub.add_option("--cues", o->cues, "also count raw + cues, with this cue configuration JSON ('default': the defaults)");
-      sub.add_option("--masks", o->masks, "mask source of the cues: files, oracle, coco:FILE or png:DIR")->capture_default_str();
+      sub.add_option("--masks", o->masks, "mask source of the cues: files, files@WxH, oracle, coco:FILE or png:DIR")->capture_default_str();
       sub.add_option("--png", o->png, "write the histograms as a PNG (Fig. 1 style)");
       sub.add_option("--json", o->json, "write the histograms as JSON");
       auto points = std::make_shared<sot::cli::VirtualPointsOptions>();

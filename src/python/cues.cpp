@@ -127,7 +127,7 @@ void bind_cues(py::module_& m) {
         if (!config.is_none()) cfg = cues::read_cue_config(to_json(config, "cues: config"), "config");
         cfg = cues::with_overrides(cfg, {lambda, strategy, association, seed}, "cues()");
         masks::MaskSource source = masks::MaskSource::parse(masks, "masks");
-        if (resolution && !resolution->empty()) masks::parse_resolution(*resolution, source.width, source.height, "resolution");
+        if (resolution && !resolution->empty()) source.set_resolution(*resolution, "resolution");
         const cues::KeyframeOrigin origin = origin_of(*frame);
         auto out = std::make_shared<CuesHolder>();
         out->frame = frame;
@@ -140,7 +140,8 @@ void bind_cues(py::module_& m) {
       py::arg("config") = py::none(), py::arg("virtual_points") = "generated", py::arg("virtual_points_missing") = py::none(),
       py::arg("virtual_points_min_score") = py::none(),
       "MVCP virtual cues of a frame, identical to `sotbench cues` with the same options. masks: 'files' (the dataset's mask "
-      "files), 'oracle' (from the annotated boxes), 'coco:FILE' or 'png:DIR'; lambda_ (cues per mask), strategy (1, 2, 3), "
+      "files), 'files@800x450' (a mask set: the generator's segmentor run at that image size, masks@800x450/), 'oracle' (from "
+      "the annotated boxes), 'coco:FILE' or 'png:DIR'; lambda_ (cues per mask), strategy (1, 2, 3), "
       "association ('nearest', 'median', 'front', 'robust'), resolution ('800x450'), seed: override config (a dict of the "
       "cue configuration's keys, `sotbench cues --print-config`); masks defaults to 'files'. virtual_points: 'generated', or "
       "'mvp' / 'mvp:DIR' to read the MVP / MVCTrack release's .pkl.npy files instead (then none of the generator's options "

@@ -105,9 +105,11 @@ const params::Schema<VariantFields>& variant_schema() {
     v.field("label", &VariantFields::label, "", "the records' variant name (default cues-off / cues-on)")
         .field("cues", &VariantFields::cues, "", "add the virtual cues to every frame")
         .field("masks", &VariantFields::masks, "",
-               "mask source: the dataset's mask files (files), oracle masks from the GT boxes (oracle), a COCO results file "
-               "(coco:FILE) or PNG instance images (png:DIR)")
-        .field("resolution", &VariantFields::resolution, "", "masks at WIDTHxHEIGHT (empty: the images' own)")
+               "mask source: the dataset's mask files (files), a mask set, the segmentor run on the images at a smaller size "
+               "(files@WxH, e.g. files@800x450), oracle masks from the GT boxes (oracle), a COCO results file (coco:FILE) or PNG "
+               "instance images (png:DIR)")
+        .field("resolution", &VariantFields::resolution, "",
+               "masks resized down to WIDTHxHEIGHT (empty: the images' own, or a mask set's size)")
         .field("virtual_points", &VariantFields::virtual_points, "",
                "generated (from the masks), or read from the MVP / MVCTrack release's files: mvp (each scan's "
                "samples/LIDAR_TOP_VIRTUAL/<scan>.pkl.npy) or mvp:DIR")
@@ -178,7 +180,7 @@ CueVariant read_variant(const Value& v, std::uint64_t seed) {
   c.resolution = f.resolution;
   if (!f.resolution.empty()) {
     try {
-      masks::parse_resolution(f.resolution, c.masks.width, c.masks.height, v.path_of("resolution"));
+      c.masks.set_resolution(f.resolution, v.path_of("resolution"));
     } catch (const InputError& e) {
       throw InputError(v.file(), e.where(), e.problem());
     }
@@ -248,7 +250,7 @@ std::vector<std::pair<std::string, std::string>> run_vars(const TrackerRun& trac
       {"lambda", made ? std::to_string(variant.config.lambda) : "-"},
       {"masks", made ? variant.masks.name() : "-"},
       {"reference", reference_mode_name(reference)},
-      {"resolution", made ? (variant.resolution.empty() ? "native" : variant.resolution) : "-"},
+      {"resolution", made ? variant.masks.resolution_name() : "-"},  // the masks': a resolution, else a mask set's size, else native
       {"strategy", made ? std::to_string(variant.config.strategy) : "-"},
       {"tracker", tracker.label},
       {"virtual_points", on ? variant.points.name() : "-"},

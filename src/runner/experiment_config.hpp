@@ -45,8 +45,8 @@ struct TrackerRun {
 struct CueVariant {
   std::string label;       ///< the records' `variant` (default: "cues-off" / "cues-on")
   bool cues = false;
-  masks::MaskSource masks;  ///< files | oracle, with the resolution (0x0: the images' own)
-  std::string resolution;  ///< WIDTHxHEIGHT as given ("" = native)
+  masks::MaskSource masks;  ///< files | files@WxH | oracle | ..., with the resolution (0x0: the images' own, or the set's)
+  std::string resolution;  ///< WIDTHxHEIGHT as given ("" = none: the masks' own size)
   cues::CueConfig config;  ///< the generator's parameters (seed: the experiment's unless given)
   cues::VirtualPoints points;  ///< generated (from `masks` with `config`), or read from MVP files (masks, resolution, config unused)
 };

@@ -47,6 +47,8 @@ std::optional<Hash128> run_cache_key(const TrackerRun& run, const CueVariant& va
   } else if (variant.cues) {
     h.add_string(cues::to_json(variant.config).dump()).add_string(variant.masks.name());
     h.add_u64(static_cast<std::uint64_t>(variant.masks.width)).add_u64(static_cast<std::uint64_t>(variant.masks.height));
+    // The mask set (also in the name): files@800x450 is another segmentor run than files.
+    h.add_u64(static_cast<std::uint64_t>(variant.masks.set_width)).add_u64(static_cast<std::uint64_t>(variant.masks.set_height));
   }
   h.add_string(reference_mode_name(config.reference));
   h.add_u64(config.seed);

@@ -31,7 +31,7 @@ struct TrainData {
 
 struct TrainCues {
   bool enabled = false;         ///< train on raw points + virtual cues
-  std::string masks = "files";  ///< files | oracle
+  std::string masks = "files";  ///< files | files@WxH (a mask set) | oracle
   cues::CueConfig config;       ///< the cue generator's parameters (src/cues/README.md)
   std::string virtual_points = "generated";  ///< generated | mvp | mvp:DIR (virtual points read from files: masks and config unused)
   std::string virtual_points_missing = "error";  ///< files: error | none

@@ -4,6 +4,8 @@
 
 #include "src/contracts/protocol.hpp"
 #include "src/core/error.hpp"
+#include "src/core/error_text.hpp"
+#include "src/masks/mask_source.hpp"
 
 namespace sot::training {
 
@@ -23,14 +25,26 @@ const params::Schema<TrainConfig>& train_config_schema() {
                "a pair needs the current annotation to hold at least this many LiDAR points", Range::between(0, 1000000));
     params::Schema<TrainCues> c;
     c.field("enabled", &TrainCues::enabled, "", "train on raw points + virtual cues")
-        .field("masks", &TrainCues::masks, "", "mask source of the cues", Check::one_of({"files", "oracle"}))
+        .field("masks", &TrainCues::masks, "",
+               "mask source of the cues: files, files@WxH (a mask set: the segmentor run at that image size) or oracle",
+               Check::non_empty())
         .block("config", &TrainCues::config, cues::cue_config_schema())
         .field("virtual_points", &TrainCues::virtual_points, "",
                "generated (from the masks), or the MVP / MVCTrack release's files: mvp (samples/LIDAR_TOP_VIRTUAL/) or mvp:DIR")
         .field("virtual_points_missing", &TrainCues::virtual_points_missing, "",
                "files: a keyframe without its file is an error (error) or has no cues (none)", Check::one_of({"error", "none"}))
         .field("virtual_points_min_score", &TrainCues::virtual_points_min_score, "",
-               "files: rows whose mask score is lower are dropped (0: keep all)", Range::between(0.0, 1.0));
+               "files: rows whose mask score is lower are dropped (0: keep all)", Range::between(0.0, 1.0))
+        .rule([](const TrainCues& t, const params::Value& v) {
+          // The dataset's own masks only (no results file or PNG folder in a training config).
+          if (t.masks != "files" && t.masks != "oracle" && t.masks.rfind("files@", 0) != 0)
+            v.fail_at("masks", "expected files, files@WxH or oracle, got " + quote_for_error(t.masks));
+          try {
+            (void)masks::MaskSource::parse(t.masks, "masks");
+          } catch (const InputError& e) {
+            v.fail_at("masks", e.problem());
+          }
+        });
     params::Schema<TrainConfig> s;
     s.field("model", &TrainConfig::model, "", "model to train", Check::one_of({"p2p-lite", "m2track-lite"}))
         .required("out", &TrainConfig::out, "path",

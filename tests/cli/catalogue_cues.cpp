@@ -1,8 +1,12 @@
 // Catalogue cases: the virtual-cue commands (`cues`, `render-cues`) and `config-defaults`: absurd
 // option values and unusable paths are one error line with exit code 2 (the rule for every
 // command).
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
 
 #include <sys/stat.h>
 
@@ -22,6 +26,21 @@ std::function<void(const Workspace&)> virtual_point_files(const std::string& byt
     fs::create_directories(w.dir / "vp");
     for (const auto& e : fs::directory_iterator(w.root / "samples" / "LIDAR_TOP"))
       w.write(w.dir / "vp" / (e.path().filename().string() + ".pkl.npy"), bytes);
+  };
+}
+
+// The first CAM_FRONT file of the 800x450 mask set replaced by the full-size file of the same
+// image (other_image false) or by the set's file of the next image.
+std::function<void(const Workspace&)> replace_set_file(bool other_image) {
+  return [other_image](const Workspace& w) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(w.root / "masks@800x450" / "CAM_FRONT")) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    const fs::path from = other_image ? files.at(1) : w.root / "masks" / "CAM_FRONT" / files.at(0).filename();
+    std::ifstream in(from, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    w.write(files.at(0), bytes.str());
   };
 }
 
@@ -89,6 +108,25 @@ const AddCases kCueCases({
 
     {"CuesUnknownMaskSource", "tiny", {}, "cues --dataroot {root} --version {version} --split all --masks nosuch", 2,
      "--masks: expected files, files@WxH, oracle, coco:FILE or png:DIR, got \"nosuch\""},
+    // Mask sets (files@WxH): the generator's segmentor run at a smaller image size, masks@WxH/ beside masks/.
+    {"CuesMaskSetEmptySize", "tiny", {}, kCuesWith + " --masks files@", 2,
+     "--masks: expected files@WIDTHxHEIGHT, a mask set the generator wrote (e.g. files@800x450), got \"files@\""},
+    {"CuesMaskSetLetters", "tiny", {}, kCuesWith + " --masks files@abc", 2,
+     "--masks: expected files@WIDTHxHEIGHT, a mask set the generator wrote (e.g. files@800x450), got \"files@abc\""},
+    {"CuesMaskSetZeroSize", "tiny", {}, kCuesWith + " --masks files@0x0", 2,
+     "--masks: expected files@WIDTHxHEIGHT, a mask set the generator wrote (e.g. files@800x450), got \"files@0x0\""},
+    {"CuesMaskSetMissing", "tiny", {}, kCuesWith + " --masks files@640x360", 2,
+     "{root}/masks@640x360: files@640x360: no such mask set folder (the dataset has the mask sets files@800x450 besides masks/); "
+     "`sotbench generate` writes a set per size of its preset's output.segmentor_sizes"},
+    {"CuesMaskSetLargerThanTheImages", "tiny", [](const Workspace& w) { fs::create_directories(w.root / "masks@3200x1800"); },
+     kCuesWith + " --masks files@3200x1800", 2,
+     "the mask set files@3200x1800 is larger than the camera image, 1600x900 (a set is the segmentor run on a smaller image)"},
+    {"CuesMaskSetResolutionLarger", "tiny", {}, kCuesWith + " --masks files@800x450 --resolution 1600x900", 2,
+     "--resolution: resolution 1600x900 is larger than the mask set files@800x450 (masks are resized down from the set's size, never up)"},
+    {"CuesMaskSetFileOfTheFullSize", "tiny", replace_set_file(false), kCuesWith + " --masks files@800x450", 2,
+     "{root}/masks@800x450/CAM_FRONT/{...}: masks are 1600x900, not the size of the mask set files@800x450"},
+    {"CuesMaskSetFileOfAnotherImage", "tiny", replace_set_file(true), kCuesWith + " --masks files@800x450", 2,
+     "{root}/masks@800x450/CAM_FRONT/{...}: the mask file is for sample_data"},
     // measured against an own box that COCO results and PNG masks never name: 0.0% without a word
     {"CueQualityCocoMasks", "tiny", [](const Workspace& w) { w.write(w.dir / "r.json", R"({"images": [], "annotations": [], "categories": []})"); },
      "cue-quality --dataroot {root} --version {version} --split all --masks files --masks coco:{dir}/r.json", 2,

@@ -232,6 +232,18 @@ const AddCases kRunnerCases({
     {"RunConfigMasksCocoMissing", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "masks": "coco:nosuch.json"}]})"), kRun, 2,
      "nosuch.json: cannot open file"},
     {"RunConfigMasksWrongType", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "masks": 3}]})"), kRun, 2, "variants[0].masks"},
+    {"RunConfigMaskSetMisspelt", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "masks": "files@abc"}]})"), kRun, 2,
+     "e.json: variants[0].masks: expected files@WIDTHxHEIGHT, a mask set the generator wrote (e.g. files@800x450), got \"files@abc\""},
+    {"RunConfigMaskSetResolutionLarger", "tiny",
+     kalman_experiment(R"({"variants": [{"cues": true, "masks": "files@800x450", "resolution": "1600x900"}]})"), kRun, 2,
+     "e.json: variants[0].resolution: resolution 1600x900 is larger than the mask set files@800x450 (masks are resized down from the "
+     "set's size, never up)"},
+    {"RunConfigMaskSetMissing", "tiny", kalman_experiment(R"({"variants": [{"cues": true, "masks": "files@640x360"}]})"), kRun, 2,
+     "{root}/masks@640x360: variants[0].masks: no such mask set folder (the dataset has the mask sets files@800x450 besides masks/)"},
+    {"RunMasksMaskSetBelowAVariantsResolution", "tiny",
+     kalman_experiment(R"({"variants": [{"cues": true, "masks": "files", "resolution": "1600x900"}]})"), kRun + " --masks files@800x450", 2,
+     "{dir}/e.json: --masks: variant cues-on's resolution 1600x900 is larger than the mask set files@800x450 (masks are resized down, "
+     "never up)"},
     {"RunMasksUnknown", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks nosuch", 2,
      "--masks: expected files, files@WxH, oracle, coco:FILE or png:DIR, got \"nosuch\""},
     {"RunMasksEmpty", "tiny", kalman_experiment(R"({"variants": [{"cues": true}]})"), kRun + " --masks ''", 2,

@@ -31,6 +31,8 @@ def frames_of(ds):
     (("--lambda", "30", "--strategy", "1", "--association", "robust", "--resolution", "800x450"),
      {"lambda_": 30, "strategy": 1, "association": "robust", "resolution": "800x450"}),
     (("--masks", "oracle", "--strategy", "2"), {"masks": "oracle", "strategy": 2}),
+    (("--masks", "files@800x450",), {"masks": "files@800x450"}),
+    (("--masks", "files@800x450", "--resolution", "400x225"), {"masks": "files@800x450", "resolution": "400x225"}),
 ])
 def test_cues_are_the_command_s_export(binary, tiny_copy, options, kwargs):
     files = exported(binary, tiny_copy, *options)
@@ -83,7 +85,10 @@ def test_bad_cue_arguments(tiny, tmp_path):
                          ({"association": "closest"}, "association"), ({"resolution": "0x0"}, "resolution"),
                          ({"resolution": "wide"}, "resolution"), ({"config": {"lamda": 3}}, "lamda"),
                          ({"masks": "coco:" + str(tmp_path / "missing.json")}, "missing.json"),
-                         ({"masks": "png:" + str(tmp_path / "nothing")}, "nothing")):
+                         ({"masks": "png:" + str(tmp_path / "nothing")}, "nothing"),
+                         ({"masks": "files@"}, "expected files@WIDTHxHEIGHT"), ({"masks": "files@abc"}, "files@abc"),
+                         ({"masks": "files@0x0"}, "files@0x0"), ({"masks": "files@640x360"}, "no such mask set folder"),
+                         ({"masks": "files@800x450", "resolution": "1600x900"}, "larger than the mask set files@800x450")):
         with pytest.raises(sotbench.InputError, match=text):
             sotbench.cues(f, **kwargs)
     with pytest.raises(TypeError):

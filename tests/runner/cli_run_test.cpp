@@ -112,6 +112,35 @@ TEST_F(CliRun, MasksOptionReplacesTheMaskFilesOfTheCueVariants) {
   EXPECT_EQ(header["config"], nlohmann::json::parse(sot::read_file(by_config + "/run.json"))["config"]);
 }
 
+TEST_F(CliRun, MasksOptionOverAMaskSetReadsTheSourceResizedToTheSetsSize) {
+  // A variant reading the segmentor's 800x450 run (files@800x450) has no counterpart in one other
+  // source: `--masks oracle` gives it the oracle masks resized to 800x450, says so on stderr, and
+  // its records name what ran.
+  std::string text = config_text(SOTBENCH_TINY_ROOT);
+  const std::string from = R"("masks": "files")";
+  ASSERT_NE(text.find(from), std::string::npos);
+  std::string set_text = text, oracle_text = text;
+  const std::string set_config = *dir / "set.json", oracle_config = *dir / "oracle-800x450.json";
+  spit(set_config, set_text.replace(set_text.find(from), from.size(), R"("masks": "files@800x450")"));
+  spit(oracle_config, oracle_text.replace(oracle_text.find(from), from.size(), R"("masks": "oracle", "resolution": "800x450")"));
+  const std::string by_set = *dir / "set", by_config = *dir / "oracle-800x450-config", by_option = *dir / "oracle-800x450-option";
+  auto r = run_command(kBin + " run --config " + set_config + " --out " + by_set + " --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string set_predictions = sot::read_file(by_set + "/predictions.jsonl");
+  EXPECT_NE(set_predictions.find(R"("masks":"files@800x450")"), std::string::npos);
+  EXPECT_NE(set_predictions.find(R"("resolution":"800x450")"), std::string::npos);
+  EXPECT_NE(set_predictions, sot::read_file(single + "/predictions.jsonl"));
+  r = run_command(kBin + " run --config " + oracle_config + " --out " + by_config + " --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run_command(kBin + " run --config " + set_config + " --out " + by_option + " --threads 2 --masks oracle");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("sotbench: note: --masks oracle: variant cues-on read the mask set files@800x450 (a segmentor run at 800x450); "
+                          "it reads oracle resized to 800x450 instead"),
+            std::string::npos)
+      << r.output;
+  EXPECT_TRUE(same_bytes(by_option + "/predictions.jsonl", by_config + "/predictions.jsonl"));
+}
+
 TEST_F(CliRun, ResumeAfterSigkillGivesTheSameBytes) {
   const std::string out = *dir / "killed";
   const std::size_t total = nlohmann::json::parse(sot::read_file(single + "/run.json"))["tracklets"].get<std::size_t>();

@@ -58,6 +58,39 @@ TEST_F(ExperimentConfig, ConfigAsRunReadsBackUnchanged) {
   EXPECT_EQ(sot::runner::to_json(read_experiment_config(as_run, "run.json")), as_run);
 }
 
+// The records' `resolution` variable is the masks': a resolution, else a mask set's size, else native.
+TEST_F(ExperimentConfig, MaskSetsAreReadAndNamedInTheVars) {
+  nlohmann::json j = minimal();
+  j["variants"] = nlohmann::json::parse(R"([{"label": "set", "cues": true, "masks": "files@800x450"},
+      {"label": "set-resized", "cues": true, "masks": "files@800x450", "resolution": "400x225"},
+      {"label": "resized", "cues": true, "masks": "files", "resolution": "800x450"},
+      {"label": "native", "cues": true, "masks": "files"}, {"label": "off", "cues": false}])");
+  const auto c = read_experiment_config(j, "e.json");
+  EXPECT_EQ(c.variants[0].masks.set_width, 800);
+  EXPECT_EQ(c.variants[0].masks.width, 0);
+  EXPECT_EQ(c.variants[1].masks.width, 400);
+  const auto var = [&](std::size_t v, const std::string& name) {
+    for (const auto& [n, value] : sot::runner::run_vars(c.trackers[0], c.variants[v], c.reference))
+      if (n == name) return value;
+    return std::string("(none)");
+  };
+  EXPECT_EQ(var(0, "masks"), "files@800x450");
+  EXPECT_EQ(var(0, "resolution"), "800x450");
+  EXPECT_EQ(var(1, "masks"), "files@800x450");
+  EXPECT_EQ(var(1, "resolution"), "400x225");
+  EXPECT_EQ(var(2, "masks"), "files");
+  EXPECT_EQ(var(2, "resolution"), "800x450");
+  EXPECT_EQ(var(3, "resolution"), "native");
+  EXPECT_EQ(var(4, "resolution"), "-");
+  const nlohmann::json as_run = sot::runner::to_json(c);
+  EXPECT_EQ(as_run["variants"][0]["masks"], "files@800x450");
+  EXPECT_EQ(sot::runner::to_json(read_experiment_config(as_run, "run.json")), as_run);
+  // A resolution above the set's is refused by key.
+  j["variants"] = nlohmann::json::parse(R"([{"cues": true, "masks": "files@800x450", "resolution": "1600x900"}])");
+  EXPECT_EQ(error_of(j), "e.json: variants[0].resolution: resolution 1600x900 is larger than the mask set files@800x450 (masks are "
+                         "resized down from the set's size, never up)");
+}
+
 TEST_F(ExperimentConfig, ErrorsNameTheKeyPath) {
   const auto expect = [](nlohmann::json j, const std::string& part) {
     const std::string message = error_of(j);

@@ -107,6 +107,14 @@ TEST_F(TrackCacheKey, RunKeyHasEveryIngredientButTheLabels) {
   resolution.masks.width = 800;
   resolution.masks.height = 450;
   EXPECT_NE(key(kalman, resolution), base);
+  // The segmentor run at 800x450 (a mask set) is another input than the full-size masks resized to 800x450.
+  runner::CueVariant set = on;
+  set.masks = masks::MaskSource::parse("files@800x450");
+  EXPECT_NE(key(kalman, set), base);
+  EXPECT_NE(key(kalman, set), key(kalman, resolution));
+  runner::CueVariant set_resized = set;
+  set_resized.masks.set_resolution("400x225");
+  EXPECT_NE(key(kalman, set_resized), key(kalman, set));
   runner::CueVariant oracle = on;
   oracle.masks.kind = masks::MaskSource::Kind::oracle;
   EXPECT_NE(key(kalman, oracle), base);
