@@ -74,7 +74,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFlag{"ThreadsNotANumber", "--threads two", "--threads 'two': expected 0..1024"},
                       BadFlag{"OnlyWithoutNames", "--only --threads 1", "--only needs at least one experiment name"},
                       BadFlag{"OnlyUnknownExperiment", "--only a nosuch", "--only nosuch: no {dir}/configs/nosuch.json (have: a )"},
-                      BadFlag{"UnknownMasks", "--masks weird", "--masks 'weird': expected coco:FILE, png:DIR, files or oracle"},
+                      BadFlag{"UnknownMasks", "--masks weird", "--masks 'weird': expected coco:FILE, png:DIR, files, files@WxH or oracle"},
                       BadFlag{"MasksCocoMissing", "--masks coco:{dir}/nosuch.json", "--masks coco:{dir}/nosuch.json: no such file"},
                       BadFlag{"MasksPngNotAFolder", "--masks png:{dir}/f", "--masks png:{dir}/f: no such folder"},
                       BadFlag{"OutIsAFile", "--out {dir}/f", "--out '{dir}/f': not a folder"},

@@ -62,7 +62,7 @@ struct ShippedConfigs : ::testing::Test {
 
 TEST_F(ShippedConfigs, EveryConfigReadsAndNamesRegisteredTrackers) {
   const auto files = experiment_configs();
-  ASSERT_GE(files.size(), 11u);  // 3 at the top, 8 in paper/
+  ASSERT_GE(files.size(), 12u);  // 3 at the top, 9 in paper/
   for (const fs::path& file : files) {
     SCOPED_TRACE(file.string());
     std::optional<sot::runner::ExperimentConfig> read;
@@ -109,7 +109,7 @@ TEST_F(ShippedConfigs, PaperConfigsCarryFloorsPaperReferenceAndTheWeightsOfTheir
       EXPECT_EQ(t.params.at("weights"), "results/weights/" + t.name + (cues ? "-cues" : "") + "/weights.pt") << t.label;
     }
   }
-  EXPECT_EQ(paper, 8);
+  EXPECT_EQ(paper, 9);
 }
 
 }  // namespace
