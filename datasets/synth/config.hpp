@@ -38,12 +38,12 @@ struct WorldParams {
   double tree_side_prob = 0.35;              ///< share of road sides with street trees
   double pole_spacing_m = 30.0;              ///< spacing of street lights / poles [m]
   // Agents
-  double moving_vehicles_per_100m_lane = 0.3821;    ///< density of moving vehicles per lane [1/100 m]
-  double parked_occupancy = 0.2178;                ///< share of parking slots taken
-  std::vector<double> parked_mix = {0.8507, 0.1059, 0.0298, 0.0136};  ///< weights of parking-lane vehicles: car, truck, trailer, motorcycle
-  std::vector<double> parking_lot_mix = {0.8394, 0.1307, 0.0299};    ///< weights of parking-lot vehicles: car, truck, trailer
-  double parking_lot_occupancy_min = 0.1343;       ///< range of a parking lot's occupancy
-  double parking_lot_occupancy_max = 0.2829;
+  double moving_vehicles_per_100m_lane = 0.3949;    ///< density of moving vehicles per lane [1/100 m]
+  double parked_occupancy = 0.2284;                ///< share of parking slots taken
+  std::vector<double> parked_mix = {0.8599, 0.1010, 0.0261, 0.0130};  ///< weights of parking-lane vehicles: car, truck, trailer, motorcycle
+  std::vector<double> parking_lot_mix = {0.8490, 0.1247, 0.0262};    ///< weights of parking-lot vehicles: car, truck, trailer
+  double parking_lot_occupancy_min = 0.1407;       ///< range of a parking lot's occupancy
+  double parking_lot_occupancy_max = 0.2965;
   double pedestrians_per_100m_sidewalk = 0.97;    ///< pedestrians per sidewalk [1/100 m]
   double pedestrian_walking_share = 0.6;         ///< share of sidewalk pedestrians walking (rest stand)
   int crossing_pedestrians_max = 4;              ///< crossing pedestrians per crosswalk drawn from 0..this
@@ -51,7 +51,7 @@ struct WorldParams {
   double parked_bicycles_per_100m = 0.1;         ///< parked bicycles per sidewalk [1/100 m]
   double roadwork_prob = 0.65;                    ///< chance of a roadwork zone (barriers, cones, workers) per road
   double size_sd = 0.08;                         ///< relative standard deviation of instance sizes around the taxonomy means
-  std::vector<double> vehicle_mix = {0.6375, 0.1473, 0.0972, 0.0325, 0.0708, 0.0147};  ///< weights of moving vehicles: car, truck, bus, motorcycle, truck with trailer, emergency/police car
+  std::vector<double> vehicle_mix = {0.6539, 0.1425, 0.0941, 0.0314, 0.0630, 0.0151};  ///< weights of moving vehicles: car, truck, bus, motorcycle, truck with trailer, emergency/police car
   // Ego
   double ego_speed_max_mps = 11.0;           ///< cruise speed range top [m/s]
   double ego_stationary_prob = 0.12;         ///< chance that the ego stands still for the whole scene

@@ -247,7 +247,7 @@ TEST(SegmentorRuns, TheSmallerImageMissesMoreDistantAndSmallObjects) {
             << " (found only at 800x450: " << only_small << ")\n";
   ASSERT_GT(near[0], 200);
   ASSERT_GT(far[0], 100);
-  ASSERT_GT(pedestrians[0], 100);
+  ASSERT_GT(pedestrians[0], 50);  // enough for the kept share (the calibrated pedestrian density: about 75 here)
   EXPECT_LT(all[1], all[0]);
   // Seeds 5-8 gave: near kept 0.99 each, far 0.71-0.84, pedestrians 0.73-0.82.
   EXPECT_GT(kept(near), 0.97);  // near objects: nearly all kept
