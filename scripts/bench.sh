@@ -24,7 +24,7 @@ Runs the Google Benchmark programs and the whole-run measurements (wall, CPU, pe
 FILE (default results/benchmarks.md) with the machine and, per number, the command that made it.
 
   --preset val|mini   dataset of the whole runs (default val: data/synth-val-seed0, generated
-                      without JPEGs if absent, about 3 min; mini: data/synth-mini-seed0)
+                      without JPEGs if absent, about 6 min; mini: data/synth-mini-seed0)
   --dataroot D        the preset's dataset elsewhere (generated with sotbench generate --preset P
                       --seed 0; generated there if absent)
   --skip-slow         leave out the trainval-meta reader (its tables take ~13 min to generate)
@@ -94,7 +94,7 @@ else
     fail "$dataroot holds no complete $preset dataset (no generation_report.json or $version/): remove it to generate it there"
   fi
   images=()
-  if [ "$preset" = val ]; then images=(--no-images); echo "generating the val preset (about 3 min on 2 idle cores)"; fi
+  if [ "$preset" = val ]; then images=(--no-images); echo "generating the val preset (about 6 min on 2 cores)"; fi
   "$sotbench" generate --preset "$preset" --seed 0 "${images[@]}" --out "$dataroot" >/dev/null
 fi
 

@@ -236,7 +236,7 @@ if [ $generated -eq 1 ]; then
     rm -rf "$dataroot"
     images=()
     if [ "$preset" = val ]; then
-      echo "generating the val preset without JPEGs (150 scenes: about 3 min on 2 idle cores)"
+      echo "generating the val preset without JPEGs (150 scenes: about 6 min on 2 cores)"
       images=(--no-images)
     fi
     "$sotbench" generate --preset "$preset" --seed 0 "${images[@]}" --threads "$threads" --out "$dataroot"
@@ -267,7 +267,7 @@ if [ ${#trainings[@]} -gt 0 ]; then
       mv "$train_out/train.log.partial" "$train_out/train.log"
     fi
     mkdir -p "results/weights/$t"
-    # loss.csv gzipped (a line per step: a tenth of the size); weights.pt last: its presence means complete.
+    # loss.csv gzipped (a line per step of floating-point numbers: 0.45 MB of 1.17 for p2p-lite); weights.pt last: its presence means complete.
     if [ -f "$train_out/loss.csv" ]; then
       gzip -9 -n -c "$train_out/loss.csv" > "results/weights/$t/loss.csv.gz.tmp.$$"
       mv "results/weights/$t/loss.csv.gz.tmp.$$" "results/weights/$t/loss.csv.gz"
