@@ -115,9 +115,9 @@ Fidelity measure_fidelity(const nuscenes::Dataset& dataset, const contracts::Tra
       const cues::BoxPoints& p = pass.box_points[i][b];
       const std::size_t s = keyframe_scene[i];
       cars[s] += 1;
-      below[s] += p.raw < 50;
-      above[s] += p.raw > 300;
-      below_cues[s] += p.with_cues < 50;
+      below[s] += cues::coarse_bin(p.raw) == 0;  // Fig. 1's bins: < 50, 50-300, > 300
+      above[s] += cues::coarse_bin(p.raw) == 2;
+      below_cues[s] += cues::coarse_bin(p.with_cues) == 0;
     }
   double n = 0, nb = 0, na = 0, nc = 0;
   for (std::size_t s = 0; s < scenes.size(); ++s) n += cars[s], nb += below[s], na += above[s], nc += below_cues[s];
